@@ -1,0 +1,38 @@
+//! `rockfrag`: the command line of the rockfrag toolkit. It parses arguments, calls the
+//! library crates and prints; all computation lives in the libraries.
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod motions_cmd;
+mod output;
+
+/// Probabilistic seismic fragility of single-column bridges with rocking isolation.
+#[derive(Debug, Parser)]
+#[command(name = "rockfrag", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Intensity measures of records (default: the embedded FEMA P695 suite).
+    Ims(motions_cmd::ImsArgs),
+    /// Elastic response spectrum of one record.
+    Spectrum(motions_cmd::SpectrumArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Ims(a) => motions_cmd::ims(a),
+        Command::Spectrum(a) => motions_cmd::spectrum(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("rockfrag: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

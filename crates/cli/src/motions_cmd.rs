@@ -1,0 +1,108 @@
+//! `rockfrag ims` and `rockfrag spectrum`.
+use crate::output::{json_num, num};
+use anyhow::{Context, Result};
+use rockfrag_motions::{
+    ImOptions, IntensityMeasures, Record, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid, embedded_suite,
+    read_record,
+};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `rockfrag ims`.
+#[derive(Debug, clap::Args)]
+pub struct ImsArgs {
+    /// AT2 files (optionally .gz); none: the embedded FEMA P695 suite.
+    files: Vec<PathBuf>,
+    /// Acceleration threshold of CAV_2 and the exceedance time, in g.
+    #[arg(long, default_value_t = 0.1)]
+    threshold_g: f64,
+    /// Print a JSON array of objects.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// Print CSV (the default).
+    #[arg(long)]
+    csv: bool,
+}
+
+/// Arguments of `rockfrag spectrum`.
+#[derive(Debug, clap::Args)]
+pub struct SpectrumArgs {
+    /// The AT2 file.
+    file: PathBuf,
+    /// Damping ratio.
+    #[arg(long, default_value_t = 0.05)]
+    damping: f64,
+    /// Print CSV (the default and only format).
+    #[arg(long)]
+    csv: bool,
+}
+
+pub fn ims(a: ImsArgs) -> Result<ExitCode> {
+    let opts = ImOptions { threshold_g: a.threshold_g, ..ImOptions::default() };
+    let mut rows: Vec<(String, IntensityMeasures)> = Vec::new();
+    let mut failed = false;
+    if a.files.is_empty() {
+        for r in embedded_suite().context("decoding the embedded suite")? {
+            rows.push((r.record.name.clone(), IntensityMeasures::compute(&r.record, &opts)?));
+        }
+    } else {
+        for f in &a.files {
+            match read_record(f).and_then(|r| IntensityMeasures::compute(&r, &opts)) {
+                Ok(m) => rows.push((f.display().to_string(), m)),
+                Err(e) => {
+                    eprintln!("rockfrag: {e}");
+                    failed = true;
+                }
+            }
+        }
+    }
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if a.json {
+        let arr: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|(file, m)| {
+                let mut obj = serde_json::Map::new();
+                obj.insert("file".into(), serde_json::Value::String(file.clone()));
+                for (k, v) in IntensityMeasures::COLUMNS.iter().zip(m.values()) {
+                    let val = if *k == "npts" { serde_json::Value::from(m.npts) } else { json_num(v) };
+                    obj.insert((*k).into(), val);
+                }
+                serde_json::Value::Object(obj)
+            })
+            .collect();
+        writeln!(out, "{}", serde_json::to_string_pretty(&arr)?)?;
+    } else {
+        let mut w = csv::Writer::from_writer(out);
+        let mut header = vec!["file"];
+        header.extend(IntensityMeasures::COLUMNS);
+        w.write_record(&header)?;
+        for (file, m) in &rows {
+            let mut rec = vec![file.clone()];
+            rec.extend(m.values().iter().map(|v| num(*v)));
+            rec[1] = m.npts.to_string();
+            w.write_record(&rec)?;
+        }
+        w.flush()?;
+    }
+    Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+pub fn spectrum(a: SpectrumArgs) -> Result<ExitCode> {
+    let rec: Record = read_record(&a.file)?;
+    let grid = SpectrumGrid::new(SpectrumGrid::study_default().periods_s().to_vec(), a.damping)?;
+    let s = ResponseSpectrum::compute(&rec, &grid);
+    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+    w.write_record(["period_s", "sd_m", "psv_m_s", "psa_g"])?;
+    for i in 0..s.periods_s.len() {
+        w.write_record([
+            num(s.periods_s[i]),
+            num(s.sd_m[i]),
+            num(s.psv_m_s[i]),
+            num(s.psa_m_s2[i] / STANDARD_GRAVITY_M_S2),
+        ])?;
+    }
+    w.flush()?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,1 @@
+//! rockfrag-dynamics: placeholder.

@@ -1,0 +1,1 @@
+//! rockfrag-fragility: placeholder.

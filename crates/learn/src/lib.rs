@@ -1,0 +1,1 @@
+//! rockfrag-learn: placeholder.
