@@ -1,2 +1,3 @@
 //! Workspace integration tests: one binary, one module per area.
+mod dynamics;
 mod records;

@@ -61,8 +61,11 @@ fn ims_match_independent_tools() {
             assert_relative_eq!(m.sa_0p2_g, f("sa_0p2_g_eqsig"), max_relative = 5e-3);
             assert_relative_eq!(m.sa_1p0_g, f("sa_1p0_g_eqsig"), max_relative = 5e-3);
         }
-        assert_relative_eq!(m.sa_0p2_g, f("sa_0p2_g_pyrotd"), max_relative = 1e-2);
-        assert_relative_eq!(m.sa_1p0_g, f("sa_1p0_g_pyrotd"), max_relative = 1e-2);
+        // pyrotd's band-limited (FFT) interpolation departs further from the linear one at
+        // dt = 0.02 s: 1.3 % at 1.0 s for elCentro_Peknold.
+        let tol_fd = if rec.dt_s() <= 0.01 { 1e-2 } else { 2e-2 };
+        assert_relative_eq!(m.sa_0p2_g, f("sa_0p2_g_pyrotd"), max_relative = tol_fd);
+        assert_relative_eq!(m.sa_1p0_g, f("sa_1p0_g_pyrotd"), max_relative = tol_fd);
         for (ours, key) in [
             (m.pgd_m, "pgd_m"),
             (m.cav_m_s, "cav_m_s"),
@@ -90,10 +93,11 @@ fn ims_match_independent_tools() {
                 assert!(ord[i] >= 0.99 * peak, "{name} {key}: {ours} vs {}", f(key));
             }
         }
-        // CAV_2 at 0.1 g: the sample sum and the exact interpolant integral differ by the
-        // crossing slivers only.
-        let c2 = f("cav2_0p1g_samples_m_s");
-        assert!((m.cav2_m_s - c2).abs() <= 0.02 * c2.max(1e-3), "{name}: {} vs {c2}", m.cav2_m_s);
+        // CAV_2 and the exceedance time at 0.1 g on the piecewise-linear record, against
+        // numpy on the record refined 100 times (an independent discretisation).
+        let (c2, te) = (f("cav2_0p1g_refined_m_s"), f("t_exceed_0p1g_refined_s"));
+        assert!((m.cav2_m_s - c2).abs() <= 5e-3 * c2.max(1e-3), "{name}: {} vs {c2}", m.cav2_m_s);
+        assert!((m.t_exceed_s - te).abs() <= 5e-3 * te.max(1e-2), "{name}: {} vs {te}", m.t_exceed_s);
     }
 }
 

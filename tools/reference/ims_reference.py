@@ -29,6 +29,21 @@ def read_at2(path):
     assert len(vals) == npts
     return vals * G, dt
 
+def refine(acc, dt, k=100):
+    t = np.arange(len(acc)) * dt
+    tf = np.arange((len(acc) - 1) * k + 1) * dt / k
+    return np.interp(tf, t, acc), dt / k
+
+def cav2_refined(acc, dt, thr):
+    af, h = refine(acc, dt)
+    a = np.abs(af)
+    m = (a > thr).astype(float)
+    return float(np.trapezoid(a * m, dx=h))
+
+def texceed_refined(acc, dt, thr):
+    af, h = refine(acc, dt)
+    return float(np.count_nonzero(np.abs(af) > thr) * h)
+
 out = {"tools": {"eqsig": eqsig.__version__ if hasattr(eqsig, "__version__") else "1.2.17", "pyrotd": "0.6.1", "numpy": np.__version__}, "records": {}}
 for name in ["NIS090.AT2", "IELC180.AT2", "RSN8883_14383980_13849090.AT2", "RSN95_MANAGUA_A-ESO090.AT2", "elCentro_Peknold.AT2"]:
     acc, dt = read_at2(os.path.join(SAMPLES, name))
@@ -61,6 +76,10 @@ for name in ["NIS090.AT2", "IELC180.AT2", "RSN8883_14383980_13849090.AT2", "RSN9
         "omega_p_rad_s": float(w[np.argmax(sd * w * w)]),
         "omega_v_rad_s": float(w[np.argmax(sd * w)]),
         "cav2_0p1g_samples_m_s": float(np.sum(np.where(np.abs(acc) > thr, np.abs(acc), 0.0)) * dt),
+        # The record refined 100 times by linear interpolation, then the sample sum: the
+        # integral over the piecewise-linear record to O(dt/100).
+        "cav2_0p1g_refined_m_s": cav2_refined(acc, dt, thr),
+        "t_exceed_0p1g_refined_s": texceed_refined(acc, dt, thr),
     }
     out["records"][name] = rec
 json.dump(out, open(os.path.join(ROOT, "crates/motions/tests/data/reference_ims.json"), "w"), indent=1)

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod dynamics_cmd;
 mod motions_cmd;
 mod output;
 
@@ -20,6 +21,8 @@ enum Command {
     Ims(motions_cmd::ImsArgs),
     /// Elastic response spectrum of one record.
     Spectrum(motions_cmd::SpectrumArgs),
+    /// One rocking (or fixed-base) time-history analysis.
+    Simulate(dynamics_cmd::SimulateArgs),
 }
 
 fn main() -> ExitCode {
@@ -27,6 +30,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Ims(a) => motions_cmd::ims(a),
         Command::Spectrum(a) => motions_cmd::spectrum(a),
+        Command::Simulate(a) => dynamics_cmd::simulate(a),
     };
     match result {
         Ok(code) => code,

@@ -1,1 +1,35 @@
-//! rockfrag-dynamics: placeholder.
+//! Dynamics of the rockfrag study: the 2-DOF flexible rocking bridge of section 2
+//! (Eqs. (1)-(4): uplift, rocking, impacts, re-contact, overturning) and the fixed-base
+//! nonlinear column of the as-built bridge.
+//!
+//! The crate takes mechanical parameters and a ground acceleration (samples and dt in SI
+//! units, [`GroundMotion`]) and returns peak responses; it knows nothing of files,
+//! concrete or statistics. Main entry points: [`simulate_rocking`] with a
+//! [`RockingBridge`] and [`RockingOptions`], [`simulate_fixed_base`] with a
+//! [`FixedBaseColumn`], and [`run_batch`] for many cases in parallel.
+//!
+//! ```
+//! use rockfrag_dynamics::*;
+//! let bridge = RockingBridge::from_alpha_r(12.8, 0.05, std::f64::consts::PI / 9.0, 6.0).unwrap();
+//! // A strong, long cosine pulse overturns the Fig. 3 testbed.
+//! let pulse = GroundMotion::pulse(PulseShape::Cosine, 1.0 * 9.80665, 1.0).unwrap();
+//! let r = simulate_rocking(&bridge, &pulse, &RockingOptions::default()).unwrap();
+//! assert_eq!(r.class, ResponseClass::Overturned);
+//! ```
+#![deny(missing_docs)]
+
+mod batch;
+mod error;
+mod fixed_base;
+mod ground;
+mod rocking;
+
+pub use batch::run_batch;
+pub use error::{DynamicsError, Result};
+pub use fixed_base::{FixedBaseColumn, FixedBaseResponse, Hysteresis, simulate_fixed_base};
+pub use ground::{GroundMotion, PulseShape};
+pub use rockfrag_motions::STANDARD_GRAVITY_M_S2;
+pub use rocking::{
+    HistoryPoint, ImpactRule, InitialState, ResponseClass, RockingBridge, RockingOptions, RockingResponse,
+    impact_velocities, kinetic_energy, mechanical_energy, simulate_rocking, simulate_rocking_from,
+};

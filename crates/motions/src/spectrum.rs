@@ -87,22 +87,37 @@ pub struct ResponseSpectrum {
     pub psa_m_s2: Vec<f64>,
 }
 
-/// Nigam-Jennings coefficients for unit mass: u1 = a11 u0 + a12 v0 + b11 p0 + b12 p1 and
-/// v1 = a21 u0 + a22 v0 + b21 p0 + b22 p1 with p = -a_g (Chopra Table 5.2.1, k = w^2).
+/// The exact step of a linear SDOF oscillator under a ground acceleration linear over the
+/// step (Nigam and Jennings 1969): u1 = a11 u0 + a12 v0 + b11 p0 + b12 p1 and
+/// v1 = a21 u0 + a22 v0 + b21 p0 + b22 p1 with p = -a_g (Chopra, Table 5.2.1, unit mass,
+/// k = w^2). Valid for 0 <= zeta < 1; the caller checks its parameters.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct NjCoefficients {
-    pub a11: f64,
-    pub a12: f64,
-    pub a21: f64,
-    pub a22: f64,
-    pub b11: f64,
-    pub b12: f64,
-    pub b21: f64,
-    pub b22: f64,
+pub struct NjCoefficients {
+    a11: f64,
+    a12: f64,
+    a21: f64,
+    a22: f64,
+    b11: f64,
+    b12: f64,
+    b21: f64,
+    b22: f64,
 }
 
 impl NjCoefficients {
-    pub(crate) fn new(omega: f64, zeta: f64, dt: f64) -> NjCoefficients {
+    /// Advances (u m, v m/s) over the step with ground accelerations `ag0`, `ag1` (m/s^2)
+    /// at its ends.
+    #[inline]
+    pub fn step(&self, u: f64, v: f64, ag0: f64, ag1: f64) -> (f64, f64) {
+        let (p0, p1) = (-ag0, -ag1);
+        (
+            self.a11 * u + self.a12 * v + self.b11 * p0 + self.b12 * p1,
+            self.a21 * u + self.a22 * v + self.b21 * p0 + self.b22 * p1,
+        )
+    }
+
+    /// Coefficients for circular frequency `omega` (rad/s), damping ratio `zeta` and step
+    /// `dt` (s).
+    pub fn new(omega: f64, zeta: f64, dt: f64) -> NjCoefficients {
         let k = omega * omega;
         let sq = (1.0 - zeta * zeta).sqrt();
         let wd = omega * sq;
@@ -204,8 +219,9 @@ fn argmax(x: &[f64]) -> usize {
 }
 
 /// Largest |p(s)| of the cubic Hermite interpolant of (u0, v0) and (u1, v1) over a step
-/// of length `h`, at its interior stationary points (0 if none).
-fn hermite_interior_peak(u0: f64, v0: f64, u1: f64, v1: f64, h: f64) -> f64 {
+/// of length `h`, at its interior stationary points (0 if none). Used to locate peaks
+/// between steps here and in the dynamics crate.
+pub fn hermite_interior_peak(u0: f64, v0: f64, u1: f64, v1: f64, h: f64) -> f64 {
     let (hv0, hv1) = (h * v0, h * v1);
     let a = 6.0 * u0 + 3.0 * hv0 - 6.0 * u1 + 3.0 * hv1;
     let b = -6.0 * u0 - 4.0 * hv0 + 6.0 * u1 - 2.0 * hv1;

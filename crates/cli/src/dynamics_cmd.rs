@@ -1,0 +1,150 @@
+//! `rockfrag simulate`: one rocking or fixed-base analysis.
+use crate::output::json_num;
+use anyhow::{Context, Result, bail};
+use rockfrag_dynamics::{
+    FixedBaseColumn, GroundMotion, Hysteresis, ImpactRule, PulseShape, RockingBridge, RockingOptions,
+    simulate_fixed_base, simulate_rocking,
+};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `rockfrag simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// Column circular frequency w_n, rad/s.
+    #[arg(long)]
+    omega_n: f64,
+    /// Column damping ratio zeta_n.
+    #[arg(long)]
+    zeta: f64,
+    /// Effective height H_e, m (with --b).
+    #[arg(long, requires = "b", conflicts_with_all = ["alpha", "size_r"])]
+    he: Option<f64>,
+    /// Footing half-width b, m (with --he).
+    #[arg(long, requires = "he")]
+    b: Option<f64>,
+    /// Slenderness alpha, rad (with --size-r).
+    #[arg(long, requires = "size_r")]
+    alpha: Option<f64>,
+    /// Size R = sqrt(H_e^2 + b^2), m (with --alpha).
+    #[arg(long, requires = "alpha")]
+    size_r: Option<f64>,
+    /// Ground-motion record (AT2, optionally .gz).
+    #[arg(long, conflicts_with = "pulse")]
+    record: Option<PathBuf>,
+    /// Amplitude scale factor of the record.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+    /// One-cycle pulse instead of a record: cosine or sine.
+    #[arg(long, requires_all = ["ap", "wp"])]
+    pulse: Option<String>,
+    /// Pulse amplitude a_p, m/s^2.
+    #[arg(long)]
+    ap: Option<f64>,
+    /// Pulse circular frequency w_p, rad/s.
+    #[arg(long)]
+    wp: Option<f64>,
+    /// Impact rule: rigid (default) or udot.
+    #[arg(long, default_value = "rigid")]
+    impact_rule: ImpactRule,
+    /// Write the time history to this CSV file.
+    #[arg(long)]
+    history: Option<PathBuf>,
+    /// Free-vibration tail after the motion, s.
+    #[arg(long, default_value_t = 30.0)]
+    tail: f64,
+    /// Analyse the as-built fixed-base nonlinear column instead.
+    #[arg(long, requires_all = ["uy", "post_yield"])]
+    fixed_base: bool,
+    /// Yield displacement u_y, m (fixed base).
+    #[arg(long)]
+    uy: Option<f64>,
+    /// Post-yield stiffness ratio (fixed base).
+    #[arg(long)]
+    post_yield: Option<f64>,
+    /// Hysteresis: bilinear (Steel01-like) or degrading (modified Clough).
+    #[arg(long, default_value = "bilinear")]
+    hysteresis: Hysteresis,
+    /// Print JSON (the only format).
+    #[arg(long)]
+    json: bool,
+}
+
+fn opt(x: Option<f64>) -> Value {
+    x.map(json_num).unwrap_or(Value::Null)
+}
+
+pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
+    let motion = match (&a.record, &a.pulse) {
+        (Some(path), None) => {
+            let rec = rockfrag_motions::read_record(path)?.scaled(a.scale)?;
+            GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec())?
+        }
+        (None, Some(shape)) => {
+            let shape = match shape.as_str() {
+                "cosine" => PulseShape::Cosine,
+                "sine" => PulseShape::Sine,
+                other => bail!("unknown pulse {other:?} (cosine or sine)"),
+            };
+            GroundMotion::pulse(shape, a.ap.context("--ap is required")?, a.wp.context("--wp is required")?)?
+        }
+        _ => bail!("give either --record FILE or --pulse cosine|sine --ap A --wp W"),
+    };
+    let bridge = match (a.he, a.b, a.alpha, a.size_r) {
+        (Some(he), Some(b), None, None) => RockingBridge::from_he_b(a.omega_n, a.zeta, he, b)?,
+        (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?,
+        _ => bail!("give the bridge as --he H --b B or as --alpha A --size-r R"),
+    };
+    let out = if a.fixed_base {
+        let col = FixedBaseColumn::new(
+            a.omega_n,
+            a.zeta,
+            bridge.he_m,
+            a.uy.context("--uy is required")?,
+            a.post_yield.context("--post-yield is required")?,
+            a.hysteresis,
+        )?;
+        let r = simulate_fixed_base(&col, &motion, a.tail.min(10.0))?;
+        json!({"u_max_m": json_num(r.u_max_m), "drift_ratio": json_num(r.drift_ratio),
+               "ductility": json_num(r.ductility), "residual_m": json_num(r.residual_m)})
+    } else {
+        let opts = RockingOptions {
+            impact_rule: a.impact_rule,
+            tail_s: a.tail,
+            record_history: a.history.is_some(),
+            ..Default::default()
+        };
+        let r = simulate_rocking(&bridge, &motion, &opts)?;
+        if let Some(path) = &a.history {
+            let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+            w.write_record(["t_s", "u_m", "theta_rad", "u_dot_m_s", "theta_dot_rad_s", "pivot"])?;
+            for p in &r.history {
+                w.write_record([
+                    p.t_s.to_string(),
+                    p.u_m.to_string(),
+                    p.theta_rad.to_string(),
+                    p.u_dot_m_s.to_string(),
+                    p.theta_dot_rad_s.to_string(),
+                    p.pivot.to_string(),
+                ])?;
+            }
+            w.flush()?;
+        }
+        let rocking = r.uplift_time_s.is_some();
+        json!({
+            "class": r.class.as_str(),
+            "u_max_m": json_num(r.u_max_m),
+            "drift_ratio": json_num(r.drift_ratio),
+            "theta_max_rad": if rocking { json_num(r.theta_max_rad) } else { Value::Null },
+            "theta_ratio": if rocking { json_num(r.theta_ratio) } else { Value::Null },
+            "impacts": r.impacts,
+            "impacts_1pct": r.impacts_1pct,
+            "uplift_time_s": opt(r.uplift_time_s),
+            "overturn_time_s": opt(r.overturn_time_s),
+            "energy_gain_impacts": r.energy_gain_impacts,
+        })
+    };
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(ExitCode::SUCCESS)
+}

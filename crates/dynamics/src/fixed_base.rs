@@ -1,0 +1,346 @@
+//! The as-built bridge: the same deck mass on a fixed-base nonlinear column.
+//!
+//! Mass-normalised equation u'' + 2 zeta w_n u' + q(u) = -u_g'', where the restoring
+//! force per unit mass q follows a hysteresis rule with initial stiffness w_n^2, yield
+//! displacement u_y (yield force w_n^2 u_y) and post-yield stiffness ratio b_h. Viscous
+//! damping 2 zeta w_n is proportional to the initial stiffness.
+//!
+//! Integration: Newmark's average-acceleration method (gamma = 1/2, beta = 1/4) with
+//! Newton iterations on the residual, safeguarded by bisection (the residual is monotone
+//! in u because every tangent is >= 0). Substeps: h <= T_n / 100 and h <= dt, so the
+//! period error of the method, (w h)^2 / 12, stays below 0.04 % and peaks converge to
+//! well under 1 %.
+
+use crate::error::{DynamicsError, Result, invalid};
+use crate::ground::GroundMotion;
+
+/// Hysteresis rule of the column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Hysteresis {
+    /// Bilinear with kinematic hardening: the rule of OpenSees' `Steel01` without
+    /// isotropic hardening (a1 = a2 = a3 = a4 = 0), so results can be checked against it.
+    #[default]
+    Bilinear,
+    /// Stiffness-degrading rule for reinforced-concrete columns: the modified Clough model
+    /// (Clough and Johnston 1966; Mahin and Bertero 1976). Bilinear backbone; unloading
+    /// with the initial stiffness; reloading aims at the peak point of the backbone
+    /// reached so far in the loading direction.
+    Degrading,
+}
+
+impl std::str::FromStr for Hysteresis {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "bilinear" => Ok(Hysteresis::Bilinear),
+            "degrading" => Ok(Hysteresis::Degrading),
+            _ => Err(format!("unknown hysteresis {s:?} (bilinear or degrading)")),
+        }
+    }
+}
+
+/// A validated fixed-base nonlinear column.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FixedBaseColumn {
+    /// Initial circular frequency w_n, rad/s.
+    pub omega_n_rad_s: f64,
+    /// Viscous damping ratio.
+    pub zeta: f64,
+    /// Effective height H_e, m (for the drift ratio).
+    pub he_m: f64,
+    /// Yield displacement u_y, m.
+    pub uy_m: f64,
+    /// Post-yield stiffness ratio b_h in [0, 1].
+    pub post_yield_ratio: f64,
+    /// Hysteresis rule.
+    pub hysteresis: Hysteresis,
+}
+
+impl FixedBaseColumn {
+    /// Checks every parameter.
+    pub fn new(
+        omega_n_rad_s: f64,
+        zeta: f64,
+        he_m: f64,
+        uy_m: f64,
+        post_yield_ratio: f64,
+        hysteresis: Hysteresis,
+    ) -> Result<FixedBaseColumn> {
+        if !(omega_n_rad_s.is_finite() && omega_n_rad_s > 0.0) {
+            return Err(invalid("omega_n_rad_s", omega_n_rad_s, "must be positive"));
+        }
+        if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
+            return Err(invalid("zeta", zeta, "the damping ratio must lie in [0, 1)"));
+        }
+        if !(he_m.is_finite() && he_m > 0.0) {
+            return Err(invalid("he_m", he_m, "must be positive"));
+        }
+        if !(uy_m.is_finite() && uy_m > 0.0) {
+            return Err(invalid("uy_m", uy_m, "the yield displacement must be positive"));
+        }
+        if !(post_yield_ratio.is_finite() && (0.0..=1.0).contains(&post_yield_ratio)) {
+            return Err(invalid("post_yield_ratio", post_yield_ratio, "must lie in [0, 1]"));
+        }
+        Ok(FixedBaseColumn { omega_n_rad_s, zeta, he_m, uy_m, post_yield_ratio, hysteresis })
+    }
+}
+
+/// Result of a fixed-base analysis.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FixedBaseResponse {
+    /// Peak |u|, m.
+    pub u_max_m: f64,
+    /// u_max / H_e.
+    pub drift_ratio: f64,
+    /// u_max / u_y.
+    pub ductility: f64,
+    /// Residual drift: the displacement at rest after elastic unloading from the final
+    /// state, u_end - q_end / w_n^2, m (signed).
+    pub residual_m: f64,
+}
+
+/// Committed state of a hysteresis rule (per unit mass).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HystState {
+    u: f64,
+    q: f64,
+    /// Largest and smallest displacement reached on the backbone (degrading rule).
+    umax: f64,
+    umin: f64,
+    /// Zero-force points where the last reloading toward + and - started.
+    uzp: f64,
+    uzn: f64,
+}
+
+pub(crate) struct Hyst {
+    k0: f64,
+    qy: f64,
+    uy: f64,
+    bk: f64,
+    rule: Hysteresis,
+}
+
+impl Hyst {
+    pub(crate) fn new(col: &FixedBaseColumn) -> Hyst {
+        let k0 = col.omega_n_rad_s * col.omega_n_rad_s;
+        Hyst { k0, qy: k0 * col.uy_m, uy: col.uy_m, bk: col.post_yield_ratio * k0, rule: col.hysteresis }
+    }
+
+    pub(crate) fn initial(&self) -> HystState {
+        HystState { u: 0.0, q: 0.0, umax: self.uy, umin: -self.uy, uzp: 0.0, uzn: 0.0 }
+    }
+
+    fn backbone(&self, u: f64) -> f64 {
+        if u.abs() <= self.uy { self.k0 * u } else { u.signum() * (self.qy + self.bk * (u.abs() - self.uy)) }
+    }
+
+    /// Trial force and tangent at displacement `u` from the committed state `c`.
+    pub(crate) fn trial(&self, c: &HystState, u: f64) -> (f64, f64, HystState) {
+        let du = u - c.u;
+        let mut n = *c;
+        n.u = u;
+        match self.rule {
+            Hysteresis::Bilinear => {
+                // Steel01 (kinematic): elastic predictor clamped between the bounding lines
+                // q = b k0 u -/+ (1 - b) q_y.
+                let qt = c.q + self.k0 * du;
+                let hi = self.bk * u + (self.qy - self.bk * self.uy);
+                let lo = self.bk * u - (self.qy - self.bk * self.uy);
+                let (q, k) = if qt > hi {
+                    (hi, self.bk)
+                } else if qt < lo {
+                    (lo, self.bk)
+                } else {
+                    (qt, self.k0)
+                };
+                n.q = q;
+                (q, k, n)
+            }
+            Hysteresis::Degrading => {
+                let qa = c.q + self.k0 * du;
+                if du >= 0.0 {
+                    let uzp = if c.q < 0.0 { c.u - c.q / self.k0 } else { c.uzp };
+                    let target = self.backbone(c.umax);
+                    let (g, kg) = if u >= c.umax {
+                        (self.backbone(u), if u > self.uy { self.bk } else { self.k0 })
+                    } else {
+                        let slope = target / (c.umax - uzp);
+                        let line = slope * (u - uzp);
+                        // The reload line never crosses the positive backbone.
+                        let bb = self.backbone(u);
+                        if u <= 0.0 || line < bb {
+                            (line, slope)
+                        } else {
+                            (bb, if u > self.uy { self.bk } else { self.k0 })
+                        }
+                    };
+                    let (q, k) = if qa <= g { (qa, self.k0) } else { (g, kg) };
+                    n.q = q;
+                    n.uzp = uzp;
+                    n.umax = c.umax.max(u);
+                    (q, k, n)
+                } else {
+                    let uzn = if c.q > 0.0 { c.u - c.q / self.k0 } else { c.uzn };
+                    let target = self.backbone(c.umin);
+                    let (g, kg) = if u <= c.umin {
+                        (self.backbone(u), if -u > self.uy { self.bk } else { self.k0 })
+                    } else {
+                        let slope = target / (c.umin - uzn);
+                        let line = slope * (u - uzn);
+                        let bb = self.backbone(u);
+                        if u >= 0.0 || line > bb {
+                            (line, slope)
+                        } else {
+                            (bb, if -u > self.uy { self.bk } else { self.k0 })
+                        }
+                    };
+                    let (q, k) = if qa >= g { (qa, self.k0) } else { (g, kg) };
+                    n.q = q;
+                    n.uzn = uzn;
+                    n.umin = c.umin.min(u);
+                    (q, k, n)
+                }
+            }
+        }
+    }
+}
+
+/// Runs the fixed-base nonlinear analysis of `col` under `motion`, followed by a
+/// free-vibration tail of `tail_s` seconds (the residual drift is read at its end).
+pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s: f64) -> Result<FixedBaseResponse> {
+    if !(tail_s.is_finite() && tail_s >= 0.0) {
+        return Err(invalid("tail_s", tail_s, "must be non-negative"));
+    }
+    let hy = Hyst::new(col);
+    let w = col.omega_n_rad_s;
+    let c = 2.0 * col.zeta * w;
+    let dt = motion.dt_s();
+    let acc = motion.accel_m_s2();
+    let tn = 2.0 * std::f64::consts::PI / w;
+    let nsub = ((dt / (tn / 100.0)).ceil() as usize).max(1);
+    let h = dt / nsub as f64;
+    let n_motion = acc.len() - 1;
+    let n_tail = (tail_s / dt).ceil() as usize;
+    let (a1, a2) = (4.0 / (h * h), 2.0 / h);
+    let mut st = hy.initial();
+    let (mut u, mut v) = (0.0f64, 0.0f64);
+    let mut a = -acc[0];
+    let mut umax = 0.0f64;
+    for k in 0..n_motion + n_tail {
+        let (g0, g1) = (if k <= n_motion { acc[k] } else { 0.0 }, if k < n_motion { acc[k + 1] } else { 0.0 });
+        for j in 0..nsub {
+            let ag = g0 + (g1 - g0) * (j + 1) as f64 / nsub as f64;
+            // Residual R(x) = a(x) + c v(x) + q(x) + ag, monotone increasing in x.
+            let resid = |x: f64| {
+                let an = a1 * (x - u) - 4.0 / h * v - a;
+                let vn = a2 * (x - u) - v;
+                let (q, kt, _) = hy.trial(&st, x);
+                (an + c * vn + q + ag, a1 + c * a2 + kt)
+            };
+            let scale = hy.qy.max(ag.abs()).max(1e-12);
+            let mut x = u + h * v;
+            let mut ok = false;
+            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            for _ in 0..60 {
+                let (r, kt) = resid(x);
+                if r.abs() <= 1e-11 * scale {
+                    ok = true;
+                    break;
+                }
+                if r > 0.0 {
+                    hi = hi.min(x);
+                } else {
+                    lo = lo.max(x);
+                }
+                let mut xn = x - r / kt;
+                if !(xn > lo && xn < hi) && lo.is_finite() && hi.is_finite() {
+                    xn = 0.5 * (lo + hi);
+                }
+                x = xn;
+            }
+            if !ok {
+                return Err(DynamicsError::NoConvergence { time_s: k as f64 * dt + (j + 1) as f64 * h });
+            }
+            let an = a1 * (x - u) - 4.0 / h * v - a;
+            let vn = a2 * (x - u) - v;
+            let (_, _, ns) = hy.trial(&st, x);
+            st = ns;
+            // Peak between steps from the cubic Hermite of (u, v).
+            umax = umax.max(x.abs());
+            if v * vn < 0.0 {
+                umax = umax.max(rockfrag_motions::hermite_interior_peak(u, v, x, vn, h));
+            }
+            u = x;
+            v = vn;
+            a = an;
+        }
+    }
+    let residual = u - st.q / hy.k0;
+    Ok(FixedBaseResponse {
+        u_max_m: umax,
+        drift_ratio: umax / col.he_m,
+        ductility: umax / col.uy_m,
+        residual_m: residual,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn col(rule: Hysteresis) -> FixedBaseColumn {
+        FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.1, rule).unwrap()
+    }
+
+    #[test]
+    fn bilinear_hand_traced_cycle() {
+        // k0 = 100, q_y = 1, b = 0.1: load to u = 0.03 -> q = 1 + 10 * 0.02 = 1.2;
+        // unload by 0.02 elastically -> q = -0.8; continue to u = -0.01: the lower bound is
+        // q = 10 * (-0.01) - 0.9 = -1.0, the elastic trial 1.2 - 100 * 0.04 = -2.8 -> -1.0.
+        let hy = Hyst::new(&col(Hysteresis::Bilinear));
+        let mut st = hy.initial();
+        for (u, q_expected) in [(0.005, 0.5), (0.01, 1.0), (0.03, 1.2), (0.01, -0.8), (-0.01, -1.0), (0.0, 0.0)] {
+            let (q, _, ns) = hy.trial(&st, u);
+            st = ns;
+            assert_relative_eq!(q, q_expected, epsilon = 1e-12);
+        }
+        // Back at u = 0 from -0.01 elastically: q = -1.0 + 1.0 = 0.0 (the last step above).
+    }
+
+    #[test]
+    fn clough_reloads_toward_previous_peak() {
+        // k0 = 100, q_y = 1, u_y = 0.01, b = 0.1. Load to u = 0.03 (q = 1.2); unload with
+        // k0 to q = 0 at u = 0.018; reload toward the negative yield point (-0.01, -1)
+        // along the line of slope 1 / 0.028 (q(0) = -0.643), reach it, go on along the
+        // backbone to (-0.02, -1.1); unload to zero force at u = -0.009; reload toward the
+        // positive peak (0.03, 1.2): at u = 0 the force is 1.2 * 0.009 / 0.039.
+        let hy = Hyst::new(&col(Hysteresis::Degrading));
+        let mut st = hy.initial();
+        let path = [
+            (0.01, 1.0),
+            (0.03, 1.2),
+            (0.018, 0.0),
+            (0.0, -0.018 / 0.028),
+            (-0.01, -1.0),
+            (-0.02, -1.1),
+            (-0.009, 0.0),
+            (0.0, 1.2 * 0.009 / 0.039),
+        ];
+        for (u, q_expected) in path {
+            let (q, _, ns) = hy.trial(&st, u);
+            st = ns;
+            assert_relative_eq!(q, q_expected, epsilon = 1e-12);
+        }
+        let (q, _, _) = hy.trial(&st, 0.03);
+        assert_relative_eq!(q, 1.2, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn validation() {
+        assert!(FixedBaseColumn::new(0.0, 0.05, 8.0, 0.01, 0.1, Hysteresis::Bilinear).is_err());
+        assert!(FixedBaseColumn::new(10.0, 0.05, 8.0, -0.01, 0.1, Hysteresis::Bilinear).is_err());
+        assert!(FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 1.5, Hysteresis::Bilinear).is_err());
+    }
+}

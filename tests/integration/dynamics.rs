@@ -1,0 +1,260 @@
+//! The rocking bridge and the as-built column against closed forms and OpenSees.
+use approx::assert_relative_eq;
+use proptest::prelude::*;
+use rockfrag_dynamics::*;
+use std::f64::consts::PI;
+
+const G: f64 = STANDARD_GRAVITY_M_S2;
+
+fn quiet(seconds: f64) -> GroundMotion {
+    GroundMotion::new(0.01, vec![0.0; (seconds / 0.01) as usize + 1]).unwrap()
+}
+
+fn free_rocking_opts() -> RockingOptions {
+    RockingOptions { tail_s: 0.0, record_history: true, ..RockingOptions::default() }
+}
+
+/// Time of the first impact (first history point whose pivot flips).
+fn first_impact(r: &RockingResponse) -> (f64, f64, f64) {
+    let w = r.history.windows(2).find(|w| w[1].pivot == -w[0].pivot && w[0].pivot != 0).expect("an impact");
+    (w[1].t_s, w[0].theta_dot_rad_s, w[1].theta_dot_rad_s)
+}
+
+#[test]
+fn housner_linearised_free_rocking() {
+    // Nearly rigid (w_n = 3000 rad/s), slender alpha = 0.02: theta(t) = alpha - (alpha -
+    // theta0) cosh(f_r t) (Housner 1963, point-mass pendulum, p = f_r), so the first impact
+    // is at t = acosh(alpha / (alpha - theta0)) / f_r.
+    let alpha = 0.02;
+    let bridge = RockingBridge::from_alpha_r(3000.0, 0.0, alpha, 5.0).unwrap();
+    let theta0 = 0.5 * alpha;
+    let r = simulate_rocking_from(
+        &bridge,
+        &quiet(3.0),
+        &free_rocking_opts(),
+        &InitialState { theta_rad: theta0, ..Default::default() },
+    )
+    .unwrap();
+    let (t_imp, _, _) = first_impact(&r);
+    let expected = (alpha / (alpha - theta0)).acosh() / bridge.fr_rad_s();
+    assert_relative_eq!(t_imp, expected, max_relative = 1e-3);
+}
+
+/// Exact time from rest at theta0 to theta = 0 of the rigid point-mass pendulum:
+/// integral of d theta / sqrt(2 f_r^2 (cos(alpha - theta) - cos(alpha - theta0))), by
+/// Simpson's rule after theta0 - theta = x^2 removes the end singularity.
+fn exact_quarter_period(alpha: f64, theta0: f64, fr: f64) -> f64 {
+    let n = 20_000;
+    let xm = theta0.sqrt();
+    let f = |x: f64| {
+        if x == 0.0 {
+            2.0 / (2.0 * fr * fr * (alpha - theta0).sin()).sqrt()
+        } else {
+            2.0 * x / (2.0 * fr * fr * ((alpha - theta0 + x * x).cos() - (alpha - theta0).cos()).abs()).sqrt()
+        }
+    };
+    let h = xm / n as f64;
+    let mut s = f(0.0) + f(xm);
+    for i in 1..n {
+        s += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    // x runs from 0 (theta = theta0) to sqrt(theta0) (theta = 0).
+    s * h / 3.0
+}
+
+#[test]
+fn exact_quarter_period_and_restitution_alpha_pi_9() {
+    let alpha = PI / 9.0;
+    // Damped column (5 %), so the vibration started by the initial state dies out at once.
+    let bridge = RockingBridge::from_alpha_r(2000.0, 0.05, alpha, 6.0).unwrap();
+    let theta0 = 0.6 * alpha;
+    for rule in [ImpactRule::Rigid, ImpactRule::Udot] {
+        let opts = RockingOptions { impact_rule: rule, omega_h: 0.05, ..free_rocking_opts() };
+        let r = simulate_rocking_from(
+            &bridge,
+            &quiet(4.0),
+            &opts,
+            &InitialState { theta_rad: theta0, ..Default::default() },
+        )
+        .unwrap();
+        let (t_imp, pre, post) = first_impact(&r);
+        assert_relative_eq!(t_imp, exact_quarter_period(alpha, theta0, bridge.fr_rad_s()), max_relative = 2e-3);
+        // Pre-impact speed from energy: f_r sqrt(2 (cos(alpha - theta0) - cos(alpha))).
+        let pre_exact = bridge.fr_rad_s() * (2.0 * ((alpha - theta0).cos() - alpha.cos())).sqrt();
+        assert_relative_eq!(pre.abs(), pre_exact, max_relative = 2e-3);
+        assert_relative_eq!(post / pre, (2.0 * alpha).cos(), max_relative = 2e-3);
+    }
+    // The impact map itself, exactly rigid.
+    let (ud, thd) = impact_velocities(&bridge, ImpactRule::Rigid, 0.0, 0.0, -1.0, 1.0);
+    assert_eq!(ud, 0.0);
+    assert_relative_eq!(thd, -(2.0 * alpha).cos(), max_relative = 1e-14);
+    let (_, thd) = impact_velocities(&bridge, ImpactRule::Udot, 0.0, 0.0, -1.0, 1.0);
+    assert_relative_eq!(thd, -(2.0 * alpha).cos(), max_relative = 1e-14);
+}
+
+fn ramp(rate_m_s3: f64, seconds: f64) -> GroundMotion {
+    let dt = 0.005;
+    // Negative ground acceleration pushes the mass toward +x.
+    GroundMotion::new(dt, (0..=(seconds / dt) as usize).map(|i| -rate_m_s3 * i as f64 * dt).collect()).unwrap()
+}
+
+#[test]
+fn uplift_under_slow_ramp_at_the_quasi_static_threshold() {
+    // Flexible: a = g b w^2 / (H_e w^2 + g); rigid limit: g tan(alpha).
+    for (w, tol) in [(12.0, 2e-3), (400.0, 2e-3)] {
+        let bridge = RockingBridge::from_alpha_r(w, 0.05, 0.15, 8.0).unwrap();
+        let threshold = bridge.quasi_static_uplift_m_s2();
+        let rate = threshold / 25.0;
+        let r = simulate_rocking(&bridge, &ramp(rate, 40.0), &RockingOptions { tail_s: 0.0, ..Default::default() })
+            .unwrap();
+        let t_up = r.uplift_time_s.expect("uplifts");
+        assert_relative_eq!(t_up * rate, threshold, max_relative = tol);
+        if w > 100.0 {
+            assert_relative_eq!(threshold, G * 0.15f64.tan(), max_relative = 0.01);
+        }
+    }
+}
+
+#[test]
+fn full_contact_equals_exact_sdof() {
+    // A wide footing never uplifts: the drift is the linear SDOF response (Nigam-Jennings,
+    // rockfrag_motions::sdof_history, an independent code path), peak between samples.
+    let dt = 0.01;
+    let a: Vec<f64> =
+        (0..2000).map(|i| 2.0 * (i as f64 * dt * 6.0).sin() * (-(i as f64 * dt - 5.0).powi(2) / 4.0).exp()).collect();
+    let bridge = RockingBridge::from_he_b(9.0, 0.05, 8.0, 6.0).unwrap();
+    let m = GroundMotion::new(dt, a.clone()).unwrap();
+    let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: 10.0, ..Default::default() }).unwrap();
+    assert_eq!(r.class, ResponseClass::FullContact);
+    let mut padded = a;
+    padded.extend(std::iter::repeat_n(0.0, 1000));
+    let (u, _) = rockfrag_motions::sdof_history(&padded, dt, 9.0, 0.05);
+    let sampled = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(r.u_max_m >= sampled * (1.0 - 1e-12));
+    assert_relative_eq!(r.u_max_m, sampled, max_relative = 2e-3);
+    assert_eq!(r.impacts, 0);
+}
+
+#[test]
+fn undamped_rocking_conserves_energy_between_impacts() {
+    let bridge = RockingBridge::from_alpha_r(15.0, 0.0, 0.2, 6.0).unwrap();
+    let opts = RockingOptions { omega_h: 0.005, ..free_rocking_opts() };
+    let r = simulate_rocking_from(&bridge, &quiet(2.0), &opts, &InitialState { theta_rad: 0.1, ..Default::default() })
+        .unwrap();
+    let first_pivot = r.history[0].pivot;
+    let segment: Vec<&HistoryPoint> = r.history.iter().take_while(|p| p.pivot == first_pivot).collect();
+    assert!(segment.len() > 20, "rocking phase of {} points", segment.len());
+    let e0 = mechanical_energy(&bridge, segment[0]);
+    let scale = G * bridge.r_m();
+    for p in &segment {
+        assert!((mechanical_energy(&bridge, p) - e0).abs() <= 1e-8 * scale, "t = {}", p.t_s);
+    }
+}
+
+#[test]
+fn pulses_give_the_three_classes_of_fig_3() {
+    // Fig. 3 testbed: R = 6 m, alpha = pi/9, f_r = 1.28 rad/s, w_n = 12.8 rad/s, 5 %.
+    let bridge = RockingBridge::from_alpha_r(12.8, 0.05, PI / 9.0, 6.0).unwrap();
+    assert_relative_eq!(bridge.fr_rad_s(), 1.28, max_relative = 0.01);
+    let run = |ap_g: f64, wp: f64| {
+        simulate_rocking(
+            &bridge,
+            &GroundMotion::pulse(PulseShape::Cosine, ap_g * G, wp).unwrap(),
+            &RockingOptions::default(),
+        )
+        .unwrap()
+    };
+    assert_eq!(run(0.1, 4.0).class, ResponseClass::FullContact);
+    let rock = run(0.6, 8.0);
+    assert_eq!(rock.class, ResponseClass::Rocking);
+    assert!(rock.theta_ratio > 0.0 && rock.theta_ratio < 1.0 && rock.impacts >= 1);
+    let over = run(1.0, 1.0);
+    assert_eq!(over.class, ResponseClass::Overturned);
+    assert!(over.overturn_time_s.is_some());
+}
+
+#[test]
+fn bad_parameters_are_errors() {
+    assert!(RockingBridge::from_he_b(0.0, 0.05, 8.0, 1.0).is_err());
+    assert!(RockingBridge::from_he_b(10.0, -0.1, 8.0, 1.0).is_err());
+    assert!(RockingBridge::from_he_b(10.0, 0.05, -8.0, 1.0).is_err());
+    assert!(RockingBridge::from_alpha_r(10.0, 0.05, 1.6, 6.0).is_err());
+    assert!(GroundMotion::new(0.0, vec![0.0, 1.0]).is_err());
+    assert!(GroundMotion::new(0.01, vec![0.0, f64::NAN]).is_err());
+    let opts = RockingOptions { omega_h: 0.0, ..RockingOptions::default() };
+    let b = RockingBridge::from_he_b(10.0, 0.05, 8.0, 1.0).unwrap();
+    assert!(simulate_rocking(&b, &quiet(1.0), &opts).is_err());
+}
+
+#[test]
+fn linear_elastic_column_equals_exact_sdof() {
+    let dt = 0.005;
+    let a: Vec<f64> =
+        (0..4000).map(|i| 3.0 * (i as f64 * dt * 5.0).sin() * (-(i as f64 * dt - 6.0).powi(2) / 6.0).exp()).collect();
+    let m = GroundMotion::new(dt, a.clone()).unwrap();
+    let col = FixedBaseColumn::new(9.0, 0.05, 8.0, 10.0, 0.1, Hysteresis::Bilinear).unwrap();
+    let r = simulate_fixed_base(&col, &m, 0.0).unwrap();
+    let (u, _) = rockfrag_motions::sdof_history(&a, dt, 9.0, 0.05);
+    let exact = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert_relative_eq!(r.u_max_m, exact, max_relative = 2e-3);
+    assert!(r.residual_m.abs() < 1e-6);
+}
+
+#[test]
+fn bilinear_column_matches_opensees() {
+    // Reference: tools/reference/opensees_sdof.py with openseespy 3.7.1.2 (Steel01,
+    // Newmark average acceleration at dt/20).
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/opensees_steel01.json")).unwrap();
+    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let cases = refs["cases"].as_array().unwrap();
+    assert!(cases.len() >= 4);
+    for c in cases {
+        let rec = rockfrag_motions::read_record(
+            &root.join("crates/motions/tests/data/at2-samples").join(c["record"].as_str().unwrap()),
+        )
+        .unwrap()
+        .scaled(c["scale"].as_f64().unwrap())
+        .unwrap();
+        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
+        let col = FixedBaseColumn::new(
+            c["omega_n_rad_s"].as_f64().unwrap(),
+            c["zeta"].as_f64().unwrap(),
+            8.0,
+            c["uy_m"].as_f64().unwrap(),
+            c["post_yield_ratio"].as_f64().unwrap(),
+            Hysteresis::Bilinear,
+        )
+        .unwrap();
+        let r = simulate_fixed_base(&col, &m, 0.0).unwrap();
+        assert_relative_eq!(r.u_max_m, c["u_max_m"].as_f64().unwrap(), max_relative = 0.01);
+    }
+}
+
+#[test]
+fn batch_is_thread_count_independent() {
+    let bridge = RockingBridge::from_alpha_r(10.0, 0.045, PI / 15.0, 8.1).unwrap();
+    let motions: Vec<GroundMotion> =
+        (1..=8).map(|k| GroundMotion::pulse(PulseShape::Sine, 0.1 * k as f64 * G, 3.0 + k as f64).unwrap()).collect();
+    let run = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| run_batch(&motions, |m| simulate_rocking(&bridge, m, &RockingOptions::default()).unwrap()))
+    };
+    assert_eq!(run(1), run(2));
+}
+
+proptest! {
+    #[test]
+    fn rigid_impacts_never_gain_energy(
+        he in 2.0f64..15.0, b in 0.2f64..3.0, u in -0.1f64..0.1, ud in -2.0f64..2.0, thd in -1.0f64..1.0, s in prop::sample::select(vec![1.0, -1.0])
+    ) {
+        let bridge = RockingBridge::from_he_b(10.0, 0.05, he, b).unwrap();
+        let before = kinetic_energy(&bridge, u, ud, thd, s);
+        let (udp, thp) = impact_velocities(&bridge, ImpactRule::Rigid, u, ud, thd, s);
+        let after = kinetic_energy(&bridge, u, udp, thp, -s);
+        prop_assert!(after <= before * (1.0 + 1e-12) + 1e-15);
+    }
+}
