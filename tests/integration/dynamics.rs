@@ -258,3 +258,24 @@ proptest! {
         prop_assert!(after <= before * (1.0 + 1e-12) + 1e-15);
     }
 }
+
+#[test]
+fn pulses_match_an_independent_high_accuracy_solver() {
+    // Reference: tools/reference/rocking_scipy.py, scipy 1.17.1 solve_ivp (DOP853,
+    // rtol 1e-11) with its own events, analytic pulses, rigid impact rule.
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/scipy_rocking.json")).unwrap();
+    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let cases = refs["cases"].as_array().unwrap();
+    assert!(cases.len() >= 6);
+    for c in cases {
+        let f = |k: &str| c[k].as_f64().unwrap();
+        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
+        let shape = if c["pulse"] == "cosine" { PulseShape::Cosine } else { PulseShape::Sine };
+        let m = GroundMotion::pulse(shape, f("ap_m_s2"), f("wp_rad_s")).unwrap();
+        let r = simulate_rocking(&bridge, &m, &RockingOptions::default()).unwrap();
+        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
+        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.02);
+        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.02);
+    }
+}
