@@ -1,3 +1,4 @@
 //! Workspace integration tests: one binary, one module per area.
 mod dynamics;
 mod records;
+mod sampling;

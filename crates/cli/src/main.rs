@@ -6,6 +6,7 @@ use std::process::ExitCode;
 mod dynamics_cmd;
 mod motions_cmd;
 mod output;
+mod sampling_cmd;
 
 /// Probabilistic seismic fragility of single-column bridges with rocking isolation.
 #[derive(Debug, Parser)]
@@ -23,6 +24,8 @@ enum Command {
     Spectrum(motions_cmd::SpectrumArgs),
     /// One rocking (or fixed-base) time-history analysis.
     Simulate(dynamics_cmd::SimulateArgs),
+    /// The Latin-hypercube bridge population, or with --design the bridge-motion cases.
+    Sample(sampling_cmd::SampleArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +34,7 @@ fn main() -> ExitCode {
         Command::Ims(a) => motions_cmd::ims(a),
         Command::Spectrum(a) => motions_cmd::spectrum(a),
         Command::Simulate(a) => dynamics_cmd::simulate(a),
+        Command::Sample(a) => sampling_cmd::sample(a),
     };
     match result {
         Ok(code) => code,

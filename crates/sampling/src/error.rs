@@ -1,0 +1,40 @@
+/// Errors of the sampling crate.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SamplingError {
+    /// The RON configuration does not parse.
+    #[error("configuration {source_name}: line {line}, column {column}: {message}")]
+    Config {
+        /// File name (or `<default>`).
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A configured value is impossible.
+    #[error("invalid {what}: {reason}")]
+    Invalid {
+        /// Which parameter.
+        what: String,
+        /// Why.
+        reason: String,
+    },
+    /// The section analysis failed (no equilibrium).
+    #[error("section analysis of bridge {bridge}: {reason}")]
+    Section {
+        /// Bridge index.
+        bridge: usize,
+        /// What failed.
+        reason: String,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T> = std::result::Result<T, SamplingError>;
+
+pub(crate) fn invalid(what: impl Into<String>, reason: impl Into<String>) -> SamplingError {
+    SamplingError::Invalid { what: what.into(), reason: reason.into() }
+}
