@@ -1,4 +1,5 @@
 //! Workspace integration tests: one binary, one module per area.
 mod dynamics;
+mod learn;
 mod records;
 mod sampling;

@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod dynamics_cmd;
+mod learn_cmd;
 mod motions_cmd;
 mod output;
 mod sampling_cmd;
@@ -26,6 +27,8 @@ enum Command {
     Simulate(dynamics_cmd::SimulateArgs),
     /// The Latin-hypercube bridge population, or with --design the bridge-motion cases.
     Sample(sampling_cmd::SampleArgs),
+    /// OLS or weighted logistic regression of a CSV file, with stepwise selection and CV.
+    Fit(learn_cmd::FitArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         Command::Spectrum(a) => motions_cmd::spectrum(a),
         Command::Simulate(a) => dynamics_cmd::simulate(a),
         Command::Sample(a) => sampling_cmd::sample(a),
+        Command::Fit(a) => learn_cmd::fit(a),
     };
     match result {
         Ok(code) => code,

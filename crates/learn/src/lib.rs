@@ -1,1 +1,32 @@
-//! rockfrag-learn: placeholder.
+//! Statistical learning of the rockfrag study (section 4.1): Gaussian GLMs in log space
+//! by QR ([`fit_ols`], Eqs. (8), (12)-(15)), weighted logistic regression by IRLS
+//! ([`fit_logistic`], Eqs. (9)-(11)), forward-backward [`stepwise`] selection by p-value,
+//! AIC or BIC, seeded k-fold cross-validation ([`cv_ols`], [`cv_logistic`]) and the
+//! minority-weight sensitivity of Fig. 11 ([`weight_sensitivity`]). Conventions follow
+//! statsmodels (OLS p-values from Student's t with n - p degrees of freedom; logistic
+//! standard errors from the inverse of X' diag(w p (1 - p)) X; weighted log-likelihood).
+//! The crate knows nothing of bridges.
+//!
+//! ```
+//! use rockfrag_learn::{fit_ols, Dataset};
+//! let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
+//! let y: Vec<f64> = x.iter().map(|v| 1.0 + 2.0 * v + if (*v as i32) % 2 == 0 { 0.1 } else { -0.1 }).collect();
+//! let d = Dataset::new(vec!["x".into(), "y".into()], vec![x, y]).unwrap();
+//! let f = fit_ols(&d, "y", &["x".into()]).unwrap();
+//! assert!((f.coefficients[1] - 2.0).abs() < 0.01);
+//! ```
+#![deny(missing_docs)]
+
+mod cv;
+mod data;
+mod error;
+mod linear;
+mod logistic;
+mod stepwise;
+
+pub use cv::{ClassifierCv, RegressionCv, WeightPoint, cv_logistic, cv_ols, kfold, weight_sensitivity};
+pub use data::Dataset;
+pub use error::{LearnError, Result};
+pub use linear::{OlsFit, fit_ols};
+pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, sigmoid};
+pub use stepwise::{Criterion, Family, Fit, Step, Stepwise, fit, stepwise};

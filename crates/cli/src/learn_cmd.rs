@@ -1,0 +1,153 @@
+//! `rockfrag fit`: OLS or weighted logistic regression of a CSV file.
+use crate::output::json_num;
+use anyhow::{Context, Result, bail};
+use rockfrag_learn::{Criterion, Dataset, Family, Fit, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise};
+use serde_json::{Map, Value, json};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `rockfrag fit`.
+#[derive(Debug, clap::Args)]
+pub struct FitArgs {
+    /// CSV file with a header row.
+    #[arg(long)]
+    data: PathBuf,
+    /// Response column.
+    #[arg(long)]
+    response: String,
+    /// Predictor columns, comma separated (the candidates with --stepwise).
+    #[arg(long, value_delimiter = ',')]
+    predictors: Vec<String>,
+    /// Logistic regression (0/1 response) instead of OLS.
+    #[arg(long)]
+    logistic: bool,
+    /// Weight of every y = 1 row (logistic).
+    #[arg(long)]
+    minority_weight: Option<f64>,
+    /// Forward-backward stepwise selection over --predictors.
+    #[arg(long)]
+    stepwise: bool,
+    /// Stepwise criterion: pvalue (default, 0.05 in / 0.10 out), aic or bic.
+    #[arg(long, default_value = "pvalue")]
+    criterion: String,
+    /// k-fold cross-validation of the final model.
+    #[arg(long)]
+    folds: Option<usize>,
+    /// Seed of the fold shuffle.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print JSON (the only format).
+    #[arg(long)]
+    json: bool,
+}
+
+/// Reads the named numeric columns of a CSV file; errors name the file, line and column.
+pub fn read_columns(path: &Path, wanted: &[String]) -> Result<Dataset> {
+    let mut r = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let headers: Vec<String> = r.headers()?.iter().map(|h| h.trim().to_string()).collect();
+    let idx: Vec<usize> = wanted
+        .iter()
+        .map(|w| headers.iter().position(|h| h == w).with_context(|| format!("{}: no column {w:?}", path.display())))
+        .collect::<Result<_>>()?;
+    let mut cols = vec![Vec::new(); wanted.len()];
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: line {}", path.display(), line + 2))?;
+        for (k, &i) in idx.iter().enumerate() {
+            let cell = rec.get(i).unwrap_or("").trim();
+            let v: f64 = cell.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{}: line {}, column {:?}: {cell:?} is not a number",
+                    path.display(),
+                    line + 2,
+                    wanted[k]
+                )
+            })?;
+            if !v.is_finite() {
+                bail!("{}: line {}, column {:?}: {cell} is not finite", path.display(), line + 2, wanted[k]);
+            }
+            cols[k].push(v);
+        }
+    }
+    Ok(Dataset::new(wanted.to_vec(), cols)?)
+}
+
+fn keyed(names: &[String], v: &[f64]) -> Value {
+    let mut m = Map::new();
+    m.insert("intercept".into(), json_num(v[0]));
+    for (n, x) in names.iter().zip(&v[1..]) {
+        m.insert(n.clone(), json_num(*x));
+    }
+    Value::Object(m)
+}
+
+pub fn fit(a: FitArgs) -> Result<ExitCode> {
+    if a.predictors.is_empty() && a.stepwise {
+        bail!("--stepwise needs candidate --predictors");
+    }
+    let mut wanted = vec![a.response.clone()];
+    wanted.extend(a.predictors.iter().cloned());
+    let d = read_columns(&a.data, &wanted)?;
+    let weights = match a.minority_weight {
+        Some(w) => Weights::Minority(w),
+        None => Weights::Unit,
+    };
+    let family = if a.logistic { Family::Binomial(weights) } else { Family::Gaussian };
+    let criterion = match a.criterion.as_str() {
+        "pvalue" => Criterion::default(),
+        "aic" => Criterion::Aic,
+        "bic" => Criterion::Bic,
+        other => bail!("unknown criterion {other:?} (pvalue, aic or bic)"),
+    };
+    let (model, selected) = if a.stepwise {
+        let s = stepwise(&d, &a.response, &a.predictors, family, criterion)?;
+        (s.fit, Some(s.selected))
+    } else if a.logistic {
+        (Fit::Logistic(fit_logistic(&d, &a.response, &a.predictors, weights)?), None)
+    } else {
+        (Fit::Ols(fit_ols(&d, &a.response, &a.predictors)?), None)
+    };
+    let mut out = Map::new();
+    out.insert("n".into(), json!(d.rows()));
+    out.insert("predictors".into(), json!(model.predictors()));
+    match &model {
+        Fit::Ols(f) => {
+            out.insert("coefficients".into(), keyed(&f.predictors, &f.coefficients));
+            out.insert("std_errors".into(), keyed(&f.predictors, &f.std_errors));
+            out.insert("p_values".into(), keyed(&f.predictors, &f.p_values));
+            out.insert("r2".into(), json_num(f.r2));
+            out.insert("adj_r2".into(), json_num(f.adj_r2));
+            out.insert("residual_variance".into(), json_num(f.residual_variance));
+            out.insert("log_likelihood".into(), json_num(f.log_likelihood));
+            out.insert("aic".into(), json_num(f.aic));
+            out.insert("bic".into(), json_num(f.bic));
+        }
+        Fit::Logistic(f) => {
+            out.insert("coefficients".into(), keyed(&f.predictors, &f.coefficients));
+            out.insert("std_errors".into(), keyed(&f.predictors, &f.std_errors));
+            out.insert("p_values".into(), keyed(&f.predictors, &f.p_values));
+            out.insert("log_likelihood".into(), json_num(f.log_likelihood));
+            out.insert("accuracy".into(), json_num(f.accuracy));
+            out.insert("recall".into(), json_num(f.recall));
+            out.insert("aic".into(), json_num(f.aic));
+            out.insert("bic".into(), json_num(f.bic));
+        }
+    }
+    if let Some(s) = selected {
+        out.insert("selected".into(), json!(s));
+    }
+    if let Some(k) = a.folds {
+        let preds = model.predictors().to_vec();
+        let cv = if a.logistic {
+            let c = cv_logistic(&d, &a.response, &preds, weights, k, a.seed)?;
+            json!({"folds": k, "seed": a.seed, "accuracy": json_num(c.accuracy), "recall": json_num(c.recall),
+                   "accuracy_folds": c.accuracy_folds, "recall_folds": c.recall_folds, "failed_folds": c.failed_folds})
+        } else {
+            let c = cv_ols(&d, &a.response, &preds, k, a.seed)?;
+            json!({"folds": k, "seed": a.seed, "r2": json_num(c.r2), "rmse": json_num(c.rmse),
+                   "residual_variance_mean": json_num(c.residual_variance_mean)})
+        };
+        out.insert("cv".into(), cv);
+    }
+    println!("{}", serde_json::to_string_pretty(&Value::Object(out))?);
+    Ok(ExitCode::SUCCESS)
+}

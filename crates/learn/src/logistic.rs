@@ -1,0 +1,289 @@
+//! Weighted logistic regression, Eq. (9), by iteratively reweighted least squares.
+//!
+//! Maximises the weighted log-likelihood sum w_i [y_i ln p_i + (1 - y_i) ln(1 - p_i)]
+//! with p = 1 / (1 + exp(-x' beta)). Each Newton step is the weighted least-squares
+//! problem of IRLS (McCullagh and Nelder 1989, section 4.4), solved by QR of
+//! diag(sqrt(w p (1 - p))) X, with step halving whenever the likelihood would fall.
+//! Converged when the change of the log-likelihood is below 1e-12 (relative) and the
+//! largest coefficient change below 1e-10 (relative). Standard errors are the square
+//! roots of the diagonal of (X' diag(w p (1 - p)) X)^-1 and p-values are Wald's,
+//! 2 Phi(-|z|), as statsmodels' GLM with `freq_weights` reports them.
+
+use crate::data::Dataset;
+use crate::error::{LearnError, Result};
+use crate::linear::{checked_qr, design};
+use nalgebra::{DMatrix, DVector};
+use statrs::distribution::{ContinuousCDF, Normal};
+
+/// Observation weights of a logistic fit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Weights {
+    /// All rows weigh 1.
+    Unit,
+    /// Rows with y = 1 (the minority class of the study) weigh the factor; others 1.
+    Minority(f64),
+}
+
+impl Weights {
+    fn of(&self, y: f64) -> f64 {
+        match *self {
+            Weights::Unit => 1.0,
+            Weights::Minority(w) => {
+                if y == 1.0 {
+                    w
+                } else {
+                    1.0
+                }
+            }
+        }
+    }
+}
+
+/// A logistic fit. Coefficient vectors start with the intercept.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LogisticFit {
+    /// Predictor names (without the intercept), in model order.
+    pub predictors: Vec<String>,
+    /// Coefficients [intercept, predictors...].
+    pub coefficients: Vec<f64>,
+    /// Standard errors from the inverse observed information.
+    pub std_errors: Vec<f64>,
+    /// Wald z statistics.
+    pub z_values: Vec<f64>,
+    /// Two-sided Wald p-values.
+    pub p_values: Vec<f64>,
+    /// Rows.
+    pub n: usize,
+    /// Weighted log-likelihood.
+    pub log_likelihood: f64,
+    /// Unweighted accuracy at the 0.5 boundary (predict 1 when p > 0.5).
+    pub accuracy: f64,
+    /// Unweighted recall of class 1 at the 0.5 boundary (0 when no row has y = 1).
+    pub recall: f64,
+    /// AIC = -2 llf + 2 p.
+    pub aic: f64,
+    /// BIC = -2 llf + p ln(n).
+    pub bic: f64,
+    /// IRLS iterations used.
+    pub iterations: usize,
+}
+
+/// ln(1 + e^x) without overflow.
+pub(crate) fn log1pexp(x: f64) -> f64 {
+    if x > 35.0 {
+        x
+    } else if x < -35.0 {
+        x.exp()
+    } else {
+        x.exp().ln_1p()
+    }
+}
+
+/// Logistic function.
+pub fn sigmoid(eta: f64) -> f64 {
+    if eta >= 0.0 {
+        1.0 / (1.0 + (-eta).exp())
+    } else {
+        let e = eta.exp();
+        e / (1.0 + e)
+    }
+}
+
+/// Weighted log-likelihood, stable for p near 0 or 1:
+/// y ln p + (1 - y) ln(1 - p) = y eta - ln(1 + e^eta).
+fn loglik(y: &[f64], w: &[f64], eta: &DVector<f64>) -> f64 {
+    y.iter().zip(w).zip(eta.iter()).map(|((&yi, &wi), &e)| wi * (yi * e - log1pexp(e))).sum()
+}
+
+impl LogisticFit {
+    /// Probability of class 1 for predictor values in model order.
+    pub fn predict(&self, x: &[f64]) -> f64 {
+        sigmoid(self.coefficients[0] + self.coefficients[1..].iter().zip(x).map(|(b, v)| b * v).sum::<f64>())
+    }
+}
+
+/// (accuracy, recall) at the 0.5 boundary, unweighted.
+pub fn accuracy_recall(y: &[f64], p: &[f64]) -> (f64, f64) {
+    let (mut correct, mut tp, mut pos) = (0usize, 0usize, 0usize);
+    for (&yi, &pi) in y.iter().zip(p) {
+        let pred = if pi > 0.5 { 1.0 } else { 0.0 };
+        if pred == yi {
+            correct += 1;
+        }
+        if yi == 1.0 {
+            pos += 1;
+            if pred == 1.0 {
+                tp += 1;
+            }
+        }
+    }
+    let acc = if y.is_empty() { 0.0 } else { correct as f64 / y.len() as f64 };
+    (acc, if pos > 0 { tp as f64 / pos as f64 } else { 0.0 })
+}
+
+/// Fits the weighted logistic regression of the 0/1 `response` on `predictors`.
+pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weights: Weights) -> Result<LogisticFit> {
+    if let Weights::Minority(w) = weights
+        && !(w.is_finite() && w > 0.0)
+    {
+        return Err(LearnError::Invalid { what: "minority weight", reason: format!("{w} must be positive") });
+    }
+    let y = data.column(response)?;
+    if let Some((row, &value)) = y.iter().enumerate().find(|(_, v)| **v != 0.0 && **v != 1.0) {
+        return Err(LearnError::NotBinary { row, value });
+    }
+    let x = design(data, predictors)?;
+    let (n, p) = x.shape();
+    // Rank check once on the unweighted design.
+    checked_qr(x.clone(), predictors)?;
+    let w: Vec<f64> = y.iter().map(|&v| weights.of(v)).collect();
+    let mut beta = DVector::<f64>::zeros(p);
+    // Start from the intercept of the weighted mean.
+    let (sw, swy) = w.iter().zip(y).fold((0.0, 0.0), |(a, b), (wi, yi)| (a + wi, b + wi * yi));
+    let ybar = (swy / sw).clamp(1e-6, 1.0 - 1e-6);
+    beta[0] = (ybar / (1.0 - ybar)).ln();
+    let mut eta = &x * &beta;
+    let mut llf = loglik(y, &w, &eta);
+    let separated = |eta: &DVector<f64>| {
+        eta.iter().zip(y).filter(|(e, yi)| (**yi == 1.0 && **e > 30.0) || (**yi == 0.0 && **e < -30.0)).count()
+    };
+    let names = predictors.to_vec();
+    let max_iter = 100;
+    let mut iterations = 0;
+    let mut converged = false;
+    for it in 0..max_iter {
+        iterations = it + 1;
+        // Working response and weights.
+        let mut xw = x.clone();
+        let mut zw = DVector::<f64>::zeros(n);
+        for i in 0..n {
+            let pi = sigmoid(eta[i]);
+            let v = (pi * (1.0 - pi)).max(1e-300);
+            let s = (w[i] * v).sqrt();
+            xw.row_mut(i).scale_mut(s);
+            zw[i] = s * (eta[i] + (y[i] - pi) / v);
+        }
+        let qr = xw.qr();
+        let r = qr.r();
+        let Some(rinv) = r.try_inverse() else { break };
+        let target = &rinv * (qr.q().transpose() * zw);
+        let mut step = &target - &beta;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let cand = &beta + &step;
+            let eta_c = &x * &cand;
+            let l = loglik(y, &w, &eta_c);
+            if l >= llf - 1e-12 * llf.abs().max(1.0) {
+                let dl = (l - llf).abs();
+                let db = step.iter().zip(cand.iter()).map(|(s, b)| s.abs() / (1.0 + b.abs())).fold(0.0, f64::max);
+                beta = cand;
+                eta = eta_c;
+                llf = l;
+                accepted = true;
+                if dl <= 1e-12 * (llf.abs() + 1.0) && db <= 1e-10 {
+                    converged = true;
+                }
+                break;
+            }
+            step *= 0.5;
+        }
+        if converged || !accepted {
+            break;
+        }
+        // Complete separation: the likelihood tends to its supremum 0.
+        let sep = separated(&eta);
+        if sep == n {
+            return Err(LearnError::Separation { kind: "complete", rows: n, predictors: names });
+        }
+    }
+    let sep = separated(&eta);
+    if sep == n {
+        return Err(LearnError::Separation { kind: "complete", rows: n, predictors: names });
+    }
+    if sep > 0 {
+        return Err(LearnError::Separation { kind: "quasi-complete", rows: sep, predictors: names });
+    }
+    if !converged {
+        return Err(LearnError::NoConvergence(iterations));
+    }
+    // Covariance from the information at the estimate.
+    let mut xw = x.clone();
+    for i in 0..n {
+        let pi = sigmoid(eta[i]);
+        xw.row_mut(i).scale_mut((w[i] * pi * (1.0 - pi)).sqrt());
+    }
+    let qr = xw.qr();
+    let rinv: DMatrix<f64> = qr.r().try_inverse().ok_or(LearnError::Separation {
+        kind: "quasi-complete",
+        rows: 0,
+        predictors: predictors.to_vec(),
+    })?;
+    let se: Vec<f64> = (0..p).map(|j| rinv.row(j).norm()).collect();
+    let coefficients: Vec<f64> = beta.iter().cloned().collect();
+    let z: Vec<f64> = coefficients.iter().zip(&se).map(|(b, s)| b / s).collect();
+    let normal = Normal::standard();
+    let pv = z.iter().map(|z| (2.0 * normal.cdf(-z.abs())).min(1.0)).collect();
+    let probs: Vec<f64> = eta.iter().map(|&e| sigmoid(e)).collect();
+    let (accuracy, recall) = accuracy_recall(y, &probs);
+    Ok(LogisticFit {
+        predictors: names,
+        coefficients,
+        std_errors: se,
+        z_values: z,
+        p_values: pv,
+        n,
+        log_likelihood: llf,
+        accuracy,
+        recall,
+        aic: -2.0 * llf + 2.0 * p as f64,
+        bic: -2.0 * llf + p as f64 * (n as f64).ln(),
+        iterations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn two_group_closed_form() {
+        // One binary predictor: the MLE reproduces the group log-odds exactly.
+        // x = 0: 3 of 10 positive -> b0 = ln(3/7); x = 1: 6 of 8 -> b0 + b1 = ln(6/2).
+        let mut x = vec![0.0; 10];
+        x.extend(vec![1.0; 8]);
+        let mut y = vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        y.extend(vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0]);
+        let d = Dataset::new(vec!["x".into(), "y".into()], vec![x, y]).unwrap();
+        let f = fit_logistic(&d, "y", &["x".into()], Weights::Unit).unwrap();
+        assert_relative_eq!(f.coefficients[0], (3.0f64 / 7.0).ln(), epsilon = 1e-10);
+        assert_relative_eq!(f.coefficients[1], 3f64.ln() - (3.0f64 / 7.0).ln(), epsilon = 1e-10);
+        // SE of the group log-odds: sqrt(1/3 + 1/7) for the intercept.
+        assert_relative_eq!(f.std_errors[0], (1.0 / 3.0 + 1.0 / 7.0f64).sqrt(), epsilon = 1e-8);
+        // Weight 2 on positives doubles the positive counts: ln(6/7).
+        let f = fit_logistic(&d, "y", &["x".into()], Weights::Minority(2.0)).unwrap();
+        assert_relative_eq!(f.coefficients[0], (6.0f64 / 7.0).ln(), epsilon = 1e-10);
+    }
+
+    #[test]
+    fn separation_is_an_error() {
+        let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| if *v >= 10.0 { 1.0 } else { 0.0 }).collect();
+        let d = Dataset::new(vec!["x".into(), "y".into()], vec![x.clone(), y]).unwrap();
+        let e = fit_logistic(&d, "y", &["x".into()], Weights::Unit).unwrap_err();
+        assert!(matches!(e, LearnError::Separation { kind: "complete", .. }), "{e}");
+        // Quasi-complete: overlap at one point only.
+        let mut y2: Vec<f64> = x.iter().map(|v| if *v > 10.0 { 1.0 } else { 0.0 }).collect();
+        let mut x2 = x.clone();
+        x2.push(10.0);
+        y2.push(1.0);
+        let d = Dataset::new(vec!["x".into(), "y".into()], vec![x2, y2]).unwrap();
+        let e = fit_logistic(&d, "y", &["x".into()], Weights::Unit).unwrap_err();
+        assert!(matches!(e, LearnError::Separation { .. }), "{e}");
+        let d = Dataset::new(vec!["x".into(), "y".into()], vec![x, vec![2.0; 20]]).unwrap();
+        assert!(matches!(
+            fit_logistic(&d, "y", &["x".into()], Weights::Unit),
+            Err(LearnError::NotBinary { row: 0, .. })
+        ));
+    }
+}

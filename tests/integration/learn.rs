@@ -1,0 +1,209 @@
+//! The learn crate against statsmodels 0.15.0 and NIST's certified Longley values.
+use approx::assert_relative_eq;
+use proptest::prelude::*;
+use rockfrag_learn::*;
+use std::path::PathBuf;
+
+fn data_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../crates/learn/tests/data")
+}
+
+fn load(name: &str) -> Dataset {
+    let mut r = csv::Reader::from_path(data_dir().join(name)).unwrap();
+    let names: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let mut cols = vec![Vec::new(); names.len()];
+    for row in r.records() {
+        for (c, v) in cols.iter_mut().zip(row.unwrap().iter()) {
+            c.push(v.parse::<f64>().unwrap());
+        }
+    }
+    Dataset::new(names, cols).unwrap()
+}
+
+fn reference() -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(data_dir().join("reference.json")).unwrap()).unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn names(v: &[&str]) -> Vec<String> {
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+fn close(ours: &[f64], theirs: &[f64], rel: f64) {
+    assert_eq!(ours.len(), theirs.len());
+    for (a, b) in ours.iter().zip(theirs) {
+        assert_relative_eq!(*a, *b, max_relative = rel);
+    }
+}
+
+#[test]
+fn longley_against_nist_and_statsmodels() {
+    let d = load("longley.csv");
+    let f = fit_ols(&d, "TOTEMP", &names(&["GNPDEFL", "GNP", "UNEMP", "ARMED", "POP", "YEAR"])).unwrap();
+    // NIST StRD certified values (Longley 1967).
+    let nist = [
+        -3482258.63459582,
+        15.0618722713733,
+        -0.358191792925910e-01,
+        -2.02022980381683,
+        -1.03322686717359,
+        -0.511041056535807e-01,
+        1829.15146461355,
+    ];
+    let nist_se = [
+        890420.383607373,
+        84.9149257747669,
+        0.334910077722432e-01,
+        0.488399681651699,
+        0.214274163161675,
+        0.226073200069370,
+        455.478499142212,
+    ];
+    close(&f.coefficients, &nist, 1e-8);
+    close(&f.std_errors, &nist_se, 1e-8);
+    assert_relative_eq!(f.r2, 0.995479004577296, max_relative = 1e-10);
+    assert_relative_eq!(f.residual_variance.sqrt(), 304.854073561965, max_relative = 1e-9);
+    let r = &reference()["longley"];
+    close(&f.p_values, &floats(&r["pvalues"]), 1e-4);
+    assert_relative_eq!(f.log_likelihood, r["llf"].as_f64().unwrap(), max_relative = 1e-9);
+    assert_relative_eq!(f.aic, r["aic"].as_f64().unwrap(), max_relative = 1e-9);
+    assert_relative_eq!(f.adj_r2, r["rsquared_adj"].as_f64().unwrap(), max_relative = 1e-9);
+}
+
+#[test]
+fn spector_logit_against_statsmodels() {
+    let d = load("spector.csv");
+    let preds = names(&["GPA", "TUCE", "PSI"]);
+    for (key, w) in [("spector", Weights::Unit), ("spector_weighted", Weights::Minority(1.7))] {
+        let f = fit_logistic(&d, "GRADE", &preds, w).unwrap();
+        let r = &reference()[key];
+        close(&f.coefficients, &floats(&r["params"]), 1e-6);
+        close(&f.std_errors, &floats(&r["bse"]), 1e-6);
+        close(&f.p_values, &floats(&r["pvalues"]), 1e-4);
+        assert_relative_eq!(f.log_likelihood, r["llf"].as_f64().unwrap(), max_relative = 1e-9);
+        assert_relative_eq!(f.accuracy, r["accuracy"].as_f64().unwrap(), epsilon = 1e-12);
+        assert_relative_eq!(f.recall, r["recall"].as_f64().unwrap(), epsilon = 1e-12);
+    }
+    // Greene (2003), Table 21.1: -13.021, 2.826, 0.095, 2.379.
+    let f = fit_logistic(&d, "GRADE", &preds, Weights::Unit).unwrap();
+    close(&f.coefficients, &[-13.021, 2.826, 0.095, 2.379], 5e-3);
+}
+
+#[test]
+fn stepwise_matches_the_reference_order() {
+    let r = reference();
+    let cands: Vec<String> = (1..=8).map(|i| format!("x{i}")).collect();
+    let d = load("stepwise_ols.csv");
+    let s = stepwise(&d, "y", &cands, Family::Gaussian, Criterion::default()).unwrap();
+    let want: Vec<String> =
+        r["stepwise_ols"]["final"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+    assert_eq!(s.selected, want);
+    let Fit::Ols(f) = &s.fit else { panic!("gaussian") };
+    close(&f.coefficients, &floats(&r["stepwise_ols"]["fit"]["params"]), 1e-6);
+    close(&f.p_values, &floats(&r["stepwise_ols"]["fit"]["pvalues"]), 1e-4);
+
+    let d = load("stepwise_logit.csv");
+    let s = stepwise(&d, "y", &cands, Family::Binomial(Weights::Unit), Criterion::default()).unwrap();
+    let want: Vec<String> =
+        r["stepwise_logit"]["final"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+    assert_eq!(s.selected, want);
+    let Fit::Logistic(f) = &s.fit else { panic!("binomial") };
+    close(&f.coefficients, &floats(&r["stepwise_logit"]["fit"]["params"]), 1e-6);
+    let wf = fit_logistic(&d, "y", &names(&["x2", "x4"]), Weights::Minority(2.5)).unwrap();
+    close(&wf.coefficients, &floats(&r["weighted_logit_x2_x4"]["params"]), 1e-6);
+    close(&wf.std_errors, &floats(&r["weighted_logit_x2_x4"]["bse"]), 1e-6);
+}
+
+#[test]
+fn tiny_p_values_keep_their_digits() {
+    // statsmodels: 8.150948807634796e-27 (intercept) and 1.2981031281427609e-70 (x1).
+    let d = load("stepwise_ols.csv");
+    let f = fit_ols(&d, "y", &names(&["x1"])).unwrap();
+    let want = floats(&reference()["strong_ols_x1"]["pvalues"]);
+    close(&f.p_values, &want, 1e-4);
+}
+
+#[test]
+fn cross_validation_is_seeded_and_sane() {
+    let d = load("stepwise_ols.csv");
+    let preds = names(&["x1", "x3", "x6"]);
+    let a = cv_ols(&d, "y", &preds, 5, 9).unwrap();
+    let b = cv_ols(&d, "y", &preds, 5, 9).unwrap();
+    assert_eq!(a, b);
+    let full = fit_ols(&d, "y", &preds).unwrap();
+    assert!(a.r2 < full.r2 && a.r2 > full.r2 - 0.05, "cv {} full {}", a.r2, full.r2);
+    let folds = kfold(240, 5, 9).unwrap();
+    let mut all: Vec<usize> = folds.concat();
+    all.sort();
+    assert_eq!(all, (0..240).collect::<Vec<_>>());
+    assert!(folds.iter().all(|f| f.len() == 48));
+    let dl = load("stepwise_logit.csv");
+    let (pts, best) = weight_sensitivity(&dl, "y", &names(&["x2", "x4", "x8"]), &[0.25, 0.5, 1.0, 2.0], 5, 3).unwrap();
+    // Recall rises with the minority weight; the balance point is among the points.
+    assert!(pts.last().unwrap().recall >= pts[0].recall);
+    assert!(pts.contains(&best));
+}
+
+#[test]
+fn bad_input_is_named() {
+    let e = Dataset::new(vec!["a".into(), "b".into()], vec![vec![1.0, f64::NAN], vec![1.0, 2.0]]).unwrap_err();
+    assert!(e.to_string().contains("row 1") && e.to_string().contains("\"a\""));
+    let d = Dataset::new(vec!["a".into(), "y".into()], vec![vec![1.0, 2.0], vec![1.0, 2.0]]).unwrap();
+    assert!(matches!(fit_ols(&d, "y", &names(&["a"])), Err(LearnError::TooFewRows { .. })));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    #[test]
+    fn coefficients_invariant_to_row_order_and_scale(seed in 0u64..1000, scale in 0.01f64..100.0) {
+        let d = load("stepwise_ols.csv");
+        let preds = names(&["x1", "x3", "x6"]);
+        let base = fit_ols(&d, "y", &preds).unwrap();
+        // Row permutation.
+        let n = d.rows();
+        let idx: Vec<usize> = (0..n).map(|i| (i * 7 + seed as usize) % n).collect();
+        let mut seen = idx.clone();
+        seen.sort();
+        seen.dedup();
+        prop_assume!(seen.len() == n);
+        let p = fit_ols(&d.subset(&idx), "y", &preds).unwrap();
+        for (a, b) in base.coefficients.iter().zip(&p.coefficients) {
+            prop_assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()));
+        }
+        // Scaling x1 by c scales its coefficient by 1/c.
+        let mut cols: Vec<Vec<f64>> = d.names().iter().map(|nm| d.column(nm).unwrap().to_vec()).collect();
+        let j = d.names().iter().position(|nm| nm == "x1").unwrap();
+        cols[j].iter_mut().for_each(|v| *v *= scale);
+        let ds = Dataset::new(d.names().to_vec(), cols).unwrap();
+        let s = fit_ols(&ds, "y", &preds).unwrap();
+        prop_assert!((s.coefficients[1] * scale - base.coefficients[1]).abs() <= 1e-9 * base.coefficients[1].abs());
+        prop_assert!((s.p_values[1] - base.p_values[1]).abs() <= 1e-6 * base.p_values[1].max(1e-300));
+    }
+
+    #[test]
+    fn noise_predictor_rarely_raises_adjusted_r2_much(seed in 0u64..10_000) {
+        let d = load("stepwise_ols.csv");
+        let preds = names(&["x1", "x3", "x6"]);
+        let base = fit_ols(&d, "y", &preds).unwrap();
+        let mut state = seed.wrapping_mul(2862933555777941757).wrapping_add(3037000493);
+        let noise: Vec<f64> = (0..d.rows()).map(|_| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }).collect();
+        let mut nm = d.names().to_vec();
+        nm.push("noise".into());
+        let mut cols: Vec<Vec<f64>> = d.names().iter().map(|c| d.column(c).unwrap().to_vec()).collect();
+        cols.push(noise);
+        let dn = Dataset::new(nm, cols).unwrap();
+        let mut p2 = preds.clone();
+        p2.push("noise".into());
+        let f = fit_ols(&dn, "y", &p2).unwrap();
+        // Adjusted R^2 rises only when |t| > 1; by more than 0.01 only for |t| of about 3.5
+        // at this R^2 (chance below 1e-3).
+        prop_assert!(f.adj_r2 - base.adj_r2 < 0.01);
+    }
+}
