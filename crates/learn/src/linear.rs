@@ -28,7 +28,8 @@ pub(crate) fn checked_qr(
     let r = qr.r();
     let p = r.ncols();
     for j in 0..p {
-        if !(r[(j, j)].abs() > 1e-9 * norms[j].max(f64::MIN_POSITIVE)) {
+        let d = r[(j, j)].abs();
+        if d.is_nan() || d <= 1e-9 * norms[j].max(f64::MIN_POSITIVE) {
             let predictor = if j == 0 { "intercept".to_string() } else { names[j - 1].clone() };
             return Err(LearnError::RankDeficient { predictor });
         }
