@@ -1,5 +1,6 @@
 //! Workspace integration tests: one binary, one module per area.
 mod dynamics;
+mod fragility;
 mod learn;
 mod records;
 mod sampling;

@@ -4,10 +4,13 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod dynamics_cmd;
+mod fragility_cmd;
 mod learn_cmd;
 mod motions_cmd;
 mod output;
+mod plot;
 mod sampling_cmd;
+mod study;
 
 /// Probabilistic seismic fragility of single-column bridges with rocking isolation.
 #[derive(Debug, Parser)]
@@ -29,6 +32,12 @@ enum Command {
     Sample(sampling_cmd::SampleArgs),
     /// OLS or weighted logistic regression of a CSV file, with stepwise selection and CV.
     Fit(learn_cmd::FitArgs),
+    /// Fragility curves of a model set for one bridge (Eqs. (5)-(7), as-built DS1-DS4).
+    Fragility(fragility_cmd::FragilityArgs),
+    /// The slenderness sweep of section 5 and the admissible alpha range.
+    Design(fragility_cmd::DesignArgs),
+    /// The whole study: population, analyses, learning, fragility and the report.
+    Study(study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +48,9 @@ fn main() -> ExitCode {
         Command::Simulate(a) => dynamics_cmd::simulate(a),
         Command::Sample(a) => sampling_cmd::sample(a),
         Command::Fit(a) => learn_cmd::fit(a),
+        Command::Fragility(a) => fragility_cmd::fragility(a),
+        Command::Design(a) => fragility_cmd::design(a),
+        Command::Study(a) => study::study(a),
     };
     match result {
         Ok(code) => code,

@@ -162,7 +162,11 @@ impl Hyst {
                 if du >= 0.0 {
                     let uzp = if c.q < 0.0 { c.u - c.q / self.k0 } else { c.uzp };
                     let target = self.backbone(c.umax);
-                    let (g, kg) = if u >= c.umax {
+                    // Where the previous peak is no farther than an elastic reload from the
+                    // zero-force point (or behind it), reloading is elastic up to the
+                    // backbone: the degraded line may never be stiffer than k0.
+                    let direct = (c.umax - uzp) * self.k0 <= target;
+                    let (g, kg) = if u >= c.umax || direct {
                         (self.backbone(u), if u > self.uy { self.bk } else { self.k0 })
                     } else {
                         let slope = target / (c.umax - uzp);
@@ -178,12 +182,16 @@ impl Hyst {
                     let (q, k) = if qa <= g { (qa, self.k0) } else { (g, kg) };
                     n.q = q;
                     n.uzp = uzp;
-                    n.umax = c.umax.max(u);
+                    // The peak moves only along the backbone.
+                    if u > c.umax && q >= self.backbone(u) * (1.0 - 1e-12) {
+                        n.umax = u;
+                    }
                     (q, k, n)
                 } else {
                     let uzn = if c.q > 0.0 { c.u - c.q / self.k0 } else { c.uzn };
                     let target = self.backbone(c.umin);
-                    let (g, kg) = if u <= c.umin {
+                    let direct = (uzn - c.umin) * self.k0 <= -target;
+                    let (g, kg) = if u <= c.umin || direct {
                         (self.backbone(u), if -u > self.uy { self.bk } else { self.k0 })
                     } else {
                         let slope = target / (c.umin - uzn);
@@ -198,7 +206,9 @@ impl Hyst {
                     let (q, k) = if qa >= g { (qa, self.k0) } else { (g, kg) };
                     n.q = q;
                     n.uzn = uzn;
-                    n.umin = c.umin.min(u);
+                    if u < c.umin && q <= self.backbone(u) * (1.0 - 1e-12) {
+                        n.umin = u;
+                    }
                     (q, k, n)
                 }
             }
@@ -242,7 +252,10 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
             let mut x = u + h * v;
             let mut ok = false;
             let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-            for _ in 0..60 {
+            // Newton first; once the root is bracketed and Newton has had 8 tries (it can
+            // cycle between the branches of a piecewise-linear rule), bisection. The
+            // residual is monotone in x, so the bracket always closes on the solution.
+            for it in 0..200 {
                 let (r, kt) = resid(x);
                 if r.abs() <= 1e-11 * scale {
                     ok = true;
@@ -253,11 +266,19 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
                 } else {
                     lo = lo.max(x);
                 }
-                let mut xn = x - r / kt;
-                if !(xn > lo && xn < hi) && lo.is_finite() && hi.is_finite() {
-                    xn = 0.5 * (lo + hi);
+                let bracketed = lo.is_finite() && hi.is_finite();
+                if bracketed && hi - lo <= 1e-14 * (1.0 + x.abs()) {
+                    x = 0.5 * (lo + hi);
+                    ok = true;
+                    break;
                 }
-                x = xn;
+                let newton = x - r / kt;
+                if (newton - x).abs() <= 1e-15 * (1.0 + x.abs()) {
+                    // Stagnation at round-off: the residual is as small as it gets.
+                    ok = true;
+                    break;
+                }
+                x = if bracketed && (it >= 8 || !(newton > lo && newton < hi)) { 0.5 * (lo + hi) } else { newton };
             }
             if !ok {
                 return Err(DynamicsError::NoConvergence { time_s: k as f64 * dt + (j + 1) as f64 * h });

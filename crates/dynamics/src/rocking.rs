@@ -283,6 +283,9 @@ pub struct RockingResponse {
     pub energy_gain_impacts: usize,
     /// Time at which the analysis stopped, s.
     pub end_time_s: f64,
+    /// Record intervals in which chattering micro-uplifts (more than 64 events) were
+    /// ended by holding the footing in contact until the next sample.
+    pub chatter_intervals: usize,
     /// Time history (empty unless requested).
     pub history: Vec<HistoryPoint>,
 }
@@ -378,6 +381,8 @@ fn illinois(mut f: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, 
 }
 
 const EVENT_LIMIT: usize = 400;
+/// Events in one record interval after which the footing is held in contact (chatter).
+const CHATTER_EVENTS: usize = 64;
 
 /// Initial state of a rocking analysis (default: at rest in full contact).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -513,6 +518,7 @@ pub fn simulate_rocking_from(
         overturn_time_s: None,
         energy_gain_impacts: 0,
         end_time_s: 0.0,
+        chatter_intervals: 0,
         history: Vec::new(),
     };
     let mut impact_speeds: Vec<f64> = Vec::new();
@@ -555,6 +561,21 @@ pub fn simulate_rocking_from(
             if events > EVENT_LIMIT {
                 return Err(DynamicsError::EventChatter { time_s: t, limit: EVENT_LIMIT });
             }
+            if events >= CHATTER_EVENTS && pivot != 0.0 {
+                // Chatter: micro-uplifts driven by the column vibration, each shorter than
+                // the step. Their speeds are near the re-contact threshold and their energy
+                // negligible, so the footing is held in full contact for the rest of the
+                // record interval (uplift is checked again from the next sample).
+                pivot = 0.0;
+                y[0] = 0.0;
+                y[2] = 0.0;
+                cached = None;
+                contact_since = t;
+                just_recontacted = false;
+                res.chatter_intervals += 1;
+                push(&mut res, t, &y, pivot);
+                events = EVENT_LIMIT;
+            }
             if pivot == 0.0 {
                 // Full contact: exact step to the end of the interval.
                 let tau = t1k - t;
@@ -569,7 +590,8 @@ pub fn simulate_rocking_from(
                 };
                 // Immediate lift (after a re-contact inside an interval).
                 let mut lifted = None;
-                if just_recontacted {
+                let chattering = events >= EVENT_LIMIT;
+                if just_recontacted && !chattering {
                     just_recontacted = false;
                     for s in [1.0, -1.0] {
                         if lift_fn(y[1], y[3], s) > 0.0 {
@@ -578,7 +600,7 @@ pub fn simulate_rocking_from(
                     }
                 }
                 let (u1, v1) = step(tau);
-                if lifted.is_none() {
+                if lifted.is_none() && !chattering {
                     for s in [1.0, -1.0] {
                         let g1 = lift_fn(u1, v1, s);
                         if g1 > 0.0 {

@@ -1,1 +1,35 @@
-//! rockfrag-fragility: placeholder.
+//! Fragility of rocking-isolated single-column bridges (sections 4.1, 4.3 and 5 of the
+//! study). A [`ModelSet`] holds the five fitted models of the rocking bridge (P(U),
+//! P(O|U), drift given full contact, drift given rocking, uplift ratio given rocking)
+//! and the as-built drift model, over named dimensionless [`Predictor`]s of a
+//! [`Scenario`]. [`fragility_curves`] convolves demand and lognormal [`Capacities`] by
+//! the paper's Monte Carlo ([`exceedance_mc`], thread-count independent) or in closed
+//! form, and combines them by total probability ([`total_probability`], Eqs. (5)-(7));
+//! [`alpha_sweep`] answers the design question of section 5. Built-in sets:
+//! [`ModelSet::paper`] (Eqs. (10)-(15) as printed) and [`ModelSet::paper_corrected`]
+//! (the sign of Eq. (15)'s omega_p term flipped; see its docs).
+//!
+//! ```
+//! use rockfrag_fragility::*;
+//! let pts = fragility_curves(&ModelSet::paper(), &Capacities::default(), &SampleCase::default(),
+//!     &[0.1, 0.5, 1.0], Method::ClosedForm).unwrap();
+//! assert!(pts[0].p_uplift < pts[2].p_uplift);
+//! ```
+#![deny(missing_docs)]
+
+mod capacity;
+mod curves;
+mod error;
+mod models;
+mod montecarlo;
+mod predictors;
+
+pub use capacity::{Capacities, Capacity};
+pub use curves::{
+    AdmissibleRange, CurvePoint, DesignPoint, Method, SampleCase, alpha_sweep, common_normals, fragility_curves,
+    fragility_curves_with, pgv_levels, total_probability,
+};
+pub use error::{FragilityError, Result};
+pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};
+pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};
+pub use predictors::{Predictor, Scenario, evaluate};

@@ -1,0 +1,244 @@
+//! `rockfrag fragility` and `rockfrag design`.
+use crate::output::num;
+use crate::plot::{Chart, Series, Style, render_svg};
+use anyhow::{Context, Result, bail};
+use rockfrag_fragility::{
+    Capacities, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels,
+};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The bridge, model and method options shared by both commands.
+#[derive(Debug, clap::Args)]
+pub struct CaseArgs {
+    /// Model set: `paper`, `paper_corrected` or a RON file (e.g. a study's models.ron).
+    #[arg(long, default_value = "paper")]
+    models: String,
+    /// PGV levels FROM:TO:N (m/s, log-spaced).
+    #[arg(long, default_value = "0.02:2.0:50")]
+    pgv: String,
+    /// Slenderness alpha, rad (default pi/15).
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Frequency parameter f_r, rad/s.
+    #[arg(long, default_value_t = 1.1)]
+    fr: f64,
+    /// Column frequency omega_n, rad/s.
+    #[arg(long, default_value_t = 10.0)]
+    omega_n: f64,
+    /// Damping ratio zeta_n.
+    #[arg(long, default_value_t = 0.045)]
+    zeta: f64,
+    /// omega_p, rad/s.
+    #[arg(long, default_value_t = 20.0)]
+    omega_p: f64,
+    /// omega_v, rad/s (default 5 f_r).
+    #[arg(long)]
+    omega_v: Option<f64>,
+    /// CAV_2, m/s.
+    #[arg(long, default_value_t = 3.0)]
+    cav2: f64,
+    /// Monte Carlo samples per level.
+    #[arg(long, default_value_t = 1_000_000)]
+    samples: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Independent random streams per level instead of common random numbers.
+    #[arg(long)]
+    independent_levels: bool,
+    /// Draw the curves into this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// CSV output (the default and only format).
+    #[arg(long)]
+    csv: bool,
+}
+
+impl CaseArgs {
+    fn case(&self) -> SampleCase {
+        SampleCase {
+            alpha_rad: self.alpha.unwrap_or(std::f64::consts::PI / 15.0),
+            fr_rad_s: self.fr,
+            omega_n_rad_s: self.omega_n,
+            zeta: self.zeta,
+            omega_p_rad_s: self.omega_p,
+            omega_v_rad_s: self.omega_v.unwrap_or(5.0 * self.fr),
+            cav2_m_s: self.cav2,
+        }
+    }
+
+    fn pgvs(&self) -> Result<Vec<f64>> {
+        let (a, b, n) = parse_range(&self.pgv, "--pgv")?;
+        Ok(pgv_levels(a, b, n)?)
+    }
+}
+
+/// Parses FROM:TO:N.
+pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64, usize)> {
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 3 {
+        bail!("{flag} {s:?}: expected FROM:TO:N");
+    }
+    let a: f64 = parts[0].parse().with_context(|| format!("{flag}: {:?} is not a number", parts[0]))?;
+    let b: f64 = parts[1].parse().with_context(|| format!("{flag}: {:?} is not a number", parts[1]))?;
+    let n: usize = parts[2].parse().with_context(|| format!("{flag}: {:?} is not a count", parts[2]))?;
+    Ok((a, b, n))
+}
+
+/// Loads a built-in set or a RON file.
+pub fn load_models(spec: &str) -> Result<ModelSet> {
+    if spec == "paper" || spec == "paper_corrected" {
+        return Ok(ModelSet::builtin(spec)?);
+    }
+    let path = PathBuf::from(spec);
+    if !path.exists() {
+        return Ok(ModelSet::builtin(spec)?);
+    }
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(ModelSet::from_ron(&text, &path.display().to_string())?)
+}
+
+/// Arguments of `rockfrag fragility`.
+#[derive(Debug, clap::Args)]
+pub struct FragilityArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// Closed form instead of Monte Carlo.
+    #[arg(long)]
+    closed_form: bool,
+}
+
+/// Arguments of `rockfrag design`.
+#[derive(Debug, clap::Args)]
+pub struct DesignArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// alpha values FROM:TO:N (rad, linear; default pi/30 to pi/8 in 46 steps).
+    #[arg(long)]
+    alphas: Option<String>,
+    /// Monte Carlo instead of the closed form (which the sweep uses by default).
+    #[arg(long)]
+    monte_carlo: bool,
+}
+
+/// Fig. 21-style chart of a curve set.
+pub fn curves_chart(title: &str, pts: &[CurvePoint]) -> Chart {
+    let col = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.pgv_m_s, f(p))).collect::<Vec<_>>();
+    let s = |name: &str, f: fn(&CurvePoint) -> f64, style| Series { name: name.into(), points: col(f), style };
+    Chart {
+        title: title.into(),
+        x_label: "PGV (m/s)".into(),
+        y_label: "Probability".into(),
+        x_log: true,
+        y_range: Some((0.0, 1.0)),
+        x_range: None,
+        diagonal: false,
+        series: vec![
+            s("P_C rocking column (DS1)", |p| p.p_column, Style::Line),
+            s("P_I rocking impact", |p| p.p_impact, Style::Line),
+            s("P_O rocking overturn", |p| p.p_overturn, Style::Line),
+            s("As-built DS1", |p| p.asbuilt[0], Style::Dashed),
+            s("As-built DS2", |p| p.asbuilt[1], Style::Dashed),
+            s("As-built DS3", |p| p.asbuilt[2], Style::Dashed),
+            s("As-built DS4", |p| p.asbuilt[3], Style::Dashed),
+            s("P(U)", |p| p.p_uplift, Style::Dashed),
+        ],
+    }
+}
+
+fn method(c: &CaseArgs, closed: bool) -> Method {
+    if closed {
+        Method::ClosedForm
+    } else {
+        Method::MonteCarlo { samples: c.samples, seed: c.seed, common: !c.independent_levels }
+    }
+}
+
+pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
+    let models = load_models(&a.case.models)?;
+    let case = a.case.case();
+    let pts =
+        fragility_curves(&models, &Capacities::default(), &case, &a.case.pgvs()?, method(&a.case, a.closed_form))?;
+    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+    w.write_record(CurvePoint::COLUMNS)?;
+    for p in &pts {
+        w.write_record(p.values().iter().map(|v| num(*v)))?;
+    }
+    w.flush()?;
+    if let Some(path) = &a.case.svg {
+        let title = format!(
+            "Fragility, models {}, alpha = {:.4} rad, f_r = {} rad/s",
+            models.name, case.alpha_rad, case.fr_rad_s
+        );
+        std::fs::write(path, render_svg(&curves_chart(&title, &pts)))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn design(a: DesignArgs) -> Result<ExitCode> {
+    let models = load_models(&a.case.models)?;
+    let pi = std::f64::consts::PI;
+    let (lo, hi, n) = match &a.alphas {
+        Some(s) => parse_range(s, "--alphas")?,
+        None => (pi / 30.0, pi / 8.0, 46),
+    };
+    if n == 0 {
+        bail!("--alphas needs at least one value");
+    }
+    let alphas: Vec<f64> =
+        (0..n).map(|i| if n == 1 { lo } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 }).collect();
+    let (pts, range) = alpha_sweep(
+        &models,
+        &Capacities::default(),
+        &a.case.case(),
+        &alphas,
+        &a.case.pgvs()?,
+        method(&a.case, !a.monte_carlo),
+    )?;
+    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+    w.write_record(["alpha_rad", "alpha_over_pi", "max_overturn_excess", "max_column_excess", "admissible"])?;
+    for p in &pts {
+        w.write_record([
+            num(p.alpha_rad),
+            num(p.alpha_rad / pi),
+            num(p.max_overturn_excess),
+            num(p.max_column_excess),
+            p.admissible.to_string(),
+        ])?;
+    }
+    w.flush()?;
+    match range {
+        Some((a0, a1)) => {
+            eprintln!("admissible alpha: {a0:.4} to {a1:.4} rad (pi/{:.1} to pi/{:.1})", pi / a0, pi / a1)
+        }
+        None => eprintln!("no admissible alpha in the sweep"),
+    }
+    if let Some(path) = &a.case.svg {
+        let chart = Chart {
+            title: format!("Slenderness design, models {}", models.name),
+            x_label: "alpha (rad)".into(),
+            y_label: "Largest excess over the PGV range".into(),
+            x_log: false,
+            y_range: None,
+            x_range: None,
+            diagonal: false,
+            series: vec![
+                Series {
+                    name: "P_O - as-built DS4".into(),
+                    points: pts.iter().map(|p| (p.alpha_rad, p.max_overturn_excess)).collect(),
+                    style: Style::Line,
+                },
+                Series {
+                    name: "P_C - as-built DS1".into(),
+                    points: pts.iter().map(|p| (p.alpha_rad, p.max_column_excess)).collect(),
+                    style: Style::Line,
+                },
+                Series { name: "zero".into(), points: vec![(lo, 0.0), (hi, 0.0)], style: Style::Dashed },
+            ],
+        };
+        std::fs::write(path, render_svg(&chart)).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

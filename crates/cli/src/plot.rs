@@ -1,0 +1,253 @@
+//! Minimal SVG charts (lines and scatter, linear or log axes, legend) for the fragility
+//! figures and the study report. Hand-written: text is emitted as SVG `<text>` in a
+//! generic sans-serif font, so no font library is needed to draw or read a figure.
+
+use std::fmt::Write;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Polyline.
+    Line,
+    /// Dashed polyline.
+    Dashed,
+    /// Circles.
+    Points,
+}
+
+/// One series.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub name: String,
+    /// (x, y) points; non-finite points are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Style.
+    pub style: Style,
+}
+
+/// A chart.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// Title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub x_log: bool,
+    /// Fixed y range (default: from the data).
+    pub y_range: Option<(f64, f64)>,
+    /// Fixed x range (default: from the data).
+    pub x_range: Option<(f64, f64)>,
+    /// Draw the line y = x (predicted-versus-actual plots).
+    pub diagonal: bool,
+    /// Series.
+    pub series: Vec<Series>,
+}
+
+const COLORS: [&str; 10] =
+    ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+
+fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let span = (hi - lo).max(1e-12);
+    let raw = span / n as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+    let mut t = (lo / step).ceil() * step;
+    let mut out = Vec::new();
+    while t <= hi + 1e-9 * span {
+        out.push(if t.abs() < 1e-12 * span { 0.0 } else { t });
+        t += step;
+    }
+    out
+}
+
+fn fmt_tick(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// Renders the chart as a standalone SVG document (800 x 480 px).
+pub fn render_svg(c: &Chart) -> String {
+    let (w, h) = (800.0, 480.0);
+    let (ml, mr, mt, mb) = (80.0, 270.0, 40.0, 60.0);
+    let pts = c
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.x_log || p.0 > 0.0));
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !x0.is_finite() {
+        (x0, x1, y0, y1) = (if c.x_log { 0.1 } else { 0.0 }, 1.0, 0.0, 1.0);
+    }
+    if let Some((a, b)) = c.x_range {
+        (x0, x1) = (a, b);
+    }
+    if let Some((a, b)) = c.y_range {
+        (y0, y1) = (a, b);
+    } else {
+        let pad = 0.05 * (y1 - y0).max(1e-9);
+        y0 -= pad;
+        y1 += pad;
+    }
+    if c.diagonal {
+        let lo = x0.min(y0);
+        let hi = x1.max(y1);
+        (x0, x1, y0, y1) = (lo, hi, lo, hi);
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    if y1 <= y0 {
+        y1 = y0 + 1.0;
+    }
+    let (pw, ph) = (w - ml - mr, h - mt - mb);
+    let tx = |x: f64| {
+        if c.x_log { ml + (x.ln() - x0.ln()) / (x1.ln() - x0.ln()) * pw } else { ml + (x - x0) / (x1 - x0) * pw }
+    };
+    let ty = |y: f64| mt + ph - (y - y0) / (y1 - y0) * ph;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="Helvetica, Arial, sans-serif">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="24" font-size="16" text-anchor="middle">{}</text>"#,
+        ml + pw / 2.0,
+        esc(&c.title)
+    );
+    // Grid and ticks.
+    let xt: Vec<f64> = if c.x_log {
+        let mut v = Vec::new();
+        let mut d = 10f64.powf(x0.log10().floor());
+        while d <= x1 * 1.0001 {
+            for m in [1.0, 2.0, 5.0] {
+                let t = d * m;
+                if t >= x0 * 0.9999 && t <= x1 * 1.0001 {
+                    v.push(t);
+                }
+            }
+            d *= 10.0;
+        }
+        v
+    } else {
+        nice_ticks(x0, x1, 6)
+    };
+    for t in &xt {
+        let x = tx(*t);
+        let _ = writeln!(s, r##"<line x1="{x:.1}" y1="{mt}" x2="{x:.1}" y2="{:.1}" stroke="#e0e0e0"/>"##, mt + ph);
+        let _ = writeln!(
+            s,
+            r#"<text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">{}</text>"#,
+            mt + ph + 18.0,
+            fmt_tick(*t)
+        );
+    }
+    for t in nice_ticks(y0, y1, 6) {
+        let y = ty(t);
+        let _ = writeln!(s, r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e0e0e0"/>"##, ml + pw);
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end">{}</text>"#,
+            ml - 6.0,
+            y + 4.0,
+            fmt_tick(t)
+        );
+    }
+    let _ = writeln!(s, r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" font-size="14" text-anchor="middle">{}</text>"#,
+        ml + pw / 2.0,
+        h - 16.0,
+        esc(&c.x_label)
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="18" y="{:.1}" font-size="14" text-anchor="middle" transform="rotate(-90 18 {:.1})">{}</text>"#,
+        mt + ph / 2.0,
+        mt + ph / 2.0,
+        esc(&c.y_label)
+    );
+    if c.diagonal {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#444" stroke-dasharray="4 3"/>"##,
+            tx(x0),
+            ty(x0),
+            tx(x1),
+            ty(x1)
+        );
+    }
+    let _ = writeln!(s, r#"<clipPath id="plot"><rect x="{ml}" y="{mt}" width="{pw}" height="{ph}"/></clipPath>"#);
+    for (i, ser) in c.series.iter().enumerate() {
+        let col = COLORS[i % COLORS.len()];
+        let ok: Vec<(f64, f64)> = ser
+            .points
+            .iter()
+            .cloned()
+            .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.x_log || p.0 > 0.0))
+            .collect();
+        match ser.style {
+            Style::Points => {
+                for (x, y) in &ok {
+                    let _ = writeln!(
+                        s,
+                        r#"<circle cx="{:.1}" cy="{:.1}" r="2.5" fill="{col}" fill-opacity="0.6" clip-path="url(#plot)"/>"#,
+                        tx(*x),
+                        ty(*y)
+                    );
+                }
+            }
+            Style::Line | Style::Dashed => {
+                let path: Vec<String> = ok.iter().map(|(x, y)| format!("{:.1},{:.1}", tx(*x), ty(*y))).collect();
+                let dash = if ser.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                let _ = writeln!(
+                    s,
+                    r#"<polyline points="{}" fill="none" stroke="{col}" stroke-width="2"{dash} clip-path="url(#plot)"/>"#,
+                    path.join(" ")
+                );
+            }
+        }
+        let ly = mt + 14.0 + 20.0 * i as f64;
+        let lx = ml + pw + 12.0;
+        match ser.style {
+            Style::Points => {
+                let _ = writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{col}"/>"#, lx + 12.0, ly - 4.0);
+            }
+            _ => {
+                let dash = if ser.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                let _ = writeln!(
+                    s,
+                    r#"<line x1="{lx:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{col}" stroke-width="2"{dash}/>"#,
+                    ly - 4.0,
+                    lx + 24.0,
+                    ly - 4.0
+                );
+            }
+        }
+        let _ = writeln!(s, r#"<text x="{:.1}" y="{ly:.1}" font-size="12">{}</text>"#, lx + 30.0, esc(&ser.name));
+    }
+    s.push_str("</svg>\n");
+    s
+}

@@ -1,0 +1,117 @@
+//! The study configuration (one embedded RON file with every seed).
+use anyhow::{Context, Result, bail};
+use rockfrag_dynamics::{Hysteresis, ImpactRule};
+use rockfrag_sampling::ScaleGroup;
+use std::path::Path;
+
+/// The embedded default study.
+pub const DEFAULT_STUDY_RON: &str = include_str!("default_study.ron");
+
+/// Everything a study run depends on.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StudyConfig {
+    /// Population configuration file (None: the paper's).
+    pub population_file: Option<String>,
+    /// Number of bridges.
+    pub n_bridges: usize,
+    /// Seed of the Latin hypercube.
+    pub population_seed: u64,
+    /// Directory of AT2 records (None: the embedded FEMA P695 suite).
+    pub records_dir: Option<String>,
+    /// Scale groups of the motion set.
+    pub scale_groups: Vec<ScaleGroup>,
+    /// Motions per bridge.
+    pub motions_per_bridge: usize,
+    /// Seed of the design.
+    pub design_seed: u64,
+    /// Impact rule of the main results.
+    pub impact_rule: ImpactRule,
+    /// Repeat the rocking analyses under the other impact rule.
+    pub compare_impact_rules: bool,
+    /// Free-vibration tail of the rocking analyses, s.
+    pub rocking_tail_s: f64,
+    /// RK4 step as w h of the rocking phase.
+    pub rocking_omega_h: f64,
+    /// Hysteresis of the as-built column.
+    pub hysteresis: Hysteresis,
+    /// Free-vibration tail of the as-built analyses, s.
+    pub fixed_base_tail_s: f64,
+    /// Cross-validation folds.
+    pub folds: usize,
+    /// Seed of the fold shuffle.
+    pub cv_seed: u64,
+    /// Stepwise entry p-value.
+    pub p_enter: f64,
+    /// Stepwise removal p-value.
+    pub p_remove: f64,
+    /// Normalised minority weight factors of the P(O|U) sensitivity (multiples of n0/n1).
+    pub weight_factors: Vec<f64>,
+    /// Monte Carlo samples per level.
+    pub mc_samples: usize,
+    /// Monte Carlo seed.
+    pub mc_seed: u64,
+    /// First PGV level, m/s.
+    pub pgv_from_m_s: f64,
+    /// Last PGV level, m/s.
+    pub pgv_to_m_s: f64,
+    /// Number of PGV levels.
+    pub pgv_levels: usize,
+}
+
+impl StudyConfig {
+    /// Parses and checks a configuration (RON errors with line and column).
+    pub fn from_ron(text: &str, name: &str) -> Result<StudyConfig> {
+        let c: StudyConfig = ron::from_str(text).map_err(|e| {
+            anyhow::anyhow!("{name}: line {}, column {}: {}", e.span.start.line, e.span.start.col, e.code)
+        })?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The embedded default.
+    pub fn default_study() -> StudyConfig {
+        Self::from_ron(DEFAULT_STUDY_RON, "<default>").expect("the embedded study configuration is valid")
+    }
+
+    /// Loads a file, or the default.
+    pub fn load(path: Option<&Path>) -> Result<StudyConfig> {
+        match path {
+            Some(p) => {
+                let t = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+                Self::from_ron(&t, &p.display().to_string())
+            }
+            None => Ok(Self::default_study()),
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.n_bridges == 0 {
+            bail!("n_bridges must be at least 1");
+        }
+        if self.folds < 2 {
+            bail!("folds must be at least 2, got {}", self.folds);
+        }
+        if !(self.p_enter > 0.0 && self.p_enter <= self.p_remove && self.p_remove < 1.0) {
+            bail!("need 0 < p_enter <= p_remove < 1");
+        }
+        if self.mc_samples == 0 {
+            bail!("mc_samples must be at least 1");
+        }
+        if !(self.pgv_from_m_s > 0.0 && self.pgv_to_m_s >= self.pgv_from_m_s && self.pgv_levels >= 2) {
+            bail!("PGV levels: need 0 < from <= to and at least 2 levels");
+        }
+        if self.weight_factors.iter().any(|w| !(w.is_finite() && *w > 0.0)) || self.weight_factors.is_empty() {
+            bail!("weight_factors must be positive");
+        }
+        let total: usize = self.scale_groups.iter().map(|g| g.count).sum();
+        if total != self.n_bridges * self.motions_per_bridge {
+            bail!(
+                "the scale groups hold {total} motions, but {} bridges x {} motions need {}",
+                self.n_bridges,
+                self.motions_per_bridge,
+                self.n_bridges * self.motions_per_bridge
+            );
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,539 @@
+//! Stage 5: the learning of section 4, from `cases.csv`.
+
+use super::config::StudyConfig;
+use anyhow::{Context, Result, bail};
+use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
+use rockfrag_learn::{
+    Criterion, Dataset, Family, Fit, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise,
+    weight_sensitivity,
+};
+use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// `cases.csv` as columns of strings.
+pub struct Table {
+    /// Column name to values.
+    pub cols: BTreeMap<String, Vec<String>>,
+    /// Rows.
+    pub n: usize,
+}
+
+impl Table {
+    /// Reads a CSV file.
+    pub fn read(path: &Path) -> Result<Table> {
+        let mut r = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+        let h: Vec<String> = r.headers()?.iter().map(String::from).collect();
+        let mut cols: BTreeMap<String, Vec<String>> = h.iter().map(|k| (k.clone(), Vec::new())).collect();
+        let mut n = 0;
+        for rec in r.records() {
+            let rec = rec?;
+            for (k, v) in h.iter().zip(rec.iter()) {
+                cols.get_mut(k).expect("header").push(v.to_string());
+            }
+            n += 1;
+        }
+        Ok(Table { cols, n })
+    }
+
+    /// A string column.
+    pub fn s(&self, name: &str) -> Result<&[String]> {
+        self.cols.get(name).map(|v| v.as_slice()).with_context(|| format!("cases table has no column {name}"))
+    }
+
+    /// A numeric column (empty cells are NaN).
+    pub fn f(&self, name: &str) -> Result<Vec<f64>> {
+        Ok(self.s(name)?.iter().map(|v| v.parse::<f64>().unwrap_or(f64::NAN)).collect())
+    }
+}
+
+/// The candidates that the fragility sample case defines (PGV, omega_p, omega_v, CAV_2
+/// and the bridge parameters): the pool of the models that go into `models.ron`, so the
+/// curves of Figs. 14-21 can be drawn from them (section 4.2: PGV is kept as the
+/// intensity measure "which would in general favor the development and comparisons of
+/// the system fragility curves").
+pub const FRAGILITY_POOL: &[Predictor] = &[
+    Predictor::LnPgvOverGTanA,
+    Predictor::LnFrPgvOverGTanA,
+    Predictor::LnPgvOverWnHe,
+    Predictor::LnGTanAOverWn2He,
+    Predictor::LnPgvOverFrHe,
+    Predictor::LnOmegaVTerm,
+    Predictor::LnTanA,
+    Predictor::LnFrCav2OverG,
+    Predictor::LnFrPgvOverG,
+    Predictor::LnOmegaPTerm,
+    Predictor::LnGOverWn2He,
+    Predictor::LnZeta,
+    Predictor::LnOmegaPOverWn,
+    Predictor::LnOmegaVOverFr,
+    Predictor::LnOmegaVOverWn,
+    Predictor::LnWnOverFr,
+];
+
+/// One fitted model, as the report shows it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ModelReport {
+    /// Key (`p_uplift`, ...).
+    pub key: String,
+    /// How it was chosen (`stepwise`, `paper form`).
+    pub how: String,
+    /// Rows used.
+    pub n: usize,
+    /// Rows dropped for non-finite predictors.
+    pub dropped_rows: usize,
+    /// Candidates excluded (non-finite in too many rows).
+    pub excluded: Vec<String>,
+    /// Predictors in order of entry.
+    pub predictors: Vec<String>,
+    /// [intercept, ...].
+    pub coefficients: Vec<f64>,
+    /// Standard errors.
+    pub std_errors: Vec<f64>,
+    /// p-values.
+    pub p_values: Vec<f64>,
+    /// R^2 (OLS) on the fitted data.
+    pub r2: Option<f64>,
+    /// Residual variance (OLS).
+    pub residual_variance: Option<f64>,
+    /// Accuracy and recall at 0.5 on the fitted data (logistic).
+    pub accuracy_recall: Option<(f64, f64)>,
+    /// Cross-validated R^2 (OLS).
+    pub cv_r2: Option<f64>,
+    /// Cross-validated accuracy and recall (logistic).
+    pub cv_accuracy_recall: Option<(f64, f64)>,
+    /// Minority weight (logistic P(O|U)).
+    pub minority_weight: Option<f64>,
+    /// Out-of-fold predictions and actual values (OLS), for the predicted-versus-actual plots.
+    #[serde(skip)]
+    pub oof: Vec<(f64, f64)>,
+}
+
+/// Everything stage 5 produces.
+pub struct Learned {
+    /// The stepwise models (written to models.ron).
+    pub stepwise: ModelSet,
+    /// The paper's equation forms refitted to this study's data.
+    pub paper_form: ModelSet,
+    /// Reports of the stepwise models.
+    pub stepwise_reports: Vec<ModelReport>,
+    /// Reports of the paper-form refits.
+    pub paper_form_reports: Vec<ModelReport>,
+    /// Weight sensitivity of P(O|U) (paper form) and its balance point (None when
+    /// P(O|U) could not be fitted).
+    pub weights: Option<(Vec<WeightPoint>, WeightPoint)>,
+    /// Models that could not be fitted (key, reason); the model sets use the paper's
+    /// equation for them.
+    pub not_fitted: Vec<(String, String)>,
+    /// Class counts (full contact, rocking, overturned).
+    pub classes: (usize, usize, usize),
+    /// Rows whose analyses failed.
+    pub failed: usize,
+    /// Exploratory stepwise selections over the full IM pool (key, selected).
+    pub full_pool: Vec<(String, Vec<String>, Option<f64>)>,
+}
+
+/// Which response columns to learn from (the main impact rule or the other one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rule {
+    /// `class`, `drift_ratio`, `theta_ratio`.
+    Main,
+    /// `class_alt`, `drift_ratio_alt`, `theta_ratio_alt`.
+    Alt,
+}
+
+struct Rows {
+    scen: Vec<Scenario>,
+    class: Vec<String>,
+    drift: Vec<f64>,
+    theta: Vec<f64>,
+    asbuilt: Vec<f64>,
+    failed: usize,
+}
+
+fn rows(t: &Table, rule: Rule) -> Result<Rows> {
+    let sfx = if rule == Rule::Alt { "_alt" } else { "" };
+    let status = t.s("status")?;
+    let class = t.s(&format!("class{sfx}"))?;
+    let drift = t.f(&format!("drift_ratio{sfx}"))?;
+    let theta = t.f(&format!("theta_ratio{sfx}"))?;
+    let asb = t.f("asbuilt_drift_ratio")?;
+    let get = |k: &str| t.f(k);
+    let (pgv, pga, pgd, cav, cad, ar, iv) = (
+        get("pgv_m_s")?,
+        get("pga_g")?,
+        get("pgd_m")?,
+        get("cav_m_s")?,
+        get("cad_m")?,
+        get("arias_m_s")?,
+        get("iv_m2_s")?,
+    );
+    let (sa02, sa10, psv02, psv10, wp, wv) = (
+        get("sa_0p2_g")?,
+        get("sa_1p0_g")?,
+        get("psv_0p2_m_s")?,
+        get("psv_1p0_m_s")?,
+        get("omega_p_rad_s")?,
+        get("omega_v_rad_s")?,
+    );
+    let (cav2, tex, alpha, fr, wn, zeta, he) = (
+        get("cav2_m_s")?,
+        get("t_exceed_s")?,
+        get("alpha_rad")?,
+        get("fr_rad_s")?,
+        get("omega_n_rad_s")?,
+        get("zeta")?,
+        get("he_m")?,
+    );
+    let mut out = Rows { scen: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0 };
+    for i in 0..t.n {
+        if status[i] != "ok" || class[i].is_empty() {
+            out.failed += 1;
+            continue;
+        }
+        out.scen.push(Scenario {
+            pgv_m_s: Some(pgv[i]),
+            pga_m_s2: Some(pga[i] * G),
+            pgd_m: Some(pgd[i]),
+            cav_m_s: Some(cav[i]),
+            cad_m: Some(cad[i]),
+            arias_m_s: Some(ar[i]),
+            iv_m2_s: Some(iv[i]),
+            sa_0p2_m_s2: Some(sa02[i] * G),
+            sa_1p0_m_s2: Some(sa10[i] * G),
+            psv_0p2_m_s: Some(psv02[i]),
+            psv_1p0_m_s: Some(psv10[i]),
+            omega_p_rad_s: Some(wp[i]),
+            omega_v_rad_s: Some(wv[i]),
+            cav2_m_s: Some(cav2[i]),
+            t_exceed_s: Some(tex[i]),
+            alpha_rad: Some(alpha[i]),
+            fr_rad_s: Some(fr[i]),
+            omega_n_rad_s: Some(wn[i]),
+            zeta: Some(zeta[i]),
+            he_m: Some(he[i]),
+        });
+        out.class.push(class[i].clone());
+        out.drift.push(drift[i]);
+        out.theta.push(theta[i]);
+        out.asbuilt.push(asb[i]);
+    }
+    Ok(out)
+}
+
+/// A dataset of `y` and the `pool` predictors over the rows `idx`. A predictor that is
+/// non-finite in some rows (ln of 0: CAV_2 or the exceedance time of a motion that never
+/// exceeds g tan(alpha)) is excluded from a candidate pool (`drop_rows` false), so no
+/// informative row is lost; in a fixed equation form (`drop_rows` true) those rows are
+/// dropped instead, up to 5 % of the rows, and the count is reported.
+fn dataset(
+    r: &Rows,
+    idx: &[usize],
+    y: &dyn Fn(usize) -> f64,
+    pool: &[Predictor],
+    drop_rows: bool,
+) -> Result<(Dataset, Vec<Predictor>, usize, Vec<String>)> {
+    let vals: Vec<Vec<f64>> =
+        pool.iter().map(|p| idx.iter().map(|&i| p.value(&r.scen[i]).unwrap_or(f64::NAN)).collect()).collect();
+    let mut keep = Vec::new();
+    let mut excluded = Vec::new();
+    for (p, v) in pool.iter().zip(&vals) {
+        let bad = v.iter().filter(|x| !x.is_finite()).count();
+        if (bad > 0 && !drop_rows) || bad as f64 > 0.05 * idx.len() as f64 {
+            excluded.push(p.name().to_string());
+        } else {
+            keep.push(*p);
+        }
+    }
+    let ys: Vec<f64> = idx.iter().map(|&i| y(i)).collect();
+    let ok: Vec<usize> = (0..idx.len())
+        .filter(|&k| {
+            ys[k].is_finite()
+                && keep.iter().all(|p| vals[pool.iter().position(|q| q == p).expect("in pool")][k].is_finite())
+        })
+        .collect();
+    let dropped = idx.len() - ok.len();
+    let mut names = vec!["y".to_string()];
+    let mut cols = vec![ok.iter().map(|&k| ys[k]).collect::<Vec<f64>>()];
+    for p in &keep {
+        let j = pool.iter().position(|q| q == p).expect("in pool");
+        names.push(p.name().to_string());
+        cols.push(ok.iter().map(|&k| vals[j][k]).collect());
+    }
+    Ok((Dataset::new(names, cols)?, keep, dropped, excluded))
+}
+
+fn lp_of(predictors: &[String], coef: &[f64]) -> Result<LinearPredictor> {
+    let terms = predictors
+        .iter()
+        .zip(&coef[1..])
+        .map(|(n, b)| Predictor::from_name(n).map(|p| (p, *b)).with_context(|| format!("unknown predictor {n}")))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(LinearPredictor { intercept: coef[0], terms })
+}
+
+fn names(ps: &[Predictor]) -> Vec<String> {
+    ps.iter().map(|p| p.name().to_string()).collect()
+}
+
+/// Exploratory selection: (key, selected predictors, fit score).
+type FullPool = (String, Vec<String>, Option<f64>);
+/// Weight sensitivity points and the balance point.
+type Sensitivity = (Vec<WeightPoint>, WeightPoint);
+/// One model's paper-form and stepwise reports, its exploratory selection and weights.
+type Fitted = (ModelReport, ModelReport, Option<FullPool>, Option<Sensitivity>);
+
+struct Spec<'a> {
+    key: &'a str,
+    idx: Vec<usize>,
+    y: Box<dyn Fn(usize) -> f64 + 'a>,
+    logistic: bool,
+    paper: Vec<Predictor>,
+}
+
+fn ols_report(
+    cfg: &StudyConfig,
+    key: &str,
+    how: &str,
+    d: &Dataset,
+    preds: &[String],
+    dropped: usize,
+    excluded: Vec<String>,
+) -> Result<ModelReport> {
+    let f = fit_ols(d, "y", preds)?;
+    let cv = cv_ols(d, "y", preds, cfg.folds, cfg.cv_seed)?;
+    let y = d.column("y")?;
+    Ok(ModelReport {
+        key: key.into(),
+        how: how.into(),
+        n: f.n,
+        dropped_rows: dropped,
+        excluded,
+        predictors: f.predictors.clone(),
+        coefficients: f.coefficients.clone(),
+        std_errors: f.std_errors.clone(),
+        p_values: f.p_values.clone(),
+        r2: Some(f.r2),
+        residual_variance: Some(f.residual_variance),
+        accuracy_recall: None,
+        cv_r2: Some(cv.r2),
+        cv_accuracy_recall: None,
+        minority_weight: None,
+        oof: cv.predictions.iter().zip(y).map(|(p, a)| (*p, *a)).collect(),
+    })
+}
+
+fn logit_report(
+    cfg: &StudyConfig,
+    key: &str,
+    how: &str,
+    d: &Dataset,
+    preds: &[String],
+    w: Weights,
+    dropped: usize,
+    excluded: Vec<String>,
+) -> Result<ModelReport> {
+    let f = fit_logistic(d, "y", preds, w)?;
+    let cv = cv_logistic(d, "y", preds, w, cfg.folds, cfg.cv_seed)?;
+    Ok(ModelReport {
+        key: key.into(),
+        how: how.into(),
+        n: f.n,
+        dropped_rows: dropped,
+        excluded,
+        predictors: f.predictors.clone(),
+        coefficients: f.coefficients.clone(),
+        std_errors: f.std_errors.clone(),
+        p_values: f.p_values.clone(),
+        r2: None,
+        residual_variance: None,
+        accuracy_recall: Some((f.accuracy, f.recall)),
+        cv_r2: None,
+        cv_accuracy_recall: Some((cv.accuracy, cv.recall)),
+        minority_weight: match w {
+            Weights::Minority(x) => Some(x),
+            Weights::Unit => None,
+        },
+        oof: vec![],
+    })
+}
+
+/// Runs stage 5 on `cases.csv` for the given impact rule's responses.
+pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
+    let r = rows(table, rule)?;
+    let n = r.scen.len();
+    if n < 20 {
+        bail!("only {n} successful cases: too few to learn from");
+    }
+    let is = |i: usize, c: &str| r.class[i] == c;
+    let all: Vec<usize> = (0..n).collect();
+    let up: Vec<usize> = all.iter().cloned().filter(|&i| !is(i, "full_contact")).collect();
+    let fc: Vec<usize> = all.iter().cloned().filter(|&i| is(i, "full_contact")).collect();
+    let rk: Vec<usize> = all.iter().cloned().filter(|&i| is(i, "rocking")).collect();
+    let classes = (fc.len(), rk.len(), n - fc.len() - rk.len());
+    use Predictor::*;
+    let specs: Vec<Spec> = vec![
+        Spec {
+            key: "p_uplift",
+            idx: all.clone(),
+            y: Box::new(|i| if is(i, "full_contact") { 0.0 } else { 1.0 }),
+            logistic: true,
+            paper: vec![LnPgvOverGTanA],
+        },
+        Spec {
+            key: "p_overturn_given_uplift",
+            idx: up.clone(),
+            y: Box::new(|i| if is(i, "overturned") { 1.0 } else { 0.0 }),
+            logistic: true,
+            paper: vec![LnFrPgvOverGTanA],
+        },
+        Spec {
+            key: "drift_full_contact",
+            idx: fc.clone(),
+            y: Box::new(|i| r.drift[i].ln()),
+            logistic: false,
+            paper: vec![LnPgvOverWnHe],
+        },
+        Spec {
+            key: "drift_rocking",
+            idx: rk.clone(),
+            y: Box::new(|i| r.drift[i].ln()),
+            logistic: false,
+            paper: vec![LnGTanAOverWn2He, LnPgvOverFrHe],
+        },
+        Spec {
+            key: "theta_rocking",
+            idx: rk.clone(),
+            y: Box::new(|i| r.theta[i].ln()),
+            logistic: false,
+            paper: vec![LnOmegaVTerm, LnTanA, LnFrCav2OverG, LnFrPgvOverG],
+        },
+        Spec {
+            key: "drift_asbuilt",
+            idx: all.clone(),
+            y: Box::new(|i| r.asbuilt[i].ln()),
+            logistic: false,
+            paper: vec![LnPgvOverWnHe, LnOmegaPTerm, LnGOverWn2He, LnZeta],
+        },
+    ];
+    let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
+    let mut sw_reports = Vec::new();
+    let mut pf_reports = Vec::new();
+    let mut full_pool = Vec::new();
+    let mut weights_out = None;
+    let mut not_fitted = Vec::new();
+    for s in &specs {
+        let one = || -> Result<Fitted> {
+            let min_rows = if s.logistic { 20 } else { 10 };
+            if s.idx.len() < min_rows {
+                bail!("only {} cases in the class (at least {min_rows} needed)", s.idx.len());
+            }
+            // Paper form.
+            let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, &s.paper, true)?;
+            let preds = names(&keep);
+            let mut wts = None;
+            let pf = if s.logistic {
+                let w = if s.key == "p_overturn_given_uplift" {
+                    let (pts, best) = weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
+                    let w = best.weight;
+                    wts = Some((pts, best));
+                    Weights::Minority(w)
+                } else {
+                    Weights::Unit
+                };
+                logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
+            } else {
+                ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
+            };
+            // Stepwise over the fragility pool.
+            let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+            let cands = names(&keep);
+            let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
+            let sel =
+                stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
+            let sw = if s.logistic {
+                let w = match &wts {
+                    Some((_, best)) => Weights::Minority(best.weight),
+                    None => Weights::Unit,
+                };
+                logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
+            } else {
+                ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
+            };
+            // Exploratory: the full IM pool.
+            let (d, keep, _, _) = dataset(&r, &s.idx, &*s.y, Predictor::ALL, false)?;
+            let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
+                let score = match &full.fit {
+                    Fit::Ols(f) => Some(f.r2),
+                    Fit::Logistic(f) => Some(f.accuracy),
+                };
+                (s.key.to_string(), full.selected, score)
+            });
+            Ok((pf, sw, full, wts))
+        };
+        match one() {
+            Ok((pf, sw, full, wts)) => {
+                pf_reports.push(pf);
+                sw_reports.push(sw);
+                full_pool.extend(full);
+                if wts.is_some() {
+                    weights_out = wts;
+                }
+            }
+            Err(e) => not_fitted.push((s.key.to_string(), format!("{e:#}"))),
+        }
+    }
+    let paper = ModelSet::paper();
+    let to_set = |reps: &[ModelReport], name: &str, notes: &str| -> Result<ModelSet> {
+        let get = |k: &str| reps.iter().find(|m| m.key == k);
+        let class = |k: &str, fallback: &ClassModel| -> Result<ClassModel> {
+            match get(k) {
+                Some(m) => Ok(ClassModel { eta: lp_of(&m.predictors, &m.coefficients)? }),
+                None => Ok(fallback.clone()),
+            }
+        };
+        let demand = |k: &str, fallback: &DemandModel| -> Result<DemandModel> {
+            match get(k) {
+                Some(m) => Ok(DemandModel {
+                    mean: lp_of(&m.predictors, &m.coefficients)?,
+                    variance: m.residual_variance.unwrap_or(0.0),
+                }),
+                None => Ok(fallback.clone()),
+            }
+        };
+        let mut notes = notes.to_string();
+        for (k, why) in &not_fitted {
+            notes.push_str(&format!(" {k}: not fitted ({why}); the paper's equation is used."));
+        }
+        Ok(ModelSet {
+            name: name.into(),
+            notes,
+            p_uplift: class("p_uplift", &paper.p_uplift)?,
+            p_overturn_given_uplift: class("p_overturn_given_uplift", &paper.p_overturn_given_uplift)?,
+            drift_full_contact: demand("drift_full_contact", &paper.drift_full_contact)?,
+            drift_rocking: demand("drift_rocking", &paper.drift_rocking)?,
+            theta_rocking: demand("theta_rocking", &paper.theta_rocking)?,
+            drift_asbuilt: demand("drift_asbuilt", &paper.drift_asbuilt)?,
+        })
+    };
+    let rule_name = if rule == Rule::Main { "main" } else { "alternative" };
+    Ok(Learned {
+        stepwise: to_set(
+            &sw_reports,
+            "study_stepwise",
+            &format!("Stepwise models fitted by rockfrag study ({rule_name} impact rule)."),
+        )?,
+        paper_form: to_set(
+            &pf_reports,
+            "study_paper_form",
+            &format!("The paper's equation forms refitted by rockfrag study ({rule_name} impact rule)."),
+        )?,
+        stepwise_reports: sw_reports,
+        paper_form_reports: pf_reports,
+        weights: weights_out,
+        not_fitted,
+        classes,
+        failed: r.failed,
+        full_pool,
+    })
+}

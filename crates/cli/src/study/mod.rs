@@ -1,0 +1,421 @@
+//! `rockfrag study`: the whole study of the paper, from records to the report.
+//!
+//! Stages: (1) population and design, (2) IMs, (3) rocking and as-built time-history
+//! analyses of every case, (4) `cases.csv`, (5) learning, (6) fragility and design,
+//! (7) `report.md` with its SVG figures. Every output is written to a temporary name and
+//! renamed; `cases.csv` is built from `cases.partial.csv`, appended as cases complete, so
+//! `--resume` continues an interrupted run and gives byte-identical outputs.
+
+pub mod config;
+pub mod fit;
+pub mod report;
+pub mod run;
+
+use anyhow::{Context, Result};
+use config::StudyConfig;
+use fit::{Learned, Rule, Table, learn};
+use rockfrag_fragility::{Capacities, ModelSet};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `rockfrag study`.
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// Study configuration (RON); default: the paper's study.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "rockfrag-study")]
+    out: PathBuf,
+    /// Skip the cases already in DIR/cases.partial.csv.
+    #[arg(long)]
+    resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Record failed analyses in the cases table and go on.
+    #[arg(long)]
+    keep_going: bool,
+    /// Repeat the rocking analyses under both impact rules (on by default in the
+    /// default configuration).
+    #[arg(long)]
+    compare_impact_rules: bool,
+    /// Print the embedded default configuration and exit.
+    #[arg(long)]
+    print_default_config: bool,
+    /// Stop after the cases table (no learning, no report).
+    #[arg(long)]
+    cases_only: bool,
+}
+
+/// Data points of Figs. 10 and 12.
+pub struct Observed {
+    /// (PGV, 1 if uplifted else 0).
+    pub uplift: Vec<(f64, f64)>,
+    /// (PGV, 1 if overturned else 0) among uplifted cases.
+    pub overturn: Vec<(f64, f64)>,
+}
+
+fn observed(t: &Table) -> Result<Observed> {
+    let pgv = t.f("pgv_m_s")?;
+    let class = t.s("class")?;
+    let mut o = Observed { uplift: vec![], overturn: vec![] };
+    for (v, c) in pgv.iter().zip(class) {
+        if c.is_empty() {
+            continue;
+        }
+        o.uplift.push((*v, if c == "full_contact" { 0.0 } else { 1.0 }));
+        if c != "full_contact" {
+            o.overturn.push((*v, if c == "overturned" { 1.0 } else { 0.0 }));
+        }
+    }
+    Ok(o)
+}
+
+fn quantiles(v: &[f64]) -> [f64; 3] {
+    rockfrag_sampling::quantiles_5_50_95(&v.iter().cloned().filter(|x| x.is_finite()).collect::<Vec<_>>())
+}
+
+fn class_split(t: &Table, col: &str) -> Result<(usize, usize, usize)> {
+    let c = t.s(col)?;
+    let count = |k: &str| c.iter().filter(|x| *x == k).count();
+    Ok((count("full_contact"), count("rocking"), count("overturned")))
+}
+
+fn fmt_range(r: Option<(f64, f64)>) -> String {
+    match r {
+        Some((a, b)) => {
+            format!("{a:.4} to {b:.4} rad (pi/{:.1} to pi/{:.1})", std::f64::consts::PI / a, std::f64::consts::PI / b)
+        }
+        None => "none in pi/30 to pi/8".into(),
+    }
+}
+
+/// Runs the study.
+pub fn study(a: StudyArgs) -> Result<ExitCode> {
+    if a.print_default_config {
+        print!("{}", config::DEFAULT_STUDY_RON);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut cfg = StudyConfig::load(a.config.as_deref())?;
+    if a.compare_impact_rules {
+        cfg.compare_impact_rules = true;
+    }
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let t_all = Instant::now();
+    let mut times: Vec<(&str, f64)> = Vec::new();
+    let t = Instant::now();
+    let inp = run::prepare(&cfg)?;
+    times.push(("population, design, record IMs", t.elapsed().as_secs_f64()));
+    let t = Instant::now();
+    let failures = run::run_cases(&cfg, &inp, &a.out, a.resume, a.keep_going, a.quiet)?;
+    times.push(("time-history analyses (rocking x2, as-built)", t.elapsed().as_secs_f64()));
+    if failures > 0 {
+        eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
+    }
+    if a.cases_only {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let t = Instant::now();
+    let table = Table::read(&a.out.join("cases.csv"))?;
+    let learned = learn(&cfg, &table, Rule::Main)?;
+    let alt = if cfg.compare_impact_rules { Some(learn(&cfg, &table, Rule::Alt)?) } else { None };
+    run::write_atomic(&a.out.join("models.ron"), &learned.stepwise.to_ron())?;
+    run::write_atomic(&a.out.join("models_paper_form.ron"), &learned.paper_form.to_ron())?;
+    if let Some(al) = &alt {
+        run::write_atomic(&a.out.join("models_paper_form_other_impact_rule.ron"), &al.paper_form.to_ron())?;
+    }
+    times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
+    let t = Instant::now();
+    let caps = Capacities::default();
+    let pgvs = report::levels(&cfg)?;
+    let curves = report::Curves::new(pgvs.clone(), cfg.mc_samples, cfg.mc_seed, &caps);
+    let obs = observed(&table)?;
+    let figs = report::figures(&a.out, &learned, alt.as_ref(), &curves, &obs)?;
+    let mut designs = Vec::new();
+    let paper = ModelSet::paper();
+    let corrected = ModelSet::paper_corrected();
+    for (label, set) in [
+        ("study, paper form", &learned.paper_form),
+        ("study, stepwise", &learned.stepwise),
+        ("paper (as printed)", &paper),
+        ("paper_corrected", &corrected),
+    ] {
+        designs.push((label, report::design(set, &caps, &pgvs)?.1));
+    }
+    if let Some(al) = &alt {
+        designs.push(("study, paper form, other impact rule", report::design(&al.paper_form, &caps, &pgvs)?.1));
+    }
+    times.push(("fragility curves, figures and design", t.elapsed().as_secs_f64()));
+    let md = write_report(&cfg, &inp, &table, &learned, alt.as_ref(), &figs, &designs, failures)?;
+    run::write_atomic(&a.out.join("report.md"), &md)?;
+    let summary = summary_json(&learned, &designs);
+    run::write_atomic(&a.out.join("summary.json"), &serde_json::to_string_pretty(&summary)?)?;
+    // Timings vary from run to run: kept out of the report and summary so that those are
+    // byte-identical for one configuration on any number of threads.
+    let timings = serde_json::json!({
+        "stage_seconds": times.iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+        "wall_seconds": t_all.elapsed().as_secs_f64(),
+        "threads": rayon::current_num_threads(),
+    });
+    run::write_atomic(&a.out.join("timings.json"), &serde_json::to_string_pretty(&timings)?)?;
+    if !a.quiet {
+        eprintln!("study written to {} in {:.1} s", a.out.display(), t_all.elapsed().as_secs_f64());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn summary_json(l: &Learned, designs: &[(&str, Option<(f64, f64)>)]) -> serde_json::Value {
+    let coef = |reps: &[fit::ModelReport]| -> serde_json::Value {
+        reps.iter()
+            .map(|m| {
+                (m.key.clone(), serde_json::json!({
+                    "predictors": m.predictors, "coefficients": m.coefficients,
+                    "cv_r2": m.cv_r2, "cv_accuracy_recall": m.cv_accuracy_recall, "residual_variance": m.residual_variance,
+                }))
+            })
+            .collect::<serde_json::Map<_, _>>()
+            .into()
+    };
+    serde_json::json!({
+        "classes": {"full_contact": l.classes.0, "rocking": l.classes.1, "overturned": l.classes.2},
+        "failed": l.failed,
+        "paper_form": coef(&l.paper_form_reports),
+        "stepwise": coef(&l.stepwise_reports),
+        "balance": l.weights.as_ref().map(|w| serde_json::json!({"factor": w.1.factor, "accuracy": w.1.accuracy, "recall": w.1.recall})),
+        "not_fitted": l.not_fitted.iter().map(|(k, why)| serde_json::json!({"model": k, "reason": why})).collect::<Vec<_>>(),
+        "admissible_alpha": designs.iter().map(|(k, r)| (k.to_string(), serde_json::json!(r.map(|x| [x.0, x.1])))).collect::<serde_json::Map<_, _>>(),
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_report(
+    cfg: &StudyConfig,
+    inp: &run::Inputs,
+    t: &Table,
+    l: &Learned,
+    alt: Option<&Learned>,
+    figs: &str,
+    designs: &[(&str, Option<(f64, f64)>)],
+    failures: usize,
+) -> Result<String> {
+    let mut s = String::new();
+    let w = &mut s;
+    let _ = writeln!(w, "# rockfrag study report\n");
+    let _ = writeln!(
+        w,
+        "The probabilistic fragility study of *Seismic fragilities of single-column highway bridges with rocking column-footing*, rerun end to end by rockfrag {} on real records. Every number below comes from the files beside this report (`cases.csv`, `models.ron`, `models_paper_form.ron`, `summary.json`).\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(w, "## Set-up\n");
+    let _ = writeln!(
+        w,
+        "- Bridges: {} Latin-hypercube samples (seed {}), Iman-Conover restructuring: largest |rank correlation| between sampled columns {:.3} before, {:.3} after.",
+        cfg.n_bridges, cfg.population_seed, inp.rank_correlation.0, inp.rank_correlation.1
+    );
+    let (lo, hi) = inp.record_use.iter().fold((usize::MAX, 0), |(a, b), r| (a.min(r.1), b.max(r.1)));
+    let _ = writeln!(
+        w,
+        "- Motions: {} cases from {} records ({}), each record used {lo} to {hi} times; scale groups {:?}.",
+        inp.cases.len(),
+        inp.records.len(),
+        cfg.records_dir.as_deref().unwrap_or("the embedded FEMA P695 far-field and near-field sets"),
+        cfg.scale_groups.iter().map(|g| (g.count, g.low, g.high)).collect::<Vec<_>>()
+    );
+    let _ = writeln!(
+        w,
+        "- Rocking analyses: impact rule `{:?}` (other rule repeated: {}), RK4 step w h = {}, tail {} s. As-built: `{:?}` hysteresis, tail {} s.",
+        cfg.impact_rule,
+        cfg.compare_impact_rules,
+        cfg.rocking_omega_h,
+        cfg.rocking_tail_s,
+        cfg.hysteresis,
+        cfg.fixed_base_tail_s
+    );
+    let _ = writeln!(
+        w,
+        "- Learning: stepwise p-value {} in / {} out, {}-fold CV (seed {}). Fragility: Monte Carlo N = {} per level (seed {}, common random numbers), {} PGV levels from {} to {} m/s.",
+        cfg.p_enter,
+        cfg.p_remove,
+        cfg.folds,
+        cfg.cv_seed,
+        cfg.mc_samples,
+        cfg.mc_seed,
+        cfg.pgv_levels,
+        cfg.pgv_from_m_s,
+        cfg.pgv_to_m_s
+    );
+    let _ = writeln!(w, "- Failed analyses: {failures}. Wall time per stage: `timings.json`.\n");
+    // Population and motions against Figs. 6 and 7.
+    let _ = writeln!(w, "## Population (Fig. 6) and motions (Fig. 7)\n");
+    let _ = writeln!(w, "| quantity | 5 % | 50 % | 95 % | paper |\n| --- | --- | --- | --- | --- |");
+    let bq = |f: fn(&rockfrag_sampling::Bridge) -> f64| quantiles(&inp.bridges.iter().map(f).collect::<Vec<_>>());
+    for (name, q, paper) in [
+        ("T_n (s)", bq(|b| b.props.tn_s), "mostly 0.3-1.2"),
+        ("alpha (rad)", bq(|b| b.props.alpha_rad), "pi/30-pi/8 = 0.105-0.393"),
+        ("f_r (rad/s)", bq(|b| b.props.fr_rad_s), "mostly 1.0-1.3"),
+        ("PGA (g)", quantiles(&t.f("pga_g")?), "Fig. 7(a)"),
+        ("PGV (m/s)", quantiles(&t.f("pgv_m_s")?), "Fig. 7(b)"),
+        ("omega_v (rad/s)", quantiles(&t.f("omega_v_rad_s")?), "Fig. 7(c)"),
+        ("Sa(1.0 s) (g)", quantiles(&t.f("sa_1p0_g")?), "Fig. 7(d)"),
+    ] {
+        let _ = writeln!(w, "| {name} | {:.3} | {:.3} | {:.3} | {paper} |", q[0], q[1], q[2]);
+    }
+    // Classes.
+    let main = class_split(t, "class")?;
+    let _ = writeln!(w, "\n## Response classes (Fig. 8)\n");
+    let _ = writeln!(w, "| | full contact | rocking | overturned |\n| --- | --- | --- | --- |");
+    let _ = writeln!(w, "| paper | 178 | 386 | 76 |");
+    let _ = writeln!(w, "| this study, impact rule `{:?}` | {} | {} | {} |", cfg.impact_rule, main.0, main.1, main.2);
+    if cfg.compare_impact_rules {
+        let o = class_split(t, "class_alt")?;
+        let _ = writeln!(w, "| this study, other impact rule | {} | {} | {} |", o.0, o.1, o.2);
+    }
+    // Fitted equations.
+    let _ = writeln!(w, "\n## Fitted equations against Eqs. (10)-(15)\n");
+    let _ = writeln!(
+        w,
+        "Each of the paper's equation forms refitted to this study's cases (same predictors), coefficient by coefficient, with the paper's performance figures beside ours.\n"
+    );
+    for m in &l.paper_form_reports {
+        let eq = report::PaperValues::EQS.iter().find(|e| e.0 == m.key).expect("six equations");
+        let _ = writeln!(w, "### {} `{}`\n", eq.1, m.key);
+        let _ = writeln!(w, "{}", report::coefficient_table(m));
+        let _ = writeln!(w, "This study: {}. Paper: {}, {}.\n", report::performance(m), eq.3, eq.4);
+    }
+    let _ = writeln!(w, "## Stepwise selection over the dimensionless candidate pool\n");
+    let _ = writeln!(
+        w,
+        "Forward-backward selection (p < {} to enter, > {} to leave) over the {} predictors the fragility sample case defines (PGV, omega_p, omega_v, CAV_2 and w_n, zeta_n, f_r, alpha, H_e in the dimensionless groups of Eqs. (10)-(15)); these are the models in `models.ron`. For P(O|U) the minority weight is the balance point below.\n",
+        cfg.p_enter,
+        cfg.p_remove,
+        fit::FRAGILITY_POOL.len()
+    );
+    for m in &l.stepwise_reports {
+        let _ = writeln!(
+            w,
+            "### `{}`: {}\n",
+            m.key,
+            if m.predictors.is_empty() { "intercept only".to_string() } else { m.predictors.join(", ") }
+        );
+        let _ = writeln!(w, "{}", report::coefficient_table(m));
+        let _ = writeln!(w, "{}.\n", report::performance(m));
+    }
+    let _ = writeln!(w, "Exploratory selection over every IM group (PGA, Sa, PSV, CAV, Arias, I_V, ... as well):\n");
+    for (k, sel, score) in &l.full_pool {
+        let _ =
+            writeln!(w, "- `{k}`: {} ({})", sel.join(", "), score.map(|x| format!("fit {x:.3}")).unwrap_or_default());
+    }
+    if !l.not_fitted.is_empty() {
+        let _ = writeln!(w, "\n**Models not fitted** (the model sets use the paper's equation for these):\n");
+        for (k, why) in &l.not_fitted {
+            let _ = writeln!(w, "- `{k}`: {why}");
+        }
+    }
+    let _ = writeln!(w, "\n## Weight sensitivity of P(O|U) (Fig. 11)\n");
+    if let Some((pts, best)) = &l.weights {
+        let _ = writeln!(w, "| factor (x n0/n1) | weight | CV accuracy | CV recall |\n| --- | --- | --- | --- |");
+        for p in pts {
+            let _ = writeln!(w, "| {:.2} | {:.2} | {:.3} | {:.3} |", p.factor, p.weight, p.accuracy, p.recall);
+        }
+        let _ = writeln!(
+            w,
+            "\nBalance point: factor {:.2} (accuracy {:.3}, recall {:.3}); the paper's is about 0.81 at 0.9 n1/n2.\n",
+            best.factor, best.accuracy, best.recall
+        );
+    } else {
+        let _ = writeln!(w, "Not available: P(O|U) could not be fitted.\n");
+    }
+    let _ = writeln!(
+        w,
+        "## Figures\n\nFragility figures use the paper-form refit unless a caption says otherwise; Monte Carlo with N = {} per level.\n",
+        cfg.mc_samples
+    );
+    w.push_str(figs);
+    let _ = writeln!(w, "\n## Admissible slenderness (section 5)\n");
+    let _ = writeln!(
+        w,
+        "alpha is admissible when, over PGV {}-{} m/s, rocking overturning P_O stays at or below the as-built DS4 probability and rocking column damage P_C at or below as-built DS1 (Fig. 21 bridge: f_r 1.1 rad/s, w_n 10 rad/s, zeta 4.5 %, w_p 20 rad/s, w_v = 5 f_r, CAV_2 3 m/s; closed form). The paper reports pi/15 to pi/10.\n",
+        cfg.pgv_from_m_s, cfg.pgv_to_m_s
+    );
+    let _ = writeln!(w, "| model set | admissible alpha |\n| --- | --- |");
+    for (k, r) in designs {
+        let _ = writeln!(w, "| {k} | {} |", fmt_range(*r));
+    }
+    // Impact rules.
+    if let Some(al) = alt {
+        let _ = writeln!(w, "\n## Modelling sensitivity: the impact rule (section 2.1, item 3)\n");
+        let o = class_split(t, "class_alt")?;
+        let _ = writeln!(
+            w,
+            "The paper assumes the impact model matters for time histories but little for the statistics. Every rocking analysis was repeated under the other rule of the dynamics crate (`rigid`: u'+ = 0; `udot`: u'+ = u'-).\n"
+        );
+        let _ = writeln!(
+            w,
+            "Class split: main rule {} / {} / {}, other rule {} / {} / {}.\n",
+            main.0, main.1, main.2, o.0, o.1, o.2
+        );
+        let _ = writeln!(w, "| model | term | main rule | other rule |\n| --- | --- | --- | --- |");
+        let mut max_rel: f64 = 0.0;
+        for a in &l.paper_form_reports {
+            let Some(b) = al.paper_form_reports.iter().find(|b| b.key == a.key) else { continue };
+            let mut terms = vec!["intercept".to_string()];
+            terms.extend(a.predictors.iter().cloned());
+            for (k, tname) in terms.iter().enumerate() {
+                let (x, y) = (a.coefficients[k], b.coefficients.get(k).cloned().unwrap_or(f64::NAN));
+                if k > 0 {
+                    max_rel = max_rel.max(((x - y) / x.abs().max(1e-9)).abs());
+                }
+                let _ = writeln!(
+                    w,
+                    "| `{}` | `{tname}` | {} | {} |",
+                    a.key,
+                    format_args!("{x:.3}"),
+                    format_args!("{y:.3}")
+                );
+            }
+        }
+        let classes_close = (main.2 as f64 - o.2 as f64).abs() <= 0.15 * (main.2.max(o.2) as f64).max(1.0)
+            && (main.0 as f64 - o.0 as f64).abs() <= 0.15 * (main.0.max(o.0) as f64).max(1.0);
+        let _ = writeln!(
+            w,
+            "\nLargest relative change of a slope coefficient between the rules: {:.0} %. Verdict: {}.\n",
+            100.0 * max_rel,
+            if classes_close && max_rel < 0.25 {
+                "the paper's assumption holds for this population: the class split and the fitted models change little with the impact rule"
+            } else {
+                "the paper's assumption does not hold here: the impact rule changes the class split or the fitted models materially"
+            }
+        );
+    }
+    let _ = writeln!(w, "## Where and why this study differs from the paper\n");
+    let _ = writeln!(
+        w,
+        "- **Records.** The paper scaled 456 PEER records of M 6.5-8.0; rockfrag ships the 100 FEMA P695 far- and near-field components and reuses each 5-7 times with different factors, so the motion set is less varied and its IM correlations differ. Class counts and coefficients shift accordingly."
+    );
+    let _ = writeln!(
+        w,
+        "- **Impact rule.** The paper conserves angular momentum but does not say what closes the 2-DOF jump; rockfrag's main results use `{:?}` and the section above shows the other rule.",
+        cfg.impact_rule
+    );
+    let _ = writeln!(
+        w,
+        "- **As-built column.** The paper used fiber-section finite elements; rockfrag uses a single-degree-of-freedom column with a `{:?}` hysteresis calibrated by a fiber moment-curvature analysis of each sampled section (Mander concrete, Priestley's plastic hinge), so the as-built drift model differs.",
+        cfg.hysteresis
+    );
+    let _ = writeln!(
+        w,
+        "- **Eq. (15) sign.** As printed, Eq. (15) gives a median as-built drift of about 10 % at PGV = 0.25 m/s for the Fig. 21 bridge, where an elastic estimate gives about 0.4 %; flipping the sign of its omega_p term gives 0.4 %. Both readings are shown (`paper` and `paper_corrected`); the admissible range depends on which one is used, and the refit on this study's data gives the sign of the omega_p coefficient directly (table above)."
+    );
+    let _ = writeln!(
+        w,
+        "- **Population.** Fig. 5's discrete column shapes and widths are not legible in the text; rockfrag's default shares and sizes (documented in the population configuration) produce the Fig. 6 ranges shown above."
+    );
+    let _ = writeln!(
+        w,
+        "- **Monte Carlo.** Common random numbers across PGV levels and slenderness values make the curves smooth; each level is still an N-sample estimate of the paper's procedure."
+    );
+    Ok(s)
+}

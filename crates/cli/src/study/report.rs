@@ -1,0 +1,347 @@
+//! Stages 6-7: fragility curves, the slenderness design, figures and `report.md`.
+
+use super::fit::{Learned, ModelReport};
+use crate::plot::{Chart, Series, Style, render_svg};
+use anyhow::Result;
+use rockfrag_fragility::{
+    Capacities, CommonNormals, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, common_normals,
+    fragility_curves_with, pgv_levels,
+};
+use std::f64::consts::PI;
+use std::fmt::Write;
+use std::path::Path;
+
+/// The paper's published values, for side-by-side tables.
+pub struct PaperValues;
+
+impl PaperValues {
+    /// (key, equation, coefficients [intercept, ...], CV metric text, error term text).
+    pub const EQS: [(&'static str, &'static str, &'static [f64], &'static str, &'static str); 6] = [
+        ("p_uplift", "Eq. (10)", &[8.51, 3.33], "accuracy 94 %, recall 96 %", "-"),
+        ("p_overturn_given_uplift", "Eq. (11)", &[1.50, 3.92], "accuracy 81 %, recall 81 % (w = 0.9 n1/n2)", "-"),
+        ("drift_full_contact", "Eq. (12)", &[-0.41, 0.90], "CV R^2 0.81", "variance 0.18"),
+        ("drift_rocking", "Eq. (13)", &[0.13, 0.77, 0.36], "CV R^2 0.89", "variance 0.03"),
+        ("theta_rocking", "Eq. (14)", &[0.97, -2.66, -1.43, 0.15, 1.18], "CV R^2 0.72", "variance 0.40"),
+        (
+            "drift_asbuilt",
+            "Eq. (15)",
+            &[3.92, 1.11, -0.86, 0.50, -0.25],
+            "CV R^2 0.90",
+            "dispersion 0.35 (variance 0.1225)",
+        ),
+    ];
+}
+
+/// The Fig. 21 slenderness values.
+pub const FIG21_ALPHAS: [(f64, &str); 8] = [
+    (PI / 30.0, "pi/30"),
+    (PI / 24.0, "pi/24"),
+    (PI / 20.0, "pi/20"),
+    (PI / 15.0, "pi/15"),
+    (PI / 12.0, "pi/12"),
+    (PI / 10.0, "pi/10"),
+    (PI / 9.0, "pi/9"),
+    (PI / 8.0, "pi/8"),
+];
+
+fn g3(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() < 1e-3 || x.abs() >= 1e4 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+/// Fragility computations shared by the figures and the design table.
+pub struct Curves<'a> {
+    /// PGV levels.
+    pub pgvs: Vec<f64>,
+    /// Method.
+    pub method: Method,
+    cache: Option<CommonNormals>,
+    caps: &'a Capacities,
+}
+
+impl<'a> Curves<'a> {
+    /// Sets up the PGV grid and the common variates.
+    pub fn new(pgvs: Vec<f64>, samples: usize, seed: u64, caps: &'a Capacities) -> Curves<'a> {
+        let method = Method::MonteCarlo { samples, seed, common: true };
+        Curves { pgvs, method, cache: common_normals(method), caps }
+    }
+
+    /// Curves of `models` at `case`.
+    pub fn at(&self, models: &ModelSet, case: &SampleCase) -> Result<Vec<CurvePoint>> {
+        Ok(fragility_curves_with(models, self.caps, case, &self.pgvs, self.method, self.cache.as_ref())?)
+    }
+}
+
+fn line(name: &str, pts: &[CurvePoint], f: fn(&CurvePoint) -> f64, style: Style) -> Series {
+    Series { name: name.into(), points: pts.iter().map(|p| (p.pgv_m_s, f(p))).collect(), style }
+}
+
+fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
+    Chart {
+        title: title.into(),
+        x_label: "PGV (m/s)".into(),
+        y_label: "Probability".into(),
+        x_log: true,
+        y_range: Some((0.0, 1.0)),
+        x_range: None,
+        diagonal: false,
+        series,
+    }
+}
+
+fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
+    super::run::write_atomic(&dir.join(name), &render_svg(chart))?;
+    Ok(name.to_string())
+}
+
+/// Figures 10-21 into `dir`; returns markdown that embeds them.
+pub fn figures(
+    dir: &Path,
+    learned: &Learned,
+    alt: Option<&Learned>,
+    curves: &Curves,
+    data: &super::Observed,
+) -> Result<String> {
+    let mut md = String::new();
+    let fitted = &learned.paper_form;
+    let base = SampleCase::default();
+    // Fig. 10 and 12: class probabilities with the data.
+    let mut s10 = Vec::new();
+    let mut s12 = Vec::new();
+    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")] {
+        let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
+        s10.push(line(&format!("P(U), alpha = {name}"), &c, |p| p.p_uplift, Style::Line));
+        s12.push(line(&format!("P(O|U), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Line));
+    }
+    s10.push(Series { name: "cases: uplift 1 / contact 0".into(), points: data.uplift.clone(), style: Style::Points });
+    s12.push(Series {
+        name: "uplifted: overturn 1 / rock 0".into(),
+        points: data.overturn.clone(),
+        style: Style::Points,
+    });
+    let f10 =
+        save(dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), paper form refitted (f_r = 1.1 rad/s)", s10))?;
+    let f12 =
+        save(dir, "fig12_p_overturn.svg", &prob_chart("Fig. 12: P(O|U), paper form refitted (f_r = 1.1 rad/s)", s12))?;
+    // Fig. 11: weight sensitivity.
+    let empty = (
+        Vec::new(),
+        rockfrag_learn::WeightPoint { factor: f64::NAN, weight: f64::NAN, accuracy: f64::NAN, recall: f64::NAN },
+    );
+    let (pts, best) = learned.weights.as_ref().unwrap_or(&empty);
+    let f11 = save(
+        dir,
+        "fig11_weight_sensitivity.svg",
+        &Chart {
+            title: format!(
+                "Fig. 11: P(O|U) weight sensitivity (balance {:.2} at {:.2} n0/n1)",
+                0.5 * (best.accuracy + best.recall),
+                best.factor
+            ),
+            x_label: "weight factor / (n0/n1)".into(),
+            y_label: "5-fold CV rate".into(),
+            x_log: false,
+            y_range: Some((0.0, 1.0)),
+            x_range: None,
+            diagonal: false,
+            series: vec![
+                Series {
+                    name: "accuracy".into(),
+                    points: pts.iter().map(|p| (p.factor, p.accuracy)).collect(),
+                    style: Style::Line,
+                },
+                Series {
+                    name: "recall".into(),
+                    points: pts.iter().map(|p| (p.factor, p.recall)).collect(),
+                    style: Style::Line,
+                },
+            ],
+        },
+    )?;
+    let _ = writeln!(md, "![Fig. 10]({f10})\n\n![Fig. 11]({f11})\n\n![Fig. 12]({f12})\n");
+    // Predicted versus actual (out-of-fold): Figs. 13, 15, 18, 20.
+    for (key, file, title) in [
+        ("drift_full_contact", "fig13_pred_vs_actual_drift_fc.svg", "Fig. 13: ln(u_max/H_e), full contact"),
+        ("drift_rocking", "fig15_pred_vs_actual_drift_r.svg", "Fig. 15: ln(u_max/H_e), rocking"),
+        ("theta_rocking", "fig18_pred_vs_actual_theta_r.svg", "Fig. 18: ln(theta_max/alpha), rocking"),
+        ("drift_asbuilt", "fig20_pred_vs_actual_asbuilt.svg", "Fig. 20: ln(u_max/H_e), as-built"),
+    ] {
+        let mut series = Vec::new();
+        for reps in [&learned.paper_form_reports, &learned.stepwise_reports] {
+            if let Some(m) = reps.iter().find(|m| m.key == key) {
+                series.push(Series {
+                    name: format!("{} (CV R^2 {:.2})", m.how, m.cv_r2.unwrap_or(f64::NAN)),
+                    points: m.oof.iter().map(|(p, a)| (*a, *p)).collect(),
+                    style: Style::Points,
+                });
+            }
+        }
+        let f = save(
+            dir,
+            file,
+            &Chart {
+                title: format!("{title}: 5-fold out-of-fold prediction"),
+                x_label: "actual (ln)".into(),
+                y_label: "predicted (ln)".into(),
+                x_log: false,
+                y_range: None,
+                x_range: None,
+                diagonal: true,
+                series,
+            },
+        )?;
+        let _ = writeln!(md, "![{title}]({f})\n");
+    }
+    // Fig. 14: P(CD|FC) at H_e = 7.9 m for five omega_n.
+    let mut s14 = Vec::new();
+    for wn in [5.0, 7.5, 10.0, 15.0, 20.0] {
+        let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        s14.push(line(&format!("w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Line));
+    }
+    let f14 = save(dir, "fig14_p_cd_fc.svg", &prob_chart("Fig. 14: P(CD|FC), slight damage, H_e = 7.9 m", s14))?;
+    // Fig. 16: P(CD|R) with alpha and with omega_n.
+    let mut s16 = Vec::new();
+    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 10.0, "pi/10"), (PI / 8.0, "pi/8")] {
+        let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
+        s16.push(line(&format!("alpha = {name}"), &c, |p| p.p_cd_r, Style::Line));
+    }
+    for wn in [5.0, 20.0] {
+        let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        s16.push(line(&format!("w_n = {wn} rad/s (alpha pi/15)"), &c, |p| p.p_cd_r, Style::Dashed));
+    }
+    let f16 = save(dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage, f_r = 1.1 rad/s", s16))?;
+    // Fig. 19: P(ID|R) with alpha, f_r, omega_v, CAV_2.
+    let mut s19 = Vec::new();
+    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")] {
+        let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
+        s19.push(line(&format!("alpha = {name}"), &c, |p| p.p_id_r, Style::Line));
+    }
+    for (k, name) in [(1.0, "w_v = f_r"), (10.0, "w_v = 10 f_r")] {
+        let c = curves.at(fitted, &SampleCase { omega_v_rad_s: k * base.fr_rad_s, ..base })?;
+        s19.push(line(name, &c, |p| p.p_id_r, Style::Dashed));
+    }
+    for cav in [1.0, 10.0] {
+        let c = curves.at(fitted, &SampleCase { cav2_m_s: cav, ..base })?;
+        s19.push(line(&format!("CAV_2 = {cav} m/s"), &c, |p| p.p_id_r, Style::Dashed));
+    }
+    let f19 = save(dir, "fig19_p_id_r.svg", &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25", s19))?;
+    let _ = writeln!(md, "![Fig. 14]({f14})\n\n![Fig. 16]({f16})\n\n![Fig. 19]({f19})\n");
+    // Fig. 21: rocking versus as-built for 8 alpha, per model set.
+    let mut sets: Vec<(&str, &ModelSet)> =
+        vec![("study paper form", &learned.paper_form), ("study stepwise", &learned.stepwise)];
+    let paper = ModelSet::paper();
+    let corrected = ModelSet::paper_corrected();
+    sets.push(("paper (as printed)", &paper));
+    sets.push(("paper_corrected", &corrected));
+    if let Some(a) = alt {
+        sets.push(("study paper form, other impact rule", &a.paper_form));
+    }
+    let _ = writeln!(
+        md,
+        "Fig. 21 (one pair of panels per model set: overturning against as-built DS4, column damage against as-built DS1):\n"
+    );
+    for (label, set) in sets {
+        let mut so = Vec::new();
+        let mut sc = Vec::new();
+        let mut first = None;
+        for (a, name) in FIG21_ALPHAS {
+            let c = curves.at(set, &SampleCase { alpha_rad: a, ..base })?;
+            so.push(line(&format!("P_O, alpha = {name}"), &c, |p| p.p_overturn, Style::Line));
+            sc.push(line(&format!("P_C, alpha = {name}"), &c, |p| p.p_column, Style::Line));
+            first.get_or_insert(c);
+        }
+        let c = first.expect("eight alphas");
+        so.push(line("as-built DS4", &c, |p| p.asbuilt[3], Style::Dashed));
+        sc.push(line("as-built DS1", &c, |p| p.asbuilt[0], Style::Dashed));
+        let slug: String = label.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
+        let fo = save(
+            dir,
+            &format!("fig21_{slug}_overturn.svg"),
+            &prob_chart(&format!("Fig. 21: overturning vs as-built DS4, {label}"), so),
+        )?;
+        let fc = save(
+            dir,
+            &format!("fig21_{slug}_column.svg"),
+            &prob_chart(&format!("Fig. 21: column damage vs as-built DS1, {label}"), sc),
+        )?;
+        let _ = writeln!(md, "![Fig. 21 {label}]({fo})\n\n![Fig. 21 {label}]({fc})\n");
+    }
+    Ok(md)
+}
+
+/// The design sweep for a model set: (table rows, admissible range).
+pub fn design(
+    models: &ModelSet,
+    caps: &Capacities,
+    pgvs: &[f64],
+) -> Result<(Vec<rockfrag_fragility::DesignPoint>, rockfrag_fragility::AdmissibleRange)> {
+    let alphas: Vec<f64> = (0..=45).map(|i| PI / 30.0 + (PI / 8.0 - PI / 30.0) * i as f64 / 45.0).collect();
+    Ok(alpha_sweep(models, caps, &SampleCase::default(), &alphas, pgvs, Method::ClosedForm)?)
+}
+
+/// A coefficient table of one model against the paper.
+pub fn coefficient_table(m: &ModelReport) -> String {
+    let mut s = String::new();
+    let paper = PaperValues::EQS.iter().find(|e| e.0 == m.key);
+    let _ = writeln!(s, "| term | this study | std. error | p-value | paper |");
+    let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
+    let mut terms = vec!["intercept".to_string()];
+    terms.extend(m.predictors.iter().cloned());
+    for (k, t) in terms.iter().enumerate() {
+        let pv = if m.how == "paper form" {
+            paper.and_then(|p| p.2.get(k)).map(|v| format!("{v}")).unwrap_or_default()
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "| `{t}` | {} | {} | {} | {pv} |",
+            g3(m.coefficients[k]),
+            g3(m.std_errors[k]),
+            g3(m.p_values[k])
+        );
+    }
+    s
+}
+
+/// Performance line of one model.
+pub fn performance(m: &ModelReport) -> String {
+    match (m.cv_r2, m.cv_accuracy_recall) {
+        (Some(r2), _) => format!(
+            "n = {}, R^2 = {:.3}, 5-fold CV R^2 = {:.3}, residual variance = {:.3}{}",
+            m.n,
+            m.r2.unwrap_or(f64::NAN),
+            r2,
+            m.residual_variance.unwrap_or(f64::NAN),
+            if m.dropped_rows > 0 {
+                format!(" ({} rows dropped: non-finite predictor)", m.dropped_rows)
+            } else {
+                String::new()
+            }
+        ),
+        (None, Some((a, r))) => format!(
+            "n = {}, accuracy {} / recall {} on the fitted data, 5-fold CV accuracy {} / recall {}{}",
+            m.n,
+            pct(m.accuracy_recall.map_or(f64::NAN, |x| x.0)),
+            pct(m.accuracy_recall.map_or(f64::NAN, |x| x.1)),
+            pct(a),
+            pct(r),
+            m.minority_weight.map(|w| format!(", minority weight {w:.2}")).unwrap_or_default()
+        ),
+        _ => String::new(),
+    }
+}
+
+/// PGV levels of the config.
+pub fn levels(cfg: &super::config::StudyConfig) -> Result<Vec<f64>> {
+    Ok(pgv_levels(cfg.pgv_from_m_s, cfg.pgv_to_m_s, cfg.pgv_levels)?)
+}

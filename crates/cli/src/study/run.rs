@@ -1,0 +1,326 @@
+//! Stages 1-4 of the study: population and design, IMs, the two time-history analyses of
+//! every case, and the cases table written as cases complete (resumable).
+
+use super::config::StudyConfig;
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use rockfrag_dynamics::{
+    FixedBaseColumn, GroundMotion, ImpactRule, RockingBridge, RockingOptions, simulate_fixed_base, simulate_rocking,
+};
+use rockfrag_motions::{ImOptions, IntensityMeasures, Record, STANDARD_GRAVITY_M_S2 as G, cav_above_threshold};
+use rockfrag_sampling::{Bridge, Case, DesignConfig, PopulationConfig, build_design, sample_population};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::Path;
+
+/// The population, the cases and the records a study runs on.
+pub struct Inputs {
+    /// Bridges by id.
+    pub bridges: Vec<Bridge>,
+    /// Cases by id.
+    pub cases: Vec<Case>,
+    /// Records by suite index.
+    pub records: Vec<Record>,
+    /// IMs of each unscaled record (threshold irrelevant: CAV_2 is per case).
+    pub base_ims: Vec<IntensityMeasures>,
+    /// (record, uses) of the design.
+    pub record_use: Vec<(String, usize)>,
+    /// LHS correlation before and after restructuring.
+    pub rank_correlation: (f64, f64),
+}
+
+/// Stage 1-2 inputs (population, design, records, base IMs).
+pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
+    let mut pcfg = match &cfg.population_file {
+        Some(f) => {
+            let t = std::fs::read_to_string(f).with_context(|| format!("reading population file {f}"))?;
+            PopulationConfig::from_ron(&t, f)?
+        }
+        None => PopulationConfig::study_default(),
+    };
+    pcfg.n = cfg.n_bridges;
+    pcfg.seed = cfg.population_seed;
+    let pop = sample_population(&pcfg)?;
+    let records: Vec<Record> = match &cfg.records_dir {
+        Some(d) => {
+            rockfrag_motions::load_record_dir(Path::new(d)).with_context(|| format!("loading records from {d}"))?
+        }
+        None => rockfrag_motions::embedded_suite()?.into_iter().map(|r| r.record).collect(),
+    };
+    let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
+    let dcfg = DesignConfig {
+        groups: cfg.scale_groups.clone(),
+        motions_per_bridge: cfg.motions_per_bridge,
+        seed: cfg.design_seed,
+    };
+    let design = build_design(cfg.n_bridges, &names, &dcfg)?;
+    let opts = ImOptions::default();
+    let base_ims = records
+        .par_iter()
+        .map(|r| IntensityMeasures::compute(r, &opts).with_context(|| format!("IMs of {}", r.name)))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Inputs {
+        bridges: pop.bridges,
+        cases: design.cases,
+        records,
+        base_ims,
+        record_use: design.record_use,
+        rank_correlation: (pop.max_rank_correlation_before, pop.max_rank_correlation_after),
+    })
+}
+
+/// IM columns of the cases table (the `rockfrag ims` schema; CAV_2 and t_exceed at the
+/// case's own threshold g tan(alpha)).
+pub const IM_COLUMNS: [&str; 20] = IntensityMeasures::COLUMNS;
+
+/// Response columns.
+pub const RESPONSE_COLUMNS: [&str; 18] = [
+    "class",
+    "drift_ratio",
+    "u_max_m",
+    "theta_ratio",
+    "theta_max_rad",
+    "impacts",
+    "impacts_1pct",
+    "uplift_time_s",
+    "overturn_time_s",
+    "energy_gain_impacts",
+    "asbuilt_drift_ratio",
+    "asbuilt_ductility",
+    "asbuilt_residual_m",
+    "class_alt",
+    "drift_ratio_alt",
+    "theta_ratio_alt",
+    "impacts_alt",
+    "energy_gain_impacts_alt",
+];
+
+/// The full header of `cases.csv`.
+pub fn header() -> Vec<String> {
+    let mut h: Vec<String> = ["case_id", "bridge_id", "record", "scale_factor"].iter().map(|s| s.to_string()).collect();
+    h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|s| s.to_string()));
+    h.extend(IM_COLUMNS.iter().map(|s| s.to_string()));
+    h.extend(RESPONSE_COLUMNS.iter().map(|s| s.to_string()));
+    h.push("status".into());
+    h
+}
+
+/// IMs of the scaled motion of a case: amplitude IMs scale with the factor (Arias and
+/// I_V with its square, frequencies and ratios not at all), which is exact for a linear
+/// scaling; CAV_2 and the exceedance time are computed at g tan(alpha).
+pub fn case_ims(base: &IntensityMeasures, rec: &Record, scale: f64, alpha: f64) -> IntensityMeasures {
+    let s = scale;
+    let (cav2, t) = cav_above_threshold(rec.accel_m_s2(), rec.dt_s(), G * alpha.tan() / s);
+    IntensityMeasures {
+        pga_g: base.pga_g * s,
+        pgv_m_s: base.pgv_m_s * s,
+        pgd_m: base.pgd_m * s,
+        cav_m_s: base.cav_m_s * s,
+        cad_m: base.cad_m * s,
+        arias_m_s: base.arias_m_s * s * s,
+        iv_m2_s: base.iv_m2_s * s * s,
+        sa_0p2_g: base.sa_0p2_g * s,
+        sa_1p0_g: base.sa_1p0_g * s,
+        psv_0p2_m_s: base.psv_0p2_m_s * s,
+        psv_1p0_m_s: base.psv_1p0_m_s * s,
+        cav2_m_s: cav2 * s,
+        t_exceed_s: t,
+        ..base.clone()
+    }
+}
+
+fn f(x: f64) -> String {
+    if x.is_finite() { format!("{x}") } else { String::new() }
+}
+
+/// Runs one case and formats its row.
+fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
+    let b = &inp.bridges[c.bridge_id];
+    let p = &b.props;
+    let rec = &inp.records[c.record_index];
+    let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
+    let scaled = rec.scaled(c.scale_factor)?;
+    let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
+    let bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)
+        .with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
+    let opts = RockingOptions {
+        impact_rule: cfg.impact_rule,
+        tail_s: cfg.rocking_tail_s,
+        omega_h: cfg.rocking_omega_h,
+        ..Default::default()
+    };
+    let r =
+        simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("case {}: rocking analysis", c.case_id))?;
+    let col = FixedBaseColumn::new(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.uy_m, p.post_yield_ratio, cfg.hysteresis)
+        .with_context(|| format!("case {}: as-built column", c.case_id))?;
+    let fb = simulate_fixed_base(&col, &motion, cfg.fixed_base_tail_s)
+        .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
+    let alt = if cfg.compare_impact_rules {
+        let other = match cfg.impact_rule {
+            ImpactRule::Rigid => ImpactRule::Udot,
+            ImpactRule::Udot => ImpactRule::Rigid,
+        };
+        Some(
+            simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: other, ..opts })
+                .with_context(|| format!("case {}: rocking analysis (other impact rule)", c.case_id))?,
+        )
+    } else {
+        None
+    };
+    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
+    row.extend(b.csv_values().into_iter().skip(1));
+    let v = ims.values();
+    row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
+    let opt = |x: Option<f64>| x.map(f).unwrap_or_default();
+    row.extend([
+        r.class.as_str().to_string(),
+        f(r.drift_ratio),
+        f(r.u_max_m),
+        f(r.theta_ratio),
+        f(r.theta_max_rad),
+        r.impacts.to_string(),
+        r.impacts_1pct.to_string(),
+        opt(r.uplift_time_s),
+        opt(r.overturn_time_s),
+        r.energy_gain_impacts.to_string(),
+        f(fb.drift_ratio),
+        f(fb.ductility),
+        f(fb.residual_m),
+    ]);
+    match alt {
+        Some(a) => row.extend([
+            a.class.as_str().to_string(),
+            f(a.drift_ratio),
+            f(a.theta_ratio),
+            a.impacts.to_string(),
+            a.energy_gain_impacts.to_string(),
+        ]),
+        None => row.extend(std::iter::repeat_n(String::new(), 5)),
+    }
+    row.push("ok".into());
+    Ok(row)
+}
+
+fn failed_row(c: &Case, width: usize, msg: &str) -> Vec<String> {
+    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
+    row.resize(width - 1, String::new());
+    row.push(format!("failed: {}", msg.replace(['\n', ','], " ")));
+    row
+}
+
+/// Reads the rows already on disk (resume), keyed by case id.
+fn read_partial(path: &Path, header: &[String]) -> Result<BTreeMap<usize, Vec<String>>> {
+    let mut out = BTreeMap::new();
+    if !path.exists() {
+        return Ok(out);
+    }
+    let mut r = csv::ReaderBuilder::new().flexible(true).from_path(path)?;
+    let h: Vec<String> = r.headers()?.iter().map(String::from).collect();
+    if h != header {
+        bail!("{}: its header does not match this study's; remove it or run without --resume", path.display());
+    }
+    for rec in r.records() {
+        // A killed run can leave a truncated last line: keep only complete rows.
+        let Ok(rec) = rec else { break };
+        if rec.len() != header.len() {
+            break;
+        }
+        let row: Vec<String> = rec.iter().map(String::from).collect();
+        if let Ok(id) = row[0].parse::<usize>() {
+            out.insert(id, row);
+        }
+    }
+    Ok(out)
+}
+
+/// Stage 3-4: every case, written to `out/cases.partial.csv` as chunks complete, then
+/// `out/cases.csv` (sorted by case id, written to a temporary name and renamed).
+pub fn run_cases(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    out: &Path,
+    resume: bool,
+    keep_going: bool,
+    quiet: bool,
+) -> Result<usize> {
+    let header = header();
+    let partial = out.join("cases.partial.csv");
+    let mut done = if resume { read_partial(&partial, &header)? } else { BTreeMap::new() };
+    // Rewrite the partial file with the complete rows only, then append.
+    {
+        let mut w = csv::Writer::from_path(&partial)?;
+        w.write_record(&header)?;
+        for row in done.values() {
+            w.write_record(row)?;
+        }
+        w.flush()?;
+    }
+    let todo: Vec<&Case> = inp.cases.iter().filter(|c| !done.contains_key(&c.case_id)).collect();
+    let pb = ProgressBar::new(todo.len() as u64);
+    if quiet {
+        pb.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    pb.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed_precise} elapsed, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_prefix("time-history analyses");
+    let mut failures = 0usize;
+    let file = std::fs::OpenOptions::new().append(true).open(&partial)?;
+    let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+    for chunk in todo.chunks(32) {
+        let rows: Vec<(usize, Result<Vec<String>>)> = chunk
+            .par_iter()
+            .map(|c| {
+                let r = run_case(cfg, inp, c);
+                pb.inc(1);
+                (c.case_id, r)
+            })
+            .collect();
+        for (id, r) in rows {
+            let row = match r {
+                Ok(row) => row,
+                Err(e) if keep_going => {
+                    failures += 1;
+                    failed_row(&inp.cases[id], header.len(), &format!("{e:#}"))
+                }
+                Err(e) => {
+                    return Err(e.context(format!("case {id} failed (use --keep-going to record failures and go on)")));
+                }
+            };
+            w.write_record(&row)?;
+            done.insert(id, row);
+        }
+        w.flush()?;
+    }
+    pb.finish_and_clear();
+    drop(w);
+    let tmp = out.join("cases.csv.tmp");
+    {
+        let mut w = csv::Writer::from_path(&tmp)?;
+        w.write_record(&header)?;
+        for row in done.values() {
+            w.write_record(row)?;
+        }
+        w.flush()?;
+        w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?.flush()?;
+    }
+    std::fs::rename(&tmp, out.join("cases.csv"))?;
+    std::fs::remove_file(&partial).ok();
+    Ok(failures)
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so a killed run never
+/// leaves a half-written file.
+pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    {
+        let mut f = std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all().ok();
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,357 @@
+//! Fragility curves of the rocking bridge by total probability (Eqs. (5)-(7)) and of the
+//! as-built bridge, and the slenderness design of section 5.
+
+use crate::capacity::Capacities;
+use crate::error::{FragilityError, Result};
+use crate::models::ModelSet;
+use crate::montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};
+use crate::predictors::Scenario;
+use rayon::prelude::*;
+use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
+
+/// The bridge and ground-motion parameters held fixed along a curve (Fig. 21 defaults).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SampleCase {
+    /// Slenderness alpha, rad.
+    pub alpha_rad: f64,
+    /// Frequency parameter f_r, rad/s (R = g / f_r^2, H_e = R cos(alpha)).
+    pub fr_rad_s: f64,
+    /// Column frequency omega_n, rad/s.
+    pub omega_n_rad_s: f64,
+    /// Damping ratio zeta_n.
+    pub zeta: f64,
+    /// omega_p, rad/s.
+    pub omega_p_rad_s: f64,
+    /// omega_v, rad/s.
+    pub omega_v_rad_s: f64,
+    /// CAV_2, m/s.
+    pub cav2_m_s: f64,
+}
+
+impl Default for SampleCase {
+    /// Fig. 21: f_r 1.1 rad/s, w_n 10 rad/s, zeta 4.5 %, w_p 20 rad/s, w_v = 5 f_r,
+    /// CAV_2 = 3 m/s, alpha = pi/15.
+    fn default() -> Self {
+        SampleCase {
+            alpha_rad: std::f64::consts::PI / 15.0,
+            fr_rad_s: 1.1,
+            omega_n_rad_s: 10.0,
+            zeta: 0.045,
+            omega_p_rad_s: 20.0,
+            omega_v_rad_s: 5.5,
+            cav2_m_s: 3.0,
+        }
+    }
+}
+
+impl SampleCase {
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<()> {
+        let pos = |v: f64, what: &'static str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(FragilityError::Invalid { what, value: v, reason: "must be positive" })
+            }
+        };
+        if !(self.alpha_rad.is_finite() && self.alpha_rad > 0.0 && self.alpha_rad < std::f64::consts::FRAC_PI_2) {
+            return Err(FragilityError::Invalid {
+                what: "alpha_rad",
+                value: self.alpha_rad,
+                reason: "must lie in (0, pi/2)",
+            });
+        }
+        pos(self.fr_rad_s, "fr_rad_s")?;
+        pos(self.omega_n_rad_s, "omega_n_rad_s")?;
+        pos(self.zeta, "zeta")?;
+        pos(self.omega_p_rad_s, "omega_p_rad_s")?;
+        pos(self.omega_v_rad_s, "omega_v_rad_s")?;
+        pos(self.cav2_m_s, "cav2_m_s")
+    }
+
+    /// Effective height H_e = (g / f_r^2) cos(alpha), m.
+    pub fn he_m(&self) -> f64 {
+        G / (self.fr_rad_s * self.fr_rad_s) * self.alpha_rad.cos()
+    }
+
+    /// The scenario at `pgv_m_s`.
+    pub fn scenario(&self, pgv_m_s: f64) -> Scenario {
+        Scenario {
+            pgv_m_s: Some(pgv_m_s),
+            omega_p_rad_s: Some(self.omega_p_rad_s),
+            omega_v_rad_s: Some(self.omega_v_rad_s),
+            cav2_m_s: Some(self.cav2_m_s),
+            alpha_rad: Some(self.alpha_rad),
+            fr_rad_s: Some(self.fr_rad_s),
+            omega_n_rad_s: Some(self.omega_n_rad_s),
+            zeta: Some(self.zeta),
+            he_m: Some(self.he_m()),
+            ..Scenario::default()
+        }
+    }
+}
+
+/// How conditional damage probabilities are computed.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Method {
+    /// The paper's Monte Carlo with `samples` draws per level (default 10^6) and a seed.
+    MonteCarlo {
+        /// Samples per level.
+        samples: usize,
+        /// Seed.
+        seed: u64,
+        /// Share the standard-normal variates across levels and designs
+        /// ([`crate::CommonNormals`], the default); `false` draws independent per-level
+        /// streams.
+        common: bool,
+    },
+    /// Phi((mu_D - ln C_m) / sqrt(s_D^2 + beta_C^2)).
+    ClosedForm,
+}
+
+/// One level of the fragility curves. Rocking column damage is at the slight state
+/// (DS1), as in section 5.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CurvePoint {
+    /// PGV, m/s.
+    pub pgv_m_s: f64,
+    /// P(U), Eq. (10).
+    pub p_uplift: f64,
+    /// P(O|U), Eq. (11).
+    pub p_overturn_given_uplift: f64,
+    /// P(CD|FC), Eq. (12) with the DS1 capacity.
+    pub p_cd_fc: f64,
+    /// P(CD|R), Eq. (13) with the DS1 capacity.
+    pub p_cd_r: f64,
+    /// P(ID|R), Eq. (14) with the impact capacity.
+    pub p_id_r: f64,
+    /// P_C, Eq. (5).
+    pub p_column: f64,
+    /// P_I, Eq. (6).
+    pub p_impact: f64,
+    /// P_O, Eq. (7).
+    pub p_overturn: f64,
+    /// As-built P(DS_k), k = 1..4, from Eq. (15).
+    pub asbuilt: [f64; 4],
+}
+
+impl CurvePoint {
+    /// CSV column names.
+    pub const COLUMNS: [&'static str; 13] = [
+        "pgv_m_s",
+        "p_uplift",
+        "p_overturn_given_uplift",
+        "p_cd_fc",
+        "p_cd_r",
+        "p_id_r",
+        "p_column",
+        "p_impact",
+        "p_overturn",
+        "asbuilt_ds1",
+        "asbuilt_ds2",
+        "asbuilt_ds3",
+        "asbuilt_ds4",
+    ];
+
+    /// Values in column order.
+    pub fn values(&self) -> [f64; 13] {
+        [
+            self.pgv_m_s,
+            self.p_uplift,
+            self.p_overturn_given_uplift,
+            self.p_cd_fc,
+            self.p_cd_r,
+            self.p_id_r,
+            self.p_column,
+            self.p_impact,
+            self.p_overturn,
+            self.asbuilt[0],
+            self.asbuilt[1],
+            self.asbuilt[2],
+            self.asbuilt[3],
+        ]
+    }
+}
+
+/// Total probability, Eqs. (5)-(7): returns (P_C, P_I, P_O).
+pub fn total_probability(p_u: f64, p_o_u: f64, p_cd_fc: f64, p_cd_r: f64, p_id_r: f64) -> (f64, f64, f64) {
+    let p_c = (1.0 - p_u) * p_cd_fc + p_u * (1.0 - p_o_u) * p_cd_r + p_u * p_o_u;
+    let p_i = p_u * (1.0 - p_o_u) * p_id_r + p_u * p_o_u;
+    (p_c, p_i, p_u * p_o_u)
+}
+
+/// Parses `FROM:TO:N` into N log-spaced PGV levels (m/s).
+pub fn pgv_levels(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
+    if !(from.is_finite() && from > 0.0) {
+        return Err(FragilityError::Invalid { what: "pgv_m_s", value: from, reason: "PGV levels must be positive" });
+    }
+    if !(to.is_finite() && to >= from) {
+        return Err(FragilityError::Invalid {
+            what: "pgv_m_s",
+            value: to,
+            reason: "the last level must be >= the first",
+        });
+    }
+    if n == 0 {
+        return Err(FragilityError::Invalid { what: "pgv levels", value: 0.0, reason: "need at least one level" });
+    }
+    if n == 1 {
+        return Ok(vec![from]);
+    }
+    Ok((0..n).map(|i| (from.ln() + (to.ln() - from.ln()) * i as f64 / (n - 1) as f64).exp()).collect())
+}
+
+/// Capacity slots of the common variates: 0 DS1 (full contact), 1 DS1 (rocking),
+/// 2 impact, 3-6 as-built DS1-DS4.
+const SLOTS: usize = 7;
+
+/// The common variates a Monte Carlo `method` needs (None otherwise).
+pub fn common_normals(method: Method) -> Option<CommonNormals> {
+    match method {
+        Method::MonteCarlo { samples, seed, common: true } if samples > 0 => {
+            Some(CommonNormals::new(samples, seed, SLOTS))
+        }
+        _ => None,
+    }
+}
+
+/// The curves at each PGV of `pgvs` for the sample case.
+pub fn fragility_curves(
+    models: &ModelSet,
+    caps: &Capacities,
+    case: &SampleCase,
+    pgvs: &[f64],
+    method: Method,
+) -> Result<Vec<CurvePoint>> {
+    let cache = common_normals(method);
+    fragility_curves_with(models, caps, case, pgvs, method, cache.as_ref())
+}
+
+/// [`fragility_curves`] with precomputed common variates (reuse them across designs).
+pub fn fragility_curves_with(
+    models: &ModelSet,
+    caps: &Capacities,
+    case: &SampleCase,
+    pgvs: &[f64],
+    method: Method,
+    cache: Option<&CommonNormals>,
+) -> Result<Vec<CurvePoint>> {
+    case.validate()?;
+    if let Method::MonteCarlo { samples: 0, .. } = method {
+        return Err(FragilityError::Invalid { what: "samples", value: 0.0, reason: "Monte Carlo needs N >= 1" });
+    }
+    if let Some(&bad) = pgvs.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+        return Err(FragilityError::Invalid { what: "pgv_m_s", value: bad, reason: "PGV levels must be positive" });
+    }
+    let level_key = |case: &SampleCase, i: usize| {
+        // Stream ids differ per level and per alpha, so sweeps never reuse numbers.
+        (case.alpha_rad.to_bits() ^ case.fr_rad_s.to_bits().rotate_left(17)).wrapping_mul(31).wrapping_add(i as u64)
+            << 3
+    };
+    pgvs.par_iter()
+        .enumerate()
+        .map(|(i, &pgv)| {
+            let sc = case.scenario(pgv);
+            let p_u = models.p_uplift.probability(&sc, "p_uplift")?;
+            let p_o = models.p_overturn_given_uplift.probability(&sc, "p_overturn_given_uplift")?;
+            let fc = models.drift_full_contact.ln_moments(&sc, "drift_full_contact")?;
+            let rk = models.drift_rocking.ln_moments(&sc, "drift_rocking")?;
+            let th = models.theta_rocking.ln_moments(&sc, "theta_rocking")?;
+            let ab = models.drift_asbuilt.ln_moments(&sc, "drift_asbuilt")?;
+            let ds1 = caps.column[0];
+            let (p_cd_fc, p_cd_r, p_id_r, asbuilt) = match method {
+                Method::ClosedForm => (
+                    exceedance_closed(fc.0, fc.1, &ds1),
+                    exceedance_closed(rk.0, rk.1, &ds1),
+                    exceedance_closed(th.0, th.1, &caps.impact),
+                    [0, 1, 2, 3].map(|k| exceedance_closed(ab.0, ab.1, &caps.column[k])),
+                ),
+                Method::MonteCarlo { samples, .. } if cache.is_some_and(|c| c.len() == samples) => {
+                    let c = cache.expect("checked");
+                    let a = c.exceedance(ab.0, ab.1, &caps.column, 3);
+                    (
+                        c.exceedance(fc.0, fc.1, &[ds1], 0)[0],
+                        c.exceedance(rk.0, rk.1, &[ds1], 1)[0],
+                        c.exceedance(th.0, th.1, &[caps.impact], 2)[0],
+                        [a[0], a[1], a[2], a[3]],
+                    )
+                }
+                Method::MonteCarlo { samples, seed, .. } => {
+                    let key = level_key(case, i);
+                    let a = exceedance_mc(ab.0, ab.1, &caps.column, samples, seed, key + 3);
+                    (
+                        exceedance_mc(fc.0, fc.1, &[ds1], samples, seed, key)[0],
+                        exceedance_mc(rk.0, rk.1, &[ds1], samples, seed, key + 1)[0],
+                        exceedance_mc(th.0, th.1, &[caps.impact], samples, seed, key + 2)[0],
+                        [a[0], a[1], a[2], a[3]],
+                    )
+                }
+            };
+            let (p_column, p_impact, p_overturn) = total_probability(p_u, p_o, p_cd_fc, p_cd_r, p_id_r);
+            Ok(CurvePoint {
+                pgv_m_s: pgv,
+                p_uplift: p_u,
+                p_overturn_given_uplift: p_o,
+                p_cd_fc,
+                p_cd_r,
+                p_id_r,
+                p_column,
+                p_impact,
+                p_overturn,
+                asbuilt,
+            })
+        })
+        .collect()
+}
+
+/// Smallest and largest admissible alpha (rad), if any.
+pub type AdmissibleRange = Option<(f64, f64)>;
+
+/// One alpha of the design sweep.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignPoint {
+    /// Slenderness, rad.
+    pub alpha_rad: f64,
+    /// Largest P_O - P(DS4 as built) over the PGV range (<= 0: overturning never more likely).
+    pub max_overturn_excess: f64,
+    /// Largest P_C - P(DS1 as built) over the range (<= 0: column damage never more likely).
+    pub max_column_excess: f64,
+    /// Both conditions hold.
+    pub admissible: bool,
+}
+
+/// The slenderness design of section 5: for each alpha, whether rocking overturning P_O
+/// stays below the as-built DS4 probability and rocking column damage P_C below the
+/// as-built DS1 probability at every PGV of `pgvs` (a tolerance of 1e-3 absorbs Monte
+/// Carlo noise where both are near 0 or 1). Returns the sweep and the admissible range
+/// (smallest and largest admissible alpha), if any.
+pub fn alpha_sweep(
+    models: &ModelSet,
+    caps: &Capacities,
+    case: &SampleCase,
+    alphas: &[f64],
+    pgvs: &[f64],
+    method: Method,
+) -> Result<(Vec<DesignPoint>, AdmissibleRange)> {
+    let tol = match method {
+        Method::ClosedForm => 0.0,
+        Method::MonteCarlo { .. } => 1e-3,
+    };
+    let mut pts = Vec::with_capacity(alphas.len());
+    let cache = common_normals(method);
+    for &a in alphas {
+        let c = SampleCase { alpha_rad: a, ..*case };
+        let curve = fragility_curves_with(models, caps, &c, pgvs, method, cache.as_ref())?;
+        let mo = curve.iter().map(|p| p.p_overturn - p.asbuilt[3]).fold(f64::NEG_INFINITY, f64::max);
+        let mc = curve.iter().map(|p| p.p_column - p.asbuilt[0]).fold(f64::NEG_INFINITY, f64::max);
+        pts.push(DesignPoint {
+            alpha_rad: a,
+            max_overturn_excess: mo,
+            max_column_excess: mc,
+            admissible: mo <= tol && mc <= tol,
+        });
+    }
+    let adm: Vec<f64> = pts.iter().filter(|p| p.admissible).map(|p| p.alpha_rad).collect();
+    let range = if adm.is_empty() { None } else { Some((adm[0], adm[adm.len() - 1])) };
+    Ok((pts, range))
+}

@@ -1,0 +1,49 @@
+/// Errors of the fragility crate.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FragilityError {
+    /// No built-in model set of that name.
+    #[error("unknown model set {0:?} (built in: paper, paper_corrected)")]
+    UnknownModelSet(String),
+    /// A model file does not parse.
+    #[error("model set {source_name}: line {line}, column {column}: {message}")]
+    Parse {
+        /// File name.
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Parser message.
+        message: String,
+    },
+    /// A model needs a quantity the scenario does not define.
+    #[error("model {model} needs {quantity} for predictor {predictor}, which the scenario does not define")]
+    MissingQuantity {
+        /// Model name.
+        model: String,
+        /// Predictor name.
+        predictor: String,
+        /// The missing quantity.
+        quantity: &'static str,
+    },
+    /// A parameter out of range.
+    #[error("invalid {what} = {value}: {reason}")]
+    Invalid {
+        /// Which.
+        what: &'static str,
+        /// Value.
+        value: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A predictor evaluates to a non-finite value (log of a non-positive quantity).
+    #[error("predictor {predictor} is not finite for the scenario (log of a non-positive value)")]
+    NonFinitePredictor {
+        /// Predictor name.
+        predictor: String,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T> = std::result::Result<T, FragilityError>;

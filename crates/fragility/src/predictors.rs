@@ -1,0 +1,202 @@
+//! The named, dimensionless predictors of the study's models (Eqs. (10)-(15)) and the
+//! wider candidate pool the stepwise selection searches.
+
+use crate::error::{FragilityError, Result};
+use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
+
+/// Everything a predictor may need: the ground motion's IMs and the bridge's parameters.
+/// Undefined quantities are `None`; a model that needs one fails with a clear error.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Scenario {
+    /// PGV, m/s.
+    pub pgv_m_s: Option<f64>,
+    /// PGA, m/s^2.
+    pub pga_m_s2: Option<f64>,
+    /// PGD, m.
+    pub pgd_m: Option<f64>,
+    /// CAV, m/s.
+    pub cav_m_s: Option<f64>,
+    /// CAD, m.
+    pub cad_m: Option<f64>,
+    /// Arias intensity, m/s.
+    pub arias_m_s: Option<f64>,
+    /// Velocity intensity, m^2/s.
+    pub iv_m2_s: Option<f64>,
+    /// Sa(0.2 s), m/s^2.
+    pub sa_0p2_m_s2: Option<f64>,
+    /// Sa(1.0 s), m/s^2.
+    pub sa_1p0_m_s2: Option<f64>,
+    /// PSV(0.2 s), m/s.
+    pub psv_0p2_m_s: Option<f64>,
+    /// PSV(1.0 s), m/s.
+    pub psv_1p0_m_s: Option<f64>,
+    /// omega_p, rad/s.
+    pub omega_p_rad_s: Option<f64>,
+    /// omega_v, rad/s.
+    pub omega_v_rad_s: Option<f64>,
+    /// CAV_2 at the threshold g tan(alpha), m/s.
+    pub cav2_m_s: Option<f64>,
+    /// Exceedance time of g tan(alpha), s.
+    pub t_exceed_s: Option<f64>,
+    /// Slenderness alpha, rad.
+    pub alpha_rad: Option<f64>,
+    /// Frequency parameter f_r, rad/s.
+    pub fr_rad_s: Option<f64>,
+    /// Column frequency omega_n, rad/s.
+    pub omega_n_rad_s: Option<f64>,
+    /// Damping ratio zeta_n.
+    pub zeta: Option<f64>,
+    /// Effective height H_e, m.
+    pub he_m: Option<f64>,
+}
+
+macro_rules! predictors {
+    ($( $variant:ident => $name:literal, $doc:literal, |$s:ident| $body:expr ;)*) => {
+        /// A predictor of the demand and class models. The `name` is the column name used
+        /// in the study's tables and in model files.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+        #[serde(rename_all = "snake_case")]
+        pub enum Predictor {
+            $( #[doc = $doc] $variant, )*
+        }
+
+        impl Predictor {
+            /// Every predictor, in a fixed order (the stepwise candidate pool).
+            pub const ALL: &'static [Predictor] = &[$(Predictor::$variant),*];
+
+            /// Column name.
+            pub fn name(&self) -> &'static str {
+                match self { $(Predictor::$variant => $name,)* }
+            }
+
+            /// Parses a column name.
+            pub fn from_name(name: &str) -> Option<Predictor> {
+                match name { $($name => Some(Predictor::$variant),)* _ => None }
+            }
+
+            /// Value for `sc`; a missing quantity is an error naming it.
+            pub fn value(&self, sc: &Scenario) -> std::result::Result<f64, &'static str> {
+                match self {
+                    $(Predictor::$variant => {
+                        let $s = Q(sc);
+                        Ok($body)
+                    })*
+                }
+            }
+        }
+    };
+}
+
+/// Accessors that name the missing quantity.
+struct Q<'a>(&'a Scenario);
+
+impl Q<'_> {
+    fn get(v: Option<f64>, name: &'static str) -> std::result::Result<f64, &'static str> {
+        v.ok_or(name)
+    }
+    fn pgv(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.pgv_m_s, "pgv_m_s")
+    }
+    fn pga(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.pga_m_s2, "pga_m_s2")
+    }
+    fn pgd(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.pgd_m, "pgd_m")
+    }
+    fn cav(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.cav_m_s, "cav_m_s")
+    }
+    fn cad(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.cad_m, "cad_m")
+    }
+    fn arias(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.arias_m_s, "arias_m_s")
+    }
+    fn iv(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.iv_m2_s, "iv_m2_s")
+    }
+    fn sa02(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.sa_0p2_m_s2, "sa_0p2_m_s2")
+    }
+    fn sa10(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.sa_1p0_m_s2, "sa_1p0_m_s2")
+    }
+    fn psv02(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.psv_0p2_m_s, "psv_0p2_m_s")
+    }
+    fn psv10(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.psv_1p0_m_s, "psv_1p0_m_s")
+    }
+    fn wp(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.omega_p_rad_s, "omega_p_rad_s")
+    }
+    fn wv(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.omega_v_rad_s, "omega_v_rad_s")
+    }
+    fn cav2(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.cav2_m_s, "cav2_m_s")
+    }
+    fn texc(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.t_exceed_s, "t_exceed_s")
+    }
+    fn tan_a(&self) -> std::result::Result<f64, &'static str> {
+        Ok(Self::get(self.0.alpha_rad, "alpha_rad")?.tan())
+    }
+    fn fr(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.fr_rad_s, "fr_rad_s")
+    }
+    fn wn(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.omega_n_rad_s, "omega_n_rad_s")
+    }
+    fn zeta(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.zeta, "zeta")
+    }
+    fn he(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.he_m, "he_m")
+    }
+}
+
+predictors! {
+    LnPgvOverGTanA => "ln_pgv_over_g_tan_a", "ln(PGV / (g tan a)), Eq. (10) (the ratio is in s as printed)", |q| (q.pgv()? / (G * q.tan_a()?)).ln();
+    LnFrPgvOverGTanA => "ln_fr_pgv_over_g_tan_a", "ln(f_r PGV / (g tan a)), Eq. (11)", |q| (q.fr()? * q.pgv()? / (G * q.tan_a()?)).ln();
+    LnPgvOverWnHe => "ln_pgv_over_wn_he", "ln(PGV / (w_n H_e)), Eqs. (12), (15)", |q| (q.pgv()? / (q.wn()? * q.he()?)).ln();
+    LnGTanAOverWn2He => "ln_g_tan_a_over_wn2_he", "ln(g tan a / (w_n^2 H_e)), Eq. (13)", |q| (G * q.tan_a()? / (q.wn()?.powi(2) * q.he()?)).ln();
+    LnPgvOverFrHe => "ln_pgv_over_fr_he", "ln(PGV / (f_r H_e)), Eq. (13)", |q| (q.pgv()? / (q.fr()? * q.he()?)).ln();
+    LnOmegaVTerm => "ln_omega_v_term", "ln[(w_v / f_r)^0.3 + (f_r / w_v)^0.7], Eq. (14)", |q| ((q.wv()? / q.fr()?).powf(0.3) + (q.fr()? / q.wv()?).powf(0.7)).ln();
+    LnTanA => "ln_tan_a", "ln(tan a), Eq. (14)", |q| q.tan_a()?.ln();
+    LnFrCav2OverG => "ln_fr_cav2_over_g", "ln(f_r CAV_2 / g), Eq. (14)", |q| (q.fr()? * q.cav2()? / G).ln();
+    LnFrPgvOverG => "ln_fr_pgv_over_g", "ln(f_r PGV / g), Eq. (14)", |q| (q.fr()? * q.pgv()? / G).ln();
+    LnOmegaPTerm => "ln_omega_p_term", "ln((w_p + w_n) / (w_n w_p)) as printed in Eq. (15) (units of s)", |q| ((q.wp()? + q.wn()?) / (q.wn()? * q.wp()?)).ln();
+    LnGOverWn2He => "ln_g_over_wn2_he", "ln(g / (w_n^2 H_e)), Eq. (15)", |q| (G / (q.wn()?.powi(2) * q.he()?)).ln();
+    LnZeta => "ln_zeta", "ln(zeta_n), Eq. (15)", |q| q.zeta()?.ln();
+    LnPgaOverGTanA => "ln_pga_over_g_tan_a", "ln(PGA / (g tan a))", |q| (q.pga()? / (G * q.tan_a()?)).ln();
+    LnSa1OverGTanA => "ln_sa1_over_g_tan_a", "ln(Sa(1.0 s) / (g tan a))", |q| (q.sa10()? / (G * q.tan_a()?)).ln();
+    LnSa02OverGTanA => "ln_sa02_over_g_tan_a", "ln(Sa(0.2 s) / (g tan a))", |q| (q.sa02()? / (G * q.tan_a()?)).ln();
+    LnPsv1OverWnHe => "ln_psv1_over_wn_he", "ln(PSV(1.0 s) / (w_n H_e))", |q| (q.psv10()? / (q.wn()? * q.he()?)).ln();
+    LnPsv02OverWnHe => "ln_psv02_over_wn_he", "ln(PSV(0.2 s) / (w_n H_e))", |q| (q.psv02()? / (q.wn()? * q.he()?)).ln();
+    LnPgaOverWn2He => "ln_pga_over_wn2_he", "ln(PGA / (w_n^2 H_e))", |q| (q.pga()? / (q.wn()?.powi(2) * q.he()?)).ln();
+    LnPgdOverHe => "ln_pgd_over_he", "ln(PGD / H_e)", |q| (q.pgd()? / q.he()?).ln();
+    LnCavOverPgv => "ln_cav_over_pgv", "ln(CAV / PGV)", |q| (q.cav()? / q.pgv()?).ln();
+    LnFrCavOverG => "ln_fr_cav_over_g", "ln(f_r CAV / g)", |q| (q.fr()? * q.cav()? / G).ln();
+    LnCadOverHe => "ln_cad_over_he", "ln(CAD / H_e)", |q| (q.cad()? / q.he()?).ln();
+    LnAriasFrOverG => "ln_arias_fr_over_g", "ln(I_A f_r / g) (dimensionless)", |q| (q.arias()? * q.fr()? / G).ln();
+    LnIvOverPgv2 => "ln_iv_wn_over_pgv2", "ln(I_V w_n / PGV^2)", |q| (q.iv()? * q.wn()? / q.pgv()?.powi(2)).ln();
+    LnOmegaPOverWn => "ln_omega_p_over_wn", "ln(w_p / w_n)", |q| (q.wp()? / q.wn()?).ln();
+    LnOmegaVOverFr => "ln_omega_v_over_fr", "ln(w_v / f_r)", |q| (q.wv()? / q.fr()?).ln();
+    LnOmegaVOverWn => "ln_omega_v_over_wn", "ln(w_v / w_n)", |q| (q.wv()? / q.wn()?).ln();
+    LnPgaOverPgvWn => "ln_pga_over_pgv_wn", "ln(PGA / (PGV w_n))", |q| (q.pga()? / (q.pgv()? * q.wn()?)).ln();
+    LnPgvOverPgdWn => "ln_pgv_over_pgd_wn", "ln(PGV / (PGD w_n))", |q| (q.pgv()? / (q.pgd()? * q.wn()?)).ln();
+    LnFrTExceed => "ln_fr_t_exceed", "ln(f_r t_exceed)", |q| (q.fr()? * q.texc()?).ln();
+    LnWnOverFr => "ln_wn_over_fr", "ln(w_n / f_r)", |q| (q.wn()? / q.fr()?).ln();
+}
+
+/// Evaluates `p` for `sc`, mapping a missing quantity to [`FragilityError::MissingQuantity`]
+/// and a non-finite value to [`FragilityError::NonFinitePredictor`].
+pub fn evaluate(p: Predictor, sc: &Scenario, model: &str) -> Result<f64> {
+    let v = p.value(sc).map_err(|quantity| FragilityError::MissingQuantity {
+        model: model.to_string(),
+        predictor: p.name().to_string(),
+        quantity,
+    })?;
+    if v.is_finite() { Ok(v) } else { Err(FragilityError::NonFinitePredictor { predictor: p.name().to_string() }) }
+}
