@@ -245,8 +245,8 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
             let resid = |x: f64| {
                 let an = a1 * (x - u) - 4.0 / h * v - a;
                 let vn = a2 * (x - u) - v;
-                let (q, kt, _) = hy.trial(&st, x);
-                (an + c * vn + q + ag, a1 + c * a2 + kt)
+                let (q, kt, ns) = hy.trial(&st, x);
+                (an + c * vn + q + ag, a1 + c * a2 + kt, ns)
             };
             let scale = hy.qy.max(ag.abs()).max(1e-12);
             let mut x = u + h * v;
@@ -255,10 +255,12 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
             // Newton first; once the root is bracketed and Newton has had 8 tries (it can
             // cycle between the branches of a piecewise-linear rule), bisection. The
             // residual is monotone in x, so the bracket always closes on the solution.
+            let mut accepted: Option<HystState> = None;
             for it in 0..200 {
-                let (r, kt) = resid(x);
+                let (r, kt, ns) = resid(x);
                 if r.abs() <= 1e-11 * scale {
                     ok = true;
+                    accepted = Some(ns);
                     break;
                 }
                 if r > 0.0 {
@@ -285,8 +287,10 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
             }
             let an = a1 * (x - u) - 4.0 / h * v - a;
             let vn = a2 * (x - u) - v;
-            let (_, _, ns) = hy.trial(&st, x);
-            st = ns;
+            st = match accepted {
+                Some(ns) => ns,
+                None => hy.trial(&st, x).2,
+            };
             // Peak between steps from the cubic Hermite of (u, v).
             umax = umax.max(x.abs());
             if v * vn < 0.0 {

@@ -1,0 +1,170 @@
+//! End-to-end tests of `rockfrag study`: determinism on 1 and 2 threads, a killed run
+//! resumed to byte-identical outputs, and bad input named.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_rockfrag");
+
+fn small_config(dir: &Path) -> PathBuf {
+    let text = rockfrag_default_config()
+        .replace("n_bridges: 320", "n_bridges: 40")
+        .replace(
+            "scale_groups: [(count: 456, low: 0.8, high: 1.2), (count: 184, low: 1.25, high: 2.5)]",
+            "scale_groups: [(count: 57, low: 0.5, high: 1.2), (count: 23, low: 1.25, high: 2.5)]",
+        )
+        .replace("mc_samples: 1000000", "mc_samples: 20000")
+        .replace("pgv_levels: 50", "pgv_levels: 12")
+        .replace("rocking_tail_s: 30.0", "rocking_tail_s: 8.0");
+    let p = dir.join("small.ron");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn rockfrag_default_config() -> String {
+    let out = Command::new(BIN).args(["study", "--print-default-config"]).output().unwrap();
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn run(cfg: &Path, out: &Path, threads: &str, extra: &[&str]) {
+    let status = Command::new(BIN)
+        .args(["study", "--quiet", "--config"])
+        .arg(cfg)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .env("RAYON_NUM_THREADS", threads)
+        .status()
+        .unwrap();
+    assert!(status.success(), "study failed");
+}
+
+fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name().unwrap() != "timings.json"
+                && p.extension().is_some_and(|e| e != "ron" || !p.ends_with("small.ron"))
+        })
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rockfrag-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn study_is_deterministic_and_resumes_after_a_kill() {
+    let base = tmp("det");
+    let cfg = small_config(&base);
+    let (a, b, c) = (base.join("a"), base.join("b"), base.join("c"));
+    run(&cfg, &a, "1", &[]);
+    run(&cfg, &b, "2", &[]);
+    let oa = outputs(&a);
+    assert!(oa.iter().any(|(n, _)| n == "report.md") && oa.iter().any(|(n, _)| n == "models.ron"));
+    assert!(oa.iter().any(|(n, _)| n == "cases.csv"));
+    assert_eq!(oa, outputs(&b), "1 and 2 threads must give the same bytes");
+    let report = String::from_utf8(std::fs::read(a.join("report.md")).unwrap()).unwrap();
+    for section in [
+        "## Response classes",
+        "Eq. (10)",
+        "Eq. (15)",
+        "Weight sensitivity",
+        "Admissible slenderness",
+        "impact rule",
+        "differs from the paper",
+    ] {
+        assert!(report.contains(section), "report lacks {section}");
+    }
+    // The fitted model set loads into `rockfrag fragility`.
+    let out = Command::new(BIN)
+        .args(["fragility", "--closed-form", "--pgv", "0.1:1:3", "--models"])
+        .arg(a.join("models.ron"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8(out.stdout).unwrap().lines().count(), 4);
+
+    // Kill a run midway: once some cases are on disk, or whenever it gets there.
+    std::fs::create_dir_all(&c).unwrap();
+    let mut child = Command::new(BIN)
+        .args(["study", "--quiet", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&c)
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = c.join("cases.partial.csv");
+    for _ in 0..4000 {
+        let lines = std::fs::read_to_string(&partial).map(|t| t.lines().count()).unwrap_or(0);
+        if lines >= 2 || child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    // Also make sure the resume path sees a half-written last line.
+    if partial.exists() {
+        let mut t = std::fs::read_to_string(&partial).unwrap();
+        t.push_str("41,20,FF01a_RSN953_NORTHR_MUL0");
+        std::fs::write(&partial, t).unwrap();
+    }
+    run(&cfg, &c, "2", &["--resume"]);
+    assert_eq!(outputs(&a), outputs(&c), "a resumed run must give the same bytes");
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_missing_record_directory_is_named() {
+    let base = tmp("bad");
+    let text = rockfrag_default_config().replace("records_dir: None", "records_dir: Some(\"/nonexistent/records\")");
+    let cfg = base.join("bad.ron");
+    std::fs::write(&cfg, text).unwrap();
+    let out = Command::new(BIN)
+        .args(["study", "--quiet", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(base.join("o"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/records"), "{err}");
+    let bad = base.join("broken.ron");
+    std::fs::write(&bad, "StudyConfig(\n  n_bridges: x)").unwrap();
+    let out = Command::new(BIN).args(["study", "--config"]).arg(&bad).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("line 2"));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn ims_of_the_embedded_suite_and_bad_files() {
+    let out = Command::new(BIN).args(["ims", "--json"]).output().unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let arr = v.as_array().unwrap();
+    assert_eq!(arr.len(), 100);
+    let keys: Vec<&str> = arr[0].as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    assert_eq!(keys[0], "file");
+    assert!(keys.contains(&"cav2_m_s") && keys.contains(&"omega_v_rad_s") && keys.len() == 21);
+    let dir = tmp("ims");
+    let bad = dir.join("bad.AT2");
+    std::fs::write(&bad, "x\ny\nACCELERATION IN G\nNPTS= 3, DT= .01\n1 2\n").unwrap();
+    let good = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../motions/tests/data/at2-samples/NIS090.AT2");
+    let out = Command::new(BIN).arg("ims").arg(&bad).arg(&good).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.AT2"));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2, "the good file is still processed");
+    let _ = std::fs::remove_dir_all(&dir);
+}
