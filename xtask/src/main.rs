@@ -185,10 +185,10 @@ fn compare(e: &Value, s: &Value) -> Vec<String> {
                     p.push(format!("{set} {key}: coefficient {i} expected {x:.4}, got {y:.4}"));
                 }
             }
-            if let (Some(x), Some(y)) = (m["cv_r2"].as_f64(), got["cv_r2"].as_f64()) {
-                if (x - y).abs() > 0.02 {
-                    p.push(format!("{set} {key}: CV R2 expected {x:.3}, got {y:.3}"));
-                }
+            if let (Some(x), Some(y)) = (m["cv_r2"].as_f64(), got["cv_r2"].as_f64())
+                && (x - y).abs() > 0.02
+            {
+                p.push(format!("{set} {key}: CV R2 expected {x:.3}, got {y:.3}"));
             }
         }
     }
