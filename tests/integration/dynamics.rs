@@ -279,3 +279,25 @@ fn pulses_match_an_independent_high_accuracy_solver() {
         assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.02);
     }
 }
+
+#[test]
+fn record_cases_converge_in_the_rk4_step() {
+    // Self-convergence on real records: halving w h four times changes the peaks by well
+    // under the few-percent agreement the study needs, and never the class.
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../crates/motions/tests/data/at2-samples");
+    for (file, scale, alpha) in [
+        ("NIS090.AT2", 1.0, PI / 15.0),
+        ("IELC180.AT2", 1.5, PI / 20.0),
+        ("RSN95_MANAGUA_A-ESO090.AT2", 1.2, PI / 12.0),
+    ] {
+        let rec = rockfrag_motions::read_record(&root.join(file)).unwrap().scaled(scale).unwrap();
+        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
+        let bridge = RockingBridge::from_alpha_r(10.0, 0.045, alpha, 8.1).unwrap();
+        let coarse = simulate_rocking(&bridge, &m, &RockingOptions::default()).unwrap();
+        let fine = simulate_rocking(&bridge, &m, &RockingOptions { omega_h: 0.00625, ..Default::default() }).unwrap();
+        assert_eq!(coarse.class, fine.class, "{file}");
+        assert!(coarse.impacts > 0, "{file}: the case must rock to test the rocking phase");
+        assert_relative_eq!(coarse.u_max_m, fine.u_max_m, max_relative = 0.02);
+        assert_relative_eq!(coarse.theta_max_rad, fine.theta_max_rad, max_relative = 0.02);
+    }
+}

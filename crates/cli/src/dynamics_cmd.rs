@@ -18,8 +18,8 @@ pub struct SimulateArgs {
     /// Column damping ratio zeta_n.
     #[arg(long)]
     zeta: f64,
-    /// Effective height H_e, m (with --b).
-    #[arg(long, requires = "b", conflicts_with_all = ["alpha", "size_r"])]
+    /// Effective height H_e, m (with --b for a rocking analysis).
+    #[arg(long, conflicts_with_all = ["alpha", "size_r"])]
     he: Option<f64>,
     /// Footing half-width b, m (with --he).
     #[arg(long, requires = "he")]
@@ -91,24 +91,33 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         }
         _ => bail!("give either --record FILE or --pulse cosine|sine --ap A --wp W"),
     };
-    let bridge = match (a.he, a.b, a.alpha, a.size_r) {
-        (Some(he), Some(b), None, None) => RockingBridge::from_he_b(a.omega_n, a.zeta, he, b)?,
-        (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?,
-        _ => bail!("give the bridge as --he H --b B or as --alpha A --size-r R"),
-    };
-    let out = if a.fixed_base {
+    if a.fixed_base {
+        // The as-built column needs only its height (for the drift ratio).
+        let he = match (a.he, a.alpha, a.size_r) {
+            (Some(he), _, _) => he,
+            (None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?.he_m,
+            _ => bail!("give the column height as --he H (or --alpha A --size-r R)"),
+        };
         let col = FixedBaseColumn::new(
             a.omega_n,
             a.zeta,
-            bridge.he_m,
+            he,
             a.uy.context("--uy is required")?,
             a.post_yield.context("--post-yield is required")?,
             a.hysteresis,
         )?;
         let r = simulate_fixed_base(&col, &motion, a.tail.min(10.0))?;
-        json!({"u_max_m": json_num(r.u_max_m), "drift_ratio": json_num(r.drift_ratio),
-               "ductility": json_num(r.ductility), "residual_m": json_num(r.residual_m)})
-    } else {
+        let out = json!({"u_max_m": json_num(r.u_max_m), "drift_ratio": json_num(r.drift_ratio),
+               "ductility": json_num(r.ductility), "residual_m": json_num(r.residual_m)});
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let bridge = match (a.he, a.b, a.alpha, a.size_r) {
+        (Some(he), Some(b), None, None) => RockingBridge::from_he_b(a.omega_n, a.zeta, he, b)?,
+        (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?,
+        _ => bail!("give the bridge as --he H --b B or as --alpha A --size-r R"),
+    };
+    let out = {
         let opts = RockingOptions {
             impact_rule: a.impact_rule,
             tail_s: a.tail,

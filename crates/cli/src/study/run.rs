@@ -324,3 +324,22 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
     std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaled_ims_equal_the_ims_of_the_scaled_record() {
+        let suite = rockfrag_motions::embedded_suite().unwrap();
+        let rec = &suite[7].record;
+        let base = IntensityMeasures::compute(rec, &ImOptions::default()).unwrap();
+        let (scale, alpha) = (1.7, 0.2f64);
+        let fast = case_ims(&base, rec, scale, alpha);
+        let opts = ImOptions { threshold_g: alpha.tan(), ..ImOptions::default() };
+        let direct = IntensityMeasures::compute(&rec.scaled(scale).unwrap(), &opts).unwrap();
+        for (k, (a, b)) in IntensityMeasures::COLUMNS.iter().zip(fast.values().iter().zip(direct.values())) {
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-12), "{k}: {a} vs {b}");
+        }
+    }
+}
