@@ -126,15 +126,9 @@ pub struct DesignArgs {
 pub fn curves_chart(title: &str, pts: &[CurvePoint]) -> Chart {
     let col = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.pgv_m_s, f(p))).collect::<Vec<_>>();
     let s = |name: &str, f: fn(&CurvePoint) -> f64, style| Series { name: name.into(), points: col(f), style };
-    Chart {
-        title: title.into(),
-        x_label: "PGV (m/s)".into(),
-        y_label: "Probability".into(),
-        x_log: true,
-        y_range: Some((0.0, 1.0)),
-        x_range: None,
-        diagonal: false,
-        series: vec![
+    Chart::fragility(
+        title,
+        vec![
             s("P_C rocking column (DS1)", |p| p.p_column, Style::Line),
             s("P_I rocking impact", |p| p.p_impact, Style::Line),
             s("P_O rocking overturn", |p| p.p_overturn, Style::Line),
@@ -144,7 +138,7 @@ pub fn curves_chart(title: &str, pts: &[CurvePoint]) -> Chart {
             s("As-built DS4", |p| p.asbuilt[3], Style::Dashed),
             s("P(U)", |p| p.p_uplift, Style::Dashed),
         ],
-    }
+    )
 }
 
 fn method(c: &CaseArgs, closed: bool) -> Method {

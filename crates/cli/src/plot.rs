@@ -47,6 +47,22 @@ pub struct Chart {
     pub series: Vec<Series>,
 }
 
+impl Chart {
+    /// A fragility chart: probability in [0, 1] against PGV (m/s) on a log axis.
+    pub fn fragility(title: &str, series: Vec<Series>) -> Chart {
+        Chart {
+            title: title.into(),
+            x_label: "PGV (m/s)".into(),
+            y_label: "Probability".into(),
+            x_log: true,
+            y_range: Some((0.0, 1.0)),
+            x_range: None,
+            diagonal: false,
+            series,
+        }
+    }
+}
+
 const COLORS: [&str; 10] =
     ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
 

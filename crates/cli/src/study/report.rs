@@ -86,16 +86,7 @@ fn line(name: &str, pts: &[CurvePoint], f: fn(&CurvePoint) -> f64, style: Style)
 }
 
 fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
-    Chart {
-        title: title.into(),
-        x_label: "PGV (m/s)".into(),
-        y_label: "Probability".into(),
-        x_log: true,
-        y_range: Some((0.0, 1.0)),
-        x_range: None,
-        diagonal: false,
-        series,
-    }
+    Chart::fragility(title, series)
 }
 
 fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
