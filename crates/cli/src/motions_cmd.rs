@@ -2,8 +2,8 @@
 use crate::output::{json_num, num};
 use anyhow::{Context, Result};
 use rockfrag_motions::{
-    ImOptions, IntensityMeasures, Record, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid, embedded_suite,
-    read_record,
+    ImOptions, IntensityMeasures, Record, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SeriesUnit, SpectrumGrid,
+    embedded_suite, parse_plain, read_record,
 };
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,6 +23,25 @@ pub struct ImsArgs {
     /// Print CSV (the default).
     #[arg(long)]
     csv: bool,
+    /// Read the files as plain text (one value a line, or `time value` columns) sampled
+    /// at this step, s, instead of PEER files.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Unit of plain-text values: g, m/s2, cm/s2 (with --dt).
+    #[arg(long, default_value = "g", requires = "dt")]
+    units: String,
+}
+
+/// Reads a PEER record, or a plain-text one when `dt` is given.
+pub fn load(path: &std::path::Path, dt: Option<f64>, units: &str) -> Result<Record> {
+    match dt {
+        None => Ok(read_record(path)?),
+        Some(dt) => {
+            let unit = SeriesUnit::parse(units).with_context(|| format!("unknown unit {units:?}"))?;
+            let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+            Ok(parse_plain(&text, &path.display().to_string(), dt, unit)?)
+        }
+    }
 }
 
 /// Arguments of `rockfrag spectrum`.
@@ -48,10 +67,10 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
         }
     } else {
         for f in &a.files {
-            match read_record(f).and_then(|r| IntensityMeasures::compute(&r, &opts)) {
+            match load(f, a.dt, &a.units).and_then(|r| Ok(IntensityMeasures::compute(&r, &opts)?)) {
                 Ok(m) => rows.push((f.display().to_string(), m)),
                 Err(e) => {
-                    eprintln!("rockfrag: {e}");
+                    eprintln!("rockfrag: {e:#}");
                     failed = true;
                 }
             }
