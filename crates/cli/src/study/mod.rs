@@ -390,6 +390,33 @@ fn write_report(
             }
         );
     }
+    let _ = writeln!(w, "## How the building blocks are validated\n");
+    let _ = writeln!(
+        w,
+        "The test suite (`cargo test --workspace`) pins every block against something rockfrag did not produce:\n"
+    );
+    let _ = writeln!(
+        w,
+        "- IMs of genuine PEER records against eqsig 1.2.17, pyrotd 0.6.1 and numpy (PGA, PGV, Sa to 0.5 %, the rest to 1 %); closed forms for sines and triangular pulses."
+    );
+    let _ = writeln!(
+        w,
+        "- Rocking: Housner's linearised free rocking, the exact quarter period for alpha = pi/9, restitution cos(2 alpha), uplift of a slow ramp at g b w^2 / (H_e w^2 + g), energy conservation to 1e-8, and six pulse cases against an independent scipy DOP853 solver (class equal, peaks within 2 %)."
+    );
+    let _ = writeln!(
+        w,
+        "- As-built column: the exact SDOF solution in the elastic limit, hand-traced hysteresis cycles, and OpenSees 3.7.1.2 Steel01 within 1 % on four record cases."
+    );
+    let _ = writeln!(
+        w,
+        "- Sections: a cracked-section hand calculation (first yield, 0.5 %) and Priestley's phi_y = 2.25 eps_y / D; the section 2.1 mass ratios (6 % and 4 %)."
+    );
+    let _ = writeln!(
+        w,
+        "- Statistics: NIST's certified Longley values (1e-8) and statsmodels 0.15.0 (OLS, weighted logit, stepwise order; 1e-6 on coefficients, 1e-4 on p-values)."
+    );
+    let _ =
+        writeln!(w, "- Fragility: Monte Carlo within four standard errors of the closed form; Eqs. (5)-(7) by hand.\n");
     let _ = writeln!(w, "## Where and why this study differs from the paper\n");
     let _ = writeln!(
         w,
