@@ -125,7 +125,8 @@ pub struct DesignArgs {
 /// Fig. 21-style chart of a curve set.
 pub fn curves_chart(title: &str, pts: &[CurvePoint]) -> Chart {
     let col = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.pgv_m_s, f(p))).collect::<Vec<_>>();
-    let s = |name: &str, f: fn(&CurvePoint) -> f64, style| Series { name: name.into(), points: col(f), style };
+    let s =
+        |name: &str, f: fn(&CurvePoint) -> f64, style| Series { name: name.into(), points: col(f), style, color: None };
     Chart::fragility(
         title,
         vec![
@@ -223,13 +224,15 @@ pub fn design(a: DesignArgs) -> Result<ExitCode> {
                     name: "P_O - as-built DS4".into(),
                     points: pts.iter().map(|p| (p.alpha_rad, p.max_overturn_excess)).collect(),
                     style: Style::Line,
+                    color: None,
                 },
                 Series {
                     name: "P_C - as-built DS1".into(),
                     points: pts.iter().map(|p| (p.alpha_rad, p.max_column_excess)).collect(),
                     style: Style::Line,
+                    color: None,
                 },
-                Series { name: "zero".into(), points: vec![(lo, 0.0), (hi, 0.0)], style: Style::Dashed },
+                Series { name: "zero".into(), points: vec![(lo, 0.0), (hi, 0.0)], style: Style::Dashed, color: None },
             ],
         };
         std::fs::write(path, render_svg(&chart)).with_context(|| format!("writing {}", path.display()))?;

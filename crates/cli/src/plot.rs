@@ -24,6 +24,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Style.
     pub style: Style,
+    /// Palette index (None: the series' position), so a solid and a dashed series can
+    /// share a colour.
+    pub color: Option<usize>,
 }
 
 /// A chart.
@@ -217,7 +220,7 @@ pub fn render_svg(c: &Chart) -> String {
     }
     let _ = writeln!(s, r#"<clipPath id="plot"><rect x="{ml}" y="{mt}" width="{pw}" height="{ph}"/></clipPath>"#);
     for (i, ser) in c.series.iter().enumerate() {
-        let col = COLORS[i % COLORS.len()];
+        let col = COLORS[ser.color.unwrap_or(i) % COLORS.len()];
         let ok: Vec<(f64, f64)> = ser
             .points
             .iter()

@@ -81,8 +81,13 @@ impl<'a> Curves<'a> {
     }
 }
 
+fn paired(mut s: Series, color: usize) -> Series {
+    s.color = Some(color);
+    s
+}
+
 fn line(name: &str, pts: &[CurvePoint], f: fn(&CurvePoint) -> f64, style: Style) -> Series {
-    Series { name: name.into(), points: pts.iter().map(|p| (p.pgv_m_s, f(p))).collect(), style }
+    Series { name: name.into(), points: pts.iter().map(|p| (p.pgv_m_s, f(p))).collect(), style, color: None }
 }
 
 fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
@@ -104,25 +109,38 @@ pub fn figures(
 ) -> Result<String> {
     let mut md = String::new();
     let fitted = &learned.paper_form;
+    let paper = ModelSet::paper();
     let base = SampleCase::default();
     // Fig. 10 and 12: class probabilities with the data.
     let mut s10 = Vec::new();
     let mut s12 = Vec::new();
-    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")] {
+    for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
-        s10.push(line(&format!("P(U), alpha = {name}"), &c, |p| p.p_uplift, Style::Line));
-        s12.push(line(&format!("P(O|U), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Line));
+        s10.push(paired(line(&format!("P(U), alpha = {name}"), &c, |p| p.p_uplift, Style::Line), k));
+        s12.push(paired(line(&format!("P(O|U), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s10.push(paired(line(&format!("Eq. (10), alpha = {name}"), &c, |p| p.p_uplift, Style::Dashed), k));
+        s12.push(paired(
+            line(&format!("Eq. (11), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Dashed),
+            k,
+        ));
     }
-    s10.push(Series { name: "cases: uplift 1 / contact 0".into(), points: data.uplift.clone(), style: Style::Points });
+    s10.push(Series {
+        name: "cases: uplift 1 / contact 0".into(),
+        points: data.uplift.clone(),
+        style: Style::Points,
+        color: None,
+    });
     s12.push(Series {
         name: "uplifted: overturn 1 / rock 0".into(),
         points: data.overturn.clone(),
         style: Style::Points,
+        color: None,
     });
     let f10 =
-        save(dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), paper form refitted (f_r = 1.1 rad/s)", s10))?;
+        save(dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
     let f12 =
-        save(dir, "fig12_p_overturn.svg", &prob_chart("Fig. 12: P(O|U), paper form refitted (f_r = 1.1 rad/s)", s12))?;
+        save(dir, "fig12_p_overturn.svg", &prob_chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12))?;
     // Fig. 11: weight sensitivity.
     let empty = (
         Vec::new(),
@@ -149,11 +167,13 @@ pub fn figures(
                     name: "accuracy".into(),
                     points: pts.iter().map(|p| (p.factor, p.accuracy)).collect(),
                     style: Style::Line,
+                    color: None,
                 },
                 Series {
                     name: "recall".into(),
                     points: pts.iter().map(|p| (p.factor, p.recall)).collect(),
                     style: Style::Line,
+                    color: None,
                 },
             ],
         },
@@ -173,6 +193,7 @@ pub fn figures(
                     name: format!("{} (CV R^2 {:.2})", m.how, m.cv_r2.unwrap_or(f64::NAN)),
                     points: m.oof.iter().map(|(p, a)| (*a, *p)).collect(),
                     style: Style::Points,
+                    color: None,
                 });
             }
         }
@@ -194,42 +215,57 @@ pub fn figures(
     }
     // Fig. 14: P(CD|FC) at H_e = 7.9 m for five omega_n.
     let mut s14 = Vec::new();
-    for wn in [5.0, 7.5, 10.0, 15.0, 20.0] {
+    for (k, wn) in [5.0, 7.5, 10.0, 15.0, 20.0].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
-        s14.push(line(&format!("w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Line));
+        s14.push(paired(line(&format!("w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        s14.push(paired(line(&format!("Eq. (12), w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Dashed), k));
     }
-    let f14 = save(dir, "fig14_p_cd_fc.svg", &prob_chart("Fig. 14: P(CD|FC), slight damage, H_e = 7.9 m", s14))?;
+    let f14 = save(
+        dir,
+        "fig14_p_cd_fc.svg",
+        &prob_chart("Fig. 14: P(CD|FC), slight damage, H_e = 7.9 m (dashed: the paper's)", s14),
+    )?;
     // Fig. 16: P(CD|R) with alpha and with omega_n.
     let mut s16 = Vec::new();
-    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 10.0, "pi/10"), (PI / 8.0, "pi/8")] {
+    for (k, (a, name)) in
+        [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 10.0, "pi/10"), (PI / 8.0, "pi/8")].into_iter().enumerate()
+    {
         let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
-        s16.push(line(&format!("alpha = {name}"), &c, |p| p.p_cd_r, Style::Line));
+        s16.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_cd_r, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s16.push(paired(line(&format!("Eq. (13), alpha = {name}"), &c, |p| p.p_cd_r, Style::Dashed), k));
     }
-    for wn in [5.0, 20.0] {
+    for (k, wn) in [5.0, 20.0].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
-        s16.push(line(&format!("w_n = {wn} rad/s (alpha pi/15)"), &c, |p| p.p_cd_r, Style::Dashed));
+        s16.push(paired(line(&format!("w_n = {wn} rad/s (alpha pi/15)"), &c, |p| p.p_cd_r, Style::Points), 4 + k));
     }
-    let f16 = save(dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage, f_r = 1.1 rad/s", s16))?;
+    let f16 = save(dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage (dashed: the paper's)", s16))?;
     // Fig. 19: P(ID|R) with alpha, f_r, omega_v, CAV_2.
     let mut s19 = Vec::new();
-    for (a, name) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")] {
+    for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { alpha_rad: a, ..base })?;
-        s19.push(line(&format!("alpha = {name}"), &c, |p| p.p_id_r, Style::Line));
+        s19.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_id_r, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s19.push(paired(line(&format!("Eq. (14), alpha = {name}"), &c, |p| p.p_id_r, Style::Dashed), k));
     }
-    for (k, name) in [(1.0, "w_v = f_r"), (10.0, "w_v = 10 f_r")] {
+    for (j, (k, name)) in [(1.0, "w_v = f_r"), (10.0, "w_v = 10 f_r")].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { omega_v_rad_s: k * base.fr_rad_s, ..base })?;
-        s19.push(line(name, &c, |p| p.p_id_r, Style::Dashed));
+        s19.push(paired(line(name, &c, |p| p.p_id_r, Style::Points), 3 + j));
     }
-    for cav in [1.0, 10.0] {
+    for (j, cav) in [1.0, 10.0].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { cav2_m_s: cav, ..base })?;
-        s19.push(line(&format!("CAV_2 = {cav} m/s"), &c, |p| p.p_id_r, Style::Dashed));
+        s19.push(paired(line(&format!("CAV_2 = {cav} m/s"), &c, |p| p.p_id_r, Style::Points), 5 + j));
     }
-    let f19 = save(dir, "fig19_p_id_r.svg", &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25", s19))?;
+    let f19 = save(
+        dir,
+        "fig19_p_id_r.svg",
+        &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25 (dashed: the paper's)", s19),
+    )?;
     let _ = writeln!(md, "![Fig. 14]({f14})\n\n![Fig. 16]({f16})\n\n![Fig. 19]({f19})\n");
     // Fig. 21: rocking versus as-built for 8 alpha, per model set.
     let mut sets: Vec<(&str, &ModelSet)> =
         vec![("study paper form", &learned.paper_form), ("study stepwise", &learned.stepwise)];
-    let paper = ModelSet::paper();
     let corrected = ModelSet::paper_corrected();
     sets.push(("paper (as printed)", &paper));
     sets.push(("paper_corrected", &corrected));
