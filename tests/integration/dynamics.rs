@@ -301,3 +301,29 @@ fn record_cases_converge_in_the_rk4_step() {
         assert_relative_eq!(coarse.theta_max_rad, fine.theta_max_rad, max_relative = 0.02);
     }
 }
+
+#[test]
+fn records_match_an_independent_high_accuracy_solver() {
+    // Reference: tools/reference/rocking_scipy_records.py (scipy 1.17.1 DOP853, rtol
+    // 1e-10, max_step dt/2, the record linearly interpolated), rigid impact rule, 10 s tail.
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/scipy_rocking_records.json")).unwrap();
+    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let cases = refs["cases"].as_array().unwrap();
+    assert!(cases.len() >= 3);
+    for c in cases {
+        let f = |k: &str| c[k].as_f64().unwrap();
+        let rec = rockfrag_motions::read_record(
+            &root.join("crates/motions/tests/data/at2-samples").join(c["record"].as_str().unwrap()),
+        )
+        .unwrap()
+        .scaled(f("scale"))
+        .unwrap();
+        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
+        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
+        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..Default::default() }).unwrap();
+        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
+        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.03);
+        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.03);
+    }
+}
