@@ -401,7 +401,7 @@ fn write_report(
     );
     let _ = writeln!(
         w,
-        "- Rocking: Housner's linearised free rocking, the exact quarter period for alpha = pi/9, restitution cos(2 alpha), uplift of a slow ramp at g b w^2 / (H_e w^2 + g), energy conservation to 1e-8, and six pulse cases against an independent scipy DOP853 solver (class equal, peaks within 2 %)."
+        "- Rocking: Housner's linearised free rocking, the exact quarter period for alpha = pi/9, restitution cos(2 alpha), uplift of a slow ramp at g b w^2 / (H_e w^2 + g), energy conservation to 1e-8, six pulse cases and three real-record cases against an independent scipy DOP853 solver (class equal, peaks within 2 % and 3 %)."
     );
     let _ = writeln!(
         w,
