@@ -6,6 +6,14 @@ use std::f64::consts::PI;
 
 const G: f64 = STANDARD_GRAVITY_M_S2;
 
+/// The workspace root and the `cases` of a reference file in crates/dynamics/tests/data.
+fn reference_cases(file: &str) -> (std::path::PathBuf, Vec<serde_json::Value>) {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data").join(file)).unwrap();
+    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
+    (root, refs["cases"].as_array().unwrap().clone())
+}
+
 fn quiet(seconds: f64) -> GroundMotion {
     GroundMotion::new(0.01, vec![0.0; (seconds / 0.01) as usize + 1]).unwrap()
 }
@@ -204,10 +212,7 @@ fn linear_elastic_column_equals_exact_sdof() {
 fn bilinear_column_matches_opensees() {
     // Reference: tools/reference/opensees_sdof.py with openseespy 3.7.1.2 (Steel01,
     // Newmark average acceleration at dt/20).
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/opensees_steel01.json")).unwrap();
-    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let cases = refs["cases"].as_array().unwrap();
+    let (root, cases) = reference_cases("opensees_steel01.json");
     assert!(cases.len() >= 4);
     for c in cases {
         let rec = rockfrag_motions::read_record(
@@ -263,10 +268,7 @@ proptest! {
 fn pulses_match_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy.py, scipy 1.17.1 solve_ivp (DOP853,
     // rtol 1e-11) with its own events, analytic pulses, rigid impact rule.
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/scipy_rocking.json")).unwrap();
-    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let cases = refs["cases"].as_array().unwrap();
+    let (_, cases) = reference_cases("scipy_rocking.json");
     assert!(cases.len() >= 6);
     for c in cases {
         let f = |k: &str| c[k].as_f64().unwrap();
@@ -306,10 +308,7 @@ fn record_cases_converge_in_the_rk4_step() {
 fn records_match_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy_records.py (scipy 1.17.1 DOP853, rtol
     // 1e-10, max_step dt/2, the record linearly interpolated), rigid impact rule, 10 s tail.
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data/scipy_rocking_records.json")).unwrap();
-    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let cases = refs["cases"].as_array().unwrap();
+    let (root, cases) = reference_cases("scipy_rocking_records.json");
     assert!(cases.len() >= 3);
     for c in cases {
         let f = |k: &str| c[k].as_f64().unwrap();

@@ -145,9 +145,9 @@ impl ModelSet {
         ] {
             if !(d.variance.is_finite() && d.variance >= 0.0) {
                 return Err(FragilityError::Invalid {
-                    what: "model variance",
+                    what: name,
                     value: d.variance,
-                    reason: name_reason(name),
+                    reason: "an error variance must be finite and >= 0",
                 });
             }
         }
@@ -158,8 +158,4 @@ impl ModelSet {
     pub fn to_ron(&self) -> String {
         ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).unwrap_or_default()
     }
-}
-
-fn name_reason(_name: &str) -> &'static str {
-    "an error variance must be finite and >= 0"
 }

@@ -2,7 +2,7 @@
 
 use crate::STANDARD_GRAVITY_M_S2;
 use crate::error::{MotionError, Result};
-use crate::integrate::{BaselineCorrection, cumtrapz, velocity_displacement};
+use crate::integrate::{BaselineCorrection, velocity_displacement};
 use crate::record::Record;
 use crate::spectrum::{ResponseSpectrum, SpectrumGrid};
 use std::f64::consts::PI;
@@ -113,9 +113,16 @@ fn peak_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
-fn trapz(y: impl Iterator<Item = f64>, dt: f64) -> f64 {
-    let v: Vec<f64> = y.collect();
-    *cumtrapz(&v, dt).last().unwrap_or(&0.0)
+/// Trapezoidal integral of a sampled series, without allocating (same summation order
+/// as [`cumtrapz`], so the result equals its last value).
+fn trapz(mut y: impl Iterator<Item = f64>, dt: f64) -> f64 {
+    let Some(mut prev) = y.next() else { return 0.0 };
+    let mut acc = 0.0;
+    for v in y {
+        acc += 0.5 * dt * (prev + v);
+        prev = v;
+    }
+    acc
 }
 
 impl IntensityMeasures {
