@@ -306,7 +306,7 @@ fn record_cases_converge_in_the_rk4_step() {
 
 #[test]
 fn records_match_an_independent_high_accuracy_solver() {
-    // Reference: tools/reference/rocking_scipy_records.py (scipy 1.17.1 DOP853, rtol
+    // Reference: tools/reference/rocking_scipy.py (scipy 1.17.1 DOP853, rtol
     // 1e-10, max_step dt/2, the record linearly interpolated), rigid impact rule, 10 s tail.
     let (root, cases) = reference_cases("scipy_rocking_records.json");
     assert!(cases.len() >= 3);

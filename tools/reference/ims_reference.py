@@ -7,6 +7,7 @@ trapezoidal integration. Usage: python3 ims_reference.py
 """
 import json, os, sys
 import numpy as np
+from at2 import read_at2
 import eqsig, pyrotd
 
 G = 9.80665
@@ -14,20 +15,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 SAMPLES = os.path.join(ROOT, "crates/motions/tests/data/at2-samples")
 
-def read_at2(path):
-    lines = open(path, errors="replace").read().split("\n")
-    for i, l in enumerate(lines[:12]):
-        if "NPTS" in l.upper():
-            break
-    l = lines[i]
-    if "NPTS=" in l:
-        npts = int(l.split("NPTS=")[1].split(",")[0].split()[0])
-        dt = float(l.split("DT=")[1].split()[0].rstrip(","))
-    else:
-        t = l.split(); npts = int(t[0]); dt = float(t[1])
-    vals = np.array([float(x) for x in " ".join(lines[i+1:]).split()])
-    assert len(vals) == npts
-    return vals * G, dt
 
 def refine(acc, dt, k=100):
     t = np.arange(len(acc)) * dt

@@ -8,23 +8,13 @@ interpolated (OpenSees Path -dt interpolates linearly).
 """
 import json, os
 import numpy as np
+from at2 import read_at2
 import openseespy.opensees as ops
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 G = 9.80665
 
-def read_at2(path):
-    lines = open(path, errors="replace").read().split("\n")
-    for i, l in enumerate(lines[:12]):
-        if "NPTS" in l.upper():
-            break
-    l = lines[i]
-    if "NPTS=" in l:
-        npts = int(l.split("NPTS=")[1].split(",")[0].split()[0]); dt = float(l.split("DT=")[1].split()[0].rstrip(","))
-    else:
-        t = l.split(); npts = int(t[0]); dt = float(t[1])
-    return np.array([float(x) for x in " ".join(lines[i+1:]).split()]) * G, dt
 
 def run(acc, dt, w, zeta, uy, b, sub=20):
     ops.wipe(); ops.model("basic", "-ndm", 1, "-ndf", 1)

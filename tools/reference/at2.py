@@ -1,0 +1,20 @@
+"""Minimal PEER AT2 reader shared by the reference scripts (values in m/s^2)."""
+import numpy as np
+
+G = 9.80665
+
+
+def read_at2(path):
+    lines = open(path, errors="replace").read().split("\n")
+    for i, l in enumerate(lines[:12]):
+        if "NPTS" in l.upper():
+            break
+    l = lines[i]
+    if "NPTS=" in l:
+        npts = int(l.split("NPTS=")[1].split(",")[0].split()[0])
+        dt = float(l.split("DT=")[1].split()[0].rstrip(","))
+    else:
+        t = l.split(); npts = int(t[0]); dt = float(t[1])
+    vals = np.array([float(x) for x in " ".join(lines[i + 1:]).split()])
+    assert len(vals) == npts
+    return vals * G, dt
