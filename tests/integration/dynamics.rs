@@ -18,8 +18,15 @@ fn quiet(seconds: f64) -> GroundMotion {
     GroundMotion::new(0.01, vec![0.0; (seconds / 0.01) as usize + 1]).unwrap()
 }
 
+/// Free rocking under Housner's rule (the closed forms below are for a single-corner
+/// landing; `contact` lands the massless footing flat).
 fn free_rocking_opts() -> RockingOptions {
-    RockingOptions { tail_s: 0.0, record_history: true, ..RockingOptions::default() }
+    RockingOptions { tail_s: 0.0, record_history: true, impact_rule: ImpactRule::Rigid, ..RockingOptions::default() }
+}
+
+/// The rigid impact rule of the scipy oracle (tools/reference/rocking_scipy.py).
+fn oracle_opts() -> RockingOptions {
+    RockingOptions { impact_rule: ImpactRule::Rigid, ..RockingOptions::default() }
 }
 
 /// Time of the first impact (first history point whose pivot flips).
@@ -275,7 +282,7 @@ fn pulses_match_an_independent_high_accuracy_solver() {
         let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
         let shape = if c["pulse"] == "cosine" { PulseShape::Cosine } else { PulseShape::Sine };
         let m = GroundMotion::pulse(shape, f("ap_m_s2"), f("wp_rad_s")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &RockingOptions::default()).unwrap();
+        let r = simulate_rocking(&bridge, &m, &oracle_opts()).unwrap();
         assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
         assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.02);
         assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.02);
@@ -320,7 +327,7 @@ fn records_match_an_independent_high_accuracy_solver() {
         .unwrap();
         let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
         let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..Default::default() }).unwrap();
+        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..oracle_opts() }).unwrap();
         assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
         assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.03);
         assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.03);

@@ -3,6 +3,7 @@ mod bootstrap;
 mod dynamics;
 mod fragility;
 mod fragility_fit;
+mod impact;
 mod learn;
 mod logistic;
 mod records;

@@ -89,6 +89,16 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         "classes (full contact / rocking / overturned): {} / {} / {}   paper: 178 / 386 / 76",
         c["full_contact"], c["rocking"], c["overturned"]
     );
+    if let Some(m) = s["impact_rules"].as_object() {
+        println!("impact rules (main: {}):", s["impact_rule"].as_str().unwrap_or("?"));
+        for (k, v) in m {
+            let c = &v["classes"];
+            println!(
+                "  {k:8} classes {} / {} / {}, impacts {}, truncated sequences {}",
+                c["full_contact"], c["rocking"], c["overturned"], v["impacts"], v["truncated_sequences"]
+            );
+        }
+    }
     println!("paper-form refits (this study | paper):");
     for (key, eq, paper) in PAPER {
         let m = &s["paper_form"][key];
@@ -165,7 +175,7 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Tolerances: class counts within 2 % of the cases, coefficients within 5 % or 0.05,
+/// Tolerances: class counts (of every impact rule) within 2 % of the cases, coefficients within 5 % or 0.05,
 /// CV metrics within 0.02, admissible alpha bounds within 0.01 rad.
 fn compare(e: &Value, s: &Value) -> Vec<String> {
     let mut p = Vec::new();
@@ -175,6 +185,17 @@ fn compare(e: &Value, s: &Value) -> Vec<String> {
         let (a, b) = (e["classes"][k].as_f64().unwrap_or(0.0), s["classes"][k].as_f64().unwrap_or(-1.0));
         if (a - b).abs() > 0.02 * total {
             p.push(format!("class {k}: expected {a}, got {b}"));
+        }
+    }
+    if let Some(rules) = e["impact_rules"].as_object() {
+        for (rule, v) in rules {
+            for k in ["full_contact", "rocking", "overturned"] {
+                let a = v["classes"][k].as_f64().unwrap_or(0.0);
+                let b = s["impact_rules"][rule]["classes"][k].as_f64().unwrap_or(-1.0);
+                if (a - b).abs() > 0.02 * total {
+                    p.push(format!("impact rule {rule}, class {k}: expected {a}, got {b}"));
+                }
+            }
         }
     }
     for set in ["paper_form", "stepwise"] {

@@ -2,8 +2,8 @@
 use crate::output::json_num;
 use anyhow::{Context, Result, bail};
 use rockfrag_dynamics::{
-    FixedBaseColumn, GroundMotion, Hysteresis, ImpactRule, PulseShape, RockingBridge, RockingOptions,
-    simulate_fixed_base, simulate_rocking,
+    ColumnModel, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, PulseShape, RockingBridge,
+    RockingOptions, simulate_fixed_base, simulate_rocking,
 };
 use serde_json::{Value, json};
 use std::path::PathBuf;
@@ -45,9 +45,23 @@ pub struct SimulateArgs {
     /// Pulse circular frequency w_p, rad/s.
     #[arg(long)]
     wp: Option<f64>,
-    /// Impact rule: rigid (default) or udot.
-    #[arg(long, default_value = "rigid")]
+    /// Impact rule: contact (default; unilateral contact at both footing corners), rigid
+    /// (u'+ = 0) or udot (u'+ = u'-).
+    #[arg(long, default_value = "contact")]
     impact_rule: ImpactRule,
+    /// Column model: flexible (default, the paper's) or rigid (one rigid body, Housner).
+    #[arg(long, default_value = "flexible")]
+    column: ColumnModel,
+    /// Footing mass over deck mass m_f / m (default 0: the paper's massless footing).
+    #[arg(long, default_value_t = 0.0)]
+    footing_mass_ratio: f64,
+    /// Footing rotary inertia about its centroid over deck mass I_f / m, m^2 (default:
+    /// a uniform block 2b x h_f, m_f ((2b)^2 + h_f^2) / 12).
+    #[arg(long, requires = "footing_height")]
+    footing_inertia_ratio: Option<f64>,
+    /// Footing height h_f, m (needed with a footing mass).
+    #[arg(long)]
+    footing_height: Option<f64>,
     /// Write the time history to this CSV file.
     #[arg(long)]
     history: Option<PathBuf>,
@@ -117,9 +131,16 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?,
         _ => bail!("give the bridge as --he H --b B or as --alpha A --size-r R"),
     };
+    let bridge = match (a.footing_mass_ratio, a.footing_inertia_ratio, a.footing_height) {
+        (0.0, None, None) => bridge,
+        (_, _, None) => bail!("a footing needs its height: give --footing-height H_F (m)"),
+        (m, Some(i), Some(h)) => bridge.with_footing(Footing::new(m, i, h)?)?,
+        (m, None, Some(h)) => bridge.with_footing(Footing::block(m, bridge.b_m, h)?)?,
+    };
     let out = {
         let opts = RockingOptions {
             impact_rule: a.impact_rule,
+            column: a.column,
             tail_s: a.tail,
             record_history: a.history.is_some(),
             ..Default::default()
@@ -140,13 +161,25 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
             }
             w.flush()?;
         }
-        let rocking = r.uplift_time_s.is_some();
+        if r.coarse_sampling {
+            eprintln!(
+                "rockfrag: warning: the record's dt = {} s is coarser than T_n / 10 = {:.4} s; the column's response between samples is only as good as the linear interpolation of the record",
+                motion.dt_s(),
+                bridge.tn_s() / 10.0
+            );
+        }
+        // A footing that never uplifted has peak rotation 0 (not a missing value).
         json!({
             "class": r.class.as_str(),
+            "impact_rule": a.impact_rule.as_str(),
             "u_max_m": json_num(r.u_max_m),
             "drift_ratio": json_num(r.drift_ratio),
-            "theta_max_rad": if rocking { json_num(r.theta_max_rad) } else { Value::Null },
-            "theta_ratio": if rocking { json_num(r.theta_ratio) } else { Value::Null },
+            "theta_max_rad": json_num(r.theta_max_rad),
+            "theta_ratio": json_num(r.theta_ratio),
+            "landings_flat": r.landings_flat,
+            "landings_corner": r.landings_corner,
+            "truncated_sequences": r.truncated_sequences,
+            "coarse_sampling": r.coarse_sampling,
             "impacts": r.impacts,
             "impacts_1pct": r.impacts_1pct,
             "uplift_time_s": opt(r.uplift_time_s),

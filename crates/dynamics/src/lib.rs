@@ -30,6 +30,7 @@ pub use fixed_base::{FixedBaseColumn, FixedBaseResponse, Hysteresis, simulate_fi
 pub use ground::{GroundMotion, PulseShape};
 pub use rockfrag_motions::STANDARD_GRAVITY_M_S2;
 pub use rocking::{
-    HistoryPoint, ImpactRule, InitialState, ResponseClass, RockingBridge, RockingOptions, RockingResponse,
-    impact_velocities, kinetic_energy, mechanical_energy, simulate_rocking, simulate_rocking_from,
+    ColumnModel, Footing, HistoryPoint, Impact, ImpactRule, InitialState, Landing, ResponseClass, RockingBridge,
+    RockingOptions, RockingResponse, impact, impact_velocities, kinetic_energy, mechanical_energy, simulate_rocking,
+    simulate_rocking_from,
 };

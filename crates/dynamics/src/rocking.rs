@@ -49,45 +49,268 @@
 //! * Rocking, Eqs. (1)-(2) with damping zeta_n sin(alpha) (section 2.1, item 4): classic
 //!   RK4 substeps with cubic Hermite dense output; events (impact, overturning, velocity
 //!   zeros for peaks) are located on the interpolant and the step is redone to the event.
-//! * Impact at theta = 0: the pivot switches s -> -s with u continuous and the angular
-//!   momentum of the mass about the new pivot conserved,
-//!   (H_e^2 + (u + s b)^2) theta'+ + H_e u'+ = (H_e^2 + u^2 - b^2) theta'- + H_e u'-.
-//!   [`ImpactRule`] closes the jump.
-//! * Re-contact: an impact leaving |theta'+| < 1e-4 f_r alpha (or a rotation about the new
-//!   pivot of the wrong sign), or a return to theta = 0 slower than that (a graze), puts
-//!   the bridge back in full contact.
-//! * Overturning: H_e sin|theta| - (b - s u) cos(theta) >= 0.
+//! * Impact at theta = 0: [`impact`], below.
+//! * Re-contact: an impact leaving |theta'+| < 1e-4 f_r alpha (or landing flat), or a
+//!   return to theta = 0 slower than that (a graze), puts the bridge back in full contact,
+//!   where Eq. (3) is checked at once (an immediate lift-off is possible).
+//! * Overturning: the centre of mass of deck and footing over the pivot,
+//!   H_e sin|theta| - (b - s u) cos(theta) + mu ((h_f / 2) sin|theta| - b cos(theta)) >= 0.
 //! * End: overturning, the end of motion plus a free-vibration tail, or full contact for
 //!   1.5 T_n after the motion ended.
+//!
+//! # Footing inertia
+//! The paper neglects the footing (4 % of the deck's mass in its sample calculation). A
+//! [`Footing`] makes it a rigid body of mass m_f, rotary inertia I_f about its centroid
+//! and height h_f (centroid at h_f / 2 above the interface), everything per unit deck mass
+//! (mu = m_f / m). The column's lower half is lumped into it (the sampling crate's
+//! footing: a 2b x 2b x h_f concrete block plus half the column); the upper half rides
+//! with the deck, whose mass the paper's omega_n already defines, so m is unchanged.
+//! Relative to the pivot s the centroid is at (-s b, h_f / 2) in the footing frame, so
+//! Lagrange's equation for theta gains, per unit deck mass,
+//!
+//! ```text
+//! j_c theta'' + mu g (s b cos(theta) - (h_f/2) sin(theta)) + mu u_g'' (s b sin(theta) + (h_f/2) cos(theta))
+//! ```
+//!
+//! on its left side, with j_c = I_f / m + mu (b^2 + h_f^2 / 4) the inertia about the
+//! corner; the mass matrix becomes [[H_e^2 + r^2 + j_c, H_e], [H_e, 1]] with determinant
+//! r^2 + j_c. Eq. (3) becomes F_s - mu (g b + s u_g'' h_f / 2) > 0: the footing's weight
+//! resists uplift and its own inertia force pushes it. The massless footing (`None`)
+//! gives the paper's equations exactly.
+//!
+//! # The impact
+//! The paper conserves angular momentum at impact (Zhang et al. 2019) but a 2-DOF jump
+//! needs a second condition, which the paper leaves open. [`ImpactRule::Contact`] writes
+//! the impact as what it is. At theta = 0 take q = (y, theta, u): y the height of the
+//! base centre (the no-sliding friction holds the footing horizontally, so x is not a
+//! coordinate; friction impulses are whatever that takes). With the deck at
+//! base + R(theta) (u, H_e) and the footing's centroid at base + R(theta) (0, h_f / 2),
+//! the kinetic energy per unit deck mass at theta = 0 is
+//!
+//! ```text
+//! T = [(u' + H_e theta')^2 + (y' - u theta')^2] / 2 + mu [(h_f/2)^2 theta'^2 + y'^2] / 2 + I_f theta'^2 / 2
+//! M = [[1 + mu, -u, 0], [-u, H_e^2 + u^2 + j_0, H_e], [0, H_e, 1]],   j_0 = I_f / m + mu h_f^2 / 4
+//! ```
+//!
+//! Corner c (+1 or -1) has vertical velocity g_c' = y' - c b theta', W_c = (1, -c b, 0).
+//! The column is axially rigid (an axial impulse passes to the deck) but laterally an
+//! elastic spring, which carries finite force only: no lateral impulse reaches the deck,
+//! and since the corner impulses do not act on u, the momentum conjugate to u, the deck's
+//! horizontal momentum u' + H_e theta', is continuous. The impact is the linear
+//! complementarity problem
+//!
+//! ```text
+//! M (v+ - v-) = W_s^T P_s + W_-s^T P_-s,   P_c >= 0,   g_c'+ >= 0,   P_c g_c'+ = 0
+//! ```
+//!
+//! (Newton restitution 0 where a corner pushes). Before it the bridge turns about s:
+//! y'- = s b theta'-, s theta'- < 0. Its solution is one of two modes:
+//!
+//! * **Corner** (P_s = 0): rocking continues about -s. The momentum along the directions
+//!   that keep corner -s on the ground is conserved: the angular momentum about -s,
+//!   (H_e^2 + (u + s b)^2 + j_0 + mu b^2) theta'+ + H_e u'+ =
+//!   (H_e^2 + u^2 - b^2 + j_0 - mu b^2) theta'- + H_e u'-, and u'+ + H_e theta'+ =
+//!   u'- + H_e theta'-. Together: theta'+ / theta'- = (u^2 - b^2 + j_0 - mu b^2) /
+//!   ((u + s b)^2 + j_0 + mu b^2). It is admissible (the old corner rises, s theta'+ < 0,
+//!   and P_-s = w [b (1 + mu)(1 + rho) + s u (rho - 1)] > 0 with w = -s theta'-, |u| < b)
+//!   exactly when u^2 + j_0 > (1 + mu) b^2.
+//! * **Flat** (both corners): theta'+ = 0, y'+ = 0, u'+ = u'- + H_e theta'-: the deck keeps
+//!   its horizontal velocity and loses its vertical one, (u - s b) theta'-. The impulses
+//!   are P_-s + P_s = w ((1 + mu) b - s u) and P_-s - P_s = w (u^2 + j_0 - s b u) / b;
+//!   P_-s >= 0 always and P_s >= 0 exactly when u^2 + j_0 <= (1 + mu) b^2.
+//!
+//! The two conditions are complementary, so the solution is unique (the other two
+//! modes, old corner only or no contact, leave corner -s moving into the ground).
+//! **The massless footing always lands flat**: with mu = j_0 = 0 a corner landing needs
+//! u^2 > b^2, a deck past the corner. Physically, the massless footing carries no
+//! momentum, so balance of the impulses on it puts the resultant of P_s and P_-s on the
+//! line of the axial impulse through the deck, between the corners: a landing on -s alone
+//! would need theta'+ / theta'- = (u - s b) / (u + s b) < 0, the old corner moving into
+//! the ground. A realistic footing also lands flat (j_0 is about mu (b^2 + h_f^2) / 3
+//! against (1 + mu) b^2); only a footing with an inertia like the deck's lands on a
+//! corner. Then Eq. (3) decides whether the bridge lifts off again at once.
+//!
+//! **Energy.** With v+^T W^T P = sum_c P_c g_c'+ = 0 (complementarity),
+//! T+ - T- = -(v+ - v-)^T M (v+ - v-) / 2 <= 0: the contact impact never raises the kinetic
+//! energy. The flat landing of the massless model loses exactly (u - s b)^2 theta'^2 / 2
+//! per unit mass.
+//!
+//! **Rigid-body limit.** [`ColumnModel::Rigid`] makes deck, column and footing one body
+//! (u = 0; q = (y, theta), M = diag(1 + mu, H_e^2 + j_0)), so a lateral impulse does pass
+//! to the deck. The same complementarity problem gives Housner's landing on the new
+//! corner, theta'+ / theta'- = (I_O - 2 m_tot b^2) / I_O with I_O = H_e^2 + b^2 + j_0 +
+//! mu b^2 the inertia of deck and footing about a corner and m_tot = 1 + mu, when that is
+//! positive (cos(2 alpha) for the deck mass alone), and flat otherwise. Every rule gives
+//! this impact for the rigid column.
+//!
+//! **Limit of the assumption.** "No lateral impulse through the column" holds when the
+//! impact lasts much less than the column's period: concrete-on-concrete contact lasts
+//! milliseconds against T_n = 0.3-1.2 s here, so the column spring's force changes little
+//! during it. For a stiff column (T_n approaching the contact duration, a squat pier) the
+//! spring transmits part of the deck's horizontal momentum during the impact, and the
+//! outcome moves toward the rigid-body landing; `ColumnModel::Rigid` is that limit.
+//!
+//! [`ImpactRule::Rigid`] (u'+ = 0) and [`ImpactRule::Udot`] (u'+ = u'-), each with the
+//! angular momentum about -s conserved, are the two assumptions the paper's description
+//! allows; they are kept for the sensitivity study. `udot` can gain energy at an impact,
+//! and its long chattering sequences are chaotic: they are not reproducible to 1 % under a
+//! change of the record's sampling, unlike `contact` and `rigid`.
+//!
+//! # Chatter
+//! A sequence of corner landings whose flights shrink geometrically (flight times
+//! tau_k with ratio rho < 1) accumulates infinitely many impacts in the finite time
+//! tau_k rho / (1 - rho) after impact k (a Zeno sequence; e.g. Housner's block near rest,
+//! rho = cos(2 alpha)). After the last three ratios lie in (0, 1) and the remaining time
+//! of the geometric sequence through the largest of them is below `zeno_periods` T_n
+//! (default 1e-3 T_n, far below anything the record or the column resolves), the
+//! sequence is ended at its accumulation point: the footing is in full contact with the
+//! deck's horizontal velocity the last impact left, and Eq. (3) is checked at once. Each
+//! such end is counted (`truncated_sequences`). The criterion involves neither the
+//! record's sampling interval nor an event count; a hard limit of 10 000 events in one
+//! record interval remains only as an error for non-physical input. A flight shorter
+//! than the integration step is located inside the step (no zero-length flights).
+//! Because the massless footing lands flat, `contact` has no such sequences: each
+//! uplift starts from rest and lasts as long as the column shear keeps Eq. (3) satisfied.
 
 use crate::error::{DynamicsError, Result, invalid};
 use crate::ground::GroundMotion;
 use rockfrag_motions::{NjCoefficients, STANDARD_GRAVITY_M_S2 as G, hermite_interior_peak};
 
-/// How the 2-DOF jump at impact is closed. The paper conserves the angular momentum of
-/// the mass about the new pivot (Zhang et al. 2019) but does not say what fixes the
-/// second velocity; with a massless footing no impulse reaches the mass, so any energy
-/// loss is a modelling assumption.
+/// How the 2-DOF jump at impact is closed (module docs, "The impact").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ImpactRule {
-    /// u'+ = 0: the system rotates rigidly about the new pivot at the instant of impact
-    /// (Housner 1963). The post-impact motion is the one of least kinetic energy with the
-    /// conserved angular momentum, so an impact never gains energy. The default.
+    /// Unilateral contact at both footing corners, solved from the mechanics (module
+    /// docs): the deck receives only an axial impulse, each corner may push but not pull
+    /// and stays on the ground (Newton restitution 0) where it pushes. The bridge lands on
+    /// the new corner or flat; the massless footing of the paper always lands flat. The
+    /// default.
     #[default]
+    Contact,
+    /// u'+ = 0: the system rotates rigidly about the new pivot at the instant of impact
+    /// (Housner 1963), with the angular momentum about the new pivot conserved. The
+    /// post-impact motion is the one of least kinetic energy with that angular momentum,
+    /// so an impact never gains energy. An assumption, kept for the sensitivity study.
     Rigid,
-    /// u'+ = u'-: the column keeps its velocity. Kinetic energy can rise at an impact when
-    /// the column vibrates against the rotation; such impacts are counted.
+    /// u'+ = u'-: the column keeps its velocity, angular momentum about the new pivot
+    /// conserved. Kinetic energy can rise at an impact when the column vibrates against
+    /// the rotation; such impacts are counted. An assumption, kept for the sensitivity
+    /// study.
     Udot,
+}
+
+impl ImpactRule {
+    /// Every rule, the default first.
+    pub const ALL: [ImpactRule; 3] = [ImpactRule::Contact, ImpactRule::Rigid, ImpactRule::Udot];
+
+    /// `contact`, `rigid` or `udot`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ImpactRule::Contact => "contact",
+            ImpactRule::Rigid => "rigid",
+            ImpactRule::Udot => "udot",
+        }
+    }
 }
 
 impl std::str::FromStr for ImpactRule {
     type Err = String;
     fn from_str(s: &str) -> std::result::Result<Self, String> {
         match s {
+            "contact" => Ok(ImpactRule::Contact),
             "rigid" => Ok(ImpactRule::Rigid),
             "udot" => Ok(ImpactRule::Udot),
-            _ => Err(format!("unknown impact rule {s:?} (rigid or udot)")),
+            _ => Err(format!("unknown impact rule {s:?} (contact, rigid or udot)")),
+        }
+    }
+}
+
+/// The column model of the rocking phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ColumnModel {
+    /// The paper's laterally flexible, axially rigid column (u is a degree of freedom).
+    #[default]
+    Flexible,
+    /// A rigid column: deck, column and footing are one rigid body (u = 0 throughout), so
+    /// an impact passes a lateral impulse to the deck. Housner's rocking block.
+    Rigid,
+}
+
+impl std::str::FromStr for ColumnModel {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "flexible" => Ok(ColumnModel::Flexible),
+            "rigid" => Ok(ColumnModel::Rigid),
+            _ => Err(format!("unknown column model {s:?} (flexible or rigid)")),
+        }
+    }
+}
+
+/// The footing as a rigid body of its own (module docs, "Footing inertia"). All values
+/// per unit deck mass m, so that the analysis stays independent of the deck mass.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Footing {
+    /// m_f / m: footing mass (with the lumped lower half of the column) over the deck
+    /// mass.
+    pub mass_ratio: f64,
+    /// I_f / m, m^2: rotary inertia of the footing about its own centroid over the deck
+    /// mass.
+    pub inertia_ratio_m2: f64,
+    /// Footing height h_f, m; the centroid is at h_f / 2 above the rocking interface.
+    pub height_m: f64,
+}
+
+impl Footing {
+    /// Checks m_f >= 0, I_f >= 0 and h_f > 0, all finite.
+    pub fn new(mass_ratio: f64, inertia_ratio_m2: f64, height_m: f64) -> Result<Footing> {
+        if !(mass_ratio.is_finite() && mass_ratio >= 0.0) {
+            return Err(invalid("footing mass_ratio", mass_ratio, "the footing mass must be finite and non-negative"));
+        }
+        if !(inertia_ratio_m2.is_finite() && inertia_ratio_m2 >= 0.0) {
+            return Err(invalid(
+                "footing inertia_ratio_m2",
+                inertia_ratio_m2,
+                "the footing rotary inertia must be finite and non-negative",
+            ));
+        }
+        if !(height_m.is_finite() && height_m > 0.0) {
+            return Err(invalid("footing height_m", height_m, "the footing height must be positive"));
+        }
+        Ok(Footing { mass_ratio, inertia_ratio_m2, height_m })
+    }
+
+    /// A uniform rectangular block of width 2b and height h_f with mass ratio m_f / m:
+    /// I_f = m_f ((2b)^2 + h_f^2) / 12.
+    pub fn block(mass_ratio: f64, b_m: f64, height_m: f64) -> Result<Footing> {
+        let f = Footing::new(mass_ratio, 0.0, height_m)?;
+        if !(b_m.is_finite() && b_m > 0.0) {
+            return Err(invalid("b_m", b_m, "must be positive"));
+        }
+        Ok(Footing { inertia_ratio_m2: mass_ratio * (4.0 * b_m * b_m + height_m * height_m) / 12.0, ..f })
+    }
+}
+
+/// Footing terms per unit deck mass: mu = m_f / m, j0 = footing inertia about the centre
+/// of its base, j_c = about a corner (j0 + mu b^2), and h_f / 2.
+#[derive(Debug, Clone, Copy)]
+struct FootingTerms {
+    mu: f64,
+    j0: f64,
+    jc: f64,
+    hf2: f64,
+}
+
+impl FootingTerms {
+    fn of(bridge: &RockingBridge) -> FootingTerms {
+        match bridge.footing {
+            None => FootingTerms { mu: 0.0, j0: 0.0, jc: 0.0, hf2: 0.0 },
+            Some(f) => {
+                let hf2 = 0.5 * f.height_m;
+                let j0 = f.inertia_ratio_m2 + f.mass_ratio * hf2 * hf2;
+                FootingTerms { mu: f.mass_ratio, j0, jc: j0 + f.mass_ratio * bridge.b_m * bridge.b_m, hf2 }
+            }
         }
     }
 }
@@ -104,6 +327,9 @@ pub struct RockingBridge {
     pub he_m: f64,
     /// Footing half-width b, m.
     pub b_m: f64,
+    /// The footing as a rigid body; `None` is the paper's massless footing.
+    #[serde(default)]
+    pub footing: Option<Footing>,
 }
 
 impl RockingBridge {
@@ -121,7 +347,7 @@ impl RockingBridge {
         if !(b_m.is_finite() && b_m > 0.0) {
             return Err(invalid("b_m", b_m, "must be positive"));
         }
-        Ok(RockingBridge { omega_n_rad_s, zeta_n, he_m, b_m })
+        Ok(RockingBridge { omega_n_rad_s, zeta_n, he_m, b_m, footing: None })
     }
 
     /// From the slenderness alpha (rad, in (0, pi/2)) and size R = sqrt(H_e^2 + b^2) (m).
@@ -133,6 +359,20 @@ impl RockingBridge {
             return Err(invalid("r_m", r_m, "must be positive"));
         }
         Self::from_he_b(omega_n_rad_s, zeta_n, r_m * alpha_rad.cos(), r_m * alpha_rad.sin())
+    }
+
+    /// With a footing of its own (module docs, "Footing inertia"); its centroid must lie
+    /// below the deck (h_f / 2 < H_e).
+    pub fn with_footing(self, footing: Footing) -> Result<RockingBridge> {
+        let f = Footing::new(footing.mass_ratio, footing.inertia_ratio_m2, footing.height_m)?;
+        if f.height_m >= 2.0 * self.he_m {
+            return Err(invalid(
+                "footing height_m",
+                f.height_m,
+                "the footing centroid must lie below the deck (h_f < 2 H_e)",
+            ));
+        }
+        Ok(RockingBridge { footing: Some(f), ..self })
     }
 
     /// Slenderness alpha = atan(b / H_e), rad.
@@ -168,8 +408,10 @@ impl RockingBridge {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct RockingOptions {
-    /// Impact rule.
+    /// Impact rule (default `contact`).
     pub impact_rule: ImpactRule,
+    /// Column model (default the paper's flexible column).
+    pub column: ColumnModel,
     /// RK4 substep size in the rocking phase as w_c h, with w_c = w_n / sin(alpha) the
     /// column frequency while rocking (and at least f_r); default 0.1 (RK4 phase error
     /// below 1e-7 per step).
@@ -180,6 +422,10 @@ pub struct RockingOptions {
     pub settle_periods: f64,
     /// Re-contact threshold on |theta'| as a multiple of f_r alpha (default 1e-4).
     pub recontact_factor: f64,
+    /// Accumulation-point criterion of chatter (module docs, "Chatter"): a decaying
+    /// sequence of corner landings whose remaining flights sum to less than this many
+    /// T_n is ended at its accumulation point (default 1e-3).
+    pub zeno_periods: f64,
     /// Keep the full time history (default false).
     pub record_history: bool,
 }
@@ -187,11 +433,13 @@ pub struct RockingOptions {
 impl Default for RockingOptions {
     fn default() -> Self {
         RockingOptions {
-            impact_rule: ImpactRule::Rigid,
+            impact_rule: ImpactRule::Contact,
+            column: ColumnModel::Flexible,
             omega_h: 0.1,
             tail_s: 30.0,
             settle_periods: 1.5,
             recontact_factor: 1e-4,
+            zeno_periods: 1e-3,
             record_history: false,
         }
     }
@@ -211,6 +459,13 @@ impl RockingOptions {
         }
         if !(self.recontact_factor.is_finite() && self.recontact_factor > 0.0) {
             return Err(invalid("recontact_factor", self.recontact_factor, "must be positive"));
+        }
+        if !(self.zeno_periods.is_finite() && self.zeno_periods > 0.0 && self.zeno_periods < 1.0) {
+            return Err(invalid(
+                "zeno_periods",
+                self.zeno_periods,
+                "the accumulation-point window must lie in (0, 1) T_n",
+            ));
         }
         Ok(())
     }
@@ -283,9 +538,17 @@ pub struct RockingResponse {
     pub energy_gain_impacts: usize,
     /// Time at which the analysis stopped, s.
     pub end_time_s: f64,
-    /// Record intervals in which chattering micro-uplifts (more than 64 events) were
-    /// ended by holding the footing in contact until the next sample.
-    pub chatter_intervals: usize,
+    /// Decaying impact sequences ended at their accumulation point (module docs,
+    /// "Chatter").
+    pub truncated_sequences: usize,
+    /// Impacts that landed flat on both corners (full contact at once).
+    pub landings_flat: usize,
+    /// Impacts that landed on the new corner (rocking continues about it).
+    pub landings_corner: usize,
+    /// The record is sampled too coarsely for the column, dt > T_n / 10: the linear
+    /// interpolation between samples misses content the column responds to. A warning,
+    /// not an error.
+    pub coarse_sampling: bool,
     /// Time history (empty unless requested).
     pub history: Vec<HistoryPoint>,
 }
@@ -298,18 +561,30 @@ struct Model {
     b: f64,
     w2: f64,
     c_rock: f64,
+    ft: FootingTerms,
+    rigid: bool,
 }
 
 impl Model {
-    /// Derivative of the rocking state for pivot `s` under ground acceleration `ag`.
+    /// Derivative of the rocking state for pivot `s` under ground acceleration `ag`:
+    /// Eqs. (1)-(2) with the footing terms of the module docs.
     #[inline]
     fn deriv(&self, y: &State, s: f64, ag: f64) -> State {
         let [th, u, thd, ud] = *y;
         let r = u - s * self.b;
         let (sn, cs) = th.sin_cos();
-        let f1 = -2.0 * r * ud * thd + G * (self.he * sn + r * cs) - ag * (self.he * cs - r * sn);
+        let mut f1 = -2.0 * r * ud * thd + G * (self.he * sn + r * cs) - ag * (self.he * cs - r * sn);
+        let ft = &self.ft;
+        if ft.mu > 0.0 {
+            let sb = s * self.b;
+            f1 -= ft.mu * (G * (sb * cs - ft.hf2 * sn) + ag * (sb * sn + ft.hf2 * cs));
+        }
+        if self.rigid {
+            // u = u' = 0: one rigid body rocking about the corner.
+            return [thd, 0.0, f1 / (self.he * self.he + r * r + ft.jc), 0.0];
+        }
         let f2 = thd * thd * r + G * sn - self.w2 * u - self.c_rock * ud - ag * cs;
-        let thdd = (f1 - self.he * f2) / (r * r);
+        let thdd = (f1 - self.he * f2) / (r * r + ft.jc);
         let udd = f2 - self.he * thdd;
         [thd, ud, thdd, udd]
     }
@@ -328,16 +603,33 @@ impl Model {
         out
     }
 
-    /// Overturning function: >= 0 once the mass is over the active pivot.
+    /// Overturning function: >= 0 once the centre of mass of deck and footing is over the
+    /// active pivot.
     #[inline]
     fn overturn_fn(&self, th: f64, u: f64, s: f64) -> f64 {
-        self.he * (s * th).sin() - (self.b - s * u) * th.cos()
+        let (sn, cs) = (s * th).sin_cos();
+        let deck = self.he * sn - (self.b - s * u) * cs;
+        if self.ft.mu > 0.0 { deck + self.ft.mu * (self.ft.hf2 * sn - self.b * cs) } else { deck }
     }
 
-    /// Kinetic energy per unit mass relative to the ground, J/kg.
+    /// Kinetic energy per unit deck mass relative to the ground, J/kg.
     fn kinetic(&self, u: f64, ud: f64, thd: f64, s: f64) -> f64 {
         let r = u - s * self.b;
-        0.5 * (ud * ud + thd * thd * (self.he * self.he + r * r) + 2.0 * self.he * ud * thd)
+        0.5 * (ud * ud + thd * thd * (self.he * self.he + r * r + self.ft.jc) + 2.0 * self.he * ud * thd)
+    }
+
+    /// s theta'' (r^2 + j_c) at theta = theta' = 0 toward pivot s, with the column
+    /// damping coefficient `c` (1/s): Eq. (3) with the footing's weight and inertia.
+    /// Uplift toward s when positive.
+    #[inline]
+    fn lift(&self, u: f64, ud: f64, s: f64, ag: f64, c: f64) -> f64 {
+        let ft = &self.ft;
+        let footing = ft.mu * (G * self.b + s * ag * ft.hf2);
+        if self.rigid {
+            -s * ag * self.he - G * self.b - footing
+        } else {
+            s * self.he * (self.w2 * u + c * ud) - G * (self.b - s * u) - footing
+        }
     }
 }
 
@@ -380,9 +672,31 @@ fn illinois(mut f: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, 
     b
 }
 
-const EVENT_LIMIT: usize = 400;
-/// Events in one record interval after which the footing is held in contact (chatter).
-const CHATTER_EVENTS: usize = 64;
+/// Events in one record interval past which the analysis is refused as non-physical
+/// (never reached by a decaying sequence, which the accumulation-point criterion ends).
+const EVENT_LIMIT: usize = 10_000;
+
+/// The accumulation-point test of a sequence of corner landings (module docs,
+/// "Chatter"): the last three flight-time ratios lie in (0, 1) and the remaining flights
+/// of the geometric sequence through the largest of them, tau_k rho / (1 - rho), sum to
+/// less than `window_s`.
+fn zeno_accumulates(flights: &[f64; 4], n: usize, window_s: f64) -> bool {
+    if n < 4 {
+        return false;
+    }
+    let mut rho: f64 = 0.0;
+    for i in 1..4 {
+        if flights[i - 1] <= 0.0 {
+            return false;
+        }
+        let r = flights[i] / flights[i - 1];
+        if !(r > 0.0 && r < 1.0) {
+            return false;
+        }
+        rho = rho.max(r);
+    }
+    flights[3] * rho / (1.0 - rho) < window_s
+}
 
 /// Initial state of a rocking analysis (default: at rest in full contact).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -397,11 +711,126 @@ pub struct InitialState {
     pub u_dot_m_s: f64,
 }
 
-/// Velocities just after an impact at theta = 0 on pivot `s` (the old pivot, +1 or -1):
-/// returns (u'+, theta'+) from u, u'-, theta'- under `rule`, with the angular momentum of
-/// the mass about the new pivot conserved:
-/// (H_e^2 + (u + s b)^2) theta'+ + H_e u'+ = (H_e^2 + u^2 - b^2) theta'- + H_e u'-.
-/// In the rigid limit (u = u' = 0) both rules give theta'+ / theta'- = cos(2 alpha).
+/// How an impact ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Landing {
+    /// On the new corner: rocking continues about -s.
+    Corner,
+    /// On both corners: full contact (lift-off may follow at once if Eq. (3) holds).
+    Flat,
+}
+
+/// The state just after an impact at theta = 0.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Impact {
+    /// u'+, m/s.
+    pub u_dot_m_s: f64,
+    /// theta'+, rad/s (0 for a flat landing).
+    pub theta_dot_rad_s: f64,
+    /// Corner or flat.
+    pub landing: Landing,
+    /// Vertical impulse at the new corner -s per unit deck mass, m/s (>= 0; `contact`
+    /// only, 0 under the other rules).
+    pub impulse_new_m_s: f64,
+    /// Vertical impulse at the old corner s per unit deck mass, m/s (>= 0; `contact`
+    /// only).
+    pub impulse_old_m_s: f64,
+}
+
+/// The impact at theta = 0 of a bridge rocking on pivot `s` (the old pivot, +1 or -1)
+/// with column drift u, u'- and theta'- (s theta'- < 0: returning), under `rule` and
+/// `column` (module docs, "The impact").
+///
+/// - `Contact`, flexible column: lands on the new corner iff u^2 + j_0 > (1 + mu) b^2,
+///   with theta'+ / theta'- = (u^2 - b^2 + j_0 - mu b^2) / ((u + s b)^2 + j_0 + mu b^2)
+///   and u'+ + H_e theta'+ = u'- + H_e theta'-; otherwise flat, theta'+ = 0 and
+///   u'+ = u'- + H_e theta'-. The massless footing (mu = j_0 = 0) always lands flat.
+/// - Rigid column (every rule): Housner's impact of the rigid body, theta'+ / theta'- =
+///   (I_O - 2 m_tot b^2) / I_O when positive (cos(2 alpha) without a footing), else flat.
+/// - `Rigid` / `Udot`, flexible column: u'+ = 0 or u'+ = u'-, and the angular momentum
+///   about the new pivot conserved:
+///   (H_e^2 + (u + s b)^2 + j_c) theta'+ + H_e u'+ = (H_e^2 + u^2 - b^2 + j_0 - mu b^2) theta'- + H_e u'-.
+pub fn impact(
+    bridge: &RockingBridge,
+    rule: ImpactRule,
+    column: ColumnModel,
+    u: f64,
+    u_dot: f64,
+    theta_dot: f64,
+    s: f64,
+) -> Impact {
+    let (he, b) = (bridge.he_m, bridge.b_m);
+    let ft = FootingTerms::of(bridge);
+    let (mu, j0) = (ft.mu, ft.j0);
+    let mb2 = (1.0 + mu) * b * b;
+    // w = -s theta'- > 0 for a returning footing.
+    let w = -s * theta_dot;
+    let corner = |ratio: f64, ud_plus: f64, impulse: f64| Impact {
+        u_dot_m_s: ud_plus,
+        theta_dot_rad_s: ratio * theta_dot,
+        landing: Landing::Corner,
+        impulse_new_m_s: impulse,
+        impulse_old_m_s: 0.0,
+    };
+    if column == ColumnModel::Rigid {
+        // Generalised coordinates (y, theta): M = diag(1 + mu, H_e^2 + j_0).
+        let io = he * he + j0 + mb2;
+        let num = he * he + j0 - mb2;
+        if num > 0.0 {
+            let ratio = num / io;
+            return corner(ratio, 0.0, (1.0 + mu) * b * w * (1.0 + ratio));
+        }
+        let sum = (1.0 + mu) * b * w;
+        let diff = (he * he + j0) * w / b;
+        return Impact {
+            u_dot_m_s: 0.0,
+            theta_dot_rad_s: 0.0,
+            landing: Landing::Flat,
+            impulse_new_m_s: 0.5 * (sum + diff),
+            impulse_old_m_s: 0.5 * (sum - diff),
+        };
+    }
+    match rule {
+        ImpactRule::Contact => {
+            let num = u * u + j0 - mb2;
+            if num > 0.0 {
+                let ratio = num / ((u + s * b).powi(2) + j0 + mu * b * b);
+                let ud_plus = u_dot + he * theta_dot * (1.0 - ratio);
+                corner(ratio, ud_plus, w * (b * (1.0 + mu) * (1.0 + ratio) + s * u * (ratio - 1.0)))
+            } else {
+                let sum = w * (b * (1.0 + mu) - s * u);
+                let diff = w * (u * u + j0 - s * b * u) / b;
+                Impact {
+                    u_dot_m_s: u_dot + he * theta_dot,
+                    theta_dot_rad_s: 0.0,
+                    landing: Landing::Flat,
+                    impulse_new_m_s: 0.5 * (sum + diff),
+                    impulse_old_m_s: 0.5 * (sum - diff),
+                }
+            }
+        }
+        ImpactRule::Rigid | ImpactRule::Udot => {
+            let l = (he * he + u * u - b * b + j0 - mu * b * b) * theta_dot + he * u_dot;
+            let ud_plus = if rule == ImpactRule::Rigid { 0.0 } else { u_dot };
+            let thd_plus = (l - he * ud_plus) / (he * he + (u + s * b).powi(2) + j0 + mu * b * b);
+            // A post-impact rotation of the wrong sign is no rocking about -s: full contact.
+            let landing = if thd_plus * s < 0.0 { Landing::Corner } else { Landing::Flat };
+            Impact {
+                u_dot_m_s: ud_plus,
+                theta_dot_rad_s: if landing == Landing::Corner { thd_plus } else { 0.0 },
+                landing,
+                impulse_new_m_s: 0.0,
+                impulse_old_m_s: 0.0,
+            }
+        }
+    }
+}
+
+/// Velocities (u'+, theta'+) just after an impact under `rule` on the flexible column:
+/// [`impact`] without the landing and impulses. In the rigid limit (u = u' = 0, massless
+/// footing) `rigid` and `udot` give theta'+ / theta'- = cos(2 alpha) and `contact` lands
+/// flat.
 pub fn impact_velocities(
     bridge: &RockingBridge,
     rule: ImpactRule,
@@ -410,34 +839,36 @@ pub fn impact_velocities(
     theta_dot: f64,
     s: f64,
 ) -> (f64, f64) {
-    let (he, b) = (bridge.he_m, bridge.b_m);
-    let l = (he * he + u * u - b * b) * theta_dot + he * u_dot;
-    let ud_plus = match rule {
-        ImpactRule::Rigid => 0.0,
-        ImpactRule::Udot => u_dot,
-    };
-    (ud_plus, (l - he * ud_plus) / (he * he + (u + s * b).powi(2)))
+    let i = impact(bridge, rule, ColumnModel::Flexible, u, u_dot, theta_dot, s);
+    (i.u_dot_m_s, i.theta_dot_rad_s)
 }
 
-/// Kinetic energy per unit mass relative to the ground (J/kg) of the rocking state on
-/// pivot `s`: (u'^2 + theta'^2 (H_e^2 + (u - s b)^2) + 2 H_e u' theta') / 2.
+/// Kinetic energy per unit deck mass relative to the ground (J/kg) of the rocking state on
+/// pivot `s`: (u'^2 + theta'^2 (H_e^2 + (u - s b)^2 + j_c) + 2 H_e u' theta') / 2, with
+/// j_c the footing's rotary inertia about the corner per unit deck mass (0 massless).
+/// In full contact (theta' = 0) it is u'^2 / 2.
 pub fn kinetic_energy(bridge: &RockingBridge, u: f64, u_dot: f64, theta_dot: f64, s: f64) -> f64 {
+    let jc = FootingTerms::of(bridge).jc;
     let r = u - s * bridge.b_m;
     0.5 * (u_dot * u_dot
-        + theta_dot * theta_dot * (bridge.he_m.powi(2) + r * r)
+        + theta_dot * theta_dot * (bridge.he_m.powi(2) + r * r + jc)
         + 2.0 * bridge.he_m * u_dot * theta_dot)
 }
 
-/// Total mechanical energy per unit mass (J/kg): kinetic energy relative to the ground,
-/// gravity g Y with Y = H_e cos(theta) - (u - s b) sin(theta) the height of the mass, and
-/// the column strain energy w_n^2 u^2 / 2. Conserved by undamped free rocking between
-/// impacts.
+/// Total mechanical energy per unit deck mass (J/kg): kinetic energy relative to the
+/// ground, gravity g Y with Y = H_e cos(theta) - (u - s b) sin(theta) the height of the
+/// deck, mu g Y_f with Y_f = s b sin(theta) + (h_f / 2) cos(theta) the height of the
+/// footing's centroid, and the column strain energy w_n^2 u^2 / 2. Conserved by undamped
+/// free rocking between impacts.
 pub fn mechanical_energy(bridge: &RockingBridge, p: &HistoryPoint) -> f64 {
+    let ft = FootingTerms::of(bridge);
     let s = if p.pivot != 0 { p.pivot as f64 } else { 1.0 };
     let r = p.u_m - s * bridge.b_m;
-    let y = bridge.he_m * p.theta_rad.cos() - r * p.theta_rad.sin();
+    let (sn, cs) = p.theta_rad.sin_cos();
+    let y = bridge.he_m * cs - r * sn;
+    let yf = s * bridge.b_m * sn + ft.hf2 * cs;
     kinetic_energy(bridge, p.u_m, p.u_dot_m_s, p.theta_dot_rad_s, s)
-        + G * y
+        + G * (y + ft.mu * yf)
         + 0.5 * bridge.omega_n_rad_s.powi(2) * p.u_m * p.u_m
 }
 
@@ -482,7 +913,8 @@ pub fn simulate_rocking_from(
     let w = bridge.omega_n_rad_s;
     let zeta = bridge.zeta_n;
     let zeta_r = zeta * alpha.sin();
-    let model = Model { he, b, w2: w * w, c_rock: 2.0 * zeta_r * w };
+    let rigid = opts.column == ColumnModel::Rigid;
+    let model = Model { he, b, w2: w * w, c_rock: 2.0 * zeta_r * w, ft: FootingTerms::of(bridge), rigid };
     let fr = bridge.fr_rad_s();
     let recontact = opts.recontact_factor * fr * alpha;
     let dt = motion.dt_s();
@@ -491,19 +923,18 @@ pub fn simulate_rocking_from(
     let n_tail = (opts.tail_s / dt).ceil() as usize;
     let t_motion_end = n_motion as f64 * dt;
     let settle = opts.settle_periods * bridge.tn_s();
-    let w_c = (w / alpha.sin()).max(fr);
+    let zeno_window_s = opts.zeno_periods * bridge.tn_s();
+    let w_c = if rigid { fr } else { (w / alpha.sin()).max(fr) };
     let nsub = ((dt * w_c / opts.omega_h).ceil() as usize).max(1);
     let h_rk = dt / nsub as f64;
     let nj_full = NjCoefficients::new(w, zeta, dt);
     let ag_at = |k: usize| if k <= n_motion { acc[k] } else { 0.0 };
 
-    // F_s(zeta) for both damping values; lift toward s needs both positive.
-    let lift_fn = |u: f64, ud: f64, s: f64| {
-        let base = -G * (b - s * u);
-        let f_n = s * he * (model.w2 * u + 2.0 * zeta * w * ud) + base;
-        let f_r = s * he * (model.w2 * u + 2.0 * zeta_r * w * ud) + base;
-        f_n.min(f_r)
-    };
+    // Eq. (3) for both damping values (full contact and rocking); lift toward s needs both
+    // positive.
+    let (c_full, c_rock) = (2.0 * zeta * w, 2.0 * zeta_r * w);
+    let lift_fn =
+        |u: f64, ud: f64, s: f64, ag: f64| model.lift(u, ud, s, ag, c_full).min(model.lift(u, ud, s, ag, c_rock));
 
     let mut res = RockingResponse {
         class: ResponseClass::FullContact,
@@ -518,11 +949,15 @@ pub fn simulate_rocking_from(
         overturn_time_s: None,
         energy_gain_impacts: 0,
         end_time_s: 0.0,
-        chatter_intervals: 0,
+        truncated_sequences: 0,
+        landings_flat: 0,
+        landings_corner: 0,
+        coarse_sampling: dt > bridge.tn_s() / 10.0,
         history: Vec::new(),
     };
     let mut impact_speeds: Vec<f64> = Vec::new();
-    let mut y: State = [init.theta_rad, init.u_m, init.theta_dot_rad_s, init.u_dot_m_s];
+    let (u0, ud0) = if rigid { (0.0, 0.0) } else { (init.u_m, init.u_dot_m_s) };
+    let mut y: State = [init.theta_rad, u0, init.theta_dot_rad_s, ud0];
     // 0: full contact; otherwise the active pivot sign.
     let mut pivot: f64 = if init.theta_rad != 0.0 { init.theta_rad.signum() } else { 0.0 };
     if pivot != 0.0 {
@@ -530,13 +965,18 @@ pub fn simulate_rocking_from(
         res.uplift_time_s = Some(0.0);
         res.theta_max_rad = init.theta_rad.abs();
     }
-    res.u_max_m = init.u_m.abs();
+    res.u_max_m = y[1].abs();
     let mut t = 0.0;
     let mut contact_since = 0.0f64;
     // Derivative at the current state, valid while rocking continues without events.
     let mut cached: Option<State> = None;
     // Set when full contact resumes inside an interval: check uplift at once.
     let mut just_recontacted = pivot == 0.0;
+    // Chatter: start of the current flight and the last flight times of a sequence of
+    // corner landings (module docs, "Chatter").
+    let mut flight_start = 0.0f64;
+    let mut flights: [f64; 4] = [0.0; 4];
+    let mut n_flights = 0usize;
     let push = |res: &mut RockingResponse, t: f64, y: &State, pivot: f64| {
         if opts.record_history {
             res.history.push(HistoryPoint {
@@ -561,28 +1001,16 @@ pub fn simulate_rocking_from(
             if events > EVENT_LIMIT {
                 return Err(DynamicsError::EventChatter { time_s: t, limit: EVENT_LIMIT });
             }
-            if events >= CHATTER_EVENTS && pivot != 0.0 {
-                // Chatter: micro-uplifts driven by the column vibration, each shorter than
-                // the step. Their speeds are near the re-contact threshold and their energy
-                // negligible, so the footing is held in full contact for the rest of the
-                // record interval (uplift is checked again from the next sample).
-                pivot = 0.0;
-                y[0] = 0.0;
-                y[2] = 0.0;
-                cached = None;
-                contact_since = t;
-                just_recontacted = false;
-                res.chatter_intervals += 1;
-                push(&mut res, t, &y, pivot);
-                events = EVENT_LIMIT;
-            }
             if pivot == 0.0 {
-                // Full contact: exact step to the end of the interval.
+                // Full contact: exact step to the end of the interval (the rigid column
+                // does not move).
                 let tau = t1k - t;
                 let full = (tau - dt).abs() <= 1e-12 * dt;
                 let ag_t = ag_lin(t);
                 let step = |tau: f64| -> (f64, f64) {
-                    if (tau - dt).abs() <= 1e-12 * dt && full {
+                    if rigid {
+                        (0.0, 0.0)
+                    } else if (tau - dt).abs() <= 1e-12 * dt && full {
                         nj_full.step(y[1], y[3], ag_t, a1k)
                     } else {
                         NjCoefficients::new(w, zeta, tau).step(y[1], y[3], ag_t, ag_lin(t + tau))
@@ -590,25 +1018,25 @@ pub fn simulate_rocking_from(
                 };
                 // Immediate lift (after a re-contact inside an interval).
                 let mut lifted = None;
-                let chattering = events >= EVENT_LIMIT;
-                if just_recontacted && !chattering {
+                if just_recontacted {
                     just_recontacted = false;
                     for s in [1.0, -1.0] {
-                        if lift_fn(y[1], y[3], s) > 0.0 {
+                        if lift_fn(y[1], y[3], s, ag_t) > 0.0 {
                             lifted = Some((0.0, s, y[1], y[3]));
                         }
                     }
                 }
                 let (u1, v1) = step(tau);
-                if lifted.is_none() && !chattering {
+                if lifted.is_none() {
+                    let ag1 = ag_lin(t + tau);
                     for s in [1.0, -1.0] {
-                        let g1 = lift_fn(u1, v1, s);
+                        let g1 = lift_fn(u1, v1, s, ag1);
                         if g1 > 0.0 {
-                            let g0 = lift_fn(y[1], y[3], s);
+                            let g0 = lift_fn(y[1], y[3], s, ag_t);
                             let tl = illinois(
                                 |x| {
                                     let (uu, vv) = step(x);
-                                    lift_fn(uu, vv, s)
+                                    lift_fn(uu, vv, s, ag_lin(t + x))
                                 },
                                 0.0,
                                 tau,
@@ -637,6 +1065,8 @@ pub fn simulate_rocking_from(
                     pivot = s;
                     y[0] = 0.0;
                     y[2] = 0.0;
+                    flight_start = t;
+                    n_flights = 0;
                     if res.uplift_time_s.is_none() {
                         res.uplift_time_s = Some(t);
                         res.class = ResponseClass::Rocking;
@@ -650,20 +1080,33 @@ pub fn simulate_rocking_from(
             } else {
                 // Rocking: one RK4 substep (or to the interval end), events on the interpolant.
                 let s = pivot;
-                let h = h_rk.min(t1k - t);
-                let (ag0, ag1) = (ag_lin(t), ag_lin(t + h));
+                let mut h = h_rk.min(t1k - t);
+                let ag0 = ag_lin(t);
                 let d0 = match cached.take() {
                     Some(d) => d,
                     None => model.deriv(&y, s, ag0),
                 };
-                let y1 = model.rk4(&y, s, h, ag0, ag1, &d0);
-                let d1 = model.deriv(&y1, s, ag1);
+                let (mut y1, mut d1);
+                loop {
+                    let ag1 = ag_lin(t + h);
+                    y1 = model.rk4(&y, s, h, ag0, ag1, &d0);
+                    d1 = model.deriv(&y1, s, ag1);
+                    // A lift-off from rest (s theta'' > 0) whose flight is shorter than the
+                    // step: shorten the step until theta has left 0, so that the flight is
+                    // resolved instead of being taken for a graze at zero time.
+                    let short_flight = y[0] == 0.0 && y[2] == 0.0 && s * d0[2] > 0.0 && s * y1[0] < 0.0;
+                    if !short_flight || h <= 1e-9 * h_rk {
+                        break;
+                    }
+                    h *= 0.5;
+                }
                 let interp = |x: f64, i: usize| hermite(y[i], d0[i], y1[i], d1[i], h, x);
                 // Impact: s theta from > 0 to <= 0. Overturn: O from < 0 to >= 0.
                 let imp0 = s * y[0];
                 let imp1 = s * y1[0];
                 // O >= 0 needs tan|theta| >= (b - s u) / H_e: skip the trigonometry while
-                // |theta| < alpha / 2 and s u < b / 2 (then tan|theta| < tan(alpha) / 2).
+                // |theta| < alpha / 2 and s u < b / 2 (then tan|theta| < tan(alpha) / 2;
+                // the footing's centroid, below the deck, needs a larger rotation still).
                 let near = s * y1[0] > 0.5 * alpha || s * y1[1] > 0.5 * b;
                 let (ov0, ov1) = if near {
                     (model.overturn_fn(y[0], y[1], s), model.overturn_fn(y1[0], y1[1], s))
@@ -674,8 +1117,16 @@ pub fn simulate_rocking_from(
                 if imp0 > 0.0 && imp1 <= 0.0 {
                     let x = illinois(|x| s * interp(x, 0), 0.0, 1.0, imp0, imp1, 1e-14);
                     event = Some((x, 1));
+                } else if imp0 == 0.0 && s * d0[0] > 0.0 && imp1 < 0.0 {
+                    // A flight shorter than the step, from theta = 0 after a corner
+                    // landing: the root of s theta(x) / x, whose limit at x = 0 is
+                    // s theta'(0) h > 0, excludes the start.
+                    let g = |x: f64| if x > 0.0 { s * interp(x, 0) / x } else { s * d0[0] * h };
+                    let x = illinois(g, 0.0, 1.0, g(0.0), imp1, 1e-14);
+                    event = Some((x, 1));
                 } else if imp0 <= 0.0 && imp1 < 0.0 {
-                    // Started at theta = 0 but fell back (a graze right after lift-off).
+                    // Started at theta = 0 at rest but fell back (a graze right after
+                    // lift-off).
                     event = Some((0.0, 1));
                 }
                 if ov0 < 0.0 && ov1 >= 0.0 {
@@ -722,32 +1173,54 @@ pub fn simulate_rocking_from(
                         // The state just before the jump, then (below) the state after it.
                         push(&mut res, t, &y, pivot);
                         let speed = y[2].abs();
+                        let to_contact = |y: &mut State, pivot: &mut f64, contact_since: &mut f64| {
+                            *pivot = 0.0;
+                            y[2] = 0.0;
+                            *contact_since = t;
+                        };
                         if speed < recontact {
                             // Graze: back in full contact, the column keeps its motion.
-                            pivot = 0.0;
-                            y[2] = 0.0;
-                            contact_since = t;
+                            to_contact(&mut y, &mut pivot, &mut contact_since);
                             just_recontacted = true;
                         } else {
                             let u = y[1];
                             let ke_before = model.kinetic(u, y[3], y[2], s);
-                            let (ud_plus, thd_plus) = impact_velocities(bridge, opts.impact_rule, u, y[3], y[2], s);
+                            let imp = impact(bridge, opts.impact_rule, opts.column, u, y[3], y[2], s);
                             res.impacts += 1;
                             impact_speeds.push(speed);
                             let ns = -s;
+                            let (ud_plus, thd_plus) = (imp.u_dot_m_s, imp.theta_dot_rad_s);
                             let ke_after = model.kinetic(u, ud_plus, thd_plus, ns);
                             if ke_after > ke_before * (1.0 + 1e-12) {
                                 res.energy_gain_impacts += 1;
                             }
                             y[3] = ud_plus;
-                            if thd_plus.abs() < recontact || thd_plus * ns <= 0.0 {
-                                pivot = 0.0;
-                                y[2] = 0.0;
-                                contact_since = t;
-                                just_recontacted = true;
+                            // The flight that just ended and the ratio test of a decaying
+                            // sequence of corner landings.
+                            let flight = t - flight_start;
+                            flight_start = t;
+                            if imp.landing == Landing::Corner && thd_plus.abs() >= recontact {
+                                flights.rotate_left(1);
+                                flights[3] = flight;
+                                n_flights += 1;
+                                if zeno_accumulates(&flights, n_flights, zeno_window_s) {
+                                    // The remaining flights sum to less than the window: the
+                                    // footing is in contact from their accumulation point on.
+                                    res.truncated_sequences += 1;
+                                    res.landings_flat += 1;
+                                    to_contact(&mut y, &mut pivot, &mut contact_since);
+                                    n_flights = 0;
+                                    just_recontacted = true;
+                                } else {
+                                    res.landings_corner += 1;
+                                    pivot = ns;
+                                    y[2] = thd_plus;
+                                }
                             } else {
-                                pivot = ns;
-                                y[2] = thd_plus;
+                                res.landings_flat += 1;
+                                n_flights = 0;
+                                to_contact(&mut y, &mut pivot, &mut contact_since);
+                                just_recontacted = true;
                             }
                         }
                         push(&mut res, t, &y, pivot);

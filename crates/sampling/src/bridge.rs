@@ -78,6 +78,18 @@ pub struct BridgeProperties {
     pub nominal_moment_nm: f64,
     /// Equivalent yield curvature, 1/m.
     pub yield_curvature_1_m: f64,
+    /// Footing mass m_f, kg: the square block 2b x 2b x h_f of concrete plus the lower
+    /// half of the column (the upper half rides with the deck, whose mass the paper's
+    /// model already defines, so it is not added to `mass_kg`).
+    #[serde(default)]
+    pub footing_mass_kg: f64,
+    /// Rotary inertia of the footing about its centroid, kg m^2: m_f ((2b)^2 + h_f^2) / 12
+    /// (the lumped column mass spread over the block).
+    #[serde(default)]
+    pub footing_inertia_kg_m2: f64,
+    /// Footing height h_f, m.
+    #[serde(default)]
+    pub footing_height_m: f64,
 }
 
 /// A bridge of the population.
@@ -91,7 +103,7 @@ pub struct Bridge {
 
 impl Bridge {
     /// CSV column names, units in the names (inputs first, then derived properties).
-    pub const CSV_COLUMNS: [&'static str; 30] = [
+    pub const CSV_COLUMNS: [&'static str; 33] = [
         "bridge_id",
         "fc_mpa",
         "fy_mpa",
@@ -122,6 +134,9 @@ impl Bridge {
         "axial_load_n",
         "ieff_over_ig",
         "nominal_moment_nm",
+        "footing_mass_kg",
+        "footing_inertia_kg_m2",
+        "footing_height_m",
     ];
 
     /// Values in the order of [`Bridge::CSV_COLUMNS`] (shortest round-trip formatting;
@@ -160,6 +175,9 @@ impl Bridge {
             f(p.axial_load_n),
             f(p.ieff_over_ig),
             f(p.nominal_moment_nm),
+            f(p.footing_mass_kg),
+            f(p.footing_inertia_kg_m2),
+            f(p.footing_height_m),
         ]
     }
 }
@@ -261,7 +279,12 @@ pub fn properties(s: &BridgeSample, cfg: &PopulationConfig) -> Result<BridgeProp
     let u_u = u_el + (mc.peak_curvature_1_m - mc.yield_curvature_1_m * mu_ratio).max(0.0) * lp * (he - lp / 2.0);
     let post =
         if u_u > uy * 1.0001 { ((fy_force * mu_ratio - fy_force) / (u_u - uy) / k).clamp(0.0, 1.0) } else { 0.0 };
+    let hf = a.footing_height_m;
+    let footing_mass = a.concrete_unit_weight_kn_m3 * 1e3 / G * (4.0 * b * b * hf + 0.5 * mc.gross_area_m2 * s.h_m);
     Ok(BridgeProperties {
+        footing_mass_kg: footing_mass,
+        footing_inertia_kg_m2: footing_mass * (4.0 * b * b + hf * hf) / 12.0,
+        footing_height_m: hf,
         he_m: he,
         b_m: b,
         alpha_rad: alpha,

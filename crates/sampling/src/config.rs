@@ -29,11 +29,19 @@ pub enum Decorrelation {
     ImanConover,
 }
 
+fn default_footing_height_m() -> f64 {
+    1.0
+}
+
 /// Engineering assumptions of the mechanical model (documented in `default_population.ron`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Assumptions {
     /// Concrete unit weight, kN/m^3.
     pub concrete_unit_weight_kn_m3: f64,
+    /// Footing height h_f, m (section 2.1's sample footing: 1 m). The footing is a
+    /// square concrete block 2b x 2b x h_f.
+    #[serde(default = "default_footing_height_m")]
+    pub footing_height_m: f64,
     /// Box-girder top slab thickness, m.
     pub top_slab_m: f64,
     /// Bottom slab thickness, m.
@@ -149,6 +157,13 @@ impl PopulationConfig {
             if d.lower_bound() <= 0.0 && !matches!(d, Dist::Lognormal { .. }) {
                 return Err(invalid(name, "the law reaches non-positive values: give it a positive `min`"));
             }
+        }
+        let hf = self.assumptions.footing_height_m;
+        if !(hf.is_finite() && hf > 0.0) {
+            return Err(invalid(
+                "assumptions.footing_height_m",
+                format!("the footing height must be positive, got {hf}"),
+            ));
         }
         if !(self.deck_depth_ratio.is_finite() && self.deck_depth_ratio > 0.0) {
             return Err(invalid("deck_depth_ratio", format!("must be positive, got {}", self.deck_depth_ratio)));

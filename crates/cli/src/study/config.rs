@@ -25,6 +25,16 @@ pub enum FragilityMethod {
     MonteCarlo,
 }
 
+/// The footing of the rocking analyses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum FootingModel {
+    /// Each bridge's footing from the population (mass, rotary inertia, height).
+    #[default]
+    Sampled,
+    /// The paper's massless footing.
+    Massless,
+}
+
 /// Everything a study run depends on.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StudyConfig {
@@ -48,10 +58,18 @@ pub struct StudyConfig {
     pub motions_per_bridge: usize,
     /// Seed of the design.
     pub design_seed: u64,
-    /// Impact rule of the main results.
+    /// Impact rule of the main results (default `contact`, the rule the mechanics
+    /// determines).
+    #[serde(default)]
     pub impact_rule: ImpactRule,
-    /// Repeat the rocking analyses under the other impact rule.
+    /// Repeat the rocking analyses under the two other impact rules (the sensitivity
+    /// section of the report).
     pub compare_impact_rules: bool,
+    /// The footing of the rocking analyses: `Sampled` (the default: each bridge's own
+    /// footing, a concrete block 2b x 2b x h_f with the lower half of the column lumped
+    /// in, from the population) or `Massless` (the paper's model).
+    #[serde(default)]
+    pub footing: FootingModel,
     /// Free-vibration tail of the rocking analyses, s.
     pub rocking_tail_s: f64,
     /// RK4 step as w h of the rocking phase.
@@ -98,6 +116,15 @@ pub struct StudyConfig {
 }
 
 impl StudyConfig {
+    /// The impact rules repeated beside the main one (empty unless
+    /// `compare_impact_rules`), in `ImpactRule::ALL` order.
+    pub fn other_rules(&self) -> Vec<ImpactRule> {
+        if !self.compare_impact_rules {
+            return Vec::new();
+        }
+        ImpactRule::ALL.into_iter().filter(|r| *r != self.impact_rule).collect()
+    }
+
     /// The fragility crate's method for `fragility_method`.
     pub fn method(&self) -> rockfrag_fragility::Method {
         match self.fragility_method {

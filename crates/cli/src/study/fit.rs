@@ -133,13 +133,23 @@ pub struct Learned {
     pub full_pool: Vec<(String, Vec<String>, Option<f64>)>,
 }
 
-/// Which response columns to learn from (the main impact rule or the other one).
+/// Which response columns to learn from (the main impact rule or one of the others).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Rule {
     /// `class`, `drift_ratio`, `theta_ratio`.
     Main,
-    /// `class_alt`, `drift_ratio_alt`, `theta_ratio_alt`.
-    Alt,
+    /// `class_<rule>`, `drift_ratio_<rule>`, `theta_ratio_<rule>`.
+    Other(rockfrag_dynamics::ImpactRule),
+}
+
+impl Rule {
+    /// The column suffix.
+    pub fn suffix(&self) -> String {
+        match self {
+            Rule::Main => String::new(),
+            Rule::Other(r) => format!("_{}", r.as_str()),
+        }
+    }
 }
 
 struct Rows {
@@ -152,7 +162,7 @@ struct Rows {
 }
 
 fn rows(t: &Table, rule: Rule) -> Result<Rows> {
-    let sfx = if rule == Rule::Alt { "_alt" } else { "" };
+    let sfx = rule.suffix();
     let status = t.s("status")?;
     let class = t.s(&format!("class{sfx}"))?;
     let drift = t.f(&format!("drift_ratio{sfx}"))?;
@@ -711,7 +721,10 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
             .collect();
         model_set_from(&fits, name, notes, &paper)
     };
-    let rule_name = if rule == Rule::Main { "main" } else { "alternative" };
+    let rule_name = match rule {
+        Rule::Main => cfg.impact_rule.as_str(),
+        Rule::Other(r) => r.as_str(),
+    };
     Ok(Learned {
         stepwise: to_set(
             &sw_reports,

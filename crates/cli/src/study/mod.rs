@@ -17,6 +17,7 @@ pub mod run;
 use anyhow::{Context, Result};
 use config::StudyConfig;
 use fit::{Learned, Rule, Table, learn};
+use rockfrag_dynamics::ImpactRule;
 use rockfrag_fragility::{Capacities, ModelSet};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -41,7 +42,7 @@ pub struct StudyArgs {
     /// Record failed analyses in the cases table and go on.
     #[arg(long)]
     keep_going: bool,
-    /// Repeat the rocking analyses under both impact rules (on by default in the
+    /// Repeat the rocking analyses under all three impact rules (on by default in the
     /// default configuration).
     #[arg(long)]
     compare_impact_rules: bool,
@@ -129,7 +130,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
     let t = Instant::now();
     let failures = run::run_cases(&cfg, &inp, &a.out, a.resume, a.keep_going, a.quiet)?;
-    times.push(("time-history analyses (rocking x2, as-built)", t.elapsed().as_secs_f64()));
+    times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
     if failures > 0 {
         eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
     }
@@ -139,11 +140,14 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     let t = Instant::now();
     let table = Table::read(&a.out.join("cases.csv"))?;
     let learned = learn(&cfg, &table, Rule::Main)?;
-    let alt = if cfg.compare_impact_rules { Some(learn(&cfg, &table, Rule::Alt)?) } else { None };
+    let mut others = Vec::new();
+    for r in cfg.other_rules() {
+        others.push((r, learn(&cfg, &table, Rule::Other(r))?));
+    }
     run::write_atomic(&a.out.join("models.ron"), &learned.stepwise.to_ron())?;
     run::write_atomic(&a.out.join("models_paper_form.ron"), &learned.paper_form.to_ron())?;
-    if let Some(al) = &alt {
-        run::write_atomic(&a.out.join("models_paper_form_other_impact_rule.ron"), &al.paper_form.to_ron())?;
+    for (r, al) in &others {
+        run::write_atomic(&a.out.join(format!("models_paper_form_{}.ron", r.as_str())), &al.paper_form.to_ron())?;
     }
     times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
     let t = Instant::now();
@@ -163,7 +167,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         cfg.mc_seed,
     )?;
     let obs = observed(&table)?;
-    let figs = report::figures(&a.out, &learned, alt.as_ref(), &curves, &obs, &boot.stepwise)?;
+    let figs = report::figures(&a.out, &learned, &others, &curves, &obs, &boot.stepwise)?;
     let mut designs = Vec::new();
     let paper = ModelSet::paper();
     let corrected = ModelSet::paper_corrected();
@@ -173,31 +177,39 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         ("paper (as printed)", &paper),
         ("paper_corrected", &corrected),
     ] {
-        designs.push((label, report::design(set, &caps, &pgvs)?.1));
+        designs.push((label.to_string(), report::design(set, &caps, &pgvs)?.1));
     }
-    if let Some(al) = &alt {
-        designs.push(("study, paper form, other impact rule", report::design(&al.paper_form, &caps, &pgvs)?.1));
+    for (r, al) in &others {
+        designs.push((
+            format!("study, paper form, impact rule {}", r.as_str()),
+            report::design(&al.paper_form, &caps, &pgvs)?.1,
+        ));
     }
     let mut uncertainty = report::uncertainty(&a.out, &learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     uncertainty.push_str(&mle::section(&a.out, &table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?);
     uncertainty.push_str(&im_choice::section(&table, &inp)?);
     times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
     let fig7 = fig7(&a.out, &table)?;
-    let md = write_report(
-        &cfg,
-        &inp,
-        &table,
-        &learned,
-        alt.as_ref(),
-        &figs,
-        &fig7,
-        &designs,
-        failures,
-        mc_check,
-        &uncertainty,
-    )?;
+    let md =
+        write_report(&cfg, &inp, &table, &learned, &others, &figs, &fig7, &designs, failures, mc_check, &uncertainty)?;
     run::write_atomic(&a.out.join("report.md"), &md)?;
-    let summary = summary_json(&learned, &designs);
+    let mut rules = serde_json::Map::new();
+    for (r, sfx) in std::iter::once((cfg.impact_rule, String::new()))
+        .chain(others.iter().map(|(r, _)| (*r, format!("_{}", r.as_str()))))
+    {
+        let c = class_split(&table, &format!("class{sfx}"))?;
+        rules.insert(
+            r.as_str().to_string(),
+            serde_json::json!({
+                "classes": {"full_contact": c.0, "rocking": c.1, "overturned": c.2},
+                "impacts": column_sum(&table, &format!("impacts{sfx}"))?,
+                "truncated_sequences": column_sum(&table, &format!("truncated_sequences{sfx}"))?,
+            }),
+        );
+    }
+    let mut summary = summary_json(&learned, &designs);
+    summary["impact_rules"] = serde_json::Value::Object(rules);
+    summary["impact_rule"] = serde_json::json!(cfg.impact_rule.as_str());
     run::write_atomic(&a.out.join("summary.json"), &serde_json::to_string_pretty(&summary)?)?;
     // Timings vary from run to run: kept out of the report and summary so that those are
     // byte-identical for one configuration on any number of threads.
@@ -213,7 +225,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn summary_json(l: &Learned, designs: &[(&str, Option<(f64, f64)>)]) -> serde_json::Value {
+fn summary_json(l: &Learned, designs: &[(String, Option<(f64, f64)>)]) -> serde_json::Value {
     let coef = |reps: &[fit::ModelReport]| -> serde_json::Value {
         reps.iter()
             .map(|m| {
@@ -242,10 +254,10 @@ fn write_report(
     inp: &run::Inputs,
     t: &Table,
     l: &Learned,
-    alt: Option<&Learned>,
+    others: &[(ImpactRule, Learned)],
     figs: &str,
     fig7: &str,
-    designs: &[(&str, Option<(f64, f64)>)],
+    designs: &[(String, Option<(f64, f64)>)],
     failures: usize,
     mc_check: (f64, f64, String),
     uncertainty: &str,
@@ -279,9 +291,14 @@ fn write_report(
     );
     let _ = writeln!(
         w,
-        "- Rocking analyses: impact rule `{:?}` (other rule repeated: {}), RK4 step w h = {}, tail {} s. As-built: `{:?}` hysteresis, tail {} s.",
-        cfg.impact_rule,
-        cfg.compare_impact_rules,
+        "- Rocking analyses: impact rule `{}` (repeated under {}), footing `{:?}`, RK4 step w h = {}, tail {} s. As-built: `{:?}` hysteresis, tail {} s.",
+        cfg.impact_rule.as_str(),
+        if others.is_empty() {
+            "no other rule".to_string()
+        } else {
+            others.iter().map(|(r, _)| format!("`{}`", r.as_str())).collect::<Vec<_>>().join(" and ")
+        },
+        cfg.footing,
         cfg.rocking_omega_h,
         cfg.rocking_tail_s,
         cfg.hysteresis,
@@ -326,10 +343,17 @@ fn write_report(
     let _ = writeln!(w, "\n## Response classes (Fig. 8)\n");
     let _ = writeln!(w, "| | full contact | rocking | overturned |\n| --- | --- | --- | --- |");
     let _ = writeln!(w, "| paper | 178 | 386 | 76 |");
-    let _ = writeln!(w, "| this study, impact rule `{:?}` | {} | {} | {} |", cfg.impact_rule, main.0, main.1, main.2);
-    if cfg.compare_impact_rules {
-        let o = class_split(t, "class_alt")?;
-        let _ = writeln!(w, "| this study, other impact rule | {} | {} | {} |", o.0, o.1, o.2);
+    let _ = writeln!(
+        w,
+        "| this study, impact rule `{}` | {} | {} | {} |",
+        cfg.impact_rule.as_str(),
+        main.0,
+        main.1,
+        main.2
+    );
+    for (r, _) in others {
+        let o = class_split(t, &format!("class_{}", r.as_str()))?;
+        let _ = writeln!(w, "| this study, impact rule `{}` | {} | {} | {} |", r.as_str(), o.0, o.1, o.2);
     }
     if let motion_set::MotionSource::PaperLike { .. } = cfg.motion_source() {
         let scales: Vec<f64> = t.f("scale_factor")?;
@@ -425,52 +449,7 @@ fn write_report(
         let _ = writeln!(w, "| {k} | {} |", fmt_range(*r));
     }
     w.push_str(uncertainty);
-    // Impact rules.
-    if let Some(al) = alt {
-        let _ = writeln!(w, "\n## Modelling sensitivity: the impact rule (section 2.1, item 3)\n");
-        let o = class_split(t, "class_alt")?;
-        let _ = writeln!(
-            w,
-            "The paper assumes the impact model matters for time histories but little for the statistics. Every rocking analysis was repeated under the other rule of the dynamics crate (`rigid`: u'+ = 0; `udot`: u'+ = u'-).\n"
-        );
-        let _ = writeln!(
-            w,
-            "Class split: main rule {} / {} / {}, other rule {} / {} / {}.\n",
-            main.0, main.1, main.2, o.0, o.1, o.2
-        );
-        let _ = writeln!(w, "| model | term | main rule | other rule |\n| --- | --- | --- | --- |");
-        let mut max_rel: f64 = 0.0;
-        for a in &l.paper_form_reports {
-            let Some(b) = al.paper_form_reports.iter().find(|b| b.key == a.key) else { continue };
-            let mut terms = vec!["intercept".to_string()];
-            terms.extend(a.predictors.iter().cloned());
-            for (k, tname) in terms.iter().enumerate() {
-                let (x, y) = (a.coefficients[k], b.coefficients.get(k).cloned().unwrap_or(f64::NAN));
-                if k > 0 {
-                    max_rel = max_rel.max(((x - y) / x.abs().max(1e-9)).abs());
-                }
-                let _ = writeln!(
-                    w,
-                    "| `{}` | `{tname}` | {} | {} |",
-                    a.key,
-                    format_args!("{x:.3}"),
-                    format_args!("{y:.3}")
-                );
-            }
-        }
-        let classes_close = (main.2 as f64 - o.2 as f64).abs() <= 0.15 * (main.2.max(o.2) as f64).max(1.0)
-            && (main.0 as f64 - o.0 as f64).abs() <= 0.15 * (main.0.max(o.0) as f64).max(1.0);
-        let _ = writeln!(
-            w,
-            "\nLargest relative change of a slope coefficient between the rules: {:.0} %. Verdict: {}.\n",
-            100.0 * max_rel,
-            if classes_close && max_rel < 0.25 {
-                "the paper's assumption holds for this population: the class split and the fitted models change little with the impact rule"
-            } else {
-                "the paper's assumption does not hold here: the impact rule changes the class split or the fitted models materially"
-            }
-        );
-    }
+    impact_rule_section(w, cfg, t, l, others, designs)?;
     let _ = writeln!(w, "## How the building blocks are validated\n");
     let _ = writeln!(
         w,
@@ -516,8 +495,8 @@ fn write_report(
     }
     let _ = writeln!(
         w,
-        "- **Impact rule.** The paper conserves angular momentum but does not say what closes the 2-DOF jump; rockfrag's main results use `{:?}` and the section above shows the other rule.",
-        cfg.impact_rule
+        "- **Impact rule.** The paper conserves angular momentum but does not say what closes the 2-DOF jump; rockfrag's main results use `{}` (unilateral contact at both footing corners, derived in the dynamics crate's documentation) and the impact-rule section above shows the other rules.",
+        cfg.impact_rule.as_str()
     );
     let _ = writeln!(
         w,
@@ -626,4 +605,159 @@ fn motion_section(w: &mut String, cfg: &StudyConfig, inp: &run::Inputs, t: &Tabl
 /// Complementary error function (statrs).
 fn libm_erfc(x: f64) -> f64 {
     statrs::function::erf::erfc(x)
+}
+
+/// Sum of an integer column (empty cells, of failed rows, count 0).
+fn column_sum(t: &Table, col: &str) -> Result<f64> {
+    Ok(t.f(col)?.iter().filter(|x| x.is_finite()).sum())
+}
+
+/// One rule of the comparison: rule, class split, impacts, energy-gaining impacts,
+/// truncated sequences, admissible alpha, learned models.
+type RuleRow<'a> = (ImpactRule, (usize, usize, usize), f64, f64, f64, Option<(f64, f64)>, &'a Learned);
+
+/// The report's comparison of the impact rules: class split, impacts, truncated
+/// sequences, the paper-form models, the admissible slenderness, and which conclusions
+/// depend on the rule.
+fn impact_rule_section(
+    w: &mut String,
+    cfg: &StudyConfig,
+    t: &Table,
+    l: &Learned,
+    others: &[(ImpactRule, Learned)],
+    designs: &[(String, Option<(f64, f64)>)],
+) -> Result<()> {
+    let _ = writeln!(w, "\n## The impact rule (section 2.1)\n");
+    let coarse = column_sum(t, "coarse_sampling")?;
+    let _ = writeln!(
+        w,
+        "Main rule `{}`, footing `{:?}`. `contact` solves each impact as unilateral contact at both footing corners (impulses >= 0, no rebound where a corner pushes, the deck receiving only an axial impulse through the axially rigid column): the bridge lands on the new corner when the footing's rotary inertia about its base centre exceeds (m + m_f) b^2 - m u^2, and flat otherwise (always for the paper's massless footing). `rigid` (u'+ = 0) and `udot` (u'+ = u'-) close the jump by assumption and are kept for the sensitivity. Records sampled too coarsely for the column (dt > T_n / 10; a warning, the cases are kept): {coarse:.0} cases.\n",
+        cfg.impact_rule.as_str(),
+        cfg.footing
+    );
+    if others.is_empty() {
+        let _ = writeln!(w, "The other rules were not run (`compare_impact_rules: false`).\n");
+        return Ok(());
+    }
+    let main_design = designs.iter().find(|d| d.0 == "study, paper form").and_then(|d| d.1);
+    let mut rows: Vec<RuleRow> = Vec::new();
+    rows.push((
+        cfg.impact_rule,
+        class_split(t, "class")?,
+        column_sum(t, "impacts")?,
+        column_sum(t, "energy_gain_impacts")?,
+        column_sum(t, "truncated_sequences")?,
+        main_design,
+        l,
+    ));
+    for (r, al) in others {
+        let sfx = format!("_{}", r.as_str());
+        let label = format!("study, paper form, impact rule {}", r.as_str());
+        rows.push((
+            *r,
+            class_split(t, &format!("class{sfx}"))?,
+            column_sum(t, &format!("impacts{sfx}"))?,
+            column_sum(t, &format!("energy_gain_impacts{sfx}"))?,
+            column_sum(t, &format!("truncated_sequences{sfx}"))?,
+            designs.iter().find(|d| d.0 == label).and_then(|d| d.1),
+            al,
+        ));
+    }
+    let _ = writeln!(
+        w,
+        "| rule | full contact | rocking | overturned | impacts | energy-gaining impacts | truncated sequences | admissible alpha (paper form) |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for (r, c, imp, gain, trunc, d, _) in &rows {
+        let _ = writeln!(
+            w,
+            "| `{}` | {} | {} | {} | {imp:.0} | {gain:.0} | {trunc:.0} | {} |",
+            r.as_str(),
+            c.0,
+            c.1,
+            c.2,
+            fmt_range(*d)
+        );
+    }
+    let flat = column_sum(t, "landings_flat")?;
+    let corner = column_sum(t, "landings_corner")?;
+    let _ = writeln!(
+        w,
+        "\nLandings under the main rule: {flat:.0} flat, {corner:.0} on the new corner. Fig. 21 above has one pair of panels per rule.\n"
+    );
+    // Paper-form coefficients side by side.
+    let _ = write!(w, "| model | term |");
+    for (r, ..) in &rows {
+        let _ = write!(w, " `{}` |", r.as_str());
+    }
+    let _ = writeln!(w, "\n| --- | --- |{}", " --- |".repeat(rows.len()));
+    let mut max_rel: f64 = 0.0;
+    for m in &l.paper_form_reports {
+        let mut terms = vec!["intercept".to_string()];
+        terms.extend(m.predictors.iter().cloned());
+        for (k, term) in terms.iter().enumerate() {
+            let _ = write!(w, "| `{}` | `{term}` |", m.key);
+            for (.., al) in &rows {
+                let v = al.paper_form_reports.iter().find(|b| b.key == m.key).and_then(|b| b.coefficients.get(k));
+                match v {
+                    Some(v) => {
+                        let _ = write!(w, " {v:.3} |");
+                        if k > 0 {
+                            max_rel = max_rel.max(((v - m.coefficients[k]) / m.coefficients[k].abs().max(1e-9)).abs());
+                        }
+                    }
+                    None => {
+                        let _ = write!(w, " - |");
+                    }
+                }
+            }
+            let _ = writeln!(w);
+        }
+    }
+    // Which conclusions depend on the rule.
+    let ov: Vec<usize> = rows.iter().map(|r| r.1.2).collect();
+    let fc: Vec<usize> = rows.iter().map(|r| r.1.0).collect();
+    let spread = |v: &[usize]| {
+        let (lo, hi) = (*v.iter().min().unwrap_or(&0), *v.iter().max().unwrap_or(&0));
+        (lo, hi, hi as f64 - lo as f64 > 0.15 * (hi as f64).max(1.0))
+    };
+    let (ov_lo, ov_hi, ov_dep) = spread(&ov);
+    let (fc_lo, fc_hi, fc_dep) = spread(&fc);
+    let designs_agree = rows.windows(2).all(|p| match (p[0].5, p[1].5) {
+        (None, None) => true,
+        (Some(a), Some(b)) => (a.0 - b.0).abs() < 0.02 && (a.1 - b.1).abs() < 0.02,
+        _ => false,
+    });
+    let _ = writeln!(w, "\nWhat depends on the rule:\n");
+    let _ = writeln!(
+        w,
+        "- Full contact: {fc_lo} to {fc_hi} cases ({}): uplift is decided before any impact, so only re-uplifts after an impact can move a case.",
+        if fc_dep { "depends on the rule" } else { "does not depend on the rule" }
+    );
+    let _ = writeln!(
+        w,
+        "- Overturning: {ov_lo} to {ov_hi} cases ({}).",
+        if ov_dep { "depends on the rule" } else { "within 15 % across the rules" }
+    );
+    let _ = writeln!(
+        w,
+        "- Fitted paper-form models: the largest relative change of a slope coefficient from the main rule is {:.0} % ({}).",
+        100.0 * max_rel,
+        if max_rel < 0.25 {
+            "the models do not depend materially on the rule"
+        } else {
+            "the models depend on the rule"
+        }
+    );
+    let _ = writeln!(
+        w,
+        "- Admissible slenderness: {}.\n",
+        if designs_agree && rows.iter().all(|r| r.5.is_none()) {
+            "none in pi/30 to pi/8 under every rule"
+        } else if designs_agree {
+            "the same under every rule (within 0.02 rad)"
+        } else {
+            "differs between the rules; the `contact` row is the one the mechanics determines"
+        }
+    );
+    Ok(())
 }

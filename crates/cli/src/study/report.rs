@@ -132,7 +132,7 @@ fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
 pub fn figures(
     dir: &Path,
     learned: &Learned,
-    alt: Option<&Learned>,
+    others: &[(rockfrag_dynamics::ImpactRule, Learned)],
     curves: &Curves,
     data: &super::Observed,
     stepwise_boot: &[ModelSet],
@@ -304,13 +304,13 @@ pub fn figures(
     )?;
     let _ = writeln!(md, "![Fig. 14]({f14})\n\n![Fig. 16]({f16})\n\n![Fig. 19]({f19})\n");
     // Fig. 21: rocking versus as-built for 8 alpha, per model set.
-    let mut sets: Vec<(&str, &ModelSet)> =
-        vec![("study paper form", &learned.paper_form), ("study stepwise", &learned.stepwise)];
+    let mut sets: Vec<(String, &ModelSet)> =
+        vec![("study paper form".into(), &learned.paper_form), ("study stepwise".into(), &learned.stepwise)];
     let corrected = ModelSet::paper_corrected();
-    sets.push(("paper (as printed)", &paper));
-    sets.push(("paper_corrected", &corrected));
-    if let Some(a) = alt {
-        sets.push(("study paper form, other impact rule", &a.paper_form));
+    sets.push(("paper (as printed)".into(), &paper));
+    sets.push(("paper_corrected".into(), &corrected));
+    for (r, a) in others {
+        sets.push((format!("study paper form, impact rule {}", r.as_str()), &a.paper_form));
     }
     let _ = writeln!(
         md,

@@ -1,12 +1,12 @@
 //! Stages 1-4 of the study: population and design, IMs, the two time-history analyses of
 //! every case, and the cases table written as cases complete (resumable).
 
-use super::config::StudyConfig;
+use super::config::{FootingModel, StudyConfig};
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use rockfrag_dynamics::{
-    FixedBaseColumn, GroundMotion, ImpactRule, RockingBridge, RockingOptions, simulate_fixed_base, simulate_rocking,
+    FixedBaseColumn, Footing, GroundMotion, RockingBridge, RockingOptions, simulate_fixed_base, simulate_rocking,
 };
 use rockfrag_motions::{IntensityMeasures, Record, STANDARD_GRAVITY_M_S2 as G, cav_above_threshold};
 use rockfrag_sampling::{
@@ -105,8 +105,8 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
 /// case's own threshold g tan(alpha)).
 pub const IM_COLUMNS: [&str; 20] = IntensityMeasures::COLUMNS;
 
-/// Response columns.
-pub const RESPONSE_COLUMNS: [&str; 18] = [
+/// Response columns of the main impact rule and the as-built column.
+pub const RESPONSE_COLUMNS: [&str; 17] = [
     "class",
     "drift_ratio",
     "u_max_m",
@@ -117,22 +117,29 @@ pub const RESPONSE_COLUMNS: [&str; 18] = [
     "uplift_time_s",
     "overturn_time_s",
     "energy_gain_impacts",
+    "landings_flat",
+    "landings_corner",
+    "truncated_sequences",
+    "coarse_sampling",
     "asbuilt_drift_ratio",
     "asbuilt_ductility",
     "asbuilt_residual_m",
-    "class_alt",
-    "drift_ratio_alt",
-    "theta_ratio_alt",
-    "impacts_alt",
-    "energy_gain_impacts_alt",
 ];
 
-/// The full header of `cases.csv`.
-pub fn header() -> Vec<String> {
+/// Columns repeated for every other impact rule, suffixed `_<rule>`.
+pub const OTHER_RULE_COLUMNS: [&str; 6] =
+    ["class", "drift_ratio", "theta_ratio", "impacts", "energy_gain_impacts", "truncated_sequences"];
+
+/// The full header of `cases.csv` for `cfg` (the other rules' columns only when they
+/// are run).
+pub fn header(cfg: &StudyConfig) -> Vec<String> {
     let mut h: Vec<String> = ["case_id", "bridge_id", "record", "scale_factor"].iter().map(|s| s.to_string()).collect();
     h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|s| s.to_string()));
     h.extend(IM_COLUMNS.iter().map(|s| s.to_string()));
     h.extend(RESPONSE_COLUMNS.iter().map(|s| s.to_string()));
+    for r in cfg.other_rules() {
+        h.extend(OTHER_RULE_COLUMNS.iter().map(|c| format!("{c}_{}", r.as_str())));
+    }
     h.push("status".into());
     h
 }
@@ -165,6 +172,21 @@ fn f(x: f64) -> String {
     if x.is_finite() { format!("{x}") } else { String::new() }
 }
 
+/// The rocking bridge of a sampled bridge: the paper's massless footing, or the
+/// bridge's own footing per unit deck mass (`FootingModel::Sampled`).
+pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Result<RockingBridge> {
+    let p = &b.props;
+    let bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)?;
+    Ok(match cfg.footing {
+        FootingModel::Massless => bridge,
+        FootingModel::Sampled => bridge.with_footing(Footing::new(
+            p.footing_mass_kg / p.mass_kg,
+            p.footing_inertia_kg_m2 / p.mass_kg,
+            p.footing_height_m,
+        )?)?,
+    })
+}
+
 /// Runs one case and formats its row.
 fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
     let b = &inp.bridges[c.bridge_id];
@@ -173,8 +195,7 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
     let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
     let scaled = rec.scaled(c.scale_factor)?;
     let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
-    let bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)
-        .with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
+    let bridge = rocking_bridge(cfg, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
     let opts = RockingOptions {
         impact_rule: cfg.impact_rule,
         tail_s: cfg.rocking_tail_s,
@@ -187,18 +208,13 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
         .with_context(|| format!("case {}: as-built column", c.case_id))?;
     let fb = simulate_fixed_base(&col, &motion, cfg.fixed_base_tail_s)
         .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
-    let alt = if cfg.compare_impact_rules {
-        let other = match cfg.impact_rule {
-            ImpactRule::Rigid => ImpactRule::Udot,
-            ImpactRule::Udot => ImpactRule::Rigid,
-        };
-        Some(
-            simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: other, ..opts })
-                .with_context(|| format!("case {}: rocking analysis (other impact rule)", c.case_id))?,
-        )
-    } else {
-        None
-    };
+    let mut others = Vec::new();
+    for rule in cfg.other_rules() {
+        others.push(
+            simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
+                .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?,
+        );
+    }
     let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
     row.extend(b.csv_values().into_iter().skip(1));
     let v = ims.values();
@@ -215,19 +231,23 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
         opt(r.uplift_time_s),
         opt(r.overturn_time_s),
         r.energy_gain_impacts.to_string(),
+        r.landings_flat.to_string(),
+        r.landings_corner.to_string(),
+        r.truncated_sequences.to_string(),
+        u8::from(r.coarse_sampling).to_string(),
         f(fb.drift_ratio),
         f(fb.ductility),
         f(fb.residual_m),
     ]);
-    match alt {
-        Some(a) => row.extend([
+    for a in others {
+        row.extend([
             a.class.as_str().to_string(),
             f(a.drift_ratio),
             f(a.theta_ratio),
             a.impacts.to_string(),
             a.energy_gain_impacts.to_string(),
-        ]),
-        None => row.extend(std::iter::repeat_n(String::new(), 5)),
+            a.truncated_sequences.to_string(),
+        ]);
     }
     row.push("ok".into());
     Ok(row)
@@ -275,7 +295,7 @@ pub fn run_cases(
     keep_going: bool,
     quiet: bool,
 ) -> Result<usize> {
-    let header = header();
+    let header = header(cfg);
     let partial = out.join("cases.partial.csv");
     let mut done = if resume { read_partial(&partial, &header)? } else { BTreeMap::new() };
     // Rewrite the partial file with the complete rows only, then append.
