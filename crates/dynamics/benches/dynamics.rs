@@ -38,20 +38,30 @@ fn motion(pga_g: f64) -> GroundMotion {
 fn main() {
     let bridge = RockingBridge::from_alpha_r(10.0, 0.045, std::f64::consts::PI / 15.0, 8.1).expect("bridge");
     let opts = RockingOptions::default();
-    for pga in [0.1, 0.3, 0.6] {
-        let m = motion(pga);
-        let r = simulate_rocking(&bridge, &m, &opts).expect("run");
-        let ms = median_ms(
-            || {
-                std::hint::black_box(simulate_rocking(&bridge, &m, &opts).expect("run"));
-            },
-            21,
-        );
-        println!(
-            "rocking, 40 s at 0.005 s, PGA {pga} g ({}, {} impacts): median {ms:.3} ms",
-            r.class.as_str(),
-            r.impacts
-        );
+    for rule in ImpactRule::ALL {
+        for pga in [0.1, 0.3, 0.6] {
+            let m = motion(pga);
+            let o = RockingOptions { impact_rule: rule, ..opts };
+            let r = simulate_rocking(&bridge, &m, &o).expect("run");
+            // Accuracy of the default step against a converged run (w h = 0.0125).
+            let fine = simulate_rocking(&bridge, &m, &RockingOptions { omega_h: 0.0125, ..o }).expect("run");
+            let rel = |a: f64, b: f64| if b > 0.0 { (a / b - 1.0).abs() } else { (a - b).abs() };
+            let ms = median_ms(
+                || {
+                    std::hint::black_box(simulate_rocking(&bridge, &m, &o).expect("run"));
+                },
+                21,
+            );
+            println!(
+                "rocking {}, 40 s at 0.005 s, PGA {pga} g ({}, {} impacts): median {ms:.3} ms; peaks against w h = 0.0125: u {:.1e}, theta {:.1e}, class {}",
+                rule.as_str(),
+                r.class.as_str(),
+                r.impacts,
+                rel(r.u_max_m, fine.u_max_m),
+                rel(r.theta_max_rad, fine.theta_max_rad),
+                if r.class == fine.class { "same" } else { "DIFFERENT" }
+            );
+        }
     }
     let col = FixedBaseColumn::new(10.0, 0.045, 8.0, 0.03, 0.05, Hysteresis::Bilinear).expect("col");
     let m = motion(0.5);

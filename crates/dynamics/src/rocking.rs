@@ -413,8 +413,9 @@ pub struct RockingOptions {
     /// Column model (default the paper's flexible column).
     pub column: ColumnModel,
     /// RK4 substep size in the rocking phase as w_c h, with w_c = w_n / sin(alpha) the
-    /// column frequency while rocking (and at least f_r); default 0.1 (RK4 phase error
-    /// below 1e-7 per step).
+    /// column frequency while rocking (and at least f_r); default 0.3: on the benchmark
+    /// cases (BENCHMARKS.md) the peaks are within 5e-5 of those at w_c h = 0.0125 and the
+    /// impacts and classes identical, for `contact` and `rigid`.
     pub omega_h: f64,
     /// Free-vibration tail after the motion, s (default 30).
     pub tail_s: f64,
@@ -435,7 +436,7 @@ impl Default for RockingOptions {
         RockingOptions {
             impact_rule: ImpactRule::Contact,
             column: ColumnModel::Flexible,
-            omega_h: 0.1,
+            omega_h: 0.3,
             tail_s: 30.0,
             settle_periods: 1.5,
             recontact_factor: 1e-4,
@@ -556,6 +557,33 @@ pub struct RockingResponse {
 /// State [theta, u, theta', u'].
 type State = [f64; 4];
 
+/// sin and cos of a rocking angle: Taylor polynomials (Horner) for |x| <= 0.5, where the
+/// first omitted terms, x^15 / 15! and x^16 / 16!, are below 2.5e-17 (below the rounding
+/// of the result), and the library's sin_cos beyond. About three times faster than the
+/// library call in the rocking phase, where |theta| rarely exceeds alpha < 0.4.
+#[inline]
+fn sin_cos_small(x: f64) -> (f64, f64) {
+    if x.abs() > 0.5 {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let s = x
+        * (1.0
+            - x2 / 6.0
+                * (1.0
+                    - x2 / 20.0
+                        * (1.0
+                            - x2 / 42.0
+                                * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0 * (1.0 - x2 / 210.0)))))));
+    let c = 1.0
+        - x2 / 2.0
+            * (1.0
+                - x2 / 12.0
+                    * (1.0
+                        - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+    (s, c)
+}
+
 struct Model {
     he: f64,
     b: f64,
@@ -572,7 +600,7 @@ impl Model {
     fn deriv(&self, y: &State, s: f64, ag: f64) -> State {
         let [th, u, thd, ud] = *y;
         let r = u - s * self.b;
-        let (sn, cs) = th.sin_cos();
+        let (sn, cs) = sin_cos_small(th);
         let mut f1 = -2.0 * r * ud * thd + G * (self.he * sn + r * cs) - ag * (self.he * cs - r * sn);
         let ft = &self.ft;
         if ft.mu > 0.0 {
@@ -607,7 +635,7 @@ impl Model {
     /// active pivot.
     #[inline]
     fn overturn_fn(&self, th: f64, u: f64, s: f64) -> f64 {
-        let (sn, cs) = (s * th).sin_cos();
+        let (sn, cs) = sin_cos_small(s * th);
         let deck = self.he * sn - (self.b - s * u) * cs;
         if self.ft.mu > 0.0 { deck + self.ft.mu * (self.ft.hf2 * sn - self.b * cs) } else { deck }
     }
@@ -1242,4 +1270,17 @@ pub fn simulate_rocking_from(
     res.max_impact_speed_rad_s = impact_speeds.iter().cloned().fold(0.0, f64::max);
     res.impacts_1pct = impact_speeds.iter().filter(|&&v| v >= 0.01 * res.max_impact_speed_rad_s).count();
     Ok(res)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn sin_cos_small_is_the_library_sin_cos() {
+        for i in -2000..=2000 {
+            let x = i as f64 * 0.6 / 2000.0;
+            let (s, c) = super::sin_cos_small(x);
+            assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.sin().abs(), "{x}: {s} {}", x.sin());
+            assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "{x}");
+        }
+    }
 }

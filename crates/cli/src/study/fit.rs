@@ -390,16 +390,23 @@ pub struct Bootstrap {
     pub stepwise: Vec<ModelSet>,
     /// Logistic refits that needed Firth's penalised fit (separated resamples).
     pub firth_refits: usize,
-    /// Replicates left out: a separated resample on which Firth's fit did not converge.
+    /// Replicates left out: a separated resample on which Firth's fit did not converge,
+    /// or a resample with too few cases of a class for a refit.
     pub skipped: usize,
+}
+
+/// Cases a bootstrap refit needs: 20 for a logistic model, 10 for a linear one.
+fn bootstrap_min_rows(logistic: bool) -> usize {
+    if logistic { 20 } else { 10 }
 }
 
 /// Case-resampling bootstrap (B = `cfg.bootstrap`, seed `cfg.bootstrap_seed`, one
 /// stream per replicate): every model of `learned` is refitted on each resample with
 /// its predictors and minority weight fixed, or with the stepwise selection rerun when
 /// `cfg.bootstrap_reselect`; separated logistic resamples are refitted by Firth. A
-/// resample with too few cases of a class for a refit is an error naming the class and
-/// the count.
+/// resample with too few cases of a class for a refit (rare: the models are fitted only
+/// on twice that many) is left out and counted with the replicates whose Firth fit does
+/// not converge; past 10 % of B it is an error.
 pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned) -> Result<Bootstrap> {
     use rayon::prelude::*;
     rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
@@ -417,13 +424,10 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                 let mut fits: Vec<Coefs> = Vec::new();
                 for m in reps {
                     let s = sp.iter().find(|s| s.key == m.key).expect("six specs");
-                    let min_rows = if s.logistic { 20 } else { 10 };
-                    if s.idx.len() < min_rows {
-                        bail!(
-                            "bootstrap replicate {rep}: only {} cases for {} (a refit needs at least {min_rows}); lower the number of classes' dependence or enlarge the study",
-                            s.idx.len(),
-                            m.key
-                        );
+                    if s.idx.len() < bootstrap_min_rows(s.logistic) {
+                        // A resample with too few cases of the class for a refit: left out
+                        // and counted with the non-converged ones (at most 10 %).
+                        return Ok(None);
                     }
                     let reselect = cfg.bootstrap_reselect && m.how.starts_with("stepwise");
                     let fixed: Vec<Predictor> = m
@@ -431,8 +435,11 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                         .iter()
                         .map(|p| Predictor::from_name(p).with_context(|| format!("unknown predictor {p}")))
                         .collect::<Result<_>>()?;
-                    let (d, keep, _, _) =
-                        if reselect { dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)? } else { dataset(&r, &s.idx, &*s.y, &fixed, true)? };
+                    let (d, keep, _, _) = if reselect {
+                        dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?
+                    } else {
+                        dataset(&r, &s.idx, &*s.y, &fixed, true)?
+                    };
                     let w = m.minority_weight.map(Weights::Minority).unwrap_or(Weights::Unit);
                     let preds = if reselect {
                         let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
@@ -452,10 +459,15 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                                 firth += 1;
                                 fits.push((m.key.clone(), preds, f.coefficients, None));
                             }
-                            Err(e) => return Err(anyhow::Error::from(e).context(format!("bootstrap replicate {rep}: {}", m.key))),
+                            Err(e) => {
+                                return Err(
+                                    anyhow::Error::from(e).context(format!("bootstrap replicate {rep}: {}", m.key))
+                                );
+                            }
                         }
                     } else {
-                        let f = fit_ols(&d, "y", &preds).with_context(|| format!("bootstrap replicate {rep}: {}", m.key))?;
+                        let f = fit_ols(&d, "y", &preds)
+                            .with_context(|| format!("bootstrap replicate {rep}: {}", m.key))?;
                         fits.push((m.key.clone(), preds, f.coefficients, Some(f.residual_variance)));
                     }
                 }
@@ -469,7 +481,7 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
     let skipped = out.iter().filter(|x| x.is_none()).count();
     if skipped * 10 > cfg.bootstrap {
         bail!(
-            "{skipped} of {} bootstrap replicates had a separated logistic resample that even Firth's penalised fit could not converge on: too few cases of the minority class for a bootstrap (enlarge the study)",
+            "{skipped} of {} bootstrap replicates had a class too small for a refit or a separated logistic resample that even Firth's penalised fit could not converge on: too few cases of the minority class for a bootstrap (enlarge the study)",
             cfg.bootstrap
         );
     }
@@ -650,9 +662,15 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let mut not_fitted = Vec::new();
     for s in &specs {
         let one = || -> Result<Fitted> {
-            let min_rows = if s.logistic { 20 } else { 10 };
+            // Twice the bootstrap's minimum, so that a resample of the class falls short of
+            // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
+            let min_rows = 2 * bootstrap_min_rows(s.logistic);
             if s.idx.len() < min_rows {
-                bail!("only {} cases in the class (at least {min_rows} needed)", s.idx.len());
+                bail!(
+                    "only {} cases in the class (at least {min_rows} needed: twice the {} a bootstrap refit needs)",
+                    s.idx.len(),
+                    bootstrap_min_rows(s.logistic)
+                );
             }
             // Paper form.
             let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, &s.paper, true)?;

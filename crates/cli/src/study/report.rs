@@ -563,7 +563,7 @@ pub fn uncertainty(
     let _ = writeln!(md, "\n## Uncertainty: case-resampling bootstrap\n");
     let _ = writeln!(
         md,
-        "Every model of the study was refitted on each of B = {b} resamples of the cases ({}; {} logistic refits of separated resamples used Firth's penalised likelihood; {} resamples were left out because not even Firth's fit converged on their separated minority class). Every fragility figure shades the 90 % band (5 % to 95 % of the replicate curves) of the paper-form refit; `fragility.csv` holds the Fig. 21 bridge's curves with `<column>_lo` and `<column>_hi`.\n",
+        "Every model of the study was refitted on each of B = {b} resamples of the cases ({}; {} logistic refits of separated resamples used Firth's penalised likelihood; {} resamples were left out because a class was too small for a refit or not even Firth's fit converged on their separated minority class). Every fragility figure shades the 90 % band (5 % to 95 % of the replicate curves) of the paper-form refit; `fragility.csv` holds the Fig. 21 bridge's curves with `<column>_lo` and `<column>_hi`.\n",
         if reselect {
             "paper forms with their predictors fixed, the stepwise selection rerun in every resample"
         } else {
