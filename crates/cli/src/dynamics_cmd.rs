@@ -53,14 +53,14 @@ pub struct SimulateArgs {
     #[arg(long, default_value = "flexible")]
     column: ColumnModel,
     /// Footing mass over deck mass m_f / m (default 0: the paper's massless footing).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     footing_mass_ratio: f64,
     /// Footing rotary inertia about its centroid over deck mass I_f / m, m^2 (default:
     /// a uniform block 2b x h_f, m_f ((2b)^2 + h_f^2) / 12).
-    #[arg(long, requires = "footing_height")]
+    #[arg(long, requires = "footing_height", allow_hyphen_values = true)]
     footing_inertia_ratio: Option<f64>,
     /// Footing height h_f, m (needed with a footing mass).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     footing_height: Option<f64>,
     /// Write the time history to this CSV file.
     #[arg(long)]
