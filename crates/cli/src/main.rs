@@ -48,6 +48,8 @@ enum Command {
     Select(select_cmd::SelectArgs),
     /// The whole study: population, analyses, learning, fragility and the report.
     Study(study::StudyArgs),
+    /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
+    Merge(study::merge::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Synth(a) => synth_cmd::synth(a),
         Command::Select(a) => select_cmd::select(a),
         Command::Study(a) => study::study(a),
+        Command::Merge(a) => study::merge::merge(a),
     };
     match result {
         Ok(code) => code,

@@ -25,6 +25,121 @@ pub enum FragilityMethod {
     MonteCarlo,
 }
 
+/// The intensity measure of a multiple-stripe study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum StripeIm {
+    /// PGV, m/s.
+    Pgv,
+    /// Sa(T_n) of each bridge (5 % damping), g.
+    SaTn,
+    /// Sa(1.0 s) (5 % damping), g.
+    Sa1,
+}
+
+impl StripeIm {
+    /// The name in `--stripes` and the report.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StripeIm::Pgv => "pgv",
+            StripeIm::SaTn => "satn",
+            StripeIm::Sa1 => "sa1",
+        }
+    }
+
+    /// The unit of the levels.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            StripeIm::Pgv => "m/s",
+            _ => "g",
+        }
+    }
+}
+
+fn default_scale_min() -> f64 {
+    0.2
+}
+
+fn default_scale_max() -> f64 {
+    5.0
+}
+
+/// A multiple-stripe study (Baker 2015): every motion of the set scaled to each level of
+/// `im` for every bridge, so cases = bridges x motions x levels. A case whose scale
+/// factor falls outside [scale_min, scale_max] is written with status `out_of_range`
+/// and counted per stripe, never analysed and never dropped.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Stripes {
+    /// The IM the motions are scaled to.
+    pub im: StripeIm,
+    /// The levels, increasing, in the IM's unit (m/s or g).
+    pub levels: Vec<f64>,
+    /// Smallest scale factor analysed (default 0.2).
+    #[serde(default = "default_scale_min")]
+    pub scale_min: f64,
+    /// Largest scale factor analysed (default 5).
+    #[serde(default = "default_scale_max")]
+    pub scale_max: f64,
+}
+
+impl Stripes {
+    /// Parses `IM:FROM:TO:N` (N levels evenly spaced in ln IM), e.g. `pgv:0.05:2.0:12`.
+    pub fn parse(s: &str) -> Result<Stripes> {
+        let parts: Vec<&str> = s.split(':').collect();
+        if parts.len() != 4 {
+            bail!("--stripes {s:?}: expected IM:FROM:TO:N, e.g. pgv:0.05:2.0:12");
+        }
+        let im = match parts[0] {
+            "pgv" => StripeIm::Pgv,
+            "satn" => StripeIm::SaTn,
+            "sa1" => StripeIm::Sa1,
+            x => bail!("--stripes {s:?}: unknown IM {x:?} (pgv, satn or sa1)"),
+        };
+        let num = |x: &str, what: &str| -> Result<f64> {
+            x.parse::<f64>().with_context(|| format!("--stripes {s:?}: {what} {x:?} is not a number"))
+        };
+        let (from, to) = (num(parts[1], "FROM")?, num(parts[2], "TO")?);
+        let n: usize = parts[3].parse().with_context(|| format!("--stripes {s:?}: N {:?} is not a count", parts[3]))?;
+        if n == 0 {
+            bail!("--stripes {s:?}: N must be at least 1");
+        }
+        let levels = if n == 1 {
+            vec![from]
+        } else {
+            (0..n).map(|i| (from.ln() + (to.ln() - from.ln()) * i as f64 / (n - 1) as f64).exp()).collect()
+        };
+        let st = Stripes { im, levels, scale_min: default_scale_min(), scale_max: default_scale_max() };
+        st.validate()?;
+        Ok(st)
+    }
+
+    /// Levels positive, finite and increasing; 0 < scale_min < scale_max.
+    pub fn validate(&self) -> Result<()> {
+        if self.levels.is_empty() {
+            bail!("stripes: at least one level is needed");
+        }
+        for (i, l) in self.levels.iter().enumerate() {
+            if !(l.is_finite() && *l > 0.0) {
+                bail!("stripes: level {i} = {l} is not a positive number");
+            }
+            if i > 0 && *l <= self.levels[i - 1] {
+                bail!("stripes: the levels must increase (level {i} = {l} after {})", self.levels[i - 1]);
+            }
+        }
+        if !(self.scale_min.is_finite()
+            && self.scale_min > 0.0
+            && self.scale_max > self.scale_min
+            && self.scale_max.is_finite())
+        {
+            bail!(
+                "stripes: the scale-factor caps must satisfy 0 < scale_min < scale_max, got {} and {}",
+                self.scale_min,
+                self.scale_max
+            );
+        }
+        Ok(())
+    }
+}
+
 /// The footing of the rocking analyses.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FootingModel {
@@ -65,6 +180,9 @@ pub struct StudyConfig {
     /// Repeat the rocking analyses under the two other impact rules (the sensitivity
     /// section of the report).
     pub compare_impact_rules: bool,
+    /// A multiple-stripe study (None: the paper's cloud of scaled motions).
+    #[serde(default)]
+    pub stripes: Option<Stripes>,
     /// The footing of the rocking analyses: `Sampled` (the default: each bridge's own
     /// footing, a concrete block 2b x 2b x h_f with the lower half of the column lumped
     /// in, from the population) or `Massless` (the paper's model).
@@ -179,6 +297,9 @@ impl StudyConfig {
     fn validate(&self) -> Result<()> {
         if self.n_bridges == 0 {
             bail!("n_bridges must be at least 1");
+        }
+        if let Some(st) = &self.stripes {
+            st.validate()?;
         }
         if self.folds < 2 {
             bail!("folds must be at least 2, got {}", self.folds);

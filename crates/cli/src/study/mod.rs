@@ -9,10 +9,13 @@
 pub mod config;
 pub mod fit;
 pub mod im_choice;
+pub mod merge;
 pub mod mle;
 pub mod motion_set;
+pub mod plan;
 pub mod report;
 pub mod run;
+pub mod stripes;
 
 use anyhow::{Context, Result};
 use config::StudyConfig;
@@ -59,6 +62,25 @@ pub struct StudyArgs {
     /// Rerun the stepwise selection in every bootstrap replicate.
     #[arg(long)]
     bootstrap_reselect: bool,
+    /// A multiple-stripe study, IM:FROM:TO:N with IM pgv, satn or sa1 and N levels evenly
+    /// spaced in ln IM, e.g. pgv:0.05:2.0:12 (overrides the configuration's `stripes`).
+    #[arg(long)]
+    stripes: Option<String>,
+    /// Run only shard K of N (0 <= K < N: the cases whose id is K modulo N) and write
+    /// DIR/shards/K-of-N.csv; `rockfrag merge DIR` joins the shards.
+    #[arg(long, conflicts_with = "plan")]
+    shard: Option<String>,
+    /// Write a ready submission script for a distributed engine into DIR/plan and exit:
+    /// hyperqueue (Python API or the hq command line) or slurm (a job array and a
+    /// dependent merge job).
+    #[arg(long, requires = "shards")]
+    plan: Option<plan::Engine>,
+    /// Number of shards of the plan.
+    #[arg(long)]
+    shards: Option<usize>,
+    /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
+    #[arg(long, default_value_t = 1)]
+    cpus_per_task: usize,
 }
 
 /// Data points of Figs. 10 and 12.
@@ -117,19 +139,72 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     if a.bootstrap_reselect {
         cfg.bootstrap_reselect = true;
     }
+    if let Some(st) = &a.stripes {
+        cfg.stripes = Some(config::Stripes::parse(st)?);
+    }
     if let Some(m) = &a.motions {
         cfg.records_dir = None;
         cfg.motions = motion_set::MotionSource::from_flag(m);
     }
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    // The resolved configuration, beside the outputs: shards and `rockfrag merge` read it.
+    // A shard never replaces the configuration of the shards already in the directory.
+    let cfg_path = a.out.join(CONFIG_FILE);
+    if a.shard.is_some()
+        && let Ok(old) = std::fs::read_to_string(&cfg_path)
+        && let Ok(old_cfg) = StudyConfig::from_ron(&old, &cfg_path.to_string_lossy())
+        && config_hash(&old_cfg)? != config_hash(&cfg)?
+    {
+        anyhow::bail!(
+            "{} holds a study of another configuration (hash {} against this one's {}): give this shard another --out, or remove the directory",
+            a.out.display(),
+            config_hash(&old_cfg)?,
+            config_hash(&cfg)?
+        );
+    }
+    run::write_atomic(&cfg_path, &config_ron(&cfg)?)?;
+    if let Some(engine) = a.plan {
+        let n = a.shards.unwrap_or(1);
+        return plan::write(engine, &a.out, n, a.cpus_per_task, a.keep_going);
+    }
     let t_all = Instant::now();
     let mut times: Vec<(&str, f64)> = Vec::new();
     let t = Instant::now();
     let inp = run::prepare(&cfg)?;
+    if let Some(sh) = &a.shard {
+        let shard = run::Shard::parse(sh)?;
+        let dir = a.out.join("shards");
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let csv_path = dir.join(format!("{}.csv", shard.name()));
+        let meta_path = dir.join(format!("{}.json", shard.name()));
+        std::fs::remove_file(&meta_path).ok();
+        let failures = run::run_cases(&cfg, &inp, &csv_path, shard, a.resume, a.keep_going, a.quiet)?;
+        let meta = serde_json::json!({
+            "config_hash": config_hash(&cfg)?,
+            "shard": shard.index,
+            "shards": shard.count,
+            "cases": shard.len_of(inp.cases.len()),
+            "failed": failures,
+            "rockfrag": env!("CARGO_PKG_VERSION"),
+        });
+        run::write_atomic(&meta_path, &serde_json::to_string_pretty(&meta)?)?;
+        if !a.quiet {
+            eprintln!(
+                "shard {} of {}: {} cases in {} ({:.1} s)",
+                shard.index,
+                shard.count,
+                shard.len_of(inp.cases.len()),
+                csv_path.display(),
+                t_all.elapsed().as_secs_f64()
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     run::write_motions(&a.out, &inp)?;
     times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
     let t = Instant::now();
-    let failures = run::run_cases(&cfg, &inp, &a.out, a.resume, a.keep_going, a.quiet)?;
+    let failures =
+        run::run_cases(&cfg, &inp, &a.out.join("cases.csv"), run::Shard::ALL, a.resume, a.keep_going, a.quiet)?;
     times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
     if failures > 0 {
         eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
@@ -137,6 +212,46 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     if a.cases_only {
         return Ok(ExitCode::SUCCESS);
     }
+    finish(&cfg, &inp, &a.out, failures, times, t_all, a.quiet)
+}
+
+/// The resolved configuration's file in a study directory.
+pub const CONFIG_FILE: &str = "study_config.ron";
+
+/// The configuration as RON (what `study_config.ron` holds and the hash covers).
+pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
+    Ok(ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())?)
+}
+
+/// FNV-1a 64 of the configuration's RON and the rockfrag version: shards of one
+/// configuration carry the same hash, and `rockfrag merge` refuses a mismatch.
+pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
+    let text = format!("{}\n{}", env!("CARGO_PKG_VERSION"), ron::ser::to_string(cfg)?);
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    Ok(format!("{h:016x}"))
+}
+
+struct FinishPaths {
+    out: PathBuf,
+    quiet: bool,
+}
+
+/// Stages 5-7 from `out/cases.csv`: learning, curves, figures and the report.
+pub fn finish(
+    cfg: &StudyConfig,
+    inp: &run::Inputs,
+    out: &std::path::Path,
+    failures: usize,
+    mut times: Vec<(&'static str, f64)>,
+    t_all: Instant,
+    quiet: bool,
+) -> Result<ExitCode> {
+    let cfg = cfg.clone();
+    let a = FinishPaths { out: out.to_path_buf(), quiet };
     let t = Instant::now();
     let table = Table::read(&a.out.join("cases.csv"))?;
     let learned = learn(&cfg, &table, Rule::Main)?;
@@ -187,11 +302,14 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     }
     let mut uncertainty = report::uncertainty(&a.out, &learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     uncertainty.push_str(&mle::section(&a.out, &table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?);
-    uncertainty.push_str(&im_choice::section(&table, &inp)?);
+    uncertainty.push_str(&im_choice::section(&table, inp)?);
+    if let Some(st) = &cfg.stripes {
+        uncertainty.push_str(&stripes::section(st, &table)?);
+    }
     times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
     let fig7 = fig7(&a.out, &table)?;
     let md =
-        write_report(&cfg, &inp, &table, &learned, &others, &figs, &fig7, &designs, failures, mc_check, &uncertainty)?;
+        write_report(&cfg, inp, &table, &learned, &others, &figs, &fig7, &designs, failures, mc_check, &uncertainty)?;
     run::write_atomic(&a.out.join("report.md"), &md)?;
     let mut rules = serde_json::Map::new();
     for (r, sfx) in std::iter::once((cfg.impact_rule, String::new()))

@@ -12,7 +12,6 @@ use rockfrag_motions::{IntensityMeasures, Record, STANDARD_GRAVITY_M_S2 as G, ca
 use rockfrag_sampling::{
     Bridge, Case, DesignConfig, PopulationConfig, build_design, build_design_from_list, sample_population,
 };
-use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -36,6 +35,8 @@ pub struct Inputs {
     pub motion_notes: Vec<String>,
     /// The motions are an explicit list (scale groups not applied).
     pub explicit_motions: bool,
+    /// Multiple-stripe study: the stripe index of each case (empty otherwise).
+    pub case_stripe: Vec<u16>,
 }
 
 /// Writes `motions.csv`: the records the design uses, with their scenario, model
@@ -88,9 +89,14 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
     };
     // IMs of every record (threshold 0.1 g; CAV_2 is computed per case), from the motion set.
     let base_ims = set.ims;
+    let (cases, case_stripe) = match &cfg.stripes {
+        None => (design.cases, Vec::new()),
+        Some(st) => stripe_cases(st, &pop.bridges, &records, &base_ims, &design.cases)?,
+    };
     Ok(Inputs {
         bridges: pop.bridges,
-        cases: design.cases,
+        cases,
+        case_stripe,
         records,
         base_ims,
         record_use: design.record_use,
@@ -99,6 +105,70 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
         motion_notes: set.notes,
         explicit_motions: set.explicit.is_some(),
     })
+}
+
+/// The cases of a multiple-stripe study: every bridge x every motion the design uses x
+/// every level, case id ((bridge * motions) + motion) * levels + level, scale factor =
+/// level / the unscaled record's IM (Sa(T_n) computed per bridge and record).
+fn stripe_cases(
+    st: &super::config::Stripes,
+    bridges: &[Bridge],
+    records: &[Record],
+    base_ims: &[IntensityMeasures],
+    design: &[Case],
+) -> Result<(Vec<Case>, Vec<u16>)> {
+    use super::config::StripeIm;
+    let motions: Vec<usize> =
+        design.iter().map(|c| c.record_index).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    let nl = st.levels.len();
+    if nl > u16::MAX as usize {
+        bail!("stripes: at most {} levels", u16::MAX);
+    }
+    // The unscaled IM of (bridge, motion).
+    let ims: Vec<Vec<f64>> = bridges
+        .par_iter()
+        .map(|b| -> Result<Vec<f64>> {
+            motions
+                .iter()
+                .map(|&r| -> Result<f64> {
+                    Ok(match st.im {
+                        StripeIm::Pgv => base_ims[r].pgv_m_s,
+                        StripeIm::Sa1 => base_ims[r].sa_1p0_g,
+                        StripeIm::SaTn => {
+                            let grid = rockfrag_motions::SpectrumGrid::new(vec![b.props.tn_s], 0.05)?;
+                            rockfrag_motions::ResponseSpectrum::compute(&records[r], &grid).psa_g()[0]
+                        }
+                    })
+                })
+                .collect()
+        })
+        .collect::<Result<_>>()?;
+    let mut cases = Vec::with_capacity(bridges.len() * motions.len() * nl);
+    let mut stripe = Vec::with_capacity(cases.capacity());
+    for (bi, b) in bridges.iter().enumerate() {
+        for (mi, &r) in motions.iter().enumerate() {
+            let im = ims[bi][mi];
+            if !(im.is_finite() && im > 0.0) {
+                bail!(
+                    "stripes: record {} has {} = {im}, which no scale factor brings to a level",
+                    records[r].name,
+                    st.im.as_str()
+                );
+            }
+            for (li, level) in st.levels.iter().enumerate() {
+                cases.push(Case {
+                    case_id: cases.len(),
+                    bridge_id: b.sample.bridge_id,
+                    motion_id: mi,
+                    record: records[r].name.clone(),
+                    record_index: r,
+                    scale_factor: level / im,
+                });
+                stripe.push(li as u16);
+            }
+        }
+    }
+    Ok((cases, stripe))
 }
 
 /// IM columns of the cases table (the `rockfrag ims` schema; CAV_2 and t_exceed at the
@@ -139,6 +209,9 @@ pub fn header(cfg: &StudyConfig) -> Vec<String> {
     h.extend(RESPONSE_COLUMNS.iter().map(|s| s.to_string()));
     for r in cfg.other_rules() {
         h.extend(OTHER_RULE_COLUMNS.iter().map(|c| format!("{c}_{}", r.as_str())));
+    }
+    if cfg.stripes.is_some() {
+        h.extend(["stripe".to_string(), "stripe_level".to_string()]);
     }
     h.push("status".into());
     h
@@ -189,6 +262,21 @@ pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Resul
 
 /// Runs one case and formats its row.
 fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
+    if let Some(st) = &cfg.stripes
+        && !(st.scale_min..=st.scale_max).contains(&c.scale_factor)
+    {
+        // Counted per stripe, never analysed, never dropped.
+        let width = header(cfg).len();
+        let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
+        row.resize(width - 3, String::new());
+        let li = inp.case_stripe[c.case_id] as usize;
+        row.extend([
+            li.to_string(),
+            f(st.levels[li]),
+            format!("out_of_range: scale factor {} outside [{}, {}]", c.scale_factor, st.scale_min, st.scale_max),
+        ]);
+        return Ok(row);
+    }
     let b = &inp.bridges[c.bridge_id];
     let p = &b.props;
     let rec = &inp.records[c.record_index];
@@ -249,6 +337,10 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
             a.truncated_sequences.to_string(),
         ]);
     }
+    if let Some(st) = &cfg.stripes {
+        let li = inp.case_stripe[c.case_id] as usize;
+        row.extend([li.to_string(), f(st.levels[li])]);
+    }
     row.push("ok".into());
     Ok(row)
 }
@@ -260,54 +352,111 @@ fn failed_row(c: &Case, width: usize, msg: &str) -> Vec<String> {
     row
 }
 
-/// Reads the rows already on disk (resume), keyed by case id.
-fn read_partial(path: &Path, header: &[String]) -> Result<BTreeMap<usize, Vec<String>>> {
-    let mut out = BTreeMap::new();
-    if !path.exists() {
-        return Ok(out);
-    }
-    let mut r = csv::ReaderBuilder::new().flexible(true).from_path(path)?;
-    let h: Vec<String> = r.headers()?.iter().map(String::from).collect();
-    if h != header {
-        bail!("{}: its header does not match this study's; remove it or run without --resume", path.display());
-    }
-    for rec in r.records() {
-        // A killed run can leave a truncated last line: keep only complete rows.
-        let Ok(rec) = rec else { break };
-        if rec.len() != header.len() {
-            break;
-        }
-        let row: Vec<String> = rec.iter().map(String::from).collect();
-        if let Ok(id) = row[0].parse::<usize>() {
-            out.insert(id, row);
-        }
-    }
-    Ok(out)
+/// Which cases a run analyses: all of them, or shard K of N (0 <= K < N), the cases
+/// whose id is K modulo N. The assignment depends on the case id only, so a case's row
+/// is the same whatever N, K or the thread count, and shard K's rows are in increasing
+/// case-id order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// K, 0-based.
+    pub index: usize,
+    /// N >= 1.
+    pub count: usize,
 }
 
-/// Stage 3-4: every case, written to `out/cases.partial.csv` as chunks complete, then
-/// `out/cases.csv` (sorted by case id, written to a temporary name and renamed).
+impl Shard {
+    /// The whole study.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N`, with 0 <= K < N.
+    pub fn parse(s: &str) -> Result<Shard> {
+        let (k, n) = s.split_once('/').with_context(|| format!("--shard {s:?}: expected K/N, e.g. 0/8"))?;
+        let k: usize = k.trim().parse().with_context(|| format!("--shard {s:?}: K must be a whole number"))?;
+        let n: usize = n.trim().parse().with_context(|| format!("--shard {s:?}: N must be a whole number"))?;
+        if n == 0 {
+            bail!("--shard {s:?}: N must be at least 1");
+        }
+        if k >= n {
+            bail!("--shard {s:?}: K must lie in 0..{n} (shards are numbered from 0)");
+        }
+        Ok(Shard { index: k, count: n })
+    }
+
+    /// Whether case `id` belongs to this shard.
+    pub fn has(&self, id: usize) -> bool {
+        id % self.count == self.index
+    }
+
+    /// The number of the `n` cases in this shard.
+    pub fn len_of(&self, n: usize) -> usize {
+        if n > self.index { (n - self.index).div_ceil(self.count) } else { 0 }
+    }
+
+    /// `K-of-N`.
+    pub fn name(&self) -> String {
+        format!("{}-of-{}", self.index, self.count)
+    }
+}
+
+/// Resume: checks the header of `partial`, keeps its complete rows (a killed run can
+/// leave a truncated last line) as long as they are the expected cases in order, and
+/// rewrites it with those rows only (streaming). Returns how many rows it kept.
+fn resume_partial(partial: &Path, header: &[String], expected: &mut dyn Iterator<Item = usize>) -> Result<usize> {
+    if !partial.exists() {
+        return Ok(0);
+    }
+    let kept = partial.with_extension("kept.tmp");
+    let mut n = 0usize;
+    {
+        let mut r = csv::ReaderBuilder::new().flexible(true).from_path(partial)?;
+        let h: Vec<String> = r.headers()?.iter().map(String::from).collect();
+        if h != header {
+            bail!("{}: its header does not match this study's; remove it or run without --resume", partial.display());
+        }
+        let mut w = csv::Writer::from_path(&kept)?;
+        w.write_record(header)?;
+        for rec in r.records() {
+            let Ok(rec) = rec else { break };
+            if rec.len() != header.len() {
+                break;
+            }
+            let Some(want) = expected.next() else { break };
+            if rec.get(0).and_then(|x| x.parse::<usize>().ok()) != Some(want) {
+                break;
+            }
+            w.write_record(&rec)?;
+            n += 1;
+        }
+        w.flush()?;
+    }
+    std::fs::rename(&kept, partial)?;
+    Ok(n)
+}
+
+/// Stage 3-4: every case of `shard`, appended to `<final>.partial` as chunks complete
+/// (rows in case-id order, never all held in memory), then renamed to `final_path`.
+/// Returns the number of failed analyses.
+#[allow(clippy::too_many_arguments)]
 pub fn run_cases(
     cfg: &StudyConfig,
     inp: &Inputs,
-    out: &Path,
+    final_path: &Path,
+    shard: Shard,
     resume: bool,
     keep_going: bool,
     quiet: bool,
 ) -> Result<usize> {
     let header = header(cfg);
-    let partial = out.join("cases.partial.csv");
-    let mut done = if resume { read_partial(&partial, &header)? } else { BTreeMap::new() };
-    // Rewrite the partial file with the complete rows only, then append.
-    {
+    let partial = final_path.with_extension("partial.csv");
+    let ids: Vec<usize> = (0..inp.cases.len()).filter(|&i| shard.has(inp.cases[i].case_id)).collect();
+    let done =
+        if resume { resume_partial(&partial, &header, &mut ids.iter().map(|&i| inp.cases[i].case_id))? } else { 0 };
+    if done == 0 {
         let mut w = csv::Writer::from_path(&partial)?;
         w.write_record(&header)?;
-        for row in done.values() {
-            w.write_record(row)?;
-        }
         w.flush()?;
     }
-    let todo: Vec<&Case> = inp.cases.iter().filter(|c| !done.contains_key(&c.case_id)).collect();
+    let todo: Vec<&Case> = ids[done..].iter().map(|&i| &inp.cases[i]).collect();
     let pb = ProgressBar::new(todo.len() as u64);
     if quiet {
         pb.set_draw_target(ProgressDrawTarget::hidden());
@@ -321,45 +470,43 @@ pub fn run_cases(
     let mut failures = 0usize;
     let file = std::fs::OpenOptions::new().append(true).open(&partial)?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
-    for chunk in todo.chunks(32) {
-        let rows: Vec<(usize, Result<Vec<String>>)> = chunk
+    for chunk in todo.chunks(64) {
+        let rows: Vec<Result<Vec<String>>> = chunk
             .par_iter()
             .map(|c| {
                 let r = run_case(cfg, inp, c);
                 pb.inc(1);
-                (c.case_id, r)
+                r
             })
             .collect();
-        for (id, r) in rows {
+        for (c, r) in chunk.iter().zip(rows) {
             let row = match r {
                 Ok(row) => row,
                 Err(e) if keep_going => {
                     failures += 1;
-                    failed_row(&inp.cases[id], header.len(), &format!("{e:#}"))
+                    failed_row(c, header.len(), &format!("{e:#}"))
                 }
                 Err(e) => {
-                    return Err(e.context(format!("case {id} failed (use --keep-going to record failures and go on)")));
+                    return Err(e.context(format!(
+                        "case {} failed (use --keep-going to record failures and go on)",
+                        c.case_id
+                    )));
                 }
             };
             w.write_record(&row)?;
-            done.insert(id, row);
         }
         w.flush()?;
     }
     pb.finish_and_clear();
-    drop(w);
-    let tmp = out.join("cases.csv.tmp");
-    {
-        let mut w = csv::Writer::from_path(&tmp)?;
-        w.write_record(&header)?;
-        for row in done.values() {
-            w.write_record(row)?;
-        }
-        w.flush()?;
-        w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?.flush()?;
+    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?.flush()?;
+    if resume && done > 0 {
+        // Failures of the rows kept from the earlier run.
+        let mut r = csv::Reader::from_path(&partial)?;
+        let last = header.len() - 1;
+        failures =
+            r.records().filter_map(|x| x.ok()).filter(|x| x.get(last).is_some_and(|s| s.starts_with("failed"))).count();
     }
-    std::fs::rename(&tmp, out.join("cases.csv"))?;
-    std::fs::remove_file(&partial).ok();
+    std::fs::rename(&partial, final_path)?;
     Ok(failures)
 }
 

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The HyperQueue test of issue 13: a project-local virtual environment with the
+# hyperqueue package (never a system-wide install), then tools/hq/test_hq.py.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+venv=target/hq-venv
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+"$venv/bin/pip" install --quiet --disable-pip-version-check "hyperqueue==0.27.0"
+cargo build --quiet -p rockfrag-cli
+"$venv/bin/python" tools/hq/test_hq.py target/debug/rockfrag

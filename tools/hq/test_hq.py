@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""A 4-shard rockfrag study on a local HyperQueue cluster (issue 13), run by .ci/run.
+
+1. The unsharded study of a small configuration (300 cases on the FEMA P695 records).
+2. `rockfrag study --plan hyperqueue --shards 4` writes the plan; its hq_submit.py runs
+   the shards on a LocalCluster of two workers (the `hyperqueue` package from PyPI,
+   whose workers run inside the script's process) and merges them.
+3. While the shards run, this test kills the process of one shard (SIGKILL), which is
+   what a lost node looks like to the shard; the plan resubmits it with --resume.
+4. cases.csv, summary.json and report.md must equal the unsharded run's byte for byte.
+
+The cluster, its server directory and every file are removed on every exit path.
+Usage: test_hq.py PATH/TO/rockfrag
+"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+EXE = os.path.abspath(sys.argv[1])
+
+
+def config_text():
+    text = subprocess.run([EXE, "study", "--print-default-config"], check=True, capture_output=True, text=True).stdout
+    for a, b in [
+        ("n_bridges: 320", "n_bridges: 150"),
+        (
+            "scale_groups: [(count: 456, low: 0.8, high: 1.2), (count: 184, low: 1.25, high: 2.5)]",
+            "scale_groups: [(count: 100, low: 0.8, high: 1.2), (count: 200, low: 1.25, high: 2.5)]",
+        ),
+        ("motions: PaperLike(near_fault: 600, far_field: 600, embedded: true, seed: 20201215)", "motions: FemaP695"),
+        ("bootstrap: 500", "bootstrap: 20"),
+        ("mc_samples: 1000000", "mc_samples: 10000"),
+    ]:
+        assert a in text, a
+        text = text.replace(a, b)
+    return text
+
+
+def killer(stop, killed):
+    """Kills the first running `--shard 1/4` process once it has started writing."""
+    while not stop.is_set() and not killed:
+        out = subprocess.run(["pgrep", "-f", "--", "--shard 1/4"], capture_output=True, text=True).stdout.split()
+        for pid in out:
+            if int(pid) != os.getpid():
+                try:
+                    os.kill(int(pid), signal.SIGKILL)
+                    killed.append(int(pid))
+                except ProcessLookupError:
+                    pass
+                break
+        time.sleep(0.01)
+
+
+def main():
+    root = tempfile.mkdtemp(prefix="rockfrag-hq-")
+    try:
+        cfg = os.path.join(root, "c.ron")
+        with open(cfg, "w") as f:
+            f.write(config_text())
+        full = os.path.join(root, "full")
+        subprocess.run([EXE, "study", "--quiet", "--config", cfg, "--out", full], check=True)
+        hq = os.path.join(root, "hq")
+        subprocess.run([EXE, "study", "--config", cfg, "--out", hq, "--plan", "hyperqueue", "--shards", "4"], check=True)
+        stop, killed = threading.Event(), []
+        t = threading.Thread(target=killer, args=(stop, killed), daemon=True)
+        t.start()
+        env = dict(os.environ, TMPDIR=root)
+        r = subprocess.run(
+            [sys.executable, os.path.join(hq, "plan", "hq_submit.py"), "--workers", "2", "--retries", "2"],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
+        stop.set()
+        t.join()
+        sys.stderr.write(r.stderr[-3000:])
+        assert r.returncode == 0, f"the plan failed ({r.returncode})"
+        assert killed, "the shard process was never seen running, so nothing was killed"
+        assert "resubmitting" in r.stderr, "the killed shard was not resubmitted"
+        for name in ["cases.csv", "summary.json", "report.md", "motions.csv"]:
+            a = open(os.path.join(full, name), "rb").read()
+            b = open(os.path.join(hq, name), "rb").read()
+            assert a == b, f"{name} of the HyperQueue run differs from the unsharded run's"
+        n = sum(1 for _ in open(os.path.join(hq, "cases.csv"))) - 1
+        print(f"hyperqueue: 4 shards, {n} cases, shard 1 killed (pid {killed[0]}) and retried; merge byte-identical")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
