@@ -162,10 +162,13 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
             config_hash(&cfg)?
         );
     }
-    run::write_atomic(&cfg_path, &config_ron(&cfg)?)?;
+    let ron_text = config_ron(&cfg)?;
+    if std::fs::read_to_string(&cfg_path).ok().as_deref() != Some(ron_text.as_str()) {
+        run::write_atomic(&cfg_path, &ron_text)?;
+    }
     if let Some(engine) = a.plan {
         let n = a.shards.unwrap_or(1);
-        return plan::write(engine, &a.out, n, a.cpus_per_task, a.keep_going);
+        return plan::write(engine, &a.out, n, a.cpus_per_task, a.keep_going, a.cases_only);
     }
     let t_all = Instant::now();
     let mut times: Vec<(&str, f64)> = Vec::new();

@@ -29,7 +29,15 @@ fn py_quote(s: &str) -> String {
 }
 
 /// Writes the plan into `dir/plan` and prints how to submit it.
-pub fn write(engine: Engine, dir: &Path, shards: usize, cpus: usize, keep_going: bool) -> Result<ExitCode> {
+/// With `cases_only` the merge stops after `cases.csv`.
+pub fn write(
+    engine: Engine,
+    dir: &Path,
+    shards: usize,
+    cpus: usize,
+    keep_going: bool,
+    cases_only: bool,
+) -> Result<ExitCode> {
     if shards == 0 {
         bail!("--shards must be at least 1");
     }
@@ -43,11 +51,12 @@ pub fn write(engine: Engine, dir: &Path, shards: usize, cpus: usize, keep_going:
     let cwd = std::env::current_dir()?.to_string_lossy().to_string();
     let cfg = format!("{d}/{}", super::CONFIG_FILE);
     let kg = if keep_going { " --keep-going" } else { "" };
+    let co = if cases_only { " --cases-only" } else { "" };
     let plan = dir_abs.join("plan");
     std::fs::create_dir_all(&plan)?;
     match engine {
         Engine::Hyperqueue => {
-            let py = hq_python(&exe, &cwd, &cfg, &d, shards, cpus, keep_going);
+            let py = hq_python(&exe, &cwd, &cfg, &d, shards, cpus, keep_going, cases_only);
             super::run::write_atomic(&plan.join("hq_submit.py"), &py)?;
             let mut shs = String::new();
             let _ = writeln!(
@@ -66,7 +75,7 @@ pub fn write(engine: Engine, dir: &Path, shards: usize, cpus: usize, keep_going:
                     sh_quote(&d)
                 ))
             );
-            let _ = writeln!(shs, "{} merge {}", sh_quote(&exe), sh_quote(&d));
+            let _ = writeln!(shs, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
             super::run::write_atomic(&plan.join("hq_submit.sh"), &shs)?;
             println!("HyperQueue plan for {shards} shards written to {}:", plan.display());
             println!(
@@ -100,7 +109,7 @@ pub fn write(engine: Engine, dir: &Path, shards: usize, cpus: usize, keep_going:
             let _ = writeln!(m, "#SBATCH --cpus-per-task={cpus}");
             let _ = writeln!(m, "#SBATCH --output={d}/plan/slurm-merge-%j.out");
             let _ = writeln!(m, "set -euo pipefail\ncd {}", sh_quote(&cwd));
-            let _ = writeln!(m, "{} merge {}", sh_quote(&exe), sh_quote(&d));
+            let _ = writeln!(m, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
             super::run::write_atomic(&plan.join("merge.sbatch"), &m)?;
             let mut s = String::new();
             let _ = writeln!(
@@ -119,8 +128,19 @@ pub fn write(engine: Engine, dir: &Path, shards: usize, cpus: usize, keep_going:
     Ok(ExitCode::SUCCESS)
 }
 
-fn hq_python(exe: &str, cwd: &str, cfg: &str, dir: &str, shards: usize, cpus: usize, keep_going: bool) -> String {
+#[allow(clippy::too_many_arguments)]
+fn hq_python(
+    exe: &str,
+    cwd: &str,
+    cfg: &str,
+    dir: &str,
+    shards: usize,
+    cpus: usize,
+    keep_going: bool,
+    cases_only: bool,
+) -> String {
     let kg = if keep_going { "\"--keep-going\", " } else { "" };
+    let co = if cases_only { "\"--cases-only\", " } else { "" };
     format!(
         r#"#!/usr/bin/env python3
 """rockfrag study on HyperQueue: {shards} shard tasks, then the merge.
@@ -177,7 +197,7 @@ def run(client, retries):
         print(f"attempt {{attempt + 1}}: shards {{todo}} failed; resubmitting with --resume", file=sys.stderr)
     if todo:
         sys.exit(f"shards {{todo}} still failed after {{retries}} retries")
-    subprocess.run([EXE, "merge", OUT], cwd=CWD, check=True)
+    subprocess.run([EXE, "merge", {co}OUT], cwd=CWD, check=True)
 
 
 def main():
