@@ -10,12 +10,38 @@ use anyhow::Result;
 use rockfrag_learn::{Link, fit_fragility};
 use std::fmt::Write as _;
 
+/// Damage states of one analysed case at the median capacities of
+/// `rockfrag_fragility::Capacities::default()` (Table 2 of the study): rocking column
+/// damage (drift >= DS1, or overturned), rocking impact damage (theta/alpha >= 0.25, or
+/// overturned), as-built DS1-DS4.
+fn damage(class: &str, drift: f64, theta: f64, asbuilt: f64, caps: &rockfrag_fragility::Capacities) -> [bool; 6] {
+    let over = class == "overturned";
+    let mut d = [false; 6];
+    d[0] = over || drift >= caps.column[0].median;
+    d[1] = over || (class == "rocking" && theta >= caps.impact.median);
+    for k in 0..4 {
+        d[2 + k] = asbuilt >= caps.column[k].median;
+    }
+    d
+}
+
 /// The markdown section.
 pub fn section(st: &Stripes, t: &Table) -> Result<String> {
     let mut w = String::new();
     let stripe = t.f("stripe")?;
     let status = t.s("status")?;
     let class = t.s("class")?;
+    let (drift, theta, asb) = (t.f("drift_ratio")?, t.f("theta_ratio")?, t.f("asbuilt_drift_ratio")?);
+    let caps = rockfrag_fragility::Capacities::default();
+    const DS: [&str; 6] = [
+        "rocking column damage",
+        "rocking impact damage",
+        "as-built DS1",
+        "as-built DS2",
+        "as-built DS3",
+        "as-built DS4",
+    ];
+    let mut dcount = vec![[0usize; 6]; st.levels.len()];
     let nl = st.levels.len();
     // (analysed, out of range, failed, full contact, rocking, overturned) per stripe.
     let mut c = vec![[0usize; 6]; nl];
@@ -23,6 +49,9 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
         let Some(k) = (stripe[i].is_finite()).then_some(stripe[i] as usize).filter(|k| *k < nl) else { continue };
         if status[i] == "ok" {
             c[k][0] += 1;
+            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
+                dcount[k][j] += usize::from(*hit);
+            }
             match class[i].as_str() {
                 "full_contact" => c[k][3] += 1,
                 "rocking" => c[k][4] += 1,
@@ -67,14 +96,28 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
     }
     let out: usize = c.iter().map(|r| r[1]).sum();
     let _ = writeln!(w, "\nOut of the caps: {out} cases in all.\n");
+    let _ = writeln!(
+        w,
+        "Damage states per stripe at the median capacities (column drift 0.7 / 1.5 / 2.5 / 5 %, impact theta/alpha 0.25; overturning counts as rocking damage):\n"
+    );
+    let _ = writeln!(w, "| stripe | {} |\n| --- |{}", DS.join(" | "), " --- |".repeat(DS.len()));
+    for (k, row) in dcount.iter().enumerate() {
+        let cells: Vec<String> = row.iter().map(|x| x.to_string()).collect();
+        let _ = writeln!(w, "| {k} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(w);
     // MLE across stripes: each analysed case is a Bernoulli trial at its stripe's level.
     let mut im = Vec::new();
     let (mut up, mut ov) = (Vec::new(), Vec::new());
+    let mut ds: Vec<Vec<f64>> = vec![Vec::new(); 6];
     for i in 0..stripe.len() {
         if status[i] == "ok" && stripe[i].is_finite() && (stripe[i] as usize) < nl {
             im.push(st.levels[stripe[i] as usize]);
             up.push(if class[i] == "full_contact" { 0.0 } else { 1.0 });
             ov.push(if class[i] == "overturned" { 1.0 } else { 0.0 });
+            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
+                ds[j].push(if *hit { 1.0 } else { 0.0 });
+            }
         }
     }
     let _ = writeln!(
@@ -83,7 +126,11 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
         st.im.as_str(),
         st.im.unit()
     );
-    for (name, y) in [("uplift", &up), ("overturning", &ov)] {
+    let mut all: Vec<(&str, &Vec<f64>)> = vec![("uplift", &up), ("overturning", &ov)];
+    for (j, name) in DS.iter().enumerate() {
+        all.push((name, &ds[j]));
+    }
+    for (name, y) in all {
         match fit_fragility(&im, y, &[], Link::Probit) {
             Ok(fit) => {
                 let _ = writeln!(
