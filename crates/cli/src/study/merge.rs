@@ -24,6 +24,10 @@ pub struct MergeArgs {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
+    /// cases.csv; needs the `parquet` cargo feature).
+    #[arg(long, value_enum, default_value = "csv")]
+    format: super::parquet_out::Format,
 }
 
 /// The plan's shard count, from the shards' metadata (all must agree).
@@ -152,6 +156,9 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         w.flush()?;
     }
     std::fs::rename(&tmp, dir.join("cases.csv"))?;
+    if a.format == super::parquet_out::Format::Parquet {
+        super::parquet_out::write(&dir.join("cases.csv"), &dir.join("cases.parquet"))?;
+    }
     run::write_motions(dir, &inp)?;
     if !a.quiet {
         eprintln!("merged {n} shards, {n_cases} cases, into {}", dir.join("cases.csv").display());

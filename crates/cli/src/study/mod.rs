@@ -12,6 +12,7 @@ pub mod im_choice;
 pub mod merge;
 pub mod mle;
 pub mod motion_set;
+pub mod parquet_out;
 pub mod plan;
 pub mod report;
 pub mod run;
@@ -78,6 +79,10 @@ pub struct StudyArgs {
     /// Number of shards of the plan.
     #[arg(long)]
     shards: Option<usize>,
+    /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
+    /// cases.csv; needs the `parquet` cargo feature).
+    #[arg(long, value_enum, default_value = "csv")]
+    format: parquet_out::Format,
     /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
     #[arg(long, default_value_t = 1)]
     cpus_per_task: usize,
@@ -146,6 +151,9 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         cfg.records_dir = None;
         cfg.motions = motion_set::MotionSource::from_flag(m);
     }
+    if a.format == parquet_out::Format::Parquet && !cfg!(feature = "parquet") {
+        parquet_out::write(std::path::Path::new(""), std::path::Path::new(""))?;
+    }
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     // The resolved configuration, beside the outputs: shards and `rockfrag merge` read it.
     // A shard never replaces the configuration of the shards already in the directory.
@@ -211,6 +219,9 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
     if failures > 0 {
         eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
+    }
+    if a.format == parquet_out::Format::Parquet {
+        parquet_out::write(&a.out.join("cases.csv"), &a.out.join("cases.parquet"))?;
     }
     if a.cases_only {
         return Ok(ExitCode::SUCCESS);
