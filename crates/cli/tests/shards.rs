@@ -207,3 +207,39 @@ fn plans_for_hyperqueue_and_slurm() {
     assert!(e.contains("--shards"), "{e}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn sa_tn_stripes_scale_each_record_to_the_level_at_the_bridges_period() {
+    // Independent check: the unscaled record's 5 % Sa at the bridge's T_n from the
+    // motions crate, times the case's factor, is the stripe's level.
+    let d = tmp("satn");
+    let c = config(&d, 2, 4);
+    let o = d.join("o");
+    ok(&run(&[
+        "study",
+        "--quiet",
+        "--cases-only",
+        "--config",
+        c.to_str().unwrap(),
+        "--stripes",
+        "satn:0.2:0.8:2",
+        "--out",
+        o.to_str().unwrap(),
+    ]));
+    let suite = rockfrag_motions::embedded_suite().unwrap();
+    let mut r = csv::Reader::from_path(o.join("cases.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |k: &str| h.iter().position(|x| x == k).unwrap();
+    let (rec, sf, tn, lvl) = (col("record"), col("scale_factor"), col("tn_s"), col("stripe_level"));
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    assert_eq!(rows.len(), 2 * 4 * 2);
+    for row in &rows {
+        let record = &suite.iter().find(|s| s.record.name == row[rec]).unwrap().record;
+        let t: f64 = row[tn].parse().unwrap();
+        let grid = rockfrag_motions::SpectrumGrid::new(vec![t], 0.05).unwrap();
+        let sa = rockfrag_motions::ResponseSpectrum::compute(record, &grid).psa_g()[0];
+        let (s, level): (f64, f64) = (row[sf].parse().unwrap(), row[lvl].parse().unwrap());
+        assert!((s * sa / level - 1.0).abs() < 1e-9, "{}: {s} x {sa} vs {level}", &row[rec]);
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

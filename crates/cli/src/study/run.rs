@@ -265,9 +265,16 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
     if let Some(st) = &cfg.stripes
         && !(st.scale_min..=st.scale_max).contains(&c.scale_factor)
     {
-        // Counted per stripe, never analysed, never dropped.
+        // Counted per stripe, never analysed, never dropped: the row keeps the bridge
+        // and the IMs the scaled motion would have, with empty responses.
         let width = header(cfg).len();
+        let b = &inp.bridges[c.bridge_id];
+        let rec = &inp.records[c.record_index];
+        let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, b.props.alpha_rad);
         let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
+        row.extend(b.csv_values().into_iter().skip(1));
+        let v = ims.values();
+        row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
         row.resize(width - 3, String::new());
         let li = inp.case_stripe[c.case_id] as usize;
         row.extend([
