@@ -112,7 +112,7 @@ pub struct MomentCurvature {
     pub gross_area_m2: f64,
     /// Gross moment of inertia about the bending axis, m^4.
     pub gross_inertia_m4: f64,
-    /// Concrete modulus E_c = 4700 sqrt(f'c [MPa]) MPa (ACI 318), Pa.
+    /// Concrete modulus E_c = 4700 sqrt(f'c in MPa) MPa (ACI 318), Pa.
     pub ec_pa: f64,
     /// The curve (curvature 1/m, moment N m), from zero to ultimate.
     pub curve: Vec<(f64, f64)>,
