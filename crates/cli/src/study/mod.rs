@@ -593,7 +593,7 @@ fn write_report(
     );
     let _ = writeln!(
         w,
-        "- Rocking: Housner's linearised free rocking, the exact quarter period for alpha = pi/9, restitution cos(2 alpha), uplift of a slow ramp at g b w^2 / (H_e w^2 + g), energy conservation to 1e-8, six pulse cases and three real-record cases against an independent scipy DOP853 solver (class equal, peaks within 2 % and 3 %)."
+        "- Rocking: Housner's linearised free rocking, the exact quarter period for alpha = pi/9, restitution cos(2 alpha), uplift of a slow ramp at g b w^2 / (H_e w^2 + g), energy conservation to 1e-8, six pulse cases and three real-record cases against an independent scipy DOP853 solver under the `rigid` rule (class equal, peaks within 2 % and 3 %). The `contact` impact against a brute-force solution of the complementarity problem over the four contact modes (10^4 random states, footings and both column models), Housner's (I_O - 2 m b^2) / I_O in the rigid-column limit to 1e-9, the flat landing's loss of the deck's vertical energy to 1e-12, energy never raised (property test), and classes, impacts and peaks unchanged (within 1 %) when three real records are resampled at dt/2 and dt/4."
     );
     let _ = writeln!(
         w,
