@@ -557,40 +557,27 @@ pub struct RockingResponse {
 /// State [theta, u, theta', u'].
 type State = [f64; 4];
 
-/// sin and cos of a rocking angle: Taylor polynomials (Horner) for |x| <= 0.5, where the
-/// first omitted terms, x^15 / 15! and x^16 / 16!, are below 2.5e-17 (below the rounding
-/// of the result), and the library's sin_cos beyond. About three times faster than the
-/// library call in the rocking phase, where |theta| rarely exceeds alpha < 0.4.
-#[inline]
+/// sin and cos of a rocking angle: Taylor polynomials for |x| <= 0.5 (sin to x^11,
+/// cos to x^12, evaluated by Estrin's scheme to shorten the dependent chain), and the
+/// library's sin_cos beyond. The first omitted terms, x^13 / 13! and x^14 / 14!, are below
+/// 2e-14 and 7e-16: far below the RK4 step's truncation error (about 1e-6 relative per
+/// step at w_c h = 0.3). About three times faster than the library call in the rocking
+/// phase, where |theta| rarely exceeds alpha < 0.4.
+#[inline(always)]
 fn sin_cos_small(x: f64) -> (f64, f64) {
     if x.abs() > 0.5 {
         return x.sin_cos();
     }
     // Taylor coefficients (-1)^k / (2k+1)! and (-1)^k / (2k)!, folded at compile time.
-    const S: [f64; 7] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-        -1.0 / 1_307_674_368_000.0,
-    ];
-    const C: [f64; 7] = [
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-    ];
+    const S: [f64; 5] = [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0, -1.0 / 39_916_800.0];
+    const C: [f64; 6] = [-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0, -1.0 / 3_628_800.0, 1.0 / 479_001_600.0];
     let x2 = x * x;
-    let ps = S[0] + x2 * (S[1] + x2 * (S[2] + x2 * (S[3] + x2 * (S[4] + x2 * (S[5] + x2 * S[6])))));
-    let pc = C[0] + x2 * (C[1] + x2 * (C[2] + x2 * (C[3] + x2 * (C[4] + x2 * (C[5] + x2 * C[6])))));
-    let s = x + x * x2 * ps;
-    let c = 1.0 + x2 * pc;
-    (s, c)
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    // Estrin: pairs in x^2, then x^4, then x^8.
+    let ps = (S[0] + S[1] * x2) + x4 * (S[2] + S[3] * x2) + x8 * S[4];
+    let pc = (C[0] + C[1] * x2) + x4 * (C[2] + C[3] * x2) + x8 * (C[4] + C[5] * x2);
+    (x + x * x2 * ps, 1.0 + x2 * pc)
 }
 
 struct Model {
@@ -605,7 +592,7 @@ struct Model {
 impl Model {
     /// Derivative of the rocking state for pivot `s` under ground acceleration `ag`:
     /// Eqs. (1)-(2) with the footing terms of the module docs.
-    #[inline]
+    #[inline(always)]
     fn deriv(&self, y: &State, s: f64, ag: f64) -> State {
         let [th, u, thd, ud] = *y;
         let r = u - s * self.b;
@@ -626,7 +613,7 @@ impl Model {
         [thd, ud, thdd, udd]
     }
 
-    #[inline]
+    #[inline(always)]
     fn rk4(&self, y: &State, s: f64, h: f64, ag0: f64, ag1: f64, k1: &State) -> State {
         let agm = 0.5 * (ag0 + ag1);
         let add = |a: &State, k: &State, f: f64| [a[0] + f * k[0], a[1] + f * k[1], a[2] + f * k[2], a[3] + f * k[3]];
@@ -972,6 +959,16 @@ pub fn simulate_rocking_from(
     let (c_full, c_rock) = (2.0 * zeta * w, 2.0 * zeta_r * w);
     let lift_fn =
         |u: f64, ud: f64, s: f64, ag: f64| model.lift(u, ud, s, ag, c_full).min(model.lift(u, ud, s, ag, c_rock));
+    // A bound of Eq. (3) over both pivots and damping values: lift_fn(u, u', s, a) > 0
+    // for some s needs H_e (w^2 |u| + c |u'|) + g |u| + (H_e [rigid] + mu h_f / 2) |a| >
+    // g b (1 + mu), so most contact steps skip the four evaluations.
+    let (mu, hf2) = (model.ft.mu, model.ft.hf2);
+    let restoring = G * b * (1.0 + mu);
+    let c_max = c_full.max(c_rock);
+    let may_lift = |u: f64, ud: f64, ag: f64| {
+        let column = if rigid { he * ag.abs() } else { he * (model.w2 * u.abs() + c_max * ud.abs()) + G * u.abs() };
+        column + mu * hf2 * ag.abs() > restoring
+    };
 
     let mut res = RockingResponse {
         class: ResponseClass::FullContact,
@@ -1064,8 +1061,8 @@ pub fn simulate_rocking_from(
                     }
                 }
                 let (u1, v1) = step(tau);
-                if lifted.is_none() {
-                    let ag1 = ag_lin(t + tau);
+                let ag1 = ag_lin(t + tau);
+                if lifted.is_none() && may_lift(u1, v1, ag1) {
                     for s in [1.0, -1.0] {
                         let g1 = lift_fn(u1, v1, s, ag1);
                         if g1 > 0.0 {
@@ -1288,8 +1285,8 @@ mod tests {
         for i in -2000..=2000 {
             let x = i as f64 * 0.6 / 2000.0;
             let (s, c) = super::sin_cos_small(x);
-            assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.sin().abs(), "{x}: {s} {}", x.sin());
-            assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "{x}");
+            assert!((s - x.sin()).abs() <= 1e-13 * x.sin().abs(), "{x}: {s} {}", x.sin());
+            assert!((c - x.cos()).abs() <= 1e-15, "{x}");
         }
     }
 }
