@@ -1,14 +1,17 @@
 """Independent high-accuracy solution of the rocking bridge (not run by CI).
 
 scipy 1.17 solve_ivp (DOP853) with its own event handling, written apart from the Rust
-code from the equations of the crate docs (Eqs. (1)-(4), rigid impact rule, damping
+code from the equations of the crate docs (Eqs. (1)-(4), rigid impact rule or, with the
+argument `contact`, the contact rule of the massless footing (a flat landing: u'+ = u'- +
+H_e theta'-, theta' = 0, full contact, then Eq. (3) at once), damping
 zeta sin(alpha) while rocking, re-contact at 1e-4 f_r alpha, immediate lift when the
 uplift condition already holds at a re-contact). Writes
 crates/dynamics/tests/data/scipy_rocking.json (analytic one-cycle pulses, rtol 1e-11) and
 scipy_rocking_records.json (real records linearly interpolated, rtol 1e-10,
-max_step dt/2 so every kink of the interpolant is resolved).
+max_step dt/2 so every kink of the interpolant is resolved); with `contact`,
+scipy_rocking_contact.json and scipy_rocking_records_contact.json.
 """
-import json, os
+import json, os, sys
 import numpy as np
 from scipy.integrate import solve_ivp
 from at2 import G, read_at2
@@ -16,6 +19,10 @@ from at2 import G, read_at2
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 DATA = os.path.join(ROOT, "crates/dynamics/tests/data")
+
+
+RULE = "contact" if "contact" in sys.argv[1:] else "rigid"
+SUFFIX = "_contact" if RULE == "contact" else ""
 
 
 def run(ag, t_motion, wn, zeta, alpha, R, tail, rtol, max_step=np.inf):
@@ -93,6 +100,11 @@ def run(ag, t_motion, wn, zeta, alpha, R, tail, rtol, max_step=np.inf):
                 y[0] = 0.0
                 if abs(y[2]) < thr:
                     pivot = 0; y[2] = 0.0; contact_since = t
+                elif RULE == "contact":
+                    # Massless footing: lands flat, the deck keeps its horizontal velocity.
+                    impacts += 1
+                    y[3] = y[3] + he * y[2]
+                    pivot = 0; y[2] = 0.0; contact_since = t
                 else:
                     u, ud, thd = y[1], y[3], y[2]
                     L = (he**2 + u**2 - b**2) * thd + he * ud
@@ -127,7 +139,7 @@ for (wn, zeta, alpha, R, shape, ap_g, wp) in [
     r.update({"omega_n_rad_s": wn, "zeta": zeta, "alpha_rad": alpha, "r_m": R, "pulse": shape, "ap_m_s2": ap_g * G, "wp_rad_s": wp})
     print(r, flush=True)
     cases.append(r)
-json.dump({"tool": "scipy 1.17.1 solve_ivp DOP853 rtol 1e-11", "cases": cases}, open(os.path.join(DATA, "scipy_rocking.json"), "w"), indent=1)
+json.dump({"tool": "scipy 1.17.1 solve_ivp DOP853 rtol 1e-11", "rule": RULE, "cases": cases}, open(os.path.join(DATA, f"scipy_rocking{SUFFIX}.json"), "w"), indent=1)
 
 cases = []
 samples = os.path.join(ROOT, "crates/motions/tests/data/at2-samples")
@@ -144,5 +156,5 @@ for (name, scale, wn, zeta, alpha, R) in [
     r.update({"record": name, "scale": scale, "omega_n_rad_s": wn, "zeta": zeta, "alpha_rad": alpha, "r_m": R, "tail_s": 10.0})
     print(r, flush=True)
     cases.append(r)
-json.dump({"tool": "scipy 1.17.1 solve_ivp DOP853 rtol 1e-10, max_step dt/2", "cases": cases},
-          open(os.path.join(DATA, "scipy_rocking_records.json"), "w"), indent=1)
+json.dump({"tool": "scipy 1.17.1 solve_ivp DOP853 rtol 1e-10, max_step dt/2", "rule": RULE, "cases": cases},
+          open(os.path.join(DATA, f"scipy_rocking_records{SUFFIX}.json"), "w"), indent=1)
