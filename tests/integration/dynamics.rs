@@ -271,22 +271,69 @@ proptest! {
     }
 }
 
-#[test]
-fn pulses_match_an_independent_high_accuracy_solver() {
-    // Reference: tools/reference/rocking_scipy.py, scipy 1.17.1 solve_ivp (DOP853,
-    // rtol 1e-11) with its own events, analytic pulses, rigid impact rule.
-    let (_, cases) = reference_cases("scipy_rocking.json");
+/// Pulse cases of a reference file against `simulate_rocking` with `opts`: the same
+/// class (and the same number of impacts when `impacts`), peaks within `tol`.
+fn check_pulse_reference(file: &str, rule: &str, opts: &RockingOptions, tol: f64, impacts: bool) {
+    let (_, cases) = reference_cases(file);
     assert!(cases.len() >= 6);
     for c in cases {
         let f = |k: &str| c[k].as_f64().unwrap();
         let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
         let shape = if c["pulse"] == "cosine" { PulseShape::Cosine } else { PulseShape::Sine };
         let m = GroundMotion::pulse(shape, f("ap_m_s2"), f("wp_rad_s")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &oracle_opts()).unwrap();
-        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
-        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.02);
-        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.02);
+        let r = simulate_rocking(&bridge, &m, opts).unwrap();
+        check_against(&r, &c, rule, tol, impacts);
     }
+}
+
+/// Record cases of a reference file (AT2 samples, its tail) against `simulate_rocking`.
+fn check_record_reference(file: &str, rule: &str, opts: &RockingOptions, tol: f64, impacts: bool) {
+    let (root, cases) = reference_cases(file);
+    assert!(cases.len() >= 3);
+    for c in cases {
+        let f = |k: &str| c[k].as_f64().unwrap();
+        let rec = rockfrag_motions::read_record(
+            &root.join("crates/motions/tests/data/at2-samples").join(c["record"].as_str().unwrap()),
+        )
+        .unwrap()
+        .scaled(f("scale"))
+        .unwrap();
+        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
+        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
+        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..*opts }).unwrap();
+        check_against(&r, &c, rule, tol, impacts);
+    }
+}
+
+fn check_against(r: &RockingResponse, c: &serde_json::Value, rule: &str, tol: f64, impacts: bool) {
+    // Files written before the rule was recorded are the rigid rule's.
+    assert_eq!(c.get("rule").and_then(|x| x.as_str()).unwrap_or(rule), rule);
+    assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
+    if impacts {
+        assert_eq!(r.impacts as u64, c["impacts"].as_u64().unwrap(), "{c}");
+    }
+    assert_relative_eq!(r.u_max_m, c["u_max_m"].as_f64().unwrap(), max_relative = tol);
+    assert_relative_eq!(r.theta_max_rad, c["theta_max_rad"].as_f64().unwrap(), max_relative = tol);
+}
+
+#[test]
+fn pulses_match_an_independent_high_accuracy_solver() {
+    // Reference: tools/reference/rocking_scipy.py, scipy 1.17.1 solve_ivp (DOP853,
+    // rtol 1e-11) with its own events, analytic pulses, rigid impact rule.
+    check_pulse_reference("scipy_rocking.json", "rigid", &oracle_opts(), 0.02, false);
+}
+
+#[test]
+fn contact_rule_matches_an_independent_high_accuracy_solver() {
+    // Reference: tools/reference/rocking_scipy.py contact (scipy 1.17.1 solve_ivp DOP853,
+    // its own events; the massless footing's flat landing written from the crate docs):
+    // six analytic pulses (rtol 1e-11) and three real records (rtol 1e-10, max_step
+    // dt/2, 10 s tail). Same class and number of impacts; peaks measured within 3e-5 on
+    // the records (the flat landing leaves no chattering sequence), pinned at 1e-3.
+    let opts = RockingOptions::default();
+    assert_eq!(opts.impact_rule, ImpactRule::Contact);
+    check_pulse_reference("scipy_rocking_contact.json", "contact", &opts, 1e-3, true);
+    check_record_reference("scipy_rocking_records_contact.json", "contact", &opts, 1e-3, true);
 }
 
 #[test]
@@ -315,21 +362,5 @@ fn record_cases_converge_in_the_rk4_step() {
 fn records_match_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy.py (scipy 1.17.1 DOP853, rtol
     // 1e-10, max_step dt/2, the record linearly interpolated), rigid impact rule, 10 s tail.
-    let (root, cases) = reference_cases("scipy_rocking_records.json");
-    assert!(cases.len() >= 3);
-    for c in cases {
-        let f = |k: &str| c[k].as_f64().unwrap();
-        let rec = rockfrag_motions::read_record(
-            &root.join("crates/motions/tests/data/at2-samples").join(c["record"].as_str().unwrap()),
-        )
-        .unwrap()
-        .scaled(f("scale"))
-        .unwrap();
-        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
-        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..oracle_opts() }).unwrap();
-        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
-        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 0.03);
-        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 0.03);
-    }
+    check_record_reference("scipy_rocking_records.json", "rigid", &oracle_opts(), 0.03, false);
 }

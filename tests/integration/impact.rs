@@ -255,7 +255,7 @@ fn contact_rule_equals_a_brute_force_complementarity_solution() {
         let sols = brute_force_lcp(&m, &w, &v);
         assert!(!sols.is_empty(), "state {i}: no feasible contact mode");
         let mine: Vec<f64> = if rigid {
-            vec![-(-s) * bridge.b_m * imp.theta_dot_rad_s * 0.0 + y_dot_after(&imp, s, b), imp.theta_dot_rad_s]
+            vec![y_dot_after(&imp, s, b), imp.theta_dot_rad_s]
         } else {
             vec![y_dot_after(&imp, s, b), imp.theta_dot_rad_s, imp.u_dot_m_s]
         };
@@ -442,50 +442,4 @@ fn a_decaying_impact_sequence_ends_at_its_accumulation_point() {
         simulate_rocking_from(&bridge, &quiet(20.0), &RockingOptions { zeno_periods: 1e-9, ..base }, &init).unwrap();
     assert!(tight.impacts > r.impacts);
     assert_eq!(tight.theta_max_rad, r.theta_max_rad);
-}
-
-/// The `cases` of a reference file in crates/dynamics/tests/data.
-fn reference(file: &str) -> Vec<serde_json::Value> {
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let text = std::fs::read_to_string(root.join("crates/dynamics/tests/data").join(file)).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(v["rule"], "contact");
-    v["cases"].as_array().unwrap().clone()
-}
-
-#[test]
-fn contact_rule_matches_an_independent_high_accuracy_solver() {
-    // Reference: tools/reference/rocking_scipy.py contact (scipy 1.17.1 solve_ivp DOP853,
-    // its own events; the massless footing's flat landing written from the crate docs):
-    // six analytic pulses (rtol 1e-11) and three real records (rtol 1e-10, max_step
-    // dt/2, 10 s tail).
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    for c in reference("scipy_rocking_contact.json") {
-        let f = |k: &str| c[k].as_f64().unwrap();
-        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
-        let shape = if c["pulse"] == "cosine" { PulseShape::Cosine } else { PulseShape::Sine };
-        let m = GroundMotion::pulse(shape, f("ap_m_s2"), f("wp_rad_s")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &RockingOptions::default()).unwrap();
-        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
-        assert_eq!(r.impacts as u64, c["impacts"].as_u64().unwrap(), "{c}");
-        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 1e-3);
-        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 1e-3);
-    }
-    for c in reference("scipy_rocking_records_contact.json") {
-        let f = |k: &str| c[k].as_f64().unwrap();
-        let rec = rockfrag_motions::read_record(
-            &root.join("crates/motions/tests/data/at2-samples").join(c["record"].as_str().unwrap()),
-        )
-        .unwrap()
-        .scaled(f("scale"))
-        .unwrap();
-        let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
-        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
-        let r = simulate_rocking(&bridge, &m, &RockingOptions { tail_s: f("tail_s"), ..Default::default() }).unwrap();
-        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
-        assert_eq!(r.impacts as u64, c["impacts"].as_u64().unwrap(), "{c}");
-        // Measured: within 3e-5 (the flat landing leaves no chattering sequence).
-        assert_relative_eq!(r.u_max_m, f("u_max_m"), max_relative = 1e-3);
-        assert_relative_eq!(r.theta_max_rad, f("theta_max_rad"), max_relative = 1e-3);
-    }
 }

@@ -542,7 +542,9 @@ pub struct RockingResponse {
     /// Decaying impact sequences ended at their accumulation point (module docs,
     /// "Chatter").
     pub truncated_sequences: usize,
-    /// Impacts that landed flat on both corners (full contact at once).
+    /// Impacts after which the footing is in full contact at once: flat landings, and
+    /// corner landings too slow to rock on (below the re-contact speed) or ending a
+    /// decaying sequence at its accumulation point.
     pub landings_flat: usize,
     /// Impacts that landed on the new corner (rocking continues about it).
     pub landings_corner: usize,
@@ -638,8 +640,7 @@ impl Model {
 
     /// Kinetic energy per unit deck mass relative to the ground, J/kg.
     fn kinetic(&self, u: f64, ud: f64, thd: f64, s: f64) -> f64 {
-        let r = u - s * self.b;
-        0.5 * (ud * ud + thd * thd * (self.he * self.he + r * r + self.ft.jc) + 2.0 * self.he * ud * thd)
+        kinetic(self.he, self.b, self.ft.jc, u, ud, thd, s)
     }
 
     /// s theta'' (r^2 + j_c) at theta = theta' = 0 toward pivot s, with the column
@@ -872,11 +873,14 @@ pub fn impact_velocities(
 /// j_c the footing's rotary inertia about the corner per unit deck mass (0 massless).
 /// In full contact (theta' = 0) it is u'^2 / 2.
 pub fn kinetic_energy(bridge: &RockingBridge, u: f64, u_dot: f64, theta_dot: f64, s: f64) -> f64 {
-    let jc = FootingTerms::of(bridge).jc;
-    let r = u - s * bridge.b_m;
-    0.5 * (u_dot * u_dot
-        + theta_dot * theta_dot * (bridge.he_m.powi(2) + r * r + jc)
-        + 2.0 * bridge.he_m * u_dot * theta_dot)
+    kinetic(bridge.he_m, bridge.b_m, FootingTerms::of(bridge).jc, u, u_dot, theta_dot, s)
+}
+
+/// (u'^2 + theta'^2 (H_e^2 + (u - s b)^2 + j_c) + 2 H_e u' theta') / 2.
+#[inline]
+fn kinetic(he: f64, b: f64, jc: f64, u: f64, ud: f64, thd: f64, s: f64) -> f64 {
+    let r = u - s * b;
+    0.5 * (ud * ud + thd * thd * (he * he + r * r + jc) + 2.0 * he * ud * thd)
 }
 
 /// Total mechanical energy per unit deck mass (J/kg): kinetic energy relative to the
@@ -1233,25 +1237,25 @@ pub fn simulate_rocking_from(
                             // sequence of corner landings.
                             let flight = t - flight_start;
                             flight_start = t;
+                            let (mut truncated, mut rocks_on) = (false, false);
                             if imp.landing == Landing::Corner && thd_plus.abs() >= recontact {
                                 flights.rotate_left(1);
                                 flights[3] = flight;
                                 n_flights += 1;
-                                if zeno_accumulates(&flights, n_flights, zeno_window_s) {
-                                    // The remaining flights sum to less than the window: the
-                                    // footing is in contact from their accumulation point on.
-                                    res.truncated_sequences += 1;
-                                    res.landings_flat += 1;
-                                    to_contact(&mut y, &mut pivot, &mut contact_since);
-                                    n_flights = 0;
-                                    just_recontacted = true;
-                                } else {
-                                    res.landings_corner += 1;
-                                    pivot = ns;
-                                    y[2] = thd_plus;
-                                }
+                                // The remaining flights sum to less than the window: the
+                                // footing is in contact from their accumulation point on.
+                                truncated = zeno_accumulates(&flights, n_flights, zeno_window_s);
+                                rocks_on = !truncated;
+                            }
+                            if rocks_on {
+                                res.landings_corner += 1;
+                                pivot = ns;
+                                y[2] = thd_plus;
                             } else {
+                                // Flat, too slow to rock on (below the re-contact speed), or
+                                // the end of a decaying sequence: full contact at once.
                                 res.landings_flat += 1;
+                                res.truncated_sequences += usize::from(truncated);
                                 n_flights = 0;
                                 to_contact(&mut y, &mut pivot, &mut contact_since);
                                 just_recontacted = true;

@@ -61,6 +61,9 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
     })?;
     let cfg = StudyConfig::from_ron(&text, &cfg_path.to_string_lossy())?;
     let hash = config_hash(&cfg)?;
+    if a.format == super::parquet_out::Format::Parquet {
+        super::parquet_out::ensure_available()?;
+    }
     let n = shard_count(dir)?;
     let t = Instant::now();
     let inp = run::prepare(&cfg)?;

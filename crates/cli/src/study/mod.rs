@@ -151,27 +151,29 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         cfg.records_dir = None;
         cfg.motions = motion_set::MotionSource::from_flag(m);
     }
-    if a.format == parquet_out::Format::Parquet && !cfg!(feature = "parquet") {
-        parquet_out::write(std::path::Path::new(""), std::path::Path::new(""))?;
+    if a.format == parquet_out::Format::Parquet {
+        parquet_out::ensure_available()?;
     }
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     // The resolved configuration, beside the outputs: shards and `rockfrag merge` read it.
     // A shard never replaces the configuration of the shards already in the directory.
     let cfg_path = a.out.join(CONFIG_FILE);
-    if a.shard.is_some()
-        && let Ok(old) = std::fs::read_to_string(&cfg_path)
-        && let Ok(old_cfg) = StudyConfig::from_ron(&old, &cfg_path.to_string_lossy())
-        && config_hash(&old_cfg)? != config_hash(&cfg)?
-    {
-        anyhow::bail!(
-            "{} holds a study of another configuration (hash {} against this one's {}): give this shard another --out, or remove the directory",
-            a.out.display(),
-            config_hash(&old_cfg)?,
-            config_hash(&cfg)?
-        );
-    }
     let ron_text = config_ron(&cfg)?;
-    if std::fs::read_to_string(&cfg_path).ok().as_deref() != Some(ron_text.as_str()) {
+    let hash = config_hash(&cfg)?;
+    let on_disk = std::fs::read_to_string(&cfg_path).ok();
+    if a.shard.is_some()
+        && let Some(old) = &on_disk
+        && let Ok(old_cfg) = StudyConfig::from_ron(old, &cfg_path.to_string_lossy())
+    {
+        let old_hash = config_hash(&old_cfg)?;
+        if old_hash != hash {
+            anyhow::bail!(
+                "{} holds a study of another configuration (hash {old_hash} against this one's {hash}): give this shard another --out, or remove the directory",
+                a.out.display()
+            );
+        }
+    }
+    if on_disk.as_deref() != Some(ron_text.as_str()) {
         run::write_atomic(&cfg_path, &ron_text)?;
     }
     if let Some(engine) = a.plan {
@@ -191,7 +193,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         std::fs::remove_file(&meta_path).ok();
         let failures = run::run_cases(&cfg, &inp, &csv_path, shard, a.resume, a.keep_going, a.quiet)?;
         let meta = serde_json::json!({
-            "config_hash": config_hash(&cfg)?,
+            "config_hash": hash,
             "shard": shard.index,
             "shards": shard.count,
             "cases": shard.len_of(inp.cases.len()),
@@ -240,7 +242,7 @@ pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
 /// FNV-1a 64 of the configuration's RON and the rockfrag version: shards of one
 /// configuration carry the same hash, and `rockfrag merge` refuses a mismatch.
 pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
-    let text = format!("{}\n{}", env!("CARGO_PKG_VERSION"), ron::ser::to_string(cfg)?);
+    let text = format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?);
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= u64::from(b);
@@ -300,8 +302,9 @@ pub fn finish(
     let mut designs = Vec::new();
     let paper = ModelSet::paper();
     let corrected = ModelSet::paper_corrected();
+    let main_label = paper_form_label(None);
     for (label, set) in [
-        ("study, paper form", &learned.paper_form),
+        (main_label.as_str(), &learned.paper_form),
         ("study, stepwise", &learned.stepwise),
         ("paper (as printed)", &paper),
         ("paper_corrected", &corrected),
@@ -309,10 +312,7 @@ pub fn finish(
         designs.push((label.to_string(), report::design(set, &caps, &pgvs)?.1));
     }
     for (r, al) in &others {
-        designs.push((
-            format!("study, paper form, impact rule {}", r.as_str()),
-            report::design(&al.paper_form, &caps, &pgvs)?.1,
-        ));
+        designs.push((paper_form_label(Some(*r)), report::design(&al.paper_form, &caps, &pgvs)?.1));
     }
     let mut uncertainty = report::uncertainty(&a.out, &learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     uncertainty.push_str(&mle::section(&a.out, &table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?);
@@ -325,20 +325,21 @@ pub fn finish(
     let md =
         write_report(&cfg, inp, &table, &learned, &others, &figs, &fig7, &designs, failures, mc_check, &uncertainty)?;
     run::write_atomic(&a.out.join("report.md"), &md)?;
-    let mut rules = serde_json::Map::new();
-    for (r, sfx) in std::iter::once((cfg.impact_rule, String::new()))
-        .chain(others.iter().map(|(r, _)| (*r, format!("_{}", r.as_str()))))
-    {
-        let c = class_split(&table, &format!("class{sfx}"))?;
-        rules.insert(
-            r.as_str().to_string(),
-            serde_json::json!({
-                "classes": {"full_contact": c.0, "rocking": c.1, "overturned": c.2},
-                "impacts": column_sum(&table, &format!("impacts{sfx}"))?,
-                "truncated_sequences": column_sum(&table, &format!("truncated_sequences{sfx}"))?,
-            }),
-        );
-    }
+    let stats = rule_stats(&cfg, &table, &others)?;
+    let rules: serde_json::Map<String, serde_json::Value> = stats
+        .iter()
+        .map(|st| {
+            let c = st.classes;
+            (
+                st.rule.as_str().to_string(),
+                serde_json::json!({
+                    "classes": {"full_contact": c.0, "rocking": c.1, "overturned": c.2},
+                    "impacts": st.impacts,
+                    "truncated_sequences": st.truncated,
+                }),
+            )
+        })
+        .collect();
     let mut summary = summary_json(&learned, &designs);
     summary["impact_rules"] = serde_json::Value::Object(rules);
     summary["impact_rule"] = serde_json::json!(cfg.impact_rule.as_str());
@@ -744,9 +745,43 @@ fn column_sum(t: &Table, col: &str) -> Result<f64> {
     Ok(t.f(col)?.iter().filter(|x| x.is_finite()).sum())
 }
 
-/// One rule of the comparison: rule, class split, impacts, energy-gaining impacts,
-/// truncated sequences, admissible alpha, learned models.
-type RuleRow<'a> = (ImpactRule, (usize, usize, usize), f64, f64, f64, Option<(f64, f64)>, &'a Learned);
+/// The label of a paper-form model set in the admissible-slenderness list: the main
+/// rule's, or another rule's.
+fn paper_form_label(other: Option<ImpactRule>) -> String {
+    match other {
+        None => "study, paper form".to_string(),
+        Some(r) => format!("study, paper form, impact rule {}", r.as_str()),
+    }
+}
+
+/// An admissible slenderness range (rad), if any.
+type Admissible = Option<(f64, f64)>;
+
+/// What the cases table says of one impact rule.
+struct RuleStats {
+    rule: ImpactRule,
+    /// Full contact, rocking, overturned.
+    classes: (usize, usize, usize),
+    impacts: f64,
+    energy_gain: f64,
+    truncated: f64,
+}
+
+/// The main rule (columns without suffix) and every other rule run (`_<rule>`).
+fn rule_stats(cfg: &StudyConfig, t: &Table, others: &[(ImpactRule, Learned)]) -> Result<Vec<RuleStats>> {
+    std::iter::once((cfg.impact_rule, String::new()))
+        .chain(others.iter().map(|(r, _)| (*r, format!("_{}", r.as_str()))))
+        .map(|(rule, sfx)| {
+            Ok(RuleStats {
+                rule,
+                classes: class_split(t, &format!("class{sfx}"))?,
+                impacts: column_sum(t, &format!("impacts{sfx}"))?,
+                energy_gain: column_sum(t, &format!("energy_gain_impacts{sfx}"))?,
+                truncated: column_sum(t, &format!("truncated_sequences{sfx}"))?,
+            })
+        })
+        .collect()
+}
 
 /// The report's comparison of the impact rules: class split, impacts, truncated
 /// sequences, the paper-form models, the admissible slenderness, and which conclusions
@@ -771,42 +806,30 @@ fn impact_rule_section(
         let _ = writeln!(w, "The other rules were not run (`compare_impact_rules: false`).\n");
         return Ok(());
     }
-    let main_design = designs.iter().find(|d| d.0 == "study, paper form").and_then(|d| d.1);
-    let mut rows: Vec<RuleRow> = Vec::new();
-    rows.push((
-        cfg.impact_rule,
-        class_split(t, "class")?,
-        column_sum(t, "impacts")?,
-        column_sum(t, "energy_gain_impacts")?,
-        column_sum(t, "truncated_sequences")?,
-        main_design,
-        l,
-    ));
-    for (r, al) in others {
-        let sfx = format!("_{}", r.as_str());
-        let label = format!("study, paper form, impact rule {}", r.as_str());
-        rows.push((
-            *r,
-            class_split(t, &format!("class{sfx}"))?,
-            column_sum(t, &format!("impacts{sfx}"))?,
-            column_sum(t, &format!("energy_gain_impacts{sfx}"))?,
-            column_sum(t, &format!("truncated_sequences{sfx}"))?,
-            designs.iter().find(|d| d.0 == label).and_then(|d| d.1),
-            al,
-        ));
-    }
+    let design_of = |label: String| designs.iter().find(|d| d.0 == label).and_then(|d| d.1);
+    // (stats, admissible alpha, learned models) per rule, the main rule first.
+    let stats = rule_stats(cfg, t, others)?;
+    let rows: Vec<(&RuleStats, Admissible, &Learned)> = stats
+        .iter()
+        .zip(std::iter::once((None, l)).chain(others.iter().map(|(r, al)| (Some(*r), al))))
+        .map(|(st, (other, learned))| (st, design_of(paper_form_label(other)), learned))
+        .collect();
     let _ = writeln!(
         w,
         "| rule | full contact | rocking | overturned | impacts | energy-gaining impacts | truncated sequences | admissible alpha (paper form) |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
     );
-    for (r, c, imp, gain, trunc, d, _) in &rows {
+    for (st, d, _) in &rows {
+        let c = st.classes;
         let _ = writeln!(
             w,
-            "| `{}` | {} | {} | {} | {imp:.0} | {gain:.0} | {trunc:.0} | {} |",
-            r.as_str(),
+            "| `{}` | {} | {} | {} | {:.0} | {:.0} | {:.0} | {} |",
+            st.rule.as_str(),
             c.0,
             c.1,
             c.2,
+            st.impacts,
+            st.energy_gain,
+            st.truncated,
             fmt_range(*d)
         );
     }
@@ -818,8 +841,8 @@ fn impact_rule_section(
     );
     // Paper-form coefficients side by side.
     let _ = write!(w, "| model | term |");
-    for (r, ..) in &rows {
-        let _ = write!(w, " `{}` |", r.as_str());
+    for (st, ..) in &rows {
+        let _ = write!(w, " `{}` |", st.rule.as_str());
     }
     let _ = writeln!(w, "\n| --- | --- |{}", " --- |".repeat(rows.len()));
     let mut max_rel: f64 = 0.0;
@@ -828,7 +851,7 @@ fn impact_rule_section(
         terms.extend(m.predictors.iter().cloned());
         for (k, term) in terms.iter().enumerate() {
             let _ = write!(w, "| `{}` | `{term}` |", m.key);
-            for (.., al) in &rows {
+            for (_, _, al) in &rows {
                 let v = al.paper_form_reports.iter().find(|b| b.key == m.key).and_then(|b| b.coefficients.get(k));
                 match v {
                     Some(v) => {
@@ -846,15 +869,15 @@ fn impact_rule_section(
         }
     }
     // Which conclusions depend on the rule.
-    let ov: Vec<usize> = rows.iter().map(|r| r.1.2).collect();
-    let fc: Vec<usize> = rows.iter().map(|r| r.1.0).collect();
+    let ov: Vec<usize> = rows.iter().map(|r| r.0.classes.2).collect();
+    let fc: Vec<usize> = rows.iter().map(|r| r.0.classes.0).collect();
     let spread = |v: &[usize]| {
         let (lo, hi) = (*v.iter().min().unwrap_or(&0), *v.iter().max().unwrap_or(&0));
         (lo, hi, hi as f64 - lo as f64 > 0.15 * (hi as f64).max(1.0))
     };
     let (ov_lo, ov_hi, ov_dep) = spread(&ov);
     let (fc_lo, fc_hi, fc_dep) = spread(&fc);
-    let designs_agree = rows.windows(2).all(|p| match (p[0].5, p[1].5) {
+    let designs_agree = rows.windows(2).all(|p| match (p[0].1, p[1].1) {
         (None, None) => true,
         (Some(a), Some(b)) => (a.0 - b.0).abs() < 0.02 && (a.1 - b.1).abs() < 0.02,
         _ => false,
@@ -883,7 +906,7 @@ fn impact_rule_section(
     let _ = writeln!(
         w,
         "- Admissible slenderness: {}.\n",
-        if designs_agree && rows.iter().all(|r| r.5.is_none()) {
+        if designs_agree && rows.iter().all(|r| r.1.is_none()) {
             "none in pi/30 to pi/8 under every rule"
         } else if designs_agree {
             "the same under every rule (within 0.02 rad)"

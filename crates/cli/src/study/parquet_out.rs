@@ -136,9 +136,18 @@ pub fn write(csv_path: &Path, parquet_path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Without the `parquet` feature: an error that says how to get it.
+/// Without the `parquet` feature: the error of [`ensure_available`].
 #[cfg(not(feature = "parquet"))]
 pub fn write(_csv_path: &Path, _parquet_path: &Path) -> Result<()> {
+    ensure_available()
+}
+
+/// An error that says how to get Parquet support when this build has none (checked
+/// before a study starts, not after its analyses).
+pub fn ensure_available() -> Result<()> {
+    if cfg!(feature = "parquet") {
+        return Ok(());
+    }
     anyhow::bail!(
         "this rockfrag was built without Parquet support: build it with `cargo build --release -p rockfrag-cli --features parquet` (or use the default CSV)"
     )

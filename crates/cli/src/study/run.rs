@@ -261,33 +261,44 @@ pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Resul
 }
 
 /// Runs one case and formats its row.
+/// The cells every row starts with: the case, its bridge and the IMs of its scaled
+/// motion.
+fn row_prefix(c: &Case, b: &Bridge, ims: &IntensityMeasures) -> Vec<String> {
+    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
+    row.extend(b.csv_values().into_iter().skip(1));
+    let v = ims.values();
+    row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
+    row
+}
+
+/// The stripe and its level of a multiple-stripe case (nothing otherwise).
+fn stripe_cells(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Vec<String> {
+    match &cfg.stripes {
+        Some(st) => {
+            let li = inp.case_stripe[c.case_id] as usize;
+            vec![li.to_string(), f(st.levels[li])]
+        }
+        None => Vec::new(),
+    }
+}
+
 fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
+    let b = &inp.bridges[c.bridge_id];
+    let p = &b.props;
+    let rec = &inp.records[c.record_index];
+    let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
+    let mut row = row_prefix(c, b, &ims);
     if let Some(st) = &cfg.stripes
         && !(st.scale_min..=st.scale_max).contains(&c.scale_factor)
     {
         // Counted per stripe, never analysed, never dropped: the row keeps the bridge
         // and the IMs the scaled motion would have, with empty responses.
-        let width = header(cfg).len();
-        let b = &inp.bridges[c.bridge_id];
-        let rec = &inp.records[c.record_index];
-        let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, b.props.alpha_rad);
-        let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
-        row.extend(b.csv_values().into_iter().skip(1));
-        let v = ims.values();
-        row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
-        row.resize(width - 3, String::new());
-        let li = inp.case_stripe[c.case_id] as usize;
-        row.extend([
-            li.to_string(),
-            f(st.levels[li]),
-            format!("out_of_range: scale factor {} outside [{}, {}]", c.scale_factor, st.scale_min, st.scale_max),
-        ]);
+        let empty = RESPONSE_COLUMNS.len() + cfg.other_rules().len() * OTHER_RULE_COLUMNS.len();
+        row.extend(std::iter::repeat_n(String::new(), empty));
+        row.extend(stripe_cells(cfg, inp, c));
+        row.push(format!("out_of_range: scale factor {} outside [{}, {}]", c.scale_factor, st.scale_min, st.scale_max));
         return Ok(row);
     }
-    let b = &inp.bridges[c.bridge_id];
-    let p = &b.props;
-    let rec = &inp.records[c.record_index];
-    let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
     let scaled = rec.scaled(c.scale_factor)?;
     let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
     let bridge = rocking_bridge(cfg, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
@@ -310,10 +321,6 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
                 .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?,
         );
     }
-    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
-    row.extend(b.csv_values().into_iter().skip(1));
-    let v = ims.values();
-    row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
     let opt = |x: Option<f64>| x.map(f).unwrap_or_default();
     row.extend([
         r.class.as_str().to_string(),
@@ -344,10 +351,7 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
             a.truncated_sequences.to_string(),
         ]);
     }
-    if let Some(st) = &cfg.stripes {
-        let li = inp.case_stripe[c.case_id] as usize;
-        row.extend([li.to_string(), f(st.levels[li])]);
-    }
+    row.extend(stripe_cells(cfg, inp, c));
     row.push("ok".into());
     Ok(row)
 }

@@ -41,22 +41,30 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
         "as-built DS3",
         "as-built DS4",
     ];
-    let mut dcount = vec![[0usize; 6]; st.levels.len()];
     let nl = st.levels.len();
     // (analysed, out of range, failed, full contact, rocking, overturned) per stripe.
     let mut c = vec![[0usize; 6]; nl];
+    let mut dcount = vec![[0usize; 6]; nl];
+    // The MLE data across stripes: each analysed case is a Bernoulli trial at its
+    // stripe's level, for uplift, overturning and each damage state.
+    let mut im = Vec::new();
+    let mut ys: Vec<Vec<f64>> = vec![Vec::new(); 2 + DS.len()];
     for i in 0..stripe.len() {
         let Some(k) = (stripe[i].is_finite()).then_some(stripe[i] as usize).filter(|k| *k < nl) else { continue };
         if status[i] == "ok" {
             c[k][0] += 1;
-            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
-                dcount[k][j] += usize::from(*hit);
-            }
             match class[i].as_str() {
                 "full_contact" => c[k][3] += 1,
                 "rocking" => c[k][4] += 1,
                 "overturned" => c[k][5] += 1,
                 _ => {}
+            }
+            im.push(st.levels[k]);
+            ys[0].push(if class[i] == "full_contact" { 0.0 } else { 1.0 });
+            ys[1].push(if class[i] == "overturned" { 1.0 } else { 0.0 });
+            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
+                dcount[k][j] += usize::from(*hit);
+                ys[2 + j].push(if *hit { 1.0 } else { 0.0 });
             }
         } else if status[i].starts_with("out_of_range") {
             c[k][1] += 1;
@@ -106,31 +114,13 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
         let _ = writeln!(w, "| {k} | {} |", cells.join(" | "));
     }
     let _ = writeln!(w);
-    // MLE across stripes: each analysed case is a Bernoulli trial at its stripe's level.
-    let mut im = Vec::new();
-    let (mut up, mut ov) = (Vec::new(), Vec::new());
-    let mut ds: Vec<Vec<f64>> = vec![Vec::new(); 6];
-    for i in 0..stripe.len() {
-        if status[i] == "ok" && stripe[i].is_finite() && (stripe[i] as usize) < nl {
-            im.push(st.levels[stripe[i] as usize]);
-            up.push(if class[i] == "full_contact" { 0.0 } else { 1.0 });
-            ov.push(if class[i] == "overturned" { 1.0 } else { 0.0 });
-            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
-                ds[j].push(if *hit { 1.0 } else { 0.0 });
-            }
-        }
-    }
     let _ = writeln!(
         w,
         "| fragility (probit on ln {}) | median ({}) | beta | cases | events |\n| --- | --- | --- | --- | --- |",
         st.im.as_str(),
         st.im.unit()
     );
-    let mut all: Vec<(&str, &Vec<f64>)> = vec![("uplift", &up), ("overturning", &ov)];
-    for (j, name) in DS.iter().enumerate() {
-        all.push((name, &ds[j]));
-    }
-    for (name, y) in all {
+    for (name, y) in ["uplift", "overturning"].iter().chain(DS.iter()).zip(&ys) {
         match fit_fragility(&im, y, &[], Link::Probit) {
             Ok(fit) => {
                 let _ = writeln!(
