@@ -1,4 +1,4 @@
-"""The example PGV hazard curve shipped with rockfrag (crates/cli/data/hazard_example_pgv.csv).
+"""The example PGV hazard curve shipped with rockfrag (crates/fragility/data/hazard_example_pgv.csv).
 
 A probabilistic seismic hazard analysis for a stated, hypothetical site; not a real
 location and not a design hazard:
@@ -13,7 +13,7 @@ location and not a design hazard:
 
 lambda(PGV > x) = sum over sources and magnitudes of rate * P(PGV > x | M, R).
 
-    .venv/bin/python tools/reference/hazard_example.py > crates/cli/data/hazard_example_pgv.csv
+    .venv/bin/python tools/reference/hazard_example.py > crates/fragility/data/hazard_example_pgv.csv
 """
 import numpy as np
 import pygmm

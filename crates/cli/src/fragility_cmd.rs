@@ -1,10 +1,10 @@
 //! `rockfrag fragility` and `rockfrag design`.
 use crate::output::num;
-use crate::plot::{Chart, Series, Style, render_svg};
 use anyhow::{Context, Result, bail};
 use rockfrag_fragility::{
     Capacities, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels,
 };
+use rockfrag_report::plot::{Chart, Series, Style, render_svg};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -166,40 +166,16 @@ fn method(c: &CaseArgs) -> Result<Method> {
 }
 
 fn fragility_bootstrap(a: &FragilityArgs, path: &std::path::Path) -> Result<ExitCode> {
-    use crate::study::{config::StudyConfig, fit, report};
     if a.case.models != "paper" {
         bail!("--bootstrap-cases refits the models of the cases: leave --models out");
     }
-    let mut cfg = StudyConfig::default_study();
+    let mut cfg = rockfrag_study::StudyConfig::default_study();
     cfg.bootstrap = a.bootstrap;
     cfg.bootstrap_seed = a.bootstrap_seed;
     cfg.bootstrap_reselect = a.bootstrap_reselect;
-    rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
-    let table = fit::Table::read(path)?;
-    let learned = fit::learn(&cfg, &table, fit::Rule::Main)?;
-    let boot = fit::bootstrap(&cfg, &table, fit::Rule::Main, &learned)?;
-    let caps = Capacities::default();
-    let case = a.case.case();
-    let pgvs = a.case.pgvs()?;
-    let curves = report::Curves::new(pgvs.clone(), Method::ClosedForm, &caps, &boot.paper_form);
-    let pts = curves.at(&learned.paper_form, &case)?;
-    let reps = curves.replicates(&case)?;
-    let cols = report::probability_columns();
-    let bands: Vec<Vec<(f64, f64, f64)>> = cols.iter().map(|(_, f)| report::band_of(&reps, *f)).collect();
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
-    let mut header = vec!["pgv_m_s".to_string()];
-    for (n, _) in &cols {
-        header.extend([n.to_string(), format!("{n}_lo"), format!("{n}_hi")]);
-    }
-    w.write_record(&header)?;
-    for (i, p) in pts.iter().enumerate() {
-        let mut row = vec![num(p.pgv_m_s)];
-        for (k, (_, f)) in cols.iter().enumerate() {
-            row.extend([num(f(p)), num(bands[k][i].1), num(bands[k][i].2)]);
-        }
-        w.write_record(&row)?;
-    }
-    w.flush()?;
+    let table = rockfrag_study::fit::Table::read(path)?;
+    let csv = rockfrag_report::sections::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs()?)?;
+    std::io::Write::write_all(&mut std::io::stdout().lock(), csv.as_bytes())?;
     eprintln!(
         "rockfrag fragility: paper-form refit of {} with B = {} bootstrap replicates",
         path.display(),
@@ -301,7 +277,7 @@ pub struct RiskArgs {
     case: CaseArgs,
     /// Hazard curve CSV with columns `im,annual_rate` (IM increasing, rate decreasing;
     /// PGV in m/s for the model sets); `example` is the shipped example curve
-    /// (`crates/cli/data/hazard_example_pgv.md`).
+    /// (`crates/fragility/data/hazard_example_pgv.md`).
     #[arg(long)]
     hazard: String,
     /// Integrate one lognormal fragility with this median instead of a model set.
@@ -315,54 +291,13 @@ pub struct RiskArgs {
     json: bool,
 }
 
-/// The example PGV hazard curve (a documented PSHA of a hypothetical site).
-pub const HAZARD_EXAMPLE_CSV: &str = include_str!("../data/hazard_example_pgv.csv");
-
-/// Reads a hazard curve CSV (errors name the file and line).
+/// Reads a hazard curve: `example` or a CSV file (errors name the file and line).
 pub fn read_hazard(spec: &str) -> Result<rockfrag_fragility::HazardCurve> {
-    let (text, name) = if spec == "example" {
-        (HAZARD_EXAMPLE_CSV.to_string(), "the example hazard curve".to_string())
-    } else {
-        (std::fs::read_to_string(spec).with_context(|| format!("reading {spec}"))?, spec.to_string())
-    };
-    let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-    let h = rdr.headers()?.clone();
-    let col =
-        |n: &str| h.iter().position(|x| x == n).with_context(|| format!("{name}: no column {n} (need im,annual_rate)"));
-    let (ci, cr) = (col("im")?, col("annual_rate")?);
-    let (mut im, mut rate) = (Vec::new(), Vec::new());
-    for (i, row) in rdr.records().enumerate() {
-        let row = row.with_context(|| format!("{name}: line {}", i + 2))?;
-        let num = |c: usize| -> Result<f64> {
-            let t = row.get(c).unwrap_or("");
-            t.parse::<f64>().with_context(|| format!("{name}: line {}: {t:?} is not a number", i + 2))
-        };
-        im.push(num(ci)?);
-        rate.push(num(cr)?);
+    if spec == "example" {
+        return Ok(rockfrag_fragility::HazardCurve::example());
     }
-    rockfrag_fragility::HazardCurve::new(im, rate).with_context(|| format!("{name} (rows counted after the header)"))
-}
-
-/// Mean annual frequencies of every damage state of `models` at `case` on `hazard`
-/// (closed-form curves at the integration points): (name, rate) pairs.
-pub fn risk_of(
-    models: &ModelSet,
-    case: &SampleCase,
-    hazard: &rockfrag_fragility::HazardCurve,
-) -> Result<Vec<(String, f64)>> {
-    let (pts, w) = hazard.integration_points();
-    let curves = fragility_curves(models, &Capacities::default(), case, &pts, Method::ClosedForm)?;
-    let sum = |f: &dyn Fn(&CurvePoint) -> f64| curves.iter().zip(&w).map(|(c, w)| w * f(c)).sum::<f64>();
-    Ok(vec![
-        ("rocking_column_ds1".into(), sum(&|c| c.p_column)),
-        ("rocking_impact".into(), sum(&|c| c.p_impact)),
-        ("rocking_overturn".into(), sum(&|c| c.p_overturn)),
-        ("rocking_uplift".into(), sum(&|c| c.p_uplift)),
-        ("asbuilt_ds1".into(), sum(&|c| c.asbuilt[0])),
-        ("asbuilt_ds2".into(), sum(&|c| c.asbuilt[1])),
-        ("asbuilt_ds3".into(), sum(&|c| c.asbuilt[2])),
-        ("asbuilt_ds4".into(), sum(&|c| c.asbuilt[3])),
-    ])
+    let text = std::fs::read_to_string(spec).with_context(|| format!("reading {spec}"))?;
+    Ok(rockfrag_fragility::HazardCurve::from_csv(&text, spec)?)
 }
 
 pub fn risk(a: RiskArgs) -> Result<ExitCode> {
@@ -378,7 +313,7 @@ pub fn risk(a: RiskArgs) -> Result<ExitCode> {
         serde_json::json!({"annual_rate": crate::output::json_num(l), "p_50_years": crate::output::json_num(p50(l))})
     } else {
         let models = load_models(&a.case.models)?;
-        let rates = risk_of(&models, &a.case.case(), &hazard)?;
+        let rates = rockfrag_fragility::damage_state_rates(&models, &a.case.case(), &hazard)?;
         let mut m = serde_json::Map::new();
         m.insert("models".into(), serde_json::json!(models.name));
         for (k, l) in rates {

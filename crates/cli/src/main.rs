@@ -8,10 +8,9 @@ mod fragility_cmd;
 mod learn_cmd;
 mod motions_cmd;
 mod output;
-mod plot;
 mod sampling_cmd;
 mod select_cmd;
-mod study;
+mod study_cmd;
 mod synth_cmd;
 
 /// Probabilistic seismic fragility of single-column bridges with rocking isolation.
@@ -47,9 +46,9 @@ enum Command {
     /// Select and scale motions from record pools to a target IM distribution or spectrum.
     Select(select_cmd::SelectArgs),
     /// The whole study: population, analyses, learning, fragility and the report.
-    Study(study::StudyArgs),
+    Study(study_cmd::StudyArgs),
     /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
-    Merge(study::merge::MergeArgs),
+    Merge(study_cmd::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,8 +65,8 @@ fn main() -> ExitCode {
         Command::Risk(a) => fragility_cmd::risk(a),
         Command::Synth(a) => synth_cmd::synth(a),
         Command::Select(a) => select_cmd::select(a),
-        Command::Study(a) => study::study(a),
-        Command::Merge(a) => study::merge::merge(a),
+        Command::Study(a) => study_cmd::study(a),
+        Command::Merge(a) => study_cmd::merge(a),
     };
     match result {
         Ok(code) => code,

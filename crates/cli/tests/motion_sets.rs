@@ -156,20 +156,18 @@ fn study_runs_on_a_selected_design() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let cfg_text =
-        String::from_utf8(Command::new(BIN).args(["study", "--print-default-config"]).output().unwrap().stdout)
-            .unwrap()
-            .replace("n_bridges: 320", "n_bridges: 10")
-            .replace(
-                "scale_groups: [(count: 456, low: 0.8, high: 1.2), (count: 184, low: 1.25, high: 2.5)]",
-                "scale_groups: [(count: 14, low: 0.8, high: 1.2), (count: 6, low: 1.25, high: 2.5)]",
-            )
-            .replace(
-                "motions: PaperLike(near_fault: 600, far_field: 600, embedded: true, seed: 20201215),",
-                &format!("motions: Design(file: {:?}, pools: [\"fema-p695\"]),", design.to_str().unwrap()),
-            );
+    let mut c = rockfrag_study::StudyConfig::default_study();
+    c.n_bridges = 10;
+    c.scale_groups = vec![
+        rockfrag_sampling::ScaleGroup { count: 14, low: 0.8, high: 1.2 },
+        rockfrag_sampling::ScaleGroup { count: 6, low: 1.25, high: 2.5 },
+    ];
+    c.motions = rockfrag_study::motion_set::MotionSource::Design {
+        file: design.to_str().unwrap().to_string(),
+        pools: vec!["fema-p695".into()],
+    };
     let cfg = base.join("d.ron");
-    std::fs::write(&cfg, cfg_text).unwrap();
+    std::fs::write(&cfg, rockfrag_study::config_ron(&c).unwrap()).unwrap();
     let o = base.join("o");
     let st = Command::new(BIN)
         .args(["study", "--quiet", "--cases-only", "--config"])

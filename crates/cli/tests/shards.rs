@@ -1,4 +1,5 @@
 //! Sharded studies, `rockfrag merge`, multiple stripes and the submission plans.
+use rockfrag_sampling::ScaleGroup;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -13,23 +14,16 @@ fn tmp(name: &str) -> PathBuf {
 
 /// A small study on the FEMA P695 records: `bridges` bridges, `motions` distinct motions.
 fn config(dir: &Path, bridges: usize, motions: usize) -> PathBuf {
-    let text = String::from_utf8(Command::new(BIN).args(["study", "--print-default-config"]).output().unwrap().stdout)
-        .unwrap()
-        .replace("n_bridges: 320", &format!("n_bridges: {bridges}"))
-        .replace(
-            "scale_groups: [(count: 456, low: 0.8, high: 1.2), (count: 184, low: 1.25, high: 2.5)]",
-            &format!(
-                "scale_groups: [(count: {motions}, low: 0.8, high: 1.2), (count: {}, low: 1.25, high: 2.5)]",
-                2 * bridges - motions
-            ),
-        )
-        .replace(
-            "motions: PaperLike(near_fault: 600, far_field: 600, embedded: true, seed: 20201215)",
-            "motions: FemaP695",
-        )
-        .replace("compare_impact_rules: true", "compare_impact_rules: false");
+    let mut c = rockfrag_study::StudyConfig::default_study();
+    c.n_bridges = bridges;
+    c.scale_groups = vec![
+        ScaleGroup { count: motions, low: 0.8, high: 1.2 },
+        ScaleGroup { count: 2 * bridges - motions, low: 1.25, high: 2.5 },
+    ];
+    c.motions = rockfrag_study::motion_set::MotionSource::FemaP695;
+    c.compare_impact_rules = false;
     let p = dir.join("c.ron");
-    std::fs::write(&p, text).unwrap();
+    std::fs::write(&p, rockfrag_study::config_ron(&c).unwrap()).unwrap();
     p
 }
 
@@ -95,9 +89,11 @@ fn shards_merge_to_the_unsharded_table_and_faults_are_named() {
     ok(&run(&["merge", "--quiet", "--cases-only", s]));
     assert_eq!(a, std::fs::read(sh.join("cases.csv")).unwrap());
     // Another configuration in the same directory is refused.
-    let other = std::fs::read_to_string(&c).unwrap().replace("design_seed: 20200102", "design_seed: 5");
+    let mut other = rockfrag_study::StudyConfig::load(Some(&c)).unwrap();
+    assert_ne!(other.design_seed, 5);
+    other.design_seed = 5;
     let c2 = d.join("c2.ron");
-    std::fs::write(&c2, other).unwrap();
+    std::fs::write(&c2, rockfrag_study::config_ron(&other).unwrap()).unwrap();
     let e = err(&run(&["study", "--quiet", "--config", c2.to_str().unwrap(), "--out", s, "--shard", "0/3"]));
     assert!(e.contains("another configuration"), "{e}");
     // A shard from another configuration is refused by the merge.
@@ -107,9 +103,13 @@ fn shards_merge_to_the_unsharded_table_and_faults_are_named() {
     let e = err(&run(&["merge", "--quiet", "--cases-only", s]));
     assert!(e.contains("another configuration") && e.contains("--shard 0/3"), "{e}");
     // Bad shard specifications.
+    // Bad shard specifications are refused by the argument parser, before any work:
+    // the output directory is never created.
+    let fresh = d.join("never-created");
     for bad in ["3/3", "1/0", "x/2", "2"] {
-        let e = err(&run(&["study", "--quiet", "--config", cs, "--out", s, "--shard", bad]));
+        let e = err(&run(&["study", "--quiet", "--config", cs, "--out", fresh.to_str().unwrap(), "--shard", bad]));
         assert!(e.contains("--shard"), "{bad}: {e}");
+        assert!(!fresh.exists(), "{bad}: a refused shard wrote {}", fresh.display());
     }
     std::fs::remove_dir_all(&d).ok();
 }

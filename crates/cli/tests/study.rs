@@ -1,30 +1,40 @@
 //! End-to-end tests of `rockfrag study`: determinism on 1 and 2 threads, a killed run
 //! resumed to byte-identical outputs, and bad input named.
+use rockfrag_sampling::ScaleGroup;
+use rockfrag_study::StudyConfig;
+use rockfrag_study::motion_set::MotionSource;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_rockfrag");
 
+/// The default study made small, as a configuration value (a field renamed in the
+/// library fails to compile here instead of silently leaving the default in place).
 fn small_config(dir: &Path) -> PathBuf {
-    let text = rockfrag_default_config()
-        .replace("n_bridges: 320", "n_bridges: 40")
-        .replace(
-            "scale_groups: [(count: 456, low: 0.8, high: 1.2), (count: 184, low: 1.25, high: 2.5)]",
-            "scale_groups: [(count: 57, low: 0.5, high: 1.2), (count: 23, low: 1.25, high: 2.5)]",
-        )
-        .replace("mc_samples: 1000000", "mc_samples: 20000")
-        .replace("pgv_levels: 50", "pgv_levels: 12")
-        .replace("rocking_tail_s: 30.0", "rocking_tail_s: 8.0")
-        .replace("near_fault: 600, far_field: 600", "near_fault: 90, far_field: 90");
+    let mut c = StudyConfig::default_study();
+    c.n_bridges = 40;
+    c.scale_groups =
+        vec![ScaleGroup { count: 57, low: 0.5, high: 1.2 }, ScaleGroup { count: 23, low: 1.25, high: 2.5 }];
+    c.mc_samples = 20000;
+    c.pgv_levels = 12;
+    c.rocking_tail_s = 8.0;
+    let MotionSource::PaperLike { near_fault, far_field, .. } = &mut c.motions else {
+        panic!("the default motion set is the paper-like preset")
+    };
+    (*near_fault, *far_field) = (90, 90);
     let p = dir.join("small.ron");
-    std::fs::write(&p, text).unwrap();
+    std::fs::write(&p, rockfrag_study::config_ron(&c).unwrap()).unwrap();
     p
 }
 
-fn rockfrag_default_config() -> String {
+/// `--print-default-config` prints the configuration the library runs by default.
+#[test]
+fn the_printed_default_configuration_is_the_library_default() {
     let out = Command::new(BIN).args(["study", "--print-default-config"]).output().unwrap();
     assert!(out.status.success());
-    String::from_utf8(out.stdout).unwrap()
+    let printed = StudyConfig::from_ron(&String::from_utf8(out.stdout).unwrap(), "stdout").unwrap();
+    let ron = |c: &StudyConfig| rockfrag_study::config_ron(c).unwrap();
+    assert_eq!(ron(&printed), ron(&StudyConfig::default_study()));
 }
 
 fn run(cfg: &Path, out: &Path, threads: &str, extra: &[&str]) {
@@ -128,9 +138,10 @@ fn study_is_deterministic_and_resumes_after_a_kill() {
 #[test]
 fn a_missing_record_directory_is_named() {
     let base = tmp("bad");
-    let text = rockfrag_default_config().replace("records_dir: None", "records_dir: Some(\"/nonexistent/records\")");
+    let mut c = StudyConfig::default_study();
+    c.records_dir = Some("/nonexistent/records".into());
     let cfg = base.join("bad.ron");
-    std::fs::write(&cfg, text).unwrap();
+    std::fs::write(&cfg, rockfrag_study::config_ron(&c).unwrap()).unwrap();
     let out = Command::new(BIN)
         .args(["study", "--quiet", "--config"])
         .arg(&cfg)

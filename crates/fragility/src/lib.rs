@@ -34,4 +34,4 @@ pub use error::{FragilityError, Result};
 pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};
 pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};
 pub use predictors::{Predictor, Scenario, evaluate};
-pub use risk::{HazardCurve, probability_in_years};
+pub use risk::{HAZARD_EXAMPLE_CSV, HazardCurve, damage_state_rates, probability_in_years};

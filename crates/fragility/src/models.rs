@@ -120,6 +120,37 @@ impl ModelSet {
         m
     }
 
+    /// The six models by key, in the order of Eqs. (10)-(15): `p_uplift`,
+    /// `p_overturn_given_uplift`, `drift_full_contact`, `drift_rocking`, `theta_rocking`,
+    /// `drift_asbuilt`.
+    pub const KEYS: [&'static str; 6] = [
+        "p_uplift",
+        "p_overturn_given_uplift",
+        "drift_full_contact",
+        "drift_rocking",
+        "theta_rocking",
+        "drift_asbuilt",
+    ];
+
+    /// The linear predictor of the model `key` (one of [`ModelSet::KEYS`]).
+    pub fn predictor(&self, key: &str) -> Option<&LinearPredictor> {
+        Some(match key {
+            "p_uplift" => &self.p_uplift.eta,
+            "p_overturn_given_uplift" => &self.p_overturn_given_uplift.eta,
+            "drift_full_contact" => &self.drift_full_contact.mean,
+            "drift_rocking" => &self.drift_rocking.mean,
+            "theta_rocking" => &self.theta_rocking.mean,
+            "drift_asbuilt" => &self.drift_asbuilt.mean,
+            _ => return None,
+        })
+    }
+
+    /// The coefficients of the model `key`, intercept first, then the terms in order
+    /// (for [`ModelSet::paper`]: the printed coefficients of Eqs. (10)-(15)).
+    pub fn coefficients(&self, key: &str) -> Option<Vec<f64>> {
+        self.predictor(key).map(|lp| std::iter::once(lp.intercept).chain(lp.terms.iter().map(|t| t.1)).collect())
+    }
+
     /// A built-in set by name (`paper`, `paper_corrected`).
     pub fn builtin(name: &str) -> Result<ModelSet> {
         match name {

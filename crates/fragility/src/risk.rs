@@ -125,3 +125,83 @@ mod tests {
         );
     }
 }
+
+/// The example PGV hazard curve shipped with rockfrag: a documented PSHA of a
+/// hypothetical site (`data/hazard_example_pgv.md`; `tools/reference/hazard_example.py`
+/// regenerates it), not a published site hazard.
+pub const HAZARD_EXAMPLE_CSV: &str = include_str!("../data/hazard_example_pgv.csv");
+
+impl HazardCurve {
+    /// Parses a hazard curve CSV with the columns `im` and `annual_rate` (any order,
+    /// others ignored); `name` is used in errors, which name the line.
+    pub fn from_csv(text: &str, name: &str) -> Result<HazardCurve> {
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let header: Vec<&str> = lines.next().map(|(_, l)| l.split(',').map(str::trim).collect()).unwrap_or_default();
+        let col = |n: &str| {
+            header
+                .iter()
+                .position(|x| *x == n)
+                .ok_or_else(|| FragilityError::Hazard(format!("{name}: no column {n} (need im,annual_rate)")))
+        };
+        let (ci, cr) = (col("im")?, col("annual_rate")?);
+        let (mut im, mut rate) = (Vec::new(), Vec::new());
+        for (i, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let num = |c: usize| -> Result<f64> {
+                let t = cells.get(c).copied().unwrap_or("");
+                t.parse::<f64>()
+                    .map_err(|e| FragilityError::Hazard(format!("{name}: line {}: {t:?} is not a number: {e}", i + 1)))
+            };
+            im.push(num(ci)?);
+            rate.push(num(cr)?);
+        }
+        HazardCurve::new(im, rate).map_err(|e| match e {
+            FragilityError::Hazard(m) => FragilityError::Hazard(format!("{name} (rows counted after the header): {m}")),
+            other => other,
+        })
+    }
+
+    /// The example curve ([`HAZARD_EXAMPLE_CSV`]).
+    pub fn example() -> HazardCurve {
+        HazardCurve::from_csv(HAZARD_EXAMPLE_CSV, "the example hazard curve").expect("the example curve is valid")
+    }
+}
+
+/// Mean annual frequency of every damage state of `models` at `case` on `hazard`
+/// (closed-form curves at the hazard's integration points), as (name, rate) pairs:
+/// rocking column DS1, impact, overturning, uplift, then as-built DS1-DS4.
+pub fn damage_state_rates(
+    models: &crate::ModelSet,
+    case: &crate::SampleCase,
+    hazard: &HazardCurve,
+) -> Result<Vec<(String, f64)>> {
+    let (pts, w) = hazard.integration_points();
+    let curves = crate::fragility_curves(models, &crate::Capacities::default(), case, &pts, crate::Method::ClosedForm)?;
+    let sum = |f: &dyn Fn(&crate::CurvePoint) -> f64| curves.iter().zip(&w).map(|(c, w)| w * f(c)).sum::<f64>();
+    Ok(vec![
+        ("rocking_column_ds1".into(), sum(&|c| c.p_column)),
+        ("rocking_impact".into(), sum(&|c| c.p_impact)),
+        ("rocking_overturn".into(), sum(&|c| c.p_overturn)),
+        ("rocking_uplift".into(), sum(&|c| c.p_uplift)),
+        ("asbuilt_ds1".into(), sum(&|c| c.asbuilt[0])),
+        ("asbuilt_ds2".into(), sum(&|c| c.asbuilt[1])),
+        ("asbuilt_ds3".into(), sum(&|c| c.asbuilt[2])),
+        ("asbuilt_ds4".into(), sum(&|c| c.asbuilt[3])),
+    ])
+}
+
+#[cfg(test)]
+mod csv_tests {
+    use super::*;
+
+    #[test]
+    fn hazard_csv_errors_name_the_line_and_column() {
+        let e = HazardCurve::from_csv("im,annual_rate\n0.1,0.01\n0.2,x\n", "h.csv").unwrap_err().to_string();
+        assert!(e.contains("h.csv: line 3: \"x\" is not a number"), "{e}");
+        let e = HazardCurve::from_csv("pgv,annual_rate\n0.1,0.01\n", "h.csv").unwrap_err().to_string();
+        assert!(e.contains("no column im"), "{e}");
+        // Columns in any order, values as written.
+        let h = HazardCurve::from_csv("annual_rate,im\n0.01,0.1\n0.001,0.5\n", "h.csv").unwrap();
+        assert!((h.rate(0.1) - 0.01).abs() < 1e-15 && (h.rate(0.5) - 0.001).abs() < 1e-15);
+    }
+}

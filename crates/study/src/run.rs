@@ -1,9 +1,8 @@
 //! Stages 1-4 of the study: population and design, IMs, the two time-history analyses of
 //! every case, and the cases table written as cases complete (resumable).
 
-use super::config::{FootingModel, StudyConfig};
-use anyhow::{Context, Result, bail};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::config::{FootingModel, StudyConfig};
+use crate::{Context, Result, bail};
 use rayon::prelude::*;
 use rockfrag_dynamics::{
     FixedBaseColumn, Footing, GroundMotion, RockingBridge, RockingOptions, simulate_fixed_base, simulate_rocking,
@@ -39,6 +38,17 @@ pub struct Inputs {
     pub case_stripe: Vec<u16>,
 }
 
+impl std::fmt::Debug for Inputs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Inputs")
+            .field("bridges", &self.bridges.len())
+            .field("cases", &self.cases.len())
+            .field("records", &self.records.len())
+            .field("explicit_motions", &self.explicit_motions)
+            .finish_non_exhaustive()
+    }
+}
+
 /// Writes `motions.csv`: the records the design uses, with their scenario, model
 /// parameters and unscaled IMs.
 pub fn write_motions(out: &Path, inp: &Inputs) -> Result<()> {
@@ -46,7 +56,7 @@ pub fn write_motions(out: &Path, inp: &Inputs) -> Result<()> {
     let tmp = out.join("motions.csv.tmp");
     {
         let mut w = csv::Writer::from_path(&tmp)?;
-        w.write_record(super::motion_set::header())?;
+        w.write_record(crate::motion_set::header())?;
         for i in used {
             w.write_record(&inp.motion_rows[i])?;
         }
@@ -70,7 +80,7 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
     let pop = sample_population(&pcfg)?;
     let n_motions = cfg.n_bridges * cfg.motions_per_bridge;
     let n_distinct = cfg.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
-    let set = super::motion_set::build(&cfg.motion_source(), n_distinct, n_motions)?;
+    let set = crate::motion_set::build(&cfg.motion_source(), n_distinct, n_motions)?;
     let records = set.records;
     let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
     let design = match &set.explicit {
@@ -111,13 +121,13 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
 /// every level, case id ((bridge * motions) + motion) * levels + level, scale factor =
 /// level / the unscaled record's IM (Sa(T_n) computed per bridge and record).
 fn stripe_cases(
-    st: &super::config::Stripes,
+    st: &crate::config::Stripes,
     bridges: &[Bridge],
     records: &[Record],
     base_ims: &[IntensityMeasures],
     design: &[Case],
 ) -> Result<(Vec<Case>, Vec<u16>)> {
-    use super::config::StripeIm;
+    use crate::config::StripeIm;
     let motions: Vec<usize> =
         design.iter().map(|c| c.record_index).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let nl = st.levels.len();
@@ -444,6 +454,15 @@ fn resume_partial(partial: &Path, header: &[String], expected: &mut dyn Iterator
     Ok(n)
 }
 
+/// Options of [`run_cases`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions {
+    /// Skip the cases already in the partial table (complete rows only).
+    pub resume: bool,
+    /// Record a failed analysis in its row's status and go on.
+    pub keep_going: bool,
+}
+
 /// Stage 3-4: every case of `shard`, appended to `<final>.partial` as chunks complete
 /// (rows in case-id order, never all held in memory), then renamed to `final_path`.
 /// Returns the number of failed analyses.
@@ -453,10 +472,10 @@ pub fn run_cases(
     inp: &Inputs,
     final_path: &Path,
     shard: Shard,
-    resume: bool,
-    keep_going: bool,
-    quiet: bool,
+    opts: RunOptions,
+    progress: &dyn crate::Progress,
 ) -> Result<usize> {
+    let RunOptions { resume, keep_going } = opts;
     let header = header(cfg);
     let partial = final_path.with_extension("partial.csv");
     let ids: Vec<usize> = (0..inp.cases.len()).filter(|&i| shard.has(inp.cases[i].case_id)).collect();
@@ -468,16 +487,7 @@ pub fn run_cases(
         w.flush()?;
     }
     let todo: Vec<&Case> = ids[done..].iter().map(|&i| &inp.cases[i]).collect();
-    let pb = ProgressBar::new(todo.len() as u64);
-    if quiet {
-        pb.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    pb.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed_precise} elapsed, ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    pb.set_prefix("time-history analyses");
+    progress.start("time-history analyses", todo.len() as u64);
     let mut failures = 0usize;
     let file = std::fs::OpenOptions::new().append(true).open(&partial)?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
@@ -486,7 +496,7 @@ pub fn run_cases(
             .par_iter()
             .map(|c| {
                 let r = run_case(cfg, inp, c);
-                pb.inc(1);
+                progress.inc(1);
                 r
             })
             .collect();
@@ -495,7 +505,7 @@ pub fn run_cases(
                 Ok(row) => row,
                 Err(e) if keep_going => {
                     failures += 1;
-                    failed_row(c, header.len(), &format!("{e:#}"))
+                    failed_row(c, header.len(), &e.chain())
                 }
                 Err(e) => {
                     return Err(e.context(format!(
@@ -508,8 +518,8 @@ pub fn run_cases(
         }
         w.flush()?;
     }
-    pb.finish_and_clear();
-    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?.flush()?;
+    progress.finish();
+    w.into_inner().map_err(|e| crate::StudyError::Invalid(format!("{e}")))?.flush()?;
     if resume && done > 0 {
         // Failures of the rows kept from the earlier run.
         let mut r = csv::Reader::from_path(&partial)?;

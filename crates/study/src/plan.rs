@@ -6,13 +6,12 @@
 //! shard runs the same study) and then `rockfrag merge DIR`. A shard is idempotent: a
 //! rerun replaces it, and `--resume` continues it from its complete rows.
 
-use anyhow::{Context, Result, bail};
+use crate::{Context, Result, bail};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::ExitCode;
 
 /// A distributed engine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Engine {
     /// HyperQueue (Python API script and `hq submit` lines).
     Hyperqueue,
@@ -28,36 +27,38 @@ fn py_quote(s: &str) -> String {
     format!("{s:?}")
 }
 
-/// Writes the plan into `dir/plan` and prints how to submit it.
+/// Writes the plan into `dir/plan` for the rockfrag executable `exe`; returns how to
+/// submit it (lines for the user).
 /// With `cases_only` the merge stops after `cases.csv`.
 pub fn write(
+    exe: &Path,
     engine: Engine,
     dir: &Path,
     shards: usize,
     cpus: usize,
     keep_going: bool,
     cases_only: bool,
-) -> Result<ExitCode> {
+) -> Result<String> {
     if shards == 0 {
         bail!("--shards must be at least 1");
     }
     if cpus == 0 {
         bail!("--cpus-per-task must be at least 1");
     }
-    let exe = std::env::current_exe().context("locating the rockfrag executable")?;
     let exe = exe.to_string_lossy().to_string();
     let dir_abs = std::fs::canonicalize(dir).with_context(|| format!("resolving {}", dir.display()))?;
     let d = dir_abs.to_string_lossy().to_string();
     let cwd = std::env::current_dir()?.to_string_lossy().to_string();
-    let cfg = format!("{d}/{}", super::CONFIG_FILE);
+    let cfg = format!("{d}/{}", crate::CONFIG_FILE);
     let kg = if keep_going { " --keep-going" } else { "" };
     let co = if cases_only { " --cases-only" } else { "" };
     let plan = dir_abs.join("plan");
     std::fs::create_dir_all(&plan)?;
+    let mut msg = String::new();
     match engine {
         Engine::Hyperqueue => {
             let py = hq_python(&exe, &cwd, &cfg, &d, shards, cpus, keep_going, cases_only);
-            super::run::write_atomic(&plan.join("hq_submit.py"), &py)?;
+            crate::run::write_atomic(&plan.join("hq_submit.py"), &py)?;
             let mut shs = String::new();
             let _ = writeln!(
                 shs,
@@ -76,14 +77,15 @@ pub fn write(
                 ))
             );
             let _ = writeln!(shs, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
-            super::run::write_atomic(&plan.join("hq_submit.sh"), &shs)?;
-            println!("HyperQueue plan for {shards} shards written to {}:", plan.display());
-            println!(
+            crate::run::write_atomic(&plan.join("hq_submit.sh"), &shs)?;
+            let _ = writeln!(msg, "HyperQueue plan for {shards} shards written to {}:", plan.display());
+            let _ = writeln!(
+                msg,
                 "  python3 {}/hq_submit.py                 # a local cluster of 2 workers (pip install hyperqueue)",
                 plan.display()
             );
-            println!("  python3 {}/hq_submit.py --server-dir D  # a running server", plan.display());
-            println!("  bash {}/hq_submit.sh                    # with the hq binary", plan.display());
+            let _ = writeln!(msg, "  python3 {}/hq_submit.py --server-dir D  # a running server", plan.display());
+            let _ = writeln!(msg, "  bash {}/hq_submit.sh                    # with the hq binary", plan.display());
         }
         Engine::Slurm => {
             let mut a = String::new();
@@ -102,7 +104,7 @@ pub fn write(
                 sh_quote(&cfg),
                 sh_quote(&d)
             );
-            super::run::write_atomic(&plan.join("shards.sbatch"), &a)?;
+            crate::run::write_atomic(&plan.join("shards.sbatch"), &a)?;
             let mut m = String::new();
             let _ = writeln!(m, "#!/usr/bin/env bash");
             let _ = writeln!(m, "#SBATCH --job-name=rockfrag-merge");
@@ -110,7 +112,7 @@ pub fn write(
             let _ = writeln!(m, "#SBATCH --output={d}/plan/slurm-merge-%j.out");
             let _ = writeln!(m, "set -euo pipefail\ncd {}", sh_quote(&cwd));
             let _ = writeln!(m, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
-            super::run::write_atomic(&plan.join("merge.sbatch"), &m)?;
+            crate::run::write_atomic(&plan.join("merge.sbatch"), &m)?;
             let mut s = String::new();
             let _ = writeln!(
                 s,
@@ -120,12 +122,12 @@ pub fn write(
             let _ = writeln!(s, "jid=$(sbatch --parsable {}/shards.sbatch)", sh_quote(&format!("{d}/plan")));
             let _ = writeln!(s, "sbatch --dependency=afterok:${{jid}} {}/merge.sbatch", sh_quote(&format!("{d}/plan")));
             let _ = writeln!(s, "echo \"submitted shards as job ${{jid}} and the merge after it\"");
-            super::run::write_atomic(&plan.join("submit.sh"), &s)?;
-            println!("Slurm plan for {shards} shards written to {}:", plan.display());
-            println!("  bash {}/submit.sh", plan.display());
+            crate::run::write_atomic(&plan.join("submit.sh"), &s)?;
+            let _ = writeln!(msg, "Slurm plan for {shards} shards written to {}:", plan.display());
+            let _ = writeln!(msg, "  bash {}/submit.sh", plan.display());
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(msg)
 }
 
 #[allow(clippy::too_many_arguments)]

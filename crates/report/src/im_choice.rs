@@ -7,14 +7,16 @@
 //! magnitude M, on ln R_rup (where the motion set records them) and on the scale factor
 //! ln SF (a p-value above 0.05: no evidence that the residuals depend on it).
 
-use super::fit::Table;
-use super::run::Inputs;
-use anyhow::Result;
+use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Dataset, fit_ols};
 use rockfrag_motions::{ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid};
+use rockfrag_study::Result;
+use rockfrag_study::fit::Table;
+use rockfrag_study::run::Inputs;
 use std::fmt::Write as _;
 
 /// One row of the table.
+#[derive(Debug)]
 pub struct ImRow {
     /// IM name.
     pub im: String,
@@ -54,7 +56,7 @@ pub fn sa_tn(inp: &Inputs) -> Vec<f64> {
 
 /// The efficiency and sufficiency tables as markdown.
 pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
-    let class = t.s("class")?;
+    let class = t.class("class")?;
     let (drift, theta, asb) = (t.f("drift_ratio")?, t.f("theta_ratio")?, t.f("asbuilt_drift_ratio")?);
     let (alpha, fr, wn, he) = (t.f("alpha_rad")?, t.f("fr_rad_s")?, t.f("omega_n_rad_s")?, t.f("he_m")?);
     let sf = t.f("scale_factor")?;
@@ -62,7 +64,7 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
     // Scenario M and R of each case's record, from its motions.csv row.
     let by_name: std::collections::HashMap<&str, &Vec<String>> =
         inp.motion_rows.iter().map(|r| (r[0].as_str(), r)).collect();
-    let rec = t.s("record")?;
+    let rec = t.text("record")?;
     let mr = |col: usize| -> Vec<f64> {
         rec.iter()
             .map(|n| {
@@ -70,7 +72,7 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
             })
             .collect()
     };
-    let h = super::motion_set::header();
+    let h = rockfrag_study::motion_set::header();
     let at = |n: &str| h.iter().position(|c| c == n).expect("a motions.csv column");
     let (m, r_km) = (mr(at("magnitude")), mr(at("rrup_km")));
     let ln_r: Vec<f64> = r_km.iter().map(|x| if *x > 0.0 { x.ln() } else { f64::NAN }).collect();
@@ -89,15 +91,15 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
     );
     let n = pgv.len();
     let ims: Vec<(&str, Vec<f64>)> = vec![
-        ("PGA", pga),
-        ("PGV", pgv.clone()),
+        ("PGA", pga.to_vec()),
+        ("PGV", pgv.to_vec()),
         ("Sa(T_n)", sat.clone()),
-        ("Sa(1.0 s)", sa1),
-        ("Sa(0.2 s)", sa02),
-        ("CAV", cav),
-        ("CAV_2", cav2),
-        ("Arias", ar),
-        ("I_V", iv),
+        ("Sa(1.0 s)", sa1.to_vec()),
+        ("Sa(0.2 s)", sa02.to_vec()),
+        ("CAV", cav.to_vec()),
+        ("CAV_2", cav2.to_vec()),
+        ("Arias", ar.to_vec()),
+        ("I_V", iv.to_vec()),
         ("PGV / (g tan alpha)", (0..n).map(|i| pgv[i] / (g * alpha[i].tan())).collect()),
         ("f_r PGV / (g tan alpha)", (0..n).map(|i| fr[i] * pgv[i] / (g * alpha[i].tan())).collect()),
         ("PGV / (w_n H_e)", (0..n).map(|i| pgv[i] / (wn[i] * he[i])).collect()),
@@ -108,22 +110,22 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
     let models: Vec<(&str, Vec<usize>, Vec<f64>)> = vec![
         (
             "drift given full contact, Eq. (12)",
-            (0..n).filter(|&i| class[i] == "full_contact").collect(),
+            (0..n).filter(|&i| class[i] == Some(ResponseClass::FullContact)).collect(),
             drift.iter().map(|v| v.ln()).collect(),
         ),
         (
             "drift given rocking, Eq. (13)",
-            (0..n).filter(|&i| class[i] == "rocking").collect(),
+            (0..n).filter(|&i| class[i] == Some(ResponseClass::Rocking)).collect(),
             drift.iter().map(|v| v.ln()).collect(),
         ),
         (
             "uplift ratio given rocking, Eq. (14)",
-            (0..n).filter(|&i| class[i] == "rocking").collect(),
+            (0..n).filter(|&i| class[i] == Some(ResponseClass::Rocking)).collect(),
             theta.iter().map(|v| v.ln()).collect(),
         ),
         (
             "as-built drift, Eq. (15)",
-            (0..n).filter(|&i| !class[i].is_empty()).collect(),
+            (0..n).filter(|&i| class[i].is_some()).collect(),
             asb.iter().map(|v| v.ln()).collect(),
         ),
     ];

@@ -4,21 +4,28 @@
 //! binomial likelihood of the counts at each level, probit on ln IM; `rockfrag_learn::
 //! fit_fragility`, the MLE code of the fragility issue).
 
-use super::config::Stripes;
-use super::fit::Table;
-use anyhow::Result;
+use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Link, fit_fragility};
+use rockfrag_study::Result;
+use rockfrag_study::config::Stripes;
+use rockfrag_study::fit::{CaseStatus, Table};
 use std::fmt::Write as _;
 
 /// Damage states of one analysed case at the median capacities of
 /// `rockfrag_fragility::Capacities::default()` (Table 2 of the study): rocking column
 /// damage (drift >= DS1, or overturned), rocking impact damage (theta/alpha >= 0.25, or
 /// overturned), as-built DS1-DS4.
-fn damage(class: &str, drift: f64, theta: f64, asbuilt: f64, caps: &rockfrag_fragility::Capacities) -> [bool; 6] {
-    let over = class == "overturned";
+fn damage(
+    class: Option<ResponseClass>,
+    drift: f64,
+    theta: f64,
+    asbuilt: f64,
+    caps: &rockfrag_fragility::Capacities,
+) -> [bool; 6] {
+    let over = class == Some(ResponseClass::Overturned);
     let mut d = [false; 6];
     d[0] = over || drift >= caps.column[0].median;
-    d[1] = over || (class == "rocking" && theta >= caps.impact.median);
+    d[1] = over || (class == Some(ResponseClass::Rocking) && theta >= caps.impact.median);
     for k in 0..4 {
         d[2 + k] = asbuilt >= caps.column[k].median;
     }
@@ -29,8 +36,8 @@ fn damage(class: &str, drift: f64, theta: f64, asbuilt: f64, caps: &rockfrag_fra
 pub fn section(st: &Stripes, t: &Table) -> Result<String> {
     let mut w = String::new();
     let stripe = t.f("stripe")?;
-    let status = t.s("status")?;
-    let class = t.s("class")?;
+    let status = t.status()?;
+    let class = t.class("class")?;
     let (drift, theta, asb) = (t.f("drift_ratio")?, t.f("theta_ratio")?, t.f("asbuilt_drift_ratio")?);
     let caps = rockfrag_fragility::Capacities::default();
     const DS: [&str; 6] = [
@@ -51,22 +58,22 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
     let mut ys: Vec<Vec<f64>> = vec![Vec::new(); 2 + DS.len()];
     for i in 0..stripe.len() {
         let Some(k) = (stripe[i].is_finite()).then_some(stripe[i] as usize).filter(|k| *k < nl) else { continue };
-        if status[i] == "ok" {
+        if status[i] == CaseStatus::Ok {
             c[k][0] += 1;
-            match class[i].as_str() {
-                "full_contact" => c[k][3] += 1,
-                "rocking" => c[k][4] += 1,
-                "overturned" => c[k][5] += 1,
-                _ => {}
+            match class[i] {
+                Some(ResponseClass::FullContact) => c[k][3] += 1,
+                Some(ResponseClass::Rocking) => c[k][4] += 1,
+                Some(ResponseClass::Overturned) => c[k][5] += 1,
+                None => {}
             }
             im.push(st.levels[k]);
-            ys[0].push(if class[i] == "full_contact" { 0.0 } else { 1.0 });
-            ys[1].push(if class[i] == "overturned" { 1.0 } else { 0.0 });
-            for (j, hit) in damage(&class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
+            ys[0].push(if class[i] == Some(ResponseClass::FullContact) { 0.0 } else { 1.0 });
+            ys[1].push(if class[i] == Some(ResponseClass::Overturned) { 1.0 } else { 0.0 });
+            for (j, hit) in damage(class[i], drift[i], theta[i], asb[i], &caps).iter().enumerate() {
                 dcount[k][j] += usize::from(*hit);
                 ys[2 + j].push(if *hit { 1.0 } else { 0.0 });
             }
-        } else if status[i].starts_with("out_of_range") {
+        } else if status[i] == CaseStatus::OutOfRange {
             c[k][1] += 1;
         } else {
             c[k][2] += 1;

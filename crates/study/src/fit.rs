@@ -1,7 +1,8 @@
 //! Stage 5: the learning of section 4, from `cases.csv`.
 
-use super::config::StudyConfig;
-use anyhow::{Context, Result, bail};
+use crate::config::StudyConfig;
+use crate::{Context, Result, bail};
+use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
 use rockfrag_learn::{
     Criterion, Dataset, Family, Fit, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise,
@@ -11,39 +12,150 @@ use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// `cases.csv` as columns of strings.
+/// Where a case stands: analysed, failed (`--keep-going`), or outside a stripe's scale
+/// caps (not analysed, counted).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseStatus {
+    /// Analysed.
+    Ok,
+    /// The analysis failed; the message is in the `status` cell of `cases.csv`.
+    Failed,
+    /// Out of a stripe's scale caps, not analysed.
+    OutOfRange,
+}
+
+impl CaseStatus {
+    /// The status of a `status` cell (`ok`, `failed: ...`, `out_of_range: ...`).
+    pub fn parse(cell: &str) -> Option<CaseStatus> {
+        if cell == "ok" {
+            Some(CaseStatus::Ok)
+        } else if cell.starts_with("failed") {
+            Some(CaseStatus::Failed)
+        } else if cell.starts_with("out_of_range") {
+            Some(CaseStatus::OutOfRange)
+        } else {
+            None
+        }
+    }
+}
+
+/// A response class cell: empty (a failed or out-of-range case) or a class name.
+fn parse_class(cell: &str) -> Option<Option<ResponseClass>> {
+    match cell {
+        "" => Some(None),
+        "full_contact" => Some(Some(ResponseClass::FullContact)),
+        "rocking" => Some(Some(ResponseClass::Rocking)),
+        "overturned" => Some(Some(ResponseClass::Overturned)),
+        _ => None,
+    }
+}
+
+/// One typed column of the cases table.
+#[derive(Debug)]
+enum Column {
+    Num(Vec<f64>),
+    Class(Vec<Option<ResponseClass>>),
+    Text(Vec<String>),
+    Status(Vec<CaseStatus>),
+}
+
+/// `cases.csv` as typed columns, parsed once: numbers as `f64` (empty cells NaN),
+/// response classes and statuses as enums, `record` and `shape` as text. Streamed row
+/// by row, so a table takes about 8 bytes a numeric cell (a 10^6-case study of the
+/// default configuration: about 0.6 GB).
+#[derive(Debug)]
 pub struct Table {
-    /// Column name to values.
-    pub cols: BTreeMap<String, Vec<String>>,
+    cols: BTreeMap<String, Column>,
     /// Rows.
     pub n: usize,
 }
 
+/// The kind of a cases-table column, by its name (the Parquet schema uses the same).
+pub fn column_kind(name: &str) -> &'static str {
+    match name {
+        "record" | "shape" => "text",
+        "status" => "status",
+        n if n == "class" || n.starts_with("class_") => "class",
+        _ => "number",
+    }
+}
+
 impl Table {
-    /// Reads a CSV file.
+    /// Reads a cases table; a cell that is not of its column's type is an error naming
+    /// the file, line and column.
     pub fn read(path: &Path) -> Result<Table> {
-        let mut r = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-        let h: Vec<String> = r.headers()?.iter().map(String::from).collect();
-        let mut cols: BTreeMap<String, Vec<String>> = h.iter().map(|k| (k.clone(), Vec::new())).collect();
+        let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
+        Table::from_reader(std::io::BufReader::new(file), &path.display().to_string())
+    }
+
+    /// Reads a cases table from any reader (`name` is used in errors).
+    pub fn from_reader(reader: impl std::io::Read, name: &str) -> Result<Table> {
+        let mut r = csv::Reader::from_reader(reader);
+        let h: Vec<String> = r.headers().with_context(|| format!("reading {name}"))?.iter().map(String::from).collect();
+        let mut cols: Vec<Column> = h
+            .iter()
+            .map(|k| match column_kind(k) {
+                "text" => Column::Text(Vec::new()),
+                "status" => Column::Status(Vec::new()),
+                "class" => Column::Class(Vec::new()),
+                _ => Column::Num(Vec::new()),
+            })
+            .collect();
         let mut n = 0;
-        for rec in r.records() {
-            let rec = rec?;
-            for (k, v) in h.iter().zip(rec.iter()) {
-                cols.get_mut(k).expect("header").push(v.to_string());
+        let mut rec = csv::StringRecord::new();
+        while r.read_record(&mut rec).with_context(|| format!("reading {name}"))? {
+            let line = n + 2;
+            for (k, (col, v)) in cols.iter_mut().zip(rec.iter()).enumerate() {
+                let bad =
+                    || format!("{name}: line {line}, column {}: {v:?} is not a valid {}", h[k], column_kind(&h[k]));
+                match col {
+                    Column::Num(c) => {
+                        c.push(if v.is_empty() { f64::NAN } else { v.parse::<f64>().ok().with_context(bad)? })
+                    }
+                    Column::Class(c) => c.push(parse_class(v).with_context(bad)?),
+                    Column::Status(c) => c.push(CaseStatus::parse(v).with_context(bad)?),
+                    Column::Text(c) => c.push(v.to_string()),
+                }
             }
             n += 1;
         }
-        Ok(Table { cols, n })
+        Ok(Table { cols: h.into_iter().zip(cols).collect(), n })
     }
 
-    /// A string column.
-    pub fn s(&self, name: &str) -> Result<&[String]> {
-        self.cols.get(name).map(|v| v.as_slice()).with_context(|| format!("cases table has no column {name}"))
+    fn col(&self, name: &str) -> Result<&Column> {
+        self.cols.get(name).with_context(|| format!("cases table has no column {name}"))
     }
 
     /// A numeric column (empty cells are NaN).
-    pub fn f(&self, name: &str) -> Result<Vec<f64>> {
-        Ok(self.s(name)?.iter().map(|v| v.parse::<f64>().unwrap_or(f64::NAN)).collect())
+    pub fn f(&self, name: &str) -> Result<&[f64]> {
+        match self.col(name)? {
+            Column::Num(v) => Ok(v),
+            _ => bail!("cases table column {name} is not numeric"),
+        }
+    }
+
+    /// A response-class column (`class` or `class_<rule>`; `None` where not analysed).
+    pub fn class(&self, name: &str) -> Result<&[Option<ResponseClass>]> {
+        match self.col(name)? {
+            Column::Class(v) => Ok(v),
+            _ => bail!("cases table column {name} is not a response class"),
+        }
+    }
+
+    /// A text column (`record`, `shape`).
+    pub fn text(&self, name: &str) -> Result<&[String]> {
+        match self.col(name)? {
+            Column::Text(v) => Ok(v),
+            _ => bail!("cases table column {name} is not text"),
+        }
+    }
+
+    /// The `status` column.
+    pub fn status(&self) -> Result<&[CaseStatus]> {
+        match self.col("status")? {
+            Column::Status(v) => Ok(v),
+            _ => bail!("cases table column status is not a status"),
+        }
     }
 }
 
@@ -110,6 +222,7 @@ pub struct ModelReport {
 }
 
 /// Everything stage 5 produces.
+#[derive(Debug)]
 pub struct Learned {
     /// The stepwise models (written to models.ron).
     pub stepwise: ModelSet,
@@ -154,7 +267,7 @@ impl Rule {
 
 struct Rows {
     scen: Vec<Scenario>,
-    class: Vec<String>,
+    class: Vec<ResponseClass>,
     drift: Vec<f64>,
     theta: Vec<f64>,
     asbuilt: Vec<f64>,
@@ -163,8 +276,8 @@ struct Rows {
 
 fn rows(t: &Table, rule: Rule) -> Result<Rows> {
     let sfx = rule.suffix();
-    let status = t.s("status")?;
-    let class = t.s(&format!("class{sfx}"))?;
+    let status = t.status()?;
+    let class = t.class(&format!("class{sfx}"))?;
     let drift = t.f(&format!("drift_ratio{sfx}"))?;
     let theta = t.f(&format!("theta_ratio{sfx}"))?;
     let asb = t.f("asbuilt_drift_ratio")?;
@@ -197,10 +310,10 @@ fn rows(t: &Table, rule: Rule) -> Result<Rows> {
     );
     let mut out = Rows { scen: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0 };
     for i in 0..t.n {
-        if status[i] != "ok" || class[i].is_empty() {
+        let (CaseStatus::Ok, Some(c)) = (status[i], class[i]) else {
             out.failed += 1;
             continue;
-        }
+        };
         out.scen.push(Scenario {
             pgv_m_s: Some(pgv[i]),
             pga_m_s2: Some(pga[i] * G),
@@ -223,7 +336,7 @@ fn rows(t: &Table, rule: Rule) -> Result<Rows> {
             zeta: Some(zeta[i]),
             he_m: Some(he[i]),
         });
-        out.class.push(class[i].clone());
+        out.class.push(c);
         out.drift.push(drift[i]);
         out.theta.push(theta[i]);
         out.asbuilt.push(asb[i]);
@@ -303,40 +416,41 @@ struct Spec<'a> {
 /// predictors (Eqs. (10)-(15)).
 fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
     use Predictor::*;
-    let of = |c: &'static str| -> Vec<usize> { pool.iter().cloned().filter(|&i| r.class[i] == c).collect() };
-    let up: Vec<usize> = pool.iter().cloned().filter(|&i| r.class[i] != "full_contact").collect();
+    use ResponseClass::{FullContact, Overturned, Rocking};
+    let of = |c: ResponseClass| -> Vec<usize> { pool.iter().cloned().filter(|&i| r.class[i] == c).collect() };
+    let up: Vec<usize> = pool.iter().cloned().filter(|&i| r.class[i] != FullContact).collect();
     vec![
         Spec {
             key: "p_uplift",
             idx: pool.to_vec(),
-            y: Box::new(|i| if r.class[i] == "full_contact" { 0.0 } else { 1.0 }),
+            y: Box::new(|i| if r.class[i] == FullContact { 0.0 } else { 1.0 }),
             logistic: true,
             paper: vec![LnPgvOverGTanA],
         },
         Spec {
             key: "p_overturn_given_uplift",
             idx: up,
-            y: Box::new(|i| if r.class[i] == "overturned" { 1.0 } else { 0.0 }),
+            y: Box::new(|i| if r.class[i] == Overturned { 1.0 } else { 0.0 }),
             logistic: true,
             paper: vec![LnFrPgvOverGTanA],
         },
         Spec {
             key: "drift_full_contact",
-            idx: of("full_contact"),
+            idx: of(FullContact),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
             paper: vec![LnPgvOverWnHe],
         },
         Spec {
             key: "drift_rocking",
-            idx: of("rocking"),
+            idx: of(Rocking),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
             paper: vec![LnGTanAOverWn2He, LnPgvOverFrHe],
         },
         Spec {
             key: "theta_rocking",
-            idx: of("rocking"),
+            idx: of(Rocking),
             y: Box::new(|i| r.theta[i].ln()),
             logistic: false,
             paper: vec![LnOmegaVTerm, LnTanA, LnFrCav2OverG, LnFrPgvOverG],
@@ -383,6 +497,7 @@ fn model_set_from(fits: &[Coefs], name: &str, notes: String, fallback: &ModelSet
 
 /// The bootstrap of a study's models: B replicate model sets of the paper forms and of
 /// the stepwise models.
+#[derive(Debug)]
 pub struct Bootstrap {
     /// Replicates of the paper-form set.
     pub paper_form: Vec<ModelSet>,
@@ -461,7 +576,7 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                             }
                             Err(e) => {
                                 return Err(
-                                    anyhow::Error::from(e).context(format!("bootstrap replicate {rep}: {}", m.key))
+                                    crate::StudyError::from(e).context(format!("bootstrap replicate {rep}: {}", m.key))
                                 );
                             }
                         }
@@ -652,8 +767,8 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     }
     let all: Vec<usize> = (0..n).collect();
     let specs = specs(&r, &all);
-    let count = |c: &str| r.class.iter().filter(|x| x.as_str() == c).count();
-    let classes = (count("full_contact"), count("rocking"), count("overturned"));
+    let count = |c: ResponseClass| r.class.iter().filter(|x| **x == c).count();
+    let classes = (count(ResponseClass::FullContact), count(ResponseClass::Rocking), count(ResponseClass::Overturned));
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
     let mut sw_reports = Vec::new();
     let mut pf_reports = Vec::new();

@@ -12,13 +12,14 @@
 //! fitted outcome model with their log-likelihood under the PSDM-based probabilities
 //! of the paper-form refit at each case's own parameters.
 
-use super::fit::{Learned, Table};
 use crate::plot::{Chart, Series, Style, render_svg};
-use anyhow::Result;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
+use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{Capacities, CurvePoint, Method, SampleCase, fragility_curves};
 use rockfrag_learn::{Link, fit_fragility};
+use rockfrag_study::Result;
+use rockfrag_study::fit::{CaseStatus, Learned, Table};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -30,25 +31,25 @@ pub fn section(
     t: &Table,
     learned: &Learned,
     caps: &Capacities,
-    curves: &super::report::Curves,
+    curves: &crate::sections::Curves,
     seed: u64,
 ) -> Result<String> {
     let pgvs = &curves.pgvs;
-    let class = t.s("class")?;
-    let status = t.s("status")?;
+    let class = t.class("class")?;
+    let status = t.status()?;
     let (pgv, drift, theta, asb) =
         (t.f("pgv_m_s")?, t.f("drift_ratio")?, t.f("theta_ratio")?, t.f("asbuilt_drift_ratio")?);
     let (alpha, wn, he, zeta, fr) =
         (t.f("alpha_rad")?, t.f("omega_n_rad_s")?, t.f("he_m")?, t.f("zeta")?, t.f("fr_rad_s")?);
     let (wp, wv, cav2) = (t.f("omega_p_rad_s")?, t.f("omega_v_rad_s")?, t.f("cav2_m_s")?);
-    let ok: Vec<usize> = (0..pgv.len()).filter(|&i| status[i] == "ok" && pgv[i] > 0.0).collect();
+    let ok: Vec<usize> = (0..pgv.len()).filter(|&i| status[i] == CaseStatus::Ok && pgv[i] > 0.0).collect();
     let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
     // One capacity draw per case and state (z-scores), in a fixed order.
     let z: Vec<[f64; 6]> = (0..pgv.len()).map(|_| std::array::from_fn(|_| StandardNormal.sample(&mut rng))).collect();
     let cap = |m: f64, b: f64, zz: f64| m * (b * zz).exp();
     let ds = [caps.column[0], caps.column[1], caps.column[2], caps.column[3]];
     let (asb, z, drift, theta) = (&asb, &z, &drift, &theta);
-    let ov = move |i: usize| class[i] == "overturned";
+    let ov = move |i: usize| class[i] == Some(ResponseClass::Overturned);
     type Outcome<'a> = Box<dyn Fn(usize) -> f64 + 'a>;
     let states: Vec<(&str, Outcome, Col)> = vec![
         ("as-built DS1", Box::new(move |i| (asb[i] > cap(ds[0].median, ds[0].beta, z[i][0])) as u8 as f64), |p| {
@@ -67,8 +68,9 @@ pub fn section(
         (
             "rocking impact damage P_I",
             Box::new(move |i| {
-                (ov(i) || (class[i] == "rocking" && theta[i] > cap(caps.impact.median, caps.impact.beta, z[i][4])))
-                    as u8 as f64
+                (ov(i)
+                    || (class[i] == Some(ResponseClass::Rocking)
+                        && theta[i] > cap(caps.impact.median, caps.impact.beta, z[i][4]))) as u8 as f64
             }),
             |p| p.p_impact,
         ),
@@ -168,7 +170,7 @@ pub fn section(
                 let _ = writeln!(md, "| {name} | {fails} of {} | not fitted: {e} | | | {l_psdm:.1} | |", y.len());
             }
         }
-        series.push(super::report::shade(&psdm_reps, *col, 1));
+        series.push(crate::sections::shade(&psdm_reps, *col, 1));
         series.push(Series {
             name: "PSDM route (paper-form refit)".into(),
             points: psdm.iter().map(|p| (p.pgv_m_s, col(p))).collect(),
@@ -194,7 +196,7 @@ pub fn section(
             color: Some(2),
         });
         let file = format!("fig22_outcomes_{k}.svg");
-        super::run::write_atomic(
+        rockfrag_study::run::write_atomic(
             &dir.join(&file),
             &render_svg(&Chart::fragility(&format!("{name}: outcomes against the PSDM route"), series)),
         )?;

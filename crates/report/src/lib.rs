@@ -1,94 +1,26 @@
-//! `rockfrag study`: the whole study of the paper, from records to the report.
-//!
-//! Stages: (1) population and design, (2) IMs, (3) rocking and as-built time-history
-//! analyses of every case, (4) `cases.csv`, (5) learning, (6) fragility and design,
-//! (7) `report.md` with its SVG figures. Every output is written to a temporary name and
-//! renamed; `cases.csv` is built from `cases.partial.csv`, appended as cases complete, so
-//! `--resume` continues an interrupted run and gives byte-identical outputs.
+//! `rockfrag-report`: the last stages of a study, from its cases table to the report:
+//! (5) learning and bootstrap (through `rockfrag-study`), (6) fragility curves, bands,
+//! design, outcome fragility, IM choice and stripes, (7) `report.md` with its SVG
+//! figures, `summary.json` and `timings.json`. [`finish`] runs them on a study
+//! directory whose `cases.csv` is complete; every file is written through a temporary
+//! name and a rename.
 
-pub mod config;
-pub mod fit;
 pub mod im_choice;
-pub mod merge;
 pub mod mle;
-pub mod motion_set;
-pub mod parquet_out;
-pub mod plan;
-pub mod report;
-pub mod run;
+pub mod plot;
+pub mod sections;
 pub mod stripes;
 
-use anyhow::{Context, Result};
-use config::StudyConfig;
-use fit::{Learned, Rule, Table, learn};
-use rockfrag_dynamics::ImpactRule;
+use rockfrag_dynamics::{ImpactRule, ResponseClass};
 use rockfrag_fragility::{Capacities, ModelSet};
+use rockfrag_study::fit::{self, Learned, Rule, Table, learn};
+use rockfrag_study::{Result, StudyConfig, motion_set, run};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use std::process::ExitCode;
 use std::time::Instant;
 
-/// Arguments of `rockfrag study`.
-#[derive(Debug, clap::Args)]
-pub struct StudyArgs {
-    /// Study configuration (RON); default: the paper's study.
-    #[arg(long)]
-    config: Option<PathBuf>,
-    /// Output directory.
-    #[arg(long, default_value = "rockfrag-study")]
-    out: PathBuf,
-    /// Skip the cases already in DIR/cases.partial.csv.
-    #[arg(long)]
-    resume: bool,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-    /// Record failed analyses in the cases table and go on.
-    #[arg(long)]
-    keep_going: bool,
-    /// Repeat the rocking analyses under all three impact rules (on by default in the
-    /// default configuration).
-    #[arg(long)]
-    compare_impact_rules: bool,
-    /// Print the embedded default configuration and exit.
-    #[arg(long)]
-    print_default_config: bool,
-    /// Stop after the cases table (no learning, no report).
-    #[arg(long)]
-    cases_only: bool,
-    /// Motion set, overriding the configuration: paper-like, fema-p695, or a folder of
-    /// AT2 files.
-    #[arg(long)]
-    motions: Option<String>,
-    /// Rerun the stepwise selection in every bootstrap replicate.
-    #[arg(long)]
-    bootstrap_reselect: bool,
-    /// A multiple-stripe study, IM:FROM:TO:N with IM pgv, satn or sa1 and N levels evenly
-    /// spaced in ln IM, e.g. pgv:0.05:2.0:12 (overrides the configuration's `stripes`).
-    #[arg(long)]
-    stripes: Option<String>,
-    /// Run only shard K of N (0 <= K < N: the cases whose id is K modulo N) and write
-    /// DIR/shards/K-of-N.csv; `rockfrag merge DIR` joins the shards.
-    #[arg(long, conflicts_with = "plan")]
-    shard: Option<String>,
-    /// Write a ready submission script for a distributed engine into DIR/plan and exit:
-    /// hyperqueue (Python API or the hq command line) or slurm (a job array and a
-    /// dependent merge job).
-    #[arg(long, requires = "shards")]
-    plan: Option<plan::Engine>,
-    /// Number of shards of the plan.
-    #[arg(long)]
-    shards: Option<usize>,
-    /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
-    /// cases.csv; needs the `parquet` cargo feature).
-    #[arg(long, value_enum, default_value = "csv")]
-    format: parquet_out::Format,
-    /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
-    #[arg(long, default_value_t = 1)]
-    cpus_per_task: usize,
-}
-
 /// Data points of Figs. 10 and 12.
+#[derive(Debug)]
 pub struct Observed {
     /// (PGV, 1 if uplifted else 0).
     pub uplift: Vec<(f64, f64)>,
@@ -98,15 +30,13 @@ pub struct Observed {
 
 fn observed(t: &Table) -> Result<Observed> {
     let pgv = t.f("pgv_m_s")?;
-    let class = t.s("class")?;
+    let class = t.class("class")?;
     let mut o = Observed { uplift: vec![], overturn: vec![] };
     for (v, c) in pgv.iter().zip(class) {
-        if c.is_empty() {
-            continue;
-        }
-        o.uplift.push((*v, if c == "full_contact" { 0.0 } else { 1.0 }));
-        if c != "full_contact" {
-            o.overturn.push((*v, if c == "overturned" { 1.0 } else { 0.0 }));
+        let Some(c) = c else { continue };
+        o.uplift.push((*v, if *c == ResponseClass::FullContact { 0.0 } else { 1.0 }));
+        if *c != ResponseClass::FullContact {
+            o.overturn.push((*v, if *c == ResponseClass::Overturned { 1.0 } else { 0.0 }));
         }
     }
     Ok(o)
@@ -117,9 +47,9 @@ fn quantiles(v: &[f64]) -> [f64; 3] {
 }
 
 fn class_split(t: &Table, col: &str) -> Result<(usize, usize, usize)> {
-    let c = t.s(col)?;
-    let count = |k: &str| c.iter().filter(|x| *x == k).count();
-    Ok((count("full_contact"), count("rocking"), count("overturned")))
+    let c = t.class(col)?;
+    let count = |k: ResponseClass| c.iter().filter(|x| **x == Some(k)).count();
+    Ok((count(ResponseClass::FullContact), count(ResponseClass::Rocking), count(ResponseClass::Overturned)))
 }
 
 fn fmt_range(r: Option<(f64, f64)>) -> String {
@@ -131,129 +61,8 @@ fn fmt_range(r: Option<(f64, f64)>) -> String {
     }
 }
 
-/// Runs the study.
-pub fn study(a: StudyArgs) -> Result<ExitCode> {
-    if a.print_default_config {
-        print!("{}", config::DEFAULT_STUDY_RON);
-        return Ok(ExitCode::SUCCESS);
-    }
-    let mut cfg = StudyConfig::load(a.config.as_deref())?;
-    if a.compare_impact_rules {
-        cfg.compare_impact_rules = true;
-    }
-    if a.bootstrap_reselect {
-        cfg.bootstrap_reselect = true;
-    }
-    if let Some(st) = &a.stripes {
-        cfg.stripes = Some(config::Stripes::parse(st)?);
-    }
-    if let Some(m) = &a.motions {
-        cfg.records_dir = None;
-        cfg.motions = motion_set::MotionSource::from_flag(m);
-    }
-    if a.format == parquet_out::Format::Parquet {
-        parquet_out::ensure_available()?;
-    }
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    // The resolved configuration, beside the outputs: shards and `rockfrag merge` read it.
-    // A shard never replaces the configuration of the shards already in the directory.
-    let cfg_path = a.out.join(CONFIG_FILE);
-    let ron_text = config_ron(&cfg)?;
-    let hash = config_hash(&cfg)?;
-    let on_disk = std::fs::read_to_string(&cfg_path).ok();
-    if a.shard.is_some()
-        && let Some(old) = &on_disk
-        && let Ok(old_cfg) = StudyConfig::from_ron(old, &cfg_path.to_string_lossy())
-    {
-        let old_hash = config_hash(&old_cfg)?;
-        if old_hash != hash {
-            anyhow::bail!(
-                "{} holds a study of another configuration (hash {old_hash} against this one's {hash}): give this shard another --out, or remove the directory",
-                a.out.display()
-            );
-        }
-    }
-    if on_disk.as_deref() != Some(ron_text.as_str()) {
-        run::write_atomic(&cfg_path, &ron_text)?;
-    }
-    if let Some(engine) = a.plan {
-        let n = a.shards.unwrap_or(1);
-        return plan::write(engine, &a.out, n, a.cpus_per_task, a.keep_going, a.cases_only);
-    }
-    let t_all = Instant::now();
-    let mut times: Vec<(&str, f64)> = Vec::new();
-    let t = Instant::now();
-    let inp = run::prepare(&cfg)?;
-    if let Some(sh) = &a.shard {
-        let shard = run::Shard::parse(sh)?;
-        let dir = a.out.join("shards");
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let csv_path = dir.join(format!("{}.csv", shard.name()));
-        let meta_path = dir.join(format!("{}.json", shard.name()));
-        std::fs::remove_file(&meta_path).ok();
-        let failures = run::run_cases(&cfg, &inp, &csv_path, shard, a.resume, a.keep_going, a.quiet)?;
-        let meta = serde_json::json!({
-            "config_hash": hash,
-            "shard": shard.index,
-            "shards": shard.count,
-            "cases": shard.len_of(inp.cases.len()),
-            "failed": failures,
-            "rockfrag": env!("CARGO_PKG_VERSION"),
-        });
-        run::write_atomic(&meta_path, &serde_json::to_string_pretty(&meta)?)?;
-        if !a.quiet {
-            eprintln!(
-                "shard {} of {}: {} cases in {} ({:.1} s)",
-                shard.index,
-                shard.count,
-                shard.len_of(inp.cases.len()),
-                csv_path.display(),
-                t_all.elapsed().as_secs_f64()
-            );
-        }
-        return Ok(ExitCode::SUCCESS);
-    }
-    run::write_motions(&a.out, &inp)?;
-    times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
-    let t = Instant::now();
-    let failures =
-        run::run_cases(&cfg, &inp, &a.out.join("cases.csv"), run::Shard::ALL, a.resume, a.keep_going, a.quiet)?;
-    times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
-    if failures > 0 {
-        eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
-    }
-    if a.format == parquet_out::Format::Parquet {
-        parquet_out::write(&a.out.join("cases.csv"), &a.out.join("cases.parquet"))?;
-    }
-    if a.cases_only {
-        return Ok(ExitCode::SUCCESS);
-    }
-    finish(&cfg, &inp, &a.out, failures, times, t_all, a.quiet)
-}
-
-/// The resolved configuration's file in a study directory.
-pub const CONFIG_FILE: &str = "study_config.ron";
-
-/// The configuration as RON (what `study_config.ron` holds and the hash covers).
-pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
-    Ok(ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())?)
-}
-
-/// FNV-1a 64 of the configuration's RON and the rockfrag version: shards of one
-/// configuration carry the same hash, and `rockfrag merge` refuses a mismatch.
-pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
-    let text = format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?);
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    Ok(format!("{h:016x}"))
-}
-
 struct FinishPaths {
     out: PathBuf,
-    quiet: bool,
 }
 
 /// Stages 5-7 from `out/cases.csv`: learning, curves, figures and the report.
@@ -264,10 +73,9 @@ pub fn finish(
     failures: usize,
     mut times: Vec<(&'static str, f64)>,
     t_all: Instant,
-    quiet: bool,
-) -> Result<ExitCode> {
+) -> Result<()> {
     let cfg = cfg.clone();
-    let a = FinishPaths { out: out.to_path_buf(), quiet };
+    let a = FinishPaths { out: out.to_path_buf() };
     let t = Instant::now();
     let table = Table::read(&a.out.join("cases.csv"))?;
     let learned = learn(&cfg, &table, Rule::Main)?;
@@ -286,10 +94,10 @@ pub fn finish(
     times.push(("bootstrap (every model refitted on each resample)", t.elapsed().as_secs_f64()));
     let t = Instant::now();
     let caps = Capacities::default();
-    let pgvs = report::levels(&cfg)?;
-    let curves = report::Curves::new(pgvs.clone(), cfg.method(), &caps, &boot.paper_form);
+    let pgvs = sections::levels(&cfg)?;
+    let curves = sections::Curves::new(pgvs.clone(), cfg.method(), &caps, &boot.paper_form);
     // The paper's Monte Carlo once, against the closed form (the Fig. 21 bridge, paper form).
-    let mc_check = report::mc_against_closed(
+    let mc_check = sections::mc_against_closed(
         &learned.paper_form,
         &caps,
         &rockfrag_fragility::SampleCase::default(),
@@ -298,7 +106,7 @@ pub fn finish(
         cfg.mc_seed,
     )?;
     let obs = observed(&table)?;
-    let figs = report::figures(&a.out, &learned, &others, &curves, &obs, &boot.stepwise)?;
+    let figs = sections::figures(&a.out, &learned, &others, &curves, &obs, &boot.stepwise)?;
     let mut designs = Vec::new();
     let paper = ModelSet::paper();
     let corrected = ModelSet::paper_corrected();
@@ -309,12 +117,13 @@ pub fn finish(
         ("paper (as printed)", &paper),
         ("paper_corrected", &corrected),
     ] {
-        designs.push((label.to_string(), report::design(set, &caps, &pgvs)?.1));
+        designs.push((label.to_string(), sections::design(set, &caps, &pgvs)?.1));
     }
     for (r, al) in &others {
-        designs.push((paper_form_label(Some(*r)), report::design(&al.paper_form, &caps, &pgvs)?.1));
+        designs.push((paper_form_label(Some(*r)), sections::design(&al.paper_form, &caps, &pgvs)?.1));
     }
-    let mut uncertainty = report::uncertainty(&a.out, &learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
+    let mut uncertainty =
+        sections::uncertainty(&a.out, &learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     uncertainty.push_str(&mle::section(&a.out, &table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?);
     uncertainty.push_str(&im_choice::section(&table, inp)?);
     if let Some(st) = &cfg.stripes {
@@ -352,10 +161,7 @@ pub fn finish(
         "threads": rayon::current_num_threads(),
     });
     run::write_atomic(&a.out.join("timings.json"), &serde_json::to_string_pretty(&timings)?)?;
-    if !a.quiet {
-        eprintln!("study written to {} in {:.1} s", a.out.display(), t_all.elapsed().as_secs_f64());
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 fn summary_json(l: &Learned, designs: &[(String, Option<(f64, f64)>)]) -> serde_json::Value {
@@ -464,10 +270,10 @@ fn write_report(
         ("T_n (s)", bq(|b| b.props.tn_s), "mostly 0.3-1.2"),
         ("alpha (rad)", bq(|b| b.props.alpha_rad), "pi/30-pi/8 = 0.105-0.393"),
         ("f_r (rad/s)", bq(|b| b.props.fr_rad_s), "mostly 1.0-1.3"),
-        ("PGA (g)", quantiles(&t.f("pga_g")?), "Fig. 7(a)"),
-        ("PGV (m/s)", quantiles(&t.f("pgv_m_s")?), "Fig. 7(b)"),
-        ("omega_v (rad/s)", quantiles(&t.f("omega_v_rad_s")?), "Fig. 7(c)"),
-        ("Sa(1.0 s) (g)", quantiles(&t.f("sa_1p0_g")?), "Fig. 7(d)"),
+        ("PGA (g)", quantiles(t.f("pga_g")?), "Fig. 7(a)"),
+        ("PGV (m/s)", quantiles(t.f("pgv_m_s")?), "Fig. 7(b)"),
+        ("omega_v (rad/s)", quantiles(t.f("omega_v_rad_s")?), "Fig. 7(c)"),
+        ("Sa(1.0 s) (g)", quantiles(t.f("sa_1p0_g")?), "Fig. 7(d)"),
     ] {
         let _ = writeln!(w, "| {name} | {:.3} | {:.3} | {:.3} | {paper} |", q[0], q[1], q[2]);
     }
@@ -489,7 +295,7 @@ fn write_report(
         let _ = writeln!(w, "| this study, impact rule `{}` | {} | {} | {} |", r.as_str(), o.0, o.1, o.2);
     }
     if let motion_set::MotionSource::PaperLike { .. } = cfg.motion_source() {
-        let scales: Vec<f64> = t.f("scale_factor")?;
+        let scales: Vec<f64> = t.f("scale_factor")?.to_vec();
         let mut ta_fr_s = Vec::new();
         let (alpha, fr) = (t.f("alpha_rad")?, t.f("fr_rad_s")?);
         for i in 0..scales.len() {
@@ -517,10 +323,10 @@ fn write_report(
         "Each of the paper's equation forms refitted to this study's cases (same predictors), coefficient by coefficient, with the paper's performance figures beside ours.\n"
     );
     for m in &l.paper_form_reports {
-        let eq = report::PaperValues::EQS.iter().find(|e| e.0 == m.key).expect("six equations");
+        let eq = sections::PaperValues::EQS.iter().find(|e| e.0 == m.key).expect("six equations");
         let _ = writeln!(w, "### {} `{}`\n", eq.1, m.key);
-        let _ = writeln!(w, "{}", report::coefficient_table(m));
-        let _ = writeln!(w, "This study: {}. Paper: {}, {}.\n", report::performance(m), eq.3, eq.4);
+        let _ = writeln!(w, "{}", sections::coefficient_table(m));
+        let _ = writeln!(w, "This study: {}. Paper: {}, {}.\n", sections::performance(m), eq.2, eq.3);
     }
     let _ = writeln!(w, "## Stepwise selection over the dimensionless candidate pool\n");
     let _ = writeln!(
@@ -537,8 +343,8 @@ fn write_report(
             m.key,
             if m.predictors.is_empty() { "intercept only".to_string() } else { m.predictors.join(", ") }
         );
-        let _ = writeln!(w, "{}", report::coefficient_table(m));
-        let _ = writeln!(w, "{}.\n", report::performance(m));
+        let _ = writeln!(w, "{}", sections::coefficient_table(m));
+        let _ = writeln!(w, "{}.\n", sections::performance(m));
     }
     let _ = writeln!(w, "Exploratory selection over every IM group (PGA, Sa, PSV, CAV, Arias, I_V, ... as well):\n");
     for (k, sel, score) in &l.full_pool {
@@ -656,19 +462,31 @@ fn write_report(
 fn fig7(dir: &std::path::Path, t: &Table) -> Result<String> {
     use crate::plot::{Histogram, render_histograms};
     let panels = vec![
-        Histogram { title: "PGA".into(), x_label: "PGA (g)".into(), values: t.f("pga_g")?, x_log: true, bins: 30 },
-        Histogram { title: "PGV".into(), x_label: "PGV (m/s)".into(), values: t.f("pgv_m_s")?, x_log: true, bins: 30 },
+        Histogram {
+            title: "PGA".into(),
+            x_label: "PGA (g)".into(),
+            values: t.f("pga_g")?.to_vec(),
+            x_log: true,
+            bins: 30,
+        },
+        Histogram {
+            title: "PGV".into(),
+            x_label: "PGV (m/s)".into(),
+            values: t.f("pgv_m_s")?.to_vec(),
+            x_log: true,
+            bins: 30,
+        },
         Histogram {
             title: "omega_v".into(),
             x_label: "omega_v (rad/s)".into(),
-            values: t.f("omega_v_rad_s")?,
+            values: t.f("omega_v_rad_s")?.to_vec(),
             x_log: true,
             bins: 25,
         },
         Histogram {
             title: "Sa(1.0 s)".into(),
             x_label: "Sa(1.0 s) (g)".into(),
-            values: t.f("sa_1p0_g")?,
+            values: t.f("sa_1p0_g")?.to_vec(),
             x_log: true,
             bins: 30,
         },
@@ -693,13 +511,14 @@ fn motion_section(w: &mut String, cfg: &StudyConfig, inp: &run::Inputs, t: &Tabl
         let _ = writeln!(w, "- {n}");
     }
     let pgv = t.f("pgv_m_s")?;
-    let q = quantiles(&pgv);
+    let q = quantiles(pgv);
     let _ =
         writeln!(w, "- scaled PGV of the {} cases 5/50/95 %: {:.3} / {:.3} / {:.3} m/s", pgv.len(), q[0], q[1], q[2]);
     if let motion_set::MotionSource::PaperLike { .. } = cfg.motion_source() {
         // The paper-implied scaled distribution: the lognormal times the cases' factors.
         let scales = t.f("scale_factor")?;
-        let nd = |x: f64| 0.5 * libm_erfc(-x / std::f64::consts::SQRT_2);
+        let std_normal = statrs::distribution::Normal::standard();
+        let nd = |x: f64| statrs::distribution::ContinuousCDF::cdf(&std_normal, x);
         let cdf = |x: f64| {
             scales
                 .iter()
@@ -733,11 +552,6 @@ fn motion_section(w: &mut String, cfg: &StudyConfig, inp: &run::Inputs, t: &Tabl
     }
     let _ = writeln!(w, "\n{fig7}");
     Ok(())
-}
-
-/// Complementary error function (statrs).
-fn libm_erfc(x: f64) -> f64 {
-    statrs::function::erf::erfc(x)
 }
 
 /// Sum of an integer column (empty cells, of failed rows, count 0).

@@ -6,29 +6,11 @@
 //! reads the shards round-robin, one row at a time: its memory does not grow with the
 //! number of cases (the learning stage that follows reads the whole table).
 
-use super::run::{self, Shard};
-use super::{CONFIG_FILE, config::StudyConfig, config_hash};
-use anyhow::{Context, Result, bail};
-use std::path::{Path, PathBuf};
-use std::process::ExitCode;
-use std::time::Instant;
-
-/// Arguments of `rockfrag merge`.
-#[derive(Debug, clap::Args)]
-pub struct MergeArgs {
-    /// The study directory (with study_config.ron and shards/).
-    dir: PathBuf,
-    /// Stop after cases.csv (no learning, no report).
-    #[arg(long)]
-    cases_only: bool,
-    /// No progress output.
-    #[arg(long)]
-    quiet: bool,
-    /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
-    /// cases.csv; needs the `parquet` cargo feature).
-    #[arg(long, value_enum, default_value = "csv")]
-    format: super::parquet_out::Format,
-}
+use crate::run::Inputs;
+use crate::run::{self, Shard};
+use crate::{CONFIG_FILE, config::StudyConfig, config_hash};
+use crate::{Context, Result, bail};
+use std::path::Path;
 
 /// The plan's shard count, from the shards' metadata (all must agree).
 fn shard_count(dir: &Path) -> Result<usize> {
@@ -51,21 +33,34 @@ fn shard_count(dir: &Path) -> Result<usize> {
     n.with_context(|| format!("{}: no shard files (K-of-N.csv)", sdir.display()))
 }
 
-/// Runs the merge.
-pub fn merge(a: MergeArgs) -> Result<ExitCode> {
-    let t_all = Instant::now();
-    let dir = &a.dir;
+/// What a merge found and wrote.
+#[derive(Debug)]
+pub struct Merged {
+    /// The study's configuration (from `study_config.ron`).
+    pub cfg: StudyConfig,
+    /// Its inputs (population, motions, cases).
+    pub inputs: Inputs,
+    /// Number of shards joined.
+    pub shards: usize,
+    /// Failed analyses over all shards.
+    pub failures: usize,
+}
+
+/// Joins the shards of the study in `dir` into `dir/cases.csv` (byte-identical to an
+/// unsharded run), writes `motions.csv` and, with `format` Parquet, `cases.parquet`.
+/// A missing, incomplete, foreign, short, long or duplicated shard is refused with the
+/// command that rebuilds it.
+pub fn merge(dir: &Path, format: crate::parquet_out::Format) -> Result<Merged> {
     let cfg_path = dir.join(CONFIG_FILE);
     let text = std::fs::read_to_string(&cfg_path).with_context(|| {
         format!("{}: not a study directory (run `rockfrag study --shard` first)", cfg_path.display())
     })?;
     let cfg = StudyConfig::from_ron(&text, &cfg_path.to_string_lossy())?;
     let hash = config_hash(&cfg)?;
-    if a.format == super::parquet_out::Format::Parquet {
-        super::parquet_out::ensure_available()?;
+    if format == crate::parquet_out::Format::Parquet {
+        crate::parquet_out::ensure_available()?;
     }
     let n = shard_count(dir)?;
-    let t = Instant::now();
     let inp = run::prepare(&cfg)?;
     let n_cases = inp.cases.len();
     let rebuild = |k: usize| {
@@ -159,16 +154,9 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         w.flush()?;
     }
     std::fs::rename(&tmp, dir.join("cases.csv"))?;
-    if a.format == super::parquet_out::Format::Parquet {
-        super::parquet_out::write(&dir.join("cases.csv"), &dir.join("cases.parquet"))?;
+    if format == crate::parquet_out::Format::Parquet {
+        crate::parquet_out::write(&dir.join("cases.csv"), &dir.join("cases.parquet"))?;
     }
     run::write_motions(dir, &inp)?;
-    if !a.quiet {
-        eprintln!("merged {n} shards, {n_cases} cases, into {}", dir.join("cases.csv").display());
-    }
-    if a.cases_only {
-        return Ok(ExitCode::SUCCESS);
-    }
-    let times = vec![("population, motion set, design, record IMs, merge", t.elapsed().as_secs_f64())];
-    super::finish(&cfg, &inp, dir, failures, times, t_all, a.quiet)
+    Ok(Merged { cfg, inputs: inp, shards: n, failures })
 }

@@ -5,11 +5,11 @@
 //! other column an optional DOUBLE (an empty cell, e.g. the response of an out-of-range
 //! case, is null). Built only with the `parquet` cargo feature.
 
-use anyhow::Result;
+use crate::Result;
 use std::path::Path;
 
 /// The cases table's output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Format {
     /// CSV only (the default).
     #[default]
@@ -28,18 +28,18 @@ enum Kind {
 
 #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
 fn kind(name: &str) -> Kind {
-    match name {
-        "case_id" | "bridge_id" => Kind::Int,
-        "record" | "shape" | "status" => Kind::Text,
-        n if n == "class" || n.starts_with("class_") => Kind::Text,
-        _ => Kind::Float,
+    // The cases table's own column types (`fit::column_kind`), the ids as integers.
+    match (name, crate::fit::column_kind(name)) {
+        ("case_id" | "bridge_id", _) => Kind::Int,
+        (_, "number") => Kind::Float,
+        _ => Kind::Text,
     }
 }
 
 /// Writes `parquet_path` from the CSV table at `csv_path`.
 #[cfg(feature = "parquet")]
 pub fn write(csv_path: &Path, parquet_path: &Path) -> Result<()> {
-    use anyhow::Context;
+    use crate::Context;
     use parquet::basic::Compression;
     use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
     use parquet::file::properties::WriterProperties;
@@ -148,7 +148,7 @@ pub fn ensure_available() -> Result<()> {
     if cfg!(feature = "parquet") {
         return Ok(());
     }
-    anyhow::bail!(
+    crate::bail!(
         "this rockfrag was built without Parquet support: build it with `cargo build --release -p rockfrag-cli --features parquet` (or use the default CSV)"
     )
 }

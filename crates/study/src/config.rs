@@ -1,5 +1,5 @@
 //! The study configuration (one embedded RON file with every seed).
-use anyhow::{Context, Result, bail};
+use crate::{Context, Result, bail};
 use rockfrag_dynamics::{Hysteresis, ImpactRule};
 use rockfrag_sampling::ScaleGroup;
 use std::path::Path;
@@ -166,7 +166,7 @@ pub struct StudyConfig {
     /// The motion set (default FemaP695 when absent; the embedded default study uses
     /// the PaperLike preset).
     #[serde(default)]
-    pub motions: super::motion_set::MotionSource,
+    pub motions: crate::motion_set::MotionSource,
     /// Scale groups of the motion set.
     pub scale_groups: Vec<ScaleGroup>,
     /// Motions per bridge.
@@ -264,7 +264,10 @@ impl StudyConfig {
     /// Parses and checks a configuration (RON errors with line and column).
     pub fn from_ron(text: &str, name: &str) -> Result<StudyConfig> {
         let c: StudyConfig = ron::from_str(text).map_err(|e| {
-            anyhow::anyhow!("{name}: line {}, column {}: {}", e.span.start.line, e.span.start.col, e.code)
+            crate::StudyError::Invalid(format!(
+                "{name}: line {}, column {}: {}",
+                e.span.start.line, e.span.start.col, e.code
+            ))
         })?;
         c.validate()?;
         Ok(c)
@@ -287,9 +290,9 @@ impl StudyConfig {
     }
 
     /// The motion source, with `records_dir` read as `Dir`.
-    pub fn motion_source(&self) -> super::motion_set::MotionSource {
+    pub fn motion_source(&self) -> crate::motion_set::MotionSource {
         match &self.records_dir {
-            Some(d) => super::motion_set::MotionSource::Dir(d.clone()),
+            Some(d) => crate::motion_set::MotionSource::Dir(d.clone()),
             None => self.motions.clone(),
         }
     }

@@ -1,34 +1,30 @@
 //! Stages 6-7: fragility curves, the slenderness design, figures and `report.md`.
 
-use super::fit::{Learned, ModelReport};
 use crate::plot::{Chart, Series, Style, render_svg};
-use anyhow::Result;
 use rockfrag_fragility::{
     Capacities, CommonNormals, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, common_normals,
     fragility_curves_with, pgv_levels,
 };
+use rockfrag_study::Result;
+use rockfrag_study::fit::{Learned, ModelReport};
 use std::f64::consts::PI;
 use std::fmt::Write;
 use std::path::Path;
 
 /// The paper's published values, for side-by-side tables.
+#[derive(Debug)]
 pub struct PaperValues;
 
 impl PaperValues {
-    /// (key, equation, coefficients [intercept, ...], CV metric text, error term text).
-    pub const EQS: [(&'static str, &'static str, &'static [f64], &'static str, &'static str); 6] = [
-        ("p_uplift", "Eq. (10)", &[8.51, 3.33], "accuracy 94 %, recall 96 %", "-"),
-        ("p_overturn_given_uplift", "Eq. (11)", &[1.50, 3.92], "accuracy 81 %, recall 81 % (w = 0.9 n1/n2)", "-"),
-        ("drift_full_contact", "Eq. (12)", &[-0.41, 0.90], "CV R^2 0.81", "variance 0.18"),
-        ("drift_rocking", "Eq. (13)", &[0.13, 0.77, 0.36], "CV R^2 0.89", "variance 0.03"),
-        ("theta_rocking", "Eq. (14)", &[0.97, -2.66, -1.43, 0.15, 1.18], "CV R^2 0.72", "variance 0.40"),
-        (
-            "drift_asbuilt",
-            "Eq. (15)",
-            &[3.92, 1.11, -0.86, 0.50, -0.25],
-            "CV R^2 0.90",
-            "dispersion 0.35 (variance 0.1225)",
-        ),
+    /// (key, equation, CV metric text, error term text); the printed coefficients are
+    /// those of `rockfrag_fragility::ModelSet::paper`.
+    pub const EQS: [(&'static str, &'static str, &'static str, &'static str); 6] = [
+        ("p_uplift", "Eq. (10)", "accuracy 94 %, recall 96 %", "-"),
+        ("p_overturn_given_uplift", "Eq. (11)", "accuracy 81 %, recall 81 % (w = 0.9 n1/n2)", "-"),
+        ("drift_full_contact", "Eq. (12)", "CV R^2 0.81", "variance 0.18"),
+        ("drift_rocking", "Eq. (13)", "CV R^2 0.89", "variance 0.03"),
+        ("theta_rocking", "Eq. (14)", "CV R^2 0.72", "variance 0.40"),
+        ("drift_asbuilt", "Eq. (15)", "CV R^2 0.90", "dispersion 0.35 (variance 0.1225)"),
     ];
 }
 
@@ -59,6 +55,7 @@ fn pct(x: f64) -> String {
 }
 
 /// Fragility computations shared by the figures and the design table.
+#[derive(Debug)]
 pub struct Curves<'a> {
     /// PGV levels.
     pub pgvs: Vec<f64>,
@@ -124,7 +121,7 @@ fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
 }
 
 fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
-    super::run::write_atomic(&dir.join(name), &render_svg(chart))?;
+    rockfrag_study::run::write_atomic(&dir.join(name), &render_svg(chart))?;
     Ok(name.to_string())
 }
 
@@ -134,7 +131,7 @@ pub fn figures(
     learned: &Learned,
     others: &[(rockfrag_dynamics::ImpactRule, Learned)],
     curves: &Curves,
-    data: &super::Observed,
+    data: &crate::Observed,
     stepwise_boot: &[ModelSet],
 ) -> Result<String> {
     let mut md = String::new();
@@ -378,14 +375,14 @@ pub fn design(
 /// A coefficient table of one model against the paper.
 pub fn coefficient_table(m: &ModelReport) -> String {
     let mut s = String::new();
-    let paper = PaperValues::EQS.iter().find(|e| e.0 == m.key);
+    let paper = ModelSet::paper().coefficients(&m.key);
     let _ = writeln!(s, "| term | this study | std. error | p-value | paper |");
     let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
     let mut terms = vec!["intercept".to_string()];
     terms.extend(m.predictors.iter().cloned());
     for (k, t) in terms.iter().enumerate() {
         let pv = if m.how.starts_with("paper form") {
-            paper.and_then(|p| p.2.get(k)).map(|v| format!("{v}")).unwrap_or_default()
+            paper.as_ref().and_then(|p| p.get(k)).map(|v| format!("{v}")).unwrap_or_default()
         } else {
             String::new()
         };
@@ -440,7 +437,7 @@ fn performance_numbers(m: &ModelReport) -> String {
 }
 
 /// PGV levels of the config.
-pub fn levels(cfg: &super::config::StudyConfig) -> Result<Vec<f64>> {
+pub fn levels(cfg: &rockfrag_study::config::StudyConfig) -> Result<Vec<f64>> {
     Ok(pgv_levels(cfg.pgv_from_m_s, cfg.pgv_to_m_s, cfg.pgv_levels)?)
 }
 
@@ -487,6 +484,47 @@ pub fn mc_against_closed(
 /// A named probability column of a curve point.
 pub type Column = fn(&CurvePoint) -> f64;
 
+/// `fragility.csv`: the curves `pts` with, per probability column, `<column>_lo` and
+/// `<column>_hi`, the 5 % and 95 % percentiles over the replicate curves `reps` (empty
+/// cells without replicates). The one writer of the study's `fragility.csv` and of
+/// `rockfrag fragility --bootstrap-cases`.
+pub fn banded_curves_csv(pts: &[CurvePoint], reps: &[Vec<CurvePoint>]) -> String {
+    use rockfrag_study::format::num;
+    let cols = probability_columns();
+    let bands: Vec<Vec<(f64, f64, f64)>> = cols.iter().map(|(_, f)| band_of(reps, *f)).collect();
+    let mut csv = String::from("pgv_m_s");
+    for (name, _) in &cols {
+        csv.push_str(&format!(",{name},{name}_lo,{name}_hi"));
+    }
+    csv.push('\n');
+    for (i, p) in pts.iter().enumerate() {
+        csv.push_str(&num(p.pgv_m_s));
+        for (k, (_, f)) in cols.iter().enumerate() {
+            let (lo, hi) = bands[k].get(i).map(|b| (b.1, b.2)).unwrap_or((f64::NAN, f64::NAN));
+            csv.push_str(&format!(",{},{},{}", num(f(p)), num(lo), num(hi)));
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The paper-form refit of a cases table at `case` on `pgvs` with its bootstrap band
+/// (`rockfrag fragility --bootstrap-cases`): the [`banded_curves_csv`] text.
+pub fn bootstrap_cases_curves(
+    cfg: &rockfrag_study::StudyConfig,
+    table: &rockfrag_study::fit::Table,
+    case: &SampleCase,
+    pgvs: &[f64],
+) -> Result<String> {
+    use rockfrag_study::fit;
+    rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
+    let learned = fit::learn(cfg, table, fit::Rule::Main)?;
+    let boot = fit::bootstrap(cfg, table, fit::Rule::Main, &learned)?;
+    let caps = Capacities::default();
+    let curves = Curves::new(pgvs.to_vec(), Method::ClosedForm, &caps, &boot.paper_form);
+    Ok(banded_curves_csv(&curves.at(&learned.paper_form, case)?, &curves.replicates(case)?))
+}
+
 /// The probability columns of a curve point with their CSV names.
 pub fn probability_columns() -> Vec<(&'static str, Column)> {
     vec![
@@ -512,7 +550,7 @@ pub fn probability_columns() -> Vec<(&'static str, Column)> {
 pub fn uncertainty(
     dir: &Path,
     learned: &Learned,
-    boot: &super::fit::Bootstrap,
+    boot: &rockfrag_study::fit::Bootstrap,
     curves: &Curves,
     caps: &Capacities,
     pgvs: &[f64],
@@ -524,28 +562,7 @@ pub fn uncertainty(
     let base = SampleCase::default();
     let c = curves.at(&learned.paper_form, &base)?;
     let reps = curves.replicates(&base)?;
-    // fragility.csv
-    let cols = probability_columns();
-    let bands: Vec<Vec<(f64, f64, f64)>> = cols.iter().map(|(_, f)| band_of(&reps, *f)).collect();
-    let mut csv = String::from("pgv_m_s");
-    for (name, _) in &cols {
-        csv.push_str(&format!(",{name},{name}_lo,{name}_hi"));
-    }
-    csv.push('\n');
-    for (i, p) in c.iter().enumerate() {
-        csv.push_str(&crate::output::num(p.pgv_m_s));
-        for (k, (_, f)) in cols.iter().enumerate() {
-            let (_, lo, hi) = bands[k][i];
-            csv.push_str(&format!(
-                ",{},{},{}",
-                crate::output::num(f(p)),
-                crate::output::num(lo),
-                crate::output::num(hi)
-            ));
-        }
-        csv.push('\n');
-    }
-    super::run::write_atomic(&dir.join("fragility.csv"), &csv)?;
+    rockfrag_study::run::write_atomic(&dir.join("fragility.csv"), &banded_curves_csv(&c, &reps))?;
     // Admissible slenderness over the replicates.
     let base_pts = design(&learned.paper_form, caps, pgvs)?;
     let per: Vec<(Vec<bool>, rockfrag_fragility::AdmissibleRange)> = boot
@@ -657,15 +674,18 @@ pub fn uncertainty(
 
 /// Mean annual frequencies of the Fig. 21 bridge on the example hazard curve, rocking
 /// against as-built, with the 5-95 % bootstrap range.
-fn risk_section(learned: &Learned, boot: &super::fit::Bootstrap) -> Result<String> {
+fn risk_section(learned: &Learned, boot: &rockfrag_study::fit::Bootstrap) -> Result<String> {
     use rayon::prelude::*;
-    let hazard = crate::fragility_cmd::read_hazard("example")?;
+    let hazard = rockfrag_fragility::HazardCurve::example();
     let base = SampleCase::default();
-    let main = crate::fragility_cmd::risk_of(&learned.paper_form, &base, &hazard)?;
-    let reps: Vec<Vec<(String, f64)>> =
-        boot.paper_form.par_iter().map(|m| crate::fragility_cmd::risk_of(m, &base, &hazard)).collect::<Result<_>>()?;
+    let main = rockfrag_fragility::damage_state_rates(&learned.paper_form, &base, &hazard)?;
+    let reps: Vec<Vec<(String, f64)>> = boot
+        .paper_form
+        .par_iter()
+        .map(|m| rockfrag_fragility::damage_state_rates(m, &base, &hazard).map_err(Into::into))
+        .collect::<Result<_>>()?;
     let mut md = String::from(
-        "## Risk: mean annual frequency on the example hazard curve\n\nThe Fig. 21 bridge (alpha = pi/15) of the paper-form refit on the example PGV hazard curve (`crates/cli/data/hazard_example_pgv.md`: a documented PSHA of a hypothetical site 10 km from a characteristic M 7.0 fault, BSSA14), lambda = integral of P(DS | PGV) |d lambda_PGV| (`rockfrag risk`), with the bootstrap's 5-95 % range.\n\n| damage state | annual rate | 5-95 % | 50-year probability |\n| --- | --- | --- | --- |\n",
+        "## Risk: mean annual frequency on the example hazard curve\n\nThe Fig. 21 bridge (alpha = pi/15) of the paper-form refit on the example PGV hazard curve (`crates/fragility/data/hazard_example_pgv.md`: a documented PSHA of a hypothetical site 10 km from a characteristic M 7.0 fault, BSSA14), lambda = integral of P(DS | PGV) |d lambda_PGV| (`rockfrag risk`), with the bootstrap's 5-95 % range.\n\n| damage state | annual rate | 5-95 % | 50-year probability |\n| --- | --- | --- | --- |\n",
     );
     for (k, (name, l)) in main.iter().enumerate() {
         let mut v: Vec<f64> = reps.iter().map(|r| r[k].1).collect();

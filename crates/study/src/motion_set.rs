@@ -15,8 +15,8 @@
 //! `scale_groups[0].count` distinct unscaled motions whose PGV follows that lognormal
 //! (Kolmogorov-Smirnov checked), and hands them to the paper's scale groups.
 
-use crate::synth_cmd::{motion_row, motions_header};
-use anyhow::{Context, Result, bail};
+use crate::motion_files::{motion_row, motions_header};
+use crate::{Context, Result, bail};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -139,6 +139,7 @@ impl MotionSource {
 
 /// The motions of a study: records, their `motions.csv` rows, and either None (the
 /// scale groups apply to the records) or an explicit list of (record index, factor).
+#[derive(Debug)]
 pub struct MotionSet {
     /// The records.
     pub records: Vec<Record>,
@@ -187,21 +188,21 @@ fn recorded_row(
         if set.is_empty() { "recorded".into() } else { format!("recorded, {set}") },
         "record".into(),
     ];
-    row.push(magnitude.map(crate::output::num).unwrap_or_default());
-    row.push(rrup_km.map(crate::output::num).unwrap_or_default());
+    row.push(magnitude.map(crate::format::num).unwrap_or_default());
+    row.push(rrup_km.map(crate::format::num).unwrap_or_default());
     let h = motions_header();
     row.resize(h.iter().position(|c| c == "d5_95_s").expect("d5_95_s is a motions.csv column"), String::new());
-    row.push(crate::output::num(rockfrag_motions::synth::significant_duration_s(r.accel_m_s2(), r.dt_s(), 0.05, 0.95)));
-    row.push(crate::output::num(*v.last().unwrap_or(&0.0)));
-    row.push(crate::output::num(*d.last().unwrap_or(&0.0)));
-    row.extend(ims.values().iter().map(|x| crate::output::num(*x)));
+    row.push(crate::format::num(rockfrag_motions::synth::significant_duration_s(r.accel_m_s2(), r.dt_s(), 0.05, 0.95)));
+    row.push(crate::format::num(*v.last().unwrap_or(&0.0)));
+    row.push(crate::format::num(*d.last().unwrap_or(&0.0)));
+    row.extend(ims.values().iter().map(|x| crate::format::num(*x)));
     Ok((row, ims))
 }
 
 type Entry = (Record, (Vec<String>, IntensityMeasures));
 
 fn load_pools_with_rows(specs: &[String]) -> Result<Vec<Entry>> {
-    let recs = crate::select_cmd::load_pools(specs)?;
+    let recs = crate::motion_files::load_pools(specs)?;
     // Set, magnitude and R_rup of the embedded records (their records.csv).
     type Meta = (String, f64, Option<f64>);
     let mut meta: std::collections::BTreeMap<String, Meta> = std::collections::BTreeMap::new();
@@ -278,7 +279,7 @@ pub fn build(src: &MotionSource, n_distinct: usize, n_motions: usize) -> Result<
         MotionSource::Synthetic { scenarios, seed } => {
             let text = std::fs::read_to_string(scenarios).with_context(|| format!("reading {scenarios}"))?;
             let rows = parse_scenarios_csv(&text, scenarios)?;
-            let ms = crate::synth_cmd::simulate_set(&rows, *seed, &SynthOptions::default())?;
+            let ms = crate::motion_files::simulate_set(&rows, *seed, &SynthOptions::default())?;
             let out: Vec<Entry> = ms
                 .into_par_iter()
                 .map(|m| {
@@ -475,7 +476,11 @@ pub fn paper_implied_pgv_lognormal(
 /// Expected full-contact and overturned counts of Eqs. (10)-(11) summed over `cases`
 /// (tan alpha, f_r, scale factor) for an unscaled PGV lognormal (median, dispersion).
 pub fn paper_expected_counts(cases: &[(f64, f64, f64)], median_m_s: f64, dispersion: f64) -> (f64, f64) {
-    let logistic = |x: f64| 1.0 / (1.0 + (-x).exp());
+    // Eqs. (10)-(11) as printed (`ModelSet::paper`): one coefficient each.
+    let paper = rockfrag_fragility::ModelSet::paper();
+    let (u, o) = (&paper.p_uplift.eta, &paper.p_overturn_given_uplift.eta);
+    let ((u0, u1), (o0, o1)) = ((u.intercept, u.terms[0].1), (o.intercept, o.terms[0].1));
+    let logistic = rockfrag_learn::sigmoid;
     let g = STANDARD_GRAVITY_M_S2;
     let nz = 401;
     let (mut fc, mut ov) = (0.0, 0.0);
@@ -484,9 +489,9 @@ pub fn paper_expected_counts(cases: &[(f64, f64, f64)], median_m_s: f64, dispers
         let wz = (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt() * 16.0 / (nz - 1) as f64;
         for &(ta, fr, s) in cases {
             let pgv = median_m_s * (dispersion * z).exp() * s;
-            let pu = logistic(8.51 + 3.33 * (pgv / (g * ta)).ln());
+            let pu = logistic(u0 + u1 * (pgv / (g * ta)).ln());
             fc += wz * (1.0 - pu);
-            ov += wz * pu * logistic(1.50 + 3.92 * (fr * pgv / (g * ta)).ln());
+            ov += wz * pu * logistic(o0 + o1 * (fr * pgv / (g * ta)).ln());
         }
     }
     (fc, ov)
@@ -496,7 +501,7 @@ pub fn paper_expected_counts(cases: &[(f64, f64, f64)], median_m_s: f64, dispers
 /// the paper's design (456 motions on [0.8, 1.2], 184 on [1.25, 2.5], two per bridge).
 #[cfg(test)]
 pub fn default_study_cases() -> Result<Vec<(f64, f64, f64)>> {
-    let cfg = super::config::StudyConfig::default_study();
+    let cfg = crate::config::StudyConfig::default_study();
     let mut pcfg = rockfrag_sampling::PopulationConfig::study_default();
     pcfg.n = cfg.n_bridges;
     pcfg.seed = cfg.population_seed;

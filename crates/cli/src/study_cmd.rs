@@ -1,0 +1,262 @@
+//! `rockfrag study` and `rockfrag merge`: argument parsing, the progress bar and
+//! printing around `rockfrag-study` (stages 1-4) and `rockfrag-report` (stages 5-7).
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rockfrag_study::config::{self, StudyConfig};
+use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::{motion_set, parquet_out, plan};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// A distributed engine of `--plan`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Engine {
+    /// HyperQueue (Python API script and `hq submit` lines).
+    Hyperqueue,
+    /// Slurm (a job array and a dependent merge job).
+    Slurm,
+}
+
+impl From<Engine> for plan::Engine {
+    fn from(e: Engine) -> Self {
+        match e {
+            Engine::Hyperqueue => plan::Engine::Hyperqueue,
+            Engine::Slurm => plan::Engine::Slurm,
+        }
+    }
+}
+
+/// The cases table's output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Format {
+    /// CSV only (the default).
+    #[default]
+    Csv,
+    /// CSV and `cases.parquet` beside it.
+    Parquet,
+}
+
+impl From<Format> for parquet_out::Format {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Csv => parquet_out::Format::Csv,
+            Format::Parquet => parquet_out::Format::Parquet,
+        }
+    }
+}
+
+/// `K/N` of `--shard`, checked before any work.
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s).map_err(|e| e.to_string())
+}
+
+/// `IM:FROM:TO:N` of `--stripes`, checked before any work.
+fn parse_stripes(s: &str) -> Result<config::Stripes, String> {
+    config::Stripes::parse(s).map_err(|e| e.to_string())
+}
+
+/// Arguments of `rockfrag study`.
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// Study configuration (RON); default: the paper's study.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "rockfrag-study")]
+    out: PathBuf,
+    /// Skip the cases already in DIR/cases.partial.csv.
+    #[arg(long)]
+    resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Record failed analyses in the cases table and go on.
+    #[arg(long)]
+    keep_going: bool,
+    /// Repeat the rocking analyses under all three impact rules (on by default in the
+    /// default configuration).
+    #[arg(long)]
+    compare_impact_rules: bool,
+    /// Print the embedded default configuration and exit.
+    #[arg(long)]
+    print_default_config: bool,
+    /// Stop after the cases table (no learning, no report).
+    #[arg(long)]
+    cases_only: bool,
+    /// Motion set, overriding the configuration: paper-like, fema-p695, or a folder of
+    /// AT2 files.
+    #[arg(long)]
+    motions: Option<String>,
+    /// Rerun the stepwise selection in every bootstrap replicate.
+    #[arg(long)]
+    bootstrap_reselect: bool,
+    /// A multiple-stripe study, IM:FROM:TO:N with IM pgv, satn or sa1 and N levels evenly
+    /// spaced in ln IM, e.g. pgv:0.05:2.0:12 (overrides the configuration's `stripes`).
+    #[arg(long, value_parser = parse_stripes)]
+    stripes: Option<config::Stripes>,
+    /// Run only shard K of N (0 <= K < N: the cases whose id is K modulo N) and write
+    /// DIR/shards/K-of-N.csv; `rockfrag merge DIR` joins the shards.
+    #[arg(long, conflicts_with = "plan", value_parser = parse_shard)]
+    shard: Option<Shard>,
+    /// Write a ready submission script for a distributed engine into DIR/plan and exit:
+    /// hyperqueue (Python API or the hq command line) or slurm (a job array and a
+    /// dependent merge job).
+    #[arg(long, requires = "shards")]
+    plan: Option<Engine>,
+    /// Number of shards of the plan.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    shards: Option<u64>,
+    /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
+    /// cases.csv; needs the `parquet` cargo feature).
+    #[arg(long, value_enum, default_value = "csv")]
+    format: Format,
+    /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    cpus_per_task: u64,
+}
+
+/// The CLI's progress bar behind the study's [`rockfrag_study::Progress`].
+struct Bar(ProgressBar);
+
+impl Bar {
+    fn new(quiet: bool) -> Bar {
+        let pb = ProgressBar::new(0);
+        if quiet {
+            pb.set_draw_target(ProgressDrawTarget::hidden());
+        }
+        pb.set_style(
+            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed_precise} elapsed, ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        Bar(pb)
+    }
+}
+
+impl rockfrag_study::Progress for Bar {
+    fn start(&self, stage: &str, total: u64) {
+        self.0.set_prefix(stage.to_string());
+        self.0.set_length(total);
+        self.0.set_position(0);
+    }
+    fn inc(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// Runs the study.
+pub fn study(a: StudyArgs) -> Result<ExitCode> {
+    if a.print_default_config {
+        print!("{}", config::DEFAULT_STUDY_RON);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut cfg = StudyConfig::load(a.config.as_deref())?;
+    if a.compare_impact_rules {
+        cfg.compare_impact_rules = true;
+    }
+    if a.bootstrap_reselect {
+        cfg.bootstrap_reselect = true;
+    }
+    if let Some(st) = &a.stripes {
+        cfg.stripes = Some(st.clone());
+    }
+    if let Some(m) = &a.motions {
+        cfg.records_dir = None;
+        cfg.motions = motion_set::MotionSource::from_flag(m);
+    }
+    let format = parquet_out::Format::from(a.format);
+    if format == parquet_out::Format::Parquet {
+        parquet_out::ensure_available()?;
+    }
+    let hash = rockfrag_study::prepare_dir(&cfg, &a.out, a.shard.is_some())?;
+    if let Some(engine) = a.plan {
+        let exe = std::env::current_exe().context("locating the rockfrag executable")?;
+        let n = a.shards.unwrap_or(1) as usize;
+        let msg = plan::write(&exe, engine.into(), &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
+        print!("{msg}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let t_all = Instant::now();
+    let mut times: Vec<(&str, f64)> = Vec::new();
+    let t = Instant::now();
+    let inp = run::prepare(&cfg)?;
+    let bar = Bar::new(a.quiet);
+    let opts = RunOptions { resume: a.resume, keep_going: a.keep_going };
+    if let Some(shard) = a.shard {
+        let (_, csv_path) = rockfrag_study::run_shard(&cfg, &inp, &a.out, shard, &hash, opts, &bar)?;
+        if !a.quiet {
+            eprintln!(
+                "shard {} of {}: {} cases in {} ({:.1} s)",
+                shard.index,
+                shard.count,
+                shard.len_of(inp.cases.len()),
+                csv_path.display(),
+                t_all.elapsed().as_secs_f64()
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    run::write_motions(&a.out, &inp)?;
+    times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
+    let t = Instant::now();
+    let failures = run::run_cases(&cfg, &inp, &a.out.join("cases.csv"), Shard::ALL, opts, &bar)?;
+    times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
+    if failures > 0 {
+        eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
+    }
+    if format == parquet_out::Format::Parquet {
+        parquet_out::write(&a.out.join("cases.csv"), &a.out.join("cases.parquet"))?;
+    }
+    if a.cases_only {
+        return Ok(ExitCode::SUCCESS);
+    }
+    rockfrag_report::finish(&cfg, &inp, &a.out, failures, times, t_all)?;
+    if !a.quiet {
+        eprintln!("study written to {} in {:.1} s", a.out.display(), t_all.elapsed().as_secs_f64());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `rockfrag merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The study directory (with study_config.ron and shards/).
+    dir: PathBuf,
+    /// Stop after cases.csv (no learning, no report).
+    #[arg(long)]
+    cases_only: bool,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+    /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
+    /// cases.csv; needs the `parquet` cargo feature).
+    #[arg(long, value_enum, default_value = "csv")]
+    format: Format,
+}
+
+/// Runs the merge, then (unless `--cases-only`) the learning stage and the report.
+pub fn merge(a: MergeArgs) -> Result<ExitCode> {
+    let t_all = Instant::now();
+    let m = rockfrag_study::merge::merge(&a.dir, a.format.into())?;
+    if !a.quiet {
+        eprintln!(
+            "merged {} shards, {} cases, into {}",
+            m.shards,
+            m.inputs.cases.len(),
+            a.dir.join("cases.csv").display()
+        );
+    }
+    if a.cases_only {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let times = vec![("population, motion set, design, record IMs, merge", t_all.elapsed().as_secs_f64())];
+    rockfrag_report::finish(&m.cfg, &m.inputs, &a.dir, m.failures, times, t_all)?;
+    if !a.quiet {
+        eprintln!("study written to {} in {:.1} s", a.dir.display(), t_all.elapsed().as_secs_f64());
+    }
+    Ok(ExitCode::SUCCESS)
+}
