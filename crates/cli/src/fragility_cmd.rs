@@ -174,7 +174,7 @@ fn fragility_bootstrap(a: &FragilityArgs, path: &std::path::Path) -> Result<Exit
     cfg.bootstrap_seed = a.bootstrap_seed;
     cfg.bootstrap_reselect = a.bootstrap_reselect;
     let table = rockfrag_study::fit::Table::read(path)?;
-    let csv = rockfrag_report::sections::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs()?)?;
+    let csv = rockfrag_study::analysis::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs()?)?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), csv.as_bytes())?;
     eprintln!(
         "rockfrag fragility: paper-form refit of {} with B = {} bootstrap replicates",
@@ -211,15 +211,15 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
 pub fn design(a: DesignArgs) -> Result<ExitCode> {
     let models = load_models(&a.case.models)?;
     let pi = std::f64::consts::PI;
+    let (lo, hi) = rockfrag_fragility::DESIGN_ALPHA_RANGE_RAD;
     let (lo, hi, n) = match &a.alphas {
         Some(s) => parse_range(s, "--alphas")?,
-        None => (pi / 30.0, pi / 8.0, 46),
+        None => (lo, hi, rockfrag_fragility::DESIGN_ALPHA_COUNT),
     };
     if n == 0 {
         bail!("--alphas needs at least one value");
     }
-    let alphas: Vec<f64> =
-        (0..n).map(|i| if n == 1 { lo } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 }).collect();
+    let alphas = rockfrag_fragility::alpha_grid(lo, hi, n);
     let (pts, range) =
         alpha_sweep(&models, &Capacities::default(), &a.case.case(), &alphas, &a.case.pgvs()?, method(&a.case)?)?;
     let mut w = csv::Writer::from_writer(std::io::stdout().lock());

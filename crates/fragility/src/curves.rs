@@ -320,6 +320,17 @@ pub struct DesignPoint {
     pub admissible: bool,
 }
 
+/// The slenderness range of the study's sweep (section 5 and Fig. 21): pi/30 to pi/8, rad.
+pub const DESIGN_ALPHA_RANGE_RAD: (f64, f64) = (std::f64::consts::PI / 30.0, std::f64::consts::PI / 8.0);
+
+/// Number of slenderness values of the default sweep (pi/30 to pi/8 in 45 equal steps).
+pub const DESIGN_ALPHA_COUNT: usize = 46;
+
+/// `n` evenly spaced slenderness values from `lo` to `hi`, rad (`lo` alone when `n` = 1).
+pub fn alpha_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|i| if n == 1 { lo } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 }).collect()
+}
+
 /// The slenderness design of section 5: for each alpha, whether rocking overturning P_O
 /// stays below the as-built DS4 probability and rocking column damage P_C below the
 /// as-built DS1 probability at every PGV of `pgvs` (a tolerance of 1e-3 absorbs Monte

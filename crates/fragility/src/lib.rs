@@ -27,8 +27,8 @@ mod risk;
 
 pub use capacity::{Capacities, Capacity};
 pub use curves::{
-    AdmissibleRange, CurvePoint, DesignPoint, Method, SampleCase, alpha_sweep, common_normals, fragility_curves,
-    fragility_curves_with, pgv_levels, total_probability,
+    AdmissibleRange, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DesignPoint, Method, SampleCase,
+    alpha_grid, alpha_sweep, common_normals, fragility_curves, fragility_curves_with, pgv_levels, total_probability,
 };
 pub use error::{FragilityError, Result};
 pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};

@@ -21,6 +21,7 @@
 //! # Ok::<(), rockfrag_study::StudyError>(())
 //! ```
 
+pub mod analysis;
 pub mod config;
 mod error;
 pub mod fit;

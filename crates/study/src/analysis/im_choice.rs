@@ -7,16 +7,16 @@
 //! magnitude M, on ln R_rup (where the motion set records them) and on the scale factor
 //! ln SF (a p-value above 0.05: no evidence that the residuals depend on it).
 
+use crate::Result;
+use crate::fit::Table;
+use crate::run::Inputs;
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Dataset, fit_ols};
 use rockfrag_motions::{ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid};
-use rockfrag_study::Result;
-use rockfrag_study::fit::Table;
-use rockfrag_study::run::Inputs;
-use std::fmt::Write as _;
+use serde::Serialize;
 
 /// One row of the table.
-#[derive(Debug)]
+#[derive(Debug, Clone, Serialize)]
 pub struct ImRow {
     /// IM name.
     pub im: String,
@@ -54,8 +54,49 @@ pub fn sa_tn(inp: &Inputs) -> Vec<f64> {
         .collect()
 }
 
-/// The efficiency and sufficiency tables as markdown.
-pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
+/// The candidate IMs of one demand model, sorted by beta (None: too few cases).
+#[derive(Debug, Clone, Serialize)]
+pub struct ImModel {
+    /// The demand model (`drift given full contact, Eq. (12)`, ...).
+    pub model: String,
+    /// Its cases.
+    pub cases: usize,
+    /// The rows, most efficient first; None when fewer than 15 cases.
+    pub rows: Option<Vec<ImRow>>,
+}
+
+/// Where the best PGV-based IM stands for one model.
+#[derive(Debug, Clone, Serialize)]
+pub struct PgvVerdict {
+    /// The demand model.
+    pub model: String,
+    /// The best PGV-based IM.
+    pub pgv_im: String,
+    /// Its rank by beta (1 = most efficient).
+    pub rank: usize,
+    /// IMs ranked.
+    pub of: usize,
+    /// Its beta.
+    pub beta: f64,
+    /// The most efficient IM and its beta.
+    pub best_im: String,
+    /// beta of the most efficient IM.
+    pub best_beta: f64,
+    /// No p-value at or below 0.05.
+    pub sufficient: bool,
+}
+
+/// Efficiency and sufficiency of candidate IMs.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImChoice {
+    /// Per demand model.
+    pub models: Vec<ImModel>,
+    /// PGV's standing per model.
+    pub verdicts: Vec<PgvVerdict>,
+}
+
+/// The efficiency and sufficiency tables of every demand model.
+pub fn im_choice(t: &Table, inp: &Inputs) -> Result<ImChoice> {
     let class = t.class("class")?;
     let (drift, theta, asb) = (t.f("drift_ratio")?, t.f("theta_ratio")?, t.f("asbuilt_drift_ratio")?);
     let (alpha, fr, wn, he) = (t.f("alpha_rad")?, t.f("fr_rad_s")?, t.f("omega_n_rad_s")?, t.f("he_m")?);
@@ -72,7 +113,7 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
             })
             .collect()
     };
-    let h = rockfrag_study::motion_set::header();
+    let h = crate::motion_set::header();
     let at = |n: &str| h.iter().position(|c| c == n).expect("a motions.csv column");
     let (m, r_km) = (mr(at("magnitude")), mr(at("rrup_km")));
     let ln_r: Vec<f64> = r_km.iter().map(|x| if *x > 0.0 { x.ln() } else { f64::NAN }).collect();
@@ -129,15 +170,11 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
             asb.iter().map(|v| v.ln()).collect(),
         ),
     ];
-    let mut md = String::from("## Which IM to condition on (efficiency and sufficiency)\n\n");
-    let _ = writeln!(
-        md,
-        "For each demand model, the one-IM regression ln EDP = a + b ln IM over its cases: beta_D|IM (efficiency, Luco and Cornell 2007) and the p-values of the residuals' dependence on the scenario's M, ln R_rup and the scale factor (sufficiency, Padgett, Nielson and DesRoches 2008; p > 0.05: sufficient; '-': not recorded for this motion set). Sorted by beta.\n"
-    );
+    let mut out = Vec::new();
     let mut verdicts = Vec::new();
     for (name, idx, y) in &models {
         if idx.len() < 15 {
-            let _ = writeln!(md, "### {name}\n\nOnly {} cases: not assessed.\n", idx.len());
+            out.push(ImModel { model: name.to_string(), cases: idx.len(), rows: None });
             continue;
         }
         let mut rows: Vec<ImRow> = Vec::new();
@@ -161,35 +198,22 @@ pub fn section(t: &Table, inp: &Inputs) -> Result<String> {
             });
         }
         rows.sort_by(|a, b| a.beta.total_cmp(&b.beta));
-        let _ = writeln!(
-            md,
-            "### {name} ({} cases)\n\n| IM | beta_D|IM | p(M) | p(ln R) | p(ln SF) |\n| --- | --- | --- | --- | --- |",
-            idx.len()
-        );
-        let fp = |p: Option<f64>| p.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
-        for r in &rows {
-            let _ = writeln!(md, "| {} | {:.3} | {} | {} | {} |", r.im, r.beta, fp(r.p[0]), fp(r.p[1]), fp(r.p[2]));
-        }
-        md.push('\n');
         let rank = rows.iter().position(|r| r.im.contains("PGV")).map(|k| k + 1);
         if let (Some(k), Some(best)) = (rank, rows.first()) {
             let pr = &rows[k - 1];
             let sufficient = pr.p.iter().all(|p| p.is_none_or(|v| v > 0.05));
-            verdicts.push(format!(
-                "{name}: the best PGV-based IM ({}) ranks {k} of {} by beta ({:.3}; the most efficient is {} at {:.3}) and is {} sufficient",
-                pr.im,
-                rows.len(),
-                pr.beta,
-                best.im,
-                best.beta,
-                if sufficient { "" } else { "not" }
-            ));
+            verdicts.push(PgvVerdict {
+                model: name.to_string(),
+                pgv_im: pr.im.clone(),
+                rank: k,
+                of: rows.len(),
+                beta: pr.beta,
+                best_im: best.im.clone(),
+                best_beta: best.beta,
+                sufficient,
+            });
         }
+        out.push(ImModel { model: name.to_string(), cases: idx.len(), rows: Some(rows) });
     }
-    let _ = writeln!(md, "Is PGV, the paper's choice, efficient and sufficient for this population?\n");
-    for v in verdicts {
-        let _ = writeln!(md, "- {}.", v.replace("is  sufficient", "is sufficient"));
-    }
-    md.push('\n');
-    Ok(md)
+    Ok(ImChoice { models: out, verdicts })
 }

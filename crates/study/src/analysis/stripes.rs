@@ -4,12 +4,12 @@
 //! binomial likelihood of the counts at each level, probit on ln IM; `rockfrag_learn::
 //! fit_fragility`, the MLE code of the fragility issue).
 
+use crate::Result;
+use crate::config::Stripes;
+use crate::fit::{CaseStatus, Table};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Link, fit_fragility};
-use rockfrag_study::Result;
-use rockfrag_study::config::Stripes;
-use rockfrag_study::fit::{CaseStatus, Table};
-use std::fmt::Write as _;
+use serde::Serialize;
 
 /// Damage states of one analysed case at the median capacities of
 /// `rockfrag_fragility::Capacities::default()` (Table 2 of the study): rocking column
@@ -32,9 +32,8 @@ fn damage(
     d
 }
 
-/// The markdown section.
-pub fn section(st: &Stripes, t: &Table) -> Result<String> {
-    let mut w = String::new();
+/// Counts per stripe and the fragilities fitted across the stripes.
+pub fn stripe_results(st: &Stripes, t: &Table) -> Result<StripeResults> {
     let stripe = t.f("stripe")?;
     let status = t.status()?;
     let class = t.class("class")?;
@@ -79,72 +78,92 @@ pub fn section(st: &Stripes, t: &Table) -> Result<String> {
             c[k][2] += 1;
         }
     }
-    let _ = writeln!(w, "\n## Multiple-stripe analysis (Baker 2015)\n");
-    let _ = writeln!(
-        w,
-        "Every motion scaled to each of {nl} levels of {} ({}) for every bridge; scale factors outside [{}, {}] are not analysed and are counted here (status `out_of_range` in `cases.csv`).\n",
-        st.im.as_str(),
-        st.im.unit(),
-        st.scale_min,
-        st.scale_max
-    );
-    let _ = writeln!(
-        w,
-        "| stripe | level ({}) | analysed | out of range | failed | full contact | rocking | overturned | P(U) observed | P(O) observed |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-        st.im.unit()
-    );
-    for (k, row) in c.iter().enumerate() {
-        let n = row[0].max(1) as f64;
-        let _ = writeln!(
-            w,
-            "| {k} | {:.4} | {} | {} | {} | {} | {} | {} | {:.3} | {:.3} |",
-            st.levels[k],
-            row[0],
-            row[1],
-            row[2],
-            row[3],
-            row[4],
-            row[5],
-            (row[4] + row[5]) as f64 / n,
-            row[5] as f64 / n
-        );
-    }
-    let out: usize = c.iter().map(|r| r[1]).sum();
-    let _ = writeln!(w, "\nOut of the caps: {out} cases in all.\n");
-    let _ = writeln!(
-        w,
-        "Damage states per stripe at the median capacities (column drift 0.7 / 1.5 / 2.5 / 5 %, impact theta/alpha 0.25; overturning counts as rocking damage):\n"
-    );
-    let _ = writeln!(w, "| stripe | {} |\n| --- |{}", DS.join(" | "), " --- |".repeat(DS.len()));
-    for (k, row) in dcount.iter().enumerate() {
-        let cells: Vec<String> = row.iter().map(|x| x.to_string()).collect();
-        let _ = writeln!(w, "| {k} | {} |", cells.join(" | "));
-    }
-    let _ = writeln!(w);
-    let _ = writeln!(
-        w,
-        "| fragility (probit on ln {}) | median ({}) | beta | cases | events |\n| --- | --- | --- | --- | --- |",
-        st.im.as_str(),
-        st.im.unit()
-    );
-    for (name, y) in ["uplift", "overturning"].iter().chain(DS.iter()).zip(&ys) {
-        match fit_fragility(&im, y, &[], Link::Probit) {
-            Ok(fit) => {
-                let _ = writeln!(
-                    w,
-                    "| {name} | {:.4} +/- {:.4} | {:.3} +/- {:.3} | {} | {} |",
-                    fit.median, fit.se_median, fit.beta, fit.se_beta, fit.n, fit.failures
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(
-                    w,
-                    "| {name} | not fitted: {e} | | {} | {} |",
-                    im.len(),
-                    y.iter().filter(|v| **v > 0.5).count()
-                );
-            }
-        }
-    }
-    Ok(w)
+    let fits = ["uplift", "overturning"]
+        .iter()
+        .chain(DS.iter())
+        .zip(&ys)
+        .map(|(name, y)| StripeFit {
+            name: name.to_string(),
+            fit: fit_fragility(&im, y, &[], Link::Probit)
+                .map(|f| StripeFitValues {
+                    median: (f.median, f.se_median),
+                    beta: (f.beta, f.se_beta),
+                    cases: f.n,
+                    events: f.failures,
+                })
+                .map_err(|e| e.to_string()),
+            cases: im.len(),
+            events: y.iter().filter(|v| **v > 0.5).count(),
+        })
+        .collect();
+    let observed = c
+        .iter()
+        .map(|row| {
+            let n = row[0].max(1) as f64;
+            ((row[4] + row[5]) as f64 / n, row[5] as f64 / n)
+        })
+        .collect();
+    Ok(StripeResults {
+        observed,
+        out_of_range: c.iter().map(|r| r[1]).sum(),
+        im: st.im.as_str().to_string(),
+        unit: st.im.unit().to_string(),
+        scale_caps: (st.scale_min, st.scale_max),
+        levels: st.levels.clone(),
+        counts: c,
+        damage_states: DS.to_vec(),
+        damage_counts: dcount,
+        fits,
+    })
+}
+
+/// A fragility fitted across the stripes.
+#[derive(Debug, Clone, Serialize)]
+pub struct StripeFitValues {
+    /// Median IM and its standard error.
+    pub median: (f64, f64),
+    /// Dispersion and its standard error.
+    pub beta: (f64, f64),
+    /// Cases and events of the fit.
+    pub cases: usize,
+    /// Events.
+    pub events: usize,
+}
+
+/// One fragility across the stripes, or why it was not fitted.
+#[derive(Debug, Clone, Serialize)]
+pub struct StripeFit {
+    /// `uplift`, `overturning` or a damage state.
+    pub name: String,
+    /// The fit.
+    pub fit: std::result::Result<StripeFitValues, String>,
+    /// Analysed cases.
+    pub cases: usize,
+    /// Events among them.
+    pub events: usize,
+}
+
+/// The multiple-stripe section.
+#[derive(Debug, Clone, Serialize)]
+pub struct StripeResults {
+    /// IM of the stripes and its unit.
+    pub im: String,
+    /// Unit of the IM.
+    pub unit: String,
+    /// Scale caps.
+    pub scale_caps: (f64, f64),
+    /// Levels.
+    pub levels: Vec<f64>,
+    /// (analysed, out of range, failed, full contact, rocking, overturned) per stripe.
+    pub counts: Vec<[usize; 6]>,
+    /// Observed P(U) and P(O) per stripe (of the analysed cases).
+    pub observed: Vec<(f64, f64)>,
+    /// Cases out of the caps in all.
+    pub out_of_range: usize,
+    /// Damage-state names.
+    pub damage_states: Vec<&'static str>,
+    /// Damage-state counts per stripe at the median capacities.
+    pub damage_counts: Vec<[usize; 6]>,
+    /// Fragilities across the stripes.
+    pub fits: Vec<StripeFit>,
 }

@@ -1,39 +1,74 @@
-//! Fragility straight from the outcomes: maximum-likelihood fragility functions of the
-//! cases' binary outcomes (Shinozuka et al. 2000; Baker 2015), a model-free cross-check
-//! of the PSDM route of Eqs. (5)-(7).
-//!
-//! Outcomes: a case fails a damage state when its demand exceeds a capacity drawn for
-//! it from the state's lognormal capacity (median, dispersion 0.35; one seeded draw
-//! per case and state), so the outcome curves carry the same capacity uncertainty as
-//! the PSDM curves; overturning fails every rocking damage state (Eqs. (5)-(7)). The
-//! probit GLM in ln PGV conditions on the bridge through its parameters as covariates
-//! (ln tan alpha, ln omega_n, ln H_e, ln zeta_n) and is evaluated at the Fig. 21 bridge.
-//! The likelihood-ratio statistic compares the outcomes' log-likelihood under the
-//! fitted outcome model with their log-likelihood under the PSDM-based probabilities
-//! of the paper-form refit at each case's own parameters.
+//! Fragility straight from the outcomes (Fig. 22): each damage state's outcomes (demand
+//! above a capacity drawn for the case from the state's lognormal capacity; overturning
+//! fails every rocking state) fitted by a probit GLM in ln PGV with the bridge
+//! parameters as covariates (Shinozuka et al. 2000; Baker 2015), evaluated at the
+//! Fig. 21 bridge, against the PSDM route, with a likelihood-ratio statistic.
 
-use crate::plot::{Chart, Series, Style, render_svg};
+use super::curves::{Curves, band_of};
+use crate::Result;
+use crate::fit::{CaseStatus, Learned, Table};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{Capacities, CurvePoint, Method, SampleCase, fragility_curves};
 use rockfrag_learn::{Link, fit_fragility};
-use rockfrag_study::Result;
-use rockfrag_study::fit::{CaseStatus, Learned, Table};
-use std::fmt::Write as _;
-use std::path::Path;
+use serde::Serialize;
 
 type Col = fn(&CurvePoint) -> f64;
 
-/// The section and its figures.
-pub fn section(
-    dir: &Path,
+/// The outcome fit of one damage state.
+#[derive(Debug, Clone, Serialize)]
+pub struct OutcomeFit {
+    /// Median PGV at the Fig. 21 bridge and its standard error, m/s.
+    pub median_m_s: (f64, f64),
+    /// Dispersion and its standard error.
+    pub beta: (f64, f64),
+    /// Log-likelihood of the fit.
+    pub log_likelihood: f64,
+    /// The likelihood-ratio statistic 2 (l_MLE - l_PSDM).
+    pub lr_statistic: f64,
+    /// (PGV, P, 5 %, 95 %) of the fitted curve with its 90 % Wald band.
+    pub curve: Vec<(f64, f64, f64, f64)>,
+}
+
+/// One damage state.
+#[derive(Debug, Clone, Serialize)]
+pub struct OutcomeState {
+    /// Name (`as-built DS1`, `rocking overturning P_O`, ...).
+    pub name: String,
+    /// Failures among the cases.
+    pub failures: usize,
+    /// Cases.
+    pub cases: usize,
+    /// The fit, or why it failed.
+    pub fit: std::result::Result<OutcomeFit, String>,
+    /// Log-likelihood of the outcomes under the PSDM probabilities.
+    pub log_likelihood_psdm: f64,
+    /// (PGV, P) of the PSDM route at the Fig. 21 bridge.
+    pub psdm: Vec<(f64, f64)>,
+    /// (PGV, 5 %, 95 %) bootstrap band of the PSDM route.
+    pub psdm_band: Vec<(f64, f64, f64)>,
+    /// (PGV, share failed) in 12 log-spaced PGV bins of at least 3 cases.
+    pub bins: Vec<(f64, f64)>,
+}
+
+/// The outcome-fragility section.
+#[derive(Debug, Clone, Serialize)]
+pub struct OutcomeFragility {
+    /// Covariates of the probit.
+    pub covariates: Vec<&'static str>,
+    /// Every damage state.
+    pub states: Vec<OutcomeState>,
+}
+
+/// Fits every damage state's outcomes; `seed` draws the capacities.
+pub fn outcome_fragility(
     t: &Table,
     learned: &Learned,
     caps: &Capacities,
-    curves: &crate::sections::Curves,
+    curves: &Curves,
     seed: u64,
-) -> Result<String> {
+) -> Result<OutcomeFragility> {
     let pgvs = &curves.pgvs;
     let class = t.class("class")?;
     let status = t.status()?;
@@ -80,7 +115,7 @@ pub fn section(
             |p| p.p_column,
         ),
     ];
-    let cov_names = ["ln tan(alpha)", "ln omega_n", "ln H_e", "ln zeta_n"];
+    let covariates = vec!["ln tan(alpha)", "ln omega_n", "ln H_e", "ln zeta_n"];
     let covs: Vec<Vec<f64>> = vec![
         ok.iter().map(|&i| alpha[i].tan().ln()).collect(),
         ok.iter().map(|&i| wn[i].ln()).collect(),
@@ -107,18 +142,8 @@ pub fn section(
             fragility_curves(&learned.paper_form, caps, &sc, &[pgv[i]], Method::ClosedForm).map(|v| v[0])
         })
         .collect::<std::result::Result<_, _>>()?;
-    let mut md = String::from("## Fragility straight from the outcomes (maximum likelihood)\n\n");
-    let _ = writeln!(
-        md,
-        "A model-free cross-check of the PSDM curves (Fig. 22: the outcome curve with its 90 % Wald band, the PSDM curve with its 90 % bootstrap band): each damage state's outcomes (demand above a capacity drawn for the case from the state's lognormal capacity; overturning fails every rocking state) fitted by a probit GLM in ln PGV with the bridge parameters ({}) as covariates (Shinozuka et al. 2000; Baker 2015), evaluated at the Fig. 21 bridge. Standard errors by the delta method. The likelihood-ratio statistic 2 (l_MLE - l_PSDM) compares the outcomes' log-likelihood under the fitted outcome model with that under the PSDM probabilities (paper-form refit, each case at its own parameters); the outcome model has 6 coefficients.\n",
-        cov_names.join(", ")
-    );
-    let _ = writeln!(
-        md,
-        "| damage state | failures | median PGV (m/s) | beta | l_MLE | l_PSDM | 2 (l_MLE - l_PSDM) |\n| --- | --- | --- | --- | --- | --- | --- |"
-    );
-    let mut figs = String::new();
-    for (k, (name, outcome, col)) in states.iter().enumerate() {
+    let mut out = Vec::new();
+    for (name, outcome, col) in &states {
         let y: Vec<f64> = ok.iter().map(|&i| outcome(i)).collect();
         let im: Vec<f64> = ok.iter().map(|&i| pgv[i]).collect();
         let fails = y.iter().filter(|v| **v == 1.0).count();
@@ -131,22 +156,14 @@ pub fn section(
                 if *yy == 1.0 { q.ln() } else { (1.0 - q).ln() }
             })
             .sum();
-        let mut series = Vec::new();
-        match &fit {
+        let fit = match fit {
             Ok(f) => {
                 let (m, b, sm, sb) = f.median_beta_at(&zs);
-                let _ = writeln!(
-                    md,
-                    "| {name} | {fails} of {} | {m:.3} +- {sm:.3} | {b:.3} +- {sb:.3} | {:.1} | {l_psdm:.1} | {:.1} |",
-                    y.len(),
-                    f.log_likelihood,
-                    2.0 * (f.log_likelihood - l_psdm)
-                );
                 // 90 % Wald band of the probit: Phi(eta +- 1.645 sqrt(x' Sigma x)).
                 let p = f.coefficients.len();
                 let nd = statrs::distribution::Normal::standard();
                 use statrs::distribution::ContinuousCDF;
-                let tri: Vec<(f64, f64, f64)> = pgvs
+                let curve = pgvs
                     .iter()
                     .map(|&v| {
                         let mut xv = vec![1.0, v.ln()];
@@ -155,57 +172,41 @@ pub fn section(
                         let var: f64 =
                             (0..p).map(|i| (0..p).map(|j| xv[i] * f.covariance[i * p + j] * xv[j]).sum::<f64>()).sum();
                         let h = 1.645 * var.max(0.0).sqrt();
-                        (v, nd.cdf(eta - h), nd.cdf(eta + h))
+                        (v, f.probability(v, &zs), nd.cdf(eta - h), nd.cdf(eta + h))
                     })
                     .collect();
-                series.push(crate::plot::band(&tri, Some(0)));
-                series.push(Series {
-                    name: "outcome MLE (probit)".into(),
-                    points: pgvs.iter().map(|&x| (x, f.probability(x, &zs))).collect(),
-                    style: Style::Line,
-                    color: Some(0),
-                });
+                Ok(OutcomeFit {
+                    median_m_s: (m, sm),
+                    beta: (b, sb),
+                    log_likelihood: f.log_likelihood,
+                    lr_statistic: 2.0 * (f.log_likelihood - l_psdm),
+                    curve,
+                })
             }
-            Err(e) => {
-                let _ = writeln!(md, "| {name} | {fails} of {} | not fitted: {e} | | | {l_psdm:.1} | |", y.len());
-            }
-        }
-        series.push(crate::sections::shade(&psdm_reps, *col, 1));
-        series.push(Series {
-            name: "PSDM route (paper-form refit)".into(),
-            points: psdm.iter().map(|p| (p.pgv_m_s, col(p))).collect(),
-            style: Style::Dashed,
-            color: Some(1),
-        });
+            Err(e) => Err(e.to_string()),
+        };
         // Empirical share of failures in 12 log-spaced PGV bins (all bridges).
         let (lo, hi) = (pgvs[0].ln(), pgvs[pgvs.len() - 1].ln());
         let nb = 12;
-        let mut pts = Vec::new();
+        let mut bins = Vec::new();
         for bi in 0..nb {
             let (a, b) = (lo + (hi - lo) * bi as f64 / nb as f64, lo + (hi - lo) * (bi + 1) as f64 / nb as f64);
             let inb: Vec<usize> = (0..im.len()).filter(|&j| im[j].ln() >= a && im[j].ln() < b).collect();
             if inb.len() >= 3 {
                 let share = inb.iter().filter(|&&j| y[j] == 1.0).count() as f64 / inb.len() as f64;
-                pts.push((((a + b) / 2.0).exp(), share));
+                bins.push((((a + b) / 2.0).exp(), share));
             }
         }
-        series.push(Series {
-            name: "share failed per PGV bin".into(),
-            points: pts,
-            style: Style::Points,
-            color: Some(2),
+        out.push(OutcomeState {
+            name: name.to_string(),
+            failures: fails,
+            cases: y.len(),
+            fit,
+            log_likelihood_psdm: l_psdm,
+            psdm: psdm.iter().map(|p| (p.pgv_m_s, col(p))).collect(),
+            psdm_band: band_of(&psdm_reps, *col),
+            bins,
         });
-        let file = format!("fig22_outcomes_{k}.svg");
-        rockfrag_study::run::write_atomic(
-            &dir.join(&file),
-            &render_svg(&Chart::fragility(&format!("{name}: outcomes against the PSDM route"), series)),
-        )?;
-        let _ = writeln!(figs, "![{name}]({file})\n");
     }
-    let _ = writeln!(
-        md,
-        "\nThe bins pool all bridges, the curves are for the Fig. 21 bridge: the points show the data's trend, the curves its conditional model.\n"
-    );
-    md.push_str(&figs);
-    Ok(md)
+    Ok(OutcomeFragility { covariates, states: out })
 }

@@ -1,0 +1,360 @@
+//! The SVG figures of the report (Figs. 7, 10-22), drawn from an [`Analysis`]: the
+//! fitted models and their bootstrap replicates give the curves and bands, the cases
+//! the data points. Each function writes its files into the study directory and
+//! returns their names for the report's templates.
+
+use crate::plot::{Chart, Histogram, Series, Style, render_histograms, render_svg};
+use rockfrag_fragility::{CurvePoint, ModelSet, SampleCase};
+use rockfrag_study::Result;
+use rockfrag_study::analysis::{Analysis, Curves, FIG21_ALPHAS, band_of};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// The files of Figs. 10-21.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Figures {
+    /// Fig. 10.
+    pub f10: String,
+    /// Fig. 11.
+    pub f11: String,
+    /// Fig. 12.
+    pub f12: String,
+    /// Figs. 13, 15, 18, 20: (title, file).
+    pub predicted: Vec<(String, String)>,
+    /// Fig. 14.
+    pub f14: String,
+    /// Fig. 16.
+    pub f16: String,
+    /// Fig. 19.
+    pub f19: String,
+    /// Fig. 21: (model set, overturning file, column file).
+    pub fig21: Vec<(String, String, String)>,
+}
+
+/// The shaded 90 % bootstrap band of column `f`.
+pub fn shade(reps: &[Vec<CurvePoint>], f: fn(&CurvePoint) -> f64, color: usize) -> Series {
+    crate::plot::band(&band_of(reps, f), Some(color))
+}
+
+fn paired(mut s: Series, color: usize) -> Series {
+    s.color = Some(color);
+    s
+}
+
+fn line(name: &str, pts: &[CurvePoint], f: fn(&CurvePoint) -> f64, style: Style) -> Series {
+    Series { name: name.into(), points: pts.iter().map(|p| (p.pgv_m_s, f(p))).collect(), style, color: None }
+}
+
+fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
+    Chart::fragility(title, series)
+}
+
+fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
+    rockfrag_study::run::write_atomic(&dir.join(name), &render_svg(chart))?;
+    Ok(name.to_string())
+}
+
+/// Figures 10-21 into `dir`; returns markdown that embeds them.
+pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
+    let (learned, others, stepwise_boot) = (&a.learned, &a.others, &a.boot.stepwise[..]);
+    let (uplift, overturn) = rockfrag_study::analysis::observed(&a.table)?;
+    let fitted = &learned.paper_form;
+    let paper = ModelSet::paper();
+    let base = SampleCase::default();
+    // Fig. 10 and 12: class probabilities with the data.
+    let mut s10 = Vec::new();
+    let mut s12 = Vec::new();
+    for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
+        let case = SampleCase { alpha_rad: a, ..base };
+        let c = curves.at(fitted, &case)?;
+        let rc = curves.replicates(&case)?;
+        s10.push(shade(&rc, |p| p.p_uplift, k));
+        s12.push(shade(&rc, |p| p.p_overturn_given_uplift, k));
+        s10.push(paired(line(&format!("P(U), alpha = {name}"), &c, |p| p.p_uplift, Style::Line), k));
+        s12.push(paired(line(&format!("P(O|U), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s10.push(paired(line(&format!("Eq. (10), alpha = {name}"), &c, |p| p.p_uplift, Style::Dashed), k));
+        s12.push(paired(
+            line(&format!("Eq. (11), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Dashed),
+            k,
+        ));
+    }
+    s10.push(Series { name: "cases: uplift 1 / contact 0".into(), points: uplift, style: Style::Points, color: None });
+    s12.push(Series {
+        name: "uplifted: overturn 1 / rock 0".into(),
+        points: overturn,
+        style: Style::Points,
+        color: None,
+    });
+    let f10 =
+        save(dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
+    let f12 =
+        save(dir, "fig12_p_overturn.svg", &prob_chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12))?;
+    // Fig. 11: weight sensitivity.
+    let empty = (
+        Vec::new(),
+        rockfrag_learn::WeightPoint { factor: f64::NAN, weight: f64::NAN, accuracy: f64::NAN, recall: f64::NAN },
+    );
+    let (pts, best) = learned.weights.as_ref().unwrap_or(&empty);
+    let f11 = save(
+        dir,
+        "fig11_weight_sensitivity.svg",
+        &Chart {
+            title: format!(
+                "Fig. 11: P(O|U) weight sensitivity (balance {:.2} at {:.2} n0/n1)",
+                0.5 * (best.accuracy + best.recall),
+                best.factor
+            ),
+            x_label: "weight factor / (n0/n1)".into(),
+            y_label: "5-fold CV rate".into(),
+            x_log: false,
+            y_range: Some((0.0, 1.0)),
+            x_range: None,
+            diagonal: false,
+            series: vec![
+                Series {
+                    name: "accuracy".into(),
+                    points: pts.iter().map(|p| (p.factor, p.accuracy)).collect(),
+                    style: Style::Line,
+                    color: None,
+                },
+                Series {
+                    name: "recall".into(),
+                    points: pts.iter().map(|p| (p.factor, p.recall)).collect(),
+                    style: Style::Line,
+                    color: None,
+                },
+            ],
+        },
+    )?;
+    let mut predicted = Vec::new();
+    // Predicted versus actual (out-of-fold): Figs. 13, 15, 18, 20.
+    for (key, file, title) in [
+        ("drift_full_contact", "fig13_pred_vs_actual_drift_fc.svg", "Fig. 13: ln(u_max/H_e), full contact"),
+        ("drift_rocking", "fig15_pred_vs_actual_drift_r.svg", "Fig. 15: ln(u_max/H_e), rocking"),
+        ("theta_rocking", "fig18_pred_vs_actual_theta_r.svg", "Fig. 18: ln(theta_max/alpha), rocking"),
+        ("drift_asbuilt", "fig20_pred_vs_actual_asbuilt.svg", "Fig. 20: ln(u_max/H_e), as-built"),
+    ] {
+        let mut series = Vec::new();
+        for reps in [&learned.paper_form_reports, &learned.stepwise_reports] {
+            if let Some(m) = reps.iter().find(|m| m.key == key) {
+                series.push(Series {
+                    name: format!("{} (CV R^2 {:.2})", m.how, m.cv_r2.unwrap_or(f64::NAN)),
+                    points: m.oof.iter().map(|(p, a)| (*a, *p)).collect(),
+                    style: Style::Points,
+                    color: None,
+                });
+            }
+        }
+        let f = save(
+            dir,
+            file,
+            &Chart {
+                title: format!("{title}: 5-fold out-of-fold prediction"),
+                x_label: "actual (ln)".into(),
+                y_label: "predicted (ln)".into(),
+                x_log: false,
+                y_range: None,
+                x_range: None,
+                diagonal: true,
+                series,
+            },
+        )?;
+        predicted.push((title.to_string(), f));
+    }
+    // Fig. 14: P(CD|FC) at H_e = 7.9 m for five omega_n.
+    let mut s14 = Vec::new();
+    for (k, wn) in [5.0, 7.5, 10.0, 15.0, 20.0].into_iter().enumerate() {
+        let case = SampleCase { omega_n_rad_s: wn, ..base };
+        let c = curves.at(fitted, &case)?;
+        s14.push(shade(&curves.replicates(&case)?, |p| p.p_cd_fc, k));
+        s14.push(paired(line(&format!("w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        s14.push(paired(line(&format!("Eq. (12), w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Dashed), k));
+    }
+    let f14 = save(
+        dir,
+        "fig14_p_cd_fc.svg",
+        &prob_chart("Fig. 14: P(CD|FC), slight damage, H_e = 7.9 m (dashed: the paper's)", s14),
+    )?;
+    // Fig. 16: P(CD|R) with alpha and with omega_n.
+    let mut s16 = Vec::new();
+    for (k, (a, name)) in
+        [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 10.0, "pi/10"), (PI / 8.0, "pi/8")].into_iter().enumerate()
+    {
+        let case = SampleCase { alpha_rad: a, ..base };
+        let c = curves.at(fitted, &case)?;
+        s16.push(shade(&curves.replicates(&case)?, |p| p.p_cd_r, k));
+        s16.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_cd_r, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s16.push(paired(line(&format!("Eq. (13), alpha = {name}"), &c, |p| p.p_cd_r, Style::Dashed), k));
+    }
+    for (k, wn) in [5.0, 20.0].into_iter().enumerate() {
+        let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        s16.push(paired(line(&format!("w_n = {wn} rad/s (alpha pi/15)"), &c, |p| p.p_cd_r, Style::Points), 4 + k));
+    }
+    let f16 = save(dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage (dashed: the paper's)", s16))?;
+    // Fig. 19: P(ID|R) with alpha, f_r, omega_v, CAV_2.
+    let mut s19 = Vec::new();
+    for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
+        let case = SampleCase { alpha_rad: a, ..base };
+        let c = curves.at(fitted, &case)?;
+        s19.push(shade(&curves.replicates(&case)?, |p| p.p_id_r, k));
+        s19.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_id_r, Style::Line), k));
+        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        s19.push(paired(line(&format!("Eq. (14), alpha = {name}"), &c, |p| p.p_id_r, Style::Dashed), k));
+    }
+    for (j, (k, name)) in [(1.0, "w_v = f_r"), (10.0, "w_v = 10 f_r")].into_iter().enumerate() {
+        let c = curves.at(fitted, &SampleCase { omega_v_rad_s: k * base.fr_rad_s, ..base })?;
+        s19.push(paired(line(name, &c, |p| p.p_id_r, Style::Points), 3 + j));
+    }
+    for (j, cav) in [1.0, 10.0].into_iter().enumerate() {
+        let c = curves.at(fitted, &SampleCase { cav2_m_s: cav, ..base })?;
+        s19.push(paired(line(&format!("CAV_2 = {cav} m/s"), &c, |p| p.p_id_r, Style::Points), 5 + j));
+    }
+    let f19 = save(
+        dir,
+        "fig19_p_id_r.svg",
+        &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25 (dashed: the paper's)", s19),
+    )?;
+
+    // Fig. 21: rocking versus as-built for 8 alpha, per model set.
+    let mut sets: Vec<(String, &ModelSet)> =
+        vec![("study paper form".into(), &learned.paper_form), ("study stepwise".into(), &learned.stepwise)];
+    let corrected = ModelSet::paper_corrected();
+    sets.push(("paper (as printed)".into(), &paper));
+    sets.push(("paper_corrected".into(), &corrected));
+    for (r, a) in others {
+        sets.push((format!("study paper form, impact rule {}", r.as_str()), &a.paper_form));
+    }
+    let mut fig21 = Vec::new();
+    for (label, set) in sets {
+        let mut so = Vec::new();
+        let mut sc = Vec::new();
+        let mut first = None;
+        let reps_of: Option<&[ModelSet]> = if std::ptr::eq(set, &learned.paper_form) {
+            Some(curves.boot)
+        } else if std::ptr::eq(set, &learned.stepwise) {
+            Some(stepwise_boot)
+        } else {
+            None
+        };
+        let banded = reps_of.is_some_and(|r| !r.is_empty());
+        for (k, (a, name)) in FIG21_ALPHAS.into_iter().enumerate() {
+            let case = SampleCase { alpha_rad: a, ..base };
+            let c = curves.at(set, &case)?;
+            if banded {
+                let rc = curves.replicates_of(reps_of.unwrap_or_default(), &case)?;
+                so.push(shade(&rc, |p| p.p_overturn, k));
+                sc.push(shade(&rc, |p| p.p_column, k));
+            }
+            so.push(paired(line(&format!("P_O, alpha = {name}"), &c, |p| p.p_overturn, Style::Line), k));
+            sc.push(paired(line(&format!("P_C, alpha = {name}"), &c, |p| p.p_column, Style::Line), k));
+            first.get_or_insert(c);
+        }
+        let c = first.expect("eight alphas");
+        let n = FIG21_ALPHAS.len();
+        if banded {
+            let rc = curves.replicates_of(reps_of.unwrap_or_default(), &base)?;
+            so.push(shade(&rc, |p| p.asbuilt[3], n));
+            sc.push(shade(&rc, |p| p.asbuilt[0], n));
+        }
+        so.push(paired(line("as-built DS4", &c, |p| p.asbuilt[3], Style::Dashed), n));
+        sc.push(paired(line("as-built DS1", &c, |p| p.asbuilt[0], Style::Dashed), n));
+        let slug: String = label.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
+        let fo = save(
+            dir,
+            &format!("fig21_{slug}_overturn.svg"),
+            &prob_chart(&format!("Fig. 21: overturning vs as-built DS4, {label}"), so),
+        )?;
+        let fc = save(
+            dir,
+            &format!("fig21_{slug}_column.svg"),
+            &prob_chart(&format!("Fig. 21: column damage vs as-built DS1, {label}"), sc),
+        )?;
+        fig21.push((label, fo, fc));
+    }
+    Ok(Figures { f10, f11, f12, predicted, f14, f16, f19, fig21 })
+}
+
+/// Fig. 7: histograms of PGA, PGV, omega_v and Sa(1.0 s) of the scaled motions of the
+/// cases; returns the file name.
+pub fn fig7(dir: &Path, a: &Analysis) -> Result<String> {
+    let t = &a.table;
+    let panels = vec![
+        Histogram {
+            title: "PGA".into(),
+            x_label: "PGA (g)".into(),
+            values: t.f("pga_g")?.to_vec(),
+            x_log: true,
+            bins: 30,
+        },
+        Histogram {
+            title: "PGV".into(),
+            x_label: "PGV (m/s)".into(),
+            values: t.f("pgv_m_s")?.to_vec(),
+            x_log: true,
+            bins: 30,
+        },
+        Histogram {
+            title: "omega_v".into(),
+            x_label: "omega_v (rad/s)".into(),
+            values: t.f("omega_v_rad_s")?.to_vec(),
+            x_log: true,
+            bins: 25,
+        },
+        Histogram {
+            title: "Sa(1.0 s)".into(),
+            x_label: "Sa(1.0 s) (g)".into(),
+            values: t.f("sa_1p0_g")?.to_vec(),
+            x_log: true,
+            bins: 30,
+        },
+    ];
+    let n = panels[0].values.len();
+    let name = "fig07_motions.svg";
+    rockfrag_study::run::write_atomic(
+        &dir.join(name),
+        &render_histograms(&format!("IM distributions of the {n} motions of the cases (Fig. 7)"), &panels),
+    )?;
+    Ok(name.to_string())
+}
+
+/// Fig. 22: each damage state's outcome curve with its Wald band against the PSDM route
+/// with its bootstrap band, and the binned shares; returns the file names.
+pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
+    let mut files = Vec::new();
+    for (k, st) in a.results.outcomes.states.iter().enumerate() {
+        let mut series = Vec::new();
+        if let Ok(f) = &st.fit {
+            let tri: Vec<(f64, f64, f64)> = f.curve.iter().map(|c| (c.0, c.2, c.3)).collect();
+            series.push(crate::plot::band(&tri, Some(0)));
+            series.push(Series {
+                name: "outcome MLE (probit)".into(),
+                points: f.curve.iter().map(|c| (c.0, c.1)).collect(),
+                style: Style::Line,
+                color: Some(0),
+            });
+        }
+        series.push(crate::plot::band(&st.psdm_band, Some(1)));
+        series.push(Series {
+            name: "PSDM route (paper-form refit)".into(),
+            points: st.psdm.clone(),
+            style: Style::Dashed,
+            color: Some(1),
+        });
+        series.push(Series {
+            name: "share failed per PGV bin".into(),
+            points: st.bins.clone(),
+            style: Style::Points,
+            color: Some(2),
+        });
+        let file = format!("fig22_outcomes_{k}.svg");
+        rockfrag_study::run::write_atomic(
+            &dir.join(&file),
+            &render_svg(&Chart::fragility(&format!("{}: outcomes against the PSDM route", st.name), series)),
+        )?;
+        files.push(file);
+    }
+    Ok(files)
+}

@@ -1,0 +1,751 @@
+//! Stages 5-6 as data: learning, bootstrap and every analysis of the report, gathered
+//! into one [`StudyResults`] value (serialisable) that holds every number `report.md`
+//! and `summary.json` show. `rockfrag-report` renders the report and the figures from
+//! an [`Analysis`]; nothing here formats prose.
+
+pub mod curves;
+pub mod im_choice;
+pub mod outcomes;
+pub mod stripes;
+mod summary;
+
+pub use curves::{
+    Column, Curves, FIG21_ALPHAS, McCheck, band_of, banded_curves_csv, bootstrap_cases_curves, design, levels,
+    mc_against_closed, probability_columns,
+};
+pub use summary::{OrderedMap, Summary};
+
+use crate::config::StudyConfig;
+use crate::fit::{self, Bootstrap, Learned, ModelReport, Rule, Table};
+use crate::run::Inputs;
+use crate::{Result, motion_set};
+use rockfrag_dynamics::{ImpactRule, ResponseClass};
+use rockfrag_fragility::{Capacities, ModelSet, SampleCase};
+use serde::Serialize;
+
+/// Counts of the three response classes (Fig. 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct ClassCounts {
+    /// Never uplifted.
+    pub full_contact: usize,
+    /// Uplifted, did not overturn.
+    pub rocking: usize,
+    /// Overturned.
+    pub overturned: usize,
+}
+
+impl ClassCounts {
+    /// Counts of a class column.
+    pub fn of(classes: &[Option<ResponseClass>]) -> ClassCounts {
+        let count = |k: ResponseClass| classes.iter().filter(|x| **x == Some(k)).count();
+        ClassCounts {
+            full_contact: count(ResponseClass::FullContact),
+            rocking: count(ResponseClass::Rocking),
+            overturned: count(ResponseClass::Overturned),
+        }
+    }
+}
+
+/// What the configuration and the inputs say of the set-up.
+#[derive(Debug, Clone, Serialize)]
+pub struct Setup {
+    /// Bridges.
+    pub n_bridges: usize,
+    /// Seed of the population.
+    pub population_seed: u64,
+    /// Largest |rank correlation| between sampled columns before and after Iman-Conover.
+    pub rank_correlation: (f64, f64),
+    /// Cases.
+    pub n_cases: usize,
+    /// Records the design uses.
+    pub records_used: usize,
+    /// Fewest and most uses of one record.
+    pub record_uses: (usize, usize),
+    /// The motion source's label.
+    pub motion_source: String,
+    /// The motion set is `PaperLike`.
+    pub paper_like: bool,
+    /// Scale factors come from the selection (the scale groups do not apply).
+    pub explicit_motions: bool,
+    /// Scale groups (count, low, high).
+    pub scale_groups: Vec<(usize, f64, f64)>,
+    /// Main impact rule.
+    pub impact_rule: String,
+    /// The other rules run.
+    pub other_rules: Vec<String>,
+    /// Footing model (`Sampled`, `Massless`).
+    pub footing: String,
+    /// RK4 step w h.
+    pub rocking_omega_h: f64,
+    /// Free-vibration tail of the rocking analyses, s.
+    pub rocking_tail_s: f64,
+    /// As-built hysteresis rule.
+    pub hysteresis: String,
+    /// Free-vibration tail of the as-built analyses, s.
+    pub fixed_base_tail_s: f64,
+    /// Stepwise p-values to enter and to leave.
+    pub p_enter: f64,
+    /// Stepwise p-value to leave.
+    pub p_remove: f64,
+    /// Cross-validation folds and seed.
+    pub folds: usize,
+    /// Seed of the folds.
+    pub cv_seed: u64,
+    /// How P(D > C) is computed (`closed form`, `Monte Carlo with N = ...`).
+    pub method: String,
+    /// PGV levels of the curves, and their range, m/s.
+    pub pgv_levels: usize,
+    /// Lowest level, m/s.
+    pub pgv_from_m_s: f64,
+    /// Highest level, m/s.
+    pub pgv_to_m_s: f64,
+    /// Monte Carlo samples per level and seed of the check.
+    pub mc_samples: usize,
+    /// Seed of the Monte Carlo check.
+    pub mc_seed: u64,
+    /// The Monte Carlo check on the Fig. 21 curves.
+    pub mc_check: McCheck,
+    /// Failed analyses.
+    pub failures: usize,
+}
+
+/// The motion set (section 3.2).
+#[derive(Debug, Clone, Serialize)]
+pub struct MotionSummary {
+    /// How the set was built.
+    pub notes: Vec<String>,
+    /// Cases.
+    pub n_cases: usize,
+    /// Scaled PGV 5/50/95 %, m/s.
+    pub pgv_quantiles_m_s: [f64; 3],
+    /// Paper-like set: the paper-implied scaled PGV 5/50/95 % for these scale factors.
+    pub paper_implied_quantiles_m_s: Option<[f64; 3]>,
+    /// The preset's unscaled target (median m/s, dispersion).
+    pub paper_target: (f64, f64),
+    /// The target solved again on this study's own cases (median, dispersion), or why not.
+    pub implied_again: Option<std::result::Result<(f64, f64), String>>,
+}
+
+/// One row of the population and motion quantile table (Figs. 6 and 7).
+#[derive(Debug, Clone, Serialize)]
+pub struct QuantileRow {
+    /// Quantity and unit.
+    pub name: String,
+    /// 5, 50, 95 %.
+    pub q: [f64; 3],
+    /// The paper's figure.
+    pub paper: String,
+}
+
+/// The response classes of each rule and what the paper's equations expect.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClassTable {
+    /// (rule, counts), the main rule first.
+    pub rules: Vec<(String, ClassCounts)>,
+    /// Paper-like set: Eqs. (10)-(11) on these cases with the paper-implied lognormal
+    /// (full contact, rocking, overturned).
+    pub paper_expected: Option<(f64, f64, f64)>,
+}
+
+/// A fitted model with the paper's equation beside it.
+#[derive(Debug, Clone, Serialize)]
+pub struct EquationRow {
+    /// `Eq. (10)` ...
+    pub equation: &'static str,
+    /// The refit.
+    pub report: ModelReport,
+    /// The printed coefficients (intercept first).
+    pub paper_coefficients: Vec<f64>,
+    /// The paper's CV figure and error term.
+    pub paper_performance: (&'static str, &'static str),
+}
+
+/// The paper's performance figures of Eqs. (10)-(15): (key, equation, CV metric, error
+/// term). The printed coefficients are those of [`ModelSet::paper`].
+pub const PAPER_PERFORMANCE: [(&str, &str, &str, &str); 6] = [
+    ("p_uplift", "Eq. (10)", "accuracy 94 %, recall 96 %", "-"),
+    ("p_overturn_given_uplift", "Eq. (11)", "accuracy 81 %, recall 81 % (w = 0.9 n1/n2)", "-"),
+    ("drift_full_contact", "Eq. (12)", "CV R^2 0.81", "variance 0.18"),
+    ("drift_rocking", "Eq. (13)", "CV R^2 0.89", "variance 0.03"),
+    ("theta_rocking", "Eq. (14)", "CV R^2 0.72", "variance 0.40"),
+    ("drift_asbuilt", "Eq. (15)", "CV R^2 0.90", "dispersion 0.35 (variance 0.1225)"),
+];
+
+/// The admissible slenderness of one model set.
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignRow {
+    /// Model set label (`study, paper form`, `paper (as printed)`, ...).
+    pub label: String,
+    /// Admissible alpha range, rad.
+    pub admissible: Option<(f64, f64)>,
+}
+
+/// The case-resampling bootstrap and what survives it.
+#[derive(Debug, Clone, Serialize)]
+pub struct BootstrapSummary {
+    /// Replicates B.
+    pub replicates: usize,
+    /// The stepwise selection was rerun in every resample.
+    pub reselect: bool,
+    /// Logistic refits by Firth.
+    pub firth_refits: usize,
+    /// Replicates left out.
+    pub skipped: usize,
+    /// This study's admissible range (paper form).
+    pub admissible: Option<(f64, f64)>,
+    /// Share of resamples with a non-empty range.
+    pub nonempty_share: f64,
+    /// Among those, 5-95 % of the lower and upper ends, rad.
+    pub ends: Option<[f64; 4]>,
+    /// The stepwise models' admissible range and share of resamples with one.
+    pub stepwise_admissible: Option<(f64, f64)>,
+    /// Share of stepwise resamples with a non-empty range.
+    pub stepwise_nonempty_share: f64,
+    /// (alpha, share of resamples in which it is admissible), every fifth of the sweep.
+    pub alpha_shares: Vec<(f64, f64)>,
+    /// The PGV of the conclusions (the level nearest 0.5 m/s), m/s.
+    pub conclusion_pgv_m_s: f64,
+    /// Share of resamples with P_C below as-built DS1 there.
+    pub column_lower_share: f64,
+    /// Share of resamples with P_O below as-built DS4 there.
+    pub overturn_lower_share: f64,
+}
+
+/// Mean annual frequency of one damage state on the example hazard curve.
+#[derive(Debug, Clone, Serialize)]
+pub struct RiskRow {
+    /// Damage state.
+    pub state: String,
+    /// Annual rate.
+    pub rate: f64,
+    /// Bootstrap 5 % and 95 %.
+    pub band: (f64, f64),
+    /// 50-year probability.
+    pub p_50_years: f64,
+}
+
+/// The impact rules side by side.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleRow {
+    /// Rule.
+    pub rule: String,
+    /// Classes.
+    pub classes: ClassCounts,
+    /// Impacts over all cases.
+    pub impacts: f64,
+    /// Impacts that would have gained energy.
+    pub energy_gain: f64,
+    /// Chatter sequences ended at their accumulation point.
+    pub truncated: f64,
+    /// Admissible alpha of the rule's paper-form refit.
+    pub admissible: Option<(f64, f64)>,
+}
+
+/// One coefficient of the paper-form models under every rule.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleCoefficient {
+    /// Model key.
+    pub model: String,
+    /// Term (`intercept` or a predictor).
+    pub term: String,
+    /// Value under each rule (None: the rule's model lacks it).
+    pub values: Vec<Option<f64>>,
+}
+
+/// The impact-rule section.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImpactRules {
+    /// Cases flagged `coarse_sampling`.
+    pub coarse: f64,
+    /// Rows, the main rule first (only the main rule when the others were not run).
+    pub rows: Vec<RuleRow>,
+    /// The other rules were run.
+    pub compared: bool,
+    /// Landings under the main rule: flat, on the new corner.
+    pub landings: (f64, f64),
+    /// Paper-form coefficients under each rule.
+    pub coefficients: Vec<RuleCoefficient>,
+    /// Largest relative change of a slope coefficient from the main rule.
+    pub max_relative_change: f64,
+    /// Full-contact counts: lowest, highest, depends on the rule (spread > 15 %).
+    pub full_contact_spread: (usize, usize, bool),
+    /// Overturned counts: lowest, highest, depends on the rule.
+    pub overturned_spread: (usize, usize, bool),
+    /// The admissible ranges agree within 0.02 rad.
+    pub designs_agree: bool,
+    /// No rule has an admissible range.
+    pub all_none: bool,
+}
+
+/// Every number of the report and of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyResults {
+    /// rockfrag's version.
+    pub version: String,
+    /// Set-up.
+    pub setup: Setup,
+    /// The motion set.
+    pub motions: MotionSummary,
+    /// Population and motion quantiles.
+    pub quantiles: Vec<QuantileRow>,
+    /// Response classes.
+    pub classes: ClassTable,
+    /// The paper's forms refitted.
+    pub equations: Vec<EquationRow>,
+    /// Stepwise models.
+    pub stepwise: Vec<ModelReport>,
+    /// Size of the stepwise candidate pool.
+    pub stepwise_pool: usize,
+    /// Exploratory selections over every IM (key, selected, score).
+    pub full_pool: Vec<(String, Vec<String>, Option<f64>)>,
+    /// Models not fitted (key, reason).
+    pub not_fitted: Vec<(String, String)>,
+    /// Weight sensitivity of P(O|U) and its balance point.
+    pub weights: Option<(Vec<rockfrag_learn::WeightPoint>, rockfrag_learn::WeightPoint)>,
+    /// Admissible slenderness of every model set.
+    pub designs: Vec<DesignRow>,
+    /// The bootstrap.
+    pub bootstrap: BootstrapSummary,
+    /// Risk on the example hazard curve.
+    pub risk: Vec<RiskRow>,
+    /// Fragility straight from the outcomes.
+    pub outcomes: outcomes::OutcomeFragility,
+    /// Efficiency and sufficiency of candidate IMs.
+    pub im_choice: im_choice::ImChoice,
+    /// Multiple stripes.
+    pub stripes: Option<stripes::StripeResults>,
+    /// The impact rules.
+    pub impact_rules: ImpactRules,
+    /// `summary.json`.
+    pub summary: Summary,
+}
+
+/// Everything the report is rendered from: the typed cases table, the fitted models and
+/// their bootstrap replicates (for the figures), and the results.
+#[derive(Debug)]
+pub struct Analysis {
+    /// The cases table.
+    pub table: Table,
+    /// The main rule's models.
+    pub learned: Learned,
+    /// The other rules' models.
+    pub others: Vec<(ImpactRule, Learned)>,
+    /// Bootstrap replicates of the main rule's models.
+    pub boot: Bootstrap,
+    /// PGV levels of the curves, m/s.
+    pub pgvs: Vec<f64>,
+    /// Every number of the report.
+    pub results: StudyResults,
+}
+
+/// The label of a paper-form model set in the admissible-slenderness list: the main
+/// rule's, or another rule's.
+pub fn paper_form_label(other: Option<ImpactRule>) -> String {
+    match other {
+        None => "study, paper form".to_string(),
+        Some(r) => format!("study, paper form, impact rule {}", r.as_str()),
+    }
+}
+
+fn quantiles(v: &[f64]) -> [f64; 3] {
+    rockfrag_sampling::quantiles_5_50_95(&v.iter().cloned().filter(|x| x.is_finite()).collect::<Vec<_>>())
+}
+
+/// Sum of a numeric column (empty cells, of failed rows, count 0).
+fn column_sum(t: &Table, col: &str) -> Result<f64> {
+    Ok(t.f(col)?.iter().filter(|x| x.is_finite()).sum())
+}
+
+/// (uplift, overturn-given-uplift) data points of Figs. 10 and 12: (PGV, 0 or 1).
+pub type Observed = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+/// The cases' class outcomes against PGV (Figs. 10 and 12).
+pub fn observed(t: &Table) -> Result<Observed> {
+    let pgv = t.f("pgv_m_s")?;
+    let class = t.class("class")?;
+    let (mut up, mut ov) = (vec![], vec![]);
+    for (v, c) in pgv.iter().zip(class) {
+        let Some(c) = c else { continue };
+        up.push((*v, if *c == ResponseClass::FullContact { 0.0 } else { 1.0 }));
+        if *c != ResponseClass::FullContact {
+            ov.push((*v, if *c == ResponseClass::Overturned { 1.0 } else { 0.0 }));
+        }
+    }
+    Ok((up, ov))
+}
+
+/// Stages 5-6 on a complete cases table: learning under every rule, the bootstrap,
+/// the curves' analyses and every number of the report. Returns the analysis and the
+/// time of each stage (s).
+pub fn analyse(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    table: Table,
+    failures: usize,
+) -> Result<(Analysis, Vec<(&'static str, f64)>)> {
+    let mut times = Vec::new();
+    let t = std::time::Instant::now();
+    let learned = fit::learn(cfg, &table, Rule::Main)?;
+    let mut others = Vec::new();
+    for r in cfg.other_rules() {
+        others.push((r, fit::learn(cfg, &table, Rule::Other(r))?));
+    }
+    times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
+    let t = std::time::Instant::now();
+    let boot = fit::bootstrap(cfg, &table, Rule::Main, &learned)?;
+    times.push(("bootstrap (every model refitted on each resample)", t.elapsed().as_secs_f64()));
+    let t = std::time::Instant::now();
+    let caps = Capacities::default();
+    let pgvs = levels(cfg)?;
+    let curves = Curves::new(pgvs.clone(), cfg.method(), &caps, &boot.paper_form);
+    let mc_check =
+        mc_against_closed(&learned.paper_form, &caps, &SampleCase::default(), &pgvs, cfg.mc_samples, cfg.mc_seed)?;
+    let paper = ModelSet::paper();
+    let corrected = ModelSet::paper_corrected();
+    let mut designs = Vec::new();
+    for (label, set) in [
+        (paper_form_label(None), &learned.paper_form),
+        ("study, stepwise".to_string(), &learned.stepwise),
+        ("paper (as printed)".to_string(), &paper),
+        ("paper_corrected".to_string(), &corrected),
+    ] {
+        designs.push(DesignRow { label, admissible: design(set, &caps, &pgvs)?.1 });
+    }
+    for (r, al) in &others {
+        designs
+            .push(DesignRow { label: paper_form_label(Some(*r)), admissible: design(&al.paper_form, &caps, &pgvs)?.1 });
+    }
+    let bootstrap = bootstrap_summary(&learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
+    let risk = risk_rows(&learned, &boot)?;
+    let outcomes = outcomes::outcome_fragility(&table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?;
+    let im_choice = im_choice::im_choice(&table, inp)?;
+    let stripes = match &cfg.stripes {
+        Some(st) => Some(stripes::stripe_results(st, &table)?),
+        None => None,
+    };
+    times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
+    let impact_rules = impact_rules(cfg, &table, &learned, &others, &designs)?;
+    let results = StudyResults {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        setup: setup(cfg, inp, &others, mc_check, failures),
+        motions: motion_summary(cfg, inp, &table)?,
+        quantiles: quantile_rows(inp, &table)?,
+        classes: class_table(cfg, &table, &others)?,
+        equations: equations(&learned),
+        stepwise: learned.stepwise_reports.clone(),
+        stepwise_pool: fit::FRAGILITY_POOL.len(),
+        full_pool: learned.full_pool.clone(),
+        not_fitted: learned.not_fitted.clone(),
+        weights: learned.weights.clone(),
+        summary: Summary::new(cfg, &learned, &designs, &impact_rules),
+        designs,
+        bootstrap,
+        risk,
+        outcomes,
+        im_choice,
+        stripes,
+        impact_rules,
+    };
+    Ok((Analysis { table, learned, others, boot, pgvs, results }, times))
+}
+
+fn setup(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    others: &[(ImpactRule, Learned)],
+    mc_check: McCheck,
+    failures: usize,
+) -> Setup {
+    let (lo, hi) = inp.record_use.iter().fold((usize::MAX, 0), |(a, b), r| (a.min(r.1), b.max(r.1)));
+    Setup {
+        n_bridges: cfg.n_bridges,
+        population_seed: cfg.population_seed,
+        rank_correlation: inp.rank_correlation,
+        n_cases: inp.cases.len(),
+        records_used: inp.record_use.iter().filter(|r| r.1 > 0).count(),
+        record_uses: (lo, hi),
+        motion_source: cfg.motion_source().label(),
+        paper_like: matches!(cfg.motion_source(), motion_set::MotionSource::PaperLike { .. }),
+        explicit_motions: inp.explicit_motions,
+        scale_groups: cfg.scale_groups.iter().map(|g| (g.count, g.low, g.high)).collect(),
+        impact_rule: cfg.impact_rule.as_str().to_string(),
+        other_rules: others.iter().map(|(r, _)| r.as_str().to_string()).collect(),
+        footing: format!("{:?}", cfg.footing),
+        rocking_omega_h: cfg.rocking_omega_h,
+        rocking_tail_s: cfg.rocking_tail_s,
+        hysteresis: format!("{:?}", cfg.hysteresis),
+        fixed_base_tail_s: cfg.fixed_base_tail_s,
+        p_enter: cfg.p_enter,
+        p_remove: cfg.p_remove,
+        folds: cfg.folds,
+        cv_seed: cfg.cv_seed,
+        method: cfg.method_label(),
+        pgv_levels: cfg.pgv_levels,
+        pgv_from_m_s: cfg.pgv_from_m_s,
+        pgv_to_m_s: cfg.pgv_to_m_s,
+        mc_samples: cfg.mc_samples,
+        mc_seed: cfg.mc_seed,
+        mc_check,
+        failures,
+    }
+}
+
+/// (tan alpha, f_r, scale factor) of every case.
+fn paper_cases(t: &Table) -> Result<Vec<(f64, f64, f64)>> {
+    let (scales, alpha, fr) = (t.f("scale_factor")?, t.f("alpha_rad")?, t.f("fr_rad_s")?);
+    Ok((0..scales.len()).map(|i| (alpha[i].tan(), fr[i], scales[i])).collect())
+}
+
+fn motion_summary(cfg: &StudyConfig, inp: &Inputs, t: &Table) -> Result<MotionSummary> {
+    let pgv = t.f("pgv_m_s")?;
+    let paper_like = matches!(cfg.motion_source(), motion_set::MotionSource::PaperLike { .. });
+    let (median, dispersion) = (motion_set::PAPER_PGV_MEDIAN_M_S, motion_set::PAPER_PGV_DISPERSION);
+    let (mut implied_q, mut implied_again) = (None, None);
+    if paper_like {
+        // The paper-implied scaled distribution: the lognormal times the cases' factors,
+        // a mixture whose quantiles are found by bisection in ln PGV.
+        let scales = t.f("scale_factor")?;
+        let std_normal = statrs::distribution::Normal::standard();
+        let nd = |x: f64| statrs::distribution::ContinuousCDF::cdf(&std_normal, x);
+        let cdf = |x: f64| {
+            scales.iter().map(|s| nd(((x / s).ln() - median.ln()) / dispersion)).sum::<f64>() / scales.len() as f64
+        };
+        let inv = |p: f64| {
+            let (mut lo, mut hi) = (1e-4f64.ln(), 100f64.ln());
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if cdf(mid.exp()) < p { lo = mid } else { hi = mid }
+            }
+            (0.5 * (lo + hi)).exp()
+        };
+        implied_q = Some([inv(0.05), inv(0.5), inv(0.95)]);
+        let cases = paper_cases(t)?;
+        let k = scales.len() as f64 / 640.0;
+        implied_again =
+            Some(motion_set::paper_implied_pgv_lognormal(&cases, 178.0 * k, 76.0 * k).map_err(|e| e.to_string()));
+    }
+    Ok(MotionSummary {
+        notes: inp.motion_notes.clone(),
+        n_cases: pgv.len(),
+        pgv_quantiles_m_s: quantiles(pgv),
+        paper_implied_quantiles_m_s: implied_q,
+        paper_target: (median, dispersion),
+        implied_again,
+    })
+}
+
+fn quantile_rows(inp: &Inputs, t: &Table) -> Result<Vec<QuantileRow>> {
+    let bq = |f: fn(&rockfrag_sampling::Bridge) -> f64| quantiles(&inp.bridges.iter().map(f).collect::<Vec<_>>());
+    let rows = [
+        ("T_n (s)", bq(|b| b.props.tn_s), "mostly 0.3-1.2"),
+        ("alpha (rad)", bq(|b| b.props.alpha_rad), "pi/30-pi/8 = 0.105-0.393"),
+        ("f_r (rad/s)", bq(|b| b.props.fr_rad_s), "mostly 1.0-1.3"),
+        ("PGA (g)", quantiles(t.f("pga_g")?), "Fig. 7(a)"),
+        ("PGV (m/s)", quantiles(t.f("pgv_m_s")?), "Fig. 7(b)"),
+        ("omega_v (rad/s)", quantiles(t.f("omega_v_rad_s")?), "Fig. 7(c)"),
+        ("Sa(1.0 s) (g)", quantiles(t.f("sa_1p0_g")?), "Fig. 7(d)"),
+    ];
+    Ok(rows.into_iter().map(|(n, q, p)| QuantileRow { name: n.into(), q, paper: p.into() }).collect())
+}
+
+fn class_table(cfg: &StudyConfig, t: &Table, others: &[(ImpactRule, Learned)]) -> Result<ClassTable> {
+    let mut rules = vec![(cfg.impact_rule.as_str().to_string(), ClassCounts::of(t.class("class")?))];
+    for (r, _) in others {
+        rules.push((r.as_str().to_string(), ClassCounts::of(t.class(&format!("class_{}", r.as_str()))?)));
+    }
+    let paper_expected = if matches!(cfg.motion_source(), motion_set::MotionSource::PaperLike { .. }) {
+        let cases = paper_cases(t)?;
+        let (fc, ov) = motion_set::paper_expected_counts(
+            &cases,
+            motion_set::PAPER_PGV_MEDIAN_M_S,
+            motion_set::PAPER_PGV_DISPERSION,
+        );
+        Some((fc, cases.len() as f64 - fc - ov, ov))
+    } else {
+        None
+    };
+    Ok(ClassTable { rules, paper_expected })
+}
+
+fn equations(l: &Learned) -> Vec<EquationRow> {
+    let paper = ModelSet::paper();
+    l.paper_form_reports
+        .iter()
+        .map(|m| {
+            let eq = PAPER_PERFORMANCE.iter().find(|e| e.0 == m.key).expect("six equations");
+            EquationRow {
+                equation: eq.1,
+                report: m.clone(),
+                // The printed coefficients stand beside the paper forms only.
+                paper_coefficients: if m.how.starts_with("paper form") {
+                    paper.coefficients(&m.key).unwrap_or_default()
+                } else {
+                    Vec::new()
+                },
+                paper_performance: (eq.2, eq.3),
+            }
+        })
+        .collect()
+}
+
+fn bootstrap_summary(
+    learned: &Learned,
+    boot: &Bootstrap,
+    curves: &Curves,
+    caps: &Capacities,
+    pgvs: &[f64],
+    reselect: bool,
+) -> Result<BootstrapSummary> {
+    use rayon::prelude::*;
+    let b = boot.paper_form.len();
+    let base = SampleCase::default();
+    let c = curves.at(&learned.paper_form, &base)?;
+    let reps = curves.replicates(&base)?;
+    // Admissible slenderness over the replicates.
+    let base_pts = design(&learned.paper_form, caps, pgvs)?;
+    let per: Vec<(Vec<bool>, rockfrag_fragility::AdmissibleRange)> = boot
+        .paper_form
+        .par_iter()
+        .map(|m| design(m, caps, pgvs).map(|(pts, r)| (pts.iter().map(|p| p.admissible).collect(), r)))
+        .collect::<Result<_>>()?;
+    let n_alpha = base_pts.0.len();
+    let share: Vec<f64> = (0..n_alpha).map(|k| per.iter().filter(|p| p.0[k]).count() as f64 / b as f64).collect();
+    let nonempty: Vec<(f64, f64)> = per.iter().filter_map(|p| p.1).collect();
+    let q = |v: &mut Vec<f64>, p: f64| {
+        v.sort_by(f64::total_cmp);
+        rockfrag_learn::bootstrap::quantile_sorted(v, p)
+    };
+    let ends = (!nonempty.is_empty()).then(|| {
+        let mut lo: Vec<f64> = nonempty.iter().map(|r| r.0).collect();
+        let mut hi: Vec<f64> = nonempty.iter().map(|r| r.1).collect();
+        [q(&mut lo, 0.05), q(&mut lo, 0.95), q(&mut hi, 0.05), q(&mut hi, 0.95)]
+    });
+    let sw_nonempty = boot
+        .stepwise
+        .par_iter()
+        .map(|m| design(m, caps, pgvs).map(|(_, r)| r.is_some()))
+        .collect::<Result<Vec<bool>>>()?
+        .iter()
+        .filter(|x| **x)
+        .count();
+    // Conclusions at the level nearest 0.5 m/s.
+    let i5 = c
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.pgv_m_s - 0.5).abs().total_cmp(&(b.1.pgv_m_s - 0.5).abs()))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let col_lower = reps.iter().filter(|r| r[i5].p_column < r[i5].asbuilt[0]).count() as f64 / b as f64;
+    let ov_lower = reps.iter().filter(|r| r[i5].p_overturn < r[i5].asbuilt[3]).count() as f64 / b as f64;
+    Ok(BootstrapSummary {
+        replicates: b,
+        reselect,
+        firth_refits: boot.firth_refits,
+        skipped: boot.skipped,
+        admissible: base_pts.1,
+        nonempty_share: nonempty.len() as f64 / b as f64,
+        ends,
+        stepwise_admissible: design(&learned.stepwise, caps, pgvs)?.1,
+        stepwise_nonempty_share: sw_nonempty as f64 / boot.stepwise.len().max(1) as f64,
+        alpha_shares: base_pts.0.iter().enumerate().step_by(5).map(|(k, p)| (p.alpha_rad, share[k])).collect(),
+        conclusion_pgv_m_s: c[i5].pgv_m_s,
+        column_lower_share: col_lower,
+        overturn_lower_share: ov_lower,
+    })
+}
+
+/// Mean annual frequencies of the Fig. 21 bridge on the example hazard curve, rocking
+/// against as-built, with the 5-95 % bootstrap range.
+fn risk_rows(learned: &Learned, boot: &Bootstrap) -> Result<Vec<RiskRow>> {
+    use rayon::prelude::*;
+    let hazard = rockfrag_fragility::HazardCurve::example();
+    let base = SampleCase::default();
+    let main = rockfrag_fragility::damage_state_rates(&learned.paper_form, &base, &hazard)?;
+    let reps: Vec<Vec<(String, f64)>> = boot
+        .paper_form
+        .par_iter()
+        .map(|m| rockfrag_fragility::damage_state_rates(m, &base, &hazard).map_err(Into::into))
+        .collect::<Result<_>>()?;
+    Ok(main
+        .into_iter()
+        .enumerate()
+        .map(|(k, (state, rate))| {
+            let mut v: Vec<f64> = reps.iter().map(|r| r[k].1).collect();
+            v.sort_by(f64::total_cmp);
+            let band = (
+                rockfrag_learn::bootstrap::quantile_sorted(&v, 0.05),
+                rockfrag_learn::bootstrap::quantile_sorted(&v, 0.95),
+            );
+            RiskRow { state, rate, band, p_50_years: rockfrag_fragility::probability_in_years(rate, 50.0) }
+        })
+        .collect())
+}
+
+fn impact_rules(
+    cfg: &StudyConfig,
+    t: &Table,
+    l: &Learned,
+    others: &[(ImpactRule, Learned)],
+    designs: &[DesignRow],
+) -> Result<ImpactRules> {
+    let design_of = |label: String| designs.iter().find(|d| d.label == label).and_then(|d| d.admissible);
+    let rule_rows: Vec<(RuleRow, &Learned)> = std::iter::once((cfg.impact_rule, String::new(), None, l))
+        .chain(others.iter().map(|(r, al)| (*r, format!("_{}", r.as_str()), Some(*r), al)))
+        .map(|(rule, sfx, other, learned)| {
+            Ok((
+                RuleRow {
+                    rule: rule.as_str().to_string(),
+                    classes: ClassCounts::of(t.class(&format!("class{sfx}"))?),
+                    impacts: column_sum(t, &format!("impacts{sfx}"))?,
+                    energy_gain: column_sum(t, &format!("energy_gain_impacts{sfx}"))?,
+                    truncated: column_sum(t, &format!("truncated_sequences{sfx}"))?,
+                    admissible: design_of(paper_form_label(other)),
+                },
+                learned,
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let mut coefficients = Vec::new();
+    let mut max_rel: f64 = 0.0;
+    for m in &l.paper_form_reports {
+        let mut terms = vec!["intercept".to_string()];
+        terms.extend(m.predictors.iter().cloned());
+        for (k, term) in terms.iter().enumerate() {
+            let mut values = Vec::new();
+            for (_, al) in &rule_rows {
+                let v = al.paper_form_reports.iter().find(|b| b.key == m.key).and_then(|b| b.coefficients.get(k));
+                if let Some(v) = v
+                    && k > 0
+                {
+                    max_rel = max_rel.max(((v - m.coefficients[k]) / m.coefficients[k].abs().max(1e-9)).abs());
+                }
+                values.push(v.copied());
+            }
+            coefficients.push(RuleCoefficient { model: m.key.clone(), term: term.clone(), values });
+        }
+    }
+    let spread = |v: &[usize]| {
+        let (lo, hi) = (*v.iter().min().unwrap_or(&0), *v.iter().max().unwrap_or(&0));
+        (lo, hi, hi as f64 - lo as f64 > 0.15 * (hi as f64).max(1.0))
+    };
+    let ov: Vec<usize> = rule_rows.iter().map(|r| r.0.classes.overturned).collect();
+    let fc: Vec<usize> = rule_rows.iter().map(|r| r.0.classes.full_contact).collect();
+    let designs_agree = rule_rows.windows(2).all(|p| match (p[0].0.admissible, p[1].0.admissible) {
+        (None, None) => true,
+        (Some(a), Some(b)) => (a.0 - b.0).abs() < 0.02 && (a.1 - b.1).abs() < 0.02,
+        _ => false,
+    });
+    let all_none = rule_rows.iter().all(|r| r.0.admissible.is_none());
+    Ok(ImpactRules {
+        coarse: column_sum(t, "coarse_sampling")?,
+        compared: !others.is_empty(),
+        landings: (column_sum(t, "landings_flat")?, column_sum(t, "landings_corner")?),
+        coefficients,
+        max_relative_change: max_rel,
+        full_contact_spread: spread(&fc),
+        overturned_spread: spread(&ov),
+        designs_agree,
+        all_none,
+        rows: rule_rows.into_iter().map(|(r, _)| r).collect(),
+    })
+}

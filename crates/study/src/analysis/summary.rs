@@ -1,0 +1,183 @@
+//! `summary.json`: the study's headline numbers, serialised from these types and read
+//! back with them by `cargo xtask reproduce --check`.
+
+use super::{DesignRow, ImpactRules};
+use crate::config::StudyConfig;
+use crate::fit::{Learned, ModelReport};
+use serde::{Deserialize, Serialize};
+
+/// A map that keeps its insertion order in JSON (`{"a": .., "b": ..}`), read back in
+/// the file's order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OrderedMap<V>(pub Vec<(String, V)>);
+
+impl<V> OrderedMap<V> {
+    /// The value of `key`.
+    pub fn get(&self, key: &str) -> Option<&V> {
+        self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+}
+
+impl<V: Serialize> Serialize for OrderedMap<V> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visit<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Visit<V> {
+            type Value = OrderedMap<V>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a map")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut a: A) -> std::result::Result<Self::Value, A::Error> {
+                let mut v = Vec::new();
+                while let Some((k, x)) = a.next_entry()? {
+                    v.push((k, x));
+                }
+                Ok(OrderedMap(v))
+            }
+        }
+        d.deserialize_map(Visit(std::marker::PhantomData))
+    }
+}
+
+/// Class counts as in `summary.json`.
+pub type Classes = super::ClassCounts;
+
+/// One fitted model in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelSummary {
+    /// Predictors in order.
+    pub predictors: Vec<String>,
+    /// [intercept, ...].
+    pub coefficients: Vec<Option<f64>>,
+    /// Cross-validated R^2 (OLS).
+    pub cv_r2: Option<f64>,
+    /// Cross-validated accuracy and recall (logistic).
+    pub cv_accuracy_recall: Option<(Option<f64>, Option<f64>)>,
+    /// Residual variance (OLS).
+    pub residual_variance: Option<f64>,
+}
+
+/// Balance point of the P(O|U) minority weight.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Balance {
+    /// Factor of n0 / n1.
+    pub factor: Option<f64>,
+    /// CV accuracy.
+    pub accuracy: Option<f64>,
+    /// CV recall.
+    pub recall: Option<f64>,
+}
+
+/// A model the study could not fit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NotFitted {
+    /// Model key.
+    pub model: String,
+    /// Why.
+    pub reason: String,
+}
+
+/// One impact rule in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuleSummary {
+    /// Classes.
+    pub classes: Classes,
+    /// Impacts over all cases.
+    pub impacts: f64,
+    /// Chatter sequences ended at their accumulation point.
+    pub truncated_sequences: f64,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Classes under the main rule.
+    pub classes: Classes,
+    /// Rows whose analyses failed.
+    pub failed: usize,
+    /// The paper's forms refitted.
+    pub paper_form: OrderedMap<ModelSummary>,
+    /// Stepwise models.
+    pub stepwise: OrderedMap<ModelSummary>,
+    /// Balance point of P(O|U).
+    pub balance: Option<Balance>,
+    /// Models not fitted.
+    pub not_fitted: Vec<NotFitted>,
+    /// Admissible alpha range of every model set, rad (null: none).
+    pub admissible_alpha: OrderedMap<Option<[f64; 2]>>,
+    /// Every rule run.
+    pub impact_rules: OrderedMap<RuleSummary>,
+    /// The main rule.
+    pub impact_rule: String,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn models(reps: &[ModelReport]) -> OrderedMap<ModelSummary> {
+    OrderedMap(
+        reps.iter()
+            .map(|m| {
+                (
+                    m.key.clone(),
+                    ModelSummary {
+                        predictors: m.predictors.clone(),
+                        coefficients: m.coefficients.iter().map(|x| finite(*x)).collect(),
+                        cv_r2: m.cv_r2.and_then(finite),
+                        cv_accuracy_recall: m.cv_accuracy_recall.map(|(a, r)| (finite(a), finite(r))),
+                        residual_variance: m.residual_variance.and_then(finite),
+                    },
+                )
+            })
+            .collect(),
+    )
+}
+
+impl Summary {
+    /// The summary of a study.
+    pub fn new(cfg: &StudyConfig, l: &Learned, designs: &[DesignRow], rules: &ImpactRules) -> Summary {
+        Summary {
+            classes: Classes { full_contact: l.classes.0, rocking: l.classes.1, overturned: l.classes.2 },
+            failed: l.failed,
+            paper_form: models(&l.paper_form_reports),
+            stepwise: models(&l.stepwise_reports),
+            balance: l.weights.as_ref().map(|w| Balance {
+                factor: finite(w.1.factor),
+                accuracy: finite(w.1.accuracy),
+                recall: finite(w.1.recall),
+            }),
+            not_fitted: l
+                .not_fitted
+                .iter()
+                .map(|(k, why)| NotFitted { model: k.clone(), reason: why.clone() })
+                .collect(),
+            admissible_alpha: OrderedMap(
+                designs.iter().map(|d| (d.label.clone(), d.admissible.map(|x| [x.0, x.1]))).collect(),
+            ),
+            impact_rules: OrderedMap(
+                rules
+                    .rows
+                    .iter()
+                    .map(|r| {
+                        (
+                            r.rule.clone(),
+                            RuleSummary { classes: r.classes, impacts: r.impacts, truncated_sequences: r.truncated },
+                        )
+                    })
+                    .collect(),
+            ),
+            impact_rule: cfg.impact_rule.as_str().to_string(),
+        }
+    }
+}
