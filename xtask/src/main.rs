@@ -6,9 +6,10 @@
 //!   embedded FEMA P695 records) in release into `target/reproduce/`, then prints a
 //!   one-screen summary. `--check` compares the summary with
 //!   `xtask/expected_summary.json` (paper-like) or `xtask/expected_summary_fema_p695.json`
-//!   within the tolerances below and fails on a regression; `--bless` rewrites that file
-//!   from this run.
+//!   exactly (the study is byte-deterministic) and names every difference; `--bless`
+//!   copies this run's summary over that file, a deliberate act whose diff is read.
 use anyhow::{Context, Result, bail};
+use rockfrag_study::analysis::Summary;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -47,15 +48,6 @@ fn read_json(p: &Path) -> Result<Value> {
     serde_json::from_str(&t).with_context(|| format!("parsing {}", p.display()))
 }
 
-const PAPER: [(&str, &str, &[f64]); 6] = [
-    ("p_uplift", "Eq. (10)", &[8.51, 3.33]),
-    ("p_overturn_given_uplift", "Eq. (11)", &[1.50, 3.92]),
-    ("drift_full_contact", "Eq. (12)", &[-0.41, 0.90]),
-    ("drift_rocking", "Eq. (13)", &[0.13, 0.77, 0.36]),
-    ("theta_rocking", "Eq. (14)", &[0.97, -2.66, -1.43, 0.15, 1.18]),
-    ("drift_asbuilt", "Eq. (15)", &[3.92, 1.11, -0.86, 0.50, -0.25]),
-];
-
 fn reproduce(args: &[String]) -> Result<ExitCode> {
     let check = args.iter().any(|a| a == "--check");
     let bless = args.iter().any(|a| a == "--bless");
@@ -81,63 +73,57 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         bail!("the study failed");
     }
     let wall = t0.elapsed().as_secs_f64();
-    let s = read_json(&out.join("summary.json"))?;
+    let summary_path = out.join("summary.json");
+    let s = read_summary(&summary_path)?;
     let t = read_json(&out.join("timings.json"))?;
-    let c = &s["classes"];
+    let c = &s.classes;
     println!("rockfrag reproduce: {} (motions: {motions})", out.display());
     println!(
         "classes (full contact / rocking / overturned): {} / {} / {}   paper: 178 / 386 / 76",
-        c["full_contact"], c["rocking"], c["overturned"]
+        c.full_contact, c.rocking, c.overturned
     );
-    if let Some(m) = s["impact_rules"].as_object() {
-        println!("impact rules (main: {}):", s["impact_rule"].as_str().unwrap_or("?"));
-        for (k, v) in m {
-            let c = &v["classes"];
-            println!(
-                "  {k:8} classes {} / {} / {}, impacts {}, truncated sequences {}",
-                c["full_contact"], c["rocking"], c["overturned"], v["impacts"], v["truncated_sequences"]
-            );
-        }
+    println!("impact rules (main: {}):", s.impact_rule);
+    for (k, v) in &s.impact_rules.0 {
+        let c = &v.classes;
+        println!(
+            "  {k:8} classes {} / {} / {}, impacts {}, truncated sequences {}",
+            c.full_contact, c.rocking, c.overturned, v.impacts, v.truncated_sequences
+        );
     }
     println!("paper-form refits (this study | paper):");
-    for (key, eq, paper) in PAPER {
-        let m = &s["paper_form"][key];
-        if m.is_null() {
+    let paper = rockfrag_fragility::ModelSet::paper();
+    let f2 = |v: &Option<f64>| format!("{:.2}", v.unwrap_or(f64::NAN));
+    for (key, eq, _, _) in rockfrag_study::analysis::PAPER_PERFORMANCE {
+        let Some(m) = s.paper_form.get(key) else {
             println!("  {eq:9} {key:24} not fitted");
             continue;
-        }
-        let coef: Vec<String> = m["coefficients"]
-            .as_array()
-            .map(|a| a.iter().map(|v| format!("{:.2}", v.as_f64().unwrap_or(f64::NAN))).collect())
-            .unwrap_or_default();
-        let pp: Vec<String> = paper.iter().map(|v| format!("{v:.2}")).collect();
-        let perf = if let Some(r2) = m["cv_r2"].as_f64() {
+        };
+        let coef: Vec<String> = m.coefficients.iter().map(f2).collect();
+        let pp: Vec<String> = paper.coefficients(key).unwrap_or_default().iter().map(|v| format!("{v:.2}")).collect();
+        let perf = if let Some(r2) = m.cv_r2 {
             format!("CV R2 {r2:.2}")
-        } else if let Some(ar) = m["cv_accuracy_recall"].as_array() {
-            format!("CV acc {:.2} rec {:.2}", ar[0].as_f64().unwrap_or(f64::NAN), ar[1].as_f64().unwrap_or(f64::NAN))
+        } else if let Some((a, r)) = &m.cv_accuracy_recall {
+            format!("CV acc {} rec {}", f2(a), f2(r))
         } else {
             String::new()
         };
         println!("  {eq:9} [{}] | [{}]  {perf}", coef.join(", "), pp.join(", "));
     }
-    if let Some(b) = s["balance"].as_object() {
+    if let Some(b) = &s.balance {
         println!(
-            "P(O|U) balance point: {:.2} n0/n1, accuracy {:.3}, recall {:.3}   paper: 0.9, 0.81",
-            b["factor"].as_f64().unwrap_or(f64::NAN),
-            b["accuracy"].as_f64().unwrap_or(f64::NAN),
-            b["recall"].as_f64().unwrap_or(f64::NAN)
+            "P(O|U) balance point: {} n0/n1, accuracy {:.3}, recall {:.3}   paper: 0.9, 0.81",
+            f2(&b.factor),
+            b.accuracy.unwrap_or(f64::NAN),
+            b.recall.unwrap_or(f64::NAN)
         );
     }
     println!("admissible alpha (paper: pi/15 to pi/10):");
-    if let Some(m) = s["admissible_alpha"].as_object() {
-        for (k, v) in m {
-            match v.as_array() {
-                Some(r) => {
-                    let (a, b) = (r[0].as_f64().unwrap_or(f64::NAN), r[1].as_f64().unwrap_or(f64::NAN));
-                    println!("  {k:40} pi/{:.1} to pi/{:.1}", std::f64::consts::PI / a, std::f64::consts::PI / b);
-                }
-                None => println!("  {k:40} none"),
+    for (k, v) in &s.admissible_alpha.0 {
+        match v {
+            Some([a, b]) => {
+                println!("  {k:40} pi/{:.1} to pi/{:.1}", std::f64::consts::PI / a, std::f64::consts::PI / b)
             }
+            None => println!("  {k:40} none"),
         }
     }
     if let Some(m) = t["stage_seconds"].as_object() {
@@ -157,14 +143,15 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         _ => root().join("xtask/expected_summary.json"),
     };
     if bless {
-        std::fs::write(&expected_path, serde_json::to_string_pretty(&s)?)?;
-        println!("wrote {}", expected_path.display());
+        std::fs::copy(&summary_path, &expected_path)
+            .with_context(|| format!("copying {} to {}", summary_path.display(), expected_path.display()))?;
+        println!("wrote {} (read its diff before committing it)", expected_path.display());
     }
     if check {
-        let e = read_json(&expected_path)?;
-        let problems = compare(&e, &s);
+        read_summary(&expected_path)?;
+        let problems = compare(&read_json(&expected_path)?, &read_json(&summary_path)?);
         if problems.is_empty() {
-            println!("check: the summary matches {} within tolerance", expected_path.display());
+            println!("check: the summary equals {} exactly", expected_path.display());
         } else {
             for p in &problems {
                 eprintln!("check: {p}");
@@ -175,74 +162,79 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Tolerances: class counts (of every impact rule) within 2 % of the cases, coefficients within 5 % or 0.05,
-/// CV metrics within 0.02, admissible alpha bounds within 0.01 rad.
+/// The summary, read with the study's own types (a missing or mistyped field is an
+/// error naming it).
+fn read_summary(p: &Path) -> Result<Summary> {
+    let t = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+    serde_json::from_str(&t).with_context(|| format!("parsing {} as a study summary", p.display()))
+}
+
+/// Exact comparison: the study is byte-deterministic, so every field of the summary
+/// (class counts of every rule, every coefficient, CV figures, the balance point, the
+/// admissible ranges) must equal the expected one. Every difference is listed with its
+/// path, the expected and the actual value; arrays and maps must have the same length
+/// and keys in the same order.
 fn compare(e: &Value, s: &Value) -> Vec<String> {
     let mut p = Vec::new();
-    let total: f64 =
-        ["full_contact", "rocking", "overturned"].iter().map(|k| e["classes"][k].as_f64().unwrap_or(0.0)).sum();
-    for k in ["full_contact", "rocking", "overturned"] {
-        let (a, b) = (e["classes"][k].as_f64().unwrap_or(0.0), s["classes"][k].as_f64().unwrap_or(-1.0));
-        if (a - b).abs() > 0.02 * total {
-            p.push(format!("class {k}: expected {a}, got {b}"));
-        }
-    }
-    if let Some(rules) = e["impact_rules"].as_object() {
-        for (rule, v) in rules {
-            for k in ["full_contact", "rocking", "overturned"] {
-                let a = v["classes"][k].as_f64().unwrap_or(0.0);
-                let b = s["impact_rules"][rule]["classes"][k].as_f64().unwrap_or(-1.0);
-                if (a - b).abs() > 0.02 * total {
-                    p.push(format!("impact rule {rule}, class {k}: expected {a}, got {b}"));
-                }
-            }
-        }
-    }
-    for set in ["paper_form", "stepwise"] {
-        let Some(models) = e[set].as_object() else { continue };
-        for (key, m) in models {
-            let got = &s[set][key];
-            if got.is_null() {
-                p.push(format!("{set} {key}: missing"));
-                continue;
-            }
-            if m["predictors"] != got["predictors"] {
-                p.push(format!("{set} {key}: predictors {} instead of {}", got["predictors"], m["predictors"]));
-                continue;
-            }
-            let (ca, cb) = (
-                m["coefficients"].as_array().cloned().unwrap_or_default(),
-                got["coefficients"].as_array().cloned().unwrap_or_default(),
-            );
-            for (i, (x, y)) in ca.iter().zip(&cb).enumerate() {
-                let (x, y) = (x.as_f64().unwrap_or(0.0), y.as_f64().unwrap_or(f64::NAN));
-                if !((x - y).abs() <= 0.05 * x.abs() || (x - y).abs() <= 0.05) {
-                    p.push(format!("{set} {key}: coefficient {i} expected {x:.4}, got {y:.4}"));
-                }
-            }
-            if let (Some(x), Some(y)) = (m["cv_r2"].as_f64(), got["cv_r2"].as_f64())
-                && (x - y).abs() > 0.02
-            {
-                p.push(format!("{set} {key}: CV R2 expected {x:.3}, got {y:.3}"));
-            }
-        }
-    }
-    if let Some(m) = e["admissible_alpha"].as_object() {
-        for (k, v) in m {
-            let got = &s["admissible_alpha"][k];
-            match (v.as_array(), got.as_array()) {
-                (Some(a), Some(b)) => {
-                    for i in 0..2 {
-                        let (x, y) = (a[i].as_f64().unwrap_or(0.0), b[i].as_f64().unwrap_or(f64::NAN));
-                        if (x - y).abs() > 0.01 {
-                            p.push(format!("admissible alpha {k}: bound {i} expected {x:.4}, got {y:.4}"));
-                        }
-                    }
-                }
-                (None, None) => {}
-                _ => p.push(format!("admissible alpha {k}: expected {v}, got {got}")),
-            }
-        }
-    }
+    diff("summary", e, s, &mut p);
     p
+}
+
+fn diff(path: &str, e: &Value, s: &Value, out: &mut Vec<String>) {
+    match (e, s) {
+        (Value::Object(a), Value::Object(b)) => {
+            let (ka, kb): (Vec<&String>, Vec<&String>) = (a.keys().collect(), b.keys().collect());
+            if ka != kb {
+                out.push(format!("{path}: keys {kb:?}, expected {ka:?}"));
+            }
+            for (k, v) in a {
+                if let Some(w) = b.get(k) {
+                    diff(&format!("{path}.{k}"), v, w, out);
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            if a.len() != b.len() {
+                out.push(format!("{path}: {} entries, expected {}", b.len(), a.len()));
+            }
+            for (i, (v, w)) in a.iter().zip(b).enumerate() {
+                diff(&format!("{path}[{i}]"), v, w, out);
+            }
+        }
+        _ if e != s => out.push(format!("{path}: expected {e}, got {s}")),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_difference_is_named_with_its_path() {
+        let e: Value = serde_json::json!({"classes": {"rocking": 404}, "c": [1.5, 2.0], "m": {"a": null}});
+        let same = e.clone();
+        assert!(compare(&e, &same).is_empty());
+        let s: Value = serde_json::json!({"classes": {"rocking": 405}, "c": [1.5], "m": {"a": [0.1, 0.2]}});
+        let p = compare(&e, &s);
+        assert_eq!(
+            p,
+            vec![
+                "summary.classes.rocking: expected 404, got 405".to_string(),
+                "summary.c: 1 entries, expected 2".to_string(),
+                "summary.m.a: expected null, got [0.1,0.2]".to_string(),
+            ]
+        );
+        // A coefficient that moves in its last digit is a difference.
+        let a = serde_json::json!({"x": 0.020000000000000004});
+        let b = serde_json::json!({"x": 0.02});
+        assert_eq!(compare(&a, &b).len(), 1);
+    }
+
+    #[test]
+    fn the_committed_expectations_are_summaries() {
+        for f in ["expected_summary.json", "expected_summary_fema_p695.json"] {
+            read_summary(&root().join("xtask").join(f)).unwrap();
+        }
+    }
 }

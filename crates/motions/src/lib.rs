@@ -50,7 +50,9 @@ pub use record::{
     Header, Record, SeriesKind, SeriesUnit, TimeSeries, parse_peer, parse_peer_series, parse_plain, read_record,
     read_series,
 };
-pub use spectrum::{NjCoefficients, ResponseSpectrum, SpectrumGrid, hermite_interior_peak, log_periods, sdof_history};
+pub use spectrum::{
+    NjCoefficients, ResponseSpectrum, SpectrumGrid, hermite_interior_peak, log_periods, sa_at_period_m_s2, sdof_history,
+};
 pub use suite::{SuiteRecord, embedded_metadata, embedded_suite, load_record_dir};
 
 /// Standard gravity, 9.80665 m/s^2 (CGPM 1901): the one gravity constant of rockfrag.

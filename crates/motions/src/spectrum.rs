@@ -138,6 +138,14 @@ impl NjCoefficients {
     }
 }
 
+/// Pseudo-spectral acceleration Sa(T) of `record` at one period, m/s^2 (damping ratio
+/// `damping`, e.g. 0.05): the exact Nigam-Jennings spectrum on a one-period grid, the one
+/// Sa(T_n) of the study (stripes and the IM-choice table).
+pub fn sa_at_period_m_s2(record: &Record, period_s: f64, damping: f64) -> Result<f64> {
+    let grid = SpectrumGrid::new(vec![period_s], damping)?;
+    Ok(ResponseSpectrum::compute(record, &grid).psa_m_s2[0])
+}
+
 /// Exact response history (u in m, u' in m/s) of a linear SDOF oscillator of circular
 /// frequency `omega_rad_s` and damping `zeta` (< 1) to a piecewise-linear ground
 /// acceleration, from rest (Nigam and Jennings 1969). Used as the independent reference

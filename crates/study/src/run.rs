@@ -145,8 +145,8 @@ fn stripe_cases(
                         StripeIm::Pgv => base_ims[r].pgv_m_s,
                         StripeIm::Sa1 => base_ims[r].sa_1p0_g,
                         StripeIm::SaTn => {
-                            let grid = rockfrag_motions::SpectrumGrid::new(vec![b.props.tn_s], 0.05)?;
-                            rockfrag_motions::ResponseSpectrum::compute(&records[r], &grid).psa_g()[0]
+                            rockfrag_motions::sa_at_period_m_s2(&records[r], b.props.tn_s, 0.05)?
+                                / rockfrag_motions::STANDARD_GRAVITY_M_S2
                         }
                     })
                 })

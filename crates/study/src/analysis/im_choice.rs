@@ -12,7 +12,7 @@ use crate::fit::Table;
 use crate::run::Inputs;
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Dataset, fit_ols};
-use rockfrag_motions::{ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid};
+use rockfrag_motions::{STANDARD_GRAVITY_M_S2, sa_at_period_m_s2};
 use serde::Serialize;
 
 /// One row of the table.
@@ -41,15 +41,13 @@ fn slope_p(x: &[f64], r: &[f64]) -> Option<f64> {
 }
 
 /// Sa(T_n) of each case's scaled motion, g (5 % damping).
-pub fn sa_tn(inp: &Inputs) -> Vec<f64> {
+pub fn sa_tn(inp: &Inputs) -> Result<Vec<f64>> {
     use rayon::prelude::*;
     inp.cases
         .par_iter()
         .map(|c| {
             let tn = inp.bridges[c.bridge_id].props.tn_s;
-            let grid = SpectrumGrid::new(vec![tn], 0.05).expect("positive period");
-            let rec = &inp.records[c.record_index];
-            ResponseSpectrum::compute(rec, &grid).psa_m_s2[0] * c.scale_factor / STANDARD_GRAVITY_M_S2
+            Ok(sa_at_period_m_s2(&inp.records[c.record_index], tn, 0.05)? * c.scale_factor / STANDARD_GRAVITY_M_S2)
         })
         .collect()
 }
@@ -118,7 +116,7 @@ pub fn im_choice(t: &Table, inp: &Inputs) -> Result<ImChoice> {
     let (m, r_km) = (mr(at("magnitude")), mr(at("rrup_km")));
     let ln_r: Vec<f64> = r_km.iter().map(|x| if *x > 0.0 { x.ln() } else { f64::NAN }).collect();
     let ln_sf: Vec<f64> = sf.iter().map(|x| x.ln()).collect();
-    let sat = sa_tn(inp);
+    let sat = sa_tn(inp)?;
     let col = |k: &str| t.f(k);
     let (pga, pgv, sa1, sa02, cav, cav2, ar, iv) = (
         col("pga_g")?,
