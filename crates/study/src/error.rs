@@ -46,6 +46,10 @@ pub enum StudyError {
     /// RON output.
     #[error(transparent)]
     Ron(#[from] ron::Error),
+    /// Writing Parquet (`--format parquet`).
+    #[cfg(feature = "parquet")]
+    #[error(transparent)]
+    Parquet(#[from] parquet::errors::ParquetError),
     /// RON input (line and column in the message).
     #[error(transparent)]
     RonSpanned(#[from] ron::error::SpannedError),

@@ -1,5 +1,6 @@
 //! Stage 5: the learning of section 4, from `cases.csv`.
 
+use crate::cases::{CaseRow, ColumnKind};
 use crate::config::StudyConfig;
 use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
@@ -59,7 +60,7 @@ enum Column {
     Status(Vec<CaseStatus>),
 }
 
-/// `cases.csv` as typed columns, parsed once: numbers as `f64` (empty cells NaN),
+/// `cases.csv` as typed columns (the kinds of [`CaseRow::schema`]), parsed once: numbers as `f64` (empty cells NaN),
 /// response classes and statuses as enums, `record` and `shape` as text. Streamed row
 /// by row, so a table takes about 8 bytes a numeric cell (a 10^6-case study of the
 /// default configuration: about 0.6 GB).
@@ -68,16 +69,6 @@ pub struct Table {
     cols: BTreeMap<String, Column>,
     /// Rows.
     pub n: usize,
-}
-
-/// The kind of a cases-table column, by its name (the Parquet schema uses the same).
-pub fn column_kind(name: &str) -> &'static str {
-    match name {
-        "record" | "shape" => "text",
-        "status" => "status",
-        n if n == "class" || n.starts_with("class_") => "class",
-        _ => "number",
-    }
 }
 
 impl Table {
@@ -94,11 +85,11 @@ impl Table {
         let h: Vec<String> = r.headers().with_context(|| format!("reading {name}"))?.iter().map(String::from).collect();
         let mut cols: Vec<Column> = h
             .iter()
-            .map(|k| match column_kind(k) {
-                "text" => Column::Text(Vec::new()),
-                "status" => Column::Status(Vec::new()),
-                "class" => Column::Class(Vec::new()),
-                _ => Column::Num(Vec::new()),
+            .map(|k| match CaseRow::kind_of(k) {
+                ColumnKind::Text => Column::Text(Vec::new()),
+                ColumnKind::Status => Column::Status(Vec::new()),
+                ColumnKind::Class => Column::Class(Vec::new()),
+                ColumnKind::Int | ColumnKind::Float => Column::Num(Vec::new()),
             })
             .collect();
         let mut n = 0;
@@ -106,8 +97,9 @@ impl Table {
         while r.read_record(&mut rec).with_context(|| format!("reading {name}"))? {
             let line = n + 2;
             for (k, (col, v)) in cols.iter_mut().zip(rec.iter()).enumerate() {
-                let bad =
-                    || format!("{name}: line {line}, column {}: {v:?} is not a valid {}", h[k], column_kind(&h[k]));
+                let bad = || {
+                    format!("{name}: line {line}, column {}: {v:?} is not a valid {:?}", h[k], CaseRow::kind_of(&h[k]))
+                };
                 match col {
                     Column::Num(c) => {
                         c.push(if v.is_empty() { f64::NAN } else { v.parse::<f64>().ok().with_context(bad)? })

@@ -22,6 +22,7 @@
 //! ```
 
 pub mod analysis;
+pub mod cases;
 pub mod config;
 mod error;
 pub mod fit;

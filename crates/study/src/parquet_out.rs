@@ -28,10 +28,12 @@ enum Kind {
 
 #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
 fn kind(name: &str) -> Kind {
-    // The cases table's own column types (`fit::column_kind`), the ids as integers.
-    match (name, crate::fit::column_kind(name)) {
+    // The cases table's own column kinds (`CaseRow::schema`): the ids as integers,
+    // every other number (counts included) as an optional double, as before.
+    use crate::cases::{CaseRow, ColumnKind};
+    match (name, CaseRow::kind_of(name)) {
         ("case_id" | "bridge_id", _) => Kind::Int,
-        (_, "number") => Kind::Float,
+        (_, ColumnKind::Int | ColumnKind::Float) => Kind::Float,
         _ => Kind::Text,
     }
 }

@@ -1,6 +1,7 @@
 //! Stages 1-4 of the study: population and design, IMs, the two time-history analyses of
 //! every case, and the cases table written as cases complete (resumable).
 
+use crate::cases::{AsBuiltCells, CaseRow, OtherRuleCells, RockingCells, RowStatus};
 use crate::config::{FootingModel, StudyConfig};
 use crate::{Context, Result, bail};
 use rayon::prelude::*;
@@ -181,50 +182,9 @@ fn stripe_cases(
     Ok((cases, stripe))
 }
 
-/// IM columns of the cases table (the `rockfrag ims` schema; CAV_2 and t_exceed at the
-/// case's own threshold g tan(alpha)).
-pub const IM_COLUMNS: [&str; 20] = IntensityMeasures::COLUMNS;
-
-/// Response columns of the main impact rule and the as-built column.
-pub const RESPONSE_COLUMNS: [&str; 17] = [
-    "class",
-    "drift_ratio",
-    "u_max_m",
-    "theta_ratio",
-    "theta_max_rad",
-    "impacts",
-    "impacts_1pct",
-    "uplift_time_s",
-    "overturn_time_s",
-    "energy_gain_impacts",
-    "landings_flat",
-    "landings_corner",
-    "truncated_sequences",
-    "coarse_sampling",
-    "asbuilt_drift_ratio",
-    "asbuilt_ductility",
-    "asbuilt_residual_m",
-];
-
-/// Columns repeated for every other impact rule, suffixed `_<rule>`.
-pub const OTHER_RULE_COLUMNS: [&str; 6] =
-    ["class", "drift_ratio", "theta_ratio", "impacts", "energy_gain_impacts", "truncated_sequences"];
-
-/// The full header of `cases.csv` for `cfg` (the other rules' columns only when they
-/// are run).
+/// The full header of `cases.csv` for `cfg` ([`CaseRow::header`]).
 pub fn header(cfg: &StudyConfig) -> Vec<String> {
-    let mut h: Vec<String> = ["case_id", "bridge_id", "record", "scale_factor"].iter().map(|s| s.to_string()).collect();
-    h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|s| s.to_string()));
-    h.extend(IM_COLUMNS.iter().map(|s| s.to_string()));
-    h.extend(RESPONSE_COLUMNS.iter().map(|s| s.to_string()));
-    for r in cfg.other_rules() {
-        h.extend(OTHER_RULE_COLUMNS.iter().map(|c| format!("{c}_{}", r.as_str())));
-    }
-    if cfg.stripes.is_some() {
-        h.extend(["stripe".to_string(), "stripe_level".to_string()]);
-    }
-    h.push("status".into());
-    h
+    CaseRow::header(cfg)
 }
 
 /// IMs of the scaled motion of a case: amplitude IMs scale with the factor (Arias and
@@ -251,10 +211,6 @@ pub fn case_ims(base: &IntensityMeasures, rec: &Record, scale: f64, alpha: f64) 
     }
 }
 
-fn f(x: f64) -> String {
-    if x.is_finite() { format!("{x}") } else { String::new() }
-}
-
 /// The rocking bridge of a sampled bridge: the paper's massless footing, or the
 /// bridge's own footing per unit deck mass (`FootingModel::Sampled`).
 pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Result<RockingBridge> {
@@ -270,43 +226,39 @@ pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Resul
     })
 }
 
-/// Runs one case and formats its row.
-/// The cells every row starts with: the case, its bridge and the IMs of its scaled
-/// motion.
-fn row_prefix(c: &Case, b: &Bridge, ims: &IntensityMeasures) -> Vec<String> {
-    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
-    row.extend(b.csv_values().into_iter().skip(1));
-    let v = ims.values();
-    row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { f(*x) }));
-    row
-}
-
-/// The stripe and its level of a multiple-stripe case (nothing otherwise).
-fn stripe_cells(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Vec<String> {
-    match &cfg.stripes {
-        Some(st) => {
-            let li = inp.case_stripe[c.case_id] as usize;
-            vec![li.to_string(), f(st.levels[li])]
-        }
-        None => Vec::new(),
-    }
-}
-
-fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
+/// Runs one case: its row, with the bridge, the IMs of its scaled motion and every
+/// response (an out-of-range stripe case keeps the bridge and IMs, with no response).
+fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<CaseRow> {
     let b = &inp.bridges[c.bridge_id];
     let p = &b.props;
     let rec = &inp.records[c.record_index];
     let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
-    let mut row = row_prefix(c, b, &ims);
+    let stripe = cfg.stripes.as_ref().map(|st| {
+        let li = inp.case_stripe[c.case_id] as usize;
+        (li, st.levels[li])
+    });
+    let mut row = CaseRow {
+        case_id: c.case_id,
+        bridge_id: c.bridge_id,
+        record: c.record.clone(),
+        scale_factor: c.scale_factor,
+        bridge: b.csv_values().into_iter().skip(1).collect(),
+        ims: Some(ims),
+        rocking: None,
+        asbuilt: None,
+        other_rules: Vec::new(),
+        stripe,
+        status: RowStatus::Ok,
+    };
     if let Some(st) = &cfg.stripes
         && !(st.scale_min..=st.scale_max).contains(&c.scale_factor)
     {
         // Counted per stripe, never analysed, never dropped: the row keeps the bridge
         // and the IMs the scaled motion would have, with empty responses.
-        let empty = RESPONSE_COLUMNS.len() + cfg.other_rules().len() * OTHER_RULE_COLUMNS.len();
-        row.extend(std::iter::repeat_n(String::new(), empty));
-        row.extend(stripe_cells(cfg, inp, c));
-        row.push(format!("out_of_range: scale factor {} outside [{}, {}]", c.scale_factor, st.scale_min, st.scale_max));
+        row.status = RowStatus::OutOfRange(format!(
+            "scale factor {} outside [{}, {}]",
+            c.scale_factor, st.scale_min, st.scale_max
+        ));
         return Ok(row);
     }
     let scaled = rec.scaled(c.scale_factor)?;
@@ -324,53 +276,57 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Vec<String>> {
         .with_context(|| format!("case {}: as-built column", c.case_id))?;
     let fb = simulate_fixed_base(&col, &motion, cfg.fixed_base_tail_s)
         .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
-    let mut others = Vec::new();
     for rule in cfg.other_rules() {
-        others.push(
-            simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
-                .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?,
-        );
+        let a = simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
+            .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?;
+        row.other_rules.push((
+            rule,
+            Some(OtherRuleCells {
+                class: a.class,
+                drift_ratio: a.drift_ratio,
+                theta_ratio: a.theta_ratio,
+                impacts: a.impacts,
+                energy_gain_impacts: a.energy_gain_impacts,
+                truncated_sequences: a.truncated_sequences,
+            }),
+        ));
     }
-    let opt = |x: Option<f64>| x.map(f).unwrap_or_default();
-    row.extend([
-        r.class.as_str().to_string(),
-        f(r.drift_ratio),
-        f(r.u_max_m),
-        f(r.theta_ratio),
-        f(r.theta_max_rad),
-        r.impacts.to_string(),
-        r.impacts_1pct.to_string(),
-        opt(r.uplift_time_s),
-        opt(r.overturn_time_s),
-        r.energy_gain_impacts.to_string(),
-        r.landings_flat.to_string(),
-        r.landings_corner.to_string(),
-        r.truncated_sequences.to_string(),
-        u8::from(r.coarse_sampling).to_string(),
-        f(fb.drift_ratio),
-        f(fb.ductility),
-        f(fb.residual_m),
-    ]);
-    for a in others {
-        row.extend([
-            a.class.as_str().to_string(),
-            f(a.drift_ratio),
-            f(a.theta_ratio),
-            a.impacts.to_string(),
-            a.energy_gain_impacts.to_string(),
-            a.truncated_sequences.to_string(),
-        ]);
-    }
-    row.extend(stripe_cells(cfg, inp, c));
-    row.push("ok".into());
+    row.rocking = Some(RockingCells {
+        class: r.class,
+        drift_ratio: r.drift_ratio,
+        u_max_m: r.u_max_m,
+        theta_ratio: r.theta_ratio,
+        theta_max_rad: r.theta_max_rad,
+        impacts: r.impacts,
+        impacts_1pct: r.impacts_1pct,
+        uplift_time_s: r.uplift_time_s,
+        overturn_time_s: r.overturn_time_s,
+        energy_gain_impacts: r.energy_gain_impacts,
+        landings_flat: r.landings_flat,
+        landings_corner: r.landings_corner,
+        truncated_sequences: r.truncated_sequences,
+        coarse_sampling: r.coarse_sampling,
+    });
+    row.asbuilt =
+        Some(AsBuiltCells { drift_ratio: fb.drift_ratio, ductility: fb.ductility, residual_m: fb.residual_m });
     Ok(row)
 }
 
-fn failed_row(c: &Case, width: usize, msg: &str) -> Vec<String> {
-    let mut row = vec![c.case_id.to_string(), c.bridge_id.to_string(), c.record.clone(), f(c.scale_factor)];
-    row.resize(width - 1, String::new());
-    row.push(format!("failed: {}", msg.replace(['\n', ','], " ")));
-    row
+/// The row of a failed case: the case's own cells and the error.
+fn failed_row(c: &Case, msg: &str) -> CaseRow {
+    CaseRow {
+        case_id: c.case_id,
+        bridge_id: c.bridge_id,
+        record: c.record.clone(),
+        scale_factor: c.scale_factor,
+        bridge: Vec::new(),
+        ims: None,
+        rocking: None,
+        asbuilt: None,
+        other_rules: Vec::new(),
+        stripe: None,
+        status: RowStatus::Failed(msg.to_string()),
+    }
 }
 
 /// Which cases a run analyses: all of them, or shard K of N (0 <= K < N), the cases
@@ -492,7 +448,7 @@ pub fn run_cases(
     let file = std::fs::OpenOptions::new().append(true).open(&partial)?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
     for chunk in todo.chunks(64) {
-        let rows: Vec<Result<Vec<String>>> = chunk
+        let rows: Vec<Result<CaseRow>> = chunk
             .par_iter()
             .map(|c| {
                 let r = run_case(cfg, inp, c);
@@ -505,7 +461,7 @@ pub fn run_cases(
                 Ok(row) => row,
                 Err(e) if keep_going => {
                     failures += 1;
-                    failed_row(c, header.len(), &e.chain())
+                    failed_row(c, &e.chain())
                 }
                 Err(e) => {
                     return Err(e.context(format!(
@@ -514,7 +470,7 @@ pub fn run_cases(
                     )));
                 }
             };
-            w.write_record(&row)?;
+            w.write_record(row.cells(cfg))?;
         }
         w.flush()?;
     }

@@ -1,0 +1,294 @@
+//! One row of `cases.csv`, typed. [`CaseRow`] is the one definition of the cases table:
+//! [`CaseRow::schema`] gives the header and every column's kind (which the typed
+//! [`crate::fit::Table`] reads back and the Parquet writer uses), [`CaseRow::cells`]
+//! the row in the same order. A column added here appears in the header, the rows,
+//! the table and the Parquet schema at once.
+//!
+//! Layout: the case (`case_id`, `bridge_id`, `record`, `scale_factor`), the bridge
+//! (the sampling crate's population columns, `rockfrag sample --csv`, without its id),
+//! the IMs of the scaled motion (`rockfrag ims`), the main rule's rocking response and
+//! the as-built column, the other impact rules' responses (suffix `_<rule>`), the stripe
+//! of a multiple-stripe study, and the status.
+
+use crate::config::StudyConfig;
+use crate::format::num;
+use rockfrag_dynamics::{ImpactRule, ResponseClass};
+use rockfrag_motions::IntensityMeasures;
+use rockfrag_sampling::Bridge;
+use serde::{Deserialize, Serialize};
+
+/// The kind of a cases-table column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ColumnKind {
+    /// An integer (ids, counts).
+    Int,
+    /// A number; an empty cell is missing (NaN in the typed table, null in Parquet).
+    Float,
+    /// Text (`record`, `shape`).
+    Text,
+    /// A response class (`full_contact`, `rocking`, `overturned`; empty: not analysed).
+    Class,
+    /// The status (`ok`, `failed: ...`, `out_of_range: ...`).
+    Status,
+}
+
+/// The response of the main impact rule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RockingCells {
+    /// Response class.
+    pub class: ResponseClass,
+    /// Peak deck drift / H_e.
+    pub drift_ratio: f64,
+    /// Peak deck displacement relative to the footing, m.
+    pub u_max_m: f64,
+    /// Peak |theta| / alpha.
+    pub theta_ratio: f64,
+    /// Peak |theta|, rad.
+    pub theta_max_rad: f64,
+    /// Impacts.
+    pub impacts: usize,
+    /// Impacts with |theta'| above 1 % of the largest.
+    pub impacts_1pct: usize,
+    /// First uplift, s.
+    pub uplift_time_s: Option<f64>,
+    /// Overturning, s.
+    pub overturn_time_s: Option<f64>,
+    /// Impacts that would have gained energy.
+    pub energy_gain_impacts: usize,
+    /// Flat landings.
+    pub landings_flat: usize,
+    /// Landings on the new corner.
+    pub landings_corner: usize,
+    /// Chatter sequences ended at their accumulation point.
+    pub truncated_sequences: usize,
+    /// dt > T_n / 10.
+    pub coarse_sampling: bool,
+}
+
+/// The as-built column's response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AsBuiltCells {
+    /// Peak drift / H_e.
+    pub drift_ratio: f64,
+    /// Displacement ductility.
+    pub ductility: f64,
+    /// Residual displacement, m.
+    pub residual_m: f64,
+}
+
+/// Another impact rule's response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OtherRuleCells {
+    /// Response class.
+    pub class: ResponseClass,
+    /// Peak deck drift / H_e.
+    pub drift_ratio: f64,
+    /// Peak |theta| / alpha.
+    pub theta_ratio: f64,
+    /// Impacts.
+    pub impacts: usize,
+    /// Impacts that would have gained energy.
+    pub energy_gain_impacts: usize,
+    /// Chatter sequences ended at their accumulation point.
+    pub truncated_sequences: usize,
+}
+
+/// Where a case stands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum RowStatus {
+    /// Analysed.
+    Ok,
+    /// The analysis failed (`--keep-going`), with the error.
+    Failed(String),
+    /// A stripe's scale factor outside the caps: not analysed, counted.
+    OutOfRange(String),
+}
+
+/// One row of `cases.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseRow {
+    /// Case id.
+    pub case_id: usize,
+    /// Bridge id.
+    pub bridge_id: usize,
+    /// Record name.
+    pub record: String,
+    /// Scale factor of the record.
+    pub scale_factor: f64,
+    /// The bridge's population cells (`Bridge::csv_values` without the id); empty for
+    /// a failed case.
+    pub bridge: Vec<String>,
+    /// IMs of the scaled motion (None for a failed case).
+    pub ims: Option<IntensityMeasures>,
+    /// The main rule's response (None unless analysed).
+    pub rocking: Option<RockingCells>,
+    /// The as-built response (None unless analysed).
+    pub asbuilt: Option<AsBuiltCells>,
+    /// Every other rule run, in `StudyConfig::other_rules` order (None unless analysed).
+    pub other_rules: Vec<(ImpactRule, Option<OtherRuleCells>)>,
+    /// Stripe index and level of a multiple-stripe case.
+    pub stripe: Option<(usize, f64)>,
+    /// Status.
+    pub status: RowStatus,
+}
+
+use ColumnKind::{Class, Float, Int, Status, Text};
+
+/// Kinds of the population columns (`Bridge::CSV_COLUMNS` without `bridge_id`).
+fn bridge_kind(name: &str) -> ColumnKind {
+    match name {
+        "spans" => Int,
+        "shape" => Text,
+        _ => Float,
+    }
+}
+
+/// The main rule's and the as-built columns.
+const RESPONSE: [(&str, ColumnKind); 17] = [
+    ("class", Class),
+    ("drift_ratio", Float),
+    ("u_max_m", Float),
+    ("theta_ratio", Float),
+    ("theta_max_rad", Float),
+    ("impacts", Int),
+    ("impacts_1pct", Int),
+    ("uplift_time_s", Float),
+    ("overturn_time_s", Float),
+    ("energy_gain_impacts", Int),
+    ("landings_flat", Int),
+    ("landings_corner", Int),
+    ("truncated_sequences", Int),
+    ("coarse_sampling", Int),
+    ("asbuilt_drift_ratio", Float),
+    ("asbuilt_ductility", Float),
+    ("asbuilt_residual_m", Float),
+];
+
+/// Columns repeated for every other impact rule, suffixed `_<rule>`.
+const OTHER_RULE: [(&str, ColumnKind); 6] = [
+    ("class", Class),
+    ("drift_ratio", Float),
+    ("theta_ratio", Float),
+    ("impacts", Int),
+    ("energy_gain_impacts", Int),
+    ("truncated_sequences", Int),
+];
+
+impl CaseRow {
+    /// The header of `cases.csv` for `cfg` with each column's kind (the other rules'
+    /// columns only when they are run, the stripe's only in a multiple-stripe study).
+    pub fn schema(cfg: &StudyConfig) -> Vec<(String, ColumnKind)> {
+        let mut h: Vec<(String, ColumnKind)> =
+            [("case_id", Int), ("bridge_id", Int), ("record", Text), ("scale_factor", Float)]
+                .iter()
+                .map(|(n, k)| (n.to_string(), *k))
+                .collect();
+        h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|n| (n.to_string(), bridge_kind(n))));
+        h.extend(IntensityMeasures::COLUMNS.iter().map(|n| (n.to_string(), if *n == "npts" { Int } else { Float })));
+        h.extend(RESPONSE.iter().map(|(n, k)| (n.to_string(), *k)));
+        for r in cfg.other_rules() {
+            h.extend(OTHER_RULE.iter().map(|(n, k)| (format!("{n}_{}", r.as_str()), *k)));
+        }
+        if cfg.stripes.is_some() {
+            h.extend([("stripe".to_string(), Int), ("stripe_level".to_string(), Float)]);
+        }
+        h.push(("status".into(), Status));
+        h
+    }
+
+    /// The header's names.
+    pub fn header(cfg: &StudyConfig) -> Vec<String> {
+        Self::schema(cfg).into_iter().map(|(n, _)| n).collect()
+    }
+
+    /// The kind of any column a study can write (for a table read without its
+    /// configuration): every rule's suffix and the stripe columns included.
+    pub fn kind_of(name: &str) -> ColumnKind {
+        let base = [("case_id", Int), ("bridge_id", Int), ("record", Text), ("scale_factor", Float)];
+        let stripe = [("stripe", Int), ("stripe_level", Float), ("status", Status)];
+        if let Some((_, k)) = base.iter().chain(&RESPONSE).chain(&stripe).find(|(n, _)| *n == name) {
+            return *k;
+        }
+        if Bridge::CSV_COLUMNS.contains(&name) {
+            return bridge_kind(name);
+        }
+        if name == "npts" {
+            return Int;
+        }
+        for rule in [ImpactRule::Contact, ImpactRule::Rigid, ImpactRule::Udot] {
+            if let Some(stem) = name.strip_suffix(&format!("_{}", rule.as_str()))
+                && let Some((_, k)) = OTHER_RULE.iter().find(|(n, _)| *n == stem)
+            {
+                return *k;
+            }
+        }
+        Float
+    }
+
+    /// The row's cells in the order of [`CaseRow::schema`] for `cfg`; numbers in the
+    /// shortest round-trip form, missing values empty.
+    pub fn cells(&self, cfg: &StudyConfig) -> Vec<String> {
+        let width = 4 + Bridge::CSV_COLUMNS.len() - 1 + IntensityMeasures::COLUMNS.len();
+        let mut row =
+            vec![self.case_id.to_string(), self.bridge_id.to_string(), self.record.clone(), num(self.scale_factor)];
+        if let RowStatus::Failed(msg) = &self.status {
+            row.resize(Self::schema(cfg).len() - 1, String::new());
+            row.push(format!("failed: {}", msg.replace(['\n', ','], " ")));
+            return row;
+        }
+        row.extend(self.bridge.iter().cloned());
+        if let Some(ims) = &self.ims {
+            let v = ims.values();
+            row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { num(*x) }));
+        }
+        row.resize(width, String::new());
+        let opt = |x: Option<f64>| x.map(num).unwrap_or_default();
+        match (&self.rocking, &self.asbuilt) {
+            (Some(r), Some(a)) => row.extend([
+                r.class.as_str().to_string(),
+                num(r.drift_ratio),
+                num(r.u_max_m),
+                num(r.theta_ratio),
+                num(r.theta_max_rad),
+                r.impacts.to_string(),
+                r.impacts_1pct.to_string(),
+                opt(r.uplift_time_s),
+                opt(r.overturn_time_s),
+                r.energy_gain_impacts.to_string(),
+                r.landings_flat.to_string(),
+                r.landings_corner.to_string(),
+                r.truncated_sequences.to_string(),
+                u8::from(r.coarse_sampling).to_string(),
+                num(a.drift_ratio),
+                num(a.ductility),
+                num(a.residual_m),
+            ]),
+            _ => row.extend(std::iter::repeat_n(String::new(), RESPONSE.len())),
+        }
+        for rule in cfg.other_rules() {
+            match self.other_rules.iter().find(|(r, _)| *r == rule).and_then(|(_, c)| c.as_ref()) {
+                Some(a) => row.extend([
+                    a.class.as_str().to_string(),
+                    num(a.drift_ratio),
+                    num(a.theta_ratio),
+                    a.impacts.to_string(),
+                    a.energy_gain_impacts.to_string(),
+                    a.truncated_sequences.to_string(),
+                ]),
+                None => row.extend(std::iter::repeat_n(String::new(), OTHER_RULE.len())),
+            }
+        }
+        if cfg.stripes.is_some() {
+            match self.stripe {
+                Some((i, level)) => row.extend([i.to_string(), num(level)]),
+                None => row.extend([String::new(), String::new()]),
+            }
+        }
+        row.push(match &self.status {
+            RowStatus::Ok => "ok".to_string(),
+            RowStatus::OutOfRange(why) => format!("out_of_range: {why}"),
+            RowStatus::Failed(msg) => format!("failed: {msg}"),
+        });
+        row
+    }
+}
