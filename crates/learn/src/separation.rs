@@ -5,8 +5,9 @@
 //! the linear program of Konis (2007, as in R's `detectseparation`):
 //! maximise sum_i s_i x_i' beta subject to s_i x_i' beta >= 0 and -1 <= beta_j <= 1; the
 //! optimum is positive exactly when the data are separated (the design has full rank),
-//! and the optimal beta names the separating predictors. Solved by a dense simplex
-//! with Bland's rule (no cycling on the degenerate zero right-hand sides).
+//! and the optimal beta names the separating predictors. Solved by a simplex
+//! with Bland's rule (no cycling on the degenerate zero right-hand sides) on the condensed
+//! tableau, whose memory grows with the rows times the predictors.
 
 use nalgebra::DMatrix;
 
@@ -21,40 +22,49 @@ pub struct Separation {
     pub rows_on_boundary: usize,
 }
 
-/// Maximises c'z subject to A z <= b, z >= 0, b >= 0 (dense tableau, Bland's rule).
-/// Returns (optimum, z), or None if unbounded or the iteration limit is reached.
+/// Maximises c'z subject to A z <= b, z >= 0, b >= 0, by the simplex method with
+/// Bland's rule on the condensed (Tucker) tableau: only the non-basic columns are
+/// stored, so a problem of m constraints in n variables takes (m + 1) (n + 1) numbers
+/// (a 10^6-row design with a handful of predictors fits in memory; a full tableau with
+/// its m slack columns would take m^2). Each pivot performs the same floating-point
+/// operations as the full tableau on the columns it keeps, and the entering variable is
+/// the lowest-index non-basic one with a negative reduced cost, as Bland's rule over the
+/// full tableau (basic variables have zero reduced cost). Returns (optimum, z), or None
+/// if unbounded or the iteration limit is reached.
 fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<(f64, Vec<f64>)> {
     let (m, n) = (a.len(), c.len());
-    let cols = n + m + 1;
-    // Rows 0..m: constraints with slacks; row m: -c (objective row).
+    let cols = n + 1;
+    // Rows 0..m: x_basic[i] = t[i][n] - sum_j t[i][j] x_nonbasic[j]; row m: -c (objective).
     let mut t = vec![0.0; (m + 1) * cols];
     for i in 0..m {
         t[i * cols..i * cols + n].copy_from_slice(&a[i]);
-        t[i * cols + n + i] = 1.0;
-        t[i * cols + cols - 1] = b[i];
+        t[i * cols + n] = b[i];
     }
     for j in 0..n {
         t[m * cols + j] = -c[j];
     }
+    // Variables 0..n are the unknowns, n..n + m the slacks.
     let mut basis: Vec<usize> = (n..n + m).collect();
+    let mut nonbasic: Vec<usize> = (0..n).collect();
     let eps = 1e-11;
     for _ in 0..50_000 {
-        // Entering: the lowest index with a negative reduced cost (Bland).
-        let Some(e) = (0..n + m).find(|&j| t[m * cols + j] < -eps) else {
+        // Entering: the lowest variable index with a negative reduced cost (Bland).
+        let entering = (0..n).filter(|&j| t[m * cols + j] < -eps).min_by_key(|&j| nonbasic[j]);
+        let Some(e) = entering else {
             let mut z = vec![0.0; n];
             for (i, &bv) in basis.iter().enumerate() {
                 if bv < n {
-                    z[bv] = t[i * cols + cols - 1];
+                    z[bv] = t[i * cols + n];
                 }
             }
-            return Some((t[m * cols + cols - 1], z));
+            return Some((t[m * cols + n], z));
         };
         // Leaving: minimum ratio, ties broken by the lowest basic index (Bland).
         let mut leave: Option<(usize, f64)> = None;
         for i in 0..m {
             let aie = t[i * cols + e];
             if aie > eps {
-                let r = t[i * cols + cols - 1] / aie;
+                let r = t[i * cols + n] / aie;
                 match leave {
                     None => leave = Some((i, r)),
                     Some((li, lr)) => {
@@ -67,20 +77,26 @@ fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<(f64, Vec<f64>)> 
         }
         let (r, _) = leave?;
         let piv = t[r * cols + e];
+        // The pivot row, normalised; column e then holds the leaving variable, whose
+        // full-tableau column was the unit vector of row r.
         for j in 0..cols {
             t[r * cols + j] /= piv;
         }
+        t[r * cols + e] = 1.0 / piv;
         for i in 0..=m {
             if i != r {
                 let f = t[i * cols + e];
                 if f != 0.0 {
                     for j in 0..cols {
-                        t[i * cols + j] -= f * t[r * cols + j];
+                        if j != e {
+                            t[i * cols + j] -= f * t[r * cols + j];
+                        }
                     }
+                    t[i * cols + e] = 0.0 - f * t[r * cols + e];
                 }
             }
         }
-        basis[r] = e;
+        std::mem::swap(&mut basis[r], &mut nonbasic[e]);
     }
     None
 }
@@ -98,9 +114,14 @@ pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
         })
         .collect();
     // z = [beta+, beta-]; rows: -v_i (beta+ - beta-) <= 0; beta+_j <= 1; beta-_j <= 1.
-    let mut a = Vec::with_capacity(n + 2 * p);
-    let mut b = Vec::with_capacity(n + 2 * p);
-    for vi in &v {
+    // A row repeated exactly (the same s_i x_i) repeats its constraint: one copy is kept
+    // (the feasible set and the objective, which counts every row, are unchanged).
+    let mut seen = std::collections::HashSet::new();
+    let distinct: Vec<&Vec<f64>> =
+        v.iter().filter(|vi| seen.insert(vi.iter().map(|x| x.to_bits()).collect::<Vec<u64>>())).collect();
+    let mut a = Vec::with_capacity(distinct.len() + 2 * p);
+    let mut b = Vec::with_capacity(distinct.len() + 2 * p);
+    for vi in distinct.iter().copied() {
         let mut row: Vec<f64> = vi.iter().map(|x| -x).collect();
         row.extend(vi.iter().cloned());
         a.push(row);
@@ -122,8 +143,9 @@ pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
     let beta: Vec<f64> = (0..p).map(|j| z[j] - z[p + j]).collect();
     // Complete or quasi-complete: maximise the smallest margin t (s_i x_i' beta >= t,
     // -1 <= beta <= 1, t <= 1); complete exactly when t > 0.
+    let m = distinct.len();
     let mut a2: Vec<Vec<f64>> = a.iter().map(|r| r.iter().cloned().chain([0.0]).collect()).collect();
-    for r in a2.iter_mut().take(n) {
+    for r in a2.iter_mut().take(m) {
         r[2 * p] = 1.0;
     }
     let mut t_row = vec![0.0; 2 * p + 1];

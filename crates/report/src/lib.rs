@@ -71,7 +71,7 @@ pub fn finish(
     mut times: Vec<(&'static str, f64)>,
     t_all: Instant,
 ) -> Result<()> {
-    let table = Table::read(&out.join("cases.csv"))?;
+    let table = Table::read_for_analysis(&out.join("cases.csv"))?;
     let (a, stage_times) = analysis::analyse(cfg, inp, table, failures)?;
     times.extend(stage_times);
     run::write_atomic(&out.join("models.ron"), &a.learned.stepwise.to_ron())?;

@@ -81,8 +81,22 @@ impl Table {
 
     /// Reads a cases table from any reader (`name` is used in errors).
     pub fn from_reader(reader: impl std::io::Read, name: &str) -> Result<Table> {
+        Table::from_reader_with(reader, name, &|_| true)
+    }
+
+    /// Reads only the columns the learning and the report's analyses use
+    /// ([`ANALYSIS_COLUMNS`], every rule's), so that a 10^6-case table takes about
+    /// 45 numbers a case instead of 85.
+    pub fn read_for_analysis(path: &Path) -> Result<Table> {
+        let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
+        Table::from_reader_with(std::io::BufReader::new(file), &path.display().to_string(), &analysis_column)
+    }
+
+    /// Reads the columns for which `keep` holds (the others are skipped, not stored).
+    pub fn from_reader_with(reader: impl std::io::Read, name: &str, keep: &dyn Fn(&str) -> bool) -> Result<Table> {
         let mut r = csv::Reader::from_reader(reader);
         let h: Vec<String> = r.headers().with_context(|| format!("reading {name}"))?.iter().map(String::from).collect();
+        let kept: Vec<bool> = h.iter().map(|k| keep(k)).collect();
         let mut cols: Vec<Column> = h
             .iter()
             .map(|k| match CaseRow::kind_of(k) {
@@ -96,7 +110,7 @@ impl Table {
         let mut rec = csv::StringRecord::new();
         while r.read_record(&mut rec).with_context(|| format!("reading {name}"))? {
             let line = n + 2;
-            for (k, (col, v)) in cols.iter_mut().zip(rec.iter()).enumerate() {
+            for (k, (col, v)) in cols.iter_mut().zip(rec.iter()).enumerate().filter(|(k, _)| kept[*k]) {
                 let bad = || {
                     format!("{name}: line {line}, column {}: {v:?} is not a valid {:?}", h[k], CaseRow::kind_of(&h[k]))
                 };
@@ -111,7 +125,7 @@ impl Table {
             }
             n += 1;
         }
-        Ok(Table { cols: h.into_iter().zip(cols).collect(), n })
+        Ok(Table { cols: h.into_iter().zip(cols).zip(kept).filter(|x| x.1).map(|x| x.0).collect(), n })
     }
 
     fn col(&self, name: &str) -> Result<&Column> {
@@ -149,6 +163,59 @@ impl Table {
             _ => bail!("cases table column status is not a status"),
         }
     }
+}
+
+/// The columns of the cases table that the learning and the report's analyses read
+/// (each rule's suffixed copy included).
+pub const ANALYSIS_COLUMNS: [&str; 40] = [
+    "case_id",
+    "bridge_id",
+    "record",
+    "scale_factor",
+    "alpha_rad",
+    "fr_rad_s",
+    "omega_n_rad_s",
+    "zeta",
+    "he_m",
+    "pga_g",
+    "pgv_m_s",
+    "pgd_m",
+    "cav_m_s",
+    "cad_m",
+    "arias_m_s",
+    "iv_m2_s",
+    "sa_0p2_g",
+    "sa_1p0_g",
+    "psv_0p2_m_s",
+    "psv_1p0_m_s",
+    "omega_p_rad_s",
+    "omega_v_rad_s",
+    "cav2_m_s",
+    "t_exceed_s",
+    "class",
+    "drift_ratio",
+    "theta_ratio",
+    "impacts",
+    "energy_gain_impacts",
+    "landings_flat",
+    "landings_corner",
+    "truncated_sequences",
+    "coarse_sampling",
+    "asbuilt_drift_ratio",
+    "stripe",
+    "stripe_level",
+    "status",
+    "u_max_m",
+    "theta_max_rad",
+    "asbuilt_ductility",
+];
+
+/// Whether the analyses read the column `name` (a rule's suffixed copy included).
+pub fn analysis_column(name: &str) -> bool {
+    ANALYSIS_COLUMNS.contains(&name)
+        || ["_contact", "_rigid", "_udot"]
+            .iter()
+            .any(|s| name.strip_suffix(s).is_some_and(|stem| ANALYSIS_COLUMNS.contains(&stem)))
 }
 
 /// The candidates that the fragility sample case defines (PGV, omega_p, omega_v, CAV_2
@@ -257,77 +324,98 @@ impl Rule {
     }
 }
 
-struct Rows {
-    scen: Vec<Scenario>,
+/// The analysed cases of one rule: their classes and responses, and the table's IM and
+/// bridge columns, from which each case's [`Scenario`] is built when a predictor needs
+/// it (nothing is copied per case: a 10^6-case table is learned in place).
+struct Rows<'t> {
+    /// Table row of each analysed case.
+    at: Vec<usize>,
     class: Vec<ResponseClass>,
     drift: Vec<f64>,
     theta: Vec<f64>,
     asbuilt: Vec<f64>,
     failed: usize,
+    /// The 20 scenario columns, in the order of [`Rows::scen`].
+    cols: [&'t [f64]; 20],
 }
 
-fn rows(t: &Table, rule: Rule) -> Result<Rows> {
+/// The scenario columns of the cases table.
+const SCENARIO_COLUMNS: [&str; 20] = [
+    "pgv_m_s",
+    "pga_g",
+    "pgd_m",
+    "cav_m_s",
+    "cad_m",
+    "arias_m_s",
+    "iv_m2_s",
+    "sa_0p2_g",
+    "sa_1p0_g",
+    "psv_0p2_m_s",
+    "psv_1p0_m_s",
+    "omega_p_rad_s",
+    "omega_v_rad_s",
+    "cav2_m_s",
+    "t_exceed_s",
+    "alpha_rad",
+    "fr_rad_s",
+    "omega_n_rad_s",
+    "zeta",
+    "he_m",
+];
+
+impl Rows<'_> {
+    /// Number of analysed cases.
+    fn len(&self) -> usize {
+        self.at.len()
+    }
+
+    /// The scenario of analysed case `k` (accelerations from g to m/s^2).
+    fn scen(&self, k: usize) -> Scenario {
+        let i = self.at[k];
+        let c = |j: usize| Some(self.cols[j][i]);
+        Scenario {
+            pgv_m_s: c(0),
+            pga_m_s2: Some(self.cols[1][i] * G),
+            pgd_m: c(2),
+            cav_m_s: c(3),
+            cad_m: c(4),
+            arias_m_s: c(5),
+            iv_m2_s: c(6),
+            sa_0p2_m_s2: Some(self.cols[7][i] * G),
+            sa_1p0_m_s2: Some(self.cols[8][i] * G),
+            psv_0p2_m_s: c(9),
+            psv_1p0_m_s: c(10),
+            omega_p_rad_s: c(11),
+            omega_v_rad_s: c(12),
+            cav2_m_s: c(13),
+            t_exceed_s: c(14),
+            alpha_rad: c(15),
+            fr_rad_s: c(16),
+            omega_n_rad_s: c(17),
+            zeta: c(18),
+            he_m: c(19),
+        }
+    }
+}
+
+fn rows(t: &Table, rule: Rule) -> Result<Rows<'_>> {
     let sfx = rule.suffix();
     let status = t.status()?;
     let class = t.class(&format!("class{sfx}"))?;
     let drift = t.f(&format!("drift_ratio{sfx}"))?;
     let theta = t.f(&format!("theta_ratio{sfx}"))?;
     let asb = t.f("asbuilt_drift_ratio")?;
-    let get = |k: &str| t.f(k);
-    let (pgv, pga, pgd, cav, cad, ar, iv) = (
-        get("pgv_m_s")?,
-        get("pga_g")?,
-        get("pgd_m")?,
-        get("cav_m_s")?,
-        get("cad_m")?,
-        get("arias_m_s")?,
-        get("iv_m2_s")?,
-    );
-    let (sa02, sa10, psv02, psv10, wp, wv) = (
-        get("sa_0p2_g")?,
-        get("sa_1p0_g")?,
-        get("psv_0p2_m_s")?,
-        get("psv_1p0_m_s")?,
-        get("omega_p_rad_s")?,
-        get("omega_v_rad_s")?,
-    );
-    let (cav2, tex, alpha, fr, wn, zeta, he) = (
-        get("cav2_m_s")?,
-        get("t_exceed_s")?,
-        get("alpha_rad")?,
-        get("fr_rad_s")?,
-        get("omega_n_rad_s")?,
-        get("zeta")?,
-        get("he_m")?,
-    );
-    let mut out = Rows { scen: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0 };
+    let mut cols: [&[f64]; 20] = [&[]; 20];
+    for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
+        *c = t.f(name)?;
+    }
+    let mut out = Rows { at: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0, cols };
     for i in 0..t.n {
         let (CaseStatus::Ok, Some(c)) = (status[i], class[i]) else {
             out.failed += 1;
             continue;
         };
-        out.scen.push(Scenario {
-            pgv_m_s: Some(pgv[i]),
-            pga_m_s2: Some(pga[i] * G),
-            pgd_m: Some(pgd[i]),
-            cav_m_s: Some(cav[i]),
-            cad_m: Some(cad[i]),
-            arias_m_s: Some(ar[i]),
-            iv_m2_s: Some(iv[i]),
-            sa_0p2_m_s2: Some(sa02[i] * G),
-            sa_1p0_m_s2: Some(sa10[i] * G),
-            psv_0p2_m_s: Some(psv02[i]),
-            psv_1p0_m_s: Some(psv10[i]),
-            omega_p_rad_s: Some(wp[i]),
-            omega_v_rad_s: Some(wv[i]),
-            cav2_m_s: Some(cav2[i]),
-            t_exceed_s: Some(tex[i]),
-            alpha_rad: Some(alpha[i]),
-            fr_rad_s: Some(fr[i]),
-            omega_n_rad_s: Some(wn[i]),
-            zeta: Some(zeta[i]),
-            he_m: Some(he[i]),
-        });
+        out.at.push(i);
         out.class.push(c);
         out.drift.push(drift[i]);
         out.theta.push(theta[i]);
@@ -349,8 +437,8 @@ fn dataset(
     pool: &[Predictor],
     drop_rows: bool,
 ) -> Result<(Dataset, Vec<Predictor>, usize, Vec<String>)> {
-    let vals: Vec<Vec<f64>> =
-        pool.iter().map(|p| idx.iter().map(|&i| p.value(&r.scen[i]).unwrap_or(f64::NAN)).collect()).collect();
+    let mut vals: Vec<Vec<f64>> =
+        pool.iter().map(|p| idx.iter().map(|&i| p.value(&r.scen(i)).unwrap_or(f64::NAN)).collect()).collect();
     // Indices into `pool` of the predictors kept.
     let mut keep = Vec::new();
     let mut excluded = Vec::new();
@@ -366,11 +454,14 @@ fn dataset(
         (0..idx.len()).filter(|&k| ys[k].is_finite() && keep.iter().all(|&j| vals[j][k].is_finite())).collect();
     let dropped = idx.len() - ok.len();
     let mut names = vec!["y".to_string()];
-    let mut cols = vec![ok.iter().map(|&k| ys[k]).collect::<Vec<f64>>()];
+    let all = ok.len() == idx.len();
+    let mut cols = vec![if all { ys } else { ok.iter().map(|&k| ys[k]).collect::<Vec<f64>>() }];
     for &j in &keep {
         names.push(pool[j].name().to_string());
-        cols.push(ok.iter().map(|&k| vals[j][k]).collect());
+        // Every row kept: the column moves into the dataset instead of being copied.
+        cols.push(if all { std::mem::take(&mut vals[j]) } else { ok.iter().map(|&k| vals[j][k]).collect() });
     }
+    drop(vals);
     let keep = keep.into_iter().map(|j| pool[j]).collect();
     Ok((Dataset::new(names, cols)?, keep, dropped, excluded))
 }
@@ -518,7 +609,7 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
     use rayon::prelude::*;
     rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
     let r = rows(table, rule)?;
-    let n = r.scen.len();
+    let n = r.len();
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
     let out: Vec<Option<(ModelSet, ModelSet, usize)>> = (0..cfg.bootstrap as u64)
         .into_par_iter()
@@ -753,7 +844,7 @@ fn firth_report(
 /// Runs stage 5 on `cases.csv` for the given impact rule's responses.
 pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let r = rows(table, rule)?;
-    let n = r.scen.len();
+    let n = r.len();
     if n < 20 {
         bail!("only {n} successful cases: too few to learn from");
     }
