@@ -121,7 +121,7 @@ pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
         v.iter().filter(|vi| seen.insert(vi.iter().map(|x| x.to_bits()).collect::<Vec<u64>>())).collect();
     let mut a = Vec::with_capacity(distinct.len() + 2 * p);
     let mut b = Vec::with_capacity(distinct.len() + 2 * p);
-    for vi in distinct.iter().copied() {
+    for vi in &distinct {
         let mut row: Vec<f64> = vi.iter().map(|x| -x).collect();
         row.extend(vi.iter().cloned());
         a.push(row);
