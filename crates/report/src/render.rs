@@ -137,3 +137,40 @@ pub fn render(template: &str, results: &StudyResults, figs: &impl Serialize) -> 
     let t = env.get_template(template)?;
     Ok(t.render(context! { r => Value::from(Serde(results)), figs => Value::from(Serde(figs)) })?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The filters print as Rust's formatting does (hand-written expectations).
+    #[test]
+    fn filters_format_numbers_as_the_report_prints_them() {
+        let v = |x: f64| Value::from(x);
+        assert_eq!(fixed(v(0.12345), 3), "0.123");
+        assert_eq!(fixed(Value::from(()), 2), "NaN");
+        assert_eq!(fixed(Value::from(7), 1), "7.0");
+        assert_eq!(sci(v(0.000_234_5), 2), "2.35e-4");
+        assert_eq!(num(v(2.0)), "2");
+        assert_eq!(num(v(0.05)), "0.05");
+        assert_eq!(num(Value::from(12)), "12");
+        assert_eq!(g3(v(0.0)), "0");
+        assert_eq!(g3(v(0.000_123_4)), "1.234e-4");
+        assert_eq!(g3(v(12_345.0)), "1.234e4");
+        assert_eq!(g3(v(-1.23456)), "-1.235");
+        assert_eq!(pct(v(0.9412)), "94.1 %");
+        assert_eq!(pi1(v(PI / 15.0)), "15.0");
+        assert_eq!(from_firth("paper form (Firth penalised)".into()), "Firth penalised)");
+        assert_eq!(from_firth("stepwise".into()), "");
+        let g = Value::from(Serde(vec![(456usize, 0.8, 1.2), (184, 1.25, 2.5)]));
+        assert_eq!(groups(g), "[(456, 0.8, 1.2), (184, 1.25, 2.5)]");
+    }
+
+    /// Every template parses.
+    #[test]
+    fn every_template_parses() {
+        let env = environment().unwrap();
+        for (name, _) in TEMPLATES {
+            env.get_template(name).unwrap();
+        }
+    }
+}

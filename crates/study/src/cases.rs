@@ -292,3 +292,161 @@ impl CaseRow {
         row
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::{CaseStatus, Table};
+
+    fn cfg(rules: bool, stripes: bool) -> StudyConfig {
+        let mut c = StudyConfig::default_study();
+        c.compare_impact_rules = rules;
+        c.stripes = stripes.then(|| crate::config::Stripes::parse("pgv:0.1:1.0:3").unwrap());
+        c
+    }
+
+    fn row(status: RowStatus) -> CaseRow {
+        let analysed = status == RowStatus::Ok;
+        CaseRow {
+            case_id: 7,
+            bridge_id: 3,
+            record: "RSN1_A.AT2".into(),
+            scale_factor: 1.25,
+            bridge: Bridge::CSV_COLUMNS[1..]
+                .iter()
+                .map(|n| if *n == "shape" { "circular".into() } else { "2.5".into() })
+                .collect(),
+            ims: Some(IntensityMeasures {
+                npts: 4000,
+                dt_s: 0.01,
+                duration_s: 40.0,
+                pga_g: 0.2,
+                pgv_m_s: 0.3,
+                pgd_m: 0.1,
+                cav_m_s: 5.0,
+                cad_m: 1.0,
+                arias_m_s: 0.5,
+                iv_m2_s: 0.2,
+                sa_0p2_g: 0.4,
+                sa_1p0_g: 0.2,
+                psv_0p2_m_s: 0.12,
+                psv_1p0_m_s: 0.3,
+                omega_p_rad_s: 20.0,
+                omega_v_rad_s: 5.0,
+                pga_over_pgv_1_s: 6.5,
+                pgv_over_pgd_1_s: 3.0,
+                cav2_m_s: 0.0,
+                t_exceed_s: 0.0,
+            }),
+            rocking: analysed.then(|| RockingCells {
+                class: ResponseClass::Rocking,
+                drift_ratio: 0.0125,
+                u_max_m: 0.1,
+                theta_ratio: 0.4,
+                theta_max_rad: 0.05,
+                impacts: 12,
+                impacts_1pct: 9,
+                uplift_time_s: Some(3.5),
+                overturn_time_s: None,
+                energy_gain_impacts: 0,
+                landings_flat: 12,
+                landings_corner: 0,
+                truncated_sequences: 1,
+                coarse_sampling: false,
+            }),
+            asbuilt: analysed.then_some(AsBuiltCells { drift_ratio: 0.02, ductility: 1.5, residual_m: 0.001 }),
+            other_rules: vec![(
+                ImpactRule::Rigid,
+                analysed.then_some(OtherRuleCells {
+                    class: ResponseClass::Overturned,
+                    drift_ratio: 0.1,
+                    theta_ratio: 1.0,
+                    impacts: 3,
+                    energy_gain_impacts: 1,
+                    truncated_sequences: 0,
+                }),
+            )],
+            stripe: Some((2, 1.0)),
+            status,
+        }
+    }
+
+    /// Every row has the header's width, for every layout and status, and its cells
+    /// read back through the typed table as the values written.
+    #[test]
+    fn rows_match_the_header_and_read_back() {
+        for (rules, stripes) in [(false, false), (true, false), (false, true), (true, true)] {
+            let c = cfg(rules, stripes);
+            let header = CaseRow::header(&c);
+            let statuses =
+                [RowStatus::Ok, RowStatus::Failed("no, really,\nbad".into()), RowStatus::OutOfRange("scale 9".into())];
+            let mut text = header.join(",") + "\n";
+            for st in &statuses {
+                let cells = row(st.clone()).cells(&c);
+                assert_eq!(cells.len(), header.len(), "{st:?} rules {rules} stripes {stripes}");
+                text += &(cells.join(",") + "\n");
+            }
+            // The failed row's message lost its commas and line breaks (one CSV cell).
+            assert!(text.contains("failed: no  really  bad"), "{text}");
+            let t = Table::from_reader(text.as_bytes(), "t").unwrap();
+            assert_eq!(t.n, 3);
+            assert_eq!(t.status().unwrap(), &[CaseStatus::Ok, CaseStatus::Failed, CaseStatus::OutOfRange]);
+            assert_eq!(t.class("class").unwrap(), &[Some(ResponseClass::Rocking), None, None]);
+            assert_eq!(t.f("drift_ratio").unwrap()[0], 0.0125);
+            assert!(t.f("drift_ratio").unwrap()[1].is_nan());
+            assert_eq!(t.f("npts").unwrap()[2], 4000.0);
+            assert_eq!(t.f("pgv_m_s").unwrap()[0], 0.3);
+            assert_eq!(t.text("record").unwrap()[1], "RSN1_A.AT2");
+            assert!(t.f("overturn_time_s").unwrap()[0].is_nan());
+            if rules {
+                let other = format!("class_{}", c.other_rules()[0].as_str());
+                let expect =
+                    if c.other_rules()[0] == ImpactRule::Rigid { Some(ResponseClass::Overturned) } else { None };
+                assert_eq!(t.class(&other).unwrap()[0], expect);
+            }
+            if stripes {
+                assert_eq!(t.f("stripe").unwrap()[0], 2.0);
+                assert_eq!(t.f("stripe_level").unwrap()[0], 1.0);
+            }
+        }
+    }
+
+    /// The kind a table reader infers from a name is the kind the schema gave it.
+    #[test]
+    fn kinds_by_name_agree_with_the_schema() {
+        for (name, kind) in CaseRow::schema(&cfg(true, true)) {
+            assert_eq!(CaseRow::kind_of(&name), kind, "{name}");
+        }
+        assert_eq!(CaseRow::kind_of("class_udot"), ColumnKind::Class);
+        assert_eq!(CaseRow::kind_of("shape"), ColumnKind::Text);
+        assert_eq!(CaseRow::kind_of("spans"), ColumnKind::Int);
+    }
+
+    /// A cell of the wrong type is refused with the file, line, column and value.
+    #[test]
+    fn a_bad_cell_is_named() {
+        let c = cfg(false, false);
+        let mut cells = row(RowStatus::Ok).cells(&c);
+        let k = CaseRow::header(&c).iter().position(|h| h == "class").unwrap();
+        cells[k] = "wobbling".into();
+        let text = CaseRow::header(&c).join(",") + "\n" + &cells.join(",") + "\n";
+        let e = Table::from_reader(text.as_bytes(), "cases.csv").unwrap_err().to_string();
+        assert!(e.contains("cases.csv: line 2, column class: \"wobbling\""), "{e}");
+        let k = CaseRow::header(&c).iter().position(|h| h == "pgv_m_s").unwrap();
+        let mut cells = row(RowStatus::Ok).cells(&c);
+        cells[k] = "0.3x".into();
+        let text = CaseRow::header(&c).join(",") + "\n" + &cells.join(",") + "\n";
+        let e = Table::from_reader(text.as_bytes(), "cases.csv").unwrap_err().to_string();
+        assert!(e.contains("line 2, column pgv_m_s: \"0.3x\""), "{e}");
+    }
+
+    /// The analyses' reader keeps only the analysis columns.
+    #[test]
+    fn the_analysis_reader_skips_the_population_columns() {
+        let c = cfg(true, false);
+        let text = CaseRow::header(&c).join(",") + "\n" + &row(RowStatus::Ok).cells(&c).join(",") + "\n";
+        let t = Table::from_reader_with(text.as_bytes(), "t", &crate::fit::analysis_column).unwrap();
+        assert!(t.f("alpha_rad").is_ok() && t.f("impacts_rigid").is_ok() && t.class("class_udot").is_ok());
+        assert!(t.f("footing_mass_kg").is_err() && t.f("npts").is_err());
+    }
+}

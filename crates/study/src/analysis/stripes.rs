@@ -167,3 +167,38 @@ pub struct StripeResults {
     /// Fragilities across the stripes.
     pub fits: Vec<StripeFit>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts and damage states of a hand-made three-stripe table, counted by hand:
+    /// stripe 0 holds a full-contact, a damaging rocking and an out-of-range case,
+    /// stripe 1 an overturned and a failed case, stripe 2 a rocking case whose as-built
+    /// column passes DS4 (medians 0.7 / 1.5 / 2.5 / 5 % drift, theta/alpha 0.25).
+    #[test]
+    fn stripe_counts_and_damage_states_by_hand() {
+        let text = "stripe,status,class,drift_ratio,theta_ratio,asbuilt_drift_ratio\n\
+                    0,ok,full_contact,0.001,0,0.001\n\
+                    0,ok,rocking,0.02,0.3,0.016\n\
+                    0,out_of_range: scale 9,,,,\n\
+                    1,ok,overturned,0.2,1.0,0.0\n\
+                    1,failed: x,,,,\n\
+                    2,ok,rocking,0.003,0.1,0.06\n";
+        let t = Table::from_reader(text.as_bytes(), "t").unwrap();
+        let st = Stripes::parse("pgv:0.1:1.0:3").unwrap();
+        let r = stripe_results(&st, &t).unwrap();
+        assert_eq!(r.counts, vec![[2, 1, 0, 1, 1, 0], [1, 0, 1, 0, 0, 1], [1, 0, 0, 0, 1, 0]]);
+        assert_eq!(r.out_of_range, 1);
+        assert_eq!(r.damage_counts, vec![[1, 1, 1, 1, 0, 0], [1, 1, 0, 0, 0, 0], [0, 0, 1, 1, 1, 1]]);
+        assert_eq!(r.observed, vec![(0.5, 0.0), (1.0, 1.0), (1.0, 0.0)]);
+        // Levels evenly spaced in ln PGV from 0.1 to 1 m/s.
+        for (a, b) in r.levels.iter().zip([0.1, 0.1f64.sqrt(), 1.0]) {
+            assert!((a - b).abs() < 1e-12, "{a} {b}");
+        }
+        // Four analysed cases at three levels: every fit is attempted and named.
+        assert_eq!(r.fits.len(), 8);
+        assert!(r.fits.iter().all(|f| f.cases == 4));
+        assert_eq!(r.fits[1].events, 1);
+    }
+}

@@ -8,8 +8,14 @@ use serde::{Deserialize, Serialize};
 
 /// A map that keeps its insertion order in JSON (`{"a": .., "b": ..}`), read back in
 /// the file's order.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OrderedMap<V>(pub Vec<(String, V)>);
+
+impl<V> Default for OrderedMap<V> {
+    fn default() -> Self {
+        OrderedMap(Vec::new())
+    }
+}
 
 impl<V> OrderedMap<V> {
     /// The value of `key`.
@@ -179,5 +185,47 @@ impl Summary {
             ),
             impact_rule: cfg.impact_rule.as_str().to_string(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ordered map keeps the file's key order both ways, and a summary survives a
+    /// round trip through JSON (missing numbers as null).
+    #[test]
+    fn ordered_maps_and_summaries_round_trip() {
+        let m = OrderedMap(vec![("zeta".to_string(), 1.0), ("alpha".to_string(), 2.0)]);
+        let t = serde_json::to_string(&m).unwrap();
+        assert_eq!(t, r#"{"zeta":1.0,"alpha":2.0}"#);
+        let back: OrderedMap<f64> = serde_json::from_str(&t).unwrap();
+        assert_eq!(back, m);
+        assert_eq!(back.get("alpha"), Some(&2.0));
+        let s = Summary {
+            classes: Classes { full_contact: 1, rocking: 2, overturned: 3 },
+            failed: 0,
+            paper_form: OrderedMap(vec![(
+                "p_uplift".into(),
+                ModelSummary {
+                    predictors: vec!["ln_pgv_over_g_tan_a".into()],
+                    coefficients: vec![Some(8.5), None],
+                    cv_r2: None,
+                    cv_accuracy_recall: Some((Some(0.9), None)),
+                    residual_variance: None,
+                },
+            )]),
+            stepwise: OrderedMap::default(),
+            balance: None,
+            not_fitted: vec![NotFitted { model: "drift_rocking".into(), reason: "too few".into() }],
+            admissible_alpha: OrderedMap(vec![("paper".into(), Some([0.2, 0.3])), ("other".into(), None)]),
+            impact_rules: OrderedMap::default(),
+            impact_rule: "contact".into(),
+        };
+        let text = serde_json::to_string_pretty(&s).unwrap();
+        assert!(text.contains("\"coefficients\": [\n        8.5,\n        null\n      ]"), "{text}");
+        let back: Summary = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, s);
+        assert!(text.find("\"paper\"").unwrap() < text.find("\"other\"").unwrap());
     }
 }

@@ -1,0 +1,191 @@
+//! Each section template rendered from the results of a small real study (40 bridges on
+//! the FEMA P695 records), and from results changed by hand to reach the branches a
+//! default study does not (no weights, a failed lognormal solve, stripes, one rule):
+//! every check compares the text with numbers taken from the results, formatted here.
+use rockfrag_report::render::render;
+use rockfrag_sampling::ScaleGroup;
+use rockfrag_study::analysis::{self, StudyResults};
+use rockfrag_study::fit::Table;
+use rockfrag_study::motion_set::MotionSource;
+use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::{NoProgress, StudyConfig};
+use std::sync::OnceLock;
+
+fn results() -> &'static StudyResults {
+    static R: OnceLock<StudyResults> = OnceLock::new();
+    R.get_or_init(|| {
+        let mut cfg = StudyConfig::default_study();
+        cfg.n_bridges = 40;
+        cfg.scale_groups =
+            vec![ScaleGroup { count: 60, low: 0.8, high: 1.5 }, ScaleGroup { count: 20, low: 1.5, high: 3.0 }];
+        cfg.motions = MotionSource::FemaP695;
+        cfg.bootstrap = 40;
+        cfg.mc_samples = 20_000;
+        cfg.pgv_levels = 12;
+        cfg.rocking_tail_s = 8.0;
+        let dir = std::env::temp_dir().join(format!("rockfrag-report-sections-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let inp = run::prepare(&cfg).unwrap();
+        let csv = dir.join("cases.csv");
+        let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
+        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), failures).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        a.results
+    })
+}
+
+fn figs() -> serde_json::Value {
+    serde_json::json!({
+        "fig7": "fig07.svg", "f10": "f10.svg", "f11": "f11.svg", "f12": "f12.svg", "f14": "f14.svg",
+        "f16": "f16.svg", "f19": "f19.svg", "predicted": [["Fig. 13: t", "f13.svg"]],
+        "fig21": [["study paper form", "o.svg", "c.svg"]], "fig22": ["g0.svg", "g1.svg", "g2.svg", "g3.svg", "g4.svg", "g5.svg", "g6.svg"],
+    })
+}
+
+fn section(name: &str, r: &StudyResults) -> String {
+    render(name, r, &figs()).unwrap()
+}
+
+#[test]
+fn the_class_table_has_one_row_per_rule() {
+    let r = results();
+    let md = section("classes.md.j2", r);
+    assert!(md.contains("| paper | 178 | 386 | 76 |"));
+    for (rule, c) in &r.classes.rules {
+        let row =
+            format!("| this study, impact rule `{rule}` | {} | {} | {} |", c.full_contact, c.rocking, c.overturned);
+        assert!(md.contains(&row), "{row}\n{md}");
+    }
+    // The FEMA set is not the paper-like one: no paper-expected row.
+    assert!(!md.contains("paper-implied PGV lognormal"));
+}
+
+#[test]
+fn the_setup_names_the_motion_set_and_the_rules() {
+    let r = results();
+    let md = section("setup.md.j2", r);
+    let s = &r.setup;
+    assert!(md.starts_with("# rockfrag study report\n\n"));
+    assert!(md.contains(&format!("- Bridges: {} Latin-hypercube samples (seed {})", s.n_bridges, s.population_seed)));
+    assert!(md.contains(&format!("scale groups [({}, 0.8, 1.5), ({}, 1.5, 3)]", 60, 20)), "{md}");
+    assert!(md.contains("(repeated under `rigid` and `udot`)"), "{md}");
+    assert!(md.contains(&format!("at most {:.2e} ({})", s.mc_check.max_difference, s.mc_check.at)));
+}
+
+#[test]
+fn equations_show_the_refit_beside_the_printed_coefficients() {
+    let r = results();
+    let md = section("models.md.j2", r);
+    for e in &r.equations {
+        assert!(
+            md.contains(&format!("### {} `{}`\n\n| term | this study |", e.equation, e.report.key)),
+            "{}",
+            e.equation
+        );
+    }
+    // Eq. (10)'s printed intercept stands in the paper column of its first row.
+    let e10 = r.equations.iter().find(|e| e.report.key == "p_uplift").unwrap();
+    assert_eq!(e10.paper_coefficients, vec![8.51, 3.33]);
+    assert!(md.contains(" | 8.51 |\n"), "{md}");
+    match &r.weights {
+        Some((_, best)) => assert!(md.contains(&format!("Balance point: factor {:.2}", best.factor))),
+        None => assert!(md.contains("Not available: P(O|U) could not be fitted.")),
+    }
+    // Without weights the table gives way to the sentence.
+    let mut r2 = r.clone();
+    r2.weights = None;
+    let md = section("models.md.j2", &r2);
+    assert!(md.contains("## Weight sensitivity of P(O|U) (Fig. 11)\n\nNot available: P(O|U) could not be fitted.\n"));
+}
+
+#[test]
+fn the_design_section_lists_every_model_set() {
+    let r = results();
+    let md = section("design.md.j2", r);
+    for d in &r.designs {
+        let range = match d.admissible {
+            Some((a, b)) => format!(
+                "{a:.4} to {b:.4} rad (pi/{:.1} to pi/{:.1})",
+                std::f64::consts::PI / a,
+                std::f64::consts::PI / b
+            ),
+            None => "none in pi/30 to pi/8".into(),
+        };
+        assert!(md.contains(&format!("| {} | {range} |", d.label)), "{}", d.label);
+    }
+    let b = &r.bootstrap;
+    assert!(md.contains(&format!("B = {} resamples", b.replicates)));
+    for x in &r.risk {
+        assert!(md.contains(&format!("| {} | {:.3e} |", x.state, x.rate)), "{}", x.state);
+    }
+}
+
+#[test]
+fn stripes_render_when_present() {
+    let r = results();
+    assert!(section("stripes.md.j2", r).trim().is_empty(), "no stripes, no section");
+    let text = "stripe,status,class,drift_ratio,theta_ratio,asbuilt_drift_ratio\n0,ok,full_contact,0.001,0,0.001\n1,ok,rocking,0.02,0.3,0.016\n1,out_of_range: s,,,,\n";
+    let t = Table::from_reader(text.as_bytes(), "t").unwrap();
+    let st = rockfrag_study::config::Stripes::parse("pgv:0.1:1.0:2").unwrap();
+    let mut r2 = r.clone();
+    r2.stripes = Some(analysis::stripes::stripe_results(&st, &t).unwrap());
+    let md = section("stripes.md.j2", &r2);
+    assert!(md.contains("## Multiple-stripe analysis (Baker 2015)"));
+    assert!(md.contains("| 0 | 0.1000 | 1 | 0 | 0 | 1 | 0 | 0 | 0.000 | 0.000 |"), "{md}");
+    assert!(md.contains("| 1 | 1.0000 | 1 | 1 | 0 | 0 | 1 | 0 | 1.000 | 0.000 |"), "{md}");
+    assert!(md.contains("Out of the caps: 1 cases in all."));
+    assert!(md.contains("| 1 | 1 | 1 | 1 | 1 | 0 | 0 |"), "damage counts of stripe 1\n{md}");
+}
+
+#[test]
+fn the_impact_rule_section_follows_the_rules_run() {
+    let r = results();
+    let md = section("impact_rules.md.j2", r);
+    for x in &r.impact_rules.rows {
+        assert!(
+            md.contains(&format!(
+                "| `{}` | {} | {} | {} | {:.0} |",
+                x.rule, x.classes.full_contact, x.classes.rocking, x.classes.overturned, x.impacts
+            )),
+            "{}",
+            x.rule
+        );
+    }
+    let mut r2 = r.clone();
+    r2.impact_rules.compared = false;
+    let md = section("impact_rules.md.j2", &r2);
+    assert!(md.contains("The other rules were not run (`compare_impact_rules: false`).\n"));
+    assert!(!md.contains("What depends on the rule"));
+}
+
+#[test]
+fn the_whole_report_renders_every_section_in_order() {
+    let r = results();
+    let md = section("report.md.j2", r);
+    let heads = [
+        "## Set-up",
+        "## The motion set (section 3.2, Fig. 7)",
+        "## Population (Fig. 6) and motions (Fig. 7)",
+        "## Response classes (Fig. 8)",
+        "## Fitted equations against Eqs. (10)-(15)",
+        "## Stepwise selection over the dimensionless candidate pool",
+        "## Weight sensitivity of P(O|U) (Fig. 11)",
+        "## Figures",
+        "## Admissible slenderness (section 5)",
+        "## Uncertainty: case-resampling bootstrap",
+        "## Risk: mean annual frequency on the example hazard curve",
+        "## Fragility straight from the outcomes (maximum likelihood)",
+        "## Which IM to condition on (efficiency and sufficiency)",
+        "## The impact rule (section 2.1)",
+        "## How the building blocks are validated",
+        "## Where and why this study differs from the paper",
+    ];
+    let pos: Vec<usize> = heads.iter().map(|h| md.find(h).unwrap_or_else(|| panic!("{h} missing"))).collect();
+    assert!(pos.windows(2).all(|w| w[0] < w[1]), "sections out of order");
+    assert!(!md.contains("NaN"), "a missing number printed as NaN");
+    assert!(md.ends_with(".\n"));
+    assert!(
+        md.contains(&format!("this study uses {}, so", r.setup.motion_source)),
+        "the FEMA set's own records paragraph"
+    );
+}

@@ -1,0 +1,141 @@
+//! The analyses of a small real study (40 bridges, 80 cases on the FEMA P695 records,
+//! all three impact rules) checked against what they must equal: class counts counted
+//! from the CSV text, the design sweep recomputed on the stated alpha grid, the
+//! 50-year probabilities from their closed form, the damage-state ordering, the
+//! Monte Carlo check within its sampling error, and the summary against the results.
+use rockfrag_fragility::{Capacities, Method, ModelSet, SampleCase, alpha_sweep};
+use rockfrag_sampling::ScaleGroup;
+use rockfrag_study::analysis::{self, Analysis};
+use rockfrag_study::fit::Table;
+use rockfrag_study::motion_set::MotionSource;
+use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::{NoProgress, StudyConfig};
+use std::sync::OnceLock;
+
+fn small() -> StudyConfig {
+    let mut c = StudyConfig::default_study();
+    c.n_bridges = 40;
+    c.scale_groups = vec![ScaleGroup { count: 60, low: 0.8, high: 1.5 }, ScaleGroup { count: 20, low: 1.5, high: 3.0 }];
+    c.motions = MotionSource::FemaP695;
+    c.bootstrap = 40;
+    c.mc_samples = 20_000;
+    c.pgv_levels = 12;
+    c.rocking_tail_s = 8.0;
+    c
+}
+
+/// The study run once for every test: (configuration, cases.csv text, analysis).
+fn study() -> &'static (StudyConfig, String, Analysis) {
+    static S: OnceLock<(StudyConfig, String, Analysis)> = OnceLock::new();
+    S.get_or_init(|| {
+        let cfg = small();
+        let dir = std::env::temp_dir().join(format!("rockfrag-study-analysis-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let inp = run::prepare(&cfg).unwrap();
+        let csv = dir.join("cases.csv");
+        let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), failures).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        (cfg, text, a)
+    })
+}
+
+/// Class counts of a column, counted from the CSV text with the csv crate.
+fn count_from_text(text: &str, column: &str) -> [usize; 3] {
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let k = r.headers().unwrap().iter().position(|h| h == column).unwrap();
+    let mut n = [0; 3];
+    for rec in r.records() {
+        match &rec.unwrap()[k] {
+            "full_contact" => n[0] += 1,
+            "rocking" => n[1] += 1,
+            "overturned" => n[2] += 1,
+            _ => {}
+        }
+    }
+    n
+}
+
+#[test]
+fn class_counts_equal_the_cases_table() {
+    let (cfg, text, a) = study();
+    let r = &a.results;
+    assert_eq!(r.setup.n_cases, 80);
+    let rules: Vec<String> =
+        std::iter::once(cfg.impact_rule).chain(cfg.other_rules()).map(|x| x.as_str().to_string()).collect();
+    assert_eq!(r.classes.rules.iter().map(|x| x.0.clone()).collect::<Vec<_>>(), rules);
+    for (k, (rule, c)) in r.classes.rules.iter().enumerate() {
+        let col = if k == 0 { "class".to_string() } else { format!("class_{rule}") };
+        assert_eq!([c.full_contact, c.rocking, c.overturned], count_from_text(text, &col), "{rule}");
+    }
+    // The summary carries the same counts.
+    let s = &r.summary;
+    assert_eq!([s.classes.full_contact, s.classes.rocking, s.classes.overturned], count_from_text(text, "class"));
+    assert_eq!(s.impact_rules.0.len(), 3);
+    assert_eq!(s.impact_rule, cfg.impact_rule.as_str());
+}
+
+#[test]
+fn the_design_sweep_is_the_stated_grid() {
+    let (_, _, a) = study();
+    // pi/30 to pi/8 in 45 equal steps, at the Fig. 21 bridge, closed form.
+    let pi = std::f64::consts::PI;
+    let alphas: Vec<f64> = (0..46).map(|k| pi / 30.0 + (pi / 8.0 - pi / 30.0) * k as f64 / 45.0).collect();
+    let (_, range) = alpha_sweep(
+        &ModelSet::paper(),
+        &Capacities::default(),
+        &SampleCase::default(),
+        &alphas,
+        &a.pgvs,
+        Method::ClosedForm,
+    )
+    .unwrap();
+    let row = a.results.designs.iter().find(|d| d.label == "paper (as printed)").unwrap();
+    assert_eq!(row.admissible, range);
+    assert_eq!(a.results.designs.len(), 6, "four model sets and two other rules");
+    // The summary lists the same ranges in the same order.
+    let labels: Vec<&str> = a.results.summary.admissible_alpha.0.iter().map(|x| x.0.as_str()).collect();
+    assert_eq!(labels, a.results.designs.iter().map(|d| d.label.as_str()).collect::<Vec<_>>());
+}
+
+#[test]
+fn risk_rates_are_ordered_and_their_50_year_probabilities_are_poisson() {
+    let (_, _, a) = study();
+    let r = &a.results.risk;
+    let rate = |k: &str| r.iter().find(|x| x.state == k).unwrap().rate;
+    // A higher damage state is never more frequent.
+    assert!(rate("asbuilt_ds1") >= rate("asbuilt_ds2"));
+    assert!(rate("asbuilt_ds2") >= rate("asbuilt_ds3"));
+    assert!(rate("asbuilt_ds3") >= rate("asbuilt_ds4"));
+    // Overturning is one way of uplifting.
+    assert!(rate("rocking_uplift") >= rate("rocking_overturn"));
+    for x in r {
+        assert!((x.p_50_years - (1.0 - (-50.0 * x.rate).exp())).abs() < 1e-15, "{}", x.state);
+        assert!(x.band.0 <= x.band.1, "{}", x.state);
+    }
+}
+
+#[test]
+fn the_monte_carlo_check_is_within_its_sampling_error() {
+    let (_, _, a) = study();
+    let m = &a.results.setup.mc_check;
+    assert!(m.max_standard_errors < 5.0, "{m:?}");
+    assert!(m.max_difference < 0.02, "{m:?}");
+}
+
+#[test]
+fn outcome_fits_count_the_cases_they_use() {
+    let (_, text, a) = study();
+    let analysed = text.lines().skip(1).filter(|l| l.ends_with(",ok")).count();
+    let o = &a.results.outcomes;
+    assert_eq!(o.states.len(), 7);
+    for st in &o.states {
+        assert_eq!(st.cases, analysed, "{}", st.name);
+        assert!(st.failures <= st.cases);
+        assert_eq!(st.psdm.len(), a.pgvs.len());
+    }
+    // Overturning outcomes are the overturned cases exactly.
+    let ov = o.states.iter().find(|s| s.name == "rocking overturning P_O").unwrap();
+    assert_eq!(ov.failures, count_from_text(text, "class")[2]);
+}
