@@ -338,7 +338,7 @@ mod tests {
                 cav2_m_s: 0.0,
                 t_exceed_s: 0.0,
             }),
-            rocking: analysed.then(|| RockingCells {
+            rocking: analysed.then_some(RockingCells {
                 class: ResponseClass::Rocking,
                 drift_ratio: 0.0125,
                 u_max_m: 0.1,
