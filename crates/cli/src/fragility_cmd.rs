@@ -134,26 +134,6 @@ pub struct DesignArgs {
     alphas: Option<String>,
 }
 
-/// Fig. 21-style chart of a curve set.
-pub fn curves_chart(title: &str, pts: &[CurvePoint]) -> Chart {
-    let col = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.pgv_m_s, f(p))).collect::<Vec<_>>();
-    let s =
-        |name: &str, f: fn(&CurvePoint) -> f64, style| Series { name: name.into(), points: col(f), style, color: None };
-    Chart::fragility(
-        title,
-        vec![
-            s("P_C rocking column (DS1)", |p| p.p_column, Style::Line),
-            s("P_I rocking impact", |p| p.p_impact, Style::Line),
-            s("P_O rocking overturn", |p| p.p_overturn, Style::Line),
-            s("As-built DS1", |p| p.asbuilt[0], Style::Dashed),
-            s("As-built DS2", |p| p.asbuilt[1], Style::Dashed),
-            s("As-built DS3", |p| p.asbuilt[2], Style::Dashed),
-            s("As-built DS4", |p| p.asbuilt[3], Style::Dashed),
-            s("P(U)", |p| p.p_uplift, Style::Dashed),
-        ],
-    )
-}
-
 fn method(c: &CaseArgs) -> Result<Method> {
     if c.method == "closed-form" {
         Ok(Method::ClosedForm)
@@ -202,7 +182,7 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
             "Fragility, models {}, alpha = {:.4} rad, f_r = {} rad/s",
             models.name, case.alpha_rad, case.fr_rad_s
         );
-        std::fs::write(path, render_svg(&curves_chart(&title, &pts)))
+        std::fs::write(path, render_svg(&rockfrag_report::plot::curves_chart(&title, &pts)))
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(ExitCode::SUCCESS)

@@ -1,6 +1,6 @@
 //! `rockfrag fit`: OLS or weighted logistic regression of a CSV file.
 use crate::output::{json_num, print_json};
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use rockfrag_learn::{Criterion, Dataset, Family, Fit, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise};
 use serde_json::{Map, Value, json};
 use std::path::{Path, PathBuf};
@@ -45,34 +45,9 @@ pub struct FitArgs {
     json: bool,
 }
 
-/// Reads the named numeric columns of a CSV file; errors name the file, line and column.
+/// Reads the named numeric columns of a CSV file ([`Dataset::read_csv`]).
 pub fn read_columns(path: &Path, wanted: &[String]) -> Result<Dataset> {
-    let mut r = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers: Vec<String> = r.headers()?.iter().map(|h| h.trim().to_string()).collect();
-    let idx: Vec<usize> = wanted
-        .iter()
-        .map(|w| headers.iter().position(|h| h == w).with_context(|| format!("{}: no column {w:?}", path.display())))
-        .collect::<Result<_>>()?;
-    let mut cols = vec![Vec::new(); wanted.len()];
-    for (line, rec) in r.records().enumerate() {
-        let rec = rec.with_context(|| format!("{}: line {}", path.display(), line + 2))?;
-        for (k, &i) in idx.iter().enumerate() {
-            let cell = rec.get(i).unwrap_or("").trim();
-            let v: f64 = cell.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{}: line {}, column {:?}: {cell:?} is not a number",
-                    path.display(),
-                    line + 2,
-                    wanted[k]
-                )
-            })?;
-            if !v.is_finite() {
-                bail!("{}: line {}, column {:?}: {cell} is not finite", path.display(), line + 2, wanted[k]);
-            }
-            cols[k].push(v);
-        }
-    }
-    Ok(Dataset::new(wanted.to_vec(), cols)?)
+    Ok(Dataset::read_csv(path, wanted)?)
 }
 
 fn keyed(names: &[String], v: &[f64]) -> Value {

@@ -10,7 +10,7 @@ use rockfrag_motions::select::{
 use rockfrag_motions::{ImOptions, Record, ResponseSpectrum, SpectrumGrid, im_column};
 use rockfrag_study::motion_files::load_pools;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `rockfrag select`.
@@ -74,30 +74,6 @@ fn parse_quantiles(s: &str) -> Result<Vec<(f64, f64)>> {
         .collect()
 }
 
-/// Reads a spectrum target file (errors name the line).
-pub fn read_spectrum_target(path: &Path) -> Result<SpectrumTarget> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("reading {}", path.display()))?;
-    let h = rdr.headers()?.clone();
-    let col = |n: &str| h.iter().position(|x| x == n).with_context(|| format!("{}: no column {n}", path.display()));
-    let (cp, cm, cs) = (col("period_s")?, col("mean_ln_sa_g")?, col("sd_ln_sa")?);
-    let mut t = SpectrumTarget { periods_s: vec![], mean_ln_sa_g: vec![], sd_ln_sa: vec![] };
-    for (i, row) in rdr.records().enumerate() {
-        let row = row?;
-        let get = |c: usize| -> Result<f64> {
-            let v = row.get(c).unwrap_or("");
-            v.parse::<f64>().with_context(|| format!("{}: line {}: {v:?} is not a number", path.display(), i + 2))
-        };
-        t.periods_s.push(get(cp)?);
-        t.mean_ln_sa_g.push(get(cm)?);
-        t.sd_ln_sa.push(get(cs)?);
-    }
-    t.validate().with_context(|| path.display().to_string())?;
-    Ok(t)
-}
-
 /// A design: (record name, scale factor) plus value columns.
 pub struct Design {
     pub header: Vec<String>,
@@ -109,7 +85,7 @@ pub fn run_selection(a: &SelectArgs, pool: &[Record]) -> Result<(Design, String)
     let opts =
         SelectOptions { n: a.n, scale_min: a.scale_min, scale_max: a.scale_max, max_uses: a.max_uses, seed: a.seed };
     if let Some(path) = &a.target_spectrum {
-        let target = read_spectrum_target(path)?;
+        let target = SpectrumTarget::read_csv(path)?;
         let grid = SpectrumGrid::new(target.periods_s.clone(), a.damping)?;
         let ln_sa: Vec<Vec<f64>> = pool
             .par_iter()

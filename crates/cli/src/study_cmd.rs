@@ -9,43 +9,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// A distributed engine of `--plan`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Engine {
-    /// HyperQueue (Python API script and `hq submit` lines).
-    Hyperqueue,
-    /// Slurm (a job array and a dependent merge job).
-    Slurm,
-}
-
-impl From<Engine> for plan::Engine {
-    fn from(e: Engine) -> Self {
-        match e {
-            Engine::Hyperqueue => plan::Engine::Hyperqueue,
-            Engine::Slurm => plan::Engine::Slurm,
-        }
-    }
-}
-
-/// The cases table's output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Format {
-    /// CSV only (the default).
-    #[default]
-    Csv,
-    /// CSV and `cases.parquet` beside it.
-    Parquet,
-}
-
-impl From<Format> for parquet_out::Format {
-    fn from(f: Format) -> Self {
-        match f {
-            Format::Csv => parquet_out::Format::Csv,
-            Format::Parquet => parquet_out::Format::Parquet,
-        }
-    }
-}
-
 /// `K/N` of `--shard`, checked before any work.
 fn parse_shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s).map_err(|e| e.to_string())
@@ -103,14 +66,14 @@ pub struct StudyArgs {
     /// hyperqueue (Python API or the hq command line) or slurm (a job array and a
     /// dependent merge job).
     #[arg(long, requires = "shards")]
-    plan: Option<Engine>,
+    plan: Option<plan::Engine>,
     /// Number of shards of the plan.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     shards: Option<u64>,
     /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
     /// cases.csv; needs the `parquet` cargo feature).
-    #[arg(long, value_enum, default_value = "csv")]
-    format: Format,
+    #[arg(long, default_value = "csv")]
+    format: parquet_out::Format,
     /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     cpus_per_task: u64,
@@ -168,7 +131,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         cfg.records_dir = None;
         cfg.motions = motion_set::MotionSource::from_flag(m);
     }
-    let format = parquet_out::Format::from(a.format);
+    let format = a.format;
     if format == parquet_out::Format::Parquet {
         parquet_out::ensure_available()?;
     }
@@ -176,7 +139,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     if let Some(engine) = a.plan {
         let exe = std::env::current_exe().context("locating the rockfrag executable")?;
         let n = a.shards.unwrap_or(1) as usize;
-        let msg = plan::write(&exe, engine.into(), &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
+        let msg = plan::write(&exe, engine, &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
         print!("{msg}");
         return Ok(ExitCode::SUCCESS);
     }
@@ -234,14 +197,14 @@ pub struct MergeArgs {
     quiet: bool,
     /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
     /// cases.csv; needs the `parquet` cargo feature).
-    #[arg(long, value_enum, default_value = "csv")]
-    format: Format,
+    #[arg(long, default_value = "csv")]
+    format: parquet_out::Format,
 }
 
 /// Runs the merge, then (unless `--cases-only`) the learning stage and the report.
 pub fn merge(a: MergeArgs) -> Result<ExitCode> {
     let t_all = Instant::now();
-    let m = rockfrag_study::merge::merge(&a.dir, a.format.into())?;
+    let m = rockfrag_study::merge::merge(&a.dir, a.format)?;
     if !a.quiet {
         eprintln!(
             "merged {} shards, {} cases, into {}",

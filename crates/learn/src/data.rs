@@ -53,3 +53,34 @@ impl Dataset {
         }
     }
 }
+
+impl Dataset {
+    /// Reads the named numeric columns of a CSV file (headers trimmed); errors name the
+    /// file, line and column of a missing column or a cell that is not a finite number.
+    pub fn read_csv(path: &std::path::Path, wanted: &[String]) -> crate::Result<Dataset> {
+        let f = |m: String| crate::LearnError::File(m);
+        let name = path.display();
+        let mut r = csv::Reader::from_path(path).map_err(|e| f(format!("reading {name}: {e}")))?;
+        let headers: Vec<String> =
+            r.headers().map_err(|e| f(format!("{name}: {e}")))?.iter().map(|h| h.trim().to_string()).collect();
+        let idx: Vec<usize> = wanted
+            .iter()
+            .map(|w| headers.iter().position(|h| h == w).ok_or_else(|| f(format!("{name}: no column {w:?}"))))
+            .collect::<crate::Result<_>>()?;
+        let mut cols = vec![Vec::new(); wanted.len()];
+        for (line, rec) in r.records().enumerate() {
+            let rec = rec.map_err(|e| f(format!("{name}: line {}: {e}", line + 2)))?;
+            for (k, &i) in idx.iter().enumerate() {
+                let cell = rec.get(i).unwrap_or("").trim();
+                let v: f64 = cell.parse().map_err(|_| {
+                    f(format!("{name}: line {}, column {:?}: {cell:?} is not a number", line + 2, wanted[k]))
+                })?;
+                if !v.is_finite() {
+                    return Err(f(format!("{name}: line {}, column {:?}: {cell} is not finite", line + 2, wanted[k])));
+                }
+                cols[k].push(v);
+            }
+        }
+        Dataset::new(wanted.to_vec(), cols)
+    }
+}

@@ -2,6 +2,9 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LearnError {
+    /// A data file that cannot be read, or a cell that is not a finite number.
+    #[error("{0}")]
+    File(String),
     /// A named column is missing.
     #[error("no column named {0:?}")]
     UnknownColumn(String),

@@ -381,6 +381,33 @@ pub fn baker_jayaram_2008(t1: f64, t2: f64) -> f64 {
 }
 
 impl SpectrumTarget {
+    /// Reads a target file `period_s,mean_ln_sa_g,sd_ln_sa` (columns in any order,
+    /// others ignored) and checks it; errors name the file and line.
+    pub fn read_csv(path: &std::path::Path) -> Result<SpectrumTarget> {
+        let name = path.display().to_string();
+        let bad = |m: String| MotionError::Selection(m);
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| bad(format!("reading {name}: {e}")))?;
+        let h = rdr.headers().map_err(|e| bad(format!("{name}: {e}")))?.clone();
+        let col = |n: &str| h.iter().position(|x| x == n).ok_or_else(|| bad(format!("{name}: no column {n}")));
+        let (cp, cm, cs) = (col("period_s")?, col("mean_ln_sa_g")?, col("sd_ln_sa")?);
+        let mut t = SpectrumTarget { periods_s: vec![], mean_ln_sa_g: vec![], sd_ln_sa: vec![] };
+        for (i, row) in rdr.records().enumerate() {
+            let row = row.map_err(|e| bad(format!("{name}: line {}: {e}", i + 2)))?;
+            let get = |c: usize| -> Result<f64> {
+                let v = row.get(c).unwrap_or("");
+                v.parse::<f64>().map_err(|_| bad(format!("{name}: line {}: {v:?} is not a number", i + 2)))
+            };
+            t.periods_s.push(get(cp)?);
+            t.mean_ln_sa_g.push(get(cm)?);
+            t.sd_ln_sa.push(get(cs)?);
+        }
+        t.validate().map_err(|e| bad(format!("{name}: {e}")))?;
+        Ok(t)
+    }
+
     /// Checks the target.
     pub fn validate(&self) -> Result<()> {
         let n = self.periods_s.len();

@@ -454,3 +454,27 @@ pub fn render_histograms(title: &str, panels: &[Histogram]) -> String {
     s.push_str("</svg>\n");
     s
 }
+
+/// Fig. 21-style chart of a curve set.
+pub fn curves_chart(title: &str, pts: &[rockfrag_fragility::CurvePoint]) -> Chart {
+    let col = |f: fn(&rockfrag_fragility::CurvePoint) -> f64| pts.iter().map(|p| (p.pgv_m_s, f(p))).collect::<Vec<_>>();
+    let s = |name: &str, f: fn(&rockfrag_fragility::CurvePoint) -> f64, style| Series {
+        name: name.into(),
+        points: col(f),
+        style,
+        color: None,
+    };
+    Chart::fragility(
+        title,
+        vec![
+            s("P_C rocking column (DS1)", |p| p.p_column, Style::Line),
+            s("P_I rocking impact", |p| p.p_impact, Style::Line),
+            s("P_O rocking overturn", |p| p.p_overturn, Style::Line),
+            s("As-built DS1", |p| p.asbuilt[0], Style::Dashed),
+            s("As-built DS2", |p| p.asbuilt[1], Style::Dashed),
+            s("As-built DS3", |p| p.asbuilt[2], Style::Dashed),
+            s("As-built DS4", |p| p.asbuilt[3], Style::Dashed),
+            s("P(U)", |p| p.p_uplift, Style::Dashed),
+        ],
+    )
+}

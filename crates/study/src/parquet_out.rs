@@ -18,6 +18,18 @@ pub enum Format {
     Parquet,
 }
 
+impl std::str::FromStr for Format {
+    type Err = String;
+    /// `csv` or `parquet`.
+    fn from_str(s: &str) -> std::result::Result<Format, String> {
+        match s {
+            "csv" => Ok(Format::Csv),
+            "parquet" => Ok(Format::Parquet),
+            _ => Err(format!("{s:?}: the formats are csv and parquet")),
+        }
+    }
+}
+
 #[derive(Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
 enum Kind {

@@ -19,6 +19,18 @@ pub enum Engine {
     Slurm,
 }
 
+impl std::str::FromStr for Engine {
+    type Err = String;
+    /// `hyperqueue` or `slurm`.
+    fn from_str(s: &str) -> std::result::Result<Engine, String> {
+        match s {
+            "hyperqueue" => Ok(Engine::Hyperqueue),
+            "slurm" => Ok(Engine::Slurm),
+            _ => Err(format!("{s:?}: the engines are hyperqueue and slurm")),
+        }
+    }
+}
+
 fn sh_quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', r"'\''"))
 }
