@@ -5,6 +5,20 @@
 //! ([`render`]) and writes `summary.json` (a serialised part of the results),
 //! `models*.ron`, `fragility.csv` and `timings.json`. Every file is written through a
 //! temporary name and a rename.
+//!
+//! ```no_run
+//! use rockfrag_study::{StudyConfig, NoProgress, run::{self, RunOptions, Shard}};
+//! let mut cfg = StudyConfig::default_study();
+//! cfg.n_bridges = 40;
+//! let out = std::path::Path::new("my-study");
+//! rockfrag_study::prepare_dir(&cfg, out, false)?;
+//! let inputs = run::prepare(&cfg)?;
+//! run::write_motions(out, &inputs)?;
+//! let failed = run::run_cases(&cfg, &inputs, &out.join("cases.csv"), Shard::ALL,
+//!                             RunOptions::default(), &NoProgress)?;
+//! rockfrag_report::finish(&cfg, &inputs, out, failed, Vec::new(), std::time::Instant::now())?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod figures;
 pub mod plot;
