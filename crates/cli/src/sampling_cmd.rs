@@ -109,6 +109,14 @@ pub fn sample(a: SampleArgs) -> Result<ExitCode> {
             pop.max_rank_correlation_before,
             pop.max_rank_correlation_after
         );
+        if !pop.redrawn.is_empty() {
+            let ids: Vec<String> = pop.redrawn.iter().map(|(i, k)| format!("{i} ({k})")).collect();
+            eprintln!(
+                "{} bridges could not carry their axial load at the first draw and were redrawn (bridge (redraws)): {}",
+                pop.redrawn.len(),
+                ids.join(", ")
+            );
+        }
         for (name, v) in [
             ("tn_s", col(|b| b.props.tn_s)),
             ("alpha_rad", col(|b| b.props.alpha_rad)),

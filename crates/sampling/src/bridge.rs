@@ -191,6 +191,10 @@ pub struct Population {
     pub max_rank_correlation_before: f64,
     /// ... and after (equal to before without decorrelation).
     pub max_rank_correlation_after: f64,
+    /// Bridges whose first draw could not carry its own axial load (or failed another
+    /// check of the section analysis) and were redrawn within their Latin-hypercube
+    /// strata: (bridge id, attempts).
+    pub redrawn: Vec<(usize, usize)>,
 }
 
 /// Weight of the box-girder deck per unit length, N/m: slabs, webs (one per
@@ -321,36 +325,78 @@ pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
         crate::config::Decorrelation::ImanConover => iman_conover(&mut u),
     };
     let shapes: Vec<(usize, f64)> = cfg.columns.iter().enumerate().map(|(i, c)| (i, c.share)).collect();
-    let samples: Vec<BridgeSample> = (0..n)
-        .map(|i| {
-            let spans = if u[9][i] < cfg.three_span_share { 3 } else { 2 };
-            let spec = &cfg.columns[pick(u[10][i], &shapes)];
-            let width = pick(u[11][i], &spec.widths);
-            let l1 = cfg.l1_m.quantile(u[4][i]);
-            BridgeSample {
-                bridge_id: i,
-                fc_mpa: cfg.fc_mpa.quantile(u[0][i]),
-                fy_mpa: cfg.fy_mpa.quantile(u[1][i]),
-                rho_long: cfg.rho_long.quantile(u[2][i]),
-                zeta: cfg.zeta.quantile(u[3][i]),
-                spans,
-                l1_m: l1,
-                l2_over_l1: (spans == 3).then(|| cfg.l2_over_l1.quantile(u[5][i])),
-                deck_width_m: cfg.deck_width_m.quantile(u[6][i]),
-                deck_depth_m: cfg.deck_depth_ratio * l1,
-                h_m: cfg.h_m.quantile(u[7][i]),
-                shape: spec.shape,
-                col_width_m: width,
-                col_depth_m: if spec.shape == Shape::Circular { width } else { spec.depth_m },
-                footing_ratio: cfg.footing_ratio.quantile(u[8][i]),
-            }
-        })
-        .collect();
-    let bridges = samples
+    let sample = |i: usize, u: &dyn Fn(usize) -> f64| {
+        let spans = if u(9) < cfg.three_span_share { 3 } else { 2 };
+        let spec = &cfg.columns[pick(u(10), &shapes)];
+        let width = pick(u(11), &spec.widths);
+        let l1 = cfg.l1_m.quantile(u(4));
+        BridgeSample {
+            bridge_id: i,
+            fc_mpa: cfg.fc_mpa.quantile(u(0)),
+            fy_mpa: cfg.fy_mpa.quantile(u(1)),
+            rho_long: cfg.rho_long.quantile(u(2)),
+            zeta: cfg.zeta.quantile(u(3)),
+            spans,
+            l1_m: l1,
+            l2_over_l1: (spans == 3).then(|| cfg.l2_over_l1.quantile(u(5))),
+            deck_width_m: cfg.deck_width_m.quantile(u(6)),
+            deck_depth_m: cfg.deck_depth_ratio * l1,
+            h_m: cfg.h_m.quantile(u(7)),
+            shape: spec.shape,
+            col_width_m: width,
+            col_depth_m: if spec.shape == Shape::Circular { width } else { spec.depth_m },
+            footing_ratio: cfg.footing_ratio.quantile(u(8)),
+        }
+    };
+    // A bridge whose column cannot carry its own axial load (the section analysis finds
+    // no equilibrium) is not a bridge of the class: it is redrawn within its own
+    // Latin-hypercube strata (every coordinate moved inside the same 1/n interval, from a
+    // stream of its own), so every stratum still holds one sample and the ranks, and
+    // with them the Iman-Conover correlations, are unchanged; past 50 redraws the column
+    // shape and width are drawn afresh (below). Up to 200 redraws; `redrawn` counts them.
+    let results: Vec<(Bridge, usize)> = (0..n)
         .into_par_iter()
-        .map(|s| properties(&s, cfg).map(|props| Bridge { sample: s, props }))
+        .map(|i| {
+            let mut s = sample(i, &|d| u[d][i]);
+            let mut last = match properties(&s, cfg) {
+                Ok(props) => return Ok((Bridge { sample: s, props }, 0)),
+                Err(e @ SamplingError::Section { .. }) => e,
+                Err(e) => return Err(e),
+            };
+            let mut r = rand::rngs::StdRng::seed_from_u64(cfg.seed ^ (0x5EED_0000_0000 + i as u64));
+            for attempt in 1..=200 {
+                // After 50 redraws inside the strata, the column's shape and width (the
+                // discrete choices, dimensions 10 and 11) are drawn over their whole
+                // range: a deck too heavy for any column of its stratum gets a column
+                // that can carry it, as a designer would have given it.
+                let free = |d: usize| attempt > 50 && (d == 10 || d == 11);
+                let v: Vec<f64> = (0..LHS_DIMENSIONS)
+                    .map(|d| {
+                        let x: f64 = rand::RngExt::random(&mut r);
+                        if free(d) {
+                            x
+                        } else {
+                            let k = (u[d][i] * n as f64).floor().min(n as f64 - 1.0);
+                            (k + x) / n as f64
+                        }
+                    })
+                    .collect();
+                s = sample(i, &|d| v[d]);
+                match properties(&s, cfg) {
+                    Ok(props) => return Ok((Bridge { sample: s, props }, attempt)),
+                    Err(e @ SamplingError::Section { .. }) => last = e,
+                    Err(e) => return Err(e),
+                }
+            }
+            Err(SamplingError::Invalid {
+                what: "population".to_string(),
+                reason: format!("bridge {i} stays infeasible after 200 redraws within its strata: {last}"),
+            })
+        })
         .collect::<Result<Vec<_>>>()?;
-    Ok(Population { bridges, max_rank_correlation_before: before, max_rank_correlation_after: after })
+    let redrawn = results.iter().filter(|(_, a)| *a > 0).map(|(b, a)| (b.sample.bridge_id, *a)).collect();
+    let bridges = results.into_iter().map(|(b, _)| b).collect();
+    Ok(Population { bridges, max_rank_correlation_before: before, max_rank_correlation_after: after, redrawn })
 }
 
 /// (5 %, 50 %, 95 %) quantiles of `x` (linear interpolation between order statistics).
@@ -369,6 +415,24 @@ pub fn quantiles_5_50_95(x: &[f64]) -> [f64; 3] {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The default population needs no redraw; a 1000-bridge one (default seed) has
+    /// columns that cannot carry their first-drawn decks (bridge 63: 14 MN), which are
+    /// redrawn until every bridge's section analysis holds, deterministically.
+    #[test]
+    fn infeasible_first_draws_are_redrawn() {
+        let cfg = PopulationConfig::study_default();
+        assert!(sample_population(&cfg).unwrap().redrawn.is_empty());
+        let mut big = cfg.clone();
+        big.n = 1000;
+        let p = sample_population(&big).unwrap();
+        assert_eq!(p.bridges.len(), 1000);
+        assert!(p.redrawn.iter().any(|(i, _)| *i == 63), "{:?}", p.redrawn);
+        assert!(p.redrawn.len() < 20, "a handful, not a new population: {:?}", p.redrawn);
+        assert!(p.bridges.iter().enumerate().all(|(i, b)| b.sample.bridge_id == i && b.props.axial_load_n > 0.0));
+        // Same seed, same redraws.
+        assert_eq!(sample_population(&big).unwrap().redrawn, p.redrawn);
+    }
 
     #[test]
     fn sample_bridge_mass_ratios() {
