@@ -22,6 +22,7 @@ mod batch;
 mod error;
 mod fixed_base;
 mod ground;
+pub mod materials;
 mod rocking;
 
 pub use batch::run_batch;

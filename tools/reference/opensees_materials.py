@@ -1,0 +1,52 @@
+"""Reference stress histories of OpenSees' uniaxial Steel02 (openseespy 3.8.0.0,
+OpenSees 3.7.1) under cyclic strain histories. Not run by CI.
+
+Writes crates/dynamics/tests/data/opensees_steel02.json: for each case the material
+parameters, the strain history and OpenSees' stress and tangent at every strain
+(testUniaxialMaterial / setStrain / getStress / getTangent, one commit per strain).
+
+    python3 -m venv .venv && .venv/bin/pip install openseespy   # needs libblas3 liblapack3
+    .venv/bin/python tools/reference/opensees_materials.py
+"""
+import json, os
+import numpy as np
+import openseespy.opensees as ops
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(HERE, "..", "..", "crates", "dynamics", "tests", "data", "opensees_steel02.json")
+
+
+def history(amplitudes, steps_per_leg=40):
+    """Piecewise-linear strain history through 0 and the given peaks."""
+    pts = [0.0] + list(amplitudes)
+    eps = []
+    for a, b in zip(pts[:-1], pts[1:]):
+        eps.extend(np.linspace(a, b, steps_per_leg, endpoint=False)[1:].tolist() + [b])
+    return eps
+
+
+def run(fy, e0, b, r0, cr1, cr2, eps):
+    ops.wipe()
+    ops.uniaxialMaterial("Steel02", 1, fy, e0, b, r0, cr1, cr2, 0.0, 1.0, 0.0, 1.0)
+    ops.testUniaxialMaterial(1)
+    sig, tan = [], []
+    for e in eps:
+        ops.setStrain(e)
+        sig.append(ops.getStress())
+        tan.append(ops.getTangent())
+    return sig, tan
+
+
+cases = []
+for name, (fy, e0, b), amps in [
+    ("grade 60, growing cycles", (420e6, 200e9, 0.01), [0.004, -0.004, 0.01, -0.01, 0.03, -0.02, 0.05, 0.0]),
+    ("mild steel, partial reversals", (275e6, 200e9, 0.02), [0.003, 0.001, 0.006, -0.002, 0.002, -0.008, 0.01]),
+    ("no hardening, small cycles", (460e6, 195e9, 0.0), [0.0015, -0.0015, 0.003, -0.001, 0.0025]),
+]:
+    eps = history(amps)
+    sig, tan = run(fy, e0, b, 18.0, 0.925, 0.15, eps)
+    cases.append({"name": name, "fy_pa": fy, "e0_pa": e0, "b": b, "r0": 18.0, "cr1": 0.925, "cr2": 0.15,
+                  "strain": eps, "stress_pa": sig, "tangent_pa": tan})
+with open(OUT, "w") as f:
+    json.dump({"tool": "openseespy 3.8.0.0 (OpenSees 3.7.1), uniaxialMaterial Steel02", "cases": cases}, f)
+print("wrote", OUT, sum(len(c["strain"]) for c in cases), "points")
