@@ -50,3 +50,35 @@ for name, (fy, e0, b), amps in [
 with open(OUT, "w") as f:
     json.dump({"tool": "openseespy 3.8.0.0 (OpenSees 3.7.1), uniaxialMaterial Steel02", "cases": cases}, f)
 print("wrote", OUT, sum(len(c["strain"]) for c in cases), "points")
+
+
+# Concrete04 (compression negative): confined-like and unconfined, with and without
+# tension, through partial unloading, reloading, tension excursions and crushing.
+def run_concrete(args, eps):
+    ops.wipe()
+    ops.uniaxialMaterial("Concrete04", 1, *args)
+    ops.testUniaxialMaterial(1)
+    sig, tan = [], []
+    for e in eps:
+        ops.setStrain(e)
+        sig.append(ops.getStress())
+        tan.append(ops.getTangent())
+    return sig, tan
+
+
+ccases = []
+for name, args, amps in [
+    ("unconfined, no tension", (-30e6, -0.002, -0.005, 27e9),
+     [-0.001, -0.0005, -0.0025, 0.0005, -0.003, -0.0045, -0.001, -0.006]),
+    ("confined, no tension", (-45e6, -0.005, -0.02, 30e9),
+     [-0.003, 0.0, -0.008, -0.004, -0.012, 0.001, -0.016, -0.021]),
+    ("unconfined, with tension", (-30e6, -0.002, -0.005, 27e9, 3e6, 0.001, 0.1),
+     [0.00005, 0.0002, -0.001, 0.0001, -0.002, 0.0006, 0.0003, -0.003]),
+]:
+    eps = history(amps)
+    sig, tan = run_concrete(args, eps)
+    ccases.append({"name": name, "args": list(args), "strain": eps, "stress_pa": sig, "tangent_pa": tan})
+OUT2 = os.path.join(HERE, "..", "..", "crates", "dynamics", "tests", "data", "opensees_concrete04.json")
+with open(OUT2, "w") as f:
+    json.dump({"tool": "openseespy 3.8.0.0 (OpenSees 3.7.1), uniaxialMaterial Concrete04", "cases": ccases}, f)
+print("wrote", OUT2, sum(len(c["strain"]) for c in ccases), "points")

@@ -1,11 +1,14 @@
 //! Uniaxial materials of the fibre section (issue 18): longitudinal steel by the
 //! Menegotto-Pinto law with the Filippou, Popov and Bertero (1983) curvature update, as
-//! OpenSees' `Steel02` (no isotropic hardening). Each material keeps a committed state
+//! OpenSees' `Steel02` (no isotropic hardening), and concrete by Popovics' (1973) curve
+//! with Karsan and Jirsa's (1969) unloading, as OpenSees' `Concrete04` (no tension by
+//! default; compression negative). Each material keeps a committed state
 //! and a trial state: [`Steel02::trial`] evaluates a strain from the committed state,
 //! [`Steel02::commit`] accepts it, so a Newton iteration may try many strains per step.
 //!
 //! Checked against OpenSees 3.7.1 (openseespy) on cyclic strain histories
-//! (`tools/reference/opensees_materials.py`, `tests/data/opensees_steel02.json`).
+//! (`tools/reference/opensees_materials.py`, `tests/data/opensees_steel02.json` and
+//! `tests/data/opensees_concrete04.json`).
 
 use crate::{DynamicsError, Result};
 
@@ -158,6 +161,191 @@ impl Steel02 {
     }
 }
 
+/// Popovics concrete with Karsan-Jirsa unloading (OpenSees `Concrete04`). Compression
+/// is negative: `fc_pa` < 0 at `eps_c0` < 0, crushing (zero stress) past `eps_cu` < `eps_c0`.
+///
+/// Envelope: sigma = fc eta r / (r - 1 + eta^r), eta = eps / eps_c0,
+/// r = E_c / (E_c - E_sec), E_sec = fc / eps_c0. Unloading from the largest compression
+/// eps_min runs straight to the plastic strain eps_p = eps_c0 (0.145 eta^2 + 0.13 eta)
+/// for eta < 2, else eps_c0 (0.707 (eta - 2) + 0.834), with eta = eps_min / eps_c0 (the
+/// slope is E_c when that line would be steeper); reloading follows the same line back
+/// to the envelope. Tension, when `fct_pa` > 0: elastic to fct, then
+/// fct beta^((eps - eps_t) / (eps_tu - eps_t)) to eps_tu, unloading to the origin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Concrete04 {
+    fc_pa: f64,
+    eps_c0: f64,
+    eps_cu: f64,
+    ec_pa: f64,
+    fct_pa: f64,
+    eps_tu: f64,
+    beta: f64,
+    committed: Concrete04State,
+    trial: Concrete04State,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Concrete04State {
+    eps_min: f64,
+    eps_max: f64,
+    eps_end: f64,
+    unload_slope_pa: f64,
+    ten_slope_pa: f64,
+    eps: f64,
+    sig: f64,
+    tangent_pa: f64,
+}
+
+impl Concrete04 {
+    /// Compressive strength `fc_pa` (< 0), its strain `eps_c0` (< 0), crushing strain
+    /// `eps_cu` (< `eps_c0`) and modulus `ec_pa` (> 0); no tension.
+    pub fn new(fc_pa: f64, eps_c0: f64, eps_cu: f64, ec_pa: f64) -> Result<Concrete04> {
+        Concrete04::with_tension(fc_pa, eps_c0, eps_cu, ec_pa, 0.0, 0.0, 0.1)
+    }
+
+    /// As [`Concrete04::new`], with tensile strength `fct_pa` (>= 0), ultimate tensile
+    /// strain `eps_tu` and the exponential softening's `beta` (0 < beta < 1).
+    pub fn with_tension(
+        fc_pa: f64,
+        eps_c0: f64,
+        eps_cu: f64,
+        ec_pa: f64,
+        fct_pa: f64,
+        eps_tu: f64,
+        beta: f64,
+    ) -> Result<Concrete04> {
+        let check = |name: &'static str, v: f64, ok: bool, reason: &'static str| {
+            if ok && v.is_finite() { Ok(()) } else { Err(DynamicsError::InvalidParameter { name, value: v, reason }) }
+        };
+        check("fc_pa", fc_pa, fc_pa < 0.0, "the compressive strength is negative (compression negative)")?;
+        check("eps_c0", eps_c0, eps_c0 < 0.0, "the strain at the strength is negative")?;
+        check("eps_cu", eps_cu, eps_cu < eps_c0, "the crushing strain is beyond the strain at the strength")?;
+        check("ec_pa", ec_pa, ec_pa > 0.0, "the modulus must be positive")?;
+        check("fct_pa", fct_pa, fct_pa >= 0.0, "the tensile strength must be >= 0")?;
+        if fct_pa > 0.0 {
+            check("eps_tu", eps_tu, eps_tu > fct_pa / ec_pa, "the ultimate tensile strain is beyond cracking")?;
+            check("beta", beta, beta > 0.0 && beta < 1.0, "beta must be in (0, 1)")?;
+        }
+        let s = Concrete04State {
+            eps_min: 0.0,
+            eps_max: 0.0,
+            eps_end: 0.0,
+            unload_slope_pa: ec_pa,
+            ten_slope_pa: ec_pa,
+            eps: 0.0,
+            sig: 0.0,
+            tangent_pa: ec_pa,
+        };
+        Ok(Concrete04 { fc_pa, eps_c0, eps_cu, ec_pa, fct_pa, eps_tu, beta, committed: s, trial: s })
+    }
+
+    /// Initial modulus, Pa.
+    pub fn initial_tangent_pa(&self) -> f64 {
+        self.ec_pa
+    }
+
+    /// Stress and tangent on the compression envelope at strain `eps` (<= 0).
+    fn envelope(&self, eps: f64) -> (f64, f64) {
+        if eps < self.eps_cu {
+            return (0.0, 0.0);
+        }
+        let esec = self.fc_pa / self.eps_c0;
+        let r = if esec >= self.ec_pa { 400.0 } else { self.ec_pa / (self.ec_pa - esec) };
+        let eta = eps / self.eps_c0;
+        let er = eta.powf(r);
+        let sig = self.fc_pa * eta * r / (r - 1.0 + er);
+        let tan = self.fc_pa * r * (r - 1.0) * (1.0 - er) / ((r - 1.0 + er).powi(2) * self.eps_c0);
+        (sig, tan)
+    }
+
+    /// The Karsan-Jirsa unloading line from the envelope point of `t` (its strain the new
+    /// largest compression).
+    fn set_unloading(&self, t: &mut Concrete04State) {
+        let eta = t.eps_min.max(self.eps_cu) / self.eps_c0;
+        let ratio = if eta < 2.0 { 0.145 * eta * eta + 0.13 * eta } else { 0.707 * (eta - 2.0) + 0.834 };
+        t.eps_end = ratio * self.eps_c0;
+        let d = t.eps_min - t.eps_end;
+        let elastic = t.sig / self.ec_pa;
+        if d > -f64::EPSILON {
+            t.unload_slope_pa = self.ec_pa;
+        } else if d <= elastic {
+            t.unload_slope_pa = t.sig / d;
+        } else {
+            t.eps_end = t.eps_min - elastic;
+            t.unload_slope_pa = self.ec_pa;
+        }
+    }
+
+    /// Tension envelope at `eps` (> 0).
+    fn tension(&self, eps: f64) -> (f64, f64) {
+        let et = self.fct_pa / self.ec_pa;
+        if eps <= et {
+            (eps * self.ec_pa, self.ec_pa)
+        } else if eps > self.eps_tu {
+            (0.0, 0.0)
+        } else {
+            let s = self.fct_pa * self.beta.powf((eps - et) / (self.eps_tu - et));
+            (s, s * self.beta.ln() / (self.eps_tu - et))
+        }
+    }
+
+    /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
+    pub fn trial(&mut self, eps: f64) -> (f64, f64) {
+        let c = self.committed;
+        let mut t = c;
+        if self.fct_pa == 0.0 && eps > 0.0 {
+            (t.eps, t.sig, t.tangent_pa, t.ten_slope_pa) = (eps, 0.0, 0.0, 0.0);
+            self.trial = t;
+            return (0.0, 0.0);
+        }
+        let d = eps - c.eps;
+        if d.abs() < f64::EPSILON {
+            self.trial = t;
+            return (t.sig, t.tangent_pa);
+        }
+        t.eps = eps;
+        if d <= 0.0 {
+            if eps > 0.0 {
+                // Unloading in tension, towards the origin.
+                (t.sig, t.tangent_pa) = (eps * t.ten_slope_pa, t.ten_slope_pa);
+            } else if eps <= t.eps_min {
+                t.eps_min = eps;
+                (t.sig, t.tangent_pa) = self.envelope(eps);
+                self.set_unloading(&mut t);
+            } else if eps < t.eps_end {
+                (t.sig, t.tangent_pa) = (t.unload_slope_pa * (eps - t.eps_end), t.unload_slope_pa);
+            } else {
+                (t.sig, t.tangent_pa) = (0.0, 0.0);
+            }
+        } else if eps >= 0.0 {
+            if eps < t.eps_max {
+                (t.sig, t.tangent_pa) = (eps * c.ten_slope_pa, c.ten_slope_pa);
+                t.ten_slope_pa = c.ten_slope_pa;
+            } else {
+                t.eps_max = eps;
+                (t.sig, t.tangent_pa) = self.tension(eps);
+                t.ten_slope_pa = t.sig / eps;
+            }
+        } else if eps <= t.eps_end {
+            (t.sig, t.tangent_pa) = (t.unload_slope_pa * (eps - t.eps_end), t.unload_slope_pa);
+        } else {
+            (t.sig, t.tangent_pa) = (0.0, 0.0);
+        }
+        self.trial = t;
+        (t.sig, t.tangent_pa)
+    }
+
+    /// Accepts the last trial state.
+    pub fn commit(&mut self) {
+        self.committed = self.trial;
+    }
+
+    /// Returns to the committed state.
+    pub fn revert(&mut self) {
+        self.trial = self.committed;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -233,6 +421,48 @@ mod tests {
         // the Bauschinger rounding.
         assert!(w > 2.0 * 0.5 * 4.0 * 420e6 * 0.02, "{w}");
         assert!((at[0] - at[1]).abs() < 0.01 * 420e6, "{at:?}");
+    }
+
+    /// OpenSees 3.7.1's Concrete04 on three histories (unconfined and confined without
+    /// tension, unconfined with tension) through partial unloading, reloading, tension
+    /// excursions and crushing: stress and tangent to rounding (1e-9 of |fc| and of E_c).
+    #[test]
+    fn concrete04_equals_opensees_on_cyclic_histories() {
+        let v: serde_json::Value =
+            serde_json::from_str(include_str!("../tests/data/opensees_concrete04.json")).expect("reference file");
+        for c in v["cases"].as_array().expect("cases") {
+            let arr =
+                |k: &str| -> Vec<f64> { c[k].as_array().expect(k).iter().map(|x| x.as_f64().expect(k)).collect() };
+            let a = arr("args");
+            let mut m = if a.len() == 4 {
+                Concrete04::new(a[0], a[1], a[2], a[3]).unwrap()
+            } else {
+                Concrete04::with_tension(a[0], a[1], a[2], a[3], a[4], a[5], a[6]).unwrap()
+            };
+            let (eps, sig, tan) = (arr("strain"), arr("stress_pa"), arr("tangent_pa"));
+            let mut worst = (0.0f64, 0.0f64, 0usize);
+            for i in 0..eps.len() {
+                let (s1, t1) = m.trial(eps[i]);
+                m.commit();
+                let ds = (s1 - sig[i]).abs() / a[0].abs();
+                if ds > worst.0 {
+                    worst.2 = i;
+                }
+                worst.0 = worst.0.max(ds);
+                worst.1 = worst.1.max((t1 - tan[i]).abs() / a[3]);
+            }
+            assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "{}: {worst:?}", c["name"]);
+        }
+    }
+
+    /// Popovics' peak: the envelope passes through (eps_c0, fc) with zero slope.
+    #[test]
+    fn the_envelope_peaks_at_the_strength() {
+        let mut c = Concrete04::new(-30e6, -0.002, -0.005, 27e9).unwrap();
+        let (s, t) = c.trial(-0.002);
+        assert!((s + 30e6).abs() < 1e-6 * 30e6, "{s}");
+        assert!(t.abs() < 1e-6 * 27e9, "{t}");
+        assert!(Concrete04::new(30e6, -0.002, -0.005, 27e9).unwrap_err().to_string().contains("fc_pa"));
     }
 
     #[test]
