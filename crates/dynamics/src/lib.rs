@@ -24,6 +24,7 @@ mod fixed_base;
 mod ground;
 pub mod materials;
 mod rocking;
+pub mod section;
 
 pub use batch::run_batch;
 pub use error::{DynamicsError, Result};

@@ -1,0 +1,340 @@
+//! A fibre section for the as-built column of issue 18: strips of confined core and
+//! unconfined cover concrete ([`Concrete04`]) and longitudinal bars ([`Steel02`]) at their
+//! heights y across the bending direction. Plane sections: the strain of a fibre at y is
+//! eps = eps_a - y kappa (OpenSees' 2D convention), so N = sum sigma A and
+//! M = -sum sigma y A, with the tangent
+//! [[sum E A, -sum E y A], [-sum E y A, sum E y^2 A]].
+//!
+//! Strips are integrated exactly (area and first moment of each strip of a circle or a
+//! rectangle), so the discretisation only lumps each strip's own second moment; bars
+//! overlap the concrete (as an OpenSees section of patches and layers does).
+
+use crate::materials::{Concrete04, Steel02};
+use crate::{DynamicsError, Result};
+
+/// The material of a fibre.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FibreMaterial {
+    /// Longitudinal steel.
+    Steel(Steel02),
+    /// Concrete (core or cover).
+    Concrete(Concrete04),
+}
+
+impl FibreMaterial {
+    fn trial(&mut self, eps: f64) -> (f64, f64) {
+        match self {
+            FibreMaterial::Steel(m) => m.trial(eps),
+            FibreMaterial::Concrete(m) => m.trial(eps),
+        }
+    }
+    fn commit(&mut self) {
+        match self {
+            FibreMaterial::Steel(m) => m.commit(),
+            FibreMaterial::Concrete(m) => m.commit(),
+        }
+    }
+    fn revert(&mut self) {
+        match self {
+            FibreMaterial::Steel(m) => m.revert(),
+            FibreMaterial::Concrete(m) => m.revert(),
+        }
+    }
+    fn initial_tangent_pa(&self) -> f64 {
+        match self {
+            FibreMaterial::Steel(m) => m.initial_tangent_pa(),
+            FibreMaterial::Concrete(m) => m.initial_tangent_pa(),
+        }
+    }
+}
+
+/// One fibre: its height across the bending direction, area and material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fibre {
+    /// Height of the centroid from the section's centre, m.
+    pub y_m: f64,
+    /// Area, m^2.
+    pub area_m2: f64,
+    /// Material.
+    pub material: FibreMaterial,
+}
+
+/// Axial force (N, tension positive), moment (N m) and the 2 x 2 tangent
+/// d(N, M) / d(eps_a, kappa).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionResponse {
+    /// Axial force, N.
+    pub axial_n: f64,
+    /// Moment, N m.
+    pub moment_nm: f64,
+    /// Tangent [[dN/de, dN/dk], [dM/de, dM/dk]] (N, N m, N m, N m^2).
+    pub tangent: [[f64; 2]; 2],
+}
+
+/// A fibre section (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FibreSection {
+    fibres: Vec<Fibre>,
+}
+
+/// Area and first moment of the strip y1 < y < y2 of a circle of radius r centred at 0.
+fn circle_strip(r: f64, y1: f64, y2: f64) -> (f64, f64) {
+    let cl = |y: f64| y.clamp(-r, r);
+    let (a, b) = (cl(y1), cl(y2));
+    let f = |y: f64| y * (r * r - y * y).max(0.0).sqrt() + r * r * (y / r).asin();
+    let g = |y: f64| -(2.0 / 3.0) * (r * r - y * y).max(0.0).powf(1.5);
+    (f(b) - f(a), g(b) - g(a))
+}
+
+impl FibreSection {
+    /// A section of the given fibres (at least one, every area positive and finite).
+    pub fn new(fibres: Vec<Fibre>) -> Result<FibreSection> {
+        if fibres.is_empty() {
+            return Err(DynamicsError::InvalidParameter {
+                name: "fibres",
+                value: 0.0,
+                reason: "a section needs fibres",
+            });
+        }
+        for f in &fibres {
+            if !(f.area_m2 > 0.0 && f.area_m2.is_finite() && f.y_m.is_finite()) {
+                return Err(DynamicsError::InvalidParameter {
+                    name: "area_m2",
+                    value: f.area_m2,
+                    reason: "a fibre's area must be positive and its height finite",
+                });
+            }
+        }
+        Ok(FibreSection { fibres })
+    }
+
+    /// A circular section of diameter `d_m` whose confined core reaches radius
+    /// `core_radius_m` (the outside of the hoops), in `layers` strips across the
+    /// bending direction, with bars at (height, area).
+    pub fn circular(
+        d_m: f64,
+        core_radius_m: f64,
+        bars: &[(f64, f64)],
+        core: &Concrete04,
+        cover: &Concrete04,
+        steel: &Steel02,
+        layers: usize,
+    ) -> Result<FibreSection> {
+        let ro = 0.5 * d_m;
+        if !(core_radius_m > 0.0 && core_radius_m < ro) || layers < 2 {
+            return Err(DynamicsError::InvalidParameter {
+                name: "core_radius_m",
+                value: core_radius_m,
+                reason: "the core lies inside the section, in at least 2 layers",
+            });
+        }
+        let mut fibres = Vec::new();
+        for k in 0..layers {
+            let (y1, y2) = (-ro + d_m * k as f64 / layers as f64, -ro + d_m * (k + 1) as f64 / layers as f64);
+            let (ao, so) = circle_strip(ro, y1, y2);
+            let (ac, sc) = circle_strip(core_radius_m, y1, y2);
+            if ac > 0.0 {
+                fibres.push(Fibre { y_m: sc / ac, area_m2: ac, material: FibreMaterial::Concrete(core.clone()) });
+            }
+            if ao - ac > 1e-15 * ao {
+                fibres.push(Fibre {
+                    y_m: (so - sc) / (ao - ac),
+                    area_m2: ao - ac,
+                    material: FibreMaterial::Concrete(cover.clone()),
+                });
+            }
+        }
+        for &(y, a) in bars {
+            fibres.push(Fibre { y_m: y, area_m2: a, material: FibreMaterial::Steel(steel.clone()) });
+        }
+        FibreSection::new(fibres)
+    }
+
+    /// A rectangular section `h_m` deep in the bending direction and `b_m` wide, whose
+    /// core reaches `cover_m` inside every face, in `layers` strips.
+    pub fn rectangular(
+        h_m: f64,
+        b_m: f64,
+        cover_m: f64,
+        bars: &[(f64, f64)],
+        core: &Concrete04,
+        cover: &Concrete04,
+        steel: &Steel02,
+        layers: usize,
+    ) -> Result<FibreSection> {
+        if !(cover_m > 0.0 && 2.0 * cover_m < h_m.min(b_m)) || layers < 2 {
+            return Err(DynamicsError::InvalidParameter {
+                name: "cover_m",
+                value: cover_m,
+                reason: "the cover must be positive and leave a core, in at least 2 layers",
+            });
+        }
+        let (yc, bc) = (0.5 * h_m - cover_m, b_m - 2.0 * cover_m);
+        let mut fibres = Vec::new();
+        for k in 0..layers {
+            let (y1, y2) =
+                (-0.5 * h_m + h_m * k as f64 / layers as f64, -0.5 * h_m + h_m * (k + 1) as f64 / layers as f64);
+            let (c1, c2) = (y1.max(-yc), y2.min(yc));
+            let (ac, sc) = if c2 > c1 { (bc * (c2 - c1), bc * 0.5 * (c2 * c2 - c1 * c1)) } else { (0.0, 0.0) };
+            let (ao, so) = (b_m * (y2 - y1), b_m * 0.5 * (y2 * y2 - y1 * y1));
+            if ac > 0.0 {
+                fibres.push(Fibre { y_m: sc / ac, area_m2: ac, material: FibreMaterial::Concrete(core.clone()) });
+            }
+            if ao - ac > 1e-15 * ao {
+                fibres.push(Fibre {
+                    y_m: (so - sc) / (ao - ac),
+                    area_m2: ao - ac,
+                    material: FibreMaterial::Concrete(cover.clone()),
+                });
+            }
+        }
+        for &(y, a) in bars {
+            fibres.push(Fibre { y_m: y, area_m2: a, material: FibreMaterial::Steel(steel.clone()) });
+        }
+        FibreSection::new(fibres)
+    }
+
+    /// The fibres.
+    pub fn fibres(&self) -> &[Fibre] {
+        &self.fibres
+    }
+
+    /// Initial tangent [[EA, -ES], [-ES, EI]] (ES the first moment of the stiffness).
+    pub fn initial_tangent(&self) -> [[f64; 2]; 2] {
+        let mut k = [[0.0; 2]; 2];
+        for f in &self.fibres {
+            let ea = f.material.initial_tangent_pa() * f.area_m2;
+            k[0][0] += ea;
+            k[0][1] -= ea * f.y_m;
+            k[1][1] += ea * f.y_m * f.y_m;
+        }
+        k[1][0] = k[0][1];
+        k
+    }
+
+    /// The response at axial strain `eps_a` and curvature `kappa_1_m` from the
+    /// committed state.
+    pub fn trial(&mut self, eps_a: f64, kappa_1_m: f64) -> SectionResponse {
+        let (mut n, mut m) = (0.0, 0.0);
+        let mut k = [[0.0; 2]; 2];
+        for f in &mut self.fibres {
+            let (s, e) = f.material.trial(eps_a - f.y_m * kappa_1_m);
+            let (sa, ea) = (s * f.area_m2, e * f.area_m2);
+            n += sa;
+            m -= sa * f.y_m;
+            k[0][0] += ea;
+            k[0][1] -= ea * f.y_m;
+            k[1][1] += ea * f.y_m * f.y_m;
+        }
+        k[1][0] = k[0][1];
+        SectionResponse { axial_n: n, moment_nm: m, tangent: k }
+    }
+
+    /// Accepts the last trial state of every fibre.
+    pub fn commit(&mut self) {
+        self.fibres.iter_mut().for_each(|f| f.material.commit());
+    }
+
+    /// Returns every fibre to its committed state.
+    pub fn revert(&mut self) {
+        self.fibres.iter_mut().for_each(|f| f.material.revert());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn materials() -> (Concrete04, Concrete04, Steel02) {
+        let ec = 27e9;
+        (
+            Concrete04::new(-40e6, -0.004, -0.015, ec).unwrap(),
+            Concrete04::new(-30e6, -0.002, -0.005, ec).unwrap(),
+            Steel02::study(420e6, 200e9, 0.01).unwrap(),
+        )
+    }
+
+    /// Bars evenly on a circle of radius `r`.
+    fn ring(n: usize, r: f64, a: f64) -> Vec<(f64, f64)> {
+        (0..n).map(|i| (r * (2.0 * std::f64::consts::PI * i as f64 / n as f64).sin(), a)).collect()
+    }
+
+    /// Elastic stiffness of a circular section against its closed form: the concrete
+    /// circle E_c pi D^2 / 4 and E_c pi D^4 / 64, plus the bars E_s A_b and
+    /// E_s sum A_b y_b^2 (the strips lump their own second moment: 0.1 % at 40 layers).
+    #[test]
+    fn circular_elastic_stiffness_is_the_closed_form() {
+        let (core, cover, steel) = materials();
+        let (d, a_b) = (1.2, 0.000_819);
+        let bars = ring(20, 0.5, a_b);
+        let s = FibreSection::circular(d, 0.55, &bars, &core, &cover, &steel, 40).unwrap();
+        let k = s.initial_tangent();
+        let pi = std::f64::consts::PI;
+        let ea = 27e9 * pi * d * d / 4.0 + 200e9 * 20.0 * a_b;
+        let ei = 27e9 * pi * d.powi(4) / 64.0 + 200e9 * bars.iter().map(|(y, a)| a * y * y).sum::<f64>();
+        assert!((k[0][0] - ea).abs() < 1e-12 * ea, "{} {ea}", k[0][0]);
+        assert!((k[1][1] - ei).abs() < 1e-3 * ei, "{} {ei}", k[1][1]);
+        assert!(k[0][1].abs() < 1e-9 * ei, "symmetric section: no coupling ({})", k[0][1]);
+        // A small curvature about a small compression (every fibre compressed, the
+        // materials still linear) gives M = EI kappa (concrete carries no tension).
+        let mut s = s;
+        let r = s.trial(-1e-7, 1e-9);
+        assert!((r.moment_nm - k[1][1] * 1e-9).abs() < 1e-3 * k[1][1] * 1e-9, "{r:?}");
+    }
+
+    /// A rectangle's elastic stiffness: E_c b h and E_c b h^3 / 12 (plus the bars).
+    #[test]
+    fn rectangular_elastic_stiffness_is_the_closed_form() {
+        let (core, cover, steel) = materials();
+        let bars = vec![(0.4, 0.001), (-0.4, 0.001)];
+        let s = FibreSection::rectangular(1.0, 0.6, 0.05, &bars, &core, &cover, &steel, 50).unwrap();
+        let k = s.initial_tangent();
+        let ei = 27e9 * 0.6 / 12.0 + 200e9 * 2.0 * 0.001 * 0.16;
+        assert!((k[0][0] - (27e9 * 0.6 + 200e9 * 0.002)).abs() < 1e-9 * k[0][0]);
+        assert!((k[1][1] - ei).abs() < 5e-4 * ei, "{} {ei}", k[1][1]);
+    }
+
+    /// The tangent is the derivative of the response (central differences), in the
+    /// nonlinear range (cover crushing, core on its descending branch, bars yielded).
+    #[test]
+    fn the_tangent_is_the_derivative() {
+        let (core, cover, steel) = materials();
+        let s0 = FibreSection::circular(1.0, 0.45, &ring(16, 0.4, 0.0008), &core, &cover, &steel, 30).unwrap();
+        for (e0, kap) in [(-0.001, 0.004), (-0.0005, 0.012), (0.0002, 0.02)] {
+            let mut s = s0.clone();
+            let r = s.trial(e0, kap);
+            let (he, hk) = (1e-8, 1e-8);
+            let f = |e: f64, k: f64| {
+                let mut t = s0.clone();
+                let x = t.trial(e, k);
+                (x.axial_n, x.moment_nm)
+            };
+            let (np, mp) = f(e0 + he, kap);
+            let (nm, mm) = f(e0 - he, kap);
+            let (nkp, mkp) = f(e0, kap + hk);
+            let (nkm, mkm) = f(e0, kap - hk);
+            let num = [
+                [(np - nm) / (2.0 * he), (nkp - nkm) / (2.0 * hk)],
+                [(mp - mm) / (2.0 * he), (mkp - mkm) / (2.0 * hk)],
+            ];
+            let scale = [r.tangent[0][0].abs(), r.tangent[1][1].abs()];
+            for i in 0..2 {
+                for j in 0..2 {
+                    let sc = (scale[i] * scale[j]).sqrt();
+                    assert!(
+                        (num[i][j] - r.tangent[i][j]).abs() < 1e-3 * sc,
+                        "{e0} {kap} [{i}][{j}]: {num:?} {:?}",
+                        r.tangent
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_core_outside_the_section_is_refused() {
+        let (core, cover, steel) = materials();
+        let e = FibreSection::circular(1.0, 0.6, &[], &core, &cover, &steel, 20).unwrap_err().to_string();
+        assert!(e.contains("core_radius_m = 0.6"), "{e}");
+    }
+}
