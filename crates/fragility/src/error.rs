@@ -30,6 +30,18 @@ pub enum FragilityError {
     /// A hazard curve that is not positive and decreasing.
     #[error("hazard curve: {0}")]
     Hazard(String),
+    /// A hazard curve file that does not parse (the message names the file and line).
+    #[error("{0}")]
+    HazardFile(String),
+    /// A hazard curve file whose values are not a hazard curve.
+    #[error("{name} (rows counted after the header)")]
+    HazardValues {
+        /// The file.
+        name: String,
+        /// What is wrong with the curve.
+        #[source]
+        source: Box<FragilityError>,
+    },
     /// A parameter out of range.
     #[error("invalid {what} = {value}: {reason}")]
     Invalid {

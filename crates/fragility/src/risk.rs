@@ -141,7 +141,7 @@ impl HazardCurve {
             header
                 .iter()
                 .position(|x| *x == n)
-                .ok_or_else(|| FragilityError::Hazard(format!("{name}: no column {n} (need im,annual_rate)")))
+                .ok_or_else(|| FragilityError::HazardFile(format!("{name}: no column {n} (need im,annual_rate)")))
         };
         let (ci, cr) = (col("im")?, col("annual_rate")?);
         let (mut im, mut rate) = (Vec::new(), Vec::new());
@@ -149,16 +149,15 @@ impl HazardCurve {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
             let num = |c: usize| -> Result<f64> {
                 let t = cells.get(c).copied().unwrap_or("");
-                t.parse::<f64>()
-                    .map_err(|e| FragilityError::Hazard(format!("{name}: line {}: {t:?} is not a number: {e}", i + 1)))
+                t.parse::<f64>().map_err(|e| {
+                    FragilityError::HazardFile(format!("{name}: line {}: {t:?} is not a number: {e}", i + 1))
+                })
             };
             im.push(num(ci)?);
             rate.push(num(cr)?);
         }
-        HazardCurve::new(im, rate).map_err(|e| match e {
-            FragilityError::Hazard(m) => FragilityError::Hazard(format!("{name} (rows counted after the header): {m}")),
-            other => other,
-        })
+        HazardCurve::new(im, rate)
+            .map_err(|e| FragilityError::HazardValues { name: name.to_string(), source: Box::new(e) })
     }
 
     /// The example curve ([`HAZARD_EXAMPLE_CSV`]).

@@ -49,6 +49,10 @@ pub enum MotionError {
     /// A selection whose target the pool cannot meet, or whose input is invalid.
     #[error("selection: {0}")]
     Selection(String),
+    /// An input file (a target spectrum, a scenario list) that cannot be read or does
+    /// not parse; the message names the file and line.
+    #[error("{0}")]
+    File(String),
     /// A record named in the embedded suite or a suite directory is missing.
     #[error("record {0:?} not found")]
     UnknownRecord(String),

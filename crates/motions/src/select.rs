@@ -385,7 +385,7 @@ impl SpectrumTarget {
     /// others ignored) and checks it; errors name the file and line.
     pub fn read_csv(path: &std::path::Path) -> Result<SpectrumTarget> {
         let name = path.display().to_string();
-        let bad = |m: String| MotionError::Selection(m);
+        let bad = |m: String| MotionError::File(m);
         let mut rdr = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_path(path)
@@ -398,7 +398,7 @@ impl SpectrumTarget {
             let row = row.map_err(|e| bad(format!("{name}: line {}: {e}", i + 2)))?;
             let get = |c: usize| -> Result<f64> {
                 let v = row.get(c).unwrap_or("");
-                v.parse::<f64>().map_err(|_| bad(format!("{name}: line {}: {v:?} is not a number", i + 2)))
+                v.parse::<f64>().map_err(|e| bad(format!("{name}: line {}: {v:?} is not a number: {e}", i + 2)))
             };
             t.periods_s.push(get(cp)?);
             t.mean_ln_sa_g.push(get(cm)?);
