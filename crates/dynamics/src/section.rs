@@ -230,6 +230,46 @@ impl FibreSection {
         SectionResponse { axial_n: n, moment_nm: m, tangent: k }
     }
 
+    /// The axial strain at which the section carries the axial force `axial_n` (N,
+    /// tension positive) at curvature `kappa_1_m`, by Newton's method on dN/de from the
+    /// committed state (starting at `eps_guess`), halving a step that does not reduce
+    /// |N - P|. The trial state is left at the solution. An axial load the section
+    /// cannot carry at that curvature is an error naming it.
+    pub fn solve_axial(&mut self, axial_n: f64, kappa_1_m: f64, eps_guess: f64) -> Result<(f64, SectionResponse)> {
+        let scale = self.initial_tangent()[0][0] * 1e-12 + axial_n.abs() * 1e-10 + 1.0;
+        let mut e = eps_guess;
+        let mut r = self.trial(e, kappa_1_m);
+        for _ in 0..100 {
+            let res = r.axial_n - axial_n;
+            if res.abs() <= scale {
+                return Ok((e, r));
+            }
+            let k = r.tangent[0][0];
+            // A vanishing tangent (every fibre cracked or crushed): step on the initial one.
+            let k = if k.abs() > 1e-6 * self.initial_tangent()[0][0] { k } else { self.initial_tangent()[0][0] };
+            let mut step = -res / k;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let t = self.trial(e + step, kappa_1_m);
+                if (t.axial_n - axial_n).abs() < res.abs() {
+                    e += step;
+                    r = t;
+                    accepted = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        Err(DynamicsError::InvalidParameter {
+            name: "axial_load_n",
+            value: axial_n,
+            reason: "the section cannot carry this axial load at this curvature",
+        })
+    }
+
     /// Accepts the last trial state of every fibre.
     pub fn commit(&mut self) {
         self.fibres.iter_mut().for_each(|f| f.material.commit());
@@ -329,6 +369,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Moment-curvature cycles at a constant 10 % axial load: every cycle dissipates
+    /// energy (the loop's area is positive) and the second of two identical cycles
+    /// retraces the first within 2 % of the peak moment once the loop has stabilised.
+    #[test]
+    fn cyclic_moment_curvature_dissipates_and_closes() {
+        let (core, cover, steel) = materials();
+        let mut s = FibreSection::circular(1.2, 0.55, &ring(20, 0.5, 0.000_819), &core, &cover, &steel, 40).unwrap();
+        let p = -0.10 * 40e6 * std::f64::consts::PI * 0.36;
+        let kmax = 0.01;
+        let cycle: Vec<f64> = (0..=160).map(|k| kmax * (2.0 * std::f64::consts::PI * k as f64 / 160.0).sin()).collect();
+        let mut e = 0.0;
+        let mut prev = (0.0, 0.0);
+        let mut loops = Vec::new();
+        for c in 0..3 {
+            let (mut w, mut at) = (0.0, Vec::new());
+            for &k in &cycle[1..] {
+                let (e1, r) = s.solve_axial(p, k, e).unwrap();
+                s.commit();
+                e = e1;
+                w += 0.5 * (r.moment_nm + prev.1) * (k - prev.0);
+                prev = (k, r.moment_nm);
+                at.push(r.moment_nm);
+            }
+            assert!(w > 0.0, "cycle {c}: dissipated {w}");
+            loops.push(at);
+        }
+        let peak = loops[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let gap = loops[1].iter().zip(&loops[2]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(gap < 0.02 * peak, "{gap} of {peak}");
+        // Axial equilibrium held at every step.
+        let r = s.trial(e, prev.0);
+        assert!((r.axial_n - p).abs() < 1e-6 * p.abs());
     }
 
     #[test]
