@@ -70,6 +70,15 @@ fn the_setup_names_the_motion_set_and_the_rules() {
     assert!(md.contains(&format!("scale groups [({}, 0.8, 1.5), ({}, 1.5, 3)]", 60, 20)), "{md}");
     assert!(md.contains("(repeated under `rigid` and `udot`)"), "{md}");
     assert!(md.contains(&format!("at most {:.2e} ({})", s.mc_check.max_difference, s.mc_check.at)));
+    // Redrawn bridges are named only when there are some.
+    assert!(!md.contains("Redrawn bridges"));
+    let mut r2 = r.clone();
+    r2.setup.redrawn = vec![(63, 51), (887, 51)];
+    let md = section("setup.md.j2", &r2);
+    assert!(
+        md.contains("after.\n- Redrawn bridges: 2 first draws could not carry their decks and were redrawn within their Latin-hypercube strata (bridge (redraws): 63 (51), 887 (51)).\n- Motions:"),
+        "{md}"
+    );
 }
 
 #[test]

@@ -870,37 +870,44 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
                     bootstrap_min_rows(s.logistic)
                 );
             }
-            // Paper form.
-            let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, &s.paper, true)?;
-            let preds = names(&keep);
-            let mut wts = None;
-            let pf = if s.logistic {
-                let w = if s.key == "p_overturn_given_uplift" {
-                    let (pts, best) = weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
-                    let w = best.weight;
-                    wts = Some((pts, best));
-                    Weights::Minority(w)
+            // Paper form. Each dataset is dropped before the next is built (a 10^6-case
+            // table holds one model's columns at a time).
+            let (pf, wts) = {
+                let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, &s.paper, true)?;
+                let preds = names(&keep);
+                let mut wts = None;
+                let pf = if s.logistic {
+                    let w = if s.key == "p_overturn_given_uplift" {
+                        let (pts, best) =
+                            weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
+                        let w = best.weight;
+                        wts = Some((pts, best));
+                        Weights::Minority(w)
+                    } else {
+                        Weights::Unit
+                    };
+                    logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
                 } else {
-                    Weights::Unit
+                    ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
                 };
-                logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
-            } else {
-                ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
+                (pf, wts)
             };
-            // Stepwise over the fragility pool.
-            let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
-            let cands = names(&keep);
             let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
-            let sel =
-                stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
-            let sw = if s.logistic {
-                let w = match &wts {
-                    Some((_, best)) => Weights::Minority(best.weight),
-                    None => Weights::Unit,
-                };
-                logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
-            } else {
-                ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
+            // Stepwise over the fragility pool.
+            let sw = {
+                let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+                let cands = names(&keep);
+                let sel =
+                    stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
+                if s.logistic {
+                    let w = match &wts {
+                        Some((_, best)) => Weights::Minority(best.weight),
+                        None => Weights::Unit,
+                    };
+                    logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
+                } else {
+                    ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
+                }
             };
             // Exploratory: the full IM pool.
             let (d, keep, _, _) = dataset(&r, &s.idx, &*s.y, Predictor::ALL, false)?;
@@ -922,7 +929,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
                     weights_out = wts;
                 }
             }
-            Err(e) => not_fitted.push((s.key.to_string(), format!("{e:#}"))),
+            Err(e) => not_fitted.push((s.key.to_string(), e.chain())),
         }
     }
     let paper = ModelSet::paper();

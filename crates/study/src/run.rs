@@ -29,6 +29,9 @@ pub struct Inputs {
     pub record_use: Vec<(String, usize)>,
     /// LHS correlation before and after restructuring.
     pub rank_correlation: (f64, f64),
+    /// Bridges redrawn within their strata because their first column could not carry
+    /// the deck: (bridge id, redraws).
+    pub redrawn: Vec<(usize, usize)>,
     /// `motions.csv` rows, one per record.
     pub motion_rows: Vec<Vec<String>>,
     /// How the motion set was built (report lines).
@@ -112,6 +115,7 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
         base_ims,
         record_use: design.record_use,
         rank_correlation: (pop.max_rank_correlation_before, pop.max_rank_correlation_after),
+        redrawn: pop.redrawn.clone(),
         motion_rows: set.rows,
         motion_notes: set.notes,
         explicit_motions: set.explicit.is_some(),

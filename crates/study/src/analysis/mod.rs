@@ -55,6 +55,9 @@ pub struct Setup {
     pub population_seed: u64,
     /// Largest |rank correlation| between sampled columns before and after Iman-Conover.
     pub rank_correlation: (f64, f64),
+    /// Bridges redrawn within their strata (their first column could not carry the
+    /// deck): (bridge id, redraws).
+    pub redrawn: Vec<(usize, usize)>,
     /// Cases.
     pub n_cases: usize,
     /// Records the design uses.
@@ -461,6 +464,7 @@ fn setup(
         n_bridges: cfg.n_bridges,
         population_seed: cfg.population_seed,
         rank_correlation: inp.rank_correlation,
+        redrawn: inp.redrawn.clone(),
         n_cases: inp.cases.len(),
         records_used: inp.record_use.iter().filter(|r| r.1 > 0).count(),
         record_uses: (lo, hi),
