@@ -25,9 +25,10 @@ def history(amplitudes, steps_per_leg=40):
     return eps
 
 
-def run(fy, e0, b, r0, cr1, cr2, eps):
+def run(material, eps):
+    """Stress and tangent of uniaxialMaterial `material` (type and arguments) along eps."""
     ops.wipe()
-    ops.uniaxialMaterial("Steel02", 1, fy, e0, b, r0, cr1, cr2, 0.0, 1.0, 0.0, 1.0)
+    ops.uniaxialMaterial(material[0], 1, *material[1:])
     ops.testUniaxialMaterial(1)
     sig, tan = [], []
     for e in eps:
@@ -44,7 +45,7 @@ for name, (fy, e0, b), amps in [
     ("no hardening, small cycles", (460e6, 195e9, 0.0), [0.0015, -0.0015, 0.003, -0.001, 0.0025]),
 ]:
     eps = history(amps)
-    sig, tan = run(fy, e0, b, 18.0, 0.925, 0.15, eps)
+    sig, tan = run(("Steel02", fy, e0, b, 18.0, 0.925, 0.15, 0.0, 1.0, 0.0, 1.0), eps)
     cases.append({"name": name, "fy_pa": fy, "e0_pa": e0, "b": b, "r0": 18.0, "cr1": 0.925, "cr2": 0.15,
                   "strain": eps, "stress_pa": sig, "tangent_pa": tan})
 with open(OUT, "w") as f:
@@ -54,18 +55,6 @@ print("wrote", OUT, sum(len(c["strain"]) for c in cases), "points")
 
 # Concrete04 (compression negative): confined-like and unconfined, with and without
 # tension, through partial unloading, reloading, tension excursions and crushing.
-def run_concrete(args, eps):
-    ops.wipe()
-    ops.uniaxialMaterial("Concrete04", 1, *args)
-    ops.testUniaxialMaterial(1)
-    sig, tan = [], []
-    for e in eps:
-        ops.setStrain(e)
-        sig.append(ops.getStress())
-        tan.append(ops.getTangent())
-    return sig, tan
-
-
 ccases = []
 for name, args, amps in [
     ("unconfined, no tension", (-30e6, -0.002, -0.005, 27e9),
@@ -76,7 +65,7 @@ for name, args, amps in [
      [0.00005, 0.0002, -0.001, 0.0001, -0.002, 0.0006, 0.0003, -0.003]),
 ]:
     eps = history(amps)
-    sig, tan = run_concrete(args, eps)
+    sig, tan = run(("Concrete04",) + args, eps)
     ccases.append({"name": name, "args": list(args), "strain": eps, "stress_pa": sig, "tangent_pa": tan})
 OUT2 = os.path.join(HERE, "..", "..", "crates", "dynamics", "tests", "data", "opensees_concrete04.json")
 with open(OUT2, "w") as f:

@@ -12,6 +12,11 @@
 
 use crate::{DynamicsError, Result};
 
+/// `Ok` when `ok` holds and `value` is finite, else the parameter named with its value.
+fn check(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<()> {
+    if ok && value.is_finite() { Ok(()) } else { Err(DynamicsError::InvalidParameter { name, value, reason }) }
+}
+
 /// Menegotto-Pinto steel (OpenSees `Steel02` with a1 = a3 = 0, a2 = a4 = 1).
 ///
 /// Between reversals the stress follows
@@ -54,9 +59,6 @@ impl Steel02 {
     /// Yield stress `fy_pa` (Pa), modulus `e0_pa` (Pa), hardening ratio `b` (0 <= b < 1)
     /// and the transition parameters R0, cR1, cR2 (18, 0.925, 0.15 in the study).
     pub fn new(fy_pa: f64, e0_pa: f64, b: f64, r0: f64, cr1: f64, cr2: f64) -> Result<Steel02> {
-        let check = |name: &'static str, v: f64, ok: bool, reason: &'static str| {
-            if ok && v.is_finite() { Ok(()) } else { Err(DynamicsError::InvalidParameter { name, value: v, reason }) }
-        };
         check("fy_pa", fy_pa, fy_pa > 0.0, "the yield stress must be positive")?;
         check("e0_pa", e0_pa, e0_pa > 0.0, "the modulus must be positive")?;
         check("b", b, (0.0..1.0).contains(&b), "the hardening ratio must be in [0, 1)")?;
@@ -214,9 +216,6 @@ impl Concrete04 {
         eps_tu: f64,
         beta: f64,
     ) -> Result<Concrete04> {
-        let check = |name: &'static str, v: f64, ok: bool, reason: &'static str| {
-            if ok && v.is_finite() { Ok(()) } else { Err(DynamicsError::InvalidParameter { name, value: v, reason }) }
-        };
         check("fc_pa", fc_pa, fc_pa < 0.0, "the compressive strength is negative (compression negative)")?;
         check("eps_c0", eps_c0, eps_c0 < 0.0, "the strain at the strength is negative")?;
         check("eps_cu", eps_cu, eps_cu < eps_c0, "the crushing strain is beyond the strain at the strength")?;

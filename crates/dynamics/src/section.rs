@@ -128,26 +128,8 @@ impl FibreSection {
                 reason: "the core lies inside the section, in at least 2 layers",
             });
         }
-        let mut fibres = Vec::new();
-        for k in 0..layers {
-            let (y1, y2) = (-ro + d_m * k as f64 / layers as f64, -ro + d_m * (k + 1) as f64 / layers as f64);
-            let (ao, so) = circle_strip(ro, y1, y2);
-            let (ac, sc) = circle_strip(core_radius_m, y1, y2);
-            if ac > 0.0 {
-                fibres.push(Fibre { y_m: sc / ac, area_m2: ac, material: FibreMaterial::Concrete(core.clone()) });
-            }
-            if ao - ac > 1e-15 * ao {
-                fibres.push(Fibre {
-                    y_m: (so - sc) / (ao - ac),
-                    area_m2: ao - ac,
-                    material: FibreMaterial::Concrete(cover.clone()),
-                });
-            }
-        }
-        for &(y, a) in bars {
-            fibres.push(Fibre { y_m: y, area_m2: a, material: FibreMaterial::Steel(steel.clone()) });
-        }
-        FibreSection::new(fibres)
+        let strip = |y1: f64, y2: f64| (circle_strip(ro, y1, y2), circle_strip(core_radius_m, y1, y2));
+        FibreSection::from_strips(d_m, layers, strip, bars, core, cover, steel)
     }
 
     /// A rectangular section `h_m` deep in the bending direction and `b_m` wide, whose
@@ -170,13 +152,31 @@ impl FibreSection {
             });
         }
         let (yc, bc) = (0.5 * h_m - cover_m, b_m - 2.0 * cover_m);
+        let strip = |y1: f64, y2: f64| {
+            let (c1, c2) = (y1.max(-yc), y2.min(yc));
+            let core = if c2 > c1 { (bc * (c2 - c1), bc * 0.5 * (c2 * c2 - c1 * c1)) } else { (0.0, 0.0) };
+            ((b_m * (y2 - y1), b_m * 0.5 * (y2 * y2 - y1 * y1)), core)
+        };
+        FibreSection::from_strips(h_m, layers, strip, bars, core, cover, steel)
+    }
+
+    /// The fibres of `layers` equal strips across a section `h_m` deep: `strip(y1, y2)`
+    /// gives the (area, first moment) of the whole section and of the core between y1
+    /// and y2; the core is one fibre, the rest of the strip a cover fibre, at their
+    /// centroids; the bars follow.
+    fn from_strips(
+        h_m: f64,
+        layers: usize,
+        strip: impl Fn(f64, f64) -> ((f64, f64), (f64, f64)),
+        bars: &[(f64, f64)],
+        core: &Concrete04,
+        cover: &Concrete04,
+        steel: &Steel02,
+    ) -> Result<FibreSection> {
         let mut fibres = Vec::new();
         for k in 0..layers {
-            let (y1, y2) =
-                (-0.5 * h_m + h_m * k as f64 / layers as f64, -0.5 * h_m + h_m * (k + 1) as f64 / layers as f64);
-            let (c1, c2) = (y1.max(-yc), y2.min(yc));
-            let (ac, sc) = if c2 > c1 { (bc * (c2 - c1), bc * 0.5 * (c2 * c2 - c1 * c1)) } else { (0.0, 0.0) };
-            let (ao, so) = (b_m * (y2 - y1), b_m * 0.5 * (y2 * y2 - y1 * y1));
+            let y = |k: usize| -0.5 * h_m + h_m * k as f64 / layers as f64;
+            let ((ao, so), (ac, sc)) = strip(y(k), y(k + 1));
             if ac > 0.0 {
                 fibres.push(Fibre { y_m: sc / ac, area_m2: ac, material: FibreMaterial::Concrete(core.clone()) });
             }

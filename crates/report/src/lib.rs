@@ -24,7 +24,7 @@ pub mod figures;
 pub mod plot;
 pub mod render;
 
-use rockfrag_fragility::{Capacities, SampleCase};
+use rockfrag_fragility::Capacities;
 use rockfrag_study::analysis::{self, Analysis, Curves};
 use rockfrag_study::fit::Table;
 use rockfrag_study::{StudyConfig, run};
@@ -93,12 +93,7 @@ pub fn finish(
     for (r, al) in &a.others {
         run::write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), &al.paper_form.to_ron())?;
     }
-    // fragility.csv: the Fig. 21 bridge's paper-form curves with their bootstrap band.
-    let caps = Capacities::default();
-    let curves = Curves::new(a.pgvs.clone(), cfg.method(), &caps, &a.boot.paper_form);
-    let base = SampleCase::default();
-    let csv = analysis::banded_curves_csv(&curves.at(&a.learned.paper_form, &base)?, &curves.replicates(&base)?);
-    run::write_atomic(&out.join("fragility.csv"), &csv)?;
+    run::write_atomic(&out.join("fragility.csv"), &a.fragility_csv)?;
     let t = Instant::now();
     let figs = draw_figures(out, &a, cfg)?;
     times.push(("figures", t.elapsed().as_secs_f64()));

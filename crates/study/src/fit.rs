@@ -85,7 +85,7 @@ impl Table {
     }
 
     /// Reads only the columns the learning and the report's analyses use
-    /// ([`ANALYSIS_COLUMNS`], every rule's), so that a 10^6-case table takes about
+    /// ([`ANALYSIS_COLUMNS`], [`SCENARIO_COLUMNS`], every rule's), so that a 10^6-case table takes about
     /// 45 numbers a case instead of 85.
     pub fn read_for_analysis(path: &Path) -> Result<Table> {
         let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
@@ -166,32 +166,13 @@ impl Table {
 }
 
 /// The columns of the cases table that the learning and the report's analyses read
-/// (each rule's suffixed copy included).
-pub const ANALYSIS_COLUMNS: [&str; 40] = [
+/// besides the scenario columns ([`SCENARIO_COLUMNS`]); each rule's suffixed copy of a
+/// response column is read too.
+pub const ANALYSIS_COLUMNS: [&str; 17] = [
     "case_id",
     "bridge_id",
     "record",
     "scale_factor",
-    "alpha_rad",
-    "fr_rad_s",
-    "omega_n_rad_s",
-    "zeta",
-    "he_m",
-    "pga_g",
-    "pgv_m_s",
-    "pgd_m",
-    "cav_m_s",
-    "cad_m",
-    "arias_m_s",
-    "iv_m2_s",
-    "sa_0p2_g",
-    "sa_1p0_g",
-    "psv_0p2_m_s",
-    "psv_1p0_m_s",
-    "omega_p_rad_s",
-    "omega_v_rad_s",
-    "cav2_m_s",
-    "t_exceed_s",
     "class",
     "drift_ratio",
     "theta_ratio",
@@ -205,14 +186,12 @@ pub const ANALYSIS_COLUMNS: [&str; 40] = [
     "stripe",
     "stripe_level",
     "status",
-    "u_max_m",
-    "theta_max_rad",
-    "asbuilt_ductility",
 ];
 
 /// Whether the analyses read the column `name` (a rule's suffixed copy included).
 pub fn analysis_column(name: &str) -> bool {
     ANALYSIS_COLUMNS.contains(&name)
+        || SCENARIO_COLUMNS.contains(&name)
         || ["_contact", "_rigid", "_udot"]
             .iter()
             .any(|s| name.strip_suffix(s).is_some_and(|stem| ANALYSIS_COLUMNS.contains(&stem)))
@@ -339,8 +318,9 @@ struct Rows<'t> {
     cols: [&'t [f64]; 20],
 }
 
-/// The scenario columns of the cases table.
-const SCENARIO_COLUMNS: [&str; 20] = [
+/// The scenario columns of the cases table (the IMs and bridge parameters the
+/// predictors read).
+pub const SCENARIO_COLUMNS: [&str; 20] = [
     "pgv_m_s",
     "pga_g",
     "pgd_m",

@@ -337,6 +337,9 @@ pub struct Analysis {
     pub boot: Bootstrap,
     /// PGV levels of the curves, m/s.
     pub pgvs: Vec<f64>,
+    /// `fragility.csv`: the Fig. 21 bridge's paper-form curves with their bootstrap band
+    /// ([`banded_curves_csv`], from the curves the bootstrap summary computes).
+    pub fragility_csv: String,
     /// Every number of the report.
     pub results: StudyResults,
 }
@@ -418,7 +421,7 @@ pub fn analyse(
         designs
             .push(DesignRow { label: paper_form_label(Some(*r)), admissible: design(&al.paper_form, &caps, &pgvs)?.1 });
     }
-    let bootstrap = bootstrap_summary(&learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
+    let (bootstrap, fragility_csv) = bootstrap_summary(&learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     let risk = risk_rows(&learned, &boot)?;
     let outcomes = outcomes::outcome_fragility(&table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?;
     let im_choice = im_choice::im_choice(&table, inp)?;
@@ -449,7 +452,7 @@ pub fn analyse(
         stripes,
         impact_rules,
     };
-    Ok((Analysis { table, learned, others, boot, pgvs, results }, times))
+    Ok((Analysis { table, learned, others, boot, pgvs, fragility_csv, results }, times))
 }
 
 fn setup(
@@ -599,7 +602,7 @@ fn bootstrap_summary(
     caps: &Capacities,
     pgvs: &[f64],
     reselect: bool,
-) -> Result<BootstrapSummary> {
+) -> Result<(BootstrapSummary, String)> {
     use rayon::prelude::*;
     let b = boot.paper_form.len();
     let base = SampleCase::default();
@@ -641,7 +644,8 @@ fn bootstrap_summary(
         .unwrap_or(0);
     let col_lower = reps.iter().filter(|r| r[i5].p_column < r[i5].asbuilt[0]).count() as f64 / b as f64;
     let ov_lower = reps.iter().filter(|r| r[i5].p_overturn < r[i5].asbuilt[3]).count() as f64 / b as f64;
-    Ok(BootstrapSummary {
+    let csv = banded_curves_csv(&c, &reps);
+    let summary = BootstrapSummary {
         replicates: b,
         reselect,
         firth_refits: boot.firth_refits,
@@ -655,7 +659,8 @@ fn bootstrap_summary(
         conclusion_pgv_m_s: c[i5].pgv_m_s,
         column_lower_share: col_lower,
         overturn_lower_share: ov_lower,
-    })
+    };
+    Ok((summary, csv))
 }
 
 /// Mean annual frequencies of the Fig. 21 bridge on the example hazard curve, rocking
