@@ -12,12 +12,13 @@ use std::process::ExitCode;
 /// Arguments of `rockfrag simulate`.
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// Column circular frequency w_n, rad/s.
+    /// Column circular frequency w_n, rad/s (not with --column fibre, whose w_n follows
+    /// from the section after gravity).
     #[arg(long)]
-    omega_n: f64,
+    pub(crate) omega_n: Option<f64>,
     /// Column damping ratio zeta_n.
     #[arg(long)]
-    zeta: f64,
+    pub(crate) zeta: f64,
     /// Effective height H_e, m (with --b for a rocking analysis).
     #[arg(long, conflicts_with_all = ["alpha", "size_r"])]
     he: Option<f64>,
@@ -32,10 +33,10 @@ pub struct SimulateArgs {
     size_r: Option<f64>,
     /// Ground-motion record (AT2, optionally .gz).
     #[arg(long, conflicts_with = "pulse")]
-    record: Option<PathBuf>,
+    pub(crate) record: Option<PathBuf>,
     /// Amplitude scale factor of the record.
     #[arg(long, default_value_t = 1.0)]
-    scale: f64,
+    pub(crate) scale: f64,
     /// One-cycle pulse instead of a record: cosine or sine.
     #[arg(long, requires_all = ["ap", "wp"])]
     pulse: Option<String>,
@@ -49,9 +50,26 @@ pub struct SimulateArgs {
     /// (u'+ = 0) or udot (u'+ = u'-).
     #[arg(long, default_value = "contact")]
     impact_rule: ImpactRule,
-    /// Column model: flexible (default, the paper's) or rigid (one rigid body, Housner).
-    #[arg(long, default_value = "flexible")]
-    column: ColumnModel,
+    /// Column model. Rocking: flexible (default, the paper's) or rigid (one rigid body,
+    /// Housner). Fixed base (--fixed-base): sdof (default; --uy, --post-yield) or fibre
+    /// (the fibre beam-column with P-Delta; --section, --height-m, --mass-kg).
+    #[arg(long)]
+    column: Option<String>,
+    /// Fibre column: the section, a RON `ColumnSection` file.
+    #[arg(long)]
+    pub(crate) section: Option<PathBuf>,
+    /// Fibre column: height h, m (the deck mass at the top).
+    #[arg(long)]
+    pub(crate) height_m: Option<f64>,
+    /// Fibre column: deck mass, kg.
+    #[arg(long)]
+    pub(crate) mass_kg: Option<f64>,
+    /// Fibre column: axial load, kN (compression; default: the deck weight M g).
+    #[arg(long)]
+    pub(crate) axial_load_kn: Option<f64>,
+    /// Fibre column: without P-Delta.
+    #[arg(long)]
+    pub(crate) no_p_delta: bool,
     /// Footing mass over deck mass m_f / m (default 0: the paper's massless footing).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     footing_mass_ratio: f64,
@@ -64,12 +82,12 @@ pub struct SimulateArgs {
     footing_height: Option<f64>,
     /// Write the time history to this CSV file.
     #[arg(long)]
-    history: Option<PathBuf>,
+    pub(crate) history: Option<PathBuf>,
     /// Free-vibration tail after the motion, s.
     #[arg(long, default_value_t = 30.0)]
-    tail: f64,
+    pub(crate) tail: f64,
     /// Analyse the as-built fixed-base nonlinear column instead.
-    #[arg(long, requires_all = ["uy", "post_yield"])]
+    #[arg(long)]
     fixed_base: bool,
     /// Yield displacement u_y, m (fixed base).
     #[arg(long)]
@@ -105,15 +123,28 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         }
         _ => bail!("give either --record FILE or --pulse cosine|sine --ap A --wp W"),
     };
+    let column = a.column.as_deref();
+    if a.fixed_base && column == Some("fibre") {
+        return crate::column_cmd::simulate_fibre(&a, &motion);
+    }
+    if !a.fixed_base && matches!(column, Some("fibre") | Some("sdof")) {
+        bail!("--column {} is an as-built column: add --fixed-base", column.unwrap_or_default());
+    }
+    let omega_n = a.omega_n.context("--omega-n is required (rad/s)")?;
     if a.fixed_base {
+        if let Some(c) = column
+            && c != "sdof"
+        {
+            bail!("unknown as-built column {c:?} (sdof or fibre)");
+        }
         // The as-built column needs only its height (for the drift ratio).
         let he = match (a.he, a.alpha, a.size_r) {
             (Some(he), _, _) => he,
-            (None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?.he_m,
+            (None, Some(al), Some(r)) => RockingBridge::from_alpha_r(omega_n, a.zeta, al, r)?.he_m,
             _ => bail!("give the column height as --he H (or --alpha A --size-r R)"),
         };
         let col = FixedBaseColumn::new(
-            a.omega_n,
+            omega_n,
             a.zeta,
             he,
             a.uy.context("--uy is required")?,
@@ -127,8 +158,8 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let bridge = match (a.he, a.b, a.alpha, a.size_r) {
-        (Some(he), Some(b), None, None) => RockingBridge::from_he_b(a.omega_n, a.zeta, he, b)?,
-        (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(a.omega_n, a.zeta, al, r)?,
+        (Some(he), Some(b), None, None) => RockingBridge::from_he_b(omega_n, a.zeta, he, b)?,
+        (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(omega_n, a.zeta, al, r)?,
         _ => bail!("give the bridge as --he H --b B or as --alpha A --size-r R"),
     };
     let bridge = match (a.footing_mass_ratio, a.footing_inertia_ratio, a.footing_height) {
@@ -140,7 +171,10 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
     let out = {
         let opts = RockingOptions {
             impact_rule: a.impact_rule,
-            column: a.column,
+            column: match column {
+                None => ColumnModel::default(),
+                Some(c) => c.parse::<ColumnModel>().map_err(|e| anyhow::anyhow!("--column: {e}"))?,
+            },
             tail_s: a.tail,
             record_history: a.history.is_some(),
             ..Default::default()

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod column_cmd;
 mod dynamics_cmd;
 mod fragility_cmd;
 mod learn_cmd;
@@ -29,6 +30,8 @@ enum Command {
     Spectrum(motions_cmd::SpectrumArgs),
     /// One rocking (or fixed-base) time-history analysis.
     Simulate(dynamics_cmd::SimulateArgs),
+    /// Displacement-controlled pushover of the fibre as-built column (P-Delta on).
+    Pushover(column_cmd::PushoverArgs),
     /// The Latin-hypercube bridge population, or with --design the bridge-motion cases.
     Sample(sampling_cmd::SampleArgs),
     /// OLS or weighted logistic regression of a CSV file, with stepwise selection and CV.
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Command::Ims(a) => motions_cmd::ims(a),
         Command::Spectrum(a) => motions_cmd::spectrum(a),
         Command::Simulate(a) => dynamics_cmd::simulate(a),
+        Command::Pushover(a) => column_cmd::pushover_cmd(a),
         Command::Sample(a) => sampling_cmd::sample(a),
         Command::Fit(a) => learn_cmd::fit(a),
         Command::FragilityFit(a) => learn_cmd::fragility_fit(a),

@@ -31,6 +31,14 @@ pub enum DynamicsError {
         /// The event limit per interval.
         limit: usize,
     },
+    /// The axial load exceeds what the column's section carries.
+    #[error("axial load {axial_load_n} N exceeds the section's squash load {squash_load_n} N")]
+    AxialLoad {
+        /// The axial load, N (compression).
+        axial_load_n: f64,
+        /// The section's squash load, N.
+        squash_load_n: f64,
+    },
     /// The nonlinear column's equilibrium iteration failed.
     #[error("equilibrium iteration did not converge at t = {time_s} s")]
     NoConvergence {

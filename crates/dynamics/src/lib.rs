@@ -19,6 +19,8 @@
 #![deny(missing_docs)]
 
 mod batch;
+pub mod column;
+pub mod element;
 mod error;
 mod fixed_base;
 mod ground;
@@ -27,6 +29,8 @@ mod rocking;
 pub mod section;
 
 pub use batch::run_batch;
+pub use column::{ColumnOptions, FibreColumn, FibreColumnResponse, PushoverPoint, pushover, simulate_fibre_column};
+pub use element::ForceBeamColumn;
 pub use error::{DynamicsError, Result};
 pub use fixed_base::{FixedBaseColumn, FixedBaseResponse, Hysteresis, simulate_fixed_base};
 pub use ground::{GroundMotion, PulseShape};

@@ -53,6 +53,14 @@ struct Steel02State {
     sig_0: f64,
     eps_r: f64,
     sig_r: f64,
+    /// |x| below which |x|^R < 1e-17, so that 1 + |x|^R is exactly 1 in double
+    /// precision and the curve is evaluated without powers (bit-identical; 0 until the
+    /// first branch is set).
+    x_lin: f64,
+    /// The branch's constants: R, 1 / (eps_0 - eps_r) and (sig_0 - sig_r) / (eps_0 - eps_r).
+    r: f64,
+    inv_span: f64,
+    slope: f64,
 }
 
 impl Steel02 {
@@ -78,6 +86,10 @@ impl Steel02 {
             sig_0: 0.0,
             eps_r: 0.0,
             sig_r: 0.0,
+            x_lin: 0.0,
+            r: r0,
+            inv_span: 0.0,
+            slope: 0.0,
         };
         Ok(Steel02 { fy_pa, e0_pa, b, r0, cr1, cr2, committed: s, trial: s })
     }
@@ -90,6 +102,12 @@ impl Steel02 {
     /// Initial modulus, Pa.
     pub fn initial_tangent_pa(&self) -> f64 {
         self.e0_pa
+    }
+
+    /// The parameters (fy Pa, E0 Pa, b, R0, cR1, cR2), in the order of OpenSees'
+    /// `uniaxialMaterial Steel02`.
+    pub fn parameters(&self) -> [f64; 6] {
+        [self.fy_pa, self.e0_pa, self.b, self.r0, self.cr1, self.cr2]
     }
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
@@ -134,15 +152,30 @@ impl Steel02 {
             t.sig_0 = -fy + esh * (t.eps_0 + ey);
             t.eps_pl = t.eps_min;
         }
-        let xi = ((t.eps_pl - t.eps_0) / ey).abs();
-        let r = self.r0 * (1.0 - self.cr1 * xi / (self.cr2 + xi));
-        let span = t.eps_0 - t.eps_r;
-        let x = (eps - t.eps_r) / span;
-        let d1 = 1.0 + x.abs().powf(r);
-        let d2 = d1.powf(1.0 / r);
-        let star = b * x + (1.0 - b) * x / d2;
-        t.sig = star * (t.sig_0 - t.sig_r) + t.sig_r;
-        t.tangent_pa = (b + (1.0 - b) / (d1 * d2)) * (t.sig_0 - t.sig_r) / span;
+        if t.branch != c.branch || t.eps_0 != c.eps_0 || c.x_lin == 0.0 {
+            let xi = ((t.eps_pl - t.eps_0) / ey).abs();
+            t.r = self.r0 * (1.0 - self.cr1 * xi / (self.cr2 + xi));
+            t.x_lin = (-39.2 / t.r).exp();
+            let span = t.eps_0 - t.eps_r;
+            t.inv_span = 1.0 / span;
+            t.slope = (t.sig_0 - t.sig_r) / span;
+        }
+        let r = t.r;
+        let x = (eps - t.eps_r) * t.inv_span;
+        if x.abs() < t.x_lin {
+            // 1 + |x|^R is exactly 1: the curve is its elastic line.
+            t.sig = x * (t.sig_0 - t.sig_r) + t.sig_r;
+            t.tangent_pa = t.slope;
+        } else {
+            let y = x.abs().powf(r);
+            let d1 = 1.0 + y;
+            // (1 + y)^(1/R) by its series when y is small (error below y^3 / R < 1e-24).
+            let d2 = if y < 1e-8 { 1.0 + y / r + (1.0 / r) * (1.0 / r - 1.0) * 0.5 * y * y } else { d1.powf(1.0 / r) };
+            let id2 = 1.0 / d2;
+            let star = b * x + (1.0 - b) * x * id2;
+            t.sig = star * (t.sig_0 - t.sig_r) + t.sig_r;
+            t.tangent_pa = (b + (1.0 - b) * id2 / d1) * t.slope;
+        }
         self.trial = t;
         (t.sig, t.tangent_pa)
     }
@@ -241,6 +274,12 @@ impl Concrete04 {
     /// Initial modulus, Pa.
     pub fn initial_tangent_pa(&self) -> f64 {
         self.ec_pa
+    }
+
+    /// The parameters (fc Pa, eps_c0, eps_cu, Ec Pa), in the order of OpenSees'
+    /// `uniaxialMaterial Concrete04` (compression negative).
+    pub fn parameters(&self) -> [f64; 4] {
+        [self.fc_pa, self.eps_c0, self.eps_cu, self.ec_pa]
     }
 
     /// Stress and tangent on the compression envelope at strain `eps` (<= 0).

@@ -163,8 +163,9 @@ impl FibreSection {
     /// The fibres of `layers` equal strips across a section `h_m` deep: `strip(y1, y2)`
     /// gives the (area, first moment) of the whole section and of the core between y1
     /// and y2; the core is one fibre, the rest of the strip a cover fibre, at their
-    /// centroids; the bars follow.
-    fn from_strips(
+    /// centroids; the bars (height, area) follow. Any shape whose strips can be
+    /// integrated (the sampling crate's oblong sections use it).
+    pub fn from_strips(
         h_m: f64,
         layers: usize,
         strip: impl Fn(f64, f64) -> ((f64, f64), (f64, f64)),
@@ -268,6 +269,28 @@ impl FibreSection {
             value: axial_n,
             reason: "the section cannot carry this axial load at this curvature",
         })
+    }
+
+    /// The squash load, N (compression positive): the largest compression the section
+    /// carries under a uniform strain, from a sweep of 400 strains to the largest crushing
+    /// strain of its concrete (each from the virgin state).
+    pub fn squash_load_n(&self) -> f64 {
+        let eps_max = self
+            .fibres
+            .iter()
+            .filter_map(|f| match &f.material {
+                FibreMaterial::Concrete(c) => Some(-c.parameters()[2]),
+                FibreMaterial::Steel(_) => None,
+            })
+            .fold(0.005f64, f64::max);
+        let mut fresh: Vec<FibreMaterial> = self.fibres.iter().map(|f| f.material.clone()).collect();
+        let mut best = 0.0f64;
+        for i in 1..=400 {
+            let e = -eps_max * i as f64 / 400.0;
+            let n: f64 = fresh.iter_mut().zip(&self.fibres).map(|(m, f)| m.trial(e).0 * f.area_m2).sum();
+            best = best.max(-n);
+        }
+        best
     }
 
     /// Accepts the last trial state of every fibre.

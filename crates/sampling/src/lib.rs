@@ -35,4 +35,4 @@ pub use design::{Case, Design, DesignConfig, Motion, ScaleGroup, build_design, b
 pub use dist::Dist;
 pub use error::{Result, SamplingError};
 pub use lhs::{iman_conover, latin_hypercube, max_abs_rank_correlation};
-pub use section::{ColumnSection, ConcreteModel, MomentCurvature, Shape};
+pub use section::{ColumnSection, ConcreteModel, FIBRE_LAYERS, MomentCurvature, Shape};

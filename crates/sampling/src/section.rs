@@ -16,7 +16,11 @@
 //! phi_y = phi'_y M_n / M'_y, ultimate at the core crushing strain eps_cu or a steel
 //! strain of 0.6 eps_su.
 
-use crate::error::{Result, invalid};
+use crate::error::{Result, SamplingError, invalid};
+
+/// Strips of the fibre section across the bending direction by default (issue 18):
+/// the post-peak base shear of a lightly confined column is within about 2 % of 80 strips.
+pub const FIBRE_LAYERS: usize = 24;
 
 /// Column cross-section shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
@@ -172,6 +176,53 @@ fn perimeter_y(shape: Shape, h: f64, d: f64, n: usize) -> Vec<f64> {
     }
 }
 
+/// Area and first moment of the strip y1 < y < y2 of a circle of radius r centred at 0.
+fn circle_strip(r: f64, y1: f64, y2: f64) -> (f64, f64) {
+    let (a, b) = (y1.clamp(-r, r), y2.clamp(-r, r));
+    let f = |y: f64| y * (r * r - y * y).max(0.0).sqrt() + r * r * (y / r).clamp(-1.0, 1.0).asin();
+    let g = |y: f64| -(2.0 / 3.0) * (r * r - y * y).max(0.0).powf(1.5);
+    (f(b) - f(a), g(b) - g(a))
+}
+
+/// Area and first moment (about the centroid) of the strip y1 < y < y2 of the shape of
+/// size (h across the bending direction, d), exactly.
+fn shape_strip(shape: Shape, h: f64, d: f64, y1: f64, y2: f64) -> (f64, f64) {
+    if h <= 0.0 || d <= 0.0 {
+        return (0.0, 0.0);
+    }
+    match shape {
+        Shape::Circular => circle_strip(h / 2.0, y1, y2),
+        Shape::Rectangular => {
+            let (a, b) = (y1.max(-h / 2.0), y2.min(h / 2.0));
+            if b > a { (d * (b - a), d * 0.5 * (b * b - a * a)) } else { (0.0, 0.0) }
+        }
+        Shape::Oblong => {
+            let ls = (h - d).max(0.0) / 2.0;
+            let r = d / 2.0;
+            let (mut area, mut mom) = (0.0, 0.0);
+            let (a, b) = (y1.max(-ls), y2.min(ls));
+            if b > a {
+                area += d * (b - a);
+                mom += d * 0.5 * (b * b - a * a);
+            }
+            // The caps: half circles centred at +ls and -ls.
+            let (a, b) = (y1.max(ls), y2.min(ls + r));
+            if b > a {
+                let (ar, m) = circle_strip(r, a - ls, b - ls);
+                area += ar;
+                mom += m + ls * ar;
+            }
+            let (a, b) = (y1.max(-ls - r), y2.min(-ls));
+            if b > a {
+                let (ar, m) = circle_strip(r, a + ls, b + ls);
+                area += ar;
+                mom += m - ls * ar;
+            }
+            (area, mom)
+        }
+    }
+}
+
 /// Mander's concrete law (compression positive, Pa); zero in tension.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Mander {
@@ -227,20 +278,39 @@ struct Fibers {
 }
 
 impl ColumnSection {
-    /// Checks dimensions and materials.
+    /// Checks dimensions and materials; an error names the field (as the RON file
+    /// spells it) and its value.
     pub fn validate(&self) -> Result<()> {
         let pos = |x: f64, what: &str| {
             if x.is_finite() && x > 0.0 { Ok(()) } else { Err(invalid(what, format!("must be positive, got {x}"))) }
         };
+        let nonneg = |x: f64, what: &str| {
+            if x.is_finite() && x >= 0.0 { Ok(()) } else { Err(invalid(what, format!("must be >= 0, got {x}"))) }
+        };
         pos(self.width_m, "column width_m")?;
         pos(self.depth_m, "column depth_m")?;
-        pos(self.fc_pa, "fc")?;
-        pos(self.fy_pa, "fy")?;
-        pos(self.fyh_pa, "fyh")?;
-        pos(self.es_pa, "es")?;
+        nonneg(self.cover_m, "cover_m")?;
+        nonneg(self.hoop_diameter_m, "hoop_diameter_m")?;
+        pos(self.fc_pa, "fc_pa")?;
+        pos(self.fy_pa, "fy_pa")?;
+        pos(self.fyh_pa, "fyh_pa")?;
+        pos(self.es_pa, "es_pa")?;
         pos(self.rho_long, "rho_long")?;
         pos(self.bar_diameter_m, "bar_diameter_m")?;
         pos(self.hoop_spacing_m, "hoop_spacing_m")?;
+        pos(self.eps_su, "eps_su")?;
+        if !(self.hardening_ratio.is_finite() && (0.0..1.0).contains(&self.hardening_ratio)) {
+            return Err(invalid("hardening_ratio", format!("must lie in [0, 1), got {}", self.hardening_ratio)));
+        }
+        if self.shape == Shape::Oblong && self.depth_m > self.width_m {
+            return Err(invalid(
+                "depth_m",
+                format!(
+                    "an oblong section's depth ({} m) must not exceed its width ({} m)",
+                    self.depth_m, self.width_m
+                ),
+            ));
+        }
         if 2.0 * (self.cover_m + self.hoop_diameter_m + self.bar_diameter_m) >= self.width_m.min(self.depth_m) {
             return Err(invalid("cover_m", "the cover and bars do not fit in the section"));
         }
@@ -248,6 +318,19 @@ impl ColumnSection {
             return Err(invalid("rho_long", format!("{} is beyond any practical column", self.rho_long)));
         }
         Ok(())
+    }
+
+    /// A section from RON text (as serde writes a [`ColumnSection`]): a syntax error or a
+    /// missing field names the line and column, an unphysical value the field.
+    pub fn from_ron(text: &str, source_name: &str) -> Result<ColumnSection> {
+        let s: ColumnSection = ron::from_str(text).map_err(|e| SamplingError::Config {
+            source_name: source_name.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        s.validate().map_err(|e| invalid(source_name, e.to_string()))?;
+        Ok(s)
     }
 
     /// Bar positions across the bending depth (m from the centroid) and the area of one
@@ -305,6 +388,88 @@ impl ColumnSection {
         let ecc = 0.002 * (1.0 + 5.0 * (fcc / fc - 1.0));
         let ecu = 0.004 + 1.4 * rho_s * self.fyh_pa * self.eps_su / fcc;
         (fcc.max(fc), ecc, ecu)
+    }
+
+    /// Mander's confined core: (f'cc, eps_cc, eps_cu) (compression positive, Pa and
+    /// strains), as the moment-curvature analysis uses them.
+    pub fn confined_core(&self) -> (f64, f64, f64) {
+        self.confinement()
+    }
+
+    /// E_c = 4700 sqrt(f'c in MPa) MPa (ACI 318), Pa.
+    pub fn ec_pa(&self) -> f64 {
+        4700.0 * (self.fc_pa / 1e6).sqrt() * 1e6
+    }
+
+    /// Exact gross area, m^2: pi D^2 / 4, b h, or (w - d) d + pi d^2 / 4 for an oblong
+    /// section of width w and depth d.
+    pub fn gross_area_m2(&self) -> f64 {
+        let (h, d) = (self.width_m, self.depth_m);
+        match self.shape {
+            Shape::Circular => std::f64::consts::PI * h * h / 4.0,
+            Shape::Rectangular => h * d,
+            Shape::Oblong => (h - d).max(0.0) * d + std::f64::consts::PI * d * d / 4.0,
+        }
+    }
+
+    /// The bars of the fibre column (issue 18): centres at cover + hoop diameter + half a
+    /// bar diameter inside the faces, evenly spaced along that perimeter, their number
+    /// round(rho A_g / A_b) (at least 4) and each bar's area rho A_g / n so that rho_long
+    /// is exact; bars at the same height are lumped into one fibre. Returns
+    /// (height, area) pairs.
+    pub fn fibre_bars(&self) -> Vec<(f64, f64)> {
+        let (h, d) = (self.width_m, if self.shape == Shape::Circular { self.width_m } else { self.depth_m });
+        let ag = self.gross_area_m2();
+        let ab = std::f64::consts::PI * self.bar_diameter_m.powi(2) / 4.0;
+        let nbars = ((self.rho_long * ag / ab).round() as usize).max(4);
+        let area = self.rho_long * ag / nbars as f64;
+        let off = self.cover_m + self.hoop_diameter_m + self.bar_diameter_m / 2.0;
+        let mut ys = perimeter_y(self.shape, h - 2.0 * off, d - 2.0 * off, nbars);
+        ys.sort_by(f64::total_cmp);
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for y in ys {
+            match out.last_mut() {
+                Some((yl, al)) if (y - *yl).abs() <= 1e-9 => *al += area,
+                _ => out.push((y, area)),
+            }
+        }
+        out
+    }
+
+    /// The fibre section of the as-built column (issue 18) in `layers` strips across the
+    /// bending direction: the core inside the hoops (the section less the cover on every
+    /// face) of Mander confined concrete as [`ColumnSection::confined_core`] gives it,
+    /// the cover of unconfined concrete (f'c at 0.002, spalled at 0.005), both OpenSees
+    /// `Concrete04` without tension, and the bars of [`ColumnSection::fibre_bars`] with
+    /// OpenSees' `Steel02` (R0 = 18, cR1 = 0.925, cR2 = 0.15, the section's hardening
+    /// ratio). Strips are integrated exactly for every shape.
+    pub fn fibre_section(&self, layers: usize) -> Result<rockfrag_dynamics::section::FibreSection> {
+        use rockfrag_dynamics::materials::{Concrete04, Steel02};
+        self.validate()?;
+        if self.concrete != ConcreteModel::Mander {
+            return Err(invalid("concrete", "the fibre column needs Mander concrete (concrete: mander)"));
+        }
+        let dynerr = |e: rockfrag_dynamics::DynamicsError| invalid("fibre section", e.to_string());
+        let ec = self.ec_pa();
+        let (fcc, ecc, ecu) = self.confinement();
+        let core = Concrete04::new(-fcc, -ecc, -ecu.max(ecc * 1.01), ec).map_err(dynerr)?;
+        let cover = Concrete04::new(-self.fc_pa, -0.002, -0.005, ec).map_err(dynerr)?;
+        let steel = Steel02::study(self.fy_pa, self.es_pa, self.hardening_ratio).map_err(dynerr)?;
+        let (h, d) = (self.width_m, if self.shape == Shape::Circular { self.width_m } else { self.depth_m });
+        let c = self.cover_m;
+        let shape = self.shape;
+        let strip =
+            |y1: f64, y2: f64| (shape_strip(shape, h, d, y1, y2), shape_strip(shape, h - 2.0 * c, d - 2.0 * c, y1, y2));
+        rockfrag_dynamics::section::FibreSection::from_strips(
+            h,
+            layers,
+            strip,
+            &self.fibre_bars(),
+            &core,
+            &cover,
+            &steel,
+        )
+        .map_err(dynerr)
     }
 
     /// Moment-curvature analysis under axial load `axial_n` (compression positive, N).
