@@ -106,7 +106,7 @@ fn norm_ok(dd: &[f64; 3], h: f64, tol: f64) -> bool {
 /// Relative displacement tolerance of static analyses (gravity, pushover).
 const STATIC_TOL: f64 = 1e-12;
 /// Relative displacement tolerance of the dynamic steps.
-const DYNAMIC_TOL: f64 = 1e-9;
+const DYNAMIC_TOL: f64 = 1e-7;
 
 impl FibreColumn {
     /// A cantilever of `height_m` on `section` carrying `axial_load_n` (compression

@@ -106,6 +106,8 @@ pub struct ForceBeamColumn {
     sections: Vec<FibreSection>,
     committed: State,
     trial: State,
+    /// Scratch: the trial state on entry to [`ForceBeamColumn::set_trial`].
+    start: State,
     initial_kb: M3,
     max_iterations: usize,
     tolerance: f64,
@@ -162,6 +164,7 @@ impl ForceBeamColumn {
             wt,
             sections: vec![section.clone(); points],
             committed: st.clone(),
+            start: st.clone(),
             trial: st,
             initial_kb: kb,
             max_iterations: 20,
@@ -201,20 +204,26 @@ impl ForceBeamColumn {
 
     /// Imposes the trial basic deformations `v`, iterating inside the element until the
     /// section forces equal b q (the section deformation residual within the tolerance);
-    /// an increment that does not converge in 20 iterations is divided in 2, 4, ... up to
-    /// 64 parts. `Err` when even that fails (the trial state is then the one on entry).
+    /// an increment that does not converge in 20 iterations is divided in 4, 16 and 64
+    /// parts. `Err` when even that fails (the trial state is then the one on entry).
     pub fn set_trial(&mut self, v: [f64; 3]) -> Result<()> {
-        let start = self.trial.clone();
-        let dv = [v[0] - start.v[0], v[1] - start.v[1], v[2] - start.v[2]];
+        let v0 = self.trial.v;
+        let dv = [v[0] - v0[0], v[1] - v0[1], v[2] - v0[2]];
         if dv == [0.0; 3] {
             return Ok(());
         }
-        let mut parts = 1usize;
+        if self.iterate(v) {
+            return Ok(());
+        }
+        // Divide the increment; the entry state was overwritten, so it is rebuilt from
+        // a copy taken now (failures are rare: the copy is not made on the fast path).
+        self.restore_entry(v0)?;
+        let mut parts = 4usize;
         while parts <= 64 {
             let mut ok = true;
             for p in 1..=parts {
                 let f = p as f64 / parts as f64;
-                let target = [start.v[0] + f * dv[0], start.v[1] + f * dv[1], start.v[2] + f * dv[2]];
+                let target = [v0[0] + f * dv[0], v0[1] + f * dv[1], v0[2] + f * dv[2]];
                 if !self.iterate(target) {
                     ok = false;
                     break;
@@ -223,13 +232,28 @@ impl ForceBeamColumn {
             if ok {
                 return Ok(());
             }
-            self.trial = start.clone();
-            self.sections.iter_mut().zip(&start.e).for_each(|(s, e)| {
+            self.trial.clone_from(&self.start);
+            self.sections.iter_mut().zip(&self.start.e).for_each(|(s, e)| {
                 s.trial(e[0], e[1]);
             });
             parts *= 4;
         }
         Err(DynamicsError::NoConvergence { time_s: f64::NAN })
+    }
+
+    /// After a failed increment from the trial basic deformations `v0`: the trial state
+    /// back to the committed one, then iterated to `v0` (the state on entry, which is
+    /// also kept in `start`).
+    fn restore_entry(&mut self, v0: [f64; 3]) -> Result<()> {
+        self.trial.clone_from(&self.committed);
+        self.sections.iter_mut().zip(&self.committed.e).for_each(|(s, e)| {
+            s.trial(e[0], e[1]);
+        });
+        if self.trial.v != v0 && !self.iterate(v0) {
+            return Err(DynamicsError::NoConvergence { time_s: f64::NAN });
+        }
+        self.start.clone_from(&self.trial);
+        Ok(())
     }
 
     /// Element iterations from the current trial state to the basic deformations `v`.
@@ -296,12 +320,12 @@ impl ForceBeamColumn {
     /// Accepts the trial state.
     pub fn commit(&mut self) {
         self.sections.iter_mut().for_each(|s| s.commit());
-        self.committed = self.trial.clone();
+        self.committed.clone_from(&self.trial);
     }
 
     /// Returns to the committed state.
     pub fn revert(&mut self) {
         self.sections.iter_mut().for_each(|s| s.revert());
-        self.trial = self.committed.clone();
+        self.trial.clone_from(&self.committed);
     }
 }

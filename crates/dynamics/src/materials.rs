@@ -36,6 +36,9 @@ pub struct Steel02 {
     cr2: f64,
     committed: Steel02State,
     trial: Steel02State,
+    /// The trial state's branch constants (and history) are the committed ones, so a
+    /// trial on the same branch writes only strain, stress and tangent.
+    shares_branch: bool,
 }
 
 /// The history variables of [`Steel02`].
@@ -91,7 +94,7 @@ impl Steel02 {
             inv_span: 0.0,
             slope: 0.0,
         };
-        Ok(Steel02 { fy_pa, e0_pa, b, r0, cr1, cr2, committed: s, trial: s })
+        Ok(Steel02 { fy_pa, e0_pa, b, r0, cr1, cr2, committed: s, trial: s, shares_branch: true })
     }
 
     /// The study's steel: R0 = 18, cR1 = 0.925, cR2 = 0.15.
@@ -112,6 +115,46 @@ impl Steel02 {
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
     pub fn trial(&mut self, eps: f64) -> (f64, f64) {
+        let c = &self.committed;
+        let deps = eps - c.eps;
+        let same_branch = c.x_lin != 0.0 && ((c.branch == 1 && deps >= 0.0) || (c.branch == 2 && deps <= 0.0));
+        if !same_branch {
+            return self.trial_general(eps);
+        }
+        if !self.shares_branch {
+            self.trial = self.committed;
+            self.shares_branch = true;
+        }
+        let (sig, tan) = self.curve(&self.committed, eps);
+        (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (eps, sig, tan);
+        (sig, tan)
+    }
+
+    /// The Menegotto-Pinto curve of the branch of `t` at strain `eps`: (stress, tangent).
+    fn curve(&self, t: &Steel02State, eps: f64) -> (f64, f64) {
+        let b = self.b;
+        let r = t.r;
+        let x = (eps - t.eps_r) * t.inv_span;
+        if x.abs() < t.x_lin {
+            // 1 + |x|^R is exactly 1: the curve is its elastic line.
+            (x * (t.sig_0 - t.sig_r) + t.sig_r, t.slope)
+        } else {
+            // R is R0 exactly until the first plastic excursion (xi = 0): an integral R0
+            // (18 in the study) takes repeated multiplication instead of a power.
+            let ax = x.abs();
+            let y = if r == 18.0 { ax.powi(18) } else { ax.powf(r) };
+            let d1 = 1.0 + y;
+            // (1 + y)^(1/R) by its series when y is small (error below y^3 / R < 1e-24).
+            let d2 = if y < 1e-8 { 1.0 + y / r + (1.0 / r) * (1.0 / r - 1.0) * 0.5 * y * y } else { d1.powf(1.0 / r) };
+            let id2 = 1.0 / d2;
+            let star = b * x + (1.0 - b) * x * id2;
+            (star * (t.sig_0 - t.sig_r) + t.sig_r, (b + (1.0 - b) * id2 / d1) * t.slope)
+        }
+    }
+
+    /// The general trial: branch changes included.
+    fn trial_general(&mut self, eps: f64) -> (f64, f64) {
+        self.shares_branch = false;
         let c = self.committed;
         let mut t = c;
         t.eps = eps;
@@ -160,22 +203,7 @@ impl Steel02 {
             t.inv_span = 1.0 / span;
             t.slope = (t.sig_0 - t.sig_r) / span;
         }
-        let r = t.r;
-        let x = (eps - t.eps_r) * t.inv_span;
-        if x.abs() < t.x_lin {
-            // 1 + |x|^R is exactly 1: the curve is its elastic line.
-            t.sig = x * (t.sig_0 - t.sig_r) + t.sig_r;
-            t.tangent_pa = t.slope;
-        } else {
-            let y = x.abs().powf(r);
-            let d1 = 1.0 + y;
-            // (1 + y)^(1/R) by its series when y is small (error below y^3 / R < 1e-24).
-            let d2 = if y < 1e-8 { 1.0 + y / r + (1.0 / r) * (1.0 / r - 1.0) * 0.5 * y * y } else { d1.powf(1.0 / r) };
-            let id2 = 1.0 / d2;
-            let star = b * x + (1.0 - b) * x * id2;
-            t.sig = star * (t.sig_0 - t.sig_r) + t.sig_r;
-            t.tangent_pa = (b + (1.0 - b) * id2 / d1) * t.slope;
-        }
+        (t.sig, t.tangent_pa) = self.curve(&t, eps);
         self.trial = t;
         (t.sig, t.tangent_pa)
     }
@@ -183,11 +211,13 @@ impl Steel02 {
     /// Accepts the last trial state.
     pub fn commit(&mut self) {
         self.committed = self.trial;
+        self.shares_branch = true;
     }
 
     /// Returns to the committed state.
     pub fn revert(&mut self) {
         self.trial = self.committed;
+        self.shares_branch = true;
     }
 
     /// Committed strain and stress (Pa).

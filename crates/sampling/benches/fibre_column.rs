@@ -6,6 +6,8 @@ use rockfrag_sampling::{ColumnSection, FIBRE_LAYERS};
 use std::time::Instant;
 
 fn median_ms(mut f: impl FnMut(), reps: usize) -> f64 {
+    // ROCKFRAG_BENCH_ONCE: one run each (for instruction counts under valgrind).
+    let reps = if std::env::var("ROCKFRAG_BENCH_ONCE").is_ok() { 1 } else { reps };
     f();
     let mut t: Vec<f64> = (0..reps)
         .map(|_| {
@@ -15,7 +17,7 @@ fn median_ms(mut f: impl FnMut(), reps: usize) -> f64 {
         })
         .collect();
     t.sort_by(f64::total_cmp);
-    t[reps / 2]
+    if std::env::var("ROCKFRAG_BENCH_MIN").is_ok() { t[0] } else { t[reps / 2] }
 }
 
 /// The deterministic 40 s broadband motion of the dynamics benchmark, scaled to `pga_g`.

@@ -236,17 +236,10 @@ fn pick<T: Copy>(u: f64, items: &[(T, f64)]) -> T {
     items[items.len() - 1].0
 }
 
-/// Mechanical properties of a sampled bridge.
-pub fn properties(s: &BridgeSample, cfg: &PopulationConfig) -> Result<BridgeProperties> {
-    let a = &cfg.assumptions;
-    let he = s.h_m + s.deck_depth_m / 2.0;
-    let b = s.footing_ratio * s.col_width_m / 2.0;
-    let alpha = (b / he).atan();
-    let r = he.hypot(b);
-    let w = deck_weight_n_m(s.deck_width_m, s.deck_depth_m, a);
-    let mass = w * tributary_length_m(s.spans, s.l1_m, s.l2_over_l1) / G;
-    let axial = mass * G;
-    let section = ColumnSection {
+/// The column section of a sampled bridge (its shape, size, reinforcement and
+/// materials with the population's assumptions for cover, bars and hoops).
+pub fn column_section(s: &BridgeSample, a: &Assumptions) -> ColumnSection {
+    ColumnSection {
         shape: s.shape,
         width_m: s.col_width_m,
         depth_m: s.col_depth_m,
@@ -262,7 +255,20 @@ pub fn properties(s: &BridgeSample, cfg: &PopulationConfig) -> Result<BridgeProp
         hardening_ratio: a.steel_hardening_ratio,
         eps_su: a.eps_su,
         concrete: ConcreteModel::Mander,
-    };
+    }
+}
+
+/// Mechanical properties of a sampled bridge.
+pub fn properties(s: &BridgeSample, cfg: &PopulationConfig) -> Result<BridgeProperties> {
+    let a = &cfg.assumptions;
+    let he = s.h_m + s.deck_depth_m / 2.0;
+    let b = s.footing_ratio * s.col_width_m / 2.0;
+    let alpha = (b / he).atan();
+    let r = he.hypot(b);
+    let w = deck_weight_n_m(s.deck_width_m, s.deck_depth_m, a);
+    let mass = w * tributary_length_m(s.spans, s.l1_m, s.l2_over_l1) / G;
+    let axial = mass * G;
+    let section = column_section(s, a);
     let mc: MomentCurvature = section
         .moment_curvature(axial)
         .map_err(|e| SamplingError::Section { bridge: s.bridge_id, reason: e.to_string() })?;

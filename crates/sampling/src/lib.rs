@@ -27,8 +27,8 @@ mod lhs;
 mod section;
 
 pub use bridge::{
-    Bridge, BridgeProperties, BridgeSample, LHS_DIMENSIONS, Population, cantilever_stiffness_n_m, deck_weight_n_m,
-    properties, quantiles_5_50_95, sample_population, tributary_length_m,
+    Bridge, BridgeProperties, BridgeSample, LHS_DIMENSIONS, Population, cantilever_stiffness_n_m, column_section,
+    deck_weight_n_m, properties, quantiles_5_50_95, sample_population, tributary_length_m,
 };
 pub use config::{Assumptions, ColumnSpec, DEFAULT_POPULATION_RON, Decorrelation, PopulationConfig};
 pub use design::{Case, Design, DesignConfig, Motion, ScaleGroup, build_design, build_design_from_list};

@@ -68,12 +68,25 @@ pub struct RockingCells {
 /// The as-built column's response.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AsBuiltCells {
-    /// Peak drift / H_e.
+    /// Peak drift / H_e; a collapsed column's is at least the collapse drift (15 %),
+    /// beyond every damage state, so that it counts as DS4 wherever drift is compared
+    /// with a capacity.
     pub drift_ratio: f64,
-    /// Displacement ductility.
+    /// Displacement ductility u_max / u_y (u_y of the bridge's idealised section).
     pub ductility: f64,
     /// Residual displacement, m.
     pub residual_m: f64,
+    /// The column collapsed (the fibre column; the SDOF column never does).
+    pub collapsed: bool,
+}
+
+/// The other as-built model's response (`compare_asbuilt`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AltAsBuiltCells {
+    /// Peak drift / H_e (at least the collapse drift when collapsed).
+    pub drift_ratio: f64,
+    /// Collapsed.
+    pub collapsed: bool,
 }
 
 /// Another impact rule's response.
@@ -124,6 +137,8 @@ pub struct CaseRow {
     pub rocking: Option<RockingCells>,
     /// The as-built response (None unless analysed).
     pub asbuilt: Option<AsBuiltCells>,
+    /// The other as-built model's response (`compare_asbuilt`).
+    pub asbuilt_alt: Option<AltAsBuiltCells>,
     /// Every other rule run, in `StudyConfig::other_rules` order (None unless analysed).
     pub other_rules: Vec<(ImpactRule, Option<OtherRuleCells>)>,
     /// Stripe index and level of a multiple-stripe case.
@@ -144,7 +159,7 @@ fn bridge_kind(name: &str) -> ColumnKind {
 }
 
 /// The main rule's and the as-built columns.
-const RESPONSE: [(&str, ColumnKind); 17] = [
+const RESPONSE: [(&str, ColumnKind); 18] = [
     ("class", Class),
     ("drift_ratio", Float),
     ("u_max_m", Float),
@@ -162,7 +177,11 @@ const RESPONSE: [(&str, ColumnKind); 17] = [
     ("asbuilt_drift_ratio", Float),
     ("asbuilt_ductility", Float),
     ("asbuilt_residual_m", Float),
+    ("asbuilt_collapsed", Int),
 ];
+
+/// The other as-built model's columns, `asbuilt_<model>_` prefixed.
+const ALT_ASBUILT: [(&str, ColumnKind); 2] = [("drift_ratio", Float), ("collapsed", Int)];
 
 /// Columns repeated for every other impact rule, suffixed `_<rule>`.
 const OTHER_RULE: [(&str, ColumnKind); 6] = [
@@ -189,6 +208,10 @@ impl CaseRow {
         for r in cfg.other_rules() {
             h.extend(OTHER_RULE.iter().map(|(n, k)| (format!("{n}_{}", r.as_str()), *k)));
         }
+        if cfg.compare_asbuilt {
+            let m = cfg.asbuilt.other().as_str();
+            h.extend(ALT_ASBUILT.iter().map(|(n, k)| (format!("asbuilt_{m}_{n}"), *k)));
+        }
         if cfg.stripes.is_some() {
             h.extend([("stripe".to_string(), Int), ("stripe_level".to_string(), Float)]);
         }
@@ -212,7 +235,7 @@ impl CaseRow {
         if Bridge::CSV_COLUMNS.contains(&name) {
             return bridge_kind(name);
         }
-        if name == "npts" {
+        if name == "npts" || name == "asbuilt_fibre_collapsed" || name == "asbuilt_sdof_collapsed" {
             return Int;
         }
         for rule in [ImpactRule::Contact, ImpactRule::Rigid, ImpactRule::Udot] {
@@ -262,6 +285,7 @@ impl CaseRow {
                 num(a.drift_ratio),
                 num(a.ductility),
                 num(a.residual_m),
+                u8::from(a.collapsed).to_string(),
             ]),
             _ => row.extend(std::iter::repeat_n(String::new(), RESPONSE.len())),
         }
@@ -276,6 +300,12 @@ impl CaseRow {
                     a.truncated_sequences.to_string(),
                 ]),
                 None => row.extend(std::iter::repeat_n(String::new(), OTHER_RULE.len())),
+            }
+        }
+        if cfg.compare_asbuilt {
+            match &self.asbuilt_alt {
+                Some(a) => row.extend([num(a.drift_ratio), u8::from(a.collapsed).to_string()]),
+                None => row.extend(std::iter::repeat_n(String::new(), ALT_ASBUILT.len())),
             }
         }
         if cfg.stripes.is_some() {
@@ -354,7 +384,13 @@ mod tests {
                 truncated_sequences: 1,
                 coarse_sampling: false,
             }),
-            asbuilt: analysed.then_some(AsBuiltCells { drift_ratio: 0.02, ductility: 1.5, residual_m: 0.001 }),
+            asbuilt: analysed.then_some(AsBuiltCells {
+                drift_ratio: 0.02,
+                ductility: 1.5,
+                residual_m: 0.001,
+                collapsed: false,
+            }),
+            asbuilt_alt: None,
             other_rules: vec![(
                 ImpactRule::Rigid,
                 analysed.then_some(OtherRuleCells {

@@ -25,6 +25,35 @@ pub enum FragilityMethod {
     MonteCarlo,
 }
 
+/// The model of the as-built (fixed-base) column.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum AsBuiltModel {
+    /// The fibre beam-column with P-Delta (`rockfrag_dynamics::column`, the paper's
+    /// finite-element model): the default. It can collapse.
+    #[default]
+    Fibre,
+    /// The single-degree-of-freedom column (`hysteresis`), the fast option.
+    Sdof,
+}
+
+impl AsBuiltModel {
+    /// `fibre` or `sdof`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            AsBuiltModel::Fibre => "fibre",
+            AsBuiltModel::Sdof => "sdof",
+        }
+    }
+
+    /// The other model.
+    pub fn other(&self) -> AsBuiltModel {
+        match self {
+            AsBuiltModel::Fibre => AsBuiltModel::Sdof,
+            AsBuiltModel::Sdof => AsBuiltModel::Fibre,
+        }
+    }
+}
+
 /// The intensity measure of a multiple-stripe study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum StripeIm {
@@ -192,7 +221,14 @@ pub struct StudyConfig {
     pub rocking_tail_s: f64,
     /// RK4 step as w h of the rocking phase.
     pub rocking_omega_h: f64,
-    /// Hysteresis of the as-built column.
+    /// The as-built column: `Fibre` (the default, when absent) or `Sdof`.
+    #[serde(default)]
+    pub asbuilt: AsBuiltModel,
+    /// Also run the other as-built model on every case (its drift and collapse in
+    /// `asbuilt_<model>_*` columns; the report compares the two once).
+    #[serde(default)]
+    pub compare_asbuilt: bool,
+    /// Hysteresis of the SDOF as-built column.
     pub hysteresis: Hysteresis,
     /// Free-vibration tail of the as-built analyses, s.
     pub fixed_base_tail_s: f64,

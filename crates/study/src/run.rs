@@ -1,7 +1,7 @@
 //! Stages 1-4 of the study: population and design, IMs, the two time-history analyses of
 //! every case, and the cases table written as cases complete (resumable).
 
-use crate::cases::{AsBuiltCells, CaseRow, OtherRuleCells, RockingCells, RowStatus};
+use crate::cases::{AltAsBuiltCells, AsBuiltCells, CaseRow, OtherRuleCells, RockingCells, RowStatus};
 use crate::config::{FootingModel, StudyConfig};
 use crate::{Context, Result, bail};
 use rayon::prelude::*;
@@ -40,6 +40,8 @@ pub struct Inputs {
     pub explicit_motions: bool,
     /// Multiple-stripe study: the stripe index of each case (empty otherwise).
     pub case_stripe: Vec<u16>,
+    /// The column section of each bridge (for the fibre as-built column).
+    pub columns: Vec<rockfrag_sampling::ColumnSection>,
 }
 
 impl std::fmt::Debug for Inputs {
@@ -107,7 +109,9 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
         None => (design.cases, Vec::new()),
         Some(st) => stripe_cases(st, &pop.bridges, &records, &base_ims, &design.cases)?,
     };
+    let columns = pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
     Ok(Inputs {
+        columns,
         bridges: pop.bridges,
         cases,
         case_stripe,
@@ -250,6 +254,7 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<CaseRow> {
         ims: Some(ims),
         rocking: None,
         asbuilt: None,
+        asbuilt_alt: None,
         other_rules: Vec::new(),
         stripe,
         status: RowStatus::Ok,
@@ -276,10 +281,11 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<CaseRow> {
     };
     let r =
         simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("case {}: rocking analysis", c.case_id))?;
-    let col = FixedBaseColumn::new(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.uy_m, p.post_yield_ratio, cfg.hysteresis)
-        .with_context(|| format!("case {}: as-built column", c.case_id))?;
-    let fb = simulate_fixed_base(&col, &motion, cfg.fixed_base_tail_s)
-        .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
+    let main = asbuilt(cfg, inp, c, &motion, cfg.asbuilt)?;
+    if cfg.compare_asbuilt {
+        let alt = asbuilt(cfg, inp, c, &motion, cfg.asbuilt.other())?;
+        row.asbuilt_alt = Some(AltAsBuiltCells { drift_ratio: alt.drift_ratio, collapsed: alt.collapsed });
+    }
     for rule in cfg.other_rules() {
         let a = simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
             .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?;
@@ -311,9 +317,69 @@ fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<CaseRow> {
         truncated_sequences: r.truncated_sequences,
         coarse_sampling: r.coarse_sampling,
     });
-    row.asbuilt =
-        Some(AsBuiltCells { drift_ratio: fb.drift_ratio, ductility: fb.ductility, residual_m: fb.residual_m });
+    row.asbuilt = Some(main);
     Ok(row)
+}
+
+/// The as-built column of case `c` under `motion`: the SDOF column of the bridge's
+/// idealised section, or the fibre beam-column of its section (height H_e, where the
+/// deck mass sits; the deck segment from H to H_e taken as column adds 0.1 % to the
+/// flexibility of a rigid segment, see `cantilever_stiffness_n_m`), with P-Delta, the
+/// deck weight as axial load and the bridge's damping ratio.
+fn asbuilt(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    c: &Case,
+    motion: &GroundMotion,
+    model: crate::config::AsBuiltModel,
+) -> Result<AsBuiltCells> {
+    let b = &inp.bridges[c.bridge_id];
+    let p = &b.props;
+    match model {
+        crate::config::AsBuiltModel::Sdof => {
+            let col = FixedBaseColumn::new(
+                p.omega_n_rad_s,
+                b.sample.zeta,
+                p.he_m,
+                p.uy_m,
+                p.post_yield_ratio,
+                cfg.hysteresis,
+            )
+            .with_context(|| format!("case {}: as-built column", c.case_id))?;
+            let fb = simulate_fixed_base(&col, motion, cfg.fixed_base_tail_s)
+                .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
+            Ok(AsBuiltCells {
+                drift_ratio: fb.drift_ratio,
+                ductility: fb.ductility,
+                residual_m: fb.residual_m,
+                collapsed: false,
+            })
+        }
+        crate::config::AsBuiltModel::Fibre => {
+            let opts = rockfrag_dynamics::ColumnOptions::default();
+            let fs = inp.columns[c.bridge_id]
+                .fibre_section(rockfrag_sampling::FIBRE_LAYERS)
+                .with_context(|| format!("case {}: bridge {}: fibre section", c.case_id, c.bridge_id))?;
+            let r = rockfrag_dynamics::simulate_fibre_column(
+                &fs,
+                p.he_m,
+                p.mass_kg,
+                p.axial_load_n,
+                b.sample.zeta,
+                motion,
+                cfg.fixed_base_tail_s,
+                opts,
+            )
+            .with_context(|| format!("case {}: fibre as-built analysis", c.case_id))?;
+            let drift = if r.collapsed { r.drift_ratio.max(opts.collapse_drift) } else { r.drift_ratio };
+            Ok(AsBuiltCells {
+                drift_ratio: drift,
+                ductility: drift * p.he_m / p.uy_m,
+                residual_m: r.residual_m,
+                collapsed: r.collapsed,
+            })
+        }
+    }
 }
 
 /// The row of a failed case: the case's own cells and the error.
@@ -327,6 +393,7 @@ fn failed_row(c: &Case, msg: &str) -> CaseRow {
         ims: None,
         rocking: None,
         asbuilt: None,
+        asbuilt_alt: None,
         other_rules: Vec::new(),
         stripe: None,
         status: RowStatus::Failed(msg.to_string()),
