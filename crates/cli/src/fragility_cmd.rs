@@ -1,5 +1,5 @@
 //! `rockfrag fragility` and `rockfrag design`.
-use crate::output::num;
+use crate::output::{json_num, num};
 use anyhow::{Context, Result, bail};
 use rockfrag_fragility::{
     Capacities, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels,
@@ -132,6 +132,15 @@ pub struct DesignArgs {
     /// alpha values FROM:TO:N (rad, linear; default pi/30 to pi/8 in 46 steps).
     #[arg(long)]
     alphas: Option<String>,
+    /// Print the design answer as JSON (admissible range, the paper's reading and the
+    /// risk-optimal alpha, as `summary.json`'s `design_answer`, plus the cost-optimal
+    /// alpha and every alpha's binding criterion) instead of the CSV sweep.
+    #[arg(long)]
+    json: bool,
+    /// Hazard curve of the risk-optimal and cost-optimal alphas (with --json): `example`
+    /// or a CSV file of `im,annual_rate` (PGV in m/s).
+    #[arg(long, default_value = "example")]
+    hazard: String,
 }
 
 fn method(c: &CaseArgs) -> Result<Method> {
@@ -200,6 +209,48 @@ pub fn design(a: DesignArgs) -> Result<ExitCode> {
         bail!("--alphas needs at least one value");
     }
     let alphas = rockfrag_fragility::alpha_grid(lo, hi, n);
+    if a.json {
+        let hazard = read_hazard(&a.hazard)?;
+        let caps = Capacities::default();
+        let m = method(&a.case)?;
+        let curves = |c: &rockfrag_fragility::SampleCase, p: &[f64]| {
+            rockfrag_fragility::fragility_curves(&models, &caps, c, p, m)
+        };
+        let d = rockfrag_fragility::decide(&curves, &a.case.case(), &alphas, &a.case.pgvs()?, &hazard)?;
+        let pair = |x: Option<(f64, f64)>| x.map(|x| serde_json::json!([json_num(x.0), json_num(x.1)]));
+        let opt = |x: Option<f64>| x.map(json_num);
+        let rows: Vec<_> = d
+            .rows
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "alpha_rad": json_num(r.alpha_rad),
+                    "binding": r.binding,
+                    "overturn_excess": json_num(r.overturn.max_excess),
+                    "overturn_pgv_m_s": json_num(r.overturn.pgv_m_s),
+                    "column_excess": json_num(r.column.max_excess),
+                    "column_pgv_m_s": json_num(r.column.pgv_m_s),
+                    "overturn_rate": json_num(r.overturn_rate),
+                    "asbuilt_ds4_rate": json_num(r.asbuilt_ds4_rate),
+                    "rocking_cost": json_num(r.rocking_cost),
+                    "asbuilt_cost": json_num(r.asbuilt_cost),
+                })
+            })
+            .collect();
+        crate::output::print_json(&serde_json::json!({
+            "model_set": models.name,
+            "admissible": pair(d.admissible),
+            "paper_reading": pair(d.paper_reading),
+            "risk_optimal_alpha": opt(d.risk_optimal_alpha),
+            "lower_end": opt(d.lower_end),
+            "upper_end": opt(d.upper_end),
+            "least_overturning_alpha": json_num(d.least_overturning_alpha),
+            "cost_optimal_alpha": json_num(d.cost_optimal_alpha),
+            "rocking_cheaper": d.rocking_cheaper,
+            "alphas": rows,
+        }))?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let (pts, range) =
         alpha_sweep(&models, &Capacities::default(), &a.case.case(), &alphas, &a.case.pgvs()?, method(&a.case)?)?;
     let mut w = csv::Writer::from_writer(std::io::stdout().lock());

@@ -510,3 +510,66 @@ fn newmark_step(
 pub fn axial_load_of_mass_n(mass_kg: f64) -> f64 {
     mass_kg * STANDARD_GRAVITY_M_S2
 }
+
+/// The SDOF column calibrated to the fibre column's pushover (issue 18): the fast
+/// option of large studies with the fibre model's backbone.
+///
+/// From a pushover without P-Delta to 10 % drift in 50 steps (the material backbone):
+/// the peak (u_p, F_p); the effective stiffness k_e, the secant at 0.6 F_p on the rising
+/// branch (ASCE 41-17, section 7.4.3.2.5); u_y = F_p / k_e (at most u_p), no hardening
+/// from u_y to u_p; past the peak a straight line to the smallest force after it
+/// (u_r, F_r), then flat (the strength loss of the fibre column). The column is the
+/// degrading (modified Clough) rule on that backbone with w_n = sqrt(k_e / m), the
+/// damping ratio `zeta`, and P-Delta P / (m h) (P the axial load). Also returns the
+/// pushover the calibration used.
+pub fn calibrate_sdof(
+    section: &FibreSection,
+    height_m: f64,
+    mass_kg: f64,
+    axial_load_n: f64,
+    zeta: f64,
+) -> Result<(crate::FixedBaseColumn, Vec<PushoverPoint>)> {
+    if !(mass_kg.is_finite() && mass_kg > 0.0) {
+        return Err(invalid("mass_kg", mass_kg, "the deck mass must be positive"));
+    }
+    let po = pushover(
+        section,
+        height_m,
+        axial_load_n,
+        0.10,
+        50,
+        ColumnOptions { p_delta: false, ..ColumnOptions::default() },
+    )?;
+    let pts: Vec<(f64, f64)> = po.iter().map(|p| (p.drift_ratio * height_m, p.base_shear_n)).collect();
+    let (ip, &(up, fp)) = pts.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).ok_or(invalid(
+        "steps",
+        0.0,
+        "the pushover has no points",
+    ))?;
+    if fp.is_nan() || fp <= 0.0 || ip == 0 {
+        return Err(invalid("axial_load_n", axial_load_n, "the column has no lateral strength under this axial load"));
+    }
+    // Secant at 0.6 F_p on the rising branch.
+    let target = 0.6 * fp;
+    let k = pts[..=ip].iter().position(|p| p.1 >= target).unwrap_or(ip).max(1);
+    let (u0, f0) = pts[k - 1];
+    let (u1, f1) = pts[k];
+    let u06 = if f1 > f0 { u0 + (target - f0) * (u1 - u0) / (f1 - f0) } else { u1 };
+    let ke = target / u06;
+    let uy = (fp / ke).min(up);
+    let omega = (ke / mass_kg).sqrt();
+    let col = crate::FixedBaseColumn::new(omega, zeta, height_m, uy, 0.0, crate::Hysteresis::Degrading)?;
+    let after = &pts[ip..];
+    let (ir, &(ur, fr)) = after.iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).expect("the peak itself");
+    let col = if ir > 0 && fr < 0.99 * fp && ur > up.max(uy) {
+        col.with_softening(crate::Softening {
+            u_peak_m: up.max(uy),
+            u_residual_m: ur,
+            residual_ratio: (fr / fp).clamp(0.0, 1.0),
+        })?
+    } else {
+        col
+    };
+    let col = col.with_p_delta(axial_load_n / (mass_kg * height_m))?;
+    Ok((col, po))
+}

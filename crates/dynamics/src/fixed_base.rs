@@ -55,9 +55,57 @@ pub struct FixedBaseColumn {
     pub post_yield_ratio: f64,
     /// Hysteresis rule.
     pub hysteresis: Hysteresis,
+    /// P-Delta: the geometric stiffness per unit mass P / (m h), 1/s^2, subtracted from
+    /// every tangent (0: none; g / h for an axial load equal to the deck weight).
+    #[serde(default)]
+    pub p_delta_1_s2: f64,
+    /// Strength loss past the peak of the backbone (the degrading rule only; None: the
+    /// bilinear backbone of `uy_m` and `post_yield_ratio` throughout).
+    #[serde(default)]
+    pub softening: Option<Softening>,
+}
+
+/// The descending branch of a backbone calibrated to a pushover: hardening
+/// (`post_yield_ratio`) from u_y to `u_peak_m`, then a straight line to
+/// (`u_residual_m`, `residual_ratio` times the peak force), then flat.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Softening {
+    /// Displacement at the peak force, m (>= u_y).
+    pub u_peak_m: f64,
+    /// Displacement where the residual strength is reached, m (> u_peak_m).
+    pub u_residual_m: f64,
+    /// Residual force over the peak force, in [0, 1].
+    pub residual_ratio: f64,
 }
 
 impl FixedBaseColumn {
+    /// The column with P-Delta: geometric stiffness per unit mass `p_over_mh_1_s2`
+    /// (P / (m h), 1/s^2; >= 0 and below w_n^2).
+    pub fn with_p_delta(mut self, p_over_mh_1_s2: f64) -> Result<FixedBaseColumn> {
+        if !(p_over_mh_1_s2.is_finite() && p_over_mh_1_s2 >= 0.0 && p_over_mh_1_s2 < self.omega_n_rad_s.powi(2)) {
+            return Err(invalid("p_delta_1_s2", p_over_mh_1_s2, "must lie in [0, w_n^2): the column buckles"));
+        }
+        self.p_delta_1_s2 = p_over_mh_1_s2;
+        Ok(self)
+    }
+
+    /// The column with the descending branch `s` (degrading rule only).
+    pub fn with_softening(mut self, s: Softening) -> Result<FixedBaseColumn> {
+        if self.hysteresis != Hysteresis::Degrading {
+            return Err(invalid("softening", s.u_peak_m, "strength loss needs the degrading rule"));
+        }
+        if !(s.u_peak_m.is_finite() && s.u_peak_m >= self.uy_m) {
+            return Err(invalid("u_peak_m", s.u_peak_m, "the peak lies at or beyond the yield displacement"));
+        }
+        if !(s.u_residual_m.is_finite() && s.u_residual_m > s.u_peak_m) {
+            return Err(invalid("u_residual_m", s.u_residual_m, "the residual lies beyond the peak"));
+        }
+        if !(s.residual_ratio.is_finite() && (0.0..=1.0).contains(&s.residual_ratio)) {
+            return Err(invalid("residual_ratio", s.residual_ratio, "must lie in [0, 1]"));
+        }
+        self.softening = Some(s);
+        Ok(self)
+    }
     /// Checks every parameter.
     pub fn new(
         omega_n_rad_s: f64,
@@ -82,7 +130,16 @@ impl FixedBaseColumn {
         if !(post_yield_ratio.is_finite() && (0.0..=1.0).contains(&post_yield_ratio)) {
             return Err(invalid("post_yield_ratio", post_yield_ratio, "must lie in [0, 1]"));
         }
-        Ok(FixedBaseColumn { omega_n_rad_s, zeta, he_m, uy_m, post_yield_ratio, hysteresis })
+        Ok(FixedBaseColumn {
+            omega_n_rad_s,
+            zeta,
+            he_m,
+            uy_m,
+            post_yield_ratio,
+            hysteresis,
+            p_delta_1_s2: 0.0,
+            softening: None,
+        })
     }
 }
 
@@ -98,6 +155,10 @@ pub struct FixedBaseResponse {
     /// Residual drift: the displacement at rest after elastic unloading from the final
     /// state, u_end - q_end / w_n^2, m (signed).
     pub residual_m: f64,
+    /// The drift passed 15 % (possible with P-Delta and strength loss): the analysis
+    /// stopped there.
+    #[serde(default)]
+    pub collapsed: bool,
 }
 
 /// Committed state of a hysteresis rule (per unit mass).
@@ -119,12 +180,36 @@ pub(crate) struct Hyst {
     uy: f64,
     bk: f64,
     rule: Hysteresis,
+    /// (u_peak, q_peak, u_res, q_res, descending slope) of the softening branch.
+    soft: Option<(f64, f64, f64, f64, f64)>,
 }
 
 impl Hyst {
     pub(crate) fn new(col: &FixedBaseColumn) -> Hyst {
         let k0 = col.omega_n_rad_s * col.omega_n_rad_s;
-        Hyst { k0, qy: k0 * col.uy_m, uy: col.uy_m, bk: col.post_yield_ratio * k0, rule: col.hysteresis }
+        let (qy, bk) = (k0 * col.uy_m, col.post_yield_ratio * k0);
+        let soft = col.softening.map(|s| {
+            let qp = qy + bk * (s.u_peak_m - col.uy_m);
+            let qr = s.residual_ratio * qp;
+            (s.u_peak_m, qp, s.u_residual_m, qr, (qr - qp) / (s.u_residual_m - s.u_peak_m))
+        });
+        Hyst { k0, qy, uy: col.uy_m, bk, rule: col.hysteresis, soft }
+    }
+
+    /// Tangent of the backbone at `u`.
+    fn backbone_tangent(&self, u: f64) -> f64 {
+        let a = u.abs();
+        match self.soft {
+            Some((up, _, ur, _, ks)) if a > up => {
+                if a < ur {
+                    ks
+                } else {
+                    0.0
+                }
+            }
+            _ if a > self.uy => self.bk,
+            _ => self.k0,
+        }
     }
 
     pub(crate) fn initial(&self) -> HystState {
@@ -132,7 +217,13 @@ impl Hyst {
     }
 
     fn backbone(&self, u: f64) -> f64 {
-        if u.abs() <= self.uy { self.k0 * u } else { u.signum() * (self.qy + self.bk * (u.abs() - self.uy)) }
+        let a = u.abs();
+        if let Some((up, qp, ur, qr, ks)) = self.soft
+            && a > up
+        {
+            return u.signum() * if a < ur { qp + ks * (a - up) } else { qr };
+        }
+        if a <= self.uy { self.k0 * u } else { u.signum() * (self.qy + self.bk * (a - self.uy)) }
     }
 
     /// Trial force and tangent at displacement `u` from the committed state `c`.
@@ -167,17 +258,13 @@ impl Hyst {
                     // backbone: the degraded line may never be stiffer than k0.
                     let direct = (c.umax - uzp) * self.k0 <= target;
                     let (g, kg) = if u >= c.umax || direct {
-                        (self.backbone(u), if u > self.uy { self.bk } else { self.k0 })
+                        (self.backbone(u), self.backbone_tangent(u))
                     } else {
                         let slope = target / (c.umax - uzp);
                         let line = slope * (u - uzp);
                         // The reload line never crosses the positive backbone.
                         let bb = self.backbone(u);
-                        if u <= 0.0 || line < bb {
-                            (line, slope)
-                        } else {
-                            (bb, if u > self.uy { self.bk } else { self.k0 })
-                        }
+                        if u <= 0.0 || line < bb { (line, slope) } else { (bb, self.backbone_tangent(u)) }
                     };
                     let (q, k) = if qa <= g { (qa, self.k0) } else { (g, kg) };
                     n.q = q;
@@ -192,16 +279,12 @@ impl Hyst {
                     let target = self.backbone(c.umin);
                     let direct = (uzn - c.umin) * self.k0 <= -target;
                     let (g, kg) = if u <= c.umin || direct {
-                        (self.backbone(u), if -u > self.uy { self.bk } else { self.k0 })
+                        (self.backbone(u), self.backbone_tangent(u))
                     } else {
                         let slope = target / (c.umin - uzn);
                         let line = slope * (u - uzn);
                         let bb = self.backbone(u);
-                        if u >= 0.0 || line > bb {
-                            (line, slope)
-                        } else {
-                            (bb, if -u > self.uy { self.bk } else { self.k0 })
-                        }
+                        if u >= 0.0 || line > bb { (line, slope) } else { (bb, self.backbone_tangent(u)) }
                     };
                     let (q, k) = if qa >= g { (qa, self.k0) } else { (g, kg) };
                     n.q = q;
@@ -216,6 +299,9 @@ impl Hyst {
     }
 }
 
+/// Drift ratio at which the SDOF column has collapsed (as the fibre column's default).
+pub const COLLAPSE_DRIFT: f64 = 0.15;
+
 /// Runs the fixed-base nonlinear analysis of `col` under `motion`, followed by a
 /// free-vibration tail of `tail_s` seconds (the residual drift is read at its end).
 pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s: f64) -> Result<FixedBaseResponse> {
@@ -223,8 +309,10 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
         return Err(invalid("tail_s", tail_s, "must be non-negative"));
     }
     let hy = Hyst::new(col);
+    let kpd = col.p_delta_1_s2;
     let w = col.omega_n_rad_s;
     let c = 2.0 * col.zeta * w;
+    let mut collapsed = false;
     let dt = motion.dt_s();
     let acc = motion.accel_m_s2();
     let tn = 2.0 * std::f64::consts::PI / w;
@@ -237,7 +325,7 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
     let (mut u, mut v) = (0.0f64, 0.0f64);
     let mut a = -acc[0];
     let mut umax = 0.0f64;
-    for k in 0..n_motion + n_tail {
+    'steps: for k in 0..n_motion + n_tail {
         let (g0, g1) = (if k <= n_motion { acc[k] } else { 0.0 }, if k < n_motion { acc[k + 1] } else { 0.0 });
         for j in 0..nsub {
             let ag = g0 + (g1 - g0) * (j + 1) as f64 / nsub as f64;
@@ -246,7 +334,7 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
                 let an = a1 * (x - u) - 4.0 / h * v - a;
                 let vn = a2 * (x - u) - v;
                 let (q, kt, ns) = hy.trial(&st, x);
-                (an + c * vn + q + ag, a1 + c * a2 + kt, ns)
+                (an + c * vn + q - kpd * x + ag, a1 + c * a2 + kt - kpd, ns)
             };
             let scale = hy.qy.max(ag.abs()).max(1e-12);
             let mut x = u + h * v;
@@ -299,6 +387,10 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
             u = x;
             v = vn;
             a = an;
+            if umax > COLLAPSE_DRIFT * col.he_m {
+                collapsed = true;
+                break 'steps;
+            }
         }
     }
     let residual = u - st.q / hy.k0;
@@ -307,6 +399,7 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
         drift_ratio: umax / col.he_m,
         ductility: umax / col.uy_m,
         residual_m: residual,
+        collapsed,
     })
 }
 

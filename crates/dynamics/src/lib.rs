@@ -29,10 +29,12 @@ mod rocking;
 pub mod section;
 
 pub use batch::run_batch;
-pub use column::{ColumnOptions, FibreColumn, FibreColumnResponse, PushoverPoint, pushover, simulate_fibre_column};
+pub use column::{
+    ColumnOptions, FibreColumn, FibreColumnResponse, PushoverPoint, calibrate_sdof, pushover, simulate_fibre_column,
+};
 pub use element::ForceBeamColumn;
 pub use error::{DynamicsError, Result};
-pub use fixed_base::{FixedBaseColumn, FixedBaseResponse, Hysteresis, simulate_fixed_base};
+pub use fixed_base::{COLLAPSE_DRIFT, FixedBaseColumn, FixedBaseResponse, Hysteresis, Softening, simulate_fixed_base};
 pub use ground::{GroundMotion, PulseShape};
 pub use rockfrag_motions::STANDARD_GRAVITY_M_S2;
 pub use rocking::{

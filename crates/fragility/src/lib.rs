@@ -19,6 +19,7 @@
 
 mod capacity;
 mod curves;
+pub mod decision;
 mod error;
 mod models;
 mod montecarlo;
@@ -30,6 +31,7 @@ pub use curves::{
     AdmissibleRange, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DesignPoint, Method, SampleCase,
     alpha_grid, alpha_sweep, common_normals, fragility_curves, fragility_curves_with, pgv_levels, total_probability,
 };
+pub use decision::{DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, decide};
 pub use error::{FragilityError, Result};
 pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};
 pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};

@@ -67,7 +67,12 @@ impl HazardCurve {
     /// The integration rule of the module docs: IM points and their weights (rate
     /// decrements), so that lambda_DS = sum of weight P(DS | point).
     pub fn integration_points(&self) -> (Vec<f64>, Vec<f64>) {
-        let sub = 64;
+        self.integration_points_with(64)
+    }
+
+    /// The rule with `sub` sub-points per hazard segment (at least 1).
+    pub fn integration_points_with(&self, sub: usize) -> (Vec<f64>, Vec<f64>) {
+        let sub = sub.max(1);
         let (mut pts, mut w) = (Vec::new(), Vec::new());
         for k in 1..self.im.len() {
             let (a, b) = (self.im[k - 1].ln(), self.im[k].ln());

@@ -358,3 +358,87 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
     }
     Ok(files)
 }
+
+/// The decision against alpha for the study paper form, PSDM route (solid) and with the
+/// as-built curves from the outcomes (dashed): the criteria's margins, and the rates and
+/// repair costs on the example hazard curve. Returns the two file names.
+pub fn decision(dir: &Path, a: &Analysis) -> Result<(String, String)> {
+    let d = &a.results.decision;
+    let label = &d.sets[0].label;
+    let mut margins = Vec::new();
+    let mut rates = Vec::new();
+    for (k, s) in d.sets.iter().filter(|s| &s.label == label).enumerate() {
+        let style = if k == 0 { Style::Line } else { Style::Dashed };
+        let rows = &s.decision.rows;
+        let pts = |f: &dyn Fn(&rockfrag_fragility::decision::AlphaDecision) -> f64| {
+            rows.iter().map(|r| (r.alpha_rad, f(r))).collect::<Vec<_>>()
+        };
+        let route = &s.route;
+        margins.push(Series {
+            name: format!("max (P_O - P_DS4), {route}"),
+            points: pts(&|r| r.overturn.max_excess),
+            style,
+            color: Some(0),
+        });
+        margins.push(Series {
+            name: format!("max (P_C - P_DS1), {route}"),
+            points: pts(&|r| r.column.max_excess),
+            style,
+            color: Some(1),
+        });
+        rates.push(Series {
+            name: format!("rocking repair cost, {route}"),
+            points: pts(&|r| 1e3 * r.rocking_cost),
+            style,
+            color: Some(0),
+        });
+        rates.push(Series {
+            name: format!("as-built repair cost, {route}"),
+            points: pts(&|r| 1e3 * r.asbuilt_cost),
+            style,
+            color: Some(1),
+        });
+        rates.push(Series {
+            name: format!("overturning rate, {route}"),
+            points: pts(&|r| 1e3 * r.overturn_rate),
+            style,
+            color: Some(2),
+        });
+        rates.push(Series {
+            name: format!("as-built DS4 rate, {route}"),
+            points: pts(&|r| 1e3 * r.asbuilt_ds4_rate),
+            style,
+            color: Some(3),
+        });
+    }
+    margins.push(Series {
+        name: "criterion holds below 0".into(),
+        points: vec![
+            (d.sets[0].decision.rows[0].alpha_rad, 0.0),
+            (d.sets[0].decision.rows.last().map(|r| r.alpha_rad).unwrap_or(0.4), 0.0),
+        ],
+        style: Style::Dashed,
+        color: Some(7),
+    });
+    let chart = |title: &str, y: &str, series: Vec<Series>| Chart {
+        title: title.into(),
+        x_label: "alpha (rad)".into(),
+        y_label: y.into(),
+        x_log: false,
+        y_range: None,
+        x_range: None,
+        diagonal: false,
+        series,
+    };
+    let f1 = save(
+        dir,
+        "fig23_decision_margins.svg",
+        &chart(&format!("Decision: largest excess of rocking over as-built, {label}"), "probability", margins),
+    )?;
+    let f2 = save(
+        dir,
+        "fig24_decision_rates.svg",
+        &chart(&format!("Decision: rates and repair cost on the example hazard, {label}"), "per 1000 years", rates),
+    )?;
+    Ok((f1, f2))
+}

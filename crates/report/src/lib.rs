@@ -60,6 +60,8 @@ pub struct FigureFiles {
     pub main: figures::Figures,
     /// Fig. 22, one per damage state.
     pub fig22: Vec<String>,
+    /// The decision: (criteria margins, rates and costs) against alpha.
+    pub decision: (String, String),
 }
 
 /// Draws every figure of `a` into `out`.
@@ -70,6 +72,7 @@ pub fn draw_figures(out: &Path, a: &Analysis, cfg: &StudyConfig) -> Result<Figur
         fig7: figures::fig7(out, a)?,
         main: figures::figures(out, a, &curves)?,
         fig22: figures::fig22(out, a)?,
+        decision: figures::decision(out, a)?,
     })
 }
 
@@ -94,6 +97,7 @@ pub fn finish(
         run::write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), &al.paper_form.to_ron())?;
     }
     run::write_atomic(&out.join("fragility.csv"), &a.fragility_csv)?;
+    run::write_atomic(&out.join("decision.csv"), &analysis::decision::decision_csv(&a.results.decision))?;
     let t = Instant::now();
     let figs = draw_figures(out, &a, cfg)?;
     times.push(("figures", t.elapsed().as_secs_f64()));

@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 13] = [
+const TEMPLATES: [(&str, &str); 14] = [
     ("report.md.j2", include_str!("../templates/report.md.j2")),
     ("macros.md.j2", include_str!("../templates/macros.md.j2")),
     ("setup.md.j2", include_str!("../templates/setup.md.j2")),
@@ -18,6 +18,7 @@ const TEMPLATES: [(&str, &str); 13] = [
     ("models.md.j2", include_str!("../templates/models.md.j2")),
     ("figures.md.j2", include_str!("../templates/figures.md.j2")),
     ("design.md.j2", include_str!("../templates/design.md.j2")),
+    ("decision.md.j2", include_str!("../templates/decision.md.j2")),
     ("outcomes.md.j2", include_str!("../templates/outcomes.md.j2")),
     ("im_choice.md.j2", include_str!("../templates/im_choice.md.j2")),
     ("stripes.md.j2", include_str!("../templates/stripes.md.j2")),

@@ -39,6 +39,7 @@ fn figs() -> serde_json::Value {
         "fig7": "fig07.svg", "f10": "f10.svg", "f11": "f11.svg", "f12": "f12.svg", "f14": "f14.svg",
         "f16": "f16.svg", "f19": "f19.svg", "predicted": [["Fig. 13: t", "f13.svg"]],
         "fig21": [["study paper form", "o.svg", "c.svg"]], "fig22": ["g0.svg", "g1.svg", "g2.svg", "g3.svg", "g4.svg", "g5.svg", "g6.svg"],
+        "decision": ["d1.svg", "d2.svg"],
     })
 }
 
@@ -183,6 +184,7 @@ fn the_whole_report_renders_every_section_in_order() {
         "## Admissible slenderness (section 5)",
         "## Uncertainty: case-resampling bootstrap",
         "## Risk: mean annual frequency on the example hazard curve",
+        "## The slenderness decision, explained",
         "## Fragility straight from the outcomes (maximum likelihood)",
         "## Which IM to condition on (efficiency and sufficiency)",
         "## The impact rule (section 2.1)",
@@ -197,4 +199,26 @@ fn the_whole_report_renders_every_section_in_order() {
         md.contains(&format!("this study uses {}, so", r.setup.motion_source)),
         "the FEMA set's own records paragraph"
     );
+}
+
+#[test]
+fn the_decision_section_explains_every_model_set_and_both_as_built_models() {
+    let r = results();
+    let md = section("decision.md.j2", r);
+    let d = &r.decision;
+    // Every model set by the PSDM route, and each again with the as-built curves from the
+    // outcomes, in the readings table; the study's and the other as-built model compared.
+    for s in &d.sets {
+        assert!(md.contains(&format!("| {} | {} |", s.label, s.route)), "{} {} missing", s.label, s.route);
+    }
+    assert_eq!(d.sets.iter().filter(|s| s.route == "PSDM").count(), r.designs.len() + 1, "the as-built sdof set too");
+    assert!(md.contains("| fibre (the study's) |") && md.contains("| sdof |"), "{md}");
+    // The binding table's rows: every third alpha and the last, 16 of 46.
+    let rows = md.lines().filter(|l| l.starts_with("| pi/") && l.matches(" at ").count() == 2).count();
+    assert_eq!(rows, 16);
+    // The readings agree with the decisions they print.
+    let main = &d.sets[0].decision;
+    assert_eq!(main.admissible, r.designs[0].admissible, "the same admissible range as section 5");
+    assert!(md.contains("Which reading and which equations give pi/15 to pi/10"));
+    assert!(!md.contains("NaN"));
 }

@@ -235,3 +235,47 @@ fn bad_input_is_an_error_naming_the_value() {
     let e = ColumnSection::from_ron(&text.replace("    rho_long: 0.02,\n", ""), "x.ron").unwrap_err().to_string();
     assert!(e.contains("rho_long") && e.contains("x.ron"), "{e}");
 }
+
+/// The calibrated SDOF column (P-Delta, the fibre pushover's backbone) on the OpenSees
+/// validation records: how far the fast option is from the fibre element. Printed, and
+/// bounded: its median ratio to OpenSees within 30 % and every case within a factor 2.5
+/// (or both past 6 %), so that a broken calibration fails.
+#[test]
+fn calibrated_sdof_against_opensees_on_the_validation_records() {
+    let r = reference();
+    let mut ratios = Vec::new();
+    for c in r["records"].as_array().expect("records") {
+        let sec = section(c["section"].as_str().expect("section"));
+        let h = c["height_m"].as_f64().expect("h");
+        let p = c["axial_load_kn"].as_f64().expect("p") * 1e3;
+        let m = p / rockfrag_dynamics::STANDARD_GRAVITY_M_S2;
+        let rec = rockfrag_motions::read_record(
+            &root().join("crates/motions/data/fema-p695").join(c["record"].as_str().expect("record")),
+        )
+        .expect("record")
+        .scaled(c["scale"].as_f64().expect("scale"))
+        .expect("scaled");
+        let gm = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).expect("motion");
+        let fs = sec.fibre_section(FIBRE_LAYERS).expect("fibres");
+        let (col, _) =
+            rockfrag_dynamics::calibrate_sdof(&fs, h, m, p, c["zeta"].as_f64().expect("zeta")).expect("sdof");
+        let s = rockfrag_dynamics::simulate_fixed_base(&col, &gm, 0.0).expect("sdof run");
+        let d = c["drift_ratio"].as_f64().expect("drift");
+        println!(
+            "{} x {}: OpenSees {:.4}, calibrated SDOF {:.4} (ratio {:.2}){}",
+            c["record"],
+            c["scale"],
+            d,
+            s.drift_ratio,
+            s.drift_ratio / d,
+            if s.collapsed { ", SDOF collapsed" } else { "" }
+        );
+        if d <= 0.06 || s.drift_ratio <= 0.06 {
+            ratios.push(s.drift_ratio / d);
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let med = ratios[ratios.len() / 2];
+    assert!((0.7..=1.3).contains(&med), "median SDOF / OpenSees {med}: {ratios:?}");
+    assert!(ratios.iter().all(|r| (0.4..=2.5).contains(r)), "{ratios:?}");
+}

@@ -188,9 +188,19 @@ pub const ANALYSIS_COLUMNS: [&str; 17] = [
     "status",
 ];
 
+/// The as-built collapse flag and the other as-built model's columns, read when present.
+pub const ASBUILT_COLUMNS: [&str; 5] = [
+    "asbuilt_collapsed",
+    "asbuilt_sdof_drift_ratio",
+    "asbuilt_sdof_collapsed",
+    "asbuilt_fibre_drift_ratio",
+    "asbuilt_fibre_collapsed",
+];
+
 /// Whether the analyses read the column `name` (a rule's suffixed copy included).
 pub fn analysis_column(name: &str) -> bool {
     ANALYSIS_COLUMNS.contains(&name)
+        || ASBUILT_COLUMNS.contains(&name)
         || SCENARIO_COLUMNS.contains(&name)
         || ["_contact", "_rigid", "_udot"]
             .iter()
@@ -379,12 +389,17 @@ impl Rows<'_> {
 }
 
 fn rows(t: &Table, rule: Rule) -> Result<Rows<'_>> {
+    rows_with(t, rule, "asbuilt_drift_ratio")
+}
+
+/// [`rows`] with the as-built drift read from the column `asbuilt`.
+fn rows_with<'a>(t: &'a Table, rule: Rule, asbuilt: &str) -> Result<Rows<'a>> {
     let sfx = rule.suffix();
     let status = t.status()?;
     let class = t.class(&format!("class{sfx}"))?;
     let drift = t.f(&format!("drift_ratio{sfx}"))?;
     let theta = t.f(&format!("theta_ratio{sfx}"))?;
-    let asb = t.f("asbuilt_drift_ratio")?;
+    let asb = t.f(asbuilt)?;
     let mut cols: [&[f64]; 20] = [&[]; 20];
     for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
         *c = t.f(name)?;
@@ -556,6 +571,27 @@ fn model_set_from(fits: &[Coefs], name: &str, notes: String, fallback: &ModelSet
         theta_rocking: demand("theta_rocking", &fallback.theta_rocking)?,
         drift_asbuilt: demand("drift_asbuilt", &fallback.drift_asbuilt)?,
     })
+}
+
+/// Eq. (15) refitted on the as-built drift of the column `asbuilt` (the other as-built
+/// model's `asbuilt_<model>_drift_ratio`): (paper form, stepwise) reports.
+pub fn asbuilt_refit(cfg: &StudyConfig, table: &Table, asbuilt: &str) -> Result<(ModelReport, ModelReport)> {
+    let r = rows_with(table, Rule::Main, asbuilt)?;
+    let all: Vec<usize> = (0..r.len()).collect();
+    let specs = specs(&r, &all);
+    let s = specs.iter().find(|s| s.key == "drift_asbuilt").context("the as-built model")?;
+    let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
+    let (pf, sw, _, _) = fit_spec(cfg, &r, s, crit).with_context(|| format!("Eq. (15) on {asbuilt}"))?;
+    Ok((pf, sw))
+}
+
+/// A model set with its as-built model replaced by the paper-form report `pf`.
+pub fn with_asbuilt(set: &ModelSet, pf: &ModelReport, name: &str) -> Result<ModelSet> {
+    let fits: Vec<Coefs> = vec![(pf.key.clone(), pf.predictors.clone(), pf.coefficients.clone(), pf.residual_variance)];
+    let mut out =
+        model_set_from(&fits, name, format!("{} Eq. (15) refitted on the other as-built model.", set.notes), set)?;
+    out.name = name.to_string();
+    Ok(out)
 }
 
 /// The bootstrap of a study's models: B replicate model sets of the paper forms and of
@@ -821,6 +857,68 @@ fn firth_report(
     Ok(classifier_report(key, how, dropped, excluded, fit, w))
 }
 
+/// Fits one model: its paper form (with the weight sensitivity of P(O|U)), the stepwise
+/// selection over the fragility pool and the exploratory selection over every IM.
+fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fitted> {
+    // Twice the bootstrap's minimum, so that a resample of the class falls short of
+    // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
+    let min_rows = 2 * bootstrap_min_rows(s.logistic);
+    if s.idx.len() < min_rows {
+        bail!(
+            "only {} cases in the class (at least {min_rows} needed: twice the {} a bootstrap refit needs)",
+            s.idx.len(),
+            bootstrap_min_rows(s.logistic)
+        );
+    }
+    // Paper form. Each dataset is dropped before the next is built (a 10^6-case
+    // table holds one model's columns at a time).
+    let (pf, wts) = {
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &s.paper, true)?;
+        let preds = names(&keep);
+        let mut wts = None;
+        let pf = if s.logistic {
+            let w = if s.key == "p_overturn_given_uplift" {
+                let (pts, best) = weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
+                let w = best.weight;
+                wts = Some((pts, best));
+                Weights::Minority(w)
+            } else {
+                Weights::Unit
+            };
+            logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
+        } else {
+            ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
+        };
+        (pf, wts)
+    };
+    let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
+    // Stepwise over the fragility pool.
+    let sw = {
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+        let cands = names(&keep);
+        let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
+        if s.logistic {
+            let w = match &wts {
+                Some((_, best)) => Weights::Minority(best.weight),
+                None => Weights::Unit,
+            };
+            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
+        } else {
+            ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
+        }
+    };
+    // Exploratory: the full IM pool.
+    let (d, keep, _, _) = dataset(r, &s.idx, &*s.y, Predictor::ALL, false)?;
+    let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
+        let score = match &full.fit {
+            Fit::Ols(f) => Some(f.r2),
+            Fit::Logistic(f) => Some(f.accuracy),
+        };
+        (s.key.to_string(), full.selected, score)
+    });
+    Ok((pf, sw, full, wts))
+}
+
 /// Runs stage 5 on `cases.csv` for the given impact rule's responses.
 pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let r = rows(table, rule)?;
@@ -839,67 +937,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let mut weights_out = None;
     let mut not_fitted = Vec::new();
     for s in &specs {
-        let one = || -> Result<Fitted> {
-            // Twice the bootstrap's minimum, so that a resample of the class falls short of
-            // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
-            let min_rows = 2 * bootstrap_min_rows(s.logistic);
-            if s.idx.len() < min_rows {
-                bail!(
-                    "only {} cases in the class (at least {min_rows} needed: twice the {} a bootstrap refit needs)",
-                    s.idx.len(),
-                    bootstrap_min_rows(s.logistic)
-                );
-            }
-            // Paper form. Each dataset is dropped before the next is built (a 10^6-case
-            // table holds one model's columns at a time).
-            let (pf, wts) = {
-                let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, &s.paper, true)?;
-                let preds = names(&keep);
-                let mut wts = None;
-                let pf = if s.logistic {
-                    let w = if s.key == "p_overturn_given_uplift" {
-                        let (pts, best) =
-                            weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
-                        let w = best.weight;
-                        wts = Some((pts, best));
-                        Weights::Minority(w)
-                    } else {
-                        Weights::Unit
-                    };
-                    logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
-                } else {
-                    ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
-                };
-                (pf, wts)
-            };
-            let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
-            // Stepwise over the fragility pool.
-            let sw = {
-                let (d, keep, dropped, excluded) = dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
-                let cands = names(&keep);
-                let sel =
-                    stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
-                if s.logistic {
-                    let w = match &wts {
-                        Some((_, best)) => Weights::Minority(best.weight),
-                        None => Weights::Unit,
-                    };
-                    logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
-                } else {
-                    ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
-                }
-            };
-            // Exploratory: the full IM pool.
-            let (d, keep, _, _) = dataset(&r, &s.idx, &*s.y, Predictor::ALL, false)?;
-            let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
-                let score = match &full.fit {
-                    Fit::Ols(f) => Some(f.r2),
-                    Fit::Logistic(f) => Some(f.accuracy),
-                };
-                (s.key.to_string(), full.selected, score)
-            });
-            Ok((pf, sw, full, wts))
-        };
+        let one = || fit_spec(cfg, &r, s, crit);
         match one() {
             Ok((pf, sw, full, wts)) => {
                 pf_reports.push(pf);

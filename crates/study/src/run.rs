@@ -42,6 +42,10 @@ pub struct Inputs {
     pub case_stripe: Vec<u16>,
     /// The column section of each bridge (for the fibre as-built column).
     pub columns: Vec<rockfrag_sampling::ColumnSection>,
+    /// The SDOF as-built column of each bridge calibrated to its fibre pushover, with
+    /// P-Delta (`rockfrag_dynamics::calibrate_sdof`), or why it could not be; empty when
+    /// the study runs no SDOF column.
+    pub sdof: Vec<std::result::Result<FixedBaseColumn, String>>,
 }
 
 impl std::fmt::Debug for Inputs {
@@ -109,9 +113,30 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
         None => (design.cases, Vec::new()),
         Some(st) => stripe_cases(st, &pop.bridges, &records, &base_ims, &design.cases)?,
     };
-    let columns = pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
+    let columns: Vec<rockfrag_sampling::ColumnSection> =
+        pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
+    let sdof = if cfg.asbuilt == crate::config::AsBuiltModel::Sdof || cfg.compare_asbuilt {
+        use rayon::prelude::*;
+        pop.bridges
+            .par_iter()
+            .zip(&columns)
+            .map(|(b, s)| {
+                let fs = s.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(|e| e.to_string())?;
+                let p = &b.props;
+                let (col, _) = rockfrag_dynamics::calibrate_sdof(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta)
+                    .map_err(|e| e.to_string())?;
+                Ok(match cfg.hysteresis {
+                    rockfrag_dynamics::Hysteresis::Degrading => col,
+                    h => FixedBaseColumn { hysteresis: h, softening: None, ..col },
+                })
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     Ok(Inputs {
         columns,
+        sdof,
         bridges: pop.bridges,
         cases,
         case_stripe,
@@ -337,22 +362,20 @@ fn asbuilt(
     let p = &b.props;
     match model {
         crate::config::AsBuiltModel::Sdof => {
-            let col = FixedBaseColumn::new(
-                p.omega_n_rad_s,
-                b.sample.zeta,
-                p.he_m,
-                p.uy_m,
-                p.post_yield_ratio,
-                cfg.hysteresis,
-            )
-            .with_context(|| format!("case {}: as-built column", c.case_id))?;
+            let col = match inp.sdof.get(c.bridge_id) {
+                Some(Ok(col)) => *col,
+                Some(Err(e)) => bail!("case {}: bridge {}: SDOF calibration: {e}", c.case_id, c.bridge_id),
+                None => bail!("case {}: the SDOF columns were not calibrated", c.case_id),
+            };
             let fb = simulate_fixed_base(&col, motion, cfg.fixed_base_tail_s)
                 .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
+            let drift =
+                if fb.collapsed { fb.drift_ratio.max(rockfrag_dynamics::COLLAPSE_DRIFT) } else { fb.drift_ratio };
             Ok(AsBuiltCells {
-                drift_ratio: fb.drift_ratio,
+                drift_ratio: drift,
                 ductility: fb.ductility,
                 residual_m: fb.residual_m,
-                collapsed: false,
+                collapsed: fb.collapsed,
             })
         }
         crate::config::AsBuiltModel::Fibre => {

@@ -4,6 +4,7 @@
 //! an [`Analysis`]; nothing here formats prose.
 
 pub mod curves;
+pub mod decision;
 pub mod im_choice;
 pub mod outcomes;
 pub mod stripes;
@@ -84,6 +85,10 @@ pub struct Setup {
     pub rocking_tail_s: f64,
     /// As-built hysteresis rule.
     pub hysteresis: String,
+    /// The as-built model (`fibre` or `sdof`).
+    pub asbuilt: String,
+    /// The other as-built model runs too.
+    pub compare_asbuilt: bool,
     /// Free-vibration tail of the as-built analyses, s.
     pub fixed_base_tail_s: f64,
     /// Stepwise p-values to enter and to leave.
@@ -319,6 +324,8 @@ pub struct StudyResults {
     pub stripes: Option<stripes::StripeResults>,
     /// The impact rules.
     pub impact_rules: ImpactRules,
+    /// The slenderness decision explained.
+    pub decision: decision::DecisionResults,
     /// `summary.json`.
     pub summary: Summary,
 }
@@ -424,6 +431,61 @@ pub fn analyse(
     let (bootstrap, fragility_csv) = bootstrap_summary(&learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     let risk = risk_rows(&learned, &boot)?;
     let outcomes = outcomes::outcome_fragility(&table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?;
+    // The as-built models compared, and the model set with the other model's Eq. (15).
+    let main_model = cfg.asbuilt.as_str();
+    let main_refit = learned.paper_form_reports.iter().find(|m| m.key == "drift_asbuilt").cloned();
+    let mut asbuilt_rows = Vec::new();
+    let mut alt_set = None;
+    if let Some(r) = main_refit.clone() {
+        asbuilt_rows.push(decision::asbuilt_model_row(
+            &table,
+            main_model,
+            "asbuilt_drift_ratio",
+            "asbuilt_collapsed",
+            r,
+            &learned.paper_form,
+            &caps,
+        )?);
+    }
+    if cfg.compare_asbuilt {
+        let other = cfg.asbuilt.other().as_str();
+        let col = format!("asbuilt_{other}_drift_ratio");
+        let (pf, _) = fit::asbuilt_refit(cfg, &table, &col)?;
+        let set = fit::with_asbuilt(&learned.paper_form, &pf, &format!("study_paper_form_asbuilt_{other}"))?;
+        asbuilt_rows.push(decision::asbuilt_model_row(
+            &table,
+            other,
+            &col,
+            &format!("asbuilt_{other}_collapsed"),
+            pf,
+            &set,
+            &caps,
+        )?);
+        alt_set = Some((format!("study, paper form, as-built {other}"), set));
+    }
+    let mut decision_sets: Vec<(String, &ModelSet)> = vec![
+        (paper_form_label(None), &learned.paper_form),
+        ("study, stepwise".to_string(), &learned.stepwise),
+        ("paper (as printed)".to_string(), &paper),
+        ("paper_corrected".to_string(), &corrected),
+    ];
+    for (r, al) in &others {
+        decision_sets.push((paper_form_label(Some(*r)), &al.paper_form));
+    }
+    if let Some((label, set)) = &alt_set {
+        decision_sets.push((label.clone(), set));
+    }
+    let decision = decision::decision_results(
+        &decision_sets,
+        &learned.paper_form,
+        &boot.paper_form,
+        &outcomes,
+        &caps,
+        &pgvs,
+        &inp.bridges,
+        asbuilt_rows,
+        main_model,
+    )?;
     let im_choice = im_choice::im_choice(&table, inp)?;
     let stripes = match &cfg.stripes {
         Some(st) => Some(stripes::stripe_results(st, &table)?),
@@ -443,7 +505,7 @@ pub fn analyse(
         full_pool: learned.full_pool.clone(),
         not_fitted: learned.not_fitted.clone(),
         weights: learned.weights.clone(),
-        summary: Summary::new(cfg, &learned, &designs, &impact_rules),
+        summary: Summary::new(cfg, &learned, &designs, &impact_rules, &decision),
         designs,
         bootstrap,
         risk,
@@ -451,6 +513,7 @@ pub fn analyse(
         im_choice,
         stripes,
         impact_rules,
+        decision,
     };
     Ok((Analysis { table, learned, others, boot, pgvs, fragility_csv, results }, times))
 }
@@ -481,6 +544,8 @@ fn setup(
         rocking_omega_h: cfg.rocking_omega_h,
         rocking_tail_s: cfg.rocking_tail_s,
         hysteresis: format!("{:?}", cfg.hysteresis),
+        asbuilt: cfg.asbuilt.as_str().to_string(),
+        compare_asbuilt: cfg.compare_asbuilt,
         fixed_base_tail_s: cfg.fixed_base_tail_s,
         p_enter: cfg.p_enter,
         p_remove: cfg.p_remove,

@@ -29,6 +29,8 @@ pub struct OutcomeFit {
     pub lr_statistic: f64,
     /// (PGV, P, 5 %, 95 %) of the fitted curve with its 90 % Wald band.
     pub curve: Vec<(f64, f64, f64, f64)>,
+    /// The probit's coefficients: intercept, ln PGV, then the covariates in order.
+    pub coefficients: Vec<f64>,
 }
 
 /// One damage state.
@@ -181,6 +183,7 @@ pub fn outcome_fragility(
                     log_likelihood: f.log_likelihood,
                     lr_statistic: 2.0 * (f.log_likelihood - l_psdm),
                     curve,
+                    coefficients: f.coefficients.clone(),
                 })
             }
             Err(e) => Err(e.to_string()),

@@ -104,6 +104,30 @@ pub struct RuleSummary {
     pub truncated_sequences: f64,
 }
 
+/// One model set's answer to the design question (radians; null: none). The PSDM
+/// route, as the paper's (`rockfrag_fragility::decision`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AnswerSummary {
+    /// Both criteria over the whole PGV range.
+    pub admissible: Option<[f64; 2]>,
+    /// The paper's wording in section 5.
+    pub paper_reading: Option<[f64; 2]>,
+    /// The alpha of the least overturning rate on the example hazard curve, when rocking
+    /// is then lost less often than the as-built column reaches DS4.
+    pub risk_optimal_alpha: Option<f64>,
+}
+
+/// The as-built column in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AsBuiltSummary {
+    /// `fibre` or `sdof`.
+    pub model: String,
+    /// Cases past the median capacity of DS1-DS4.
+    pub past_ds: [usize; 4],
+    /// Collapsed cases.
+    pub collapsed: usize,
+}
+
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
@@ -125,6 +149,12 @@ pub struct Summary {
     pub impact_rules: OrderedMap<RuleSummary>,
     /// The main rule.
     pub impact_rule: String,
+    /// Every model set's answer (PSDM route).
+    #[serde(default)]
+    pub design_answer: OrderedMap<AnswerSummary>,
+    /// Every as-built model run (the study's first).
+    #[serde(default)]
+    pub asbuilt: Vec<AsBuiltSummary>,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -152,7 +182,14 @@ fn models(reps: &[ModelReport]) -> OrderedMap<ModelSummary> {
 
 impl Summary {
     /// The summary of a study.
-    pub fn new(cfg: &StudyConfig, l: &Learned, designs: &[DesignRow], rules: &ImpactRules) -> Summary {
+    pub fn new(
+        cfg: &StudyConfig,
+        l: &Learned,
+        designs: &[DesignRow],
+        rules: &ImpactRules,
+        decision: &super::decision::DecisionResults,
+    ) -> Summary {
+        let pair = |x: Option<(f64, f64)>| x.map(|x| [x.0, x.1]);
         Summary {
             classes: Classes { full_contact: l.classes.0, rocking: l.classes.1, overturned: l.classes.2 },
             failed: l.failed,
@@ -184,6 +221,28 @@ impl Summary {
                     .collect(),
             ),
             impact_rule: cfg.impact_rule.as_str().to_string(),
+            design_answer: OrderedMap(
+                decision
+                    .sets
+                    .iter()
+                    .filter(|d| d.route == "PSDM")
+                    .map(|d| {
+                        (
+                            d.label.clone(),
+                            AnswerSummary {
+                                admissible: pair(d.decision.admissible),
+                                paper_reading: pair(d.decision.paper_reading),
+                                risk_optimal_alpha: d.decision.risk_optimal_alpha,
+                            },
+                        )
+                    })
+                    .collect(),
+            ),
+            asbuilt: decision
+                .asbuilt_models
+                .iter()
+                .map(|m| AsBuiltSummary { model: m.model.clone(), past_ds: m.past_ds, collapsed: m.collapsed })
+                .collect(),
         }
     }
 }
@@ -221,8 +280,14 @@ mod tests {
             admissible_alpha: OrderedMap(vec![("paper".into(), Some([0.2, 0.3])), ("other".into(), None)]),
             impact_rules: OrderedMap::default(),
             impact_rule: "contact".into(),
+            design_answer: OrderedMap(vec![(
+                "paper".into(),
+                AnswerSummary { admissible: None, paper_reading: Some([0.1, 0.2]), risk_optimal_alpha: Some(0.39) },
+            )]),
+            asbuilt: vec![AsBuiltSummary { model: "fibre".into(), past_ds: [4, 3, 2, 1], collapsed: 1 }],
         };
         let text = serde_json::to_string_pretty(&s).unwrap();
+        assert!(text.contains("\"paper_reading\": [\n        0.1,\n        0.2\n      ]"), "{text}");
         assert!(text.contains("\"coefficients\": [\n        8.5,\n        null\n      ]"), "{text}");
         let back: Summary = serde_json::from_str(&text).unwrap();
         assert_eq!(back, s);

@@ -1,0 +1,302 @@
+//! The slenderness decision of section 5, explained (issue 18): for every alpha of the
+//! sweep, which criterion binds, where and by how much; the two readings of the paper's
+//! answer; and, beyond the paper, the alpha a designer would pick on a hazard curve.
+//!
+//! - **Criteria** (section 5): rocking overturning P_O (Eq. (7)) against as-built
+//!   collapse (DS4), and rocking column damage P_C (Eq. (5), DS1 capacity) against
+//!   as-built DS1, over the PGV levels. A criterion's margin is its largest excess
+//!   max(P_rocking - P_asbuilt) with the PGV where it occurs and the ratio there.
+//! - **Admissible** (the report's reading): both criteria hold at every PGV.
+//! - **Paper reading** (the wording of section 5): the lower end is the smallest alpha at
+//!   which overturning falls below as-built collapse at every PGV; the upper end is the
+//!   alpha at which the rocking column-damage probability P_C is smallest over alpha
+//!   (P_C averaged over the PGV levels, which are log-spaced, i.e. over ln PGV). The
+//!   range is [lower, upper] when lower <= upper, else none.
+//! - **Risk-optimal alpha**: the alpha that minimises the mean annual frequency of
+//!   losing the bridge (overturning for rocking), reported when at that alpha rocking is
+//!   lost less often than the as-built column reaches DS4; otherwise none.
+//! - **Cost-optimal alpha**: the alpha that minimises the expected annual repair-cost
+//!   ratio with the HAZUS bridge repair-cost ratios ([`HAZUS_REPAIR_COST_RATIOS`]):
+//!   as built, sum_k RCR_k (P(DS_k) - P(DS_k+1)); rocking, 1.0 P_O + RCR_slight
+//!   ((P_C - P_O) + (P_I - P_O)): overturning is complete damage, column damage and
+//!   impact (footing) damage without overturning are slight repairs each.
+//!
+//! Rates integrate the curves over the hazard curve's rate decrements with 8 sub-points
+//! per hazard segment in ln IM ([`HazardCurve::integration_points_with`]).
+
+use crate::curves::{AdmissibleRange, CurvePoint, SampleCase};
+use crate::error::Result;
+use crate::risk::HazardCurve;
+
+/// HAZUS-MH bridge repair-cost (damage) ratios, best estimates, for slight, moderate,
+/// extensive and complete damage (FEMA, HAZUS-MH MR4 Earthquake Model Technical Manual,
+/// Table 7.11): 0.03, 0.08, 0.25 and 1.0 (complete: replacement).
+pub const HAZUS_REPAIR_COST_RATIOS: [f64; 4] = [0.03, 0.08, 0.25, 1.0];
+
+/// Sub-points per hazard segment of the decision's rate integrals.
+pub const DECISION_HAZARD_SUBPOINTS: usize = 8;
+
+/// One criterion at one alpha.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Margin {
+    /// Largest excess max over PGV of (rocking - as-built); <= 0: the criterion holds.
+    pub max_excess: f64,
+    /// PGV of the largest excess, m/s.
+    pub pgv_m_s: f64,
+    /// The rocking probability there.
+    pub rocking: f64,
+    /// The as-built probability there.
+    pub asbuilt: f64,
+}
+
+impl Margin {
+    /// rocking / as-built at the PGV of the largest excess (None when as-built is 0).
+    pub fn ratio(&self) -> Option<f64> {
+        (self.asbuilt > 0.0).then(|| self.rocking / self.asbuilt)
+    }
+
+    fn of(curve: &[CurvePoint], rocking: fn(&CurvePoint) -> f64, asbuilt: fn(&CurvePoint) -> f64) -> Margin {
+        let mut best = Margin { max_excess: f64::NEG_INFINITY, pgv_m_s: f64::NAN, rocking: 0.0, asbuilt: 0.0 };
+        for p in curve {
+            let (r, a) = (rocking(p), asbuilt(p));
+            if r - a > best.max_excess {
+                best = Margin { max_excess: r - a, pgv_m_s: p.pgv_m_s, rocking: r, asbuilt: a };
+            }
+        }
+        best
+    }
+}
+
+/// One alpha of the decision sweep.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AlphaDecision {
+    /// Slenderness, rad.
+    pub alpha_rad: f64,
+    /// Overturning against as-built DS4.
+    pub overturn: Margin,
+    /// Column damage against as-built DS1.
+    pub column: Margin,
+    /// `neither`, `overturning`, `column damage` or `both`: the criteria that fail.
+    pub binding: String,
+    /// P_C averaged over the PGV levels.
+    pub mean_p_column: f64,
+    /// Mean annual frequency of overturning, 1/yr.
+    pub overturn_rate: f64,
+    /// Mean annual frequency of as-built DS4, 1/yr.
+    pub asbuilt_ds4_rate: f64,
+    /// Expected annual repair-cost ratio of the rocking bridge, 1/yr.
+    pub rocking_cost: f64,
+    /// Expected annual repair-cost ratio of the as-built bridge, 1/yr.
+    pub asbuilt_cost: f64,
+}
+
+/// The decision of one model set and route.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignDecision {
+    /// The sweep.
+    pub rows: Vec<AlphaDecision>,
+    /// Both criteria at every PGV: (smallest, largest) admissible alpha.
+    pub admissible: AdmissibleRange,
+    /// The smallest alpha at which overturning is below as-built DS4 at every PGV.
+    pub lower_end: Option<f64>,
+    /// The alpha of the smallest mean P_C.
+    pub upper_end: Option<f64>,
+    /// The paper's reading: [lower_end, upper_end] when lower <= upper.
+    pub paper_reading: AdmissibleRange,
+    /// The alpha of the least overturning rate (when rocking is then lost less often
+    /// than the as-built column reaches DS4).
+    pub risk_optimal_alpha: Option<f64>,
+    /// The alpha of the least overturning rate, whatever the comparison.
+    pub least_overturning_alpha: f64,
+    /// The alpha of the least expected repair cost.
+    pub cost_optimal_alpha: f64,
+    /// Rocking at the cost-optimal alpha costs less a year than the as-built bridge.
+    pub rocking_cheaper: bool,
+}
+
+/// The three numbers of `summary.json`'s `design_answer` for one model set (radians).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignAnswer {
+    /// [lo, hi] or null.
+    pub admissible: AdmissibleRange,
+    /// [lo, hi] or null.
+    pub paper_reading: AdmissibleRange,
+    /// Value or null.
+    pub risk_optimal_alpha: Option<f64>,
+}
+
+impl DesignDecision {
+    /// The answer of `summary.json`.
+    pub fn answer(&self) -> DesignAnswer {
+        DesignAnswer {
+            admissible: self.admissible,
+            paper_reading: self.paper_reading,
+            risk_optimal_alpha: self.risk_optimal_alpha,
+        }
+    }
+}
+
+/// Expected repair-cost ratio given the curve point (module docs): (rocking, as built).
+pub fn repair_cost_ratios(p: &CurvePoint) -> (f64, f64) {
+    let r = HAZUS_REPAIR_COST_RATIOS;
+    let rock =
+        r[3] * p.p_overturn + r[0] * ((p.p_column - p.p_overturn).max(0.0) + (p.p_impact - p.p_overturn).max(0.0));
+    let a = p.asbuilt;
+    let asb = (0..4).map(|k| r[k] * (a[k] - if k < 3 { a[k + 1] } else { 0.0 }).max(0.0)).sum();
+    (rock, asb)
+}
+
+/// The curves of a decision route: curve points of a case at the given PGVs.
+pub type CurveFn<'a> = dyn Fn(&SampleCase, &[f64]) -> Result<Vec<CurvePoint>> + Sync + 'a;
+
+/// The decision over `alphas` (module docs) for the bridge `case` (its alpha replaced),
+/// the criteria over `pgvs`, the rates on `hazard`, with `curves` giving the route's
+/// probabilities.
+pub fn decide(
+    curves: &CurveFn,
+    case: &SampleCase,
+    alphas: &[f64],
+    pgvs: &[f64],
+    hazard: &HazardCurve,
+) -> Result<DesignDecision> {
+    let (pts, w) = hazard.integration_points_with(DECISION_HAZARD_SUBPOINTS);
+    let mut rows = Vec::with_capacity(alphas.len());
+    for &a in alphas {
+        let c = SampleCase { alpha_rad: a, ..*case };
+        let curve = curves(&c, pgvs)?;
+        let overturn = Margin::of(&curve, |p| p.p_overturn, |p| p.asbuilt[3]);
+        let column = Margin::of(&curve, |p| p.p_column, |p| p.asbuilt[0]);
+        let binding = match (overturn.max_excess > 0.0, column.max_excess > 0.0) {
+            (false, false) => "neither",
+            (true, false) => "overturning",
+            (false, true) => "column damage",
+            (true, true) => "both",
+        };
+        let mean_p_column = curve.iter().map(|p| p.p_column).sum::<f64>() / curve.len().max(1) as f64;
+        let hz = curves(&c, &pts)?;
+        let sum = |f: &dyn Fn(&CurvePoint) -> f64| hz.iter().zip(&w).map(|(p, w)| w * f(p)).sum::<f64>();
+        rows.push(AlphaDecision {
+            alpha_rad: a,
+            overturn,
+            column,
+            binding: binding.to_string(),
+            mean_p_column,
+            overturn_rate: sum(&|p| p.p_overturn),
+            asbuilt_ds4_rate: sum(&|p| p.asbuilt[3]),
+            rocking_cost: sum(&|p| repair_cost_ratios(p).0),
+            asbuilt_cost: sum(&|p| repair_cost_ratios(p).1),
+        });
+    }
+    Ok(summarise(rows))
+}
+
+fn argmin(rows: &[AlphaDecision], f: impl Fn(&AlphaDecision) -> f64) -> Option<&AlphaDecision> {
+    rows.iter().fold(None, |best: Option<&AlphaDecision>, r| match best {
+        Some(b) if f(b) <= f(r) => Some(b),
+        _ => Some(r),
+    })
+}
+
+/// The readings of a sweep (module docs).
+pub fn summarise(rows: Vec<AlphaDecision>) -> DesignDecision {
+    let adm: Vec<f64> = rows.iter().filter(|r| r.binding == "neither").map(|r| r.alpha_rad).collect();
+    let admissible = (!adm.is_empty()).then(|| (adm[0], adm[adm.len() - 1]));
+    let lower_end = rows.iter().find(|r| r.overturn.max_excess <= 0.0).map(|r| r.alpha_rad);
+    let upper_end = argmin(&rows, |r| r.mean_p_column).map(|r| r.alpha_rad);
+    let paper_reading = match (lower_end, upper_end) {
+        (Some(lo), Some(hi)) if lo <= hi => Some((lo, hi)),
+        _ => None,
+    };
+    let least = argmin(&rows, |r| r.overturn_rate);
+    let risk_optimal_alpha = least.filter(|r| r.overturn_rate < r.asbuilt_ds4_rate).map(|r| r.alpha_rad);
+    let cost = argmin(&rows, |r| r.rocking_cost);
+    DesignDecision {
+        admissible,
+        lower_end,
+        upper_end,
+        paper_reading,
+        risk_optimal_alpha,
+        least_overturning_alpha: least.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
+        cost_optimal_alpha: cost.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
+        rocking_cheaper: cost.is_some_and(|r| r.rocking_cost < r.asbuilt_cost),
+        rows,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(p_o: f64, p_c: f64, p_i: f64, a: [f64; 4]) -> CurvePoint {
+        CurvePoint {
+            pgv_m_s: 1.0,
+            p_uplift: 0.0,
+            p_overturn_given_uplift: 0.0,
+            p_cd_fc: 0.0,
+            p_cd_r: 0.0,
+            p_id_r: 0.0,
+            p_column: p_c,
+            p_impact: p_i,
+            p_overturn: p_o,
+            asbuilt: a,
+        }
+    }
+
+    #[test]
+    fn repair_costs_by_hand() {
+        // As built: 0.03 (0.9 - 0.5) + 0.08 (0.5 - 0.2) + 0.25 (0.2 - 0.1) + 1.0 (0.1).
+        let p = point(0.05, 0.3, 0.2, [0.9, 0.5, 0.2, 0.1]);
+        let (r, a) = repair_cost_ratios(&p);
+        assert!((a - (0.012 + 0.024 + 0.025 + 0.1)).abs() < 1e-15, "{a}");
+        // Rocking: 1.0 (0.05) + 0.03 ((0.3 - 0.05) + (0.2 - 0.05)).
+        assert!((r - (0.05 + 0.03 * 0.4)).abs() < 1e-15, "{r}");
+    }
+
+    fn row(alpha: f64, o: f64, c: f64, mean_pc: f64, rate_o: f64, rate4: f64, cost: f64) -> AlphaDecision {
+        let m = |x: f64| Margin { max_excess: x, pgv_m_s: 1.0, rocking: 0.0, asbuilt: 0.0 };
+        AlphaDecision {
+            alpha_rad: alpha,
+            overturn: m(o),
+            column: m(c),
+            binding: match (o > 0.0, c > 0.0) {
+                (false, false) => "neither",
+                (true, false) => "overturning",
+                (false, true) => "column damage",
+                (true, true) => "both",
+            }
+            .into(),
+            mean_p_column: mean_pc,
+            overturn_rate: rate_o,
+            asbuilt_ds4_rate: rate4,
+            rocking_cost: cost,
+            asbuilt_cost: 0.5,
+        }
+    }
+
+    #[test]
+    fn readings_of_a_hand_made_sweep() {
+        // Overturning holds from alpha 0.2 on, column damage only at 0.2 and 0.25; P_C is
+        // least at 0.3; overturning rate falls with alpha, below the as-built DS4 rate of
+        // 1e-3 from 0.25 on; cost least at 0.25.
+        let rows = vec![
+            row(0.1, 0.2, 0.1, 0.5, 1e-2, 1e-3, 0.9),
+            row(0.15, 0.05, 0.0, 0.4, 5e-3, 1e-3, 0.7),
+            row(0.2, -0.01, -0.02, 0.3, 2e-3, 1e-3, 0.6),
+            row(0.25, -0.02, -0.01, 0.25, 8e-4, 1e-3, 0.4),
+            row(0.3, -0.03, 0.02, 0.2, 5e-4, 1e-3, 0.45),
+        ];
+        let d = summarise(rows);
+        assert_eq!(d.admissible, Some((0.2, 0.25)));
+        assert_eq!(d.lower_end, Some(0.2));
+        assert_eq!(d.upper_end, Some(0.3));
+        assert_eq!(d.paper_reading, Some((0.2, 0.3)));
+        assert_eq!(d.risk_optimal_alpha, Some(0.3));
+        assert_eq!(d.cost_optimal_alpha, 0.25);
+        assert!(d.rocking_cheaper);
+        // A sweep where overturning never falls below: no lower end, no reading.
+        let d = summarise(vec![row(0.1, 0.2, -0.1, 0.5, 1e-2, 1e-3, 0.9), row(0.2, 0.1, -0.1, 0.4, 5e-3, 1e-3, 0.8)]);
+        assert_eq!((d.admissible, d.lower_end, d.paper_reading, d.risk_optimal_alpha), (None, None, None, None));
+        assert_eq!(d.least_overturning_alpha, 0.2);
+        assert!(!d.rocking_cheaper);
+    }
+}
