@@ -149,17 +149,18 @@ def record_peak(section, h, p_kn, zeta, acc, dt):
             "steps": len(acc) - 1}
 
 
-out = {"tool": "openseespy " + ops.version() if hasattr(ops, "version") else "openseespy 3.7.1", "pushovers": [], "records": []}
-for sec, h, p in MODELS:
-    for pd in (True, False):
-        pts = pushover(sec, h, p, p_delta=pd)
-        out["pushovers"].append({"section": sec, "height_m": h, "axial_load_kn": p, "p_delta": pd, "points": pts})
-        print(sec, pd, len(pts), pts[9], pts[-1])
-for mi, rec, scale, zeta in RECORDS:
-    sec, h, p = MODELS[mi]
-    acc, dt = read_at2(os.path.join(ROOT, "crates/motions/data/fema-p695", rec))
-    r = record_peak(sec, h, p, zeta, acc * scale, dt)
-    r.update({"section": sec, "height_m": h, "axial_load_kn": p, "record": rec, "scale": scale, "zeta": zeta})
-    out["records"].append(r)
-    print(r)
-json.dump(out, open(os.path.join(ROOT, "crates/sampling/tests/data/opensees_column.json"), "w"), indent=1)
+if __name__ == "__main__":
+    out = {"tool": "openseespy " + ops.version() if hasattr(ops, "version") else "openseespy 3.7.1", "pushovers": [], "records": []}
+    for sec, h, p in MODELS:
+        for pd in (True, False):
+            pts = pushover(sec, h, p, p_delta=pd)
+            out["pushovers"].append({"section": sec, "height_m": h, "axial_load_kn": p, "p_delta": pd, "points": pts})
+            print(sec, pd, len(pts), pts[9], pts[-1])
+    for mi, rec, scale, zeta in RECORDS:
+        sec, h, p = MODELS[mi]
+        acc, dt = read_at2(os.path.join(ROOT, "crates/motions/data/fema-p695", rec))
+        r = record_peak(sec, h, p, zeta, acc * scale, dt)
+        r.update({"section": sec, "height_m": h, "axial_load_kn": p, "record": rec, "scale": scale, "zeta": zeta})
+        out["records"].append(r)
+        print(r)
+    json.dump(out, open(os.path.join(ROOT, "crates/sampling/tests/data/opensees_column.json"), "w"), indent=1)

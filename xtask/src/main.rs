@@ -126,6 +126,23 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
             None => println!("  {k:40} none"),
         }
     }
+    let pi_of = |x: f64| format!("pi/{:.1}", std::f64::consts::PI / x);
+    let range = |r: &Option<[f64; 2]>| match r {
+        Some([a, b]) => format!("{} to {}", pi_of(*a), pi_of(*b)),
+        None => "none".to_string(),
+    };
+    println!("design answer (admissible | the paper's reading | risk-optimal alpha):");
+    for (k, v) in &s.design_answer.0 {
+        println!(
+            "  {k:40} {} | {} | {}",
+            range(&v.admissible),
+            range(&v.paper_reading),
+            v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
+        );
+    }
+    for a in &s.asbuilt {
+        println!("as-built {}: cases past DS1-DS4 {:?}, collapsed {}", a.model, a.past_ds, a.collapsed);
+    }
     if let Some(m) = t["stage_seconds"].as_object() {
         for (k, v) in m {
             println!("  {k:50} {:6.2} s", v.as_f64().unwrap_or(f64::NAN));

@@ -18,10 +18,10 @@ pub struct PushoverArgs {
     #[arg(long)]
     section: PathBuf,
     /// Column height h, m (the load at the top).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     height_m: f64,
     /// Axial load, kN (compression), applied before the lateral load.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     axial_load_kn: f64,
     /// Largest drift ratio of the displacement-controlled pushover.
     #[arg(long, default_value_t = 0.06, allow_hyphen_values = true)]

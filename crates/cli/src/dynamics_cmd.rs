@@ -59,13 +59,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub(crate) section: Option<PathBuf>,
     /// Fibre column: height h, m (the deck mass at the top).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub(crate) height_m: Option<f64>,
     /// Fibre column: deck mass, kg.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub(crate) mass_kg: Option<f64>,
     /// Fibre column: axial load, kN (compression; default: the deck weight M g).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub(crate) axial_load_kn: Option<f64>,
     /// Fibre column: without P-Delta.
     #[arg(long)]

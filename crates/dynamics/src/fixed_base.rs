@@ -412,6 +412,49 @@ mod tests {
         FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.1, rule).unwrap()
     }
 
+    /// Elastic P-Delta: the restoring force w_n^2 u - (g/h) u is an elastic oscillator of
+    /// w_eff^2 = w_n^2 - g/h with damping 2 zeta w_n, i.e. ratio zeta w_n / w_eff.
+    #[test]
+    fn elastic_p_delta_is_the_softened_oscillator() {
+        let g = 9.80665;
+        let m = GroundMotion::pulse(crate::PulseShape::Sine, 2.0, 6.0).unwrap();
+        let (w, z, h) = (4.0, 0.05, 8.0);
+        let a = FixedBaseColumn::new(w, z, h, 10.0, 0.0, Hysteresis::Bilinear).unwrap().with_p_delta(g / h).unwrap();
+        let we = (w * w - g / h).sqrt();
+        let b = FixedBaseColumn::new(we, z * w / we, h, 10.0, 0.0, Hysteresis::Bilinear).unwrap();
+        let (ra, rb) = (simulate_fixed_base(&a, &m, 5.0).unwrap(), simulate_fixed_base(&b, &m, 5.0).unwrap());
+        assert_relative_eq!(ra.u_max_m, rb.u_max_m, max_relative = 2e-3);
+        // P-Delta makes the column softer: a larger peak than without it.
+        let c = FixedBaseColumn::new(w, z, h, 10.0, 0.0, Hysteresis::Bilinear).unwrap();
+        assert!(ra.u_max_m > simulate_fixed_base(&c, &m, 5.0).unwrap().u_max_m);
+        assert!(a.with_p_delta(w * w).is_err(), "a geometric stiffness beyond w_n^2 buckles");
+    }
+
+    /// The calibrated backbone with strength loss: a slow monotonic push follows it
+    /// (force per unit mass by hand at the plateau, on the descending line and at the
+    /// residual), and the column collapses when the residual strength cannot hold P-Delta.
+    #[test]
+    fn softening_backbone_by_hand_and_collapse_under_p_delta() {
+        let c = FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.0, Hysteresis::Degrading)
+            .unwrap()
+            .with_softening(Softening { u_peak_m: 0.03, u_residual_m: 0.09, residual_ratio: 0.4 })
+            .unwrap();
+        let hy = Hyst::new(&c);
+        // q_y = 100 x 0.01 = 1; plateau to 0.03; the line from (0.03, 1) to (0.09, 0.4).
+        for (u, q) in [(0.005, 0.5), (0.02, 1.0), (0.06, 0.7), (0.12, 0.4), (-0.06, -0.7)] {
+            assert_relative_eq!(hy.backbone(u), q, max_relative = 1e-12);
+        }
+        assert_relative_eq!(hy.backbone_tangent(0.06), -10.0, max_relative = 1e-12);
+        assert!(c.with_softening(Softening { u_peak_m: 0.005, u_residual_m: 0.09, residual_ratio: 0.4 }).is_err());
+        // A long pulse drives the column to 4.4 % drift (0.35 m) without P-Delta; with it the
+        // residual 0.4 m/s^2 is spent by g/h u = 1.23 u at u = 0.33 m, so it falls.
+        let fall = c.with_p_delta(9.80665 / 8.0).unwrap();
+        let m = GroundMotion::pulse(crate::PulseShape::Sine, 1.5, 2.0).unwrap();
+        let r = simulate_fixed_base(&fall, &m, 10.0).unwrap();
+        assert!(r.collapsed && r.drift_ratio >= COLLAPSE_DRIFT, "{r:?}");
+        assert!(!simulate_fixed_base(&c, &m, 10.0).unwrap().collapsed, "without P-Delta it stands");
+    }
+
     #[test]
     fn bilinear_hand_traced_cycle() {
         // k0 = 100, q_y = 1, b = 0.1: load to u = 0.03 -> q = 1 + 10 * 0.02 = 1.2;

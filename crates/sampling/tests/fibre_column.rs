@@ -279,3 +279,22 @@ fn calibrated_sdof_against_opensees_on_the_validation_records() {
     assert!((0.7..=1.3).contains(&med), "median SDOF / OpenSees {med}: {ratios:?}");
     assert!(ratios.iter().all(|r| (0.4..=2.5).contains(r)), "{ratios:?}");
 }
+
+/// Every bridge of the 1000-bridge default population (issue 18, section 4) has a fibre
+/// column that carries its deck (a positive lateral stiffness after gravity, P-Delta on).
+#[test]
+fn every_bridge_of_a_1000_bridge_population_has_a_fibre_column() {
+    let mut cfg = rockfrag_sampling::PopulationConfig::study_default();
+    cfg.n = 1000;
+    let pop = rockfrag_sampling::sample_population(&cfg).expect("population");
+    assert_eq!(pop.bridges.len(), 1000);
+    for b in &pop.bridges {
+        let s = rockfrag_sampling::column_section(&b.sample, &cfg.assumptions);
+        let fs = s.fibre_section(FIBRE_LAYERS).expect("fibre section");
+        let p = &b.props;
+        let col = FibreColumn::new(&fs, p.he_m, p.axial_load_n, ColumnOptions::default())
+            .unwrap_or_else(|e| panic!("bridge {}: {e}", b.sample.bridge_id));
+        assert!(p.axial_load_n < fs.squash_load_n());
+        assert!(col.lateral_stiffness_n_m() > 0.0);
+    }
+}
