@@ -114,6 +114,7 @@ impl Steel02 {
     }
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
+    #[inline]
     pub fn trial(&mut self, eps: f64) -> (f64, f64) {
         let c = &self.committed;
         let deps = eps - c.eps;
@@ -247,6 +248,9 @@ pub struct Concrete04 {
     beta: f64,
     committed: Concrete04State,
     trial: Concrete04State,
+    /// The trial state's history is the committed one (only strain, stress and tangent
+    /// differ), so a trial that changes no history writes only those.
+    shares_history: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,7 +302,18 @@ impl Concrete04 {
             sig: 0.0,
             tangent_pa: ec_pa,
         };
-        Ok(Concrete04 { fc_pa, eps_c0, eps_cu, ec_pa, fct_pa, eps_tu, beta, committed: s, trial: s })
+        Ok(Concrete04 {
+            fc_pa,
+            eps_c0,
+            eps_cu,
+            ec_pa,
+            fct_pa,
+            eps_tu,
+            beta,
+            committed: s,
+            trial: s,
+            shares_history: true,
+        })
     }
 
     /// Initial modulus, Pa.
@@ -358,7 +373,23 @@ impl Concrete04 {
     }
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
+    #[inline]
     pub fn trial(&mut self, eps: f64) -> (f64, f64) {
+        // Fast paths, the same values as the general one: the unloading-reloading line and
+        // the zero stress beyond it (inside the envelope, compression), and no tension.
+        let c = &self.committed;
+        if eps < 0.0 && eps > c.eps_min && (eps - c.eps).abs() >= f64::EPSILON {
+            let on_line = if eps <= c.eps { eps < c.eps_end } else { eps <= c.eps_end };
+            let (sig, tan) =
+                if on_line { (c.unload_slope_pa * (eps - c.eps_end), c.unload_slope_pa) } else { (0.0, 0.0) };
+            if !self.shares_history {
+                self.trial = self.committed;
+                self.shares_history = true;
+            }
+            (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (eps, sig, tan);
+            return (sig, tan);
+        }
+        self.shares_history = false;
         let c = self.committed;
         let mut t = c;
         if self.fct_pa == 0.0 && eps > 0.0 {
@@ -406,11 +437,13 @@ impl Concrete04 {
     /// Accepts the last trial state.
     pub fn commit(&mut self) {
         self.committed = self.trial;
+        self.shares_history = true;
     }
 
     /// Returns to the committed state.
     pub fn revert(&mut self) {
         self.trial = self.committed;
+        self.shares_history = true;
     }
 }
 
