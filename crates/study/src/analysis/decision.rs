@@ -160,6 +160,8 @@ pub struct DecisionResults {
     pub sets: Vec<DecisionSet>,
     /// The curves by both routes at the top of the PGV range (and at 1 m/s).
     pub routes: Vec<RoutePoint>,
+    /// The route point where the PSDM route and the outcome fit differ most.
+    pub largest_gap: Option<RoutePoint>,
     /// Bootstrap bands.
     pub bands: DecisionBands,
     /// The population share.
@@ -366,10 +368,20 @@ pub fn decision_results(
         cheaper: per_bridge.iter().filter(|x| x.0).count() as f64 / nb,
         safer: per_bridge.iter().filter(|x| x.1).count() as f64 / nb,
     };
+    let routes = route_points(outcomes, pgvs);
+    let largest_gap = routes
+        .iter()
+        .filter(|p| p.outcomes.is_some())
+        .max_by(|a, b| {
+            let g = |p: &RoutePoint| (p.psdm - p.outcomes.unwrap_or(p.psdm)).abs();
+            g(a).total_cmp(&g(b))
+        })
+        .cloned();
     Ok(DecisionResults {
         paper_matches: paper_matches(&out),
         sets: out,
-        routes: route_points(outcomes, pgvs),
+        largest_gap,
+        routes,
         bands,
         population,
         asbuilt_models,
