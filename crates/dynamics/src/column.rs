@@ -273,7 +273,7 @@ impl FibreColumn {
             let nd = [self.d[0] + dd[0], self.d[1] + dd[1], self.d[2] + dd[2]];
             self.set_d(nd)?;
         }
-        Err(DynamicsError::NoConvergence { time_s: f64::NAN })
+        Err(DynamicsError::StaticNoConvergence { what: "the static equilibrium (50 Newton iterations)" })
     }
 
     fn commit(&mut self) {

@@ -238,7 +238,7 @@ impl ForceBeamColumn {
             });
             parts *= 4;
         }
-        Err(DynamicsError::NoConvergence { time_s: f64::NAN })
+        Err(DynamicsError::StaticNoConvergence { what: "the element's iterations (the increment divided in 64)" })
     }
 
     /// After a failed increment from the trial basic deformations `v0`: the trial state
@@ -250,7 +250,9 @@ impl ForceBeamColumn {
             s.trial(e[0], e[1]);
         });
         if self.trial.v != v0 && !self.iterate(v0) {
-            return Err(DynamicsError::NoConvergence { time_s: f64::NAN });
+            return Err(DynamicsError::StaticNoConvergence {
+                what: "the element's iterations (the increment divided in 64)",
+            });
         }
         self.start.clone_from(&self.trial);
         Ok(())

@@ -39,6 +39,13 @@ pub enum DynamicsError {
         /// The section's squash load, N.
         squash_load_n: f64,
     },
+    /// A static solution of the fibre column (gravity or a pushover step) or its
+    /// element's iterations did not converge.
+    #[error("{what} did not converge")]
+    StaticNoConvergence {
+        /// What: `the element's iterations (the increment divided in 64)` or `the static equilibrium`.
+        what: &'static str,
+    },
     /// The nonlinear column's equilibrium iteration failed.
     #[error("equilibrium iteration did not converge at t = {time_s} s")]
     NoConvergence {
