@@ -77,8 +77,10 @@ pub struct FibreSection {
     fibres: Vec<Fibre>,
 }
 
-/// Area and first moment of the strip y1 < y < y2 of a circle of radius r centred at 0.
-fn circle_strip(r: f64, y1: f64, y2: f64) -> (f64, f64) {
+/// Area and first moment of the strip y1 < y < y2 of a circle of radius r centred at 0
+/// (exact; the limits are clamped to the circle). The sampling crate's oblong and
+/// circular sections use it too.
+pub fn circle_strip(r: f64, y1: f64, y2: f64) -> (f64, f64) {
     let cl = |y: f64| y.clamp(-r, r);
     let (a, b) = (cl(y1), cl(y2));
     let f = |y: f64| y * (r * r - y * y).max(0.0).sqrt() + r * r * (y / r).asin();

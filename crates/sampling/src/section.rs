@@ -17,6 +17,7 @@
 //! strain of 0.6 eps_su.
 
 use crate::error::{Result, SamplingError, invalid};
+use rockfrag_dynamics::section::circle_strip;
 
 /// Strips of the fibre section across the bending direction by default (issue 18):
 /// the post-peak base shear of a lightly confined column is within about 2 % of 80 strips.
@@ -174,14 +175,6 @@ fn perimeter_y(shape: Shape, h: f64, d: f64, n: usize) -> Vec<f64> {
             })
         }
     }
-}
-
-/// Area and first moment of the strip y1 < y < y2 of a circle of radius r centred at 0.
-fn circle_strip(r: f64, y1: f64, y2: f64) -> (f64, f64) {
-    let (a, b) = (y1.clamp(-r, r), y2.clamp(-r, r));
-    let f = |y: f64| y * (r * r - y * y).max(0.0).sqrt() + r * r * (y / r).clamp(-1.0, 1.0).asin();
-    let g = |y: f64| -(2.0 / 3.0) * (r * r - y * y).max(0.0).powf(1.5);
-    (f(b) - f(a), g(b) - g(a))
 }
 
 /// Area and first moment (about the centroid) of the strip y1 < y < y2 of the shape of
