@@ -1,11 +1,13 @@
-"""Minimal PEER AT2 reader shared by the reference scripts (values in m/s^2)."""
+"""Minimal PEER AT2 reader shared by the reference scripts (values in m/s^2; .gz read too)."""
+import gzip
 import numpy as np
 
 G = 9.80665
 
 
 def read_at2(path):
-    lines = open(path, errors="replace").read().split("\n")
+    op = gzip.open if str(path).endswith(".gz") else open
+    lines = op(path, "rt", errors="replace").read().split("\n")
     for i, l in enumerate(lines[:12]):
         if "NPTS" in l.upper():
             break

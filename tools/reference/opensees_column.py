@@ -22,9 +22,10 @@ and the comparison isolates the element, the transformation and the solvers.
 
 Usage: tools/reference/opensees_column.py [path/to/rockfrag]   (needs numpy, openseespy)
 """
-import gzip, json, os, subprocess, sys, time
+import json, os, subprocess, sys, time
 import numpy as np
 import openseespy.opensees as ops
+from at2 import read_at2
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -53,23 +54,6 @@ RECORDS = [
     (2, "NF03a_RSN292_ITALY_A-STU_223.AT2.gz", 2.5, 0.05),
     (2, "NF03a_RSN292_ITALY_A-STU_223.AT2.gz", 5.0, 0.05),
 ]
-
-
-def read_at2(path):
-    op = gzip.open if path.endswith(".gz") else open
-    lines = op(path, "rt", errors="replace").read().split("\n")
-    for i, l in enumerate(lines[:12]):
-        if "NPTS" in l.upper():
-            break
-    l = lines[i]
-    if "NPTS=" in l:
-        npts = int(l.split("NPTS=")[1].split(",")[0].split()[0])
-        dt = float(l.split("DT=")[1].split()[0].rstrip(","))
-    else:
-        t = l.split(); npts = int(t[0]); dt = float(t[1])
-    vals = np.array([float(x) for x in " ".join(lines[i + 1:]).split()])
-    assert len(vals) == npts
-    return vals * G, dt
 
 
 def fibres(section):

@@ -26,7 +26,7 @@ use crate::element::{ForceBeamColumn, inv3, mul3};
 use crate::error::invalid;
 use crate::ground::GroundMotion;
 use crate::section::FibreSection;
-use crate::{DynamicsError, Result, STANDARD_GRAVITY_M_S2};
+use crate::{DynamicsError, Result};
 
 type M3 = [[f64; 3]; 3];
 
@@ -504,11 +504,6 @@ fn newmark_step(
         }
     }
     false
-}
-
-/// The axial load of a deck mass, N.
-pub fn axial_load_of_mass_n(mass_kg: f64) -> f64 {
-    mass_kg * STANDARD_GRAVITY_M_S2
 }
 
 /// The SDOF column calibrated to the fibre column's pushover (issue 18): the fast

@@ -353,8 +353,8 @@ pub fn alpha_sweep(
     for &a in alphas {
         let c = SampleCase { alpha_rad: a, ..*case };
         let curve = fragility_curves_with(models, caps, &c, pgvs, method, cache.as_ref())?;
-        let mo = curve.iter().map(|p| p.p_overturn - p.asbuilt[3]).fold(f64::NEG_INFINITY, f64::max);
-        let mc = curve.iter().map(|p| p.p_column - p.asbuilt[0]).fold(f64::NEG_INFINITY, f64::max);
+        let mo = crate::decision::Margin::overturn(&curve).max_excess;
+        let mc = crate::decision::Margin::column(&curve).max_excess;
         pts.push(DesignPoint {
             alpha_rad: a,
             max_overturn_excess: mo,

@@ -55,6 +55,16 @@ impl Margin {
         (self.asbuilt > 0.0).then(|| self.rocking / self.asbuilt)
     }
 
+    /// Overturning P_O against as-built DS4 along `curve`.
+    pub fn overturn(curve: &[CurvePoint]) -> Margin {
+        Margin::of(curve, |p| p.p_overturn, |p| p.asbuilt[3])
+    }
+
+    /// Column damage P_C against as-built DS1 along `curve`.
+    pub fn column(curve: &[CurvePoint]) -> Margin {
+        Margin::of(curve, |p| p.p_column, |p| p.asbuilt[0])
+    }
+
     fn of(curve: &[CurvePoint], rocking: fn(&CurvePoint) -> f64, asbuilt: fn(&CurvePoint) -> f64) -> Margin {
         let mut best = Margin { max_excess: f64::NEG_INFINITY, pgv_m_s: f64::NAN, rocking: 0.0, asbuilt: 0.0 };
         for p in curve {
@@ -164,8 +174,7 @@ pub fn decide(
     for &a in alphas {
         let c = SampleCase { alpha_rad: a, ..*case };
         let curve = curves(&c, pgvs)?;
-        let overturn = Margin::of(&curve, |p| p.p_overturn, |p| p.asbuilt[3]);
-        let column = Margin::of(&curve, |p| p.p_column, |p| p.asbuilt[0]);
+        let (overturn, column) = (Margin::overturn(&curve), Margin::column(&curve));
         let binding = match (overturn.max_excess > 0.0, column.max_excess > 0.0) {
             (false, false) => "neither",
             (true, false) => "overturning",

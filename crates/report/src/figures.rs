@@ -374,42 +374,20 @@ pub fn decision(dir: &Path, a: &Analysis) -> Result<(String, String)> {
             rows.iter().map(|r| (r.alpha_rad, f(r))).collect::<Vec<_>>()
         };
         let route = &s.route;
-        margins.push(Series {
-            name: format!("max (P_O - P_DS4), {route}"),
-            points: pts(&|r| r.overturn.max_excess),
-            style,
-            color: Some(0),
-        });
-        margins.push(Series {
-            name: format!("max (P_C - P_DS1), {route}"),
-            points: pts(&|r| r.column.max_excess),
-            style,
-            color: Some(1),
-        });
-        rates.push(Series {
-            name: format!("rocking repair cost, {route}"),
-            points: pts(&|r| 1e3 * r.rocking_cost),
-            style,
-            color: Some(0),
-        });
-        rates.push(Series {
-            name: format!("as-built repair cost, {route}"),
-            points: pts(&|r| 1e3 * r.asbuilt_cost),
-            style,
-            color: Some(1),
-        });
-        rates.push(Series {
-            name: format!("overturning rate, {route}"),
-            points: pts(&|r| 1e3 * r.overturn_rate),
-            style,
-            color: Some(2),
-        });
-        rates.push(Series {
-            name: format!("as-built DS4 rate, {route}"),
-            points: pts(&|r| 1e3 * r.asbuilt_ds4_rate),
-            style,
-            color: Some(3),
-        });
+        type Of = fn(&rockfrag_fragility::decision::AlphaDecision) -> f64;
+        let margin_lines: [(&str, Of); 2] =
+            [("max (P_O - P_DS4)", |r| r.overturn.max_excess), ("max (P_C - P_DS1)", |r| r.column.max_excess)];
+        let rate_lines: [(&str, Of); 4] = [
+            ("rocking repair cost", |r| 1e3 * r.rocking_cost),
+            ("as-built repair cost", |r| 1e3 * r.asbuilt_cost),
+            ("overturning rate", |r| 1e3 * r.overturn_rate),
+            ("as-built DS4 rate", |r| 1e3 * r.asbuilt_ds4_rate),
+        ];
+        for (out, lines) in [(&mut margins, &margin_lines[..]), (&mut rates, &rate_lines[..])] {
+            for (c, (name, f)) in lines.iter().enumerate() {
+                out.push(Series { name: format!("{name}, {route}"), points: pts(f), style, color: Some(c) });
+            }
+        }
     }
     margins.push(Series {
         name: "criterion holds below 0".into(),

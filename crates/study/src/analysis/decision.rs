@@ -207,31 +207,19 @@ pub fn alphas() -> Vec<f64> {
     alpha_grid(lo, hi, DESIGN_ALPHA_COUNT)
 }
 
-/// Probit probability of an outcome fit at PGV `v` and covariates `z`.
-fn probit(coef: &[f64], v: f64, z: &[f64; 4]) -> f64 {
-    use statrs::distribution::ContinuousCDF;
-    let eta = coef[0] + coef[1] * v.ln() + coef[2..].iter().zip(z).map(|(b, x)| b * x).sum::<f64>();
-    statrs::distribution::Normal::standard().cdf(eta)
+/// The outcome fit of a state by name (None when it failed).
+fn outcome_model<'a>(o: &'a OutcomeFragility, name: &str) -> Option<&'a rockfrag_learn::FragilityFit> {
+    o.states.iter().find(|s| s.name == name).and_then(|s| s.fit.as_ref().ok()).map(|f| &f.model)
 }
 
-/// The outcome fits' coefficients by state name (None when a fit failed).
-fn outcome_coefficients(o: &OutcomeFragility, name: &str) -> Option<Vec<f64>> {
-    o.states.iter().find(|s| s.name == name).and_then(|s| s.fit.as_ref().ok()).map(|f| f.coefficients.clone())
+struct OutcomeCurves<'a> {
+    asbuilt: Option<[&'a rockfrag_learn::FragilityFit; 4]>,
+    rocking: Option<[&'a rockfrag_learn::FragilityFit; 3]>,
 }
 
-/// The covariates of the outcome fits for a case: ln tan(alpha), ln w_n, ln H_e, ln zeta.
-fn covariates(c: &SampleCase) -> [f64; 4] {
-    [c.alpha_rad.tan().ln(), c.omega_n_rad_s.ln(), c.he_m().ln(), c.zeta.ln()]
-}
-
-struct OutcomeCurves {
-    asbuilt: Option<[Vec<f64>; 4]>,
-    rocking: Option<[Vec<f64>; 3]>,
-}
-
-impl OutcomeCurves {
-    fn of(o: &OutcomeFragility) -> OutcomeCurves {
-        let get = |n: &str| outcome_coefficients(o, n);
+impl<'a> OutcomeCurves<'a> {
+    fn of(o: &'a OutcomeFragility) -> OutcomeCurves<'a> {
+        let get = |n: &str| outcome_model(o, n);
         let asbuilt = match (get("as-built DS1"), get("as-built DS2"), get("as-built DS3"), get("as-built DS4")) {
             (Some(a), Some(b), Some(c), Some(d)) => Some([a, b, c, d]),
             _ => None,
@@ -249,10 +237,10 @@ impl OutcomeCurves {
 
     /// Overwrites the as-built curves (and with `rocking`, P_O, P_C and P_I) of `pts`.
     fn apply(&self, c: &SampleCase, pts: &mut [CurvePoint], rocking: bool) {
-        let z = covariates(c);
+        let z = super::outcomes::covariates(c);
         for p in pts {
             if let Some(a) = &self.asbuilt {
-                let mut ds: [f64; 4] = std::array::from_fn(|k| probit(&a[k], p.pgv_m_s, &z));
+                let mut ds: [f64; 4] = std::array::from_fn(|k| a[k].probability(p.pgv_m_s, &z));
                 // Keep the states nested (independent fits may cross in the tails).
                 for k in 1..4 {
                     ds[k] = ds[k].min(ds[k - 1]);
@@ -260,20 +248,39 @@ impl OutcomeCurves {
                 p.asbuilt = ds;
             }
             if rocking && let Some(r) = &self.rocking {
-                p.p_overturn = probit(&r[0], p.pgv_m_s, &z);
-                p.p_column = probit(&r[1], p.pgv_m_s, &z).max(p.p_overturn);
-                p.p_impact = probit(&r[2], p.pgv_m_s, &z).max(p.p_overturn);
+                p.p_overturn = r[0].probability(p.pgv_m_s, &z);
+                p.p_column = r[1].probability(p.pgv_m_s, &z).max(p.p_overturn);
+                p.p_impact = r[2].probability(p.pgv_m_s, &z).max(p.p_overturn);
             }
         }
     }
 }
 
-/// Every decision of the report.
+/// The PSDM route's curves of a model set.
+fn psdm<'a>(
+    m: &'a ModelSet,
+    caps: &'a Capacities,
+) -> impl Fn(&SampleCase, &[f64]) -> rockfrag_fragility::Result<Vec<CurvePoint>> + Sync + 'a {
+    move |c: &SampleCase, p: &[f64]| fragility_curves(m, caps, c, p, Method::ClosedForm)
+}
+
+/// The PSDM decision of each bootstrap replicate of a model set at the Fig. 21 bridge on
+/// the example hazard curve: the bands of the designer's alphas and, per alpha, the
+/// share of replicates in which it is admissible (the bootstrap section).
+pub fn replicate_decisions(replicates: &[ModelSet], caps: &Capacities, pgvs: &[f64]) -> Result<Vec<DesignDecision>> {
+    let (hazard, base, alphas) = (HazardCurve::example(), SampleCase::default(), alphas());
+    Ok(replicates
+        .par_iter()
+        .map(|m| decide(&psdm(m, caps), &base, &alphas, pgvs, &hazard))
+        .collect::<std::result::Result<_, _>>()?)
+}
+
+/// Every decision of the report (`reps`: [`replicate_decisions`] of the main set).
 #[allow(clippy::too_many_arguments)]
 pub fn decision_results(
     sets: &[(String, &ModelSet)],
     main: &ModelSet,
-    replicates: &[ModelSet],
+    reps: &[DesignDecision],
     outcomes: &OutcomeFragility,
     caps: &Capacities,
     pgvs: &[f64],
@@ -285,12 +292,6 @@ pub fn decision_results(
     let base = SampleCase::default();
     let alphas = alphas();
     let oc = OutcomeCurves::of(outcomes);
-    fn psdm<'a>(
-        m: &'a ModelSet,
-        caps: &'a Capacities,
-    ) -> impl Fn(&SampleCase, &[f64]) -> rockfrag_fragility::Result<Vec<CurvePoint>> + Sync + 'a {
-        move |c: &SampleCase, p: &[f64]| fragility_curves(m, caps, c, p, Method::ClosedForm)
-    }
     let mut out = Vec::new();
     for (label, m) in sets {
         let f = psdm(m, caps);
@@ -316,11 +317,6 @@ pub fn decision_results(
             decide(&g, &base, &alphas, pgvs, &hazard)?,
         ));
     }
-    // Bootstrap of the designer's alphas: the main set's replicates, PSDM route.
-    let reps: Vec<DesignDecision> = replicates
-        .par_iter()
-        .map(|m| decide(&psdm(m, caps), &base, &alphas, pgvs, &hazard))
-        .collect::<std::result::Result<_, _>>()?;
     let band = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
         (!v.is_empty()).then(|| {

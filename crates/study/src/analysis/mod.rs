@@ -428,7 +428,10 @@ pub fn analyse(
         designs
             .push(DesignRow { label: paper_form_label(Some(*r)), admissible: design(&al.paper_form, &caps, &pgvs)?.1 });
     }
-    let (bootstrap, fragility_csv) = bootstrap_summary(&learned, &boot, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
+    // The replicates' decisions serve the bootstrap section and the decision section.
+    let rep_decisions = decision::replicate_decisions(&boot.paper_form, &caps, &pgvs)?;
+    let (bootstrap, fragility_csv) =
+        bootstrap_summary(&learned, &boot, &rep_decisions, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
     let risk = risk_rows(&learned, &boot)?;
     let outcomes = outcomes::outcome_fragility(&table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?;
     // The as-built models compared, and the model set with the other model's Eq. (15).
@@ -478,7 +481,7 @@ pub fn analyse(
     let decision = decision::decision_results(
         &decision_sets,
         &learned.paper_form,
-        &boot.paper_form,
+        &rep_decisions,
         &outcomes,
         &caps,
         &pgvs,
@@ -663,6 +666,7 @@ fn equations(l: &Learned) -> Vec<EquationRow> {
 fn bootstrap_summary(
     learned: &Learned,
     boot: &Bootstrap,
+    rep_decisions: &[rockfrag_fragility::DesignDecision],
     curves: &Curves,
     caps: &Capacities,
     pgvs: &[f64],
@@ -675,11 +679,8 @@ fn bootstrap_summary(
     let reps = curves.replicates(&base)?;
     // Admissible slenderness over the replicates.
     let base_pts = design(&learned.paper_form, caps, pgvs)?;
-    let per: Vec<(Vec<bool>, rockfrag_fragility::AdmissibleRange)> = boot
-        .paper_form
-        .par_iter()
-        .map(|m| design(m, caps, pgvs).map(|(pts, r)| (pts.iter().map(|p| p.admissible).collect(), r)))
-        .collect::<Result<_>>()?;
+    let per: Vec<(Vec<bool>, rockfrag_fragility::AdmissibleRange)> =
+        rep_decisions.iter().map(|d| (d.rows.iter().map(|r| r.binding == "neither").collect(), d.admissible)).collect();
     let n_alpha = base_pts.0.len();
     let share: Vec<f64> = (0..n_alpha).map(|k| per.iter().filter(|p| p.0[k]).count() as f64 / b as f64).collect();
     let nonempty: Vec<(f64, f64)> = per.iter().filter_map(|p| p.1).collect();

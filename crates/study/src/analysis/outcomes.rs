@@ -29,8 +29,8 @@ pub struct OutcomeFit {
     pub lr_statistic: f64,
     /// (PGV, P, 5 %, 95 %) of the fitted curve with its 90 % Wald band.
     pub curve: Vec<(f64, f64, f64, f64)>,
-    /// The probit's coefficients: intercept, ln PGV, then the covariates in order.
-    pub coefficients: Vec<f64>,
+    /// The probit itself (coefficients: intercept, ln PGV, then [`covariates`] in order).
+    pub model: rockfrag_learn::FragilityFit,
 }
 
 /// One damage state.
@@ -61,6 +61,11 @@ pub struct OutcomeFragility {
     pub covariates: Vec<&'static str>,
     /// Every damage state.
     pub states: Vec<OutcomeState>,
+}
+
+/// The probit's covariates of a bridge: ln tan(alpha), ln w_n, ln H_e, ln zeta.
+pub fn covariates(c: &SampleCase) -> [f64; 4] {
+    [c.alpha_rad.tan().ln(), c.omega_n_rad_s.ln(), c.he_m().ln(), c.zeta.ln()]
 }
 
 /// Fits every damage state's outcomes; `seed` draws the capacities.
@@ -125,7 +130,7 @@ pub fn outcome_fragility(
         ok.iter().map(|&i| zeta[i].ln()).collect(),
     ];
     let base = SampleCase::default();
-    let zs = [base.alpha_rad.tan().ln(), base.omega_n_rad_s.ln(), base.he_m().ln(), base.zeta.ln()];
+    let zs = self::covariates(&base);
     let psdm = fragility_curves(&learned.paper_form, caps, &base, pgvs, Method::ClosedForm)?;
     let psdm_reps = curves.replicates(&base)?;
     // PSDM probabilities of every case at its own parameters and PGV.
@@ -183,7 +188,7 @@ pub fn outcome_fragility(
                     log_likelihood: f.log_likelihood,
                     lr_statistic: 2.0 * (f.log_likelihood - l_psdm),
                     curve,
-                    coefficients: f.coefficients.clone(),
+                    model: f.clone(),
                 })
             }
             Err(e) => Err(e.to_string()),
