@@ -47,8 +47,7 @@ pub struct PushoverArgs {
 
 /// Reads a `ColumnSection` RON file; errors name the file and the line, column or field.
 pub fn read_section(path: &Path) -> Result<ColumnSection> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading section file {}", path.display()))?;
-    Ok(ColumnSection::from_ron(&text, &path.display().to_string())?)
+    Ok(rockfrag_study::outputs::read_section(path)?)
 }
 
 fn positive(x: f64, what: &str) -> Result<f64> {
@@ -136,17 +135,6 @@ pub fn simulate_fibre(a: &SimulateArgs, motion: &GroundMotion) -> Result<ExitCod
     let opts = ColumnOptions { p_delta: !a.no_p_delta, ..Default::default() };
     let r = simulate_fibre_column(&fs, h, m, p, a.zeta, motion, a.tail.min(10.0), opts)
         .with_context(|| format!("fibre column of {}", path.display()))?;
-    crate::output::print_json(&json!({
-        "column": "fibre",
-        "u_max_m": json_num(r.u_max_m),
-        "drift_ratio": json_num(r.drift_ratio),
-        "residual_m": json_num(r.residual_m),
-        "residual_drift_ratio": json_num(r.residual_drift_ratio),
-        "collapsed": r.collapsed,
-        "collapse_time_s": r.collapse_time_s.map(json_num),
-        "omega_n_rad_s": json_num(r.omega_n_rad_s),
-        "axial_load_kn": json_num(p / 1e3),
-        "p_delta": !a.no_p_delta,
-    }))?;
+    crate::output::print_json(&rockfrag_study::outputs::fibre_json(&r, p, !a.no_p_delta))?;
     Ok(ExitCode::SUCCESS)
 }

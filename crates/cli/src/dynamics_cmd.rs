@@ -1,11 +1,9 @@
 //! `rockfrag simulate`: one rocking or fixed-base analysis.
-use crate::output::json_num;
 use anyhow::{Context, Result, bail};
 use rockfrag_dynamics::{
     ColumnModel, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, PulseShape, RockingBridge,
     RockingOptions, simulate_fixed_base, simulate_rocking,
 };
-use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -103,10 +101,6 @@ pub struct SimulateArgs {
     json: bool,
 }
 
-fn opt(x: Option<f64>) -> Value {
-    x.map(json_num).unwrap_or(Value::Null)
-}
-
 pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
     let motion = match (&a.record, &a.pulse) {
         (Some(path), None) => {
@@ -152,9 +146,7 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
             a.hysteresis,
         )?;
         let r = simulate_fixed_base(&col, &motion, a.tail.min(10.0))?;
-        let out = json!({"u_max_m": json_num(r.u_max_m), "drift_ratio": json_num(r.drift_ratio),
-               "ductility": json_num(r.ductility), "residual_m": json_num(r.residual_m)});
-        crate::output::print_json(&out)?;
+        crate::output::print_json(&rockfrag_study::outputs::fixed_base_json(&r))?;
         return Ok(ExitCode::SUCCESS);
     }
     let bridge = match (a.he, a.b, a.alpha, a.size_r) {
@@ -202,24 +194,7 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
                 bridge.tn_s() / 10.0
             );
         }
-        // A footing that never uplifted has peak rotation 0 (not a missing value).
-        json!({
-            "class": r.class.as_str(),
-            "impact_rule": a.impact_rule.as_str(),
-            "u_max_m": json_num(r.u_max_m),
-            "drift_ratio": json_num(r.drift_ratio),
-            "theta_max_rad": json_num(r.theta_max_rad),
-            "theta_ratio": json_num(r.theta_ratio),
-            "landings_flat": r.landings_flat,
-            "landings_corner": r.landings_corner,
-            "truncated_sequences": r.truncated_sequences,
-            "coarse_sampling": r.coarse_sampling,
-            "impacts": r.impacts,
-            "impacts_1pct": r.impacts_1pct,
-            "uplift_time_s": opt(r.uplift_time_s),
-            "overturn_time_s": opt(r.overturn_time_s),
-            "energy_gain_impacts": r.energy_gain_impacts,
-        })
+        rockfrag_study::outputs::rocking_json(&r, a.impact_rule)
     };
     crate::output::print_json(&out)?;
     Ok(ExitCode::SUCCESS)

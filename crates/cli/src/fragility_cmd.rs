@@ -1,9 +1,7 @@
 //! `rockfrag fragility` and `rockfrag design`.
 use crate::output::{json_num, num};
 use anyhow::{Context, Result, bail};
-use rockfrag_fragility::{
-    Capacities, CurvePoint, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels,
-};
+use rockfrag_fragility::{Capacities, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels};
 use rockfrag_report::plot::{Chart, Series, Style, render_svg};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -93,15 +91,7 @@ pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64, usize)> {
 
 /// Loads a built-in set or a RON file.
 pub fn load_models(spec: &str) -> Result<ModelSet> {
-    if spec == "paper" || spec == "paper_corrected" {
-        return Ok(ModelSet::builtin(spec)?);
-    }
-    let path = PathBuf::from(spec);
-    if !path.exists() {
-        return Ok(ModelSet::builtin(spec)?);
-    }
-    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    Ok(ModelSet::from_ron(&text, &path.display().to_string())?)
+    Ok(rockfrag_study::outputs::load_models(spec)?)
 }
 
 /// Arguments of `rockfrag fragility`.
@@ -180,12 +170,7 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
     let models = load_models(&a.case.models)?;
     let case = a.case.case();
     let pts = fragility_curves(&models, &Capacities::default(), &case, &a.case.pgvs()?, method(&a.case)?)?;
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
-    w.write_record(CurvePoint::COLUMNS)?;
-    for p in &pts {
-        w.write_record(p.values().iter().map(|v| num(*v)))?;
-    }
-    w.flush()?;
+    std::io::Write::write_all(&mut std::io::stdout().lock(), rockfrag_study::outputs::curves_csv(&pts)?.as_bytes())?;
     if let Some(path) = &a.case.svg {
         let title = format!(
             "Fragility, models {}, alpha = {:.4} rad, f_r = {} rad/s",

@@ -1,10 +1,11 @@
 //! `rockfrag ims` and `rockfrag spectrum`.
-use crate::output::{json_num, num};
+use crate::output::num;
 use anyhow::{Context, Result};
 use rockfrag_motions::{
     ImOptions, IntensityMeasures, Record, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SeriesUnit, SpectrumGrid,
     embedded_suite, parse_plain, read_record,
 };
+use rockfrag_study::outputs::{ims_csv_row, ims_json};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -84,10 +85,7 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
             .map(|(file, m)| {
                 let mut obj = serde_json::Map::new();
                 obj.insert("file".into(), serde_json::Value::String(file.clone()));
-                for (k, v) in IntensityMeasures::COLUMNS.iter().zip(m.values()) {
-                    let val = if *k == "npts" { serde_json::Value::from(m.npts) } else { json_num(v) };
-                    obj.insert((*k).into(), val);
-                }
+                obj.extend(ims_json(m));
                 serde_json::Value::Object(obj)
             })
             .collect();
@@ -99,8 +97,7 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
         w.write_record(&header)?;
         for (file, m) in &rows {
             let mut rec = vec![file.clone()];
-            rec.extend(m.values().iter().map(|v| num(*v)));
-            rec[1] = m.npts.to_string();
+            rec.extend(ims_csv_row(m));
             w.write_record(&rec)?;
         }
         w.flush()?;

@@ -96,11 +96,11 @@ pub fn sample(a: SampleArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let pop = sample_population(&cfg)?;
-    w.write_record(Bridge::CSV_COLUMNS)?;
-    for b in &pop.bridges {
-        w.write_record(b.csv_values())?;
-    }
-    w.flush()?;
+    drop(w);
+    std::io::Write::write_all(
+        &mut std::io::stdout().lock(),
+        rockfrag_study::outputs::population_csv(&pop)?.as_bytes(),
+    )?;
     if !a.quiet {
         let col = |f: fn(&Bridge) -> f64| pop.bridges.iter().map(f).collect::<Vec<f64>>();
         eprintln!(

@@ -131,55 +131,46 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         cfg.records_dir = None;
         cfg.motions = motion_set::MotionSource::from_flag(m);
     }
-    let format = a.format;
-    if format == parquet_out::Format::Parquet {
-        parquet_out::ensure_available()?;
-    }
-    let hash = rockfrag_study::prepare_dir(&cfg, &a.out, a.shard.is_some())?;
-    if let Some(engine) = a.plan {
-        let exe = std::env::current_exe().context("locating the rockfrag executable")?;
-        let n = a.shards.unwrap_or(1) as usize;
-        let msg = plan::write(&exe, engine, &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
-        print!("{msg}");
-        return Ok(ExitCode::SUCCESS);
-    }
-    let t_all = Instant::now();
-    let mut times: Vec<(&str, f64)> = Vec::new();
-    let t = Instant::now();
-    let inp = run::prepare(&cfg)?;
-    let bar = Bar::new(a.quiet);
     let opts = RunOptions { resume: a.resume, keep_going: a.keep_going };
-    if let Some(shard) = a.shard {
-        let (_, csv_path) = rockfrag_study::run_shard(&cfg, &inp, &a.out, shard, &hash, opts, &bar)?;
-        if !a.quiet {
-            eprintln!(
-                "shard {} of {}: {} cases in {} ({:.1} s)",
-                shard.index,
-                shard.count,
-                shard.len_of(inp.cases.len()),
-                csv_path.display(),
-                t_all.elapsed().as_secs_f64()
-            );
+    let bar = Bar::new(a.quiet);
+    if a.plan.is_some() || a.shard.is_some() {
+        let hash = rockfrag_study::prepare_dir(&cfg, &a.out, a.shard.is_some())?;
+        if let Some(engine) = a.plan {
+            let exe = std::env::current_exe().context("locating the rockfrag executable")?;
+            let n = a.shards.unwrap_or(1) as usize;
+            let msg = plan::write(&exe, engine, &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
+            print!("{msg}");
+            return Ok(ExitCode::SUCCESS);
         }
-        return Ok(ExitCode::SUCCESS);
+        if let Some(shard) = a.shard {
+            let t_all = Instant::now();
+            let inp = run::prepare(&cfg)?;
+            let (_, csv_path) = rockfrag_study::run_shard(&cfg, &inp, &a.out, shard, &hash, opts, &bar)?;
+            if !a.quiet {
+                eprintln!(
+                    "shard {} of {}: {} cases in {} ({:.1} s)",
+                    shard.index,
+                    shard.count,
+                    shard.len_of(inp.cases.len()),
+                    csv_path.display(),
+                    t_all.elapsed().as_secs_f64()
+                );
+            }
+            return Ok(ExitCode::SUCCESS);
+        }
     }
-    run::write_motions(&a.out, &inp)?;
-    times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
-    let t = Instant::now();
-    let failures = run::run_cases(&cfg, &inp, &a.out.join("cases.csv"), Shard::ALL, opts, &bar)?;
-    times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
-    if failures > 0 {
-        eprintln!("rockfrag: {failures} cases failed; see the status column of cases.csv");
+    let run_opts = rockfrag_report::RunStudyOptions {
+        resume: a.resume,
+        keep_going: a.keep_going,
+        cases_only: a.cases_only,
+        format: a.format,
+    };
+    let done = rockfrag_report::run_study(&cfg, &a.out, run_opts, &bar)?;
+    if done.failures > 0 {
+        eprintln!("rockfrag: {} cases failed; see the status column of cases.csv", done.failures);
     }
-    if format == parquet_out::Format::Parquet {
-        parquet_out::write(&a.out.join("cases.csv"), &a.out.join("cases.parquet"))?;
-    }
-    if a.cases_only {
-        return Ok(ExitCode::SUCCESS);
-    }
-    rockfrag_report::finish(&cfg, &inp, &a.out, failures, times, t_all)?;
-    if !a.quiet {
-        eprintln!("study written to {} in {:.1} s", a.out.display(), t_all.elapsed().as_secs_f64());
+    if !a.quiet && !a.cases_only {
+        eprintln!("study written to {} in {:.1} s", a.out.display(), done.wall_s);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -112,3 +112,61 @@ pub fn finish(
     run::write_atomic(&out.join("timings.json"), &serde_json::to_string_pretty(&timings)?)?;
     Ok(())
 }
+
+/// Options of a whole study run ([`run_study`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunStudyOptions {
+    /// Skip the cases already in `cases.partial.csv`.
+    pub resume: bool,
+    /// Record failed analyses in the cases table and go on.
+    pub keep_going: bool,
+    /// Stop after the cases table (no learning, no report).
+    pub cases_only: bool,
+    /// The cases table's format (Parquet beside the CSV needs the `parquet` feature).
+    pub format: rockfrag_study::parquet_out::Format,
+}
+
+/// What [`run_study`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyOutcome {
+    /// Cases in the table.
+    pub cases: usize,
+    /// Analyses that failed (recorded in the status column with `keep_going`).
+    pub failures: usize,
+    /// Wall time, s.
+    pub wall_s: f64,
+}
+
+/// A whole study into `out`, as `rockfrag study --out DIR` runs it (not sharded): the
+/// configuration, the population, motion set and design, `motions.csv`, every
+/// time-history analysis into `cases.csv` and, unless `cases_only`, [`finish`]. Used by
+/// the CLI and the Python package.
+pub fn run_study(
+    cfg: &StudyConfig,
+    out: &Path,
+    opts: RunStudyOptions,
+    progress: &dyn rockfrag_study::Progress,
+) -> Result<StudyOutcome> {
+    use rockfrag_study::parquet_out::{self, Format};
+    let t_all = Instant::now();
+    if opts.format == Format::Parquet {
+        parquet_out::ensure_available()?;
+    }
+    rockfrag_study::prepare_dir(cfg, out, false)?;
+    let mut times: Vec<(&str, f64)> = Vec::new();
+    let t = Instant::now();
+    let inp = run::prepare(cfg)?;
+    run::write_motions(out, &inp)?;
+    times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
+    let t = Instant::now();
+    let run_opts = run::RunOptions { resume: opts.resume, keep_going: opts.keep_going };
+    let failures = run::run_cases(cfg, &inp, &out.join("cases.csv"), run::Shard::ALL, run_opts, progress)?;
+    times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
+    if opts.format == Format::Parquet {
+        parquet_out::write(&out.join("cases.csv"), &out.join("cases.parquet"))?;
+    }
+    if !opts.cases_only {
+        finish(cfg, &inp, out, failures, times, t_all)?;
+    }
+    Ok(StudyOutcome { cases: inp.cases.len(), failures, wall_s: t_all.elapsed().as_secs_f64() })
+}

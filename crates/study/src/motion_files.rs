@@ -120,18 +120,29 @@ pub fn motion_row(m: &SimulatedMotion, ims: &IntensityMeasures) -> Vec<String> {
     row
 }
 
-/// Writes a set into `out` (a sibling temporary directory renamed over `out`, so a
-/// failure leaves nothing half-written).
-pub fn write_set(out: &Path, motions: &[SimulatedMotion]) -> Result<()> {
+/// The rows of `motions.csv` for a simulated set (IMs computed in parallel, rows in
+/// the set's order).
+pub fn motion_rows(motions: &[SimulatedMotion]) -> Result<Vec<Vec<String>>> {
     let opts = ImOptions::default();
-    let rows: Vec<Vec<String>> = motions
+    motions
         .par_iter()
         .map(|m| {
             let ims =
                 IntensityMeasures::compute(&m.record, &opts).with_context(|| format!("IMs of {}", m.record.name))?;
             Ok(motion_row(m, &ims))
         })
-        .collect::<Result<_>>()?;
+        .collect()
+}
+
+/// `motions.csv` of a simulated set, as `rockfrag synth` writes it.
+pub fn motions_csv(motions: &[SimulatedMotion]) -> Result<String> {
+    crate::outputs::table_csv(&motions_header(), motion_rows(motions)?)
+}
+
+/// Writes a set into `out` (a sibling temporary directory renamed over `out`, so a
+/// failure leaves nothing half-written).
+pub fn write_set(out: &Path, motions: &[SimulatedMotion]) -> Result<()> {
+    let table = motions_csv(motions)?;
     let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).with_context(|| format!("creating {}", parent.display()))?;
     let tmp = parent.join(format!(
@@ -149,12 +160,8 @@ pub fn write_set(out: &Path, motions: &[SimulatedMotion]) -> Result<()> {
             std::fs::write(&path, m.record.to_peer_at2(&format!("rockfrag synth, {}", m.scenario.label())))
                 .with_context(|| format!("writing {}", path.display()))?;
         }
-        let mut w = csv::Writer::from_path(tmp.join("motions.csv"))?;
-        w.write_record(motions_header())?;
-        for r in &rows {
-            w.write_record(r)?;
-        }
-        w.flush()?;
+        let path = tmp.join("motions.csv");
+        std::fs::write(&path, &table).with_context(|| format!("writing {}", path.display()))?;
         Ok(())
     })();
     if let Err(e) = result {
