@@ -406,3 +406,27 @@ def test_the_worked_example_runs(tmp_path):
     png = tmp_path / "python_example.png"
     assert png.exists() and png.stat().st_size > 20_000
     assert "overturning" in p.stdout
+
+
+def test_long_calls_release_the_gil():
+    """A spectrum of 1000 periods on a 100 000-sample record (about 0.4 s) in a
+    thread: with the GIL released the main thread keeps running Python meanwhile; held,
+    it could not run one bytecode until the call returned."""
+    import threading
+
+    rng = np.random.default_rng(1)
+    acc = rng.normal(0, 0.1, 100_000)
+    periods = np.geomspace(0.05, 5.0, 1000)
+    done = threading.Event()
+
+    def work():
+        rockfrag.spectrum(acc, 0.005, periods=periods)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    spins = 0
+    while not done.is_set():
+        spins += 1
+    t.join()
+    assert spins > 10_000, spins
