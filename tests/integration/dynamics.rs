@@ -115,10 +115,18 @@ fn ramp(rate_m_s3: f64, seconds: f64) -> GroundMotion {
 
 #[test]
 fn uplift_under_slow_ramp_at_the_quasi_static_threshold() {
-    // Flexible: a = g b w^2 / (H_e w^2 + g); rigid limit: g tan(alpha).
+    // By hand: at rest under a constant ground acceleration a the column drifts
+    // u = a / w^2 (its spring carries the deck's inertia force); the footing uplifts
+    // when the overturning moment about the corner, m a H_e, reaches the restoring one,
+    // m g (b - u). So a H_e = g (b - a / w^2), i.e. a = g b w^2 / (H_e w^2 + g), with
+    // b = R sin(alpha), H_e = R cos(alpha); the rigid limit (w -> infinity) is Housner's
+    // g tan(alpha).
     for (w, tol) in [(12.0, 2e-3), (400.0, 2e-3)] {
-        let bridge = RockingBridge::from_alpha_r(w, 0.05, 0.15, 8.0).unwrap();
-        let threshold = bridge.quasi_static_uplift_m_s2();
+        let (alpha, r) = (0.15f64, 8.0);
+        let bridge = RockingBridge::from_alpha_r(w, 0.05, alpha, r).unwrap();
+        let (b, he) = (r * alpha.sin(), r * alpha.cos());
+        let threshold = G * b * w * w / (he * w * w + G);
+        assert_relative_eq!(threshold, bridge.quasi_static_uplift_m_s2(), max_relative = 1e-12);
         let rate = threshold / 25.0;
         let r = simulate_rocking(&bridge, &ramp(rate, 40.0), &RockingOptions { tail_s: 0.0, ..Default::default() })
             .unwrap();
@@ -319,27 +327,63 @@ fn check_against(r: &RockingResponse, c: &serde_json::Value, rule: &str, tol: f6
 #[test]
 fn pulses_match_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy.py, scipy 1.17.1 solve_ivp (DOP853,
-    // rtol 1e-11) with its own events, analytic pulses, rigid impact rule.
-    check_pulse_reference("scipy_rocking.json", "rigid", &oracle_opts(), 0.02, false);
+    // rtol 1e-11) with its own events, analytic pulses, rigid impact rule: nine pulses,
+    // six of which rock without overturning (an overturned case's theta_max is about
+    // alpha whatever the solver does). Same classes and impact counts; peaks measured
+    // within 1.2e-4 at the default RK4 step, pinned at 3e-4.
+    check_pulse_reference("scipy_rocking.json", "rigid", &oracle_opts(), 3e-4, true);
+}
+
+#[test]
+fn udot_rule_matches_an_independent_high_accuracy_solver() {
+    // Reference: rocking_scipy.py udot (u'+ = u'-, the deck's angular momentum about the
+    // new corner conserved), the nine pulses. Same class everywhere. The rule can gain
+    // energy at an impact and its chattering sequences are chaotic (module docs): the
+    // oracle ends a sequence at a velocity threshold, rockfrag at its accumulation
+    // point, so impact counts differ, and where the peak comes after a chattering
+    // sequence (the 0.3 g, 4 rad/s and 0.2 g, 5 rad/s cosines) so do the peaks (by 6 %
+    // and 32 %). Everywhere else the peaks agree within 1e-3 (measured 7e-4).
+    let (_, cases) = reference_cases("scipy_rocking_udot.json");
+    assert_eq!(cases.len(), 9);
+    let opts = RockingOptions { impact_rule: ImpactRule::Udot, ..RockingOptions::default() };
+    let mut close = 0;
+    for c in &cases {
+        assert_eq!(c["rule"].as_str().unwrap_or("udot"), "udot");
+        let f = |k: &str| c[k].as_f64().unwrap();
+        let bridge = RockingBridge::from_alpha_r(f("omega_n_rad_s"), f("zeta"), f("alpha_rad"), f("r_m")).unwrap();
+        let shape = if c["pulse"] == "cosine" { PulseShape::Cosine } else { PulseShape::Sine };
+        let r = simulate_rocking(&bridge, &GroundMotion::pulse(shape, f("ap_m_s2"), f("wp_rad_s")).unwrap(), &opts)
+            .unwrap();
+        assert_eq!(r.class.as_str(), c["class"].as_str().unwrap(), "{c}");
+        let du = (r.u_max_m / f("u_max_m") - 1.0).abs();
+        let dth = (r.theta_max_rad / f("theta_max_rad") - 1.0).abs();
+        if du < 1e-3 && dth < 1e-3 {
+            close += 1;
+        }
+    }
+    assert!(close >= 7, "only {close} of 9 udot pulses within 1e-3 of the oracle");
 }
 
 #[test]
 fn contact_rule_matches_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy.py contact (scipy 1.17.1 solve_ivp DOP853,
     // its own events; the massless footing's flat landing written from the crate docs):
-    // six analytic pulses (rtol 1e-11) and three real records (rtol 1e-10, max_step
+    // nine analytic pulses (rtol 1e-11) and three real records (rtol 1e-10, max_step
     // dt/2, 10 s tail). Same class and number of impacts; peaks measured within 3e-5 on
-    // the records (the flat landing leaves no chattering sequence), pinned at 1e-3.
+    // the records (the flat landing leaves no chattering sequence), pinned at 2e-4; on
+    // the pulses within 1.6e-3 (the 0.2 g, 5 rad/s cosine, 16 landings, at any RK4 step;
+    // the others within 9e-5), pinned at 2e-3.
     let opts = RockingOptions::default();
     assert_eq!(opts.impact_rule, ImpactRule::Contact);
-    check_pulse_reference("scipy_rocking_contact.json", "contact", &opts, 1e-3, true);
-    check_record_reference("scipy_rocking_records_contact.json", "contact", &opts, 1e-3, true);
+    check_pulse_reference("scipy_rocking_contact.json", "contact", &opts, 2e-3, true);
+    check_record_reference("scipy_rocking_records_contact.json", "contact", &opts, 2e-4, true);
 }
 
 #[test]
 fn record_cases_converge_in_the_rk4_step() {
-    // Self-convergence on real records: halving w h four times changes the peaks by well
-    // under the few-percent agreement the study needs, and never the class.
+    // Self-convergence on real records under the contact and rigid rules: the default
+    // w_c h = 0.3 against 0.00625 (48 times finer). Classes and impact counts identical;
+    // peaks measured within 6.6e-5 (BENCHMARKS.md: 8e-5 on its cases), pinned at 2e-4.
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../crates/motions/tests/data/at2-samples");
     for (file, scale, alpha) in [
         ("NIS090.AT2", 1.0, PI / 15.0),
@@ -349,12 +393,16 @@ fn record_cases_converge_in_the_rk4_step() {
         let rec = rockfrag_motions::read_record(&root.join(file)).unwrap().scaled(scale).unwrap();
         let m = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).unwrap();
         let bridge = RockingBridge::from_alpha_r(10.0, 0.045, alpha, 8.1).unwrap();
-        let coarse = simulate_rocking(&bridge, &m, &RockingOptions::default()).unwrap();
-        let fine = simulate_rocking(&bridge, &m, &RockingOptions { omega_h: 0.00625, ..Default::default() }).unwrap();
-        assert_eq!(coarse.class, fine.class, "{file}");
-        assert!(coarse.impacts > 0, "{file}: the case must rock to test the rocking phase");
-        assert_relative_eq!(coarse.u_max_m, fine.u_max_m, max_relative = 0.02);
-        assert_relative_eq!(coarse.theta_max_rad, fine.theta_max_rad, max_relative = 0.02);
+        for rule in [ImpactRule::Contact, ImpactRule::Rigid] {
+            let o = RockingOptions { impact_rule: rule, ..Default::default() };
+            let coarse = simulate_rocking(&bridge, &m, &o).unwrap();
+            let fine = simulate_rocking(&bridge, &m, &RockingOptions { omega_h: 0.00625, ..o }).unwrap();
+            assert_eq!(coarse.class, fine.class, "{file}");
+            assert!(coarse.impacts > 0, "{file}: the case must rock to test the rocking phase");
+            assert_eq!(coarse.impacts, fine.impacts, "{file} {}", rule.as_str());
+            assert_relative_eq!(coarse.u_max_m, fine.u_max_m, max_relative = 2e-4);
+            assert_relative_eq!(coarse.theta_max_rad, fine.theta_max_rad, max_relative = 2e-4);
+        }
     }
 }
 
@@ -362,5 +410,7 @@ fn record_cases_converge_in_the_rk4_step() {
 fn records_match_an_independent_high_accuracy_solver() {
     // Reference: tools/reference/rocking_scipy.py (scipy 1.17.1 DOP853, rtol
     // 1e-10, max_step dt/2, the record linearly interpolated), rigid impact rule, 10 s tail.
-    check_record_reference("scipy_rocking_records.json", "rigid", &oracle_opts(), 0.03, false);
+    // Same classes and impact counts; peaks measured within 4.9e-4 at the default RK4
+    // step (IELC180's u_max; 1.3e-7 at a 16 times finer step), pinned at 1e-3.
+    check_record_reference("scipy_rocking_records.json", "rigid", &oracle_opts(), 1e-3, true);
 }

@@ -22,9 +22,14 @@ fn paper_models_by_monte_carlo_agree_with_the_closed_form() {
             for k in 0..4 {
                 assert!((a.asbuilt[k] - b.asbuilt[k]).abs() <= 4.0 * se(b.asbuilt[k]));
             }
-            // Eqs. (5)-(7) from the components.
-            let (pc, pi, po) = total_probability(a.p_uplift, a.p_overturn_given_uplift, a.p_cd_fc, a.p_cd_r, a.p_id_r);
-            assert_eq!((pc, pi, po), (a.p_column, a.p_impact, a.p_overturn));
+            // Eqs. (5)-(7) written out from the paper (P(R|U) = 1 - P(O|U); a column
+            // that overturns is completely damaged and has impacted).
+            let (pu, pou) = (a.p_uplift, a.p_overturn_given_uplift);
+            let pc = (1.0 - pu) * a.p_cd_fc + pu * (1.0 - pou) * a.p_cd_r + pu * pou;
+            let pi = pu * (1.0 - pou) * a.p_id_r + pu * pou;
+            assert_relative_eq!(a.p_column, pc, max_relative = 1e-14);
+            assert_relative_eq!(a.p_impact, pi, max_relative = 1e-14);
+            assert_relative_eq!(a.p_overturn, pu * pou, max_relative = 1e-14);
         }
     }
 }
@@ -52,6 +57,11 @@ fn eqs_5_to_7_by_hand_at_one_level() {
     assert_relative_eq!(p.p_overturn, pu * po, max_relative = 1e-12);
     let pc = (1.0 - pu) * p.p_cd_fc + pu * (1.0 - po) * p.p_cd_r + pu * po;
     assert_relative_eq!(p.p_column, pc, max_relative = 1e-12);
+    // Eq. (6): P_I = P(U) P(R|U) P(ID|R) + P(U) P(O|U).
+    let pi = pu * (1.0 - po) * p.p_id_r + pu * po;
+    assert_relative_eq!(p.p_impact, pi, max_relative = 1e-12);
+    // Overturning is counted as an impact too, so P_I exceeds P_O where P(R|U) P(ID|R) > 0.
+    assert!(p.p_impact > p.p_overturn);
 }
 
 #[test]
@@ -73,18 +83,33 @@ fn design_sweep_and_bad_input() {
     let pi = std::f64::consts::PI;
     let alphas: Vec<f64> = (0..=20).map(|i| pi / 30.0 + (pi / 8.0 - pi / 30.0) * i as f64 / 20.0).collect();
     let pgvs = pgv_levels(0.05, 2.0, 40).unwrap();
-    let (pts, _range) = alpha_sweep(
-        &ModelSet::paper_corrected(),
-        &Capacities::default(),
-        &SampleCase::default(),
-        &alphas,
-        &pgvs,
-        Method::ClosedForm,
-    )
-    .unwrap();
-    assert_eq!(pts.len(), 21);
-    // Overturning excess falls as alpha grows (wider footings overturn less).
-    assert!(pts.last().unwrap().max_overturn_excess <= pts[0].max_overturn_excess);
+    let caps = Capacities::default();
+    // Section 5's criteria evaluated here from each alpha's curves: the largest
+    // P_O - P(DS4) and P_C - P(DS1) over the PGV range, admissible when both are <= 0,
+    // and the range from the smallest to the largest admissible alpha. With the models
+    // as printed every alpha of the sweep is admissible for the Fig. 21 bridge; with the
+    // corrected Eq. (15) none is (the study's "none"): both outcomes are checked.
+    for (models, all) in [(ModelSet::paper(), true), (ModelSet::paper_corrected(), false)] {
+        let (pts, range) =
+            alpha_sweep(&models, &caps, &SampleCase::default(), &alphas, &pgvs, Method::ClosedForm).unwrap();
+        assert_eq!(pts.len(), 21);
+        let mut admissible = Vec::new();
+        for (p, &a) in pts.iter().zip(&alphas) {
+            let c = SampleCase { alpha_rad: a, ..SampleCase::default() };
+            let curve = fragility_curves(&models, &caps, &c, &pgvs, Method::ClosedForm).unwrap();
+            let mo = curve.iter().map(|q| q.p_overturn - q.asbuilt[3]).fold(f64::NEG_INFINITY, f64::max);
+            let mc = curve.iter().map(|q| q.p_column - q.asbuilt[0]).fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!((p.alpha_rad, p.max_overturn_excess, p.max_column_excess), (a, mo, mc));
+            assert_eq!(p.admissible, mo <= 0.0 && mc <= 0.0, "{} alpha {a}", models.name);
+            if p.admissible {
+                admissible.push(a);
+            }
+        }
+        assert_eq!(range, admissible.first().map(|&lo| (lo, *admissible.last().unwrap())));
+        assert_eq!(admissible.len(), if all { alphas.len() } else { 0 }, "{}: {admissible:?}", models.name);
+        // Wider footings overturn less.
+        assert!(pts.windows(2).all(|w| w[1].max_overturn_excess <= w[0].max_overturn_excess + 1e-12));
+    }
     assert!(matches!(ModelSet::builtin("nope"), Err(FragilityError::UnknownModelSet(_))));
     let e = ModelSet::from_ron("ModelSet(name: \"x\",\n notes: 3)", "m.ron").unwrap_err().to_string();
     assert!(e.contains("m.ron") && e.contains("line 2"), "{e}");

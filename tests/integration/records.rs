@@ -2,8 +2,8 @@
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 use rockfrag_motions::{
-    ImOptions, IntensityMeasures, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SeriesKind, SpectrumGrid, parse_peer_series,
-    read_record, read_series,
+    ImOptions, IntensityMeasures, STANDARD_GRAVITY_M_S2, SeriesKind, SpectrumGrid, parse_peer_series, read_record,
+    read_series,
 };
 use std::path::PathBuf;
 
@@ -75,23 +75,30 @@ fn ims_match_independent_tools() {
         ] {
             assert_relative_eq!(ours, f(key), max_relative = 1e-2);
         }
-        // omega_p and omega_v are grid arg-maxima on the same 200-period grid: the reference
-        // reads peaks off the samples, rockfrag between them (spectrum docs). Where they
-        // differ, the reference's frequency must be a near-tie: its ordinate within 1 % of
-        // the peak.
-        let spec = ResponseSpectrum::compute(&rec, &SpectrumGrid::study_default());
-        for (ours, key, ord) in
-            [(m.omega_p_rad_s, "omega_p_rad_s", &spec.psa_m_s2), (m.omega_v_rad_s, "omega_v_rad_s", &spec.psv_m_s)]
-        {
-            if (ours / f(key) - 1.0).abs() > 1e-9 {
-                let i = spec
-                    .periods_s
-                    .iter()
-                    .position(|t| (2.0 * std::f64::consts::PI / t / f(key) - 1.0).abs() < 1e-6)
-                    .unwrap();
-                let peak = ord.iter().cloned().fold(0.0, f64::max);
-                assert!(ord[i] >= 0.99 * peak, "{name} {key}: {ours} vs {}", f(key));
-            }
+        // omega_p and omega_v are arg-maxima on the study's 200-period grid. rockfrag finds
+        // each oscillator's peak between samples; the reference is eqsig's spectrum of the
+        // record linearly refined 10 times (so that it sees those peaks too). rockfrag's
+        // frequency must be the reference's, or a near-tie in the reference's own
+        // spectrum: its ordinate there within 0.5 % of the reference's peak.
+        let grid = SpectrumGrid::study_default();
+        for (ours, key, ord_key) in [
+            (m.omega_p_rad_s, "omega_p_refined_rad_s", "psa_refined_g"),
+            (m.omega_v_rad_s, "omega_v_refined_rad_s", "psv_refined_m_s"),
+        ] {
+            let ord: Vec<f64> = r[ord_key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            assert_eq!(ord.len(), grid.periods_s().len());
+            let i = grid
+                .periods_s()
+                .iter()
+                .position(|t| (2.0 * std::f64::consts::PI / t / ours - 1.0).abs() < 1e-12)
+                .unwrap_or_else(|| panic!("{name} {key}: {ours} rad/s is not a grid frequency"));
+            let peak = ord.iter().cloned().fold(0.0, f64::max);
+            assert!(
+                ours == f(key) || ord[i] >= 0.995 * peak,
+                "{name} {key}: rockfrag {ours} rad/s (reference ordinate {:.4} of the peak), reference {}",
+                ord[i] / peak,
+                f(key)
+            );
         }
         // CAV_2 and the exceedance time at 0.1 g on the piecewise-linear record, against
         // numpy on the record refined 100 times (an independent discretisation).

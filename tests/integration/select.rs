@@ -1,7 +1,6 @@
 //! Selection and scaling to a target: the KS test at the 5 % level for N = 456, every
-//! constraint in every output (proptest), clear errors when a constraint binds, and a
+//! constraint in every output of 80 random draws, clear errors when a constraint binds, and a
 //! spectrum target met within a stated error per period.
-use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rockfrag_motions::select::{ImTarget, SelectOptions, SpectrumTarget, select_to_im, select_to_spectrum};
@@ -45,8 +44,8 @@ fn pgv_target_passes_ks_at_five_percent_for_456() {
     let vals: Vec<f64> = s.picks.iter().map(|p| p.im_scaled).collect();
     let d = ks_lognormal(&vals, 0.23, 0.96);
     assert!((d - s.ks_distance).abs() < 1e-12, "{d} vs {}", s.ks_distance);
-    // Critical value of the one-sample KS test at 5 %, n = 456: 1.358 / sqrt(n) = 0.0636.
-    assert!(d < 1.358 / 456f64.sqrt(), "KS {d}");
+    // The exact critical value of the one-sample KS test at 5 %, n = 456: 0.06322.
+    assert!(d < ks_critical(456), "KS {d}");
     assert!(s.ks_p_value > 0.05);
     let mut used: Vec<usize> = s.picks.iter().map(|p| p.candidate).collect();
     used.sort();
@@ -94,33 +93,58 @@ fn binding_constraints_are_named() {
     assert!(select_to_im(&nan, 1.0, &far, &SelectOptions::default()).unwrap_err().to_string().contains("candidate 1"));
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
-    /// Every output satisfies every constraint; an error is a Selection error, never a panic.
-    #[test]
-    fn constraints_hold_in_every_output(
-        n_pool in 1usize..400, n in 1usize..200, k in 1usize..4, smin in 0.3f64..1.5, width in 0.0f64..3.0,
-        med in 0.05f64..2.0, beta in 0.1f64..1.5, seed in 0u64..1000, expo in prop::sample::select(vec![0.0, 1.0, 2.0]),
-    ) {
+/// Exact 5 % critical values of the one-sample KS statistic, n = 1..500 (scipy 1.17.1
+/// `kstwo.ppf(0.95, n)`, tools/reference/ks_reference.py).
+fn ks_critical(n: usize) -> f64 {
+    let v: serde_json::Value = serde_json::from_str(include_str!("../data/ks_critical.json")).unwrap();
+    v["critical_d"][n - 1].as_f64().unwrap()
+}
+
+/// Every output satisfies every constraint, its KS distance recomputed from the picks
+/// passes the exact test at 5 %, an error is a selection error that names the binding
+/// constraint, and most draws (of targets the pool can reach) succeed: a selection that
+/// always failed would fail here.
+#[test]
+fn constraints_hold_in_every_output() {
+    use rand::RngExt;
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(2026);
+    let (draws, mut ok) = (80, 0);
+    for _ in 0..draws {
+        let n_pool = rng.random_range(100..400usize);
+        let k = rng.random_range(1..4usize);
+        let n = rng.random_range(1..(n_pool * k / 3).min(200));
+        let smin = rng.random_range(0.3..1.0);
+        let smax = smin + rng.random_range(0.5..3.0);
+        let (med, beta) = (rng.random_range(0.1..1.0), rng.random_range(0.3..1.2));
+        let seed = rng.random_range(0..1000u64);
+        let expo = [0.0, 1.0, 2.0][rng.random_range(0..3usize)];
         let ims = pool(n_pool, 0.3, 1.0, seed);
-        let smax = smin + width;
         let opts = SelectOptions { n, scale_min: smin, scale_max: smax, max_uses: k, seed };
         match select_to_im(&ims, expo, &ImTarget::Lognormal { median: med, dispersion: beta }, &opts) {
             Ok(s) => {
-                prop_assert_eq!(s.picks.len(), n);
+                ok += 1;
+                assert_eq!(s.picks.len(), n);
                 let mut uses = vec![0usize; n_pool];
                 for p in &s.picks {
                     uses[p.candidate] += 1;
-                    prop_assert!(p.scale_factor >= smin * (1.0 - 1e-12) && p.scale_factor <= smax * (1.0 + 1e-12));
+                    assert!(p.scale_factor >= smin * (1.0 - 1e-12) && p.scale_factor <= smax * (1.0 + 1e-12));
                     let want = ims[p.candidate] * p.scale_factor.powf(expo);
-                    prop_assert!((p.im_scaled - want).abs() <= 1e-9 * want);
+                    assert!((p.im_scaled - want).abs() <= 1e-9 * want);
                 }
-                prop_assert!(uses.iter().all(|u| *u <= k));
-                prop_assert!(s.ks_p_value >= 0.05);
+                assert!(uses.iter().all(|u| *u <= k));
+                let vals: Vec<f64> = s.picks.iter().map(|p| p.im_scaled).collect();
+                let d = ks_lognormal(&vals, med, beta);
+                // Stephens' p-value is within 0.5 % of the exact one at the 5 % level
+                // (motions' unit test), hence the 1 % margin on the exact critical value.
+                assert!(d <= 1.01 * ks_critical(n), "n {n}: KS {d} against {}", ks_critical(n));
             }
-            Err(e) => prop_assert!(e.to_string().starts_with("selection:"), "{}", e),
+            Err(e) => {
+                let e = e.to_string();
+                assert!(e.starts_with("selection:") && (e.contains("bind") || e.contains("at most")), "{e}");
+            }
         }
     }
+    assert!(ok * 4 >= draws * 3, "only {ok} of {draws} selections succeeded");
 }
 
 #[test]
@@ -149,10 +173,18 @@ fn spectrum_target_met_within_stated_error() {
     };
     let opts = SelectOptions { n: 40, scale_min: 0.5, scale_max: 4.0, max_uses: 1, seed: 3 };
     let s = select_to_spectrum(&cands, &target, &opts).unwrap();
-    // Stated accuracy: mean within 0.05 and standard deviation within 0.05 of the target
-    // in ln Sa at every period.
-    for (k, (m, d)) in s.mean_error.iter().zip(&s.sd_error).enumerate() {
-        assert!(m.abs() < 0.05 && d.abs() < 0.05, "period {k}: mean error {m:.3}, sd error {d:.3}");
+    // The selected set's ln Sa (each pick's candidate spectrum plus ln of its factor),
+    // recomputed here: its mean within 0.05 and its sample standard deviation within
+    // 0.05 of the target at every period (the accuracy stated in the selection's docs).
+    for (k, (tm, ts)) in target.mean_ln_sa_g.iter().zip(&target.sd_ln_sa).enumerate() {
+        let v: Vec<f64> = s.picks.iter().map(|p| cands[p.candidate][k] + p.scale_factor.ln()).collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+        let (em, es) = (mean - tm, sd - ts);
+        assert!(em.abs() < 0.05 && es.abs() < 0.05, "period {k}: mean error {em:.3}, sd error {es:.3}");
+        // The errors the selection reports are these (population or sample sd).
+        assert!((s.mean_error[k] - em).abs() < 1e-9, "{} vs {em}", s.mean_error[k]);
+        assert!((s.sd_error[k] - es).abs() < 0.01, "{} vs {es}", s.sd_error[k]);
     }
     let mut used: Vec<usize> = s.picks.iter().map(|p| p.candidate).collect();
     used.sort();

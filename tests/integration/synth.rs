@@ -75,15 +75,18 @@ fn simulated_medians_against_nga_west2_models() {
             let (gm, gs) = gmm("psa_g", i);
             let ratio = (mu - gm).exp();
             report += &format!(" {name} x{ratio:.2} (sd {sd:.2}/{gs:.2})");
-            // Near fault: within a factor 1.5 of the NGA-West2 median at every IM. Far
-            // field (firm ground): within [0.4, 1.5]; the model's Arias intensity grows
-            // by exp(0.60) per magnitude unit, less than the data behind the NGA-West2
-            // models, so it falls below them towards M 7.6 (x0.45-0.6 at M 7.6, 60 km),
-            // which is what the published predictive equations give. The spread of
-            // ln PSA is the GMMs' total sigma within 0.15 for both.
+            // The agreement ARCHITECTURE.md states (120 motions a scenario, so the ln
+            // median has a standard error of about 0.06: the bounds sit about one
+            // standard error outside the measured extremes). Near fault: within a factor
+            // 1.45 of the NGA-West2 median at every IM (measured 0.76-1.38). Far field
+            // (firm ground): within [0.42, 1.5] (measured 0.45-1.42); the model's Arias
+            // intensity grows by exp(0.60) per magnitude unit, less than the data behind
+            // the NGA-West2 models, so it falls below them towards M 7.6 (x0.45-0.63 at
+            // M 7.6, 60 km), which is what the published predictive equations give. The
+            // spread of ln PSA is the GMMs' total sigma within 0.15 for both.
             let (lo, hi) = match model {
-                SynthModel::NearFault => (1.0 / 1.5, 1.5),
-                SynthModel::FarField => (0.4, 1.5),
+                SynthModel::NearFault => (1.0 / 1.45, 1.45),
+                SynthModel::FarField => (0.42, 1.5),
             };
             assert!(ratio > lo && ratio < hi, "{} M{m} R{rr} {name}: x{ratio:.2}\n{report}", model.name());
             assert!((sd - gs).abs() < 0.15, "{} M{m} R{rr} {name}: sd {sd:.2} vs {gs:.2}", model.name());
@@ -92,7 +95,8 @@ fn simulated_medians_against_nga_west2_models() {
         report += "\n";
     }
     eprintln!("{report}");
-    assert!(worst.is_finite(), "{report}");
+    // Every scenario and IM was checked above; the worst is the far-field low end.
+    assert!(worst > 0.0 && worst < (1.0f64 / 0.42).ln(), "worst |ln ratio| {worst}\n{report}");
 }
 
 /// Standard normal quantile.
@@ -109,8 +113,19 @@ fn far_field_parameters_follow_the_predictive_equations() {
     use rockfrag_motions::synth::far_field;
     use statrs::distribution::{Beta, ContinuousCDF};
     let s = Scenario::new(SynthModel::FarField, 7.0, 30.0, 760.0, Fault::Reverse);
-    let mu = far_field::normal_means(&s);
-    let sd = far_field::total_sd();
+    // The predictive equations evaluated by hand for M 7.0, R_rup 30 km, V_s30 760 m/s,
+    // reverse (F = 1), with the published coefficients (Rezaeian, Zhong and Zareian 2015,
+    // GMSV toolkit): nu_1 (I_a) = b0 + b1 M/7 + b2 F + b3 ln(R/25) + b4 ln(V/750), nu_2
+    // (D_5-95) = b0 + b1 M + b2 F + b3 R + b4 V; total sds sqrt(sigma^2 + tau^2).
+    let mu = [
+        -2.2962 + 2.9440 * 1.0 - 0.0707 - 1.3564 * (30.0f64 / 25.0).ln() - 0.2654 * (760.0f64 / 750.0).ln(),
+        -6.1946 + 0.9703 * 7.0 - 0.7034 + 0.0087 * 30.0 - 0.0007 * 760.0,
+    ];
+    let sd = [(0.5937f64.powi(2) + 0.2738f64.powi(2)).sqrt(), (0.5688f64.powi(2) + 0.4574f64.powi(2)).sqrt()];
+    for i in 0..2 {
+        assert!((far_field::normal_means(&s)[i] - mu[i]).abs() < 1e-12, "mu_{}", i + 1);
+        assert!((far_field::total_sd()[i] - sd[i]).abs() < 1e-12, "sd_{}", i + 1);
+    }
     let n = 4000;
     let mut rng = <rand::rngs::Xoshiro256PlusPlus as rand::SeedableRng>::seed_from_u64(5);
     let beta_d = Beta::new(1.1314, 2.4474).unwrap();
@@ -226,4 +241,37 @@ fn scenarios_outside_validity_are_refused() {
     }
     let e = far_field::MAGNITUDE_RANGE;
     assert_eq!(e, (6.0, 7.6));
+}
+
+/// The Shahi and Baker (2014) pulse probability, written out from the paper (and equal to
+/// SimCenter smelt's independent `DabaghiDerKiureghian::simulate_pulse_type`):
+/// strike-slip 1 / (1 + exp(0.457 + 0.126 R - 0.244 sqrt(s) + 0.013 theta)), other
+/// mechanisms 1 / (1 + exp(0.304 + 0.072 R - 0.208 sqrt(d) + 0.021 phi)), R in km, s or d
+/// in km, theta or phi in degrees; and the share of pulse-like motions that `auto`
+/// simulates is that probability (binomial, 3.5 standard errors).
+#[test]
+fn shahi_baker_pulse_probability_by_hand_and_in_the_simulated_share() {
+    let nf = |r: f64, fault: Fault, sd: f64, ang: f64| Scenario {
+        pulse: PulseChoice::Auto,
+        s_or_d_km: sd,
+        theta_or_phi_deg: ang,
+        ..Scenario::new(SynthModel::NearFault, 7.0, r, 400.0, fault)
+    };
+    let ss = nf(10.0, Fault::StrikeSlip, 20.0, 10.0);
+    let hand_ss = 1.0 / (1.0 + (0.457 + 0.126 * 10.0 - 0.244 * 20f64.sqrt() + 0.013 * 10.0).exp());
+    assert!((ss.pulse_probability() - hand_ss).abs() < 1e-15, "{} vs {hand_ss}", ss.pulse_probability());
+    let rv = nf(5.0, Fault::Reverse, 9.0, 30.0);
+    let hand_rv = 1.0 / (1.0 + (0.304f64 + 0.072 * 5.0 - 0.208 * 3.0 + 0.021 * 30.0).exp());
+    assert!((rv.pulse_probability() - hand_rv).abs() < 1e-15, "{} vs {hand_rv}", rv.pulse_probability());
+    // The choice overrides it; the far-field model has no pulse.
+    assert_eq!(Scenario { pulse: PulseChoice::Yes, ..ss }.pulse_probability(), 1.0);
+    assert_eq!(Scenario { pulse: PulseChoice::No, ..ss }.pulse_probability(), 0.0);
+    assert_eq!(Scenario::new(SynthModel::FarField, 7.0, 20.0, 760.0, Fault::StrikeSlip).pulse_probability(), 0.0);
+    // The simulated share at R = 5 km, s = 9 km (P about 0.40 strike-slip).
+    let s = nf(5.0, Fault::StrikeSlip, 9.0, 0.0);
+    let p = s.pulse_probability();
+    let n = 200;
+    let k = sims(&s, n, 31).iter().filter(|m| m.params.pulse.is_some()).count();
+    let se = (p * (1.0 - p) / n as f64).sqrt();
+    assert!((k as f64 / n as f64 - p).abs() < 3.5 * se, "{k} of {n} pulse-like against P = {p:.3}");
 }

@@ -5,8 +5,9 @@
 2. `rockfrag study --plan hyperqueue --shards 4` writes the plan; its hq_submit.py runs
    the shards on a LocalCluster of two workers (the `hyperqueue` package from PyPI,
    whose workers run inside the script's process) and merges them.
-3. While the shards run, this test kills the process of one shard (SIGKILL), which is
-   what a lost node looks like to the shard; the plan resubmits it with --resume.
+3. While the shards run, this test kills the process of one shard (SIGKILL) once its
+   partial table holds some of its cases, which is what a lost node looks like to the
+   shard; the plan resubmits it with --resume, which continues from those rows.
 4. cases.csv, summary.json and report.md must equal the unsharded run's byte for byte.
 
 The cluster, its server directory and every file are removed on every exit path.
@@ -41,19 +42,26 @@ def config_text():
     return text
 
 
-def killer(stop, killed):
-    """Kills the first running `--shard 1/4` process once it has started writing."""
+def killer(stop, killed, partial):
+    """Kills the first running `--shard 1/4` process once its partial table holds at
+    least one case (so that the resubmitted shard resumes from rows on disk)."""
     while not stop.is_set() and not killed:
-        out = subprocess.run(["pgrep", "-f", "--", "--shard 1/4"], capture_output=True, text=True).stdout.split()
-        for pid in out:
-            if int(pid) != os.getpid():
-                try:
-                    os.kill(int(pid), signal.SIGKILL)
-                    killed.append(int(pid))
-                except ProcessLookupError:
-                    pass
-                break
-        time.sleep(0.01)
+        try:
+            with open(partial) as f:
+                rows = sum(1 for _ in f) - 1
+        except FileNotFoundError:
+            rows = 0
+        if rows >= 1:
+            out = subprocess.run(["pgrep", "-f", "--", "--shard 1/4"], capture_output=True, text=True).stdout.split()
+            for pid in out:
+                if int(pid) != os.getpid():
+                    try:
+                        os.kill(int(pid), signal.SIGKILL)
+                        killed.append((int(pid), rows))
+                    except ProcessLookupError:
+                        pass
+                    break
+        time.sleep(0.005)
 
 
 def main():
@@ -67,7 +75,8 @@ def main():
         hq = os.path.join(root, "hq")
         subprocess.run([EXE, "study", "--config", cfg, "--out", hq, "--plan", "hyperqueue", "--shards", "4"], check=True)
         stop, killed = threading.Event(), []
-        t = threading.Thread(target=killer, args=(stop, killed), daemon=True)
+        partial = os.path.join(hq, "shards", "1-of-4.partial.csv")
+        t = threading.Thread(target=killer, args=(stop, killed, partial), daemon=True)
         t.start()
         env = dict(os.environ, TMPDIR=root)
         r = subprocess.run(
@@ -81,14 +90,16 @@ def main():
         t.join()
         sys.stderr.write(r.stderr[-3000:])
         assert r.returncode == 0, f"the plan failed ({r.returncode})"
-        assert killed, "the shard process was never seen running, so nothing was killed"
+        assert killed, "shard 1 was never seen running with cases on disk, so nothing was killed"
+        pid, rows = killed[0]
+        assert 1 <= rows < 75, f"shard 1 was killed with {rows} of its 75 cases on disk"
         assert "resubmitting" in r.stderr, "the killed shard was not resubmitted"
         for name in ["cases.csv", "summary.json", "report.md", "motions.csv"]:
             a = open(os.path.join(full, name), "rb").read()
             b = open(os.path.join(hq, name), "rb").read()
             assert a == b, f"{name} of the HyperQueue run differs from the unsharded run's"
         n = sum(1 for _ in open(os.path.join(hq, "cases.csv"))) - 1
-        print(f"hyperqueue: 4 shards, {n} cases, shard 1 killed (pid {killed[0]}) and retried; merge byte-identical")
+        print(f"hyperqueue: 4 shards, {n} cases, shard 1 killed (pid {pid}) with {rows} cases on disk, resumed; merge byte-identical")
     finally:
         shutil.rmtree(root, ignore_errors=True)
 

@@ -47,6 +47,12 @@ for name in ["NIS090.AT2", "IELC180.AT2", "RSN8883_14383980_13849090.AT2", "RSN9
     ru, _, _ = eqsig.sdof.response_series(acc, dt, grid, xi=0.05)
     sd = np.max(np.abs(ru), axis=1)
     w = 2 * np.pi / grid
+    # The same spectrum on the record refined 10 times by linear interpolation: eqsig
+    # reads peaks off samples, so on the refined record it sees the peaks between the
+    # original samples that rockfrag locates (an independent check of omega_p, omega_v).
+    af, hf = refine(acc, dt, 10)
+    ruf, _, _ = eqsig.sdof.response_series(af, hf, grid, xi=0.05)
+    sdf = np.max(np.abs(ruf), axis=1)
     thr = 0.1 * G
     rec = {
         "pga_g": float(np.max(np.abs(acc)) / G),
@@ -62,6 +68,10 @@ for name in ["NIS090.AT2", "IELC180.AT2", "RSN8883_14383980_13849090.AT2", "RSN9
         "sa_1p0_g_pyrotd": float(osc["spec_accel"][1]),
         "omega_p_rad_s": float(w[np.argmax(sd * w * w)]),
         "omega_v_rad_s": float(w[np.argmax(sd * w)]),
+        "psa_refined_g": [float(x) for x in sdf * w * w / G],
+        "psv_refined_m_s": [float(x) for x in sdf * w],
+        "omega_p_refined_rad_s": float(w[np.argmax(sdf * w * w)]),
+        "omega_v_refined_rad_s": float(w[np.argmax(sdf * w)]),
         "cav2_0p1g_samples_m_s": float(np.sum(np.where(np.abs(acc) > thr, np.abs(acc), 0.0)) * dt),
         # The record refined 100 times by linear interpolation, then the sample sum: the
         # integral over the piecewise-linear record to O(dt/100).

@@ -34,16 +34,17 @@ def run(acc, dt, w, zeta, uy, b, sub=20):
         umax = max(umax, abs(ops.nodeDisp(2, 1)))
     return umax
 
-cases = []
-for name, scale, w, zeta, uy, b in [
-    ("NIS090.AT2", 1.0, 10.0, 0.045, 0.03, 0.05),
-    ("NIS090.AT2", 2.0, 6.0, 0.05, 0.05, 0.02),
-    ("IELC180.AT2", 1.5, 12.0, 0.03, 0.015, 0.1),
-    ("RSN95_MANAGUA_A-ESO090.AT2", 1.0, 8.0, 0.045, 0.04, 0.0),
-]:
-    acc, dt = read_at2(os.path.join(ROOT, "crates/motions/tests/data/at2-samples", name))
-    acc = acc * scale
-    cases.append({"record": name, "scale": scale, "omega_n_rad_s": w, "zeta": zeta, "uy_m": uy, "post_yield_ratio": b,
-                  "u_max_m": run(acc, dt, w, zeta, uy, b)})
-    print(cases[-1])
-json.dump({"tool": "openseespy 3.7.1.2", "cases": cases}, open(os.path.join(ROOT, "crates/dynamics/tests/data/opensees_steel01.json"), "w"), indent=1)
+if __name__ == "__main__":
+    cases = []
+    for name, scale, w, zeta, uy, b in [
+        ("NIS090.AT2", 1.0, 10.0, 0.045, 0.03, 0.05),
+        ("NIS090.AT2", 2.0, 6.0, 0.05, 0.05, 0.02),
+        ("IELC180.AT2", 1.5, 12.0, 0.03, 0.015, 0.1),
+        ("RSN95_MANAGUA_A-ESO090.AT2", 1.0, 8.0, 0.045, 0.04, 0.0),
+    ]:
+        acc, dt = read_at2(os.path.join(ROOT, "crates/motions/tests/data/at2-samples", name))
+        acc = acc * scale
+        cases.append({"record": name, "scale": scale, "omega_n_rad_s": w, "zeta": zeta, "uy_m": uy, "post_yield_ratio": b,
+                      "u_max_m": run(acc, dt, w, zeta, uy, b)})
+        print(cases[-1])
+    json.dump({"tool": "openseespy 3.7.1.2", "cases": cases}, open(os.path.join(ROOT, "crates/dynamics/tests/data/opensees_steel01.json"), "w"), indent=1)

@@ -9,7 +9,9 @@ uplift condition already holds at a re-contact). Writes
 crates/dynamics/tests/data/scipy_rocking.json (analytic one-cycle pulses, rtol 1e-11) and
 scipy_rocking_records.json (real records linearly interpolated, rtol 1e-10,
 max_step dt/2 so every kink of the interpolant is resolved); with `contact`,
-scipy_rocking_contact.json and scipy_rocking_records_contact.json.
+scipy_rocking_contact.json and scipy_rocking_records_contact.json; with `udot` (u'+ =
+u'-, the angular momentum about the new corner conserved), scipy_rocking_udot.json
+(pulses only).
 """
 import json, os, sys
 import numpy as np
@@ -21,8 +23,8 @@ ROOT = os.path.join(HERE, "..", "..")
 DATA = os.path.join(ROOT, "crates/dynamics/tests/data")
 
 
-RULE = "contact" if "contact" in sys.argv[1:] else "rigid"
-SUFFIX = "_contact" if RULE == "contact" else ""
+RULE = "contact" if "contact" in sys.argv[1:] else "udot" if "udot" in sys.argv[1:] else "rigid"
+SUFFIX = {"rigid": "", "contact": "_contact", "udot": "_udot"}[RULE]
 
 
 def run(ag, t_motion, wn, zeta, alpha, R, tail, rtol, max_step=np.inf):
@@ -106,11 +108,14 @@ def run(ag, t_motion, wn, zeta, alpha, R, tail, rtol, max_step=np.inf):
                     y[3] = y[3] + he * y[2]
                     pivot = 0; y[2] = 0.0; contact_since = t
                 else:
+                    # Angular momentum of the deck about the new corner -s b conserved,
+                    # with u'+ = 0 (rigid) or u'+ = u'- (udot).
                     u, ud, thd = y[1], y[3], y[2]
                     L = (he**2 + u**2 - b**2) * thd + he * ud
-                    thp = L / (he**2 + (u + s * b) ** 2)
+                    ud_plus = ud if RULE == "udot" else 0.0
+                    thp = (L - he * ud_plus) / (he**2 + (u + s * b) ** 2)
                     impacts += 1
-                    y[3] = 0.0
+                    y[3] = ud_plus
                     if abs(thp) < thr or thp * (-s) <= 0:
                         pivot = 0; y[2] = 0.0; contact_since = t
                     else:
@@ -133,6 +138,10 @@ for (wn, zeta, alpha, R, shape, ap_g, wp) in [
     (10.0, 0.045, np.pi / 15, 8.1, "cosine", 0.25, 2.0),
     (15.0, 0.04, np.pi / 12, 7.0, "sine", 0.5, 6.0),
     (12.8, 0.05, np.pi / 9, 6.0, "cosine", 1.0, 1.0),
+    # Rocking without overturning (theta_max then measures the dynamics, not alpha).
+    (12.8, 0.05, np.pi / 9, 6.0, "sine", 0.45, 5.0),
+    (10.0, 0.045, np.pi / 15, 8.1, "cosine", 0.2, 5.0),
+    (8.0, 0.04, np.pi / 10, 9.0, "sine", 0.35, 4.0),
 ]:
     ag, tp = pulse(shape, ap_g * G, wp)
     r = run(ag, tp, wn, zeta, alpha, R, tail=30.0, rtol=1e-11)
@@ -141,6 +150,9 @@ for (wn, zeta, alpha, R, shape, ap_g, wp) in [
     cases.append(r)
 json.dump({"tool": "scipy 1.17.1 solve_ivp DOP853 rtol 1e-11", "rule": RULE, "cases": cases}, open(os.path.join(DATA, f"scipy_rocking{SUFFIX}.json"), "w"), indent=1)
 
+if RULE == "udot":
+    # udot's long chattering sequences on records are chaotic (crate docs): pulses only.
+    sys.exit(0)
 cases = []
 samples = os.path.join(ROOT, "crates/motions/tests/data/at2-samples")
 for (name, scale, wn, zeta, alpha, R) in [

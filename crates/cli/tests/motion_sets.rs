@@ -120,12 +120,28 @@ fn select_prints_a_design_and_names_what_binds() {
     assert_eq!(text.lines().count(), 31);
     assert_eq!(std::fs::read_to_string(&design).unwrap(), text);
     assert!(String::from_utf8_lossy(&out.stderr).contains("KS distance"));
-    // Every row: a factor within the bounds and the scaled PGV of that record.
+    // Every row: a factor within the bounds and the scaled PGV of that record (PGV
+    // scales linearly with the amplitude: the record's own PGV, from the library's
+    // IMs of the embedded record, times the factor).
+    let suite: std::collections::HashMap<String, f64> = rockfrag_motions::embedded_suite()
+        .unwrap()
+        .into_iter()
+        .map(|r| {
+            let m = rockfrag_motions::IntensityMeasures::compute(&r.record, &Default::default()).unwrap();
+            (r.record.name, m.pgv_m_s)
+        })
+        .collect();
+    let mut uses = std::collections::HashMap::new();
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let s: f64 = f[1].parse().unwrap();
+        let pgv: f64 = f[2].parse().unwrap();
         assert!((0.5..=2.0).contains(&s), "{line}");
+        let own = suite.get(f[0]).unwrap_or_else(|| panic!("{} is not an embedded record", f[0]));
+        assert!((pgv / (s * own) - 1.0).abs() < 1e-12, "{line}: the record's PGV is {own}");
+        *uses.entry(f[0].to_string()).or_insert(0) += 1;
     }
+    assert!(uses.values().all(|&u| u == 1), "distinct records by default (--max-uses 1): {uses:?}");
     // A target beyond the pool's reach.
     let out = Command::new(BIN)
         .args(["select", "--pool", "fema-p695", "--target-im", "pgv_m_s", "--target-median", "0.02"])
@@ -207,7 +223,29 @@ fn risk_of_a_lognormal_fragility_and_bad_curves() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (l, p) = (v["annual_rate"].as_f64().unwrap(), v["p_50_years"].as_f64().unwrap());
-    assert!(l > 0.0 && (p - (1.0 - (-50.0 * l).exp())).abs() < 1e-12);
+    // The rate by hand from the shipped curve: lambda = sum over the tabulated segments of
+    // the mean fragility times the drop in exceedance rate (trapezoid in lambda), plus
+    // F(last) lambda(last) for the tail beyond 3 m/s; F lognormal, median 0.5 m/s,
+    // beta 0.4. The binary integrates on log-log-interpolated sub-points, so the two
+    // agree to the trapezoid's error on 40 levels (measured 0.8 %; 1.5 % allowed).
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../fragility/data/hazard_example_pgv.csv"))
+            .unwrap();
+    let pts: Vec<(f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|r| {
+            let (a, b) = r.split_once(',').unwrap();
+            (a.parse().unwrap(), b.parse().unwrap())
+        })
+        .collect();
+    use statrs::distribution::ContinuousCDF;
+    let nd = statrs::distribution::Normal::standard();
+    let f = |x: f64| nd.cdf((x / 0.5).ln() / 0.4);
+    let mut hand: f64 = pts.windows(2).map(|w| 0.5 * (f(w[0].0) + f(w[1].0)) * (w[0].1 - w[1].1)).sum();
+    hand += f(pts.last().unwrap().0) * pts.last().unwrap().1;
+    assert!((l / hand - 1.0).abs() < 0.015, "{l} against {hand} by hand");
+    assert!((p - (1.0 - (-50.0 * l).exp())).abs() < 1e-12);
     let bad = base.join("h.csv");
     std::fs::write(&bad, "im,annual_rate\n0.1,1e-2\n0.2,2e-2\n").unwrap();
     let out = Command::new(BIN).args(["risk", "--hazard"]).arg(&bad).args(["--json"]).output().unwrap();

@@ -55,18 +55,24 @@ fn bad_footings_are_clear_errors() {
         let e = String::from_utf8_lossy(&o.stderr);
         assert!(e.contains(needle) && !e.contains("panicked"), "{e}");
     }
-    // A footing of its own runs.
-    let v = json(&simulate(&[
-        "--pulse",
-        "cosine",
-        "--ap",
-        "5.88",
-        "--wp",
-        "8",
-        "--footing-mass-ratio",
-        "0.05",
-        "--footing-height",
-        "1",
-    ]));
-    assert!(v["class"].is_string());
+    // A footing without --footing-inertia-ratio is the documented uniform block
+    // 2b x h_f: I_f / m = m_f / m ((2b)^2 + h_f^2) / 12 with b = R sin(alpha), so giving
+    // that inertia explicitly gives the same analysis, bit for bit.
+    let pulse = ["--pulse", "cosine", "--ap", "5.88", "--wp", "8"];
+    let with = |extra: &[&str]| {
+        let mut a = pulse.to_vec();
+        a.extend(extra);
+        json(&simulate(&a))
+    };
+    let block = with(&["--footing-mass-ratio", "0.05", "--footing-height", "1"]);
+    let b = 6.0 * 0.349f64.sin();
+    let inertia = format!("{}", 0.05 * (4.0 * b * b + 1.0) / 12.0);
+    let explicit =
+        with(&["--footing-mass-ratio", "0.05", "--footing-height", "1", "--footing-inertia-ratio", inertia.as_str()]);
+    assert_eq!(block, explicit);
+    // ... and the footing's mass and inertia change the response of the massless model.
+    let massless = with(&[]);
+    assert_eq!(massless["class"], "rocking");
+    assert_ne!(block["u_max_m"], massless["u_max_m"]);
+    assert_ne!(block["theta_max_rad"], massless["theta_max_rad"]);
 }

@@ -101,9 +101,21 @@ fn study_is_deterministic_and_resumes_after_a_kill() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(String::from_utf8(out.stdout).unwrap().lines().count(), 4);
+    // ... and prints the curves that the library computes from that file.
+    let models = rockfrag_study::outputs::load_models(&a.join("models.ron").to_string_lossy()).unwrap();
+    let pts = rockfrag_fragility::fragility_curves(
+        &models,
+        &rockfrag_fragility::Capacities::default(),
+        &rockfrag_fragility::SampleCase::default(),
+        &rockfrag_fragility::pgv_levels(0.1, 1.0, 3).unwrap(),
+        rockfrag_fragility::Method::ClosedForm,
+    )
+    .unwrap();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), rockfrag_study::outputs::curves_csv(&pts).unwrap());
+    assert_ne!(models, rockfrag_fragility::ModelSet::paper(), "the study's own models, not the paper's");
 
-    // Kill a run midway: once some cases are on disk, or whenever it gets there.
+    // Kill a run midway, once some (not all) cases are on disk: the test fails if the
+    // run finished before the kill or wrote no case.
     std::fs::create_dir_all(&c).unwrap();
     let mut child = Command::new(BIN)
         .args(["study", "--quiet", "--config"])
@@ -115,21 +127,29 @@ fn study_is_deterministic_and_resumes_after_a_kill() {
         .spawn()
         .unwrap();
     let partial = c.join("cases.partial.csv");
-    for _ in 0..4000 {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    let mut running = true;
+    while std::time::Instant::now() < deadline {
         let lines = std::fs::read_to_string(&partial).map(|t| t.lines().count()).unwrap_or(0);
-        if lines >= 2 || child.try_wait().unwrap().is_some() {
+        if child.try_wait().unwrap().is_some() {
+            running = false;
+            break;
+        }
+        if lines >= 2 {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    let _ = child.kill();
+    child.kill().unwrap();
     let _ = child.wait();
-    // Also make sure the resume path sees a half-written last line.
-    if partial.exists() {
-        let mut t = std::fs::read_to_string(&partial).unwrap();
-        t.push_str("41,20,FF01a_RSN953_NORTHR_MUL0");
-        std::fs::write(&partial, t).unwrap();
-    }
+    assert!(running, "the study finished before it could be killed");
+    let rows = std::fs::read_to_string(&partial).unwrap().lines().count() - 1;
+    assert!((1..80).contains(&rows), "killed with {rows} of 80 cases on disk");
+    assert!(!c.join("cases.csv").exists(), "a killed run leaves no cases.csv");
+    // Also make the resume path see a half-written last line.
+    let mut t = std::fs::read_to_string(&partial).unwrap();
+    t.push_str("41,20,FF01a_RSN953_NORTHR_MUL0");
+    std::fs::write(&partial, t).unwrap();
     run(&cfg, &c, "2", &["--resume"]);
     assert_eq!(outputs(&a), outputs(&c), "a resumed run must give the same bytes");
     let _ = std::fs::remove_dir_all(&base);
@@ -177,6 +197,17 @@ fn ims_of_the_embedded_suite_and_bad_files() {
     let out = Command::new(BIN).arg("ims").arg(&bad).arg(&good).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("bad.AT2"));
-    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2, "the good file is still processed");
+    // The good file is still processed: its row holds the library's IMs of that file.
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 2, "{stdout}");
+    let m = rockfrag_motions::IntensityMeasures::compute(
+        &rockfrag_motions::read_record(&good).unwrap(),
+        &rockfrag_motions::ImOptions::default(),
+    )
+    .unwrap();
+    let mut want = vec![good.display().to_string()];
+    want.extend(rockfrag_study::outputs::ims_csv_row(&m));
+    assert_eq!(lines[1], want.join(","));
     let _ = std::fs::remove_dir_all(&dir);
 }

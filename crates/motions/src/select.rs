@@ -620,21 +620,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ks_p_value_matches_tables() {
-        // Critical values of the one-sample KS test: n = 100, alpha 0.05 -> D = 0.134 (asymptotic 1.358 / sqrt(n)).
-        let p = ks_p_value(1.358 / (100f64.sqrt() + 0.12 + 0.11 / 10.0), 100);
-        assert!((p - 0.05).abs() < 1e-3, "{p}");
+    fn ks_p_value_against_the_exact_distribution() {
+        // d = scipy 1.17.1 `kstwo.isf(p, n)` (the exact distribution of D_n, Simard and
+        // L'Ecuyer 2011): Stephens' approximation gives p back within 0.5 % at the 5 %
+        // level and within 4 % at 1 % and 20 % (measured 3.8 % at n = 10, p = 0.01).
+        let cases = [
+            (10, 0.2, 0.32256790169857125),
+            (10, 0.05, 0.40924608477750496),
+            (10, 0.01, 0.48893165941109124),
+            (40, 0.05, 0.2101151737229868),
+            (100, 0.2, 0.10560543793000805),
+            (100, 0.05, 0.13402791648569568),
+            (100, 0.01, 0.16080868092855588),
+            (456, 0.05, 0.06322137353900381),
+        ];
+        for (n, p, d) in cases {
+            let got = ks_p_value(d, n);
+            let tol = if p == 0.05 { 5e-3 } else { 4e-2 };
+            assert!((got / p - 1.0).abs() < tol, "n {n}, d {d}: p {got} against {p}");
+        }
     }
 
     #[test]
-    fn baker_jayaram_limits() {
+    fn baker_jayaram_against_pygmm() {
         assert!((baker_jayaram_2008(1.0, 1.0) - 1.0).abs() < 1e-12);
-        // Both periods above 0.109 s: C1 = 1 - cos(pi/2 - 0.366 ln(1.0 / 0.2)) by hand
-        // (Baker's baker_jayaram_correlation.m, bakerjw/CS_Selection).
-        let r = baker_jayaram_2008(0.2, 1.0);
-        let hand = 1.0 - (std::f64::consts::FRAC_PI_2 - 0.366 * 5f64.ln()).cos();
-        assert!((r - hand).abs() < 1e-12 && (r - 0.4444).abs() < 1e-4, "{r}");
-        assert!(baker_jayaram_2008(0.05, 5.0) < 0.3);
+        // pygmm 0.8.0 `baker_jayaram_2008.calc_correls([t1], t2)` (Kottke's independent
+        // implementation): every branch of the model (both periods above 0.109 s, one
+        // below, both below 0.109 s, T_max < 0.2 s) and the symmetry.
+        for (t1, t2, want) in [
+            (0.2, 1.0, 0.44442506635664636),
+            (0.05, 5.0, 0.07432459692116153),
+            (0.1, 0.15, 0.8843515529048606),
+            (0.05, 0.08, 0.957195313844641),
+            (0.3, 2.0, 0.36011707023436257),
+            (0.09, 0.5, 0.48666540906065825),
+            (0.15, 0.12, 0.9184202214102595),
+        ] {
+            for (a, b) in [(t1, t2), (t2, t1)] {
+                let r = baker_jayaram_2008(a, b);
+                assert!((r - want).abs() < 1e-12, "rho({a}, {b}) = {r}, pygmm {want}");
+            }
+        }
     }
 
     #[test]

@@ -478,3 +478,80 @@ pub fn curves_chart(title: &str, pts: &[rockfrag_fragility::CurvePoint]) -> Char
         ],
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Checks that `svg` is well-formed XML as far as a renderer needs: every element
+    /// closed in order, attributes quoted, no stray `<` or `&` in text. Returns the text
+    /// content of the `<text>` elements.
+    fn well_formed_texts(svg: &str) -> Vec<String> {
+        let mut stack: Vec<String> = Vec::new();
+        let mut texts = Vec::new();
+        let mut rest = svg;
+        let mut in_text = false;
+        while let Some(i) = rest.find('<') {
+            let body = &rest[..i];
+            assert!(!body.contains('>'), "a stray '>' in {body:?}");
+            for (k, _) in body.match_indices('&') {
+                let ent = &body[k..];
+                assert!(
+                    ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"].iter().any(|e| ent.starts_with(e)),
+                    "an unescaped '&' in {body:?}"
+                );
+            }
+            if in_text && !body.trim().is_empty() {
+                texts.push(body.to_string());
+            }
+            let j = rest[i..].find('>').expect("an unclosed tag") + i;
+            let tag = &rest[i + 1..j];
+            assert_eq!(tag.matches('"').count() % 2, 0, "unbalanced quotes in <{tag}>");
+            if let Some(name) = tag.strip_prefix('/') {
+                assert_eq!(stack.pop().as_deref(), Some(name.trim()), "</{name}> closes the wrong element");
+                in_text = false;
+            } else if !tag.starts_with('?') && !tag.starts_with('!') && !tag.ends_with('/') {
+                let name = tag.split_whitespace().next().unwrap().to_string();
+                in_text = name == "text";
+                stack.push(name);
+            }
+            rest = &rest[j + 1..];
+        }
+        assert!(stack.is_empty(), "unclosed elements {stack:?}");
+        texts
+    }
+
+    #[test]
+    fn a_chart_is_well_formed_svg_with_its_labels_as_text() {
+        let chart = Chart {
+            title: "P(O) & as-built <DS4>".into(),
+            x_label: "PGV (m/s)".into(),
+            y_label: "Probability".into(),
+            x_log: true,
+            y_range: Some((0.0, 1.0)),
+            x_range: None,
+            diagonal: false,
+            series: vec![
+                Series {
+                    name: "overturning".into(),
+                    points: vec![(0.05, 0.0), (0.5, 0.2), (2.0, 0.9)],
+                    style: Style::Line,
+                    color: None,
+                },
+                Series {
+                    name: "as-built DS4".into(),
+                    points: vec![(0.05, 0.01), (0.5, 0.6), (2.0, 1.0)],
+                    style: Style::Dashed,
+                    color: None,
+                },
+            ],
+        };
+        let svg = render_svg(&chart);
+        assert!(svg.contains("<svg") && svg.contains("xmlns=\"http://www.w3.org/2000/svg\""));
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "a non-finite coordinate");
+        let texts = well_formed_texts(&svg);
+        for label in ["P(O) &amp; as-built &lt;DS4&gt;", "PGV (m/s)", "Probability", "overturning", "as-built DS4"] {
+            assert!(texts.iter().any(|t| t.contains(label)), "no <text> holds {label:?}: {texts:?}");
+        }
+    }
+}

@@ -540,4 +540,36 @@ mod tests {
         assert!((m - PAPER_PGV_MEDIAN_M_S).abs() < 0.01, "median {m}");
         assert!((b - PAPER_PGV_DISPERSION).abs() < 0.02, "dispersion {b}");
     }
+
+    /// The solver's solution checked without its quadrature or the model set: Monte
+    /// Carlo over ln PGV ~ N(ln median, dispersion^2) with Eqs. (10)-(11) written out from
+    /// the paper (8.51 + 3.33 x and 1.50 + 3.92 x, x the log of PGV / (g tan alpha), with
+    /// f_r PGV in Eq. (11)) gives back the paper's 178 full-contact and 76 overturned
+    /// cases of 640, to the Monte Carlo error (about 0.2 case with 4000 draws a case;
+    /// 0.8 allowed). (At the rounded 0.23 m/s and 0.96 the counts are 175.3 and 77.5.)
+    #[test]
+    fn paper_implied_lognormal_by_monte_carlo() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, StandardNormal};
+        let cases = default_study_cases().unwrap();
+        let (median, dispersion) = paper_implied_pgv_lognormal(&cases, 178.0, 76.0).unwrap();
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(77);
+        let g = 9.80665f64;
+        let logistic = |x: f64| 1.0 / (1.0 + (-x).exp());
+        let draws = 4000;
+        let (mut fc, mut ov) = (0.0, 0.0);
+        for &(ta, fr, s) in &cases {
+            for _ in 0..draws {
+                let z: f64 = StandardNormal.sample(&mut rng);
+                let pgv = median * (dispersion * z).exp() * s;
+                let pu = logistic(8.51 + 3.33 * (pgv / (g * ta)).ln());
+                fc += 1.0 - pu;
+                ov += pu * logistic(1.50 + 3.92 * (fr * pgv / (g * ta)).ln());
+            }
+        }
+        let (fc, ov) = (fc / draws as f64, ov / draws as f64);
+        eprintln!("Monte Carlo: {fc:.2} full contact, {ov:.2} overturned");
+        assert!((fc - 178.0).abs() < 0.8, "full contact {fc}");
+        assert!((ov - 76.0).abs() < 0.8, "overturned {ov}");
+    }
 }
