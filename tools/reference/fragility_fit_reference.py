@@ -1,11 +1,11 @@
 """Reference for rockfrag's maximum-likelihood fragility fit
-(tests/integration/fragility_fit.rs): binary outcomes of a multiple-stripe-like data
+(crates/learn/tests/fragility_fit.rs): binary outcomes of a multiple-stripe-like data
 set, the lognormal fragility Phi(ln(im / theta) / beta) fitted by
 scipy.optimize.minimize (negative log-likelihood in ln theta, ln beta; Nelder-Mead to
 1e-12), and statsmodels 0.15 GLM-binomial with the probit link for the standard errors
 of the coefficients of a + b ln im.
 
-    .venv/bin/python tools/reference/fragility_fit_reference.py > tests/data/fragility_fit_reference.json
+    .venv/bin/python tools/reference/fragility_fit_reference.py > crates/learn/tests/data/fragility_fit_reference.json
 """
 import json
 

@@ -1,4 +1,4 @@
-"""References for rockfrag's logistic fits (tests/integration/logistic.rs):
+"""References for rockfrag's logistic fits (crates/learn/tests/logistic.rs):
 
 1. A nearly separable data set whose maximum-likelihood estimate exists (a few
    overlapping cases: coefficients near 40, standard errors near 16), fitted by
@@ -9,7 +9,7 @@
    unweighted and with minority weight 3 (frequency weights as R's logistf).
 
     python3 -m venv .venv && .venv/bin/pip install numpy scipy statsmodels
-    .venv/bin/python tools/reference/logistic_reference.py > tests/data/logistic_reference.json
+    .venv/bin/python tools/reference/logistic_reference.py > crates/learn/tests/data/logistic_reference.json
 """
 import json
 

@@ -1,10 +1,10 @@
 //! Logistic regression near and at separation, against statsmodels 0.15.0 and an
 //! independent implementation of Firth's modified score
-//! (`tools/reference/logistic_reference.py`, `tests/data/logistic_reference.json`).
+//! (`tools/reference/logistic_reference.py`, `crates/learn/tests/data/logistic_reference.json`).
 use rockfrag_learn::{Dataset, LearnError, Weights, fit_firth, fit_logistic};
 
 fn reference() -> serde_json::Value {
-    serde_json::from_str(include_str!("../data/logistic_reference.json")).unwrap()
+    serde_json::from_str(include_str!("data/logistic_reference.json")).unwrap()
 }
 
 fn vec(v: &serde_json::Value) -> Vec<f64> {

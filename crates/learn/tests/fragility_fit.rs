@@ -11,7 +11,7 @@ fn vec(v: &serde_json::Value) -> Vec<f64> {
 
 #[test]
 fn lognormal_fit_matches_scipy_and_statsmodels() {
-    let r: serde_json::Value = serde_json::from_str(include_str!("../data/fragility_fit_reference.json")).unwrap();
+    let r: serde_json::Value = serde_json::from_str(include_str!("data/fragility_fit_reference.json")).unwrap();
     let f = fit_fragility(&vec(&r["im"]), &vec(&r["failed"]), &[], Link::Probit).unwrap();
     let (m, b) = (r["median"].as_f64().unwrap(), r["beta"].as_f64().unwrap());
     assert!((f.median - m).abs() < 1e-4 * m, "median {} vs {m}", f.median);
