@@ -128,3 +128,133 @@ fn design_sweep_and_bad_input() {
     let text = ModelSet::paper().to_ron();
     assert_eq!(ModelSet::from_ron(&text, "t").unwrap(), ModelSet::paper());
 }
+
+/// Every parameter of a case is checked at its boundary (cargo-mutants found the checks
+/// untested): alpha in the open interval (0, pi/2), every other parameter positive and
+/// finite; the error names the parameter.
+#[test]
+fn sample_case_is_checked_at_every_boundary() {
+    let ok = SampleCase::default();
+    assert!(ok.validate().is_ok());
+    let named = |c: SampleCase, what: &str| {
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains(what), "{e}");
+        let e = fragility_curves(&ModelSet::paper(), &Capacities::default(), &c, &[0.1], Method::ClosedForm)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(what), "{e}");
+    };
+    for a in [0.0, -0.1, std::f64::consts::FRAC_PI_2, 2.0, f64::NAN, f64::INFINITY] {
+        named(SampleCase { alpha_rad: a, ..ok }, "alpha_rad");
+    }
+    assert!(SampleCase { alpha_rad: 1e-6, ..ok }.validate().is_ok());
+    assert!(SampleCase { alpha_rad: std::f64::consts::FRAC_PI_2 - 1e-9, ..ok }.validate().is_ok());
+    for v in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        named(SampleCase { fr_rad_s: v, ..ok }, "fr_rad_s");
+        named(SampleCase { omega_n_rad_s: v, ..ok }, "omega_n_rad_s");
+        named(SampleCase { zeta: v, ..ok }, "zeta");
+        named(SampleCase { omega_p_rad_s: v, ..ok }, "omega_p_rad_s");
+        named(SampleCase { omega_v_rad_s: v, ..ok }, "omega_v_rad_s");
+        named(SampleCase { cav2_m_s: v, ..ok }, "cav2_m_s");
+    }
+    assert!(SampleCase { zeta: 1e-9, cav2_m_s: 1e-9, ..ok }.validate().is_ok());
+}
+
+/// `CurvePoint::values` is in the order of `CurvePoint::COLUMNS` (the CSV of
+/// `rockfrag fragility` and of Python's `fragility` is built from the two).
+#[test]
+fn curve_point_values_follow_the_columns() {
+    let p = CurvePoint {
+        pgv_m_s: 1.0,
+        p_uplift: 2.0,
+        p_overturn_given_uplift: 3.0,
+        p_cd_fc: 4.0,
+        p_cd_r: 5.0,
+        p_id_r: 6.0,
+        p_column: 7.0,
+        p_impact: 8.0,
+        p_overturn: 9.0,
+        asbuilt: [10.0, 11.0, 12.0, 13.0],
+    };
+    let want = [
+        ("pgv_m_s", 1.0),
+        ("p_uplift", 2.0),
+        ("p_overturn_given_uplift", 3.0),
+        ("p_cd_fc", 4.0),
+        ("p_cd_r", 5.0),
+        ("p_id_r", 6.0),
+        ("p_column", 7.0),
+        ("p_impact", 8.0),
+        ("p_overturn", 9.0),
+        ("asbuilt_ds1", 10.0),
+        ("asbuilt_ds2", 11.0),
+        ("asbuilt_ds3", 12.0),
+        ("asbuilt_ds4", 13.0),
+    ];
+    let got: Vec<(&str, f64)> = CurvePoint::COLUMNS.iter().copied().zip(p.values()).collect();
+    assert_eq!(got, want.to_vec());
+}
+
+/// PGV levels log-spaced from FROM to TO (by hand: 0.1, sqrt(0.1), 1), one level for
+/// N = 1, and every bad bound refused.
+#[test]
+fn pgv_levels_by_hand_and_bad_bounds() {
+    let v = pgv_levels(0.1, 1.0, 3).unwrap();
+    assert_eq!(v.len(), 3);
+    for (a, b) in v.iter().zip([0.1, 0.1f64.sqrt(), 1.0]) {
+        assert!((a / b - 1.0).abs() < 1e-15, "{a} vs {b}");
+    }
+    let v = pgv_levels(0.02, 2.0, 5).unwrap();
+    for (i, x) in v.iter().enumerate() {
+        assert!((x / (0.02 * 10f64.powf(i as f64 * 0.5)) - 1.0).abs() < 1e-14, "{i}: {x}");
+    }
+    assert_eq!(pgv_levels(0.3, 3.0, 1).unwrap(), vec![0.3]);
+    assert_eq!(pgv_levels(0.3, 0.3, 4).unwrap(), vec![0.3; 4]);
+    for (a, b, n) in [
+        (0.0, 1.0, 3),
+        (-0.1, 1.0, 3),
+        (f64::NAN, 1.0, 3),
+        (0.5, 0.4, 3),
+        (0.1, f64::NAN, 3),
+        (0.1, f64::INFINITY, 3),
+        (0.1, 1.0, 0),
+    ] {
+        assert!(pgv_levels(a, b, n).is_err(), "{a}:{b}:{n}");
+    }
+    // A bad level in a list given directly is refused too.
+    for bad in [0.0, -0.2, f64::NAN, f64::INFINITY] {
+        let e = fragility_curves(
+            &ModelSet::paper(),
+            &Capacities::default(),
+            &SampleCase::default(),
+            &[0.1, bad],
+            Method::ClosedForm,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("pgv_m_s"), "{e}");
+    }
+}
+
+/// Common random numbers (the default Monte Carlo): every level uses the same variates,
+/// so a repeated level gives the same estimate and the estimates rise with PGV exactly
+/// (the demand's median rises with PGV, the capacities' variates are fixed). With
+/// independent streams a repeated level is a fresh estimate.
+#[test]
+fn common_random_numbers_across_levels() {
+    let models = ModelSet::paper();
+    let caps = Capacities::default();
+    let case = SampleCase::default();
+    let mc = |common: bool, pgvs: &[f64]| {
+        fragility_curves(&models, &caps, &case, pgvs, Method::MonteCarlo { samples: 2000, seed: 5, common }).unwrap()
+    };
+    let same = mc(true, &[0.5, 0.5]);
+    assert_eq!(same[0], same[1]);
+    let fresh = mc(false, &[0.5, 0.5]);
+    assert_ne!(fresh[0].p_cd_fc, fresh[1].p_cd_fc);
+    let close: Vec<f64> = (0..200).map(|i| 0.5 + 1e-4 * i as f64).collect();
+    let rising = mc(true, &close);
+    assert!(rising.windows(2).all(|w| w[1].p_cd_fc >= w[0].p_cd_fc && w[1].asbuilt[0] >= w[0].asbuilt[0]));
+    let noisy = mc(false, &close);
+    assert!(noisy.windows(2).any(|w| w[1].p_cd_fc < w[0].p_cd_fc), "independent streams should be noisy");
+}
