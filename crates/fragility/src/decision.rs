@@ -308,4 +308,67 @@ mod tests {
         assert_eq!(d.least_overturning_alpha, 0.2);
         assert!(!d.rocking_cheaper);
     }
+
+    /// Curves designed by hand: P_O = PGV (0.3 - alpha), P_C = PGV alpha, P_I = P_O,
+    /// as built P(DS1..DS4) = PGV (0.25, 0.2, 0.15, 0.1). So overturning exceeds DS4 for
+    /// alpha < 0.2 (largest at the largest PGV), column damage exceeds DS1 for
+    /// alpha > 0.25, and alpha in [0.2, 0.25] is admissible.
+    fn hand_curves(case: &SampleCase, pgvs: &[f64]) -> Result<Vec<CurvePoint>> {
+        let a = case.alpha_rad;
+        Ok(pgvs
+            .iter()
+            .map(|&v| CurvePoint {
+                pgv_m_s: v,
+                ..point(v * (0.3 - a), v * a, v * (0.3 - a), [0.25 * v, 0.2 * v, 0.15 * v, 0.1 * v])
+            })
+            .collect())
+    }
+
+    #[test]
+    fn decide_on_hand_designed_curves() {
+        let hazard = HazardCurve::example();
+        let alphas = [0.1, 0.15, 0.22, 0.24, 0.3];
+        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard).unwrap();
+        let binding: Vec<&str> = d.rows.iter().map(|r| r.binding.as_str()).collect();
+        assert_eq!(binding, ["overturning", "overturning", "neither", "neither", "column damage"]);
+        assert_eq!(d.admissible, Some((0.22, 0.24)));
+        // alpha 0.1: overturning's largest excess 1.0 (0.2 - 0.1) at PGV 1, P_O / DS4 = 2.
+        let r0 = &d.rows[0];
+        assert!((r0.overturn.max_excess - 0.1).abs() < 1e-15 && r0.overturn.pgv_m_s == 1.0);
+        assert!((r0.overturn.ratio().unwrap() - 2.0).abs() < 1e-14);
+        // Column damage below DS1: its largest (least negative) excess at PGV 0.5.
+        assert!((r0.column.max_excess - 0.5 * (0.1 - 0.25)).abs() < 1e-15 && r0.column.pgv_m_s == 0.5);
+        // alpha 0.3: column damage 1.0 (0.3 - 0.25) at PGV 1, P_C / DS1 = 1.2.
+        let r4 = &d.rows[4];
+        assert!((r4.column.max_excess - 0.05).abs() < 1e-15 && (r4.column.ratio().unwrap() - 1.2).abs() < 1e-14);
+        for (r, &a) in d.rows.iter().zip(&alphas) {
+            assert_eq!(r.alpha_rad, a);
+            assert!((r.mean_p_column - 0.75 * a).abs() < 1e-15, "{}", r.mean_p_column);
+        }
+        // Rates: the hazard integral of PGV, E, times the slopes.
+        let (pts, w) = hazard.integration_points_with(DECISION_HAZARD_SUBPOINTS);
+        let e: f64 = pts.iter().zip(&w).map(|(x, w)| x * w).sum();
+        for (r, &a) in d.rows.iter().zip(&alphas) {
+            assert!((r.overturn_rate - e * (0.3 - a)).abs() < 1e-12 * e, "{} vs {}", r.overturn_rate, e * (0.3 - a));
+            assert!((r.asbuilt_ds4_rate / (e * 0.1) - 1.0).abs() < 1e-12);
+        }
+        // The readings: overturning first holds at 0.22; the least mean P_C is at 0.1,
+        // below it, so the paper's reading (lower end <= upper end) has no range here;
+        // the least overturning rate at the widest footing, below the as-built DS4 rate.
+        assert_eq!((d.lower_end, d.upper_end, d.paper_reading), (Some(0.22), Some(0.1), None));
+        assert_eq!((d.least_overturning_alpha, d.risk_optimal_alpha), (0.3, Some(0.3)));
+    }
+
+    #[test]
+    fn margin_ties_and_a_zero_as_built_probability() {
+        // Equal excesses at two levels: the first level is the margin's.
+        let c = [
+            CurvePoint { pgv_m_s: 0.5, ..point(0.75, 0.0, 0.0, [0.0, 0.0, 0.0, 0.25]) },
+            CurvePoint { pgv_m_s: 1.0, ..point(0.5, 0.0, 0.0, [0.0, 0.0, 0.0, 0.0]) },
+        ];
+        let m = Margin::overturn(&c);
+        assert_eq!((m.pgv_m_s, m.rocking, m.asbuilt), (0.5, 0.75, 0.25));
+        assert_eq!(Margin { max_excess: 0.1, pgv_m_s: 1.0, rocking: 0.1, asbuilt: 0.0 }.ratio(), None);
+        assert_eq!(Margin { max_excess: 0.5, pgv_m_s: 1.0, rocking: 0.75, asbuilt: 0.25 }.ratio(), Some(3.0));
+    }
 }
