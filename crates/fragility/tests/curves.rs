@@ -258,3 +258,22 @@ fn common_random_numbers_across_levels() {
     let noisy = mc(false, &close);
     assert!(noisy.windows(2).any(|w| w[1].p_cd_fc < w[0].p_cd_fc), "independent streams should be noisy");
 }
+
+/// The sweep's grid: evenly spaced from lo to hi (by hand), lo alone for one value, none
+/// for zero; the study's range is the paper's pi/30 to pi/8 (section 5, Fig. 21) in 46
+/// values, steps of (pi/8 - pi/30) / 45.
+#[test]
+fn alpha_grid_by_hand_and_the_papers_range() {
+    let g = alpha_grid(0.1, 0.5, 5);
+    for (a, b) in g.iter().zip([0.1, 0.2, 0.3, 0.4, 0.5]) {
+        assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+    }
+    assert_eq!(alpha_grid(0.2, 0.4, 1), vec![0.2]);
+    assert!(alpha_grid(0.2, 0.4, 0).is_empty());
+    let pi = std::f64::consts::PI;
+    assert_eq!(DESIGN_ALPHA_RANGE_RAD, (pi / 30.0, pi / 8.0));
+    assert_eq!(DESIGN_ALPHA_COUNT, 46);
+    let g = alpha_grid(DESIGN_ALPHA_RANGE_RAD.0, DESIGN_ALPHA_RANGE_RAD.1, DESIGN_ALPHA_COUNT);
+    assert!((g[1] - g[0] - (pi / 8.0 - pi / 30.0) / 45.0).abs() < 1e-15);
+    assert_eq!((g[0], g[45]), (pi / 30.0, pi / 8.0));
+}
