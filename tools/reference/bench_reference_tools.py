@@ -74,16 +74,7 @@ else:
     def one_call(acc, dt, w, zeta, uy, b, sub=20):
         """opensees_sdof.run's model, analysed in one `analyze` call with the peak kept
         by an EnvelopeNode recorder (no Python work per step)."""
-        ops.wipe(); ops.model("basic", "-ndm", 1, "-ndf", 1)
-        ops.node(1, 0.0); ops.node(2, 0.0); ops.fix(1, 1); ops.mass(2, 1.0)
-        ops.uniaxialMaterial("Steel01", 1, w * w * uy, w * w, b)
-        ops.element("zeroLength", 1, 1, 2, "-mat", 1, "-dir", 1, "-doRayleigh", 1)
-        ops.timeSeries("Path", 1, "-dt", dt, "-values", *acc.tolist())
-        ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
-        ops.rayleigh(0.0, 0.0, 2 * zeta / w, 0.0)
-        ops.constraints("Plain"); ops.numberer("Plain"); ops.system("FullGeneral")
-        ops.test("NormDispIncr", 1e-12, 50); ops.algorithm("Newton")
-        ops.integrator("Newmark", 0.5, 0.25); ops.analysis("Transient")
+        opensees_sdof.build(acc, dt, w, zeta, uy, b)
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "env.out")
             ops.recorder("EnvelopeNode", "-file", path, "-precision", 16, "-node", 2, "-dof", 1, "disp")

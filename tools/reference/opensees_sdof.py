@@ -16,7 +16,9 @@ ROOT = os.path.join(HERE, "..", "..")
 G = 9.80665
 
 
-def run(acc, dt, w, zeta, uy, b, sub=20):
+def build(acc, dt, w, zeta, uy, b):
+    """The model: unit mass on a zeroLength Steel01 spring under the record (m/s^2),
+    ready for a transient analysis."""
     ops.wipe(); ops.model("basic", "-ndm", 1, "-ndf", 1)
     ops.node(1, 0.0); ops.node(2, 0.0); ops.fix(1, 1); ops.mass(2, 1.0)
     ops.uniaxialMaterial("Steel01", 1, w * w * uy, w * w, b)
@@ -27,6 +29,10 @@ def run(acc, dt, w, zeta, uy, b, sub=20):
     ops.constraints("Plain"); ops.numberer("Plain"); ops.system("FullGeneral")
     ops.test("NormDispIncr", 1e-12, 50); ops.algorithm("Newton")
     ops.integrator("Newmark", 0.5, 0.25); ops.analysis("Transient")
+
+
+def run(acc, dt, w, zeta, uy, b, sub=20):
+    build(acc, dt, w, zeta, uy, b)
     h = dt / sub
     umax = 0.0
     for _ in range((len(acc) - 1) * sub):

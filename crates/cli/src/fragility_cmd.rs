@@ -79,14 +79,7 @@ impl CaseArgs {
 
 /// Parses FROM:TO:N.
 pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64, usize)> {
-    let parts: Vec<&str> = s.split(':').collect();
-    if parts.len() != 3 {
-        bail!("{flag} {s:?}: expected FROM:TO:N");
-    }
-    let a: f64 = parts[0].parse().with_context(|| format!("{flag}: {:?} is not a number", parts[0]))?;
-    let b: f64 = parts[1].parse().with_context(|| format!("{flag}: {:?} is not a number", parts[1]))?;
-    let n: usize = parts[2].parse().with_context(|| format!("{flag}: {:?} is not a count", parts[2]))?;
-    Ok((a, b, n))
+    Ok(rockfrag_study::outputs::parse_range(s, flag)?)
 }
 
 /// Loads a built-in set or a RON file.

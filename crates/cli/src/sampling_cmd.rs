@@ -1,7 +1,7 @@
 //! `rockfrag sample`: the bridge population and the bridge-motion design.
-use anyhow::{Context, Result};
+use anyhow::Result;
 use rockfrag_sampling::{
-    Bridge, DEFAULT_POPULATION_RON, DesignConfig, PopulationConfig, build_design, quantiles_5_50_95, sample_population,
+    Bridge, DEFAULT_POPULATION_RON, DesignConfig, build_design, quantiles_5_50_95, sample_population,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,16 +38,6 @@ pub struct SampleArgs {
     quiet: bool,
 }
 
-pub fn load_population_config(path: Option<&PathBuf>) -> Result<PopulationConfig> {
-    Ok(match path {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            PopulationConfig::from_ron(&text, &p.display().to_string())?
-        }
-        None => PopulationConfig::study_default(),
-    })
-}
-
 pub fn record_names(dir: Option<&PathBuf>) -> Result<Vec<String>> {
     Ok(match dir {
         Some(d) => rockfrag_motions::load_record_dir(d)?.into_iter().map(|r| r.name).collect(),
@@ -60,7 +50,7 @@ pub fn sample(a: SampleArgs) -> Result<ExitCode> {
         print!("{DEFAULT_POPULATION_RON}");
         return Ok(ExitCode::SUCCESS);
     }
-    let mut cfg = load_population_config(a.config.as_ref())?;
+    let mut cfg = rockfrag_study::outputs::load_population_config(a.config.as_deref())?;
     if let Some(n) = a.n {
         cfg.n = n;
     }

@@ -687,15 +687,7 @@ fn sample_population<'py>(
     config: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        let mut cfg = match &config {
-            Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| {
-                    py_err(StudyError::Context { context: format!("reading {}", p.display()), source: Box::new(e) })
-                })?;
-                rockfrag_sampling::PopulationConfig::from_ron(&text, &p.display().to_string()).map_err(py_err)?
-            }
-            None => rockfrag_sampling::PopulationConfig::study_default(),
-        };
+        let mut cfg = outputs::load_population_config(config.as_deref()).map_err(py_err)?;
         if let Some(n) = n {
             cfg.n = n;
         }
@@ -721,14 +713,7 @@ fn pgv_arg(pgv: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
             Err(_) => return with_slice(p, "pgv", |s| Ok(s.to_vec())),
         },
     };
-    let parts: Vec<&str> = spec.split(':').collect();
-    let bad = || value_err(format!("pgv {spec:?}: expected FROM:TO:N (m/s, log-spaced) or an array of levels"));
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let a: f64 = parts[0].trim().parse().map_err(|_| bad())?;
-    let b: f64 = parts[1].trim().parse().map_err(|_| bad())?;
-    let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
+    let (a, b, n) = outputs::parse_range(&spec, "pgv").map_err(py_err)?;
     rockfrag_fragility::pgv_levels(a, b, n).map_err(py_err)
 }
 

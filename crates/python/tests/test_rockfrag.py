@@ -83,7 +83,7 @@ def test_record_from_array_round_trips_and_writes_at2(tmp_path):
     assert rockfrag.ims(r.scaled(2.0))["pga_g"] == pytest.approx(2 * rockfrag.ims(r)["pga_g"], rel=1e-15)
 
 
-def test_embedded_suite_is_the_binarys_and_carries_metadata(cli):
+def test_embedded_suite_is_the_shipped_files_with_their_metadata():
     suite = rockfrag.embedded_suite()
     assert len(suite) == 100
     sets = {r.header["set"] for r in suite}

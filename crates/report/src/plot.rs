@@ -523,15 +523,9 @@ mod tests {
 
     #[test]
     fn a_chart_is_well_formed_svg_with_its_labels_as_text() {
-        let chart = Chart {
-            title: "P(O) & as-built <DS4>".into(),
-            x_label: "PGV (m/s)".into(),
-            y_label: "Probability".into(),
-            x_log: true,
-            y_range: Some((0.0, 1.0)),
-            x_range: None,
-            diagonal: false,
-            series: vec![
+        let chart = Chart::fragility(
+            "P(O) & as-built <DS4>",
+            vec![
                 Series {
                     name: "overturning".into(),
                     points: vec![(0.05, 0.0), (0.5, 0.2), (2.0, 0.9)],
@@ -545,7 +539,7 @@ mod tests {
                     color: None,
                 },
             ],
-        };
+        );
         let svg = render_svg(&chart);
         assert!(svg.contains("<svg") && svg.contains("xmlns=\"http://www.w3.org/2000/svg\""));
         assert!(!svg.contains("NaN") && !svg.contains("inf"), "a non-finite coordinate");

@@ -125,6 +125,30 @@ pub fn load_models(spec: &str) -> Result<ModelSet> {
     Ok(ModelSet::from_ron(&text, &path.display().to_string())?)
 }
 
+/// Parses `FROM:TO:N` (the `--pgv` and `--alphas` ranges of the CLI, `pgv=` in Python);
+/// `what` names the option in the error.
+pub fn parse_range(s: &str, what: &str) -> Result<(f64, f64, usize)> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let bad = |why: String| crate::StudyError::Invalid(format!("{what} {s:?}: {why}"));
+    if parts.len() != 3 {
+        return Err(bad("expected FROM:TO:N".into()));
+    }
+    let num = |x: &str| x.trim().parse::<f64>().map_err(|_| bad(format!("{x:?} is not a number")));
+    let n = parts[2].trim().parse::<usize>().map_err(|_| bad(format!("{:?} is not a count", parts[2])))?;
+    Ok((num(parts[0])?, num(parts[1])?, n))
+}
+
+/// A population configuration: a RON file, or the paper's (None).
+pub fn load_population_config(path: Option<&Path>) -> Result<rockfrag_sampling::PopulationConfig> {
+    Ok(match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            rockfrag_sampling::PopulationConfig::from_ron(&text, &p.display().to_string())?
+        }
+        None => rockfrag_sampling::PopulationConfig::study_default(),
+    })
+}
+
 /// Reads a `ColumnSection` RON file; errors name the file and the line, column or field.
 pub fn read_section(path: &Path) -> Result<ColumnSection> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading section file {}", path.display()))?;
@@ -156,6 +180,15 @@ mod tests {
             if let Some(x) = obj[*k].as_f64() {
                 assert_eq!(cell.parse::<f64>().unwrap(), x, "{k}");
             }
+        }
+    }
+
+    #[test]
+    fn ranges_parse_and_bad_ones_are_named() {
+        assert_eq!(parse_range("0.02:2.0:50", "--pgv").unwrap(), (0.02, 2.0, 50));
+        for (bad, why) in [("0.1:1", "FROM:TO:N"), ("a:1:3", "\"a\" is not a number"), ("0.1:1:x", "not a count")] {
+            let e = parse_range(bad, "--pgv").unwrap_err().to_string();
+            assert!(e.starts_with("--pgv") && e.contains(why), "{e}");
         }
     }
 
