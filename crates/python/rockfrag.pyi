@@ -179,6 +179,44 @@ def fragility(
     (alpha rad, fr rad/s, omega_n rad/s, zeta, omega_p rad/s, omega_v rad/s, cav2 m/s)
     defaults to Fig. 21's. ``method``: closed-form or monte-carlo."""
 
+def gmm(
+    model: str,
+    magnitude: float,
+    rrup_km: float,
+    vs30: float,
+    periods: Optional[Sequence[float]] = None,
+    *,
+    rjb_km: Optional[float] = None,
+    rx_km: Optional[float] = None,
+    ztor_km: float = 0.0,
+    dip_deg: float = 90.0,
+    fault: str = "strike-slip",
+) -> pd.DataFrame:
+    """NGA-West2 medians and total ln standard deviations, the columns of ``rockfrag
+    gmm --csv`` (im, period_s, median, ln_std): a pga row (g), a pgv row (m/s) and one sa
+    row (g) per period (s; default the 22 ASK14 periods). ``model``: bssa14 or ask14;
+    distances in km, vs30 in m/s; R_JB and R_x default to R_rup; ``fault``: strike-slip,
+    reverse, normal (or unspecified for bssa14). Out-of-range input raises ValueError."""
+
+def conditional_spectrum(
+    model: str,
+    magnitude: float,
+    rrup_km: float,
+    vs30: float,
+    conditioning_period: float,
+    epsilon: float = 0.0,
+    periods: Optional[Sequence[float]] = None,
+    *,
+    rjb_km: Optional[float] = None,
+    rx_km: Optional[float] = None,
+    ztor_km: float = 0.0,
+    dip_deg: float = 90.0,
+    fault: str = "strike-slip",
+) -> pd.DataFrame:
+    """The conditional mean spectrum and its standard deviation (Baker 2011) given
+    ``epsilon`` at ``conditioning_period`` (s, added to the periods): columns period_s,
+    mean_ln_sa_g, sd_ln_sa, the target-spectrum format of ``rockfrag select``."""
+
 class StudyResult:
     """A study written to a directory."""
 

@@ -1,5 +1,6 @@
 //! Workspace integration tests: one binary, one module per area.
 mod dynamics;
+mod gmm;
 mod impact;
 mod records;
 mod sampling;

@@ -170,6 +170,7 @@ fn spectrum_target_met_within_stated_error() {
         periods_s: periods,
         mean_ln_sa_g: shape.iter().map(|m| m + 0.4).collect(),
         sd_ln_sa: vec![0.5; 6],
+        conditioning_period_s: None,
     };
     let opts = SelectOptions { n: 40, scale_min: 0.5, scale_max: 4.0, max_uses: 1, seed: 3 };
     let s = select_to_spectrum(&cands, &target, &opts).unwrap();

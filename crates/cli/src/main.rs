@@ -6,6 +6,7 @@ use std::process::ExitCode;
 mod column_cmd;
 mod dynamics_cmd;
 mod fragility_cmd;
+mod gmm_cmd;
 mod learn_cmd;
 mod motions_cmd;
 mod output;
@@ -46,6 +47,8 @@ enum Command {
     Design(fragility_cmd::DesignArgs),
     /// Stochastic ground motions of earthquake scenarios (AT2 files and motions.csv).
     Synth(synth_cmd::SynthArgs),
+    /// Median and ln standard deviation of PGA, PGV and PSA from an NGA-West2 model.
+    Gmm(gmm_cmd::GmmArgs),
     /// Select and scale motions from record pools to a target IM distribution or spectrum.
     Select(select_cmd::SelectArgs),
     /// The whole study: population, analyses, learning, fragility and the report.
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Design(a) => fragility_cmd::design(a),
         Command::Risk(a) => fragility_cmd::risk(a),
         Command::Synth(a) => synth_cmd::synth(a),
+        Command::Gmm(a) => gmm_cmd::gmm(a),
         Command::Select(a) => select_cmd::select(a),
         Command::Study(a) => study_cmd::study(a),
         Command::Merge(a) => study_cmd::merge(a),

@@ -4,6 +4,7 @@
 use crate::output::num;
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
+use rockfrag_motions::gmm::{Gmm, conditional_spectrum};
 use rockfrag_motions::select::{
     ImTarget, SelectOptions, SpectrumTarget, scale_exponent, select_to_im, select_to_spectrum,
 };
@@ -33,8 +34,28 @@ pub struct SelectArgs {
     #[arg(long, requires = "target_im", conflicts_with = "target_median")]
     target_quantiles: Option<String>,
     /// Target spectrum: CSV with columns period_s, mean_ln_sa_g, sd_ln_sa.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "target_scenario")]
     target_spectrum: Option<PathBuf>,
+    /// Conditional-spectrum target of a scenario `M,R_RUP_KM,VS30_M_S` (Baker 2011): the
+    /// conditional mean spectrum and standard deviation of --gmm given epsilon at
+    /// --conditioning-period.
+    #[arg(long, value_parser = parse_scenario, requires = "conditioning_period", conflicts_with = "target_im")]
+    target_scenario: Option<(f64, f64, f64)>,
+    /// Conditioning period T* of a --target-scenario, s.
+    #[arg(long, requires = "target_scenario")]
+    conditioning_period: Option<f64>,
+    /// Epsilon of ln Sa(T*) of a --target-scenario (0: Sa(T*) at the model's median; take
+    /// it from the hazard deaggregation at the level of interest).
+    #[arg(long, default_value_t = 0.0, requires = "target_scenario")]
+    epsilon: f64,
+    /// Ground-motion model of a --target-scenario: bssa14 or ask14.
+    #[arg(long, default_value = "bssa14", value_parser = crate::gmm_cmd::parse_gmm)]
+    gmm: Gmm,
+    /// Periods of a --target-scenario, s, comma-separated (T* is added).
+    #[arg(long, value_delimiter = ',', default_value = "0.05,0.1,0.2,0.3,0.5,0.75,1,1.5,2,3,4")]
+    periods: Vec<f64>,
+    #[command(flatten)]
+    site: crate::gmm_cmd::SiteArgs,
     /// Damping ratio of the spectra of a spectrum target.
     #[arg(long, default_value_t = 0.05)]
     damping: f64,
@@ -61,6 +82,17 @@ pub struct SelectArgs {
     out: Option<PathBuf>,
 }
 
+fn parse_scenario(s: &str) -> Result<(f64, f64, f64), String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?} is not a number: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [m, r, vs] => Ok((m, r, vs)),
+        _ => Err(format!("need M,R_RUP_KM,VS30_M_S (three numbers), got {} in {s:?}", v.len())),
+    }
+}
+
 fn parse_quantiles(s: &str) -> Result<Vec<(f64, f64)>> {
     s.split(',')
         .map(|pair| {
@@ -84,8 +116,16 @@ pub struct Design {
 pub fn run_selection(a: &SelectArgs, pool: &[Record]) -> Result<(Design, String)> {
     let opts =
         SelectOptions { n: a.n, scale_min: a.scale_min, scale_max: a.scale_max, max_uses: a.max_uses, seed: a.seed };
-    if let Some(path) = &a.target_spectrum {
-        let target = SpectrumTarget::read_csv(path)?;
+    let target = match (&a.target_spectrum, a.target_scenario) {
+        (Some(path), _) => Some(SpectrumTarget::read_csv(path)?),
+        (None, Some((m, r, vs))) => {
+            let t_star = a.conditioning_period.context("--target-scenario needs --conditioning-period")?;
+            let scenario = a.site.scenario(m, r, vs);
+            Some(conditional_spectrum(a.gmm, &scenario, t_star, a.epsilon, &a.periods)?)
+        }
+        (None, None) => None,
+    };
+    if let Some(target) = target {
         let grid = SpectrumGrid::new(target.periods_s.clone(), a.damping)?;
         let ln_sa: Vec<Vec<f64>> = pool
             .par_iter()
@@ -110,7 +150,7 @@ pub fn run_selection(a: &SelectArgs, pool: &[Record]) -> Result<(Design, String)
         return Ok((Design { header, rows }, msg));
     }
     let im = a.target_im.as_deref().context(
-        "give --target-im with --target-median/--target-dispersion or --target-quantiles, or --target-spectrum",
+        "give --target-im with --target-median/--target-dispersion or --target-quantiles, --target-spectrum, or --target-scenario with --conditioning-period",
     )?;
     let exponent = scale_exponent(im).with_context(|| {
         format!(

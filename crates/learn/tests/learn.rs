@@ -185,7 +185,7 @@ proptest! {
     }
 
     #[test]
-    fn noise_predictor_rarely_raises_adjusted_r2_much(seed in 0u64..10_000) {
+    fn noise_predictor_raises_adjusted_r2_iff_abs_t_exceeds_1(seed in 0u64..10_000) {
         let d = load("stepwise_ols.csv");
         let preds = names(&["x1", "x3", "x6"]);
         let base = fit_ols(&d, "y", &preds).unwrap();
@@ -202,8 +202,17 @@ proptest! {
         let mut p2 = preds.clone();
         p2.push("noise".into());
         let f = fit_ols(&dn, "y", &p2).unwrap();
-        // Adjusted R^2 rises only when |t| > 1; by more than 0.01 only for |t| of about 3.5
-        // at this R^2 (chance below 1e-3).
-        prop_assert!(f.adj_r2 - base.adj_r2 < 0.01);
+        // Adding one predictor raises adjusted R^2 exactly when its |t| exceeds 1: with p
+        // parameters before and p + 1 after, SSE_1 = SSE_2 (1 + t^2 / (n - p - 1)), so
+        // 1 - adjR2_2 = (1 - adjR2_1) (n - p) / (n - p - 1) / (1 + t^2 / (n - p - 1)),
+        // which is below 1 - adjR2_1 iff t^2 > 1. An identity: it holds for every seed.
+        let t = f.t_values.last().unwrap().abs();
+        if (t - 1.0).abs() > 1e-9 {
+            prop_assert_eq!(f.adj_r2 > base.adj_r2, t > 1.0, "t = {}", t);
+        }
+        let k = p2.len() as f64;
+        let n = d.rows() as f64;
+        let want = 1.0 - (1.0 - base.adj_r2) * (n - k) / (n - k - 1.0) / (1.0 + t * t / (n - k - 1.0));
+        prop_assert!((f.adj_r2 - want).abs() < 1e-9, "adjusted R^2 {} vs {} from t", f.adj_r2, want);
     }
 }

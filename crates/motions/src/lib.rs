@@ -17,6 +17,7 @@
 //!   Nigam and Jennings (1969), vectorised across periods.
 //! * [`IntensityMeasures`]: all IMs of the study for one record, with units in names.
 //! * [`embedded_suite`]: the 100 FEMA P695 horizontal components shipped with the crate.
+//! * [`gmm`]: the NGA-West2 ground-motion models BSSA14 and ASK14 and conditional spectra.
 //!
 //! All quantities are SI; accelerations given in g are converted with
 //! [`STANDARD_GRAVITY_M_S2`], the single gravity constant of the whole workspace.
@@ -35,6 +36,7 @@
 #![deny(missing_docs)]
 
 mod error;
+pub mod gmm;
 mod ims;
 pub mod integrate;
 pub use integrate::BaselineCorrection;

@@ -344,6 +344,12 @@ pub struct SpectrumTarget {
     pub mean_ln_sa_g: Vec<f64>,
     /// Standard deviation of ln Sa.
     pub sd_ln_sa: Vec<f64>,
+    /// The conditioning period T* of a conditional spectrum
+    /// ([`conditional_spectrum`](crate::gmm::conditional_spectrum)), s: spectra are then
+    /// simulated with the conditional covariance sigma_i sigma_j (rho_ij - rho_i* rho_j*)
+    /// instead of sigma_i sigma_j rho_ij (Jayaram, Lin and Baker 2011).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conditioning_period_s: Option<f64>,
 }
 
 /// A spectrum selection and its goodness of fit.
@@ -393,7 +399,8 @@ impl SpectrumTarget {
         let h = rdr.headers().map_err(|e| bad(format!("{name}: {e}")))?.clone();
         let col = |n: &str| h.iter().position(|x| x == n).ok_or_else(|| bad(format!("{name}: no column {n}")));
         let (cp, cm, cs) = (col("period_s")?, col("mean_ln_sa_g")?, col("sd_ln_sa")?);
-        let mut t = SpectrumTarget { periods_s: vec![], mean_ln_sa_g: vec![], sd_ln_sa: vec![] };
+        let mut t =
+            SpectrumTarget { periods_s: vec![], mean_ln_sa_g: vec![], sd_ln_sa: vec![], conditioning_period_s: None };
         for (i, row) in rdr.records().enumerate() {
             let row = row.map_err(|e| bad(format!("{name}: line {}: {e}", i + 2)))?;
             let get = |c: usize| -> Result<f64> {
@@ -406,6 +413,30 @@ impl SpectrumTarget {
         }
         t.validate().map_err(|e| bad(format!("{name}: {e}")))?;
         Ok(t)
+    }
+
+    /// Correlation of ln Sa at periods i and j (Baker and Jayaram 2008), conditional on
+    /// ln Sa(T*) for a conditional spectrum: (rho_ij - rho_i* rho_j*) /
+    /// sqrt((1 - rho_i*^2)(1 - rho_j*^2)), so that times the conditional deviations it
+    /// gives the conditional covariance.
+    pub fn correlation(&self, i: usize, j: usize) -> f64 {
+        let (ti, tj) = (self.periods_s[i], self.periods_s[j]);
+        let rho = baker_jayaram_2008(ti, tj);
+        match self.conditioning_period_s {
+            None => rho,
+            Some(ts) => {
+                let (ri, rj) = (baker_jayaram_2008(ti, ts), baker_jayaram_2008(tj, ts));
+                let d = ((1.0 - ri * ri) * (1.0 - rj * rj)).sqrt();
+                if d < 1e-12 { if i == j { 1.0 } else { 0.0 } } else { (rho - ri * rj) / d }
+            }
+        }
+    }
+
+    /// Index of the conditioning period T* among the periods (None without one, or if
+    /// T* is not among them).
+    pub fn conditioning_index(&self) -> Option<usize> {
+        let ts = self.conditioning_period_s?;
+        self.periods_s.iter().position(|t| (t - ts).abs() <= 1e-9 * ts)
     }
 
     /// Checks the target.
@@ -422,6 +453,11 @@ impl SpectrumTarget {
             if i > 0 && t <= self.periods_s[i - 1] {
                 return Err(sel(format!("spectrum target periods must increase (row {})", i + 1)));
             }
+        }
+        if let Some(ts) = self.conditioning_period_s
+            && self.conditioning_index().is_none()
+        {
+            return Err(sel(format!("conditioning period {ts} s: need one of the target's periods")));
         }
         Ok(())
     }
@@ -447,8 +483,7 @@ pub fn select_to_spectrum(
     let mut cov = vec![vec![0.0; np]; np];
     for i in 0..np {
         for j in 0..np {
-            cov[i][j] =
-                baker_jayaram_2008(target.periods_s[i], target.periods_s[j]) * target.sd_ln_sa[i] * target.sd_ln_sa[j];
+            cov[i][j] = target.correlation(i, j) * target.sd_ln_sa[i] * target.sd_ln_sa[j];
         }
     }
     let l = cholesky_dyn(&cov);
@@ -468,8 +503,14 @@ pub fn select_to_spectrum(
         }
     }
     let sims = best_set.expect("20 sets").1;
+    // A conditional spectrum scales each record to Sa(T*) (Baker 2011; Jayaram, Lin and
+    // Baker 2011); any other target to the least-squares fit over all periods.
+    let k_star = target.conditioning_index();
     let fit_scale = |c: usize, goal: &[f64]| -> f64 {
-        let m = (0..np).map(|k| goal[k] - ln_sa[c][k]).sum::<f64>() / np as f64;
+        let m = match k_star {
+            Some(k) => goal[k] - ln_sa[c][k],
+            None => (0..np).map(|k| goal[k] - ln_sa[c][k]).sum::<f64>() / np as f64,
+        };
         m.clamp(lmin, lmax)
     };
     let mut uses = vec![0usize; ln_sa.len()];

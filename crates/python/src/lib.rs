@@ -771,6 +771,89 @@ fn fragility<'py>(
     })
 }
 
+/// The scenario of `gmm` and `conditional_spectrum`.
+#[allow(clippy::too_many_arguments)]
+fn gmm_scenario(
+    magnitude: f64,
+    rrup_km: f64,
+    vs30: f64,
+    rjb_km: Option<f64>,
+    rx_km: Option<f64>,
+    ztor_km: f64,
+    dip_deg: f64,
+    fault: &str,
+) -> PyResult<rockfrag_motions::gmm::GmmScenario> {
+    Ok(rockfrag_motions::gmm::GmmScenario {
+        magnitude,
+        rrup_km,
+        rjb_km: rjb_km.unwrap_or(rrup_km),
+        rx_km: rx_km.unwrap_or(rrup_km),
+        vs30_m_s: vs30,
+        ztor_km,
+        dip_deg,
+        mechanism: fault.parse().map_err(py_err)?,
+    })
+}
+
+/// Median and ln standard deviation of PGA (g), PGV (m/s) and PSA (g) from an NGA-West2
+/// model (`bssa14`, `ask14`), as `rockfrag gmm --csv`.
+#[pyfunction]
+#[pyo3(signature = (model, magnitude, rrup_km, vs30, periods = None, *, rjb_km = None, rx_km = None,
+                    ztor_km = 0.0, dip_deg = 90.0, fault = "strike-slip"))]
+#[allow(clippy::too_many_arguments)]
+fn gmm<'py>(
+    py: Python<'py>,
+    model: &str,
+    magnitude: f64,
+    rrup_km: f64,
+    vs30: f64,
+    periods: Option<Vec<f64>>,
+    rjb_km: Option<f64>,
+    rx_km: Option<f64>,
+    ztor_km: f64,
+    dip_deg: f64,
+    fault: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let g: rockfrag_motions::gmm::Gmm = model.parse().map_err(py_err)?;
+        let s = gmm_scenario(magnitude, rrup_km, vs30, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
+        let periods = periods.unwrap_or_else(|| rockfrag_motions::gmm::COMMON_PERIODS_S.to_vec());
+        frame_of_csv(py, &outputs::gmm_csv(g, &s, &periods).map_err(py_err)?)
+    })
+}
+
+/// The conditional mean spectrum and its standard deviation (Baker 2011) given epsilon
+/// at the conditioning period, as a frame `period_s, mean_ln_sa_g, sd_ln_sa` (the
+/// target-spectrum format of `rockfrag select`).
+#[pyfunction]
+#[pyo3(signature = (model, magnitude, rrup_km, vs30, conditioning_period, epsilon = 0.0, periods = None, *,
+                    rjb_km = None, rx_km = None, ztor_km = 0.0, dip_deg = 90.0, fault = "strike-slip"))]
+#[allow(clippy::too_many_arguments)]
+fn conditional_spectrum<'py>(
+    py: Python<'py>,
+    model: &str,
+    magnitude: f64,
+    rrup_km: f64,
+    vs30: f64,
+    conditioning_period: f64,
+    epsilon: f64,
+    periods: Option<Vec<f64>>,
+    rjb_km: Option<f64>,
+    rx_km: Option<f64>,
+    ztor_km: f64,
+    dip_deg: f64,
+    fault: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let g: rockfrag_motions::gmm::Gmm = model.parse().map_err(py_err)?;
+        let s = gmm_scenario(magnitude, rrup_km, vs30, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
+        let periods = periods.unwrap_or_else(|| rockfrag_motions::gmm::COMMON_PERIODS_S.to_vec());
+        let t = rockfrag_motions::gmm::conditional_spectrum(g, &s, conditioning_period, epsilon, &periods)
+            .map_err(py_err)?;
+        frame_of_csv(py, &outputs::spectrum_target_csv(&t).map_err(py_err)?)
+    })
+}
+
 // ---------------------------------------------------------------------------------
 // Whole studies
 // ---------------------------------------------------------------------------------
@@ -1022,6 +1105,8 @@ fn rockfrag(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate_fixed_base, m)?)?;
     m.add_function(wrap_pyfunction!(sample_population, m)?)?;
     m.add_function(wrap_pyfunction!(fragility, m)?)?;
+    m.add_function(wrap_pyfunction!(gmm, m)?)?;
+    m.add_function(wrap_pyfunction!(conditional_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(read_cases, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     Ok(())

@@ -267,6 +267,42 @@ def test_fragility_defaults_and_monte_carlo_equal_the_binary(cli):
     pd.testing.assert_frame_equal(got, ref, check_exact=True)
 
 
+# --------------------------------------------------------------------------- ground-motion models
+
+
+def test_gmm_equals_rockfrag_gmm_and_pygmm(cli):
+    for model in ("bssa14", "ask14"):
+        ref = cli_csv(cli("gmm", "--model", model, "--magnitude", 7.5, "--rrup-km", 5, "--rjb-km", 2, "--rx-km", 8,
+                          "--vs30", 250, "--ztor-km", 2, "--dip-deg", 45, "--fault", "reverse", "--csv"))
+        got = rockfrag.gmm(model, 7.5, 5.0, 250.0, rjb_km=2.0, rx_km=8.0, ztor_km=2.0, dip_deg=45.0, fault="reverse")
+        pd.testing.assert_frame_equal(got, ref, check_exact=True)
+        assert list(got["im"][:2]) == ["pga", "pgv"] and len(got) == 24
+    # pygmm 0.8.0's value (tests/data/gmm_pygmm.json, scenario 4, ASK14 PGV, hanging wall).
+    ref = json.loads((REPO / "tests" / "data" / "gmm_pygmm.json").read_text())["scenarios"][3]["models"]["ASK14"]
+    got = rockfrag.gmm("ask14", 7.5, 5.0, 250.0, [], rjb_km=2.0, rx_km=8.0, ztor_km=2.0, dip_deg=45.0, fault="reverse")
+    assert got["median"][1] == pytest.approx(ref["pgv_m_s"], rel=1e-9)
+    assert got["ln_std"][1] == pytest.approx(ref["ln_std_pgv"], rel=1e-9)
+
+
+def test_conditional_spectrum_equals_the_reference():
+    ref = json.loads((REPO / "tests" / "data" / "cms_reference.json").read_text())
+    got = rockfrag.conditional_spectrum("bssa14", 7.0, 15.0, 600.0, 1.0, 1.5, ref["periods_s"])
+    assert list(got.columns) == ["period_s", "mean_ln_sa_g", "sd_ln_sa"]
+    np.testing.assert_allclose(got["mean_ln_sa_g"], ref["mean_ln_sa_g"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got["sd_ln_sa"], ref["sd_ln_sa"], rtol=0, atol=1e-12)
+
+
+def test_gmm_bad_input_raises_value_error():
+    with pytest.raises(ValueError, match="known are bssa14, ask14"):
+        rockfrag.gmm("cb14", 7.0, 20.0, 760.0)
+    with pytest.raises(ValueError, match="180-1000"):
+        rockfrag.gmm("ask14", 7.0, 20.0, 1200.0)
+    with pytest.raises(ValueError, match="outside BSSA14's table"):
+        rockfrag.gmm("bssa14", 7.0, 20.0, 760.0, [20.0])
+    with pytest.raises(ValueError, match="unknown fault"):
+        rockfrag.conditional_spectrum("bssa14", 7.0, 20.0, 760.0, 1.0, fault="thrust")
+
+
 # --------------------------------------------------------------------------- whole studies
 
 

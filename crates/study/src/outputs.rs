@@ -155,6 +155,38 @@ pub fn read_section(path: &Path) -> Result<ColumnSection> {
     Ok(ColumnSection::from_ron(&text, &path.display().to_string())?)
 }
 
+/// The columns of [`gmm_csv`].
+pub const GMM_COLUMNS: [&str; 4] = ["im", "period_s", "median", "ln_std"];
+
+/// A ground-motion model's predictions as `rockfrag gmm --csv` prints them
+/// ([`GMM_COLUMNS`]): a `pga` row (median in g), a `pgv` row (m/s), then one `sa` row
+/// (g) per period; `period_s` is empty on the PGA and PGV rows.
+pub fn gmm_csv(
+    gmm: rockfrag_motions::gmm::Gmm,
+    scenario: &rockfrag_motions::gmm::GmmScenario,
+    periods_s: &[f64],
+) -> Result<String> {
+    use rockfrag_motions::gmm::Im;
+    let mut rows = Vec::with_capacity(periods_s.len() + 2);
+    for (name, im) in [("pga", Im::Pga), ("pgv", Im::Pgv)] {
+        let p = gmm.predict(scenario, im)?;
+        rows.push(vec![name.to_string(), String::new(), num(p.median), num(p.ln_std)]);
+    }
+    for (t, p) in periods_s.iter().zip(gmm.spectrum(scenario, periods_s)?) {
+        rows.push(vec!["sa".to_string(), num(*t), num(p.median), num(p.ln_std)]);
+    }
+    table_csv(&GMM_COLUMNS, rows)
+}
+
+/// A conditional spectrum as `period_s,mean_ln_sa_g,sd_ln_sa` CSV, the format that
+/// `rockfrag select --target-spectrum` reads.
+pub fn spectrum_target_csv(t: &rockfrag_motions::select::SpectrumTarget) -> Result<String> {
+    table_csv(
+        &["period_s", "mean_ln_sa_g", "sd_ln_sa"],
+        (0..t.periods_s.len()).map(|k| vec![num(t.periods_s[k]), num(t.mean_ln_sa_g[k]), num(t.sd_ln_sa[k])]),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
