@@ -3,6 +3,7 @@
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rockfrag_study::config::{self, StudyConfig};
+use rockfrag_study::motion_store::StoreOutcome;
 use rockfrag_study::run::{self, RunOptions, Shard};
 use rockfrag_study::{motion_set, parquet_out, plan};
 use std::path::PathBuf;
@@ -74,6 +75,10 @@ pub struct StudyArgs {
     /// cases.csv; needs the `parquet` cargo feature).
     #[arg(long, default_value = "csv")]
     format: parquet_out::Format,
+    /// Build and store the motion set (DIR/motion_set.bin.gz and motions.csv) and exit:
+    /// the step a distributed plan runs once before its shard array.
+    #[arg(long, conflicts_with_all = ["plan", "shard", "cases_only"])]
+    motions_only: bool,
     /// CPUs per shard task of the plan (threads of each `rockfrag study --shard`).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     cpus_per_task: u64,
@@ -133,6 +138,16 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     }
     let opts = RunOptions { resume: a.resume, keep_going: a.keep_going };
     let bar = Bar::new(a.quiet);
+    if a.motions_only {
+        rockfrag_study::prepare_dir(&cfg, &a.out, true)?;
+        let t = Instant::now();
+        let inp = run::prepare_in(&cfg, Some(&a.out))?;
+        run::write_motions(&a.out, &inp)?;
+        if !a.quiet {
+            eprintln!("{}", store_line(inp.motion_store.as_ref(), &a.out, t.elapsed().as_secs_f64()));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     if a.plan.is_some() || a.shard.is_some() {
         let hash = rockfrag_study::prepare_dir(&cfg, &a.out, a.shard.is_some())?;
         if let Some(engine) = a.plan {
@@ -144,7 +159,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         }
         if let Some(shard) = a.shard {
             let t_all = Instant::now();
-            let inp = run::prepare(&cfg)?;
+            let inp = run::prepare_in(&cfg, Some(&a.out))?;
             let (_, csv_path) = rockfrag_study::run_shard(&cfg, &inp, &a.out, shard, &hash, opts, &bar)?;
             if !a.quiet {
                 eprintln!(
@@ -166,6 +181,9 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         format: a.format,
     };
     let done = rockfrag_report::run_study(&cfg, &a.out, run_opts, &bar)?;
+    if !a.quiet {
+        eprintln!("{}", store_line(done.motion_store.as_ref(), &a.out, done.prepare_s));
+    }
     if done.failures > 0 {
         eprintln!("rockfrag: {} cases failed; see the status column of cases.csv", done.failures);
     }
@@ -173,6 +191,18 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         eprintln!("study written to {} in {:.1} s", a.out.display(), done.wall_s);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What became of the stored motion set, for the terminal.
+fn store_line(o: Option<&StoreOutcome>, out: &std::path::Path, secs: f64) -> String {
+    let file = out.join(rockfrag_study::motion_store::STORE_FILE);
+    let what = match o {
+        Some(StoreOutcome::Reused) => format!("motion set read from {}", file.display()),
+        Some(StoreOutcome::Built) => format!("motion set built and stored in {}", file.display()),
+        Some(StoreOutcome::Rebuilt(why)) => format!("motion set rebuilt ({why})"),
+        Some(StoreOutcome::NotStored) | None => "recorded motion set read (recorded motions are not stored)".into(),
+    };
+    format!("{what}; population, motions and design in {secs:.1} s")
 }
 
 /// Arguments of `rockfrag merge`.

@@ -197,12 +197,21 @@ fn plans_for_hyperqueue_and_slurm() {
     assert!(arr.contains("${SLURM_ARRAY_TASK_ID}/8") && arr.contains("study_config.ron"));
     let sub = std::fs::read_to_string(o.join("plan/submit.sh")).unwrap();
     assert!(sub.contains("--dependency=afterok:${jid}"));
+    // The motion set once, before the array, which waits for it.
+    let ms = std::fs::read_to_string(o.join("plan/motions.sbatch")).unwrap();
+    assert!(ms.contains("study --quiet --motions-only --config"), "{ms}");
+    assert!(sub.contains("mid=$(sbatch --parsable") && sub.contains("--dependency=afterok:${mid}"), "{sub}");
+    assert!(sub.find("motions.sbatch").unwrap() < sub.find("shards.sbatch").unwrap());
     assert!(std::fs::read_to_string(o.join("plan/merge.sbatch")).unwrap().contains(" merge "));
     ok(&run(&["study", "--config", c.to_str().unwrap(), "--out", os, "--plan", "hyperqueue", "--shards", "4"]));
     let py = std::fs::read_to_string(o.join("plan/hq_submit.py")).unwrap();
     assert!(py.contains("SHARDS = 4") && py.contains("LocalCluster") && py.contains("\"merge\""));
+    assert!(
+        py.contains("\"--motions-only\"") && py.find("motion_job()").unwrap() < py.find("shard_job(todo)").unwrap()
+    );
     let sh = std::fs::read_to_string(o.join("plan/hq_submit.sh")).unwrap();
     assert!(sh.contains("hq submit --array 0-3") && sh.contains("$HQ_TASK_ID/4"));
+    assert!(sh.find("--motions-only").unwrap() < sh.find("--array").unwrap(), "{sh}");
     let e = err(&run(&["study", "--config", c.to_str().unwrap(), "--out", os, "--plan", "slurm", "--shards", "0"]));
     assert!(e.contains("--shards"), "{e}");
     std::fs::remove_dir_all(&d).ok();

@@ -127,7 +127,7 @@ pub struct RunStudyOptions {
 }
 
 /// What [`run_study`] did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StudyOutcome {
     /// Cases in the table.
     pub cases: usize,
@@ -135,6 +135,10 @@ pub struct StudyOutcome {
     pub failures: usize,
     /// Wall time, s.
     pub wall_s: f64,
+    /// What became of the stored motion set.
+    pub motion_store: Option<rockfrag_study::motion_store::StoreOutcome>,
+    /// Wall time of the motion set, population and design stage, s.
+    pub prepare_s: f64,
 }
 
 /// A whole study into `out`, as `rockfrag study --out DIR` runs it (not sharded): the
@@ -155,9 +159,10 @@ pub fn run_study(
     rockfrag_study::prepare_dir(cfg, out, false)?;
     let mut times: Vec<(&str, f64)> = Vec::new();
     let t = Instant::now();
-    let inp = run::prepare(cfg)?;
+    let inp = run::prepare_in(cfg, Some(out))?;
     run::write_motions(out, &inp)?;
-    times.push(("population, motion set, design, record IMs", t.elapsed().as_secs_f64()));
+    let prepare_s = t.elapsed().as_secs_f64();
+    times.push(("population, motion set, design, record IMs", prepare_s));
     let t = Instant::now();
     let run_opts = run::RunOptions { resume: opts.resume, keep_going: opts.keep_going };
     let failures = run::run_cases(cfg, &inp, &out.join("cases.csv"), run::Shard::ALL, run_opts, progress)?;
@@ -168,5 +173,11 @@ pub fn run_study(
     if !opts.cases_only {
         finish(cfg, &inp, out, failures, times, t_all)?;
     }
-    Ok(StudyOutcome { cases: inp.cases.len(), failures, wall_s: t_all.elapsed().as_secs_f64() })
+    Ok(StudyOutcome {
+        cases: inp.cases.len(),
+        failures,
+        wall_s: t_all.elapsed().as_secs_f64(),
+        motion_store: inp.motion_store.clone(),
+        prepare_s,
+    })
 }

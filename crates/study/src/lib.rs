@@ -30,6 +30,7 @@ pub mod format;
 pub mod merge;
 pub mod motion_files;
 pub mod motion_set;
+pub mod motion_store;
 pub mod outputs;
 pub mod parquet_out;
 pub mod plan;

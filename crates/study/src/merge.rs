@@ -61,7 +61,7 @@ pub fn merge(dir: &Path, format: crate::parquet_out::Format) -> Result<Merged> {
         crate::parquet_out::ensure_available()?;
     }
     let n = shard_count(dir)?;
-    let inp = run::prepare(&cfg)?;
+    let inp = run::prepare_in(&cfg, Some(dir))?;
     let n_cases = inp.cases.len();
     let rebuild = |k: usize| {
         format!(

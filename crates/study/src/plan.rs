@@ -1,9 +1,12 @@
 //! `rockfrag study --plan hyperqueue|slurm --shards N`: ready submission scripts for an
 //! existing distributed engine (rockfrag schedules nothing itself).
 //!
-//! Every script runs `rockfrag study --config DIR/study_config.ron --out DIR --shard K/N`
-//! for K = 0..N-1 (the resolved configuration written beside the outputs, so that every
-//! shard runs the same study) and then `rockfrag merge DIR`. A shard is idempotent: a
+//! Every script first runs `rockfrag study --motions-only --config DIR/study_config.ron
+//! --out DIR` once (it builds and stores the motion set, `DIR/motion_set.bin.gz`, which
+//! every shard then reads instead of simulating it again), then
+//! `rockfrag study --config DIR/study_config.ron --out DIR --shard K/N` for K = 0..N-1
+//! (the resolved configuration written beside the outputs, so that every shard runs the
+//! same study) and then `rockfrag merge DIR`. A shard is idempotent: a
 //! rerun replaces it, and `--resume` continues it from its complete rows.
 
 use crate::{Context, Result, bail};
@@ -79,6 +82,13 @@ pub fn write(
             let _ = writeln!(shs, "set -euo pipefail\ncd {}", sh_quote(&cwd));
             let _ = writeln!(
                 shs,
+                "hq submit --cpus {cpus} --wait -- {} study --quiet --motions-only --config {} --out {}",
+                sh_quote(&exe),
+                sh_quote(&cfg),
+                sh_quote(&d)
+            );
+            let _ = writeln!(
+                shs,
                 "hq submit --array 0-{} --cpus {cpus} --crash-limit 3 --wait -- bash -c {}",
                 shards - 1,
                 sh_quote(&format!(
@@ -117,6 +127,21 @@ pub fn write(
                 sh_quote(&d)
             );
             crate::run::write_atomic(&plan.join("shards.sbatch"), &a)?;
+            let mut ms = String::new();
+            let _ = writeln!(ms, "#!/usr/bin/env bash");
+            let _ = writeln!(ms, "#SBATCH --job-name=rockfrag-motions");
+            let _ = writeln!(ms, "#SBATCH --cpus-per-task={cpus}");
+            let _ = writeln!(ms, "#SBATCH --output={d}/plan/slurm-motions-%j.out");
+            let _ = writeln!(ms, "set -euo pipefail\ncd {}", sh_quote(&cwd));
+            let _ = writeln!(ms, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}");
+            let _ = writeln!(
+                ms,
+                "{} study --quiet --motions-only --config {} --out {}",
+                sh_quote(&exe),
+                sh_quote(&cfg),
+                sh_quote(&d)
+            );
+            crate::run::write_atomic(&plan.join("motions.sbatch"), &ms)?;
             let mut m = String::new();
             let _ = writeln!(m, "#!/usr/bin/env bash");
             let _ = writeln!(m, "#SBATCH --job-name=rockfrag-merge");
@@ -128,10 +153,15 @@ pub fn write(
             let mut s = String::new();
             let _ = writeln!(
                 s,
-                "#!/usr/bin/env bash\n# Submits the shard array, then the merge once every shard succeeded."
+                "#!/usr/bin/env bash\n# Submits the motion set, the shard array after it, then the merge once every shard succeeded."
             );
             let _ = writeln!(s, "set -euo pipefail");
-            let _ = writeln!(s, "jid=$(sbatch --parsable {}/shards.sbatch)", sh_quote(&format!("{d}/plan")));
+            let _ = writeln!(s, "mid=$(sbatch --parsable {}/motions.sbatch)", sh_quote(&format!("{d}/plan")));
+            let _ = writeln!(
+                s,
+                "jid=$(sbatch --parsable --dependency=afterok:${{mid}} {}/shards.sbatch)",
+                sh_quote(&format!("{d}/plan"))
+            );
             let _ = writeln!(s, "sbatch --dependency=afterok:${{jid}} {}/merge.sbatch", sh_quote(&format!("{d}/plan")));
             let _ = writeln!(s, "echo \"submitted shards as job ${{jid}} and the merge after it\"");
             crate::run::write_atomic(&plan.join("submit.sh"), &s)?;
@@ -157,7 +187,7 @@ fn hq_python(
     let co = if cases_only { "\"--cases-only\", " } else { "" };
     format!(
         r#"#!/usr/bin/env python3
-"""rockfrag study on HyperQueue: {shards} shard tasks, then the merge.
+"""rockfrag study on HyperQueue: the motion set, {shards} shard tasks, then the merge.
 
 Written by `rockfrag study --plan hyperqueue`. Without --server-dir it starts a local
 HyperQueue cluster (the `hyperqueue` package from PyPI) with --workers workers of
@@ -197,7 +227,23 @@ def shard_job(ids):
     return job
 
 
+def motion_job():
+    job = Job()
+    job.program(
+        [EXE, "study", "--quiet", "--motions-only", "--config", CONFIG, "--out", OUT],
+        env={{"RAYON_NUM_THREADS": str(CPUS)}},
+        cwd=CWD,
+        resources=ResourceRequest(cpus=CPUS),
+        stdout=f"{{OUT}}/plan/hq-motions.out",
+        stderr=f"{{OUT}}/plan/hq-motions.err",
+    )
+    return job
+
+
 def run(client, retries):
+    # The motion set once, on a worker; every shard then reads it.
+    submitted = client.submit(motion_job())
+    client.wait_for_jobs([submitted])
     todo = list(range(SHARDS))
     for attempt in range(retries + 1):
         job = shard_job(todo)

@@ -42,6 +42,9 @@ pub struct Inputs {
     pub case_stripe: Vec<u16>,
     /// The column section of each bridge (for the fibre as-built column).
     pub columns: Vec<rockfrag_sampling::ColumnSection>,
+    /// What became of the stored motion set (`motion_set.bin.gz`) when the inputs were
+    /// prepared in a study directory; None without one.
+    pub motion_store: Option<crate::motion_store::StoreOutcome>,
     /// The SDOF as-built column of each bridge calibrated to its fibre pushover, with
     /// P-Delta (`rockfrag_dynamics::calibrate_sdof`), or why it could not be; empty when
     /// the study runs no SDOF column.
@@ -76,8 +79,15 @@ pub fn write_motions(out: &Path, inp: &Inputs) -> Result<()> {
     Ok(())
 }
 
-/// Stage 1-2 inputs (population, design, records, base IMs).
+/// Stage 1-2 inputs (population, design, records, base IMs), building the motion set.
 pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
+    prepare_in(cfg, None)
+}
+
+/// [`prepare`] in a study directory: a simulated motion set is read from the
+/// directory's `motion_set.bin.gz` when it holds this configuration's set, and built and
+/// stored there otherwise ([`crate::motion_store`]).
+pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     let mut pcfg = match &cfg.population_file {
         Some(f) => {
             let t = std::fs::read_to_string(f).with_context(|| format!("reading population file {f}"))?;
@@ -90,7 +100,13 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
     let pop = sample_population(&pcfg)?;
     let n_motions = cfg.n_bridges * cfg.motions_per_bridge;
     let n_distinct = cfg.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
-    let set = crate::motion_set::build(&cfg.motion_source(), n_distinct, n_motions)?;
+    let (set, motion_store) = match dir {
+        Some(d) => {
+            let (set, o) = crate::motion_store::build_stored(&cfg.motion_source(), n_distinct, n_motions, d)?;
+            (set, Some(o))
+        }
+        None => (crate::motion_set::build(&cfg.motion_source(), n_distinct, n_motions)?, None),
+    };
     let records = set.records;
     let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
     let design = match &set.explicit {
@@ -135,6 +151,7 @@ pub fn prepare(cfg: &StudyConfig) -> Result<Inputs> {
         Vec::new()
     };
     Ok(Inputs {
+        motion_store,
         columns,
         sdof,
         bridges: pop.bridges,

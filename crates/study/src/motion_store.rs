@@ -1,0 +1,295 @@
+//! The motion set stored once in the study directory (`motion_set.bin.gz`) and reused
+//! by `--resume`, every shard, `merge` and a re-run of the same motion configuration.
+//!
+//! Only simulated sources are stored (`PaperLike`, `Synthetic`): they are the expensive
+//! ones (the paper-like pool is 1200 simulations), and recorded sources are read from
+//! files that exist already. The file holds the selected unscaled records exactly (f64
+//! samples, so reuse changes no number), their IMs, their `motions.csv` rows and the
+//! report notes, behind the hash of the motion part of the configuration
+//! ([`motion_hash`]). A built set is encoded and decoded before use, so a run that built
+//! the set and one that read it work on the same bytes.
+//!
+//! A file of another hash (the motion configuration or the rockfrag version changed) or
+//! one that does not read back (truncated, corrupt: gzip's CRC-32 and the trailer are
+//! checked) is rebuilt, and the report's motion notes say why. The file is written to a
+//! temporary name and renamed, so an interrupted write never leaves half a file; shards
+//! that build it at once write the same bytes.
+
+use crate::motion_set::{MotionSet, MotionSource};
+use crate::{Context, Result, bail};
+use rockfrag_motions::{IntensityMeasures, Record};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The stored motion set's file name in a study directory.
+pub const STORE_FILE: &str = "motion_set.bin.gz";
+const MAGIC: &[u8; 8] = b"RFMSET01";
+const TRAILER: &[u8; 8] = b"RFMSEND1";
+
+/// What [`build_stored`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StoreOutcome {
+    /// The stored set was read.
+    Reused,
+    /// No stored set: built and stored.
+    Built,
+    /// A stored set was stale or unreadable (why): rebuilt and stored.
+    Rebuilt(String),
+    /// The source is not stored (recorded motions).
+    NotStored,
+}
+
+/// Whether a source is stored.
+pub fn is_stored(src: &MotionSource) -> bool {
+    matches!(src, MotionSource::PaperLike { .. } | MotionSource::Synthetic { .. })
+}
+
+/// FNV-1a 64 of what determines the motion set: the rockfrag version, the source (RON),
+/// the numbers of distinct and of all motions, and the content of a scenario file.
+pub fn motion_hash(src: &MotionSource, n_distinct: usize, n_motions: usize) -> Result<String> {
+    let mut text = format!(
+        "{}\n{}\n{n_distinct}\n{n_motions}\n",
+        env!("CARGO_PKG_VERSION"),
+        ron::ser::to_string(src).map_err(|e| crate::StudyError::Invalid(format!("motion source: {e}")))?
+    );
+    if let MotionSource::Synthetic { scenarios, .. } = src {
+        text += &std::fs::read_to_string(scenarios).with_context(|| format!("reading {scenarios}"))?;
+    }
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    Ok(format!("{h:016x}"))
+}
+
+/// The motion set of `src`, read from `dir/motion_set.bin.gz` when it holds this
+/// configuration's set, else built (see the module docs).
+pub fn build_stored(
+    src: &MotionSource,
+    n_distinct: usize,
+    n_motions: usize,
+    dir: &Path,
+) -> Result<(MotionSet, StoreOutcome)> {
+    if !is_stored(src) {
+        return Ok((crate::motion_set::build(src, n_distinct, n_motions)?, StoreOutcome::NotStored));
+    }
+    let hash = motion_hash(src, n_distinct, n_motions)?;
+    let path = dir.join(STORE_FILE);
+    let why = match std::fs::read(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => Some(format!("{} could not be read ({e})", path.display())),
+        Ok(bytes) => match decode(&bytes) {
+            Ok((h, set)) if h == hash => return Ok((set, StoreOutcome::Reused)),
+            Ok((h, _)) => {
+                Some(format!("{} holds another motion configuration (hash {h}, this one {hash})", path.display()))
+            }
+            Err(e) => Some(format!("{} is unreadable ({e})", path.display())),
+        },
+    };
+    let built = crate::motion_set::build(src, n_distinct, n_motions)?;
+    let bytes = encode(&hash, &built)?;
+    write_atomic(&path, &bytes)?;
+    let (_, mut set) = decode(&bytes).with_context(|| format!("reading back {}", path.display()))?;
+    let outcome = match why {
+        None => StoreOutcome::Built,
+        Some(w) => {
+            set.notes.push(format!("the stored motion set was rebuilt: {w}"));
+            StoreOutcome::Rebuilt(w)
+        }
+    };
+    Ok((set, outcome))
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp: PathBuf = path.with_extension(format!("tmp{}", std::process::id()));
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+/// The set as gzip-compressed bytes (see the module docs for the layout).
+pub fn encode(hash: &str, set: &MotionSet) -> Result<Vec<u8>> {
+    if set.explicit.is_some() {
+        bail!("only sets without an explicit motion list are stored");
+    }
+    let mut raw = Vec::new();
+    raw.extend_from_slice(MAGIC);
+    put_str(&mut raw, hash);
+    put_u64(&mut raw, set.records.len() as u64);
+    for ((r, row), ims) in set.records.iter().zip(&set.rows).zip(&set.ims) {
+        put_str(&mut raw, &r.name);
+        put_str(&mut raw, &serde_json::to_string(&r.header)?);
+        raw.extend_from_slice(&r.dt_s().to_le_bytes());
+        put_u64(&mut raw, r.accel_m_s2().len() as u64);
+        for v in r.accel_m_s2() {
+            raw.extend_from_slice(&v.to_le_bytes());
+        }
+        for v in ims.values() {
+            raw.extend_from_slice(&v.to_le_bytes());
+        }
+        put_u64(&mut raw, row.len() as u64);
+        for c in row {
+            put_str(&mut raw, c);
+        }
+    }
+    put_u64(&mut raw, set.notes.len() as u64);
+    for n in &set.notes {
+        put_str(&mut raw, n);
+    }
+    raw.extend_from_slice(TRAILER);
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    gz.write_all(&raw)?;
+    Ok(gz.finish()?)
+}
+
+/// Reads [`encode`]'s bytes: the hash and the set.
+pub fn decode(bytes: &[u8]) -> Result<(String, MotionSet)> {
+    let mut raw = Vec::new();
+    flate2::read::GzDecoder::new(bytes).read_to_end(&mut raw).context("gzip")?;
+    let mut c = Cursor { b: &raw, at: 0 };
+    if c.take(8)? != MAGIC {
+        bail!("not a rockfrag motion set (bad magic)");
+    }
+    let hash = c.string()?;
+    let n = c.len()?;
+    let (mut records, mut rows, mut ims) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
+        let name = c.string()?;
+        let header = serde_json::from_str(&c.string()?).context("record header")?;
+        let dt = c.f64()?;
+        let npts = c.len()?;
+        let acc = (0..npts).map(|_| c.f64()).collect::<Result<Vec<f64>>>()?;
+        let mut rec = Record::new(name, dt, acc)?;
+        rec.header = header;
+        let mut v = [0.0; 20];
+        for x in &mut v {
+            *x = c.f64()?;
+        }
+        ims.push(ims_from_values(&v)?);
+        let k = c.len()?;
+        rows.push((0..k).map(|_| c.string()).collect::<Result<Vec<String>>>()?);
+        records.push(rec);
+    }
+    let k = c.len()?;
+    let notes = (0..k).map(|_| c.string()).collect::<Result<Vec<String>>>()?;
+    if c.take(8)? != TRAILER || c.at != raw.len() {
+        bail!("truncated or trailing bytes after {} records", records.len());
+    }
+    Ok((hash, MotionSet { records, rows, ims, explicit: None, notes }))
+}
+
+/// [`IntensityMeasures`] from [`IntensityMeasures::values`].
+fn ims_from_values(v: &[f64; 20]) -> Result<IntensityMeasures> {
+    if !(v[0] >= 0.0 && v[0].fract() == 0.0 && v[0] < 9.0e15) {
+        bail!("a sample count {} is not a whole number", v[0]);
+    }
+    Ok(IntensityMeasures {
+        npts: v[0] as usize,
+        dt_s: v[1],
+        duration_s: v[2],
+        pga_g: v[3],
+        pgv_m_s: v[4],
+        pgd_m: v[5],
+        cav_m_s: v[6],
+        cad_m: v[7],
+        arias_m_s: v[8],
+        iv_m2_s: v[9],
+        sa_0p2_g: v[10],
+        sa_1p0_g: v[11],
+        psv_0p2_m_s: v[12],
+        psv_1p0_m_s: v[13],
+        omega_p_rad_s: v[14],
+        omega_v_rad_s: v[15],
+        pga_over_pgv_1_s: v[16],
+        pgv_over_pgd_1_s: v[17],
+        cav2_m_s: v[18],
+        t_exceed_s: v[19],
+    })
+}
+
+fn put_u64(b: &mut Vec<u8>, v: u64) {
+    b.extend_from_slice(&v.to_le_bytes());
+}
+
+fn put_str(b: &mut Vec<u8>, s: &str) {
+    put_u64(b, s.len() as u64);
+    b.extend_from_slice(s.as_bytes());
+}
+
+struct Cursor<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl Cursor<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8]> {
+        if self.b.len() - self.at < n {
+            bail!("truncated at byte {} (need {n} more)", self.at);
+        }
+        self.at += n;
+        Ok(&self.b[self.at - n..self.at])
+    }
+    fn u64(&mut self) -> Result<u64> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    fn len(&mut self) -> Result<usize> {
+        let v = self.u64()?;
+        if v > (self.b.len() - self.at) as u64 {
+            bail!("a length {v} at byte {} exceeds the file", self.at - 8);
+        }
+        Ok(v as usize)
+    }
+    fn f64(&mut self) -> Result<f64> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    fn string(&mut self) -> Result<String> {
+        let n = self.len()?;
+        String::from_utf8(self.take(n)?.to_vec()).map_err(|e| crate::StudyError::Invalid(format!("not UTF-8: {e}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small_set() -> MotionSet {
+        let mut r = Record::new("A.AT2", 0.01, vec![0.0, 0.1, -0.25, 1.0 / 3.0, 0.0]).unwrap();
+        r.header.event = "Test".into();
+        let ims = IntensityMeasures::compute(&r, &rockfrag_motions::ImOptions::default()).unwrap();
+        MotionSet {
+            records: vec![r],
+            rows: vec![vec!["A.AT2".into(), "far-field".into(), String::new()]],
+            ims: vec![ims],
+            explicit: None,
+            notes: vec!["a note".into()],
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let s = small_set();
+        let (h, back) = decode(&encode("abc", &s).unwrap()).unwrap();
+        assert_eq!(h, "abc");
+        assert_eq!(back.records, s.records);
+        assert_eq!(back.ims, s.ims);
+        assert_eq!(back.rows, s.rows);
+        assert_eq!(back.notes, s.notes);
+    }
+
+    #[test]
+    fn corrupt_and_truncated_files_are_errors() {
+        let bytes = encode("abc", &small_set()).unwrap();
+        for cut in [0, 10, bytes.len() / 2, bytes.len() - 1] {
+            assert!(decode(&bytes[..cut]).is_err(), "cut at {cut}");
+        }
+        let mut flipped = bytes.clone();
+        let k = flipped.len() / 2;
+        flipped[k] ^= 0x40;
+        assert!(decode(&flipped).is_err(), "a flipped byte is caught (CRC-32 or structure)");
+        // Well-formed gzip of the wrong content.
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        gz.write_all(b"RFMSET02 something else").unwrap();
+        assert!(decode(&gz.finish().unwrap()).unwrap_err().to_string().contains("magic"));
+    }
+}
