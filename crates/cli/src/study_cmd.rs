@@ -144,7 +144,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
         let inp = run::prepare_in(&cfg, Some(&a.out))?;
         run::write_motions(&a.out, &inp)?;
         if !a.quiet {
-            eprintln!("{}", store_line(inp.motion_store.as_ref(), &a.out, t.elapsed().as_secs_f64()));
+            eprintln!("{}", store_line(inp.motion_store.as_ref(), &a.out, inp.motion_set_s, t.elapsed().as_secs_f64()));
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -182,7 +182,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     };
     let done = rockfrag_report::run_study(&cfg, &a.out, run_opts, &bar)?;
     if !a.quiet {
-        eprintln!("{}", store_line(done.motion_store.as_ref(), &a.out, done.prepare_s));
+        eprintln!("{}", store_line(done.motion_store.as_ref(), &a.out, done.motion_set_s, done.prepare_s));
     }
     if done.failures > 0 {
         eprintln!("rockfrag: {} cases failed; see the status column of cases.csv", done.failures);
@@ -194,7 +194,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
 }
 
 /// What became of the stored motion set, for the terminal.
-fn store_line(o: Option<&StoreOutcome>, out: &std::path::Path, secs: f64) -> String {
+fn store_line(o: Option<&StoreOutcome>, out: &std::path::Path, motion_s: f64, secs: f64) -> String {
     let file = out.join(rockfrag_study::motion_store::STORE_FILE);
     let what = match o {
         Some(StoreOutcome::Reused) => format!("motion set read from {}", file.display()),
@@ -202,7 +202,7 @@ fn store_line(o: Option<&StoreOutcome>, out: &std::path::Path, secs: f64) -> Str
         Some(StoreOutcome::Rebuilt(why)) => format!("motion set rebuilt ({why})"),
         Some(StoreOutcome::NotStored) | None => "recorded motion set read (recorded motions are not stored)".into(),
     };
-    format!("{what}; population, motions and design in {secs:.1} s")
+    format!("{what} in {motion_s:.2} s; population, motions and design in {secs:.1} s")
 }
 
 /// Arguments of `rockfrag merge`.

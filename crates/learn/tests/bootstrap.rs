@@ -48,3 +48,34 @@ fn replicates_are_seeded_and_independent_of_order() {
     let (lo, hi) = percentile_band(&[vec![1.0], vec![2.0], vec![3.0], vec![4.0], vec![5.0]], 0.25, 0.75);
     assert_eq!((lo[0], hi[0]), (2.0, 4.0));
 }
+
+/// Fewer than two replicates are refused with the count named; two are enough.
+#[test]
+fn replicate_counts_below_two_are_refused() {
+    use rockfrag_learn::bootstrap::check_replicates;
+    for b in [0, 1] {
+        let e = check_replicates(b).unwrap_err().to_string();
+        assert!(e.contains(&format!("B = {b}")) && e.contains("at least 2"), "{e}");
+    }
+    assert!(check_replicates(2).is_ok() && check_replicates(500).is_ok());
+}
+
+/// Type-7 quantiles (numpy.percentile's default "linear" method, numpy 2.4.6) by hand:
+/// for [1, 2, 3, 4, 10], p = 0.9 gives h = 3.6, so 4 + 0.6 (10 - 4) = 7.6; p = 0.05
+/// gives 1 + 0.2 (2 - 1) = 1.2; p = 0 and 1 the extremes; a band skips non-finite
+/// replicate values position by position.
+#[test]
+fn percentile_band_is_type_7_and_skips_non_finite_values() {
+    use rockfrag_learn::bootstrap::quantile_sorted;
+    let v = [1.0, 2.0, 3.0, 4.0, 10.0];
+    assert!((quantile_sorted(&v, 0.9) - 7.6).abs() < 1e-12);
+    assert!((quantile_sorted(&v, 0.05) - 1.2).abs() < 1e-12);
+    assert_eq!((quantile_sorted(&v, 0.0), quantile_sorted(&v, 1.0)), (1.0, 10.0));
+    assert_eq!(quantile_sorted(&[3.0], 0.3), 3.0);
+    assert!(quantile_sorted(&[], 0.5).is_nan());
+    let reps = vec![vec![4.0, f64::NAN], vec![1.0, 5.0], vec![10.0, 6.0], vec![2.0, f64::INFINITY], vec![3.0, 7.0]];
+    let (lo, hi) = percentile_band(&reps, 0.05, 0.9);
+    assert!((lo[0] - 1.2).abs() < 1e-12 && (hi[0] - 7.6).abs() < 1e-12, "{lo:?} {hi:?}");
+    // Position 1 holds 5, 6, 7: h = 0.1 -> 5.1, h = 1.8 -> 6.8.
+    assert!((lo[1] - 5.1).abs() < 1e-12 && (hi[1] - 6.8).abs() < 1e-12, "{lo:?} {hi:?}");
+}

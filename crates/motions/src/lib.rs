@@ -55,7 +55,7 @@ pub use record::{
 pub use spectrum::{
     NjCoefficients, ResponseSpectrum, SpectrumGrid, hermite_interior_peak, log_periods, sa_at_period_m_s2, sdof_history,
 };
-pub use suite::{SuiteRecord, embedded_metadata, embedded_suite, load_record_dir};
+pub use suite::{SOURCE_HASH, SuiteRecord, embedded_metadata, embedded_suite, load_record_dir};
 
 /// Standard gravity, 9.80665 m/s^2 (CGPM 1901): the one gravity constant of rockfrag.
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;

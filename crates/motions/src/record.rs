@@ -143,6 +143,16 @@ pub struct Record {
 }
 
 impl Record {
+    /// The record with every sample rounded to the nearest f32 (about 7 significant
+    /// digits, what an AT2 file keeps): the form in which a study stores simulated
+    /// motions, exactly, in half the space.
+    pub fn rounded_to_f32(mut self) -> Record {
+        for v in &mut self.accel_m_s2 {
+            *v = f64::from(*v as f32);
+        }
+        self
+    }
+
     /// Builds a record from samples in m/s^2, checking `dt_s > 0`, at least two samples
     /// and finite values.
     pub fn new(name: impl Into<String>, dt_s: f64, accel_m_s2: Vec<f64>) -> Result<Record> {

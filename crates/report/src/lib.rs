@@ -139,6 +139,8 @@ pub struct StudyOutcome {
     pub motion_store: Option<rockfrag_study::motion_store::StoreOutcome>,
     /// Wall time of the motion set, population and design stage, s.
     pub prepare_s: f64,
+    /// Wall time of the motion set alone (built, or read from the store), s.
+    pub motion_set_s: f64,
 }
 
 /// A whole study into `out`, as `rockfrag study --out DIR` runs it (not sharded): the
@@ -179,5 +181,6 @@ pub fn run_study(
         wall_s: t_all.elapsed().as_secs_f64(),
         motion_store: inp.motion_store.clone(),
         prepare_s,
+        motion_set_s: inp.motion_set_s,
     })
 }

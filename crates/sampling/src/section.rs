@@ -20,7 +20,10 @@ use crate::error::{Result, SamplingError, invalid};
 use rockfrag_dynamics::section::circle_strip;
 
 /// Strips of the fibre section across the bending direction by default (issue 18):
-/// the post-peak base shear of a lightly confined column is within about 2 % of 80 strips.
+/// against 80 strips the peak base shear is within 0.04 % and the post-peak base shear
+/// 1.4-2.5 % apart on average (single steps up to 9.5 %, where a strip crushes in one
+/// section and not yet in the other) on the example sections
+/// (`tests/fibre_column.rs::strips_converge_to_a_fine_section`).
 pub const FIBRE_LAYERS: usize = 24;
 
 /// Column cross-section shape.

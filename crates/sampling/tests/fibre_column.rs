@@ -24,7 +24,8 @@ fn section(rel: &str) -> ColumnSection {
 }
 
 #[test]
-fn pushovers_match_opensees_within_3_percent_at_every_step() {
+/// Measured: worst 1.4e-5 relative in base shear over the six pushovers (OpenSees 3.7.1).
+fn pushovers_match_opensees_within_3e_5_at_every_step() {
     let r = reference();
     let cases = r["pushovers"].as_array().expect("pushovers");
     assert_eq!(cases.len(), 6);
@@ -45,12 +46,14 @@ fn pushovers_match_opensees_within_3_percent_at_every_step() {
             assert!((o.drift_ratio - d).abs() < 1e-12, "drift {} vs {d}", o.drift_ratio);
             worst = worst.max((o.base_shear_n - v).abs() / v.abs());
         }
-        assert!(worst < 0.03, "{} h {h} P-Delta {pd}: worst base-shear error {worst}", c["section"]);
+        assert!(worst < 3e-5, "{} h {h} P-Delta {pd}: worst base-shear error {worst}", c["section"]);
     }
 }
 
 #[test]
-fn record_peaks_match_opensees_within_5_percent() {
+/// Measured: worst 1.2e-3 relative in peak drift over the 12 records (OpenSees 3.7.1,
+/// the same fibres, Newmark average acceleration in both).
+fn record_peaks_match_opensees_within_0p2_percent() {
     let r = reference();
     let cases = r["records"].as_array().expect("records");
     let mut in_range = 0;
@@ -84,7 +87,7 @@ fn record_peaks_match_opensees_within_5_percent() {
         if (0.003..=0.06).contains(&d) {
             in_range += 1;
             assert!(
-                (ours.drift_ratio - d).abs() < 0.05 * d,
+                (ours.drift_ratio - d).abs() < 2e-3 * d,
                 "{}: drift {} vs OpenSees {d}",
                 c["record"],
                 ours.drift_ratio
@@ -92,7 +95,7 @@ fn record_peaks_match_opensees_within_5_percent() {
         } else if !ours.collapsed {
             // Past 6 % the column is softening toward collapse; the peaks still agree.
             assert!(
-                (ours.drift_ratio - d).abs() < 0.10 * d,
+                (ours.drift_ratio - d).abs() < 2e-3 * d,
                 "{}: drift {} vs OpenSees {d}",
                 c["record"],
                 ours.drift_ratio
@@ -237,13 +240,12 @@ fn bad_input_is_an_error_naming_the_value() {
 }
 
 /// The calibrated SDOF column (P-Delta, the fibre pushover's backbone) on the OpenSees
-/// validation records: how far the fast option is from the fibre element. Printed, and
-/// bounded: its median ratio to OpenSees within 30 % and every case within a factor 2.5
-/// (or both past 6 %), so that a broken calibration fails.
+/// validation records: how far the fast option is from the fibre element, printed and
+/// checked at the figures ARCHITECTURE.md states (both past 6 % drift are left out).
 #[test]
 fn calibrated_sdof_against_opensees_on_the_validation_records() {
     let r = reference();
-    let mut ratios = Vec::new();
+    let (mut ratios, mut drifts) = (Vec::new(), Vec::new());
     for c in r["records"].as_array().expect("records") {
         let sec = section(c["section"].as_str().expect("section"));
         let h = c["height_m"].as_f64().expect("h");
@@ -272,12 +274,17 @@ fn calibrated_sdof_against_opensees_on_the_validation_records() {
         );
         if d <= 0.06 || s.drift_ratio <= 0.06 {
             ratios.push(s.drift_ratio / d);
+            drifts.push(d);
         }
     }
+    // ARCHITECTURE.md's figures: a median ratio of 1.08, 0.8-1.4 below 2.5 % drift, up to
+    // 2.0 (the two near-fault pulses at 3-4 %).
+    let below_3: Vec<f64> = ratios.iter().zip(&drifts).filter(|(_, d)| **d < 0.025).map(|(r, _)| *r).collect();
     ratios.sort_by(f64::total_cmp);
     let med = ratios[ratios.len() / 2];
-    assert!((0.7..=1.3).contains(&med), "median SDOF / OpenSees {med}: {ratios:?}");
-    assert!(ratios.iter().all(|r| (0.4..=2.5).contains(r)), "{ratios:?}");
+    assert!((1.03..=1.13).contains(&med), "median SDOF / OpenSees {med}: {ratios:?}");
+    assert!(below_3.len() >= 7 && below_3.iter().all(|r| (0.8..=1.4).contains(r)), "{below_3:?}");
+    assert!(ratios.iter().all(|r| (0.8..=2.0).contains(r)), "{ratios:?}");
 }
 
 /// Every bridge of the 1000-bridge default population (issue 18, section 4) has a fibre
@@ -296,5 +303,54 @@ fn every_bridge_of_a_1000_bridge_population_has_a_fibre_column() {
             .unwrap_or_else(|e| panic!("bridge {}: {e}", b.sample.bridge_id));
         assert!(p.axial_load_n < fs.squash_load_n());
         assert!(col.lateral_stiffness_n_m() > 0.0);
+    }
+}
+
+/// The default 24 strips against 80 (a converged section) on the three example
+/// sections, pushed to 6 % drift with P-Delta under their axial load: the base shear at
+/// every step after the peak, where strips crush one by one, 1.4-2.5 % apart on average
+/// and 0.1-1.6 % at 6 % drift, with single steps up to 9.5 % (where one section has
+/// crushed a strip that the other has not yet); the peaks within 0.04 % (measured,
+/// printed; the bounds below leave a small margin).
+#[test]
+fn strips_converge_to_a_fine_section() {
+    for (rel, h, p_kn) in [
+        ("examples/sections/circular_1p5m.ron", 8.0, 6000.0),
+        ("examples/sections/rectangular_1p2x1p8m.ron", 6.0, 8000.0),
+        ("examples/sections/oblong_2p4x1p2m.ron", 12.0, 9000.0),
+    ] {
+        let sec = section(rel);
+        let run = |layers: usize| {
+            let fs = sec.fibre_section(layers).expect("fibres");
+            pushover(&fs, h, p_kn * 1e3, 0.06, 60, ColumnOptions::default()).expect("pushover")
+        };
+        let (coarse, fine) = (run(FIBRE_LAYERS), run(80));
+        let peak = |v: &[rockfrag_dynamics::PushoverPoint]| {
+            v.iter()
+                .enumerate()
+                .fold((0, 0.0f64), |b, (i, p)| if p.base_shear_n > b.1 { (i, p.base_shear_n) } else { b })
+        };
+        let ((ic, pc), (_, pf)) = (peak(&coarse), peak(&fine));
+        let post = coarse[ic..]
+            .iter()
+            .zip(&fine[ic..])
+            .map(|(c, f)| (c.base_shear_n - f.base_shear_n).abs() / f.base_shear_n.abs())
+            .fold(0.0f64, f64::max);
+        let diffs: Vec<f64> = coarse[ic..]
+            .iter()
+            .zip(&fine[ic..])
+            .map(|(c, f)| (c.base_shear_n - f.base_shear_n).abs() / f.base_shear_n.abs())
+            .collect();
+        let mean = diffs.iter().sum::<f64>() / diffs.len() as f64;
+        let last = diffs[diffs.len() - 1];
+        eprintln!(
+            "{rel}: peak {:.3} %, post-peak worst {:.2} %, mean {:.2} %, at 6 % drift {:.2} %",
+            100.0 * (pc / pf - 1.0),
+            100.0 * post,
+            100.0 * mean,
+            100.0 * last
+        );
+        assert!((pc / pf - 1.0).abs() < 1e-3, "{rel}: peak {pc} vs {pf}");
+        assert!(mean < 0.03 && last < 0.02 && post < 0.10, "{rel}: post-peak {mean} mean, {last} last, {post} worst");
     }
 }

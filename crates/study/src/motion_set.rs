@@ -14,6 +14,11 @@
 //! ground, the model's limits), adds the embedded FEMA P695 records, selects
 //! `scale_groups[0].count` distinct unscaled motions whose PGV follows that lognormal
 //! (Kolmogorov-Smirnov checked), and hands them to the paper's scale groups.
+//!
+//! **Simulated motions** (PaperLike and Synthetic) are rounded to f32 as they are
+//! simulated (7 significant digits, what an AT2 file keeps; a relative change below
+//! 6e-8), before any IM is computed: the stored set ([`crate::motion_store`]) then holds
+//! them exactly in half the space.
 
 use crate::motion_files::{motion_row, motions_header};
 use crate::{Context, Result, bail};
@@ -282,7 +287,8 @@ pub fn build(src: &MotionSource, n_distinct: usize, n_motions: usize) -> Result<
             let ms = crate::motion_files::simulate_set(&rows, *seed, &SynthOptions::default())?;
             let out: Vec<Entry> = ms
                 .into_par_iter()
-                .map(|m| {
+                .map(|mut m| {
+                    m.record = m.record.rounded_to_f32();
                     let ims = IntensityMeasures::compute(&m.record, &ImOptions::default())?;
                     let row = motion_row(&m, &ims);
                     Ok((m.record, (row, ims)))
@@ -372,8 +378,9 @@ fn paper_like(near_fault: usize, far_field: usize, embedded: bool, seed: u64, n_
         .map(|i| {
             let sc = paper_like_scenario(i, near_fault, seed);
             let prefix = if i < near_fault { "PLNF" } else { "PLFF" };
-            let m = simulate(&sc, &format!("{prefix}_{:05}.AT2", i + 1), seed, i as u64, &opts)
+            let mut m = simulate(&sc, &format!("{prefix}_{:05}.AT2", i + 1), seed, i as u64, &opts)
                 .with_context(|| format!("paper-like pool motion {i}"))?;
+            m.record = m.record.rounded_to_f32();
             let pgv = im_column(&m.record, "pgv_m_s", &ImOptions::default())?;
             Ok((Src::Sim(Box::new(m)), pgv))
         })

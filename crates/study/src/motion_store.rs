@@ -3,8 +3,9 @@
 //!
 //! Only simulated sources are stored (`PaperLike`, `Synthetic`): they are the expensive
 //! ones (the paper-like pool is 1200 simulations), and recorded sources are read from
-//! files that exist already. The file holds the selected unscaled records exactly (f64
-//! samples, so reuse changes no number), their IMs, their `motions.csv` rows and the
+//! files that exist already. The file holds the selected unscaled records exactly
+//! (simulated ones, rounded to f32 when simulated, as f32; recorded ones as f64; by
+//! byte plane, gzip-compressed, so reuse changes no number), their IMs, their `motions.csv` rows and the
 //! report notes, behind the hash of the motion part of the configuration
 //! ([`motion_hash`]). A built set is encoded and decoded before use, so a run that built
 //! the set and one that read it work on the same bytes.
@@ -44,12 +45,19 @@ pub fn is_stored(src: &MotionSource) -> bool {
     matches!(src, MotionSource::PaperLike { .. } | MotionSource::Synthetic { .. })
 }
 
-/// FNV-1a 64 of what determines the motion set: the rockfrag version, the source (RON),
-/// the numbers of distinct and of all motions, and the content of a scenario file.
+/// FNV-1a 64 of what determines the motion set: the rockfrag version, the source code
+/// that simulates and measures motions (the motions crate's [`SOURCE_HASH`] and this
+/// crate's motion-set modules), the source (RON), the numbers of distinct and of all
+/// motions, and the content of a scenario file.
+///
+/// [`SOURCE_HASH`]: rockfrag_motions::SOURCE_HASH
 pub fn motion_hash(src: &MotionSource, n_distinct: usize, n_motions: usize) -> Result<String> {
+    let own = [include_str!("motion_set.rs"), include_str!("motion_files.rs"), include_str!("motion_store.rs")];
     let mut text = format!(
-        "{}\n{}\n{n_distinct}\n{n_motions}\n",
+        "{}\n{}\n{}\n{}\n{n_distinct}\n{n_motions}\n",
         env!("CARGO_PKG_VERSION"),
+        rockfrag_motions::SOURCE_HASH,
+        own.concat(),
         ron::ser::to_string(src).map_err(|e| crate::StudyError::Invalid(format!("motion source: {e}")))?
     );
     if let MotionSource::Synthetic { scenarios, .. } = src {
@@ -121,10 +129,7 @@ pub fn encode(hash: &str, set: &MotionSet) -> Result<Vec<u8>> {
         put_str(&mut raw, &r.name);
         put_str(&mut raw, &serde_json::to_string(&r.header)?);
         raw.extend_from_slice(&r.dt_s().to_le_bytes());
-        put_u64(&mut raw, r.accel_m_s2().len() as u64);
-        for v in r.accel_m_s2() {
-            raw.extend_from_slice(&v.to_le_bytes());
-        }
+        put_samples(&mut raw, r.accel_m_s2());
         for v in ims.values() {
             raw.extend_from_slice(&v.to_le_bytes());
         }
@@ -138,7 +143,7 @@ pub fn encode(hash: &str, set: &MotionSet) -> Result<Vec<u8>> {
         put_str(&mut raw, n);
     }
     raw.extend_from_slice(TRAILER);
-    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     gz.write_all(&raw)?;
     Ok(gz.finish()?)
 }
@@ -158,8 +163,7 @@ pub fn decode(bytes: &[u8]) -> Result<(String, MotionSet)> {
         let name = c.string()?;
         let header = serde_json::from_str(&c.string()?).context("record header")?;
         let dt = c.f64()?;
-        let npts = c.len()?;
-        let acc = (0..npts).map(|_| c.f64()).collect::<Result<Vec<f64>>>()?;
+        let acc = c.samples()?;
         let mut rec = Record::new(name, dt, acc)?;
         rec.header = header;
         let mut v = [0.0; 20];
@@ -208,6 +212,24 @@ fn ims_from_values(v: &[f64; 20]) -> Result<IntensityMeasures> {
     })
 }
 
+/// Samples as a width byte (4: every sample is an f32, 8: f64), a count, then the
+/// little-endian bytes by plane (all first bytes, then all second bytes, ...): the
+/// exponent bytes of a series vary little and compress well once grouped.
+fn put_samples(b: &mut Vec<u8>, v: &[f64]) {
+    let f32_exact = v.iter().all(|x| f64::from(*x as f32).to_bits() == x.to_bits());
+    let width = if f32_exact { 4 } else { 8 };
+    b.push(width as u8);
+    put_u64(b, v.len() as u64);
+    let start = b.len();
+    b.resize(start + width * v.len(), 0);
+    for (i, x) in v.iter().enumerate() {
+        let bytes: Vec<u8> = if f32_exact { (*x as f32).to_le_bytes().to_vec() } else { x.to_le_bytes().to_vec() };
+        for (k, byte) in bytes.into_iter().enumerate() {
+            b[start + k * v.len() + i] = byte;
+        }
+    }
+}
+
 fn put_u64(b: &mut Vec<u8>, v: u64) {
     b.extend_from_slice(&v.to_le_bytes());
 }
@@ -243,6 +265,28 @@ impl Cursor<'_> {
     fn f64(&mut self) -> Result<f64> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
     }
+    fn samples(&mut self) -> Result<Vec<f64>> {
+        let width = self.take(1)?[0] as usize;
+        if width != 4 && width != 8 {
+            bail!("a sample width {width} at byte {} (4 or 8)", self.at - 1);
+        }
+        let n = self.u64()? as usize;
+        let planes = self.take(n.checked_mul(width).context("sample count")?)?;
+        Ok((0..n)
+            .map(|i| {
+                let mut bytes = [0u8; 8];
+                for (k, byte) in bytes.iter_mut().enumerate().take(width) {
+                    *byte = planes[k * n + i];
+                }
+                if width == 4 {
+                    f64::from(f32::from_le_bytes(bytes[..4].try_into().expect("4 bytes")))
+                } else {
+                    f64::from_le_bytes(bytes)
+                }
+            })
+            .collect())
+    }
+
     fn string(&mut self) -> Result<String> {
         let n = self.len()?;
         String::from_utf8(self.take(n)?.to_vec()).map_err(|e| crate::StudyError::Invalid(format!("not UTF-8: {e}")))

@@ -45,6 +45,8 @@ pub struct Inputs {
     /// What became of the stored motion set (`motion_set.bin.gz`) when the inputs were
     /// prepared in a study directory; None without one.
     pub motion_store: Option<crate::motion_store::StoreOutcome>,
+    /// Wall time of the motion set (built, or read from the store), s.
+    pub motion_set_s: f64,
     /// The SDOF as-built column of each bridge calibrated to its fibre pushover, with
     /// P-Delta (`rockfrag_dynamics::calibrate_sdof`), or why it could not be; empty when
     /// the study runs no SDOF column.
@@ -100,6 +102,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     let pop = sample_population(&pcfg)?;
     let n_motions = cfg.n_bridges * cfg.motions_per_bridge;
     let n_distinct = cfg.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
+    let t_motions = std::time::Instant::now();
     let (set, motion_store) = match dir {
         Some(d) => {
             let (set, o) = crate::motion_store::build_stored(&cfg.motion_source(), n_distinct, n_motions, d)?;
@@ -107,6 +110,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         }
         None => (crate::motion_set::build(&cfg.motion_source(), n_distinct, n_motions)?, None),
     };
+    let motion_set_s = t_motions.elapsed().as_secs_f64();
     let records = set.records;
     let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
     let design = match &set.explicit {
@@ -152,6 +156,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     };
     Ok(Inputs {
         motion_store,
+        motion_set_s,
         columns,
         sdof,
         bridges: pop.bridges,

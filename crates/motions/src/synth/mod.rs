@@ -18,8 +18,10 @@
 //! velocity and displacement return to rest; DK 2017 used an acausal fourth-order
 //! Butterworth filter at the same corner frequency: the causal second-order filter is
 //! rockfrag's choice because it returns the motion to rest exactly without padding
-//! (the two differ by less than 8 % in amplitude above 2.5 f_c, i.e. at every period
-//! below 3 s for M >= 6.5).
+//! (its gain is r^2 / (1 + r^2) at r = f / f_c, against at least 1 / (1 + r^-4) for
+//! the Butterworth: the two differ by less than 8 % above 3.4 f_c, i.e. at every period
+//! below 2 s for M >= 6.5, and by 12-14 % at 2.5 f_c; see the test
+//! `highpass_gain_against_butterworth`).
 //!
 //! Randomness: one Xoshiro256++ stream per motion, seeded from (seed, index) by
 //! SplitMix64 ([`motion_seed`]); a motion depends on its seed and index only, never on

@@ -205,4 +205,36 @@ mod tests {
         let (ve, de) = (vel.last().unwrap().abs(), disp.last().unwrap().abs());
         assert!(ve < 1e-3 * pgv && de < 1e-2 * pgd, "v_end {ve} of {pgv}, d_end {de} of {pgd}");
     }
+
+    /// The critically damped high-pass's gain is r^2 / (1 + r^2) at r = f / f_c (its
+    /// transfer function u''/x = s^2 / (s + w_c)^2); a fourth-order Butterworth's is
+    /// 1 / sqrt(1 + r^-8) in one pass and 1 / (1 + r^-4) as a second-order filter run
+    /// forward and backward. The claims of the module docs of `synth`: below 8 %
+    /// difference from 3.4 f_c up, 12-14 % at 2.5 f_c. The discrete filter's steady-state
+    /// gain on a sine at 2.5 f_c and 5 f_c is the closed form within 0.2 %.
+    #[test]
+    fn highpass_gain_against_butterworth() {
+        let crit = |r: f64| r * r / (1.0 + r * r);
+        let bw_one = |r: f64| 1.0 / (1.0 + r.powi(-8)).sqrt();
+        let bw_fb = |r: f64| 1.0 / (1.0 + r.powi(-4));
+        for r in [3.4, 4.0, 6.0, 10.0] {
+            for bw in [bw_one(r), bw_fb(r)] {
+                assert!((bw - crit(r)) / bw < 0.08, "r = {r}: {} vs {bw}", crit(r));
+            }
+        }
+        let d = |bw: f64| (bw - crit(2.5)) / bw;
+        assert!((0.11..0.14).contains(&d(bw_fb(2.5))) && (0.13..0.14).contains(&d(bw_one(2.5))));
+        assert!(d(bw_one(3.3)) > 0.08, "3.4 f_c is the threshold, not a loose bound");
+        // The discrete filter: a 0.2 Hz corner, sines at 0.5 and 1 Hz, dt 0.005 s.
+        let (fc, dt) = (0.2, 0.005);
+        for r in [2.5, 5.0] {
+            let f = r * fc;
+            let n = (60.0 / dt) as usize;
+            let x: Vec<f64> = (0..n).map(|i| (2.0 * std::f64::consts::PI * f * i as f64 * dt).sin()).collect();
+            let y = critically_damped_highpass(&x, dt, fc);
+            // Amplitude over the last 20 s (the transient has decayed: exp(-2 pi 0.2 40)).
+            let amp = y[n - (20.0 / dt) as usize..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!((amp / crit(r) - 1.0).abs() < 2e-3, "r = {r}: gain {amp} vs {}", crit(r));
+        }
+    }
 }
