@@ -94,10 +94,13 @@ def synth(
     ztor_km: float = 0.0,
     s_or_d_km: float = 0.0,
     theta_or_phi_deg: float = 0.0,
+    calibrate: Optional[str] = None,
 ) -> Tuple[list[Record], pd.DataFrame]:
     """``n`` stochastic motions of a scenario (``model`` far-field: Rezaeian and Der
     Kiureghian 2010; near-fault: Dabaghi and Der Kiureghian 2017, 2018), M, R_rup (km),
-    V_s30 (m/s), as ``rockfrag synth``: the records and the ``motions.csv`` table."""
+    V_s30 (m/s), as ``rockfrag synth``: the records and the ``motions.csv`` table.
+    ``calibrate="bssa14"`` (or ``"ask14"``, far field only) scales the Arias-intensity
+    median to the model, as ``rockfrag synth --calibrate``."""
 
 def simulate_rocking(
     acc_g: _Array,

@@ -53,3 +53,29 @@ fn same_seed_same_bytes_on_1_and_2_threads() {
     other_cfg.seed += 1;
     assert_ne!(one, csv_of(&sample_population(&other_cfg).unwrap()));
 }
+
+/// ARCHITECTURE.md: modelling the deck segment from H to H_e as column instead of rigid
+/// changes the flexibility by a median 0.14 % and at most 1.2 % (the default population,
+/// measured here and printed). The column's
+/// cantilever flexibility to H_e, H_e^3 / (3 EI), against the rigid-segment closed form
+/// of `cantilever_stiffness_n_m` (both by hand here: the latter is
+/// [H_e H^2 / 2 - H^3 / 6 + (H_e H - H^2 / 2)(H_e - H)] / EI).
+#[test]
+fn deck_segment_as_column_changes_the_flexibility_by_a_fraction_of_a_percent() {
+    let pop = sample_population(&PopulationConfig::study_default()).unwrap();
+    let mut d: Vec<f64> = pop
+        .bridges
+        .iter()
+        .map(|b| {
+            let (h, he) = (b.sample.h_m, b.props.he_m);
+            let rigid = he * h * h / 2.0 - h.powi(3) / 6.0 + (he * h - h * h / 2.0) * (he - h);
+            let column = he.powi(3) / 3.0;
+            column / rigid - 1.0
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    let (med, max) = (d[d.len() / 2], d[d.len() - 1]);
+    eprintln!("flexibility difference: median {:.3} %, largest {:.3} %", 100.0 * med, 100.0 * max);
+    assert!(d[0] >= 0.0, "a column segment is never stiffer than a rigid one");
+    assert!(max < 1.5e-2 && med < 2e-3, "median {med}, largest {max}");
+}

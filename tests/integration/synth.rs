@@ -275,3 +275,48 @@ fn shahi_baker_pulse_probability_by_hand_and_in_the_simulated_share() {
     let se = (p * (1.0 - p) / n as f64).sqrt();
     assert!((k as f64 / n as f64 - p).abs() < 3.5 * se, "{k} of {n} pulse-like against P = {p:.3}");
 }
+
+/// `--calibrate bssa14` (rockfrag_motions::synth::calibrate): on two far-field scenarios
+/// where the published model falls below NGA-West2 (M 7.0 at 40 km and M 7.6 at 60 km,
+/// 750 m/s), a fresh set of 100 calibrated motions (not the pilot's stream) has
+/// lognormal medians of PGV and Sa(0.2, 1, 3 s) whose geometric-mean ratio to rockfrag's
+/// BSSA14 (itself within 2e-15 of pygmm 0.8.0, `gmm.rs`) is 1 within exp(0.2) (the
+/// pilot of 200 and this set of 100 each carry a sampling error: about 0.085 in the
+/// difference), every IM within [0.6, 1.6]; before calibration the same set's ratio is
+/// below 0.85. A calibrated motion is the uncalibrated one
+/// times the amplitude factor, sample for sample.
+#[test]
+fn calibration_to_bssa14_removes_the_far_field_bias() {
+    use rockfrag_motions::gmm::{Gmm, Im};
+    use rockfrag_motions::synth::calibrate::{PERIODS_S, calibrate, gmm_scenario};
+    for (m, r) in [(7.0, 40.0), (7.6, 60.0)] {
+        let s = Scenario::new(SynthModel::FarField, m, r, 750.0, Fault::StrikeSlip);
+        let c = calibrate(&s, Gmm::Bssa14, 11, &SynthOptions::default()).unwrap();
+        assert!(c.amplitude_factor > 1.1, "M{m}: factor {}", c.amplitude_factor);
+        let plain = sims(&s, 100, 2025);
+        let cal: Vec<SimulatedMotion> = plain.iter().map(|x| x.clone().calibrated(&c).unwrap()).collect();
+        let k = 17;
+        let (a, b) = (plain[k].record.accel_m_s2(), cal[k].record.accel_m_s2());
+        assert!(a.iter().zip(b).all(|(x, y)| *y == x * c.amplitude_factor), "a calibrated motion is a scaled one");
+        assert_eq!(cal[k].arias_calibration, c.arias_factor());
+        let gs = gmm_scenario(&s);
+        let mut target = vec![Gmm::Bssa14.predict(&gs, Im::Pgv).unwrap().median.ln()];
+        target.extend(PERIODS_S.iter().map(|t| Gmm::Bssa14.predict(&gs, Im::Sa(*t)).unwrap().median.ln()));
+        for (set, calibrated) in [(&plain, false), (&cal, true)] {
+            let ims = ln_ims(set);
+            let ratios: Vec<f64> =
+                (0..4).map(|i| (ims.iter().map(|x| x[i]).sum::<f64>() / ims.len() as f64 - target[i]).exp()).collect();
+            let gm = (ratios.iter().map(|x| x.ln()).sum::<f64>() / 4.0).exp();
+            eprintln!("M{m} R{r} calibrated {calibrated}: geometric mean {gm:.3}, per IM {ratios:.3?}");
+            if calibrated {
+                assert!(gm.ln().abs() < 0.2, "M{m}: calibrated geometric-mean ratio {gm}");
+                assert!(ratios.iter().all(|x| (0.6..1.6).contains(x)), "M{m}: {ratios:?}");
+            } else {
+                assert!(gm < 0.85, "M{m}: the published model's ratio {gm}");
+            }
+        }
+    }
+    // The near-fault model is not calibrated.
+    let nf = Scenario::new(SynthModel::NearFault, 7.0, 10.0, 400.0, Fault::StrikeSlip);
+    assert!(calibrate(&nf, Gmm::Bssa14, 1, &SynthOptions::default()).unwrap_err().to_string().contains("far-field"));
+}

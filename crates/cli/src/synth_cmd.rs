@@ -4,7 +4,7 @@ use anyhow::{Context, Result, bail};
 use rockfrag_motions::synth::{
     Fault, PulseChoice, Scenario, ScenarioCount, SynthModel, SynthOptions, parse_scenarios_csv,
 };
-use rockfrag_study::motion_files::{simulate_set, write_set};
+use rockfrag_study::motion_files::{simulate_set, simulate_set_calibrated, write_set};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -52,6 +52,11 @@ pub struct SynthArgs {
     /// Time step, s.
     #[arg(long, default_value_t = 0.005)]
     dt: f64,
+    /// Calibrate the far-field model's Arias-intensity median to an NGA-West2 model
+    /// (bssa14 or ask14; a pilot of 100 motions per scenario, recorded as
+    /// arias_calibration in motions.csv). Default: the published model.
+    #[arg(long, value_parser = crate::gmm_cmd::parse_gmm)]
+    calibrate: Option<rockfrag_motions::gmm::Gmm>,
     /// Output directory (replaced as a whole once every motion is simulated).
     #[arg(long)]
     out: PathBuf,
@@ -88,7 +93,22 @@ fn rows(a: &SynthArgs) -> Result<Vec<ScenarioCount>> {
 pub fn synth(a: SynthArgs) -> Result<ExitCode> {
     let rows = rows(&a)?;
     let opts = SynthOptions { dt_s: a.dt };
-    let motions = simulate_set(&rows, a.seed, &opts)?;
+    let motions = match a.calibrate {
+        None => simulate_set(&rows, a.seed, &opts)?,
+        Some(g) => {
+            let (motions, cals) = simulate_set_calibrated(&rows, a.seed, &opts, g)?;
+            for (r, c) in rows.iter().zip(&cals) {
+                eprintln!(
+                    "{}: calibrated to {g}: amplitude x {:.3} (I_a x {:.3}); before it, {g} / model medians of PGV, Sa(0.2, 1, 3 s): {}",
+                    r.scenario.label(),
+                    c.amplitude_factor,
+                    c.arias_factor(),
+                    c.ln_ratios.iter().map(|l| format!("{:.2}", l.exp())).collect::<Vec<_>>().join(", ")
+                );
+            }
+            motions
+        }
+    };
     write_set(&a.out, &motions)?;
     let pulses = motions.iter().filter(|m| m.params.pulse.is_some()).count();
     eprintln!(

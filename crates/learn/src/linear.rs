@@ -5,6 +5,43 @@ use crate::error::{LearnError, Result};
 use nalgebra::{DMatrix, DVector};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
+/// The predictor columns of a design, checked for at least as many rows as parameters.
+pub(crate) fn columns<'a>(data: &'a Dataset, predictors: &[String]) -> Result<Vec<&'a [f64]>> {
+    let cols: Vec<&[f64]> = predictors.iter().map(|p| data.column(p)).collect::<Result<_>>()?;
+    if data.rows() < cols.len() + 1 {
+        return Err(LearnError::TooFewRows { rows: data.rows(), params: cols.len() + 1 });
+    }
+    Ok(cols)
+}
+
+/// The linear predictor b_0 + sum_j b_j x_j from the columns, without a design matrix
+/// (terms added in column order, as a matrix-vector product adds them).
+pub(crate) fn linear_predictor(cols: &[&[f64]], n: usize, b: &DVector<f64>) -> DVector<f64> {
+    let mut eta = DVector::from_element(n, b[0]);
+    for (j, c) in cols.iter().enumerate() {
+        eta.axpy(b[j + 1], &DVector::from_column_slice(c), 1.0);
+    }
+    eta
+}
+
+/// diag(s) [1, x_1, ..., x_k], built from the columns (the one n x p matrix of an IRLS
+/// step: no unweighted copy is kept beside it).
+pub(crate) fn weighted_design(cols: &[&[f64]], s: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_fn(s.len(), cols.len() + 1, |i, j| if j == 0 { s[i] } else { s[i] * cols[j - 1][i] })
+}
+
+/// Q' z for the QR of a design, applied by the Householder reflections (no explicit
+/// n x p Q); the first p entries of the result are the thin Q' z.
+pub(crate) fn q_transpose_times(
+    qr: &nalgebra::linalg::QR<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    z: &DVector<f64>,
+) -> DVector<f64> {
+    let p = qr.r().ncols();
+    let mut w = z.clone();
+    qr.q_tr_mul(&mut w);
+    w.rows(0, p).into_owned()
+}
+
 /// Builds [1, x_1, ..., x_k] from named predictors.
 pub(crate) fn design(data: &Dataset, predictors: &[String]) -> Result<DMatrix<f64>> {
     let n = data.rows();
@@ -87,15 +124,17 @@ impl OlsFit {
 /// Fits y = b0 + sum b_j x_j + e by least squares (QR, not normal equations).
 pub fn fit_ols(data: &Dataset, response: &str, predictors: &[String]) -> Result<OlsFit> {
     let y = DVector::from_column_slice(data.column(response)?);
-    let x = design(data, predictors)?;
-    let (n, p) = x.shape();
+    let cols = columns(data, predictors)?;
+    let (n, p) = (data.rows(), cols.len() + 1);
     if n <= p {
         return Err(LearnError::TooFewRows { rows: n, params: p });
     }
-    let (qr, rinv) = checked_qr(x.clone(), predictors)?;
-    let qty = qr.q().transpose() * &y;
-    let beta = &rinv * qty;
-    let resid = &y - &x * &beta;
+    // One n x p matrix at a time: the design is factored in place and Q' y applied by
+    // its reflections (a 10^6-case table's fits stay within memory, issue 17).
+    let (qr, rinv) = checked_qr(design(data, predictors)?, predictors)?;
+    let beta = &rinv * q_transpose_times(&qr, &y);
+    drop(qr);
+    let resid = &y - linear_predictor(&cols, n, &beta);
     let sse = resid.norm_squared();
     let ybar = y.mean();
     let sst = y.iter().map(|v| (v - ybar).powi(2)).sum::<f64>();

@@ -11,7 +11,7 @@
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
-use crate::linear::{checked_qr, design};
+use crate::linear::{checked_qr, columns, design, linear_predictor, q_transpose_times, weighted_design};
 use nalgebra::{DMatrix, DVector};
 use statrs::distribution::{ContinuousCDF, Normal};
 
@@ -132,17 +132,19 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
     if let Some((row, &value)) = y.iter().enumerate().find(|(_, v)| **v != 0.0 && **v != 1.0) {
         return Err(LearnError::NotBinary { row, value });
     }
-    let x = design(data, predictors)?;
-    let (n, p) = x.shape();
-    // Rank check once on the unweighted design.
-    checked_qr(x.clone(), predictors)?;
+    let cols = columns(data, predictors)?;
+    let (n, p) = (data.rows(), cols.len() + 1);
+    // Rank check once on the unweighted design. The design is not kept: each IRLS step
+    // builds its weighted design from the columns and factors it in place (one n x p
+    // matrix at a time, issue 17); the separation LP builds it again if needed.
+    checked_qr(design(data, predictors)?, predictors)?;
     let w: Vec<f64> = y.iter().map(|&v| weights.of(v)).collect();
     let mut beta = DVector::<f64>::zeros(p);
     // Start from the intercept of the weighted mean.
     let (sw, swy) = w.iter().zip(y).fold((0.0, 0.0), |(a, b), (wi, yi)| (a + wi, b + wi * yi));
     let ybar = (swy / sw).clamp(1e-6, 1.0 - 1e-6);
     beta[0] = (ybar / (1.0 - ybar)).ln();
-    let mut eta = &x * &beta;
+    let mut eta = linear_predictor(&cols, n, &beta);
     let mut llf = loglik(y, &w, &eta);
     let names = predictors.to_vec();
     // Separation is decided by the linear program of `separation` (Konis 2007), which
@@ -164,24 +166,25 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
     for it in 0..max_iter {
         iterations = it + 1;
         // Working response and weights.
-        let mut xw = x.clone();
+        let mut sw = vec![0.0; n];
         let mut zw = DVector::<f64>::zeros(n);
         for i in 0..n {
             let pi = sigmoid(eta[i]);
             let v = (pi * (1.0 - pi)).max(1e-300);
             let s = (w[i] * v).sqrt();
-            xw.row_mut(i).scale_mut(s);
+            sw[i] = s;
             zw[i] = s * (eta[i] + (y[i] - pi) / v);
         }
-        let qr = xw.qr();
+        let qr = weighted_design(&cols, &sw).qr();
         let r = qr.r();
         let Some(rinv) = r.try_inverse() else { break };
-        let target = &rinv * (qr.q().transpose() * zw);
+        let target = &rinv * q_transpose_times(&qr, &zw);
+        drop(qr);
         let mut step = &target - &beta;
         let mut accepted = false;
         for _ in 0..40 {
             let cand = &beta + &step;
-            let eta_c = &x * &cand;
+            let eta_c = linear_predictor(&cols, n, &cand);
             let l = loglik(y, &w, &eta_c);
             if l >= llf - 1e-12 * llf.abs().max(1.0) {
                 let dl = (l - llf).abs();
@@ -202,18 +205,14 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         }
     }
     if !converged {
-        if let Some(s) = crate::separation::detect_separation(&x, y) {
+        if let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y) {
             return Err(separation_error(s));
         }
         return Err(LearnError::NoConvergence(iterations));
     }
     // Covariance from the information at the estimate.
-    let mut xw = x.clone();
-    for i in 0..n {
-        let pi = sigmoid(eta[i]);
-        xw.row_mut(i).scale_mut((w[i] * pi * (1.0 - pi)).sqrt());
-    }
-    let qr = xw.qr();
+    let sw: Vec<f64> = (0..n).map(|i| (w[i] * sigmoid(eta[i]) * (1.0 - sigmoid(eta[i]))).sqrt()).collect();
+    let qr = weighted_design(&cols, &sw).qr();
     let rinv: DMatrix<f64> = qr.r().try_inverse().ok_or(LearnError::Separation {
         kind: "quasi-complete",
         rows: 0,

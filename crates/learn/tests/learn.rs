@@ -147,6 +147,64 @@ fn cross_validation_is_seeded_and_sane() {
     assert!(pts.contains(&best));
 }
 
+/// Fold counts: 2 <= k <= n is accepted (k = n: leave-one-out), anything else refused
+/// with both numbers named; fold sizes differ by at most one (n = 7, k = 3: 3, 2, 2).
+#[test]
+fn fold_counts_are_checked_and_folds_balanced() {
+    for (n, k) in [(10, 0), (10, 1), (10, 11), (0, 2)] {
+        let e = kfold(n, k, 1).unwrap_err().to_string();
+        assert!(e.contains(&format!("k = {k}")) && e.contains(&format!("n = {n}")), "{e}");
+    }
+    for (n, k) in [(2, 2), (10, 10), (10, 2)] {
+        let f = kfold(n, k, 1).unwrap();
+        assert_eq!(f.len(), k);
+        assert_eq!(f.concat().len(), n);
+    }
+    assert!(kfold(10, 10, 1).unwrap().iter().all(|f| f.len() == 1), "leave-one-out");
+    let sizes: Vec<usize> = kfold(7, 3, 4).unwrap().iter().map(Vec::len).collect();
+    assert_eq!(sizes, vec![3, 2, 2]);
+}
+
+/// `cv_ols` by hand: simple regression on 12 points in 3 folds (the folds `kfold`
+/// gives), each fold's fit by the closed form b1 = Sxy / Sxx, b0 = ybar - b1 xbar
+/// (not QR) and its residual variance SSE / (n_train - 2); the pooled out-of-fold R^2,
+/// RMSE and the mean training residual variance follow.
+#[test]
+fn cross_validated_ols_by_hand() {
+    let x: Vec<f64> = (1..=12).map(|i| i as f64).collect();
+    let y: Vec<f64> = vec![1.3, 1.9, 3.4, 3.8, 5.6, 5.7, 7.4, 7.7, 9.9, 9.6, 11.8, 11.5]
+        .into_iter()
+        .map(|v: f64| v * 0.5 + 1.0)
+        .collect();
+    let d = Dataset::new(vec!["x".into(), "y".into()], vec![x.clone(), y.clone()]).unwrap();
+    let cv = cv_ols(&d, "y", &names(&["x"]), 3, 5).unwrap();
+    let folds = kfold(12, 3, 5).unwrap();
+    let (mut pred, mut s2) = (vec![0.0; 12], 0.0);
+    for test in &folds {
+        let train: Vec<usize> = (0..12).filter(|i| !test.contains(i)).collect();
+        let m = train.len() as f64;
+        let (xb, yb) = (train.iter().map(|&i| x[i]).sum::<f64>() / m, train.iter().map(|&i| y[i]).sum::<f64>() / m);
+        let sxy: f64 = train.iter().map(|&i| (x[i] - xb) * (y[i] - yb)).sum();
+        let sxx: f64 = train.iter().map(|&i| (x[i] - xb).powi(2)).sum();
+        let (b1, b0) = (sxy / sxx, yb - sxy / sxx * xb);
+        s2 += train.iter().map(|&i| (y[i] - b0 - b1 * x[i]).powi(2)).sum::<f64>() / (m - 2.0);
+        for &i in test {
+            pred[i] = b0 + b1 * x[i];
+        }
+    }
+    let ybar = y.iter().sum::<f64>() / 12.0;
+    let sse: f64 = y.iter().zip(&pred).map(|(a, b)| (a - b).powi(2)).sum();
+    let sst: f64 = y.iter().map(|a| (a - ybar).powi(2)).sum();
+    assert_eq!(cv.folds, 3);
+    for (a, b) in cv.predictions.iter().zip(&pred) {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    }
+    assert!((cv.r2 - (1.0 - sse / sst)).abs() < 1e-12);
+    assert!((cv.rmse - (sse / 12.0).sqrt()).abs() < 1e-12);
+    assert!((cv.residual_variance_mean - s2 / 3.0).abs() < 1e-12, "{} vs {}", cv.residual_variance_mean, s2 / 3.0);
+    assert!(cv.r2 > 0.9 && cv.r2 < 1.0 && cv.residual_variance_mean > 0.0);
+}
+
 #[test]
 fn bad_input_is_named() {
     let e = Dataset::new(vec!["a".into(), "b".into()], vec![vec![1.0, f64::NAN], vec![1.0, 2.0]]).unwrap_err();

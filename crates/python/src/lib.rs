@@ -463,7 +463,8 @@ fn spectrum<'py>(
 /// `motions.csv` table (scenario, sampled parameters, checks and every IM).
 #[pyfunction]
 #[pyo3(signature = (model, magnitude, rrup_km, vs30, n = 1, seed = 1, fault = "strike-slip", pulse = "auto",
-                    dt = 0.005, ztor_km = 0.0, s_or_d_km = 0.0, theta_or_phi_deg = 0.0))]
+                    dt = 0.005, ztor_km = 0.0, s_or_d_km = 0.0, theta_or_phi_deg = 0.0, calibrate = None))]
+#[allow(clippy::too_many_arguments)]
 fn synth<'py>(
     py: Python<'py>,
     model: &str,
@@ -478,8 +479,10 @@ fn synth<'py>(
     ztor_km: f64,
     s_or_d_km: f64,
     theta_or_phi_deg: f64,
+    calibrate: Option<&str>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     guard(|| {
+        let calibrate: Option<rockfrag_motions::gmm::Gmm> = calibrate.map(|g| g.parse()).transpose().map_err(py_err)?;
         if n == 0 {
             return Err(value_err("n must be at least 1"));
         }
@@ -496,7 +499,10 @@ fn synth<'py>(
         let opts = SynthOptions { dt_s: dt };
         let (motions, table) = py
             .detach(|| -> rockfrag_study::Result<_> {
-                let motions = rockfrag_study::motion_files::simulate_set(&rows, seed, &opts)?;
+                let motions = match calibrate {
+                    None => rockfrag_study::motion_files::simulate_set(&rows, seed, &opts)?,
+                    Some(g) => rockfrag_study::motion_files::simulate_set_calibrated(&rows, seed, &opts, g)?.0,
+                };
                 let table = rockfrag_study::motion_files::motions_csv(&motions)?;
                 Ok((motions, table))
             })

@@ -292,6 +292,18 @@ def test_conditional_spectrum_equals_the_reference():
     np.testing.assert_allclose(got["sd_ln_sa"], ref["sd_ln_sa"], rtol=0, atol=1e-12)
 
 
+def test_calibrated_synth_equals_the_binary(cli, tmp_path):
+    out = tmp_path / "cal"
+    cli("synth", "--model", "far-field", "--magnitude", 7.5, "--rrup-km", 30, "--vs30", 750, "--n", 3, "--seed", 5,
+        "--calibrate", "bssa14", "--out", out)
+    ref = cli_csv((out / "motions.csv").read_text())
+    records, got = rockfrag.synth("far-field", 7.5, 30.0, 750.0, n=3, seed=5, calibrate="bssa14")
+    pd.testing.assert_frame_equal(got, ref, check_exact=True)
+    assert (got["arias_calibration"] > 1.5).all()
+    with pytest.raises(ValueError, match="far-field model only"):
+        rockfrag.synth("near-fault", 7.0, 10.0, 400.0, n=1, calibrate="bssa14")
+
+
 def test_gmm_bad_input_raises_value_error():
     with pytest.raises(ValueError, match="known are bssa14, ask14"):
         rockfrag.gmm("cb14", 7.0, 20.0, 760.0)

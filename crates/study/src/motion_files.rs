@@ -5,6 +5,7 @@ use crate::format::num;
 use crate::{Context, Result, bail};
 use rayon::prelude::*;
 use rockfrag_motions::integrate::velocity_displacement;
+use rockfrag_motions::synth::calibrate::{Calibration, calibrate};
 use rockfrag_motions::synth::{
     ScenarioCount, SimulatedMotion, SynthOptions, plan, pulse_period_from_velocity, significant_duration_s, simulate,
 };
@@ -43,6 +44,36 @@ pub fn simulate_set(rows: &[ScenarioCount], seed: u64, opts: &SynthOptions) -> R
         .collect()
 }
 
+/// [`simulate_set`] with every far-field row calibrated to `gmm` first
+/// ([`rockfrag_motions::synth::calibrate`]: a pilot per row, its own stream derived from
+/// the seed and the row); returns the motions (each carrying its `arias_calibration`)
+/// and each row's calibration.
+pub fn simulate_set_calibrated(
+    rows: &[ScenarioCount],
+    seed: u64,
+    opts: &SynthOptions,
+    gmm: rockfrag_motions::gmm::Gmm,
+) -> Result<(Vec<SimulatedMotion>, Vec<Calibration>)> {
+    let cals: Vec<Calibration> = rows
+        .par_iter()
+        .enumerate()
+        .map(|(k, r)| {
+            calibrate(&r.scenario, gmm, rockfrag_motions::synth::motion_seed(seed, k as u64), opts)
+                .with_context(|| format!("calibrating scenario row {} ({})", k + 1, r.scenario.label()))
+        })
+        .collect::<Result<_>>()?;
+    let planned = plan(rows);
+    let motions = planned
+        .par_iter()
+        .map(|p| {
+            simulate(&rows[p.row].scenario, &p.name, seed, p.index, opts)
+                .and_then(|m| m.calibrated(&cals[p.row]))
+                .with_context(|| format!("simulating {}", p.name))
+        })
+        .collect::<Result<_>>()?;
+    Ok((motions, cals))
+}
+
 /// Header of `motions.csv`.
 pub fn motions_header() -> Vec<String> {
     let mut h: Vec<String> = [
@@ -56,6 +87,7 @@ pub fn motions_header() -> Vec<String> {
         "pulse",
         "pulse_probability",
         "arias_model_m_s",
+        "arias_calibration",
         "d5_95_model_s",
         "t_mid_model_s",
         "d0_5_model_s",
@@ -99,6 +131,7 @@ pub fn motion_row(m: &SimulatedMotion, ims: &IntensityMeasures) -> Vec<String> {
         (pulse.is_some() as u8).to_string(),
         num(s.pulse_probability()),
         num(p.arias_m_s),
+        num(m.arias_calibration),
         num(p.d5_95_s),
         num(p.t_mid_s),
         opt(p.d0_5_s),

@@ -27,6 +27,7 @@
 //! SplitMix64 ([`motion_seed`]); a motion depends on its seed and index only, never on
 //! how many motions are simulated at once or on how many threads.
 
+pub mod calibrate;
 pub mod far_field;
 pub mod near_fault;
 mod near_fault_tables;
@@ -295,6 +296,20 @@ pub struct SimulatedMotion {
     pub params: ModelParameters,
     /// Corner frequency of the high-pass filter applied, Hz.
     pub corner_hz: f64,
+    /// Factor applied to the model's I_a by a calibration (1: the published model;
+    /// [`calibrate`]).
+    pub arias_calibration: f64,
+}
+
+impl SimulatedMotion {
+    /// The motion calibrated by `c`: the record multiplied by its amplitude factor and
+    /// the sampled I_a by its square (every later step of the model is linear).
+    pub fn calibrated(mut self, c: &calibrate::Calibration) -> Result<SimulatedMotion> {
+        self.record = self.record.scaled(c.amplitude_factor)?;
+        self.params.arias_m_s *= c.arias_factor();
+        self.arias_calibration *= c.arias_factor();
+        Ok(self)
+    }
 }
 
 /// Seed of motion `index` under `seed` (SplitMix64 finaliser, applied twice).
@@ -341,7 +356,7 @@ pub fn simulate(
             let mut record = Record::new(name, opts.dt_s, accel)?;
             record.header.event = scenario.label();
             record.header.station = "synthetic".into();
-            return Ok(SimulatedMotion { record, scenario: *scenario, params, corner_hz });
+            return Ok(SimulatedMotion { record, scenario: *scenario, params, corner_hz, arias_calibration: 1.0 });
         }
     }
     Err(MotionError::Scenario(format!(
