@@ -205,6 +205,31 @@ fn cross_validated_ols_by_hand() {
     assert!(cv.r2 > 0.9 && cv.r2 < 1.0 && cv.residual_variance_mean > 0.0);
 }
 
+/// `cv_logistic`'s bookkeeping: the positives are exactly the test rows of fold 0, so
+/// that fold's training set holds no positive (its fit fails and is counted), the other
+/// four fit; accuracy is the mean of the four folds' accuracies, recall the mean over
+/// folds with a positive test row (none left: 0); every fold failing is an error.
+#[test]
+fn cross_validated_logistic_counts_failed_folds() {
+    let n = 20;
+    let folds = kfold(n, 5, 3).unwrap();
+    let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let y: Vec<f64> = (0..n).map(|i| if folds[0].contains(&i) { 1.0 } else { 0.0 }).collect();
+    let d = Dataset::new(vec!["x".into(), "y".into()], vec![x.clone(), y.clone()]).unwrap();
+    let cv = cv_logistic(&d, "y", &names(&["x"]), Weights::Unit, 5, 3).unwrap();
+    assert_eq!(cv.failed_folds, 1, "{cv:?}");
+    assert_eq!(cv.accuracy_folds.len(), 4);
+    let mean = cv.accuracy_folds.iter().sum::<f64>() / 4.0;
+    assert!((cv.accuracy - mean).abs() < 1e-15 && cv.recall == 0.0, "{cv:?}");
+    // Each accuracy is a share of a fold's 4 test rows.
+    assert!(cv.accuracy_folds.iter().all(|a| (a * 4.0 - (a * 4.0).round()).abs() < 1e-12));
+    // Completely separated data: every fold fails.
+    let ys: Vec<f64> = (0..n).map(|i| if i >= 10 { 1.0 } else { 0.0 }).collect();
+    let ds = Dataset::new(vec!["x".into(), "y".into()], vec![x, ys]).unwrap();
+    let e = cv_logistic(&ds, "y", &names(&["x"]), Weights::Unit, 5, 3).unwrap_err().to_string();
+    assert!(e.contains("every fold"), "{e}");
+}
+
 #[test]
 fn bad_input_is_named() {
     let e = Dataset::new(vec!["a".into(), "b".into()], vec![vec![1.0, f64::NAN], vec![1.0, 2.0]]).unwrap_err();
