@@ -230,6 +230,50 @@ fn cross_validated_logistic_counts_failed_folds() {
     assert!(e.contains("every fold"), "{e}");
 }
 
+/// `cv_logistic`'s means and `weight_sensitivity`'s points by hand on the stepwise logit
+/// data: accuracy the mean of the folds', recall the mean over the folds holding a
+/// positive test row; each weight point is the CV at weight factor x n0 / n1, and the
+/// balance point the one with the least |accuracy - recall|; one class only, or no
+/// factors, is refused; too few rows for the parameters name both counts.
+#[test]
+fn classifier_cv_and_weight_sensitivity_by_hand() {
+    let d = load("stepwise_logit.csv");
+    let preds = names(&["x2", "x4", "x8"]);
+    let y = d.column("y").unwrap().to_vec();
+    let cv = cv_logistic(&d, "y", &preds, Weights::Minority(2.0), 5, 3).unwrap();
+    assert_eq!(cv.failed_folds, 0);
+    let folds = kfold(y.len(), 5, 3).unwrap();
+    let with_pos: Vec<usize> = (0..5).filter(|&f| folds[f].iter().any(|&i| y[i] == 1.0)).collect();
+    assert!(with_pos.len() >= 3, "the data set has positives in most folds");
+    let acc = cv.accuracy_folds.iter().sum::<f64>() / 5.0;
+    let rec = with_pos.iter().map(|&f| cv.recall_folds[f]).sum::<f64>() / with_pos.len() as f64;
+    assert!((cv.accuracy - acc).abs() < 1e-15 && (cv.recall - rec).abs() < 1e-15, "{cv:?}");
+    assert!(cv.recall > 0.0 && cv.recall <= 1.0);
+    let n1 = y.iter().filter(|v| **v == 1.0).count() as f64;
+    let ratio = (y.len() as f64 - n1) / n1;
+    let factors = [0.25, 0.5, 1.0, 2.0];
+    let (pts, best) = weight_sensitivity(&d, "y", &preds, &factors, 5, 3).unwrap();
+    for (p, f) in pts.iter().zip(factors) {
+        let c = cv_logistic(&d, "y", &preds, Weights::Minority(f * ratio), 5, 3).unwrap();
+        assert_eq!((p.factor, p.weight, p.accuracy, p.recall), (f, f * ratio, c.accuracy, c.recall));
+    }
+    let gap = |p: &WeightPoint| (p.accuracy - p.recall).abs();
+    assert!(pts.iter().all(|p| gap(&best) <= gap(p)) && pts.contains(&best));
+    let ones = Dataset::new(vec!["x".into(), "y".into()], vec![vec![1.0, 2.0, 3.0], vec![1.0; 3]]).unwrap();
+    assert!(
+        weight_sensitivity(&ones, "y", &names(&["x"]), &factors, 2, 1)
+            .unwrap_err()
+            .to_string()
+            .contains("both classes")
+    );
+    assert!(weight_sensitivity(&d, "y", &preds, &[], 5, 3).unwrap_err().to_string().contains("none given"));
+    let tiny = Dataset::new(vec!["x".into(), "y".into()], vec![vec![1.0], vec![1.0]]).unwrap();
+    let e = fit_logistic(&tiny, "y", &names(&["x"]), Weights::Unit).unwrap_err();
+    assert!(matches!(e, LearnError::TooFewRows { rows: 1, params: 2 }), "{e:?}");
+    let two = Dataset::new(vec!["x".into(), "y".into()], vec![vec![1.0, 2.0], vec![0.0, 1.0]]).unwrap();
+    assert!(!matches!(fit_logistic(&two, "y", &names(&["x"]), Weights::Unit), Err(LearnError::TooFewRows { .. })));
+}
+
 #[test]
 fn bad_input_is_named() {
     let e = Dataset::new(vec!["a".into(), "b".into()], vec![vec![1.0, f64::NAN], vec![1.0, 2.0]]).unwrap_err();
