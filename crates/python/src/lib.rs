@@ -777,19 +777,22 @@ fn fragility<'py>(
     })
 }
 
-/// The scenario of `gmm` and `conditional_spectrum`.
+/// The model, scenario and periods of `gmm` and `conditional_spectrum` (periods default
+/// to the 22 of the ASK14 table).
 #[allow(clippy::too_many_arguments)]
-fn gmm_scenario(
+fn gmm_inputs(
+    model: &str,
     magnitude: f64,
     rrup_km: f64,
     vs30: f64,
+    periods: Option<Vec<f64>>,
     rjb_km: Option<f64>,
     rx_km: Option<f64>,
     ztor_km: f64,
     dip_deg: f64,
     fault: &str,
-) -> PyResult<rockfrag_motions::gmm::GmmScenario> {
-    Ok(rockfrag_motions::gmm::GmmScenario {
+) -> PyResult<(rockfrag_motions::gmm::Gmm, rockfrag_motions::gmm::GmmScenario, Vec<f64>)> {
+    let scenario = rockfrag_motions::gmm::GmmScenario {
         magnitude,
         rrup_km,
         rjb_km: rjb_km.unwrap_or(rrup_km),
@@ -798,7 +801,12 @@ fn gmm_scenario(
         ztor_km,
         dip_deg,
         mechanism: fault.parse().map_err(py_err)?,
-    })
+    };
+    Ok((
+        model.parse().map_err(py_err)?,
+        scenario,
+        periods.unwrap_or_else(|| rockfrag_motions::gmm::COMMON_PERIODS_S.to_vec()),
+    ))
 }
 
 /// Median and ln standard deviation of PGA (g), PGV (m/s) and PSA (g) from an NGA-West2
@@ -821,9 +829,8 @@ fn gmm<'py>(
     fault: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        let g: rockfrag_motions::gmm::Gmm = model.parse().map_err(py_err)?;
-        let s = gmm_scenario(magnitude, rrup_km, vs30, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
-        let periods = periods.unwrap_or_else(|| rockfrag_motions::gmm::COMMON_PERIODS_S.to_vec());
+        let (g, s, periods) =
+            gmm_inputs(model, magnitude, rrup_km, vs30, periods, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
         frame_of_csv(py, &outputs::gmm_csv(g, &s, &periods).map_err(py_err)?)
     })
 }
@@ -851,9 +858,8 @@ fn conditional_spectrum<'py>(
     fault: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        let g: rockfrag_motions::gmm::Gmm = model.parse().map_err(py_err)?;
-        let s = gmm_scenario(magnitude, rrup_km, vs30, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
-        let periods = periods.unwrap_or_else(|| rockfrag_motions::gmm::COMMON_PERIODS_S.to_vec());
+        let (g, s, periods) =
+            gmm_inputs(model, magnitude, rrup_km, vs30, periods, rjb_km, rx_km, ztor_km, dip_deg, fault)?;
         let t = rockfrag_motions::gmm::conditional_spectrum(g, &s, conditioning_period, epsilon, &periods)
             .map_err(py_err)?;
         frame_of_csv(py, &outputs::spectrum_target_csv(&t).map_err(py_err)?)
