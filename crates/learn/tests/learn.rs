@@ -270,8 +270,11 @@ fn classifier_cv_and_weight_sensitivity_by_hand() {
     let tiny = Dataset::new(vec!["x".into(), "y".into()], vec![vec![1.0], vec![1.0]]).unwrap();
     let e = fit_logistic(&tiny, "y", &names(&["x"]), Weights::Unit).unwrap_err();
     assert!(matches!(e, LearnError::TooFewRows { rows: 1, params: 2 }), "{e:?}");
+    let e = fit_firth(&tiny, "y", &names(&["x"]), Weights::Unit).unwrap_err();
+    assert!(matches!(e, LearnError::TooFewRows { rows: 1, params: 2 }), "Firth: {e:?}");
     let two = Dataset::new(vec!["x".into(), "y".into()], vec![vec![1.0, 2.0], vec![0.0, 1.0]]).unwrap();
     assert!(!matches!(fit_logistic(&two, "y", &names(&["x"]), Weights::Unit), Err(LearnError::TooFewRows { .. })));
+    assert!(!matches!(fit_firth(&two, "y", &names(&["x"]), Weights::Unit), Err(LearnError::TooFewRows { .. })));
 }
 
 #[test]
