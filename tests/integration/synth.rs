@@ -320,3 +320,37 @@ fn calibration_to_bssa14_removes_the_far_field_bias() {
     let nf = Scenario::new(SynthModel::NearFault, 7.0, 10.0, 400.0, Fault::StrikeSlip);
     assert!(calibrate(&nf, Gmm::Bssa14, 1, &SynthOptions::default()).unwrap_err().to_string().contains("far-field"));
 }
+
+/// The non-pulse near-fault spectral shape against BSSA14 (rockfrag's, within 2e-15 of
+/// pygmm 0.8.0) at 0.2, 1 and 3 s for three scenarios, 100 motions each: the ratios of
+/// the simulated lognormal medians to the model's, printed and bounded at the measured
+/// values (ARCHITECTURE.md states them): 1.15-1.25 at 0.2 s, 0.71-0.83 at 1 s,
+/// 0.97-1.05 at 3 s. The bounds leave about two standard errors of a 100-motion ln mean
+/// (0.07) around the measured ranges.
+#[test]
+fn near_fault_non_pulse_spectral_shape_against_bssa14() {
+    use rockfrag_motions::gmm::{Gmm, GmmScenario, Im};
+    let mut report = String::new();
+    let mut all = Vec::new();
+    for (m, r, vs) in [(6.5, 10.0, 400.0), (7.0, 15.0, 400.0), (7.5, 20.0, 600.0)] {
+        let s =
+            Scenario { pulse: PulseChoice::No, ..Scenario::new(SynthModel::NearFault, m, r, vs, Fault::StrikeSlip) };
+        let ims = ln_ims(&sims(&s, 100, 77));
+        let gs = GmmScenario::vertical_strike_slip(m, r, vs);
+        report += &format!("M{m} R{r} Vs{vs}:");
+        let mut ratios = [0.0; 3];
+        for (k, t) in [0.2, 1.0, 3.0].iter().enumerate() {
+            let mean = ims.iter().map(|x| x[k + 1]).sum::<f64>() / ims.len() as f64;
+            ratios[k] = (mean - Gmm::Bssa14.predict(&gs, Im::Sa(*t)).unwrap().median.ln()).exp();
+            report += &format!(" Sa({t}) x{:.2}", ratios[k]);
+        }
+        report += "\n";
+        all.push(ratios);
+    }
+    eprintln!("{report}");
+    for r in &all {
+        assert!((1.0..1.45).contains(&r[0]), "Sa(0.2 s)\n{report}");
+        assert!((0.6..0.95).contains(&r[1]), "Sa(1 s)\n{report}");
+        assert!((0.85..1.2).contains(&r[2]), "Sa(3 s)\n{report}");
+    }
+}
