@@ -179,7 +179,7 @@ fn pulse_period_recovered_from_velocity() {
         pulse: PulseChoice::Yes,
         ..Scenario::new(SynthModel::NearFault, 7.0, 5.0, 400.0, Fault::StrikeSlip)
     };
-    let ms = sims(&s, 60, 11);
+    let ms = sims(&s, 300, 11);
     let ratios: Vec<f64> = ms
         .par_iter()
         .map(|x| {
@@ -194,7 +194,9 @@ fn pulse_period_recovered_from_velocity() {
     let within = ratios.iter().filter(|r| r.abs() < 0.2f64.ln_1p()).count() as f64 / ratios.len() as f64;
     eprintln!("pulse period: median ratio {:.3}, share within 20 %: {within:.2}", median.exp());
     assert!(median.abs() < 0.1, "median T_p ratio {}", median.exp());
-    assert!(within >= 0.75, "share within 20 %: {within}");
+    // Issue 19's target: at least 90 % within 20 % (measured 0.91 on these 300 motions;
+    // 0.77 before the residual's high-pass was made fourth order).
+    assert!(within >= 0.9, "share within 20 %: {within}");
 }
 
 /// Velocity and displacement of every simulated motion end near rest.
@@ -324,8 +326,8 @@ fn calibration_to_bssa14_removes_the_far_field_bias() {
 /// The non-pulse near-fault spectral shape against BSSA14 (rockfrag's, within 2e-15 of
 /// pygmm 0.8.0) at 0.2, 1 and 3 s for three scenarios, 100 motions each: the ratios of
 /// the simulated lognormal medians to the model's, printed and bounded at the measured
-/// values (ARCHITECTURE.md states them): 1.15-1.25 at 0.2 s, 0.71-0.83 at 1 s,
-/// 0.97-1.05 at 3 s. The bounds leave about two standard errors of a 100-motion ln mean
+/// values (ARCHITECTURE.md states them): 1.16-1.25 at 0.2 s, 0.70-0.83 at 1 s,
+/// 0.84-1.00 at 3 s. The bounds leave about two standard errors of a 100-motion ln mean
 /// (0.07) around the measured ranges.
 #[test]
 fn near_fault_non_pulse_spectral_shape_against_bssa14() {
@@ -351,6 +353,6 @@ fn near_fault_non_pulse_spectral_shape_against_bssa14() {
     for r in &all {
         assert!((1.0..1.45).contains(&r[0]), "Sa(0.2 s)\n{report}");
         assert!((0.6..0.95).contains(&r[1]), "Sa(1 s)\n{report}");
-        assert!((0.85..1.2).contains(&r[2]), "Sa(3 s)\n{report}");
+        assert!((0.72..1.15).contains(&r[2]), "Sa(3 s)\n{report}");
     }
 }

@@ -15,13 +15,15 @@
 //! Each model refuses a scenario outside its range of validity ([`Scenario::validate`]).
 //! Every motion is high-pass filtered by the critically damped oscillator of
 //! Rezaeian and Der Kiureghian (2010) ([`noise::critically_damped_highpass`]), so its
-//! velocity and displacement return to rest; DK 2017 used an acausal fourth-order
-//! Butterworth filter at the same corner frequency: the causal second-order filter is
-//! rockfrag's choice because it returns the motion to rest exactly without padding
-//! (its gain is r^2 / (1 + r^2) at r = f / f_c, against at least 1 / (1 + r^-4) for
-//! the Butterworth: the two differ by less than 8 % above 3.4 f_c, i.e. at every period
-//! below 2 s for M >= 6.5, and by 12-14 % at 2.5 f_c; see the test
-//! `highpass_gain_against_butterworth`).
+//! velocity and displacement return to rest: once for the far field (RDK's filter,
+//! 0.2 Hz), twice for the near-fault residual. DK 2017 used an acausal fourth-order
+//! Butterworth filter at f_c; the causal filter is rockfrag's choice because it returns
+//! the motion to rest exactly without padding. One pass has the gain r^2 / (1 + r^2) at
+//! r = f / f_c, against at least 1 / (1 + r^-4) for the Butterworth: the two differ by
+//! less than 8 % above 3.4 f_c and by 12-14 % at 2.5 f_c (the test
+//! `highpass_gain_against_butterworth`). Two passes roll off as r^4 below f_c, as the
+//! Butterworth does, at the price of more attenuation just above it (gain 0.74 at
+//! 2.5 f_c, 0.92 at 5 f_c; at M 7, f_c = 0.098 Hz, so 0.85 at 3 s).
 //!
 //! Randomness: one Xoshiro256++ stream per motion, seeded from (seed, index) by
 //! SplitMix64 ([`motion_seed`]); a motion depends on its seed and index only, never on
@@ -546,7 +548,12 @@ fn near_fault_motion(s: &Scenario, p: &ModelParameters, dt: f64, rng: &mut impl 
         .collect();
     let w: Vec<f64> = (0..n).map(|_| StandardNormal.sample(rng)).collect();
     let x = noise::modulated_filtered_noise(&q, &omega, p.zeta_f, &w, dt);
-    let mut a = noise::critically_damped_highpass(&x, dt, fc);
+    // Fourth order (the critically damped filter twice): DK's fourth-order Butterworth
+    // rolls off as (f / f_c)^4 below the corner, and so does this; one pass (f / f_c)^2
+    // leaves long-period swings in the residual that outgrow the pulse (the pulse
+    // period read off the velocity was within 20 % of T_p for 77 % of pulse-like
+    // motions with one pass, 91 % with two: tests/integration/synth.rs).
+    let mut a = noise::critically_damped_highpass(&noise::critically_damped_highpass(&x, dt, fc), dt, fc);
     // The residual is scaled to its sampled Arias intensity (DK 2017, section 4).
     let ia = arias_m_s(&a, dt);
     if ia.is_nan() || ia <= 0.0 {

@@ -235,6 +235,11 @@ mod tests {
             // Amplitude over the last 20 s (the transient has decayed: exp(-2 pi 0.2 40)).
             let amp = y[n - (20.0 / dt) as usize..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!((amp / crit(r) - 1.0).abs() < 2e-3, "r = {r}: gain {amp} vs {}", crit(r));
+            // Two passes (the near-fault residual): the square of the gain (0.743 at
+            // 2.5 f_c, 0.925 at 5 f_c), rolling off as r^4 below the corner.
+            let y2 = critically_damped_highpass(&y, dt, fc);
+            let amp2 = y2[n - (20.0 / dt) as usize..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!((amp2 / crit(r).powi(2) - 1.0).abs() < 4e-3, "r = {r}: two-pass gain {amp2}");
         }
     }
 }
