@@ -277,6 +277,24 @@ fn classifier_cv_and_weight_sensitivity_by_hand() {
     assert!(!matches!(fit_firth(&two, "y", &names(&["x"]), Weights::Unit), Err(LearnError::TooFewRows { .. })));
 }
 
+/// The rank check is relative to each column's own norm: a predictor of norm 5e7 that
+/// equals 1e6 times another up to 1e-7 (|R_jj| about 1e-15 of its norm) is refused by
+/// name, however large its absolute |R_jj|; the same column rescaled stays accepted
+/// when it is genuinely independent.
+#[test]
+fn rank_check_is_relative_to_the_column_norm() {
+    let x1: Vec<f64> = (1..=20).map(|i| i as f64).collect();
+    let x2: Vec<f64> = x1.iter().enumerate().map(|(i, v)| 1e6 * v + 1e-7 * (i % 3) as f64).collect();
+    let x3: Vec<f64> = x1.iter().map(|v| 1e6 * (v * 0.7).sin()).collect();
+    let y: Vec<f64> = x1.iter().map(|v| 0.3 * v + (v * 1.3).cos()).collect();
+    let d = Dataset::new(vec!["x1".into(), "x2".into(), "x3".into(), "y".into()], vec![x1, x2, x3, y]).unwrap();
+    match fit_ols(&d, "y", &names(&["x1", "x2"])) {
+        Err(LearnError::RankDeficient { predictor }) => assert_eq!(predictor, "x2"),
+        other => panic!("{other:?}"),
+    }
+    assert!(fit_ols(&d, "y", &names(&["x1", "x3"])).is_ok());
+}
+
 #[test]
 fn bad_input_is_named() {
     let e = Dataset::new(vec!["a".into(), "b".into()], vec![vec![1.0, f64::NAN], vec![1.0, 2.0]]).unwrap_err();
