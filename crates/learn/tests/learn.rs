@@ -70,7 +70,21 @@ fn longley_against_nist_and_statsmodels() {
     close(&f.p_values, &floats(&r["pvalues"]), 1e-4);
     assert_relative_eq!(f.log_likelihood, r["llf"].as_f64().unwrap(), max_relative = 1e-9);
     assert_relative_eq!(f.aic, r["aic"].as_f64().unwrap(), max_relative = 1e-9);
+    assert_relative_eq!(f.bic, r["bic"].as_f64().unwrap(), max_relative = 1e-9);
     assert_relative_eq!(f.adj_r2, r["rsquared_adj"].as_f64().unwrap(), max_relative = 1e-9);
+}
+
+/// A constant response has no variance to explain: R^2 is 0, in the fit and in its
+/// cross-validation, never NaN or infinite.
+#[test]
+fn constant_response_has_zero_r2() {
+    let x: Vec<f64> = (0..12).map(|i| (i as f64 * 0.9).sin()).collect();
+    let d = Dataset::new(vec!["x".into(), "y".into()], vec![x, vec![2.5; 12]]).unwrap();
+    let f = fit_ols(&d, "y", &names(&["x"])).unwrap();
+    assert_eq!(f.r2, 0.0);
+    let cv = cv_ols(&d, "y", &names(&["x"]), 3, 1).unwrap();
+    assert_eq!(cv.r2, 0.0);
+    assert!(cv.rmse.is_finite() && cv.rmse < 1e-12);
 }
 
 #[test]
