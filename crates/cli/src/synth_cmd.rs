@@ -53,8 +53,9 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 0.005)]
     dt: f64,
     /// Calibrate the far-field model's Arias-intensity median to an NGA-West2 model
-    /// (bssa14 or ask14; a pilot of 100 motions per scenario, recorded as
-    /// arias_calibration in motions.csv). Default: the published model.
+    /// (bssa14 or ask14; a pilot of 200 motions per scenario,
+    /// rockfrag_motions::synth::calibrate::PILOT_MOTIONS, recorded as arias_calibration in
+    /// motions.csv). Default: the published model.
     #[arg(long, value_parser = crate::gmm_cmd::parse_gmm)]
     calibrate: Option<rockfrag_motions::gmm::Gmm>,
     /// Output directory (replaced as a whole once every motion is simulated).

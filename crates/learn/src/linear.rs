@@ -19,7 +19,8 @@ pub(crate) fn columns<'a>(data: &'a Dataset, predictors: &[String]) -> Result<Ve
 pub(crate) fn linear_predictor(cols: &[&[f64]], n: usize, b: &DVector<f64>) -> DVector<f64> {
     let mut eta = DVector::from_element(n, b[0]);
     for (j, c) in cols.iter().enumerate() {
-        eta.axpy(b[j + 1], &DVector::from_column_slice(c), 1.0);
+        let bj = b[j + 1];
+        eta.iter_mut().zip(c.iter()).for_each(|(e, x)| *e += bj * x);
     }
     eta
 }
@@ -44,13 +45,8 @@ pub(crate) fn q_transpose_times(
 
 /// Builds [1, x_1, ..., x_k] from named predictors.
 pub(crate) fn design(data: &Dataset, predictors: &[String]) -> Result<DMatrix<f64>> {
-    let n = data.rows();
-    let cols: Vec<&[f64]> = predictors.iter().map(|p| data.column(p)).collect::<Result<_>>()?;
-    let p = cols.len() + 1;
-    if n < p {
-        return Err(LearnError::TooFewRows { rows: n, params: p });
-    }
-    Ok(DMatrix::from_fn(n, p, |i, j| if j == 0 { 1.0 } else { cols[j - 1][i] }))
+    let cols = columns(data, predictors)?;
+    Ok(DMatrix::from_fn(data.rows(), cols.len() + 1, |i, j| if j == 0 { 1.0 } else { cols[j - 1][i] }))
 }
 
 /// QR of `x` with a rank check: a column whose diagonal |R_jj| is below 1e-9 of its own

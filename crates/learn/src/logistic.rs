@@ -211,7 +211,12 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         return Err(LearnError::NoConvergence(iterations));
     }
     // Covariance from the information at the estimate.
-    let sw: Vec<f64> = (0..n).map(|i| (w[i] * sigmoid(eta[i]) * (1.0 - sigmoid(eta[i]))).sqrt()).collect();
+    let sw: Vec<f64> = (0..n)
+        .map(|i| {
+            let pi = sigmoid(eta[i]);
+            (w[i] * pi * (1.0 - pi)).sqrt()
+        })
+        .collect();
     let qr = weighted_design(&cols, &sw).qr();
     let rinv: DMatrix<f64> = qr.r().try_inverse().ok_or(LearnError::Separation {
         kind: "quasi-complete",

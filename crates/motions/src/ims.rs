@@ -195,6 +195,33 @@ impl IntensityMeasures {
         "t_exceed_s",
     ];
 
+    /// The measures from [`IntensityMeasures::values`] (the inverse of it); None if the
+    /// sample count is not a whole non-negative number.
+    pub fn from_values(v: &[f64; 20]) -> Option<IntensityMeasures> {
+        (v[0] >= 0.0 && v[0].fract() == 0.0 && v[0] < 9.0e15).then(|| IntensityMeasures {
+            npts: v[0] as usize,
+            dt_s: v[1],
+            duration_s: v[2],
+            pga_g: v[3],
+            pgv_m_s: v[4],
+            pgd_m: v[5],
+            cav_m_s: v[6],
+            cad_m: v[7],
+            arias_m_s: v[8],
+            iv_m2_s: v[9],
+            sa_0p2_g: v[10],
+            sa_1p0_g: v[11],
+            psv_0p2_m_s: v[12],
+            psv_1p0_m_s: v[13],
+            omega_p_rad_s: v[14],
+            omega_v_rad_s: v[15],
+            pga_over_pgv_1_s: v[16],
+            pgv_over_pgd_1_s: v[17],
+            cav2_m_s: v[18],
+            t_exceed_s: v[19],
+        })
+    }
+
     /// Values in the order of [`IntensityMeasures::COLUMNS`].
     pub fn values(&self) -> [f64; 20] {
         [

@@ -50,7 +50,7 @@ fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
 }
 
 fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
-    rockfrag_study::run::write_atomic(&dir.join(name), &render_svg(chart))?;
+    rockfrag_study::run::write_atomic(&dir.join(name), render_svg(chart))?;
     Ok(name.to_string())
 }
 
@@ -315,7 +315,7 @@ pub fn fig7(dir: &Path, a: &Analysis) -> Result<String> {
     let name = "fig07_motions.svg";
     rockfrag_study::run::write_atomic(
         &dir.join(name),
-        &render_histograms(&format!("IM distributions of the {n} motions of the cases (Fig. 7)"), &panels),
+        render_histograms(&format!("IM distributions of the {n} motions of the cases (Fig. 7)"), &panels),
     )?;
     Ok(name.to_string())
 }
@@ -352,7 +352,7 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
         let file = format!("fig22_outcomes_{k}.svg");
         rockfrag_study::run::write_atomic(
             &dir.join(&file),
-            &render_svg(&Chart::fragility(&format!("{}: outcomes against the PSDM route", st.name), series)),
+            render_svg(&Chart::fragility(&format!("{}: outcomes against the PSDM route", st.name), series)),
         )?;
         files.push(file);
     }

@@ -91,13 +91,13 @@ pub fn finish(
     let table = Table::read_for_analysis(&out.join("cases.csv"))?;
     let (a, stage_times) = analysis::analyse(cfg, inp, table, failures)?;
     times.extend(stage_times);
-    run::write_atomic(&out.join("models.ron"), &a.learned.stepwise.to_ron())?;
-    run::write_atomic(&out.join("models_paper_form.ron"), &a.learned.paper_form.to_ron())?;
+    run::write_atomic(&out.join("models.ron"), a.learned.stepwise.to_ron())?;
+    run::write_atomic(&out.join("models_paper_form.ron"), a.learned.paper_form.to_ron())?;
     for (r, al) in &a.others {
-        run::write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), &al.paper_form.to_ron())?;
+        run::write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), al.paper_form.to_ron())?;
     }
     run::write_atomic(&out.join("fragility.csv"), &a.fragility_csv)?;
-    run::write_atomic(&out.join("decision.csv"), &analysis::decision::decision_csv(&a.results.decision))?;
+    run::write_atomic(&out.join("decision.csv"), analysis::decision::decision_csv(&a.results.decision))?;
     let t = Instant::now();
     let figs = draw_figures(out, &a, cfg)?;
     times.push(("figures", t.elapsed().as_secs_f64()));

@@ -72,13 +72,17 @@ pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
 /// FNV-1a 64 of the configuration's RON and the rockfrag version: shards of one
 /// configuration carry the same hash, and the merge refuses a mismatch.
 pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
-    let text = format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?);
+    Ok(fnv1a_hex(&format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?)))
+}
+
+/// FNV-1a 64 of a text, as 16 hex digits: the configuration and motion-set hashes.
+pub(crate) fn fnv1a_hex(text: &str) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-    Ok(format!("{h:016x}"))
+    format!("{h:016x}")
 }
 
 /// Creates the study directory and writes the resolved configuration beside the

@@ -62,14 +62,11 @@ pub fn simulate_set_calibrated(
                 .with_context(|| format!("calibrating scenario row {} ({})", k + 1, r.scenario.label()))
         })
         .collect::<Result<_>>()?;
-    let planned = plan(rows);
-    let motions = planned
-        .par_iter()
-        .map(|p| {
-            simulate(&rows[p.row].scenario, &p.name, seed, p.index, opts)
-                .and_then(|m| m.calibrated(&cals[p.row]))
-                .with_context(|| format!("simulating {}", p.name))
-        })
+    // simulate_set returns the motions in plan order.
+    let motions = simulate_set(rows, seed, opts)?
+        .into_par_iter()
+        .zip(plan(rows).into_par_iter())
+        .map(|(m, p)| Ok(m.calibrated(&cals[p.row])?))
         .collect::<Result<_>>()?;
     Ok((motions, cals))
 }

@@ -20,7 +20,7 @@ use crate::motion_set::{MotionSet, MotionSource};
 use crate::{Context, Result, bail};
 use rockfrag_motions::{IntensityMeasures, Record};
 use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The stored motion set's file name in a study directory.
 pub const STORE_FILE: &str = "motion_set.bin.gz";
@@ -63,12 +63,7 @@ pub fn motion_hash(src: &MotionSource, n_distinct: usize, n_motions: usize) -> R
     if let MotionSource::Synthetic { scenarios, .. } = src {
         text += &std::fs::read_to_string(scenarios).with_context(|| format!("reading {scenarios}"))?;
     }
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    Ok(format!("{h:016x}"))
+    Ok(crate::fnv1a_hex(&text))
 }
 
 /// The motion set of `src`, read from `dir/motion_set.bin.gz` when it holds this
@@ -97,7 +92,7 @@ pub fn build_stored(
     };
     let built = crate::motion_set::build(src, n_distinct, n_motions)?;
     let bytes = encode(&hash, &built)?;
-    write_atomic(&path, &bytes)?;
+    crate::run::write_atomic(&path, &bytes)?;
     let (_, mut set) = decode(&bytes).with_context(|| format!("reading back {}", path.display()))?;
     let outcome = match why {
         None => StoreOutcome::Built,
@@ -107,13 +102,6 @@ pub fn build_stored(
         }
     };
     Ok((set, outcome))
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp: PathBuf = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
 }
 
 /// The set as gzip-compressed bytes (see the module docs for the layout).
@@ -170,7 +158,10 @@ pub fn decode(bytes: &[u8]) -> Result<(String, MotionSet)> {
         for x in &mut v {
             *x = c.f64()?;
         }
-        ims.push(ims_from_values(&v)?);
+        ims.push(
+            IntensityMeasures::from_values(&v)
+                .with_context(|| format!("a sample count {} is not a whole number", v[0]))?,
+        );
         let k = c.len()?;
         rows.push((0..k).map(|_| c.string()).collect::<Result<Vec<String>>>()?);
         records.push(rec);
@@ -181,35 +172,6 @@ pub fn decode(bytes: &[u8]) -> Result<(String, MotionSet)> {
         bail!("truncated or trailing bytes after {} records", records.len());
     }
     Ok((hash, MotionSet { records, rows, ims, explicit: None, notes }))
-}
-
-/// [`IntensityMeasures`] from [`IntensityMeasures::values`].
-fn ims_from_values(v: &[f64; 20]) -> Result<IntensityMeasures> {
-    if !(v[0] >= 0.0 && v[0].fract() == 0.0 && v[0] < 9.0e15) {
-        bail!("a sample count {} is not a whole number", v[0]);
-    }
-    Ok(IntensityMeasures {
-        npts: v[0] as usize,
-        dt_s: v[1],
-        duration_s: v[2],
-        pga_g: v[3],
-        pgv_m_s: v[4],
-        pgd_m: v[5],
-        cav_m_s: v[6],
-        cad_m: v[7],
-        arias_m_s: v[8],
-        iv_m2_s: v[9],
-        sa_0p2_g: v[10],
-        sa_1p0_g: v[11],
-        psv_0p2_m_s: v[12],
-        psv_1p0_m_s: v[13],
-        omega_p_rad_s: v[14],
-        omega_v_rad_s: v[15],
-        pga_over_pgv_1_s: v[16],
-        pgv_over_pgd_1_s: v[17],
-        cav2_m_s: v[18],
-        t_exceed_s: v[19],
-    })
 }
 
 /// Samples as a width byte (4: every sample is an f32, 8: f64), a count, then the

@@ -69,6 +69,20 @@ pub fn write(
     let co = if cases_only { " --cases-only" } else { "" };
     let plan = dir_abs.join("plan");
     std::fs::create_dir_all(&plan)?;
+    // The motion-set step every plan runs once before its shards.
+    let motions_step =
+        format!("{} study --quiet --motions-only --config {} --out {}", sh_quote(&exe), sh_quote(&cfg), sh_quote(&d));
+    // A Slurm batch script's head: the job's name, extra #SBATCH lines, its CPUs, its
+    // log file, and the working directory.
+    let sbatch = |name: &str, extra: &[String], log: &str| {
+        let mut h = format!("#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-{name}\n");
+        for e in extra {
+            let _ = writeln!(h, "#SBATCH {e}");
+        }
+        let _ = writeln!(h, "#SBATCH --cpus-per-task={cpus}\n#SBATCH --output={d}/plan/{log}");
+        let _ = writeln!(h, "set -euo pipefail\ncd {}", sh_quote(&cwd));
+        h
+    };
     let mut msg = String::new();
     match engine {
         Engine::Hyperqueue => {
@@ -80,13 +94,7 @@ pub fn write(
                 "#!/usr/bin/env bash\n# rockfrag study on a running HyperQueue server with the hq binary."
             );
             let _ = writeln!(shs, "set -euo pipefail\ncd {}", sh_quote(&cwd));
-            let _ = writeln!(
-                shs,
-                "hq submit --cpus {cpus} --wait -- {} study --quiet --motions-only --config {} --out {}",
-                sh_quote(&exe),
-                sh_quote(&cfg),
-                sh_quote(&d)
-            );
+            let _ = writeln!(shs, "hq submit --cpus {cpus} --wait -- {motions_step}");
             let _ = writeln!(
                 shs,
                 "hq submit --array 0-{} --cpus {cpus} --crash-limit 3 --wait -- bash -c {}",
@@ -110,14 +118,7 @@ pub fn write(
             let _ = writeln!(msg, "  bash {}/hq_submit.sh                    # with the hq binary", plan.display());
         }
         Engine::Slurm => {
-            let mut a = String::new();
-            let _ = writeln!(a, "#!/usr/bin/env bash");
-            let _ = writeln!(a, "#SBATCH --job-name=rockfrag-shards");
-            let _ = writeln!(a, "#SBATCH --array=0-{}", shards - 1);
-            let _ = writeln!(a, "#SBATCH --cpus-per-task={cpus}");
-            let _ = writeln!(a, "#SBATCH --output={d}/plan/slurm-%A_%a.out");
-            let _ = writeln!(a, "#SBATCH --requeue");
-            let _ = writeln!(a, "set -euo pipefail\ncd {}", sh_quote(&cwd));
+            let mut a = sbatch("shards", &[format!("--array=0-{}", shards - 1), "--requeue".into()], "slurm-%A_%a.out");
             let _ = writeln!(a, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}");
             let _ = writeln!(
                 a,
@@ -127,27 +128,10 @@ pub fn write(
                 sh_quote(&d)
             );
             crate::run::write_atomic(&plan.join("shards.sbatch"), &a)?;
-            let mut ms = String::new();
-            let _ = writeln!(ms, "#!/usr/bin/env bash");
-            let _ = writeln!(ms, "#SBATCH --job-name=rockfrag-motions");
-            let _ = writeln!(ms, "#SBATCH --cpus-per-task={cpus}");
-            let _ = writeln!(ms, "#SBATCH --output={d}/plan/slurm-motions-%j.out");
-            let _ = writeln!(ms, "set -euo pipefail\ncd {}", sh_quote(&cwd));
-            let _ = writeln!(ms, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}");
-            let _ = writeln!(
-                ms,
-                "{} study --quiet --motions-only --config {} --out {}",
-                sh_quote(&exe),
-                sh_quote(&cfg),
-                sh_quote(&d)
-            );
+            let mut ms = sbatch("motions", &[], "slurm-motions-%j.out");
+            let _ = writeln!(ms, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}\n{motions_step}");
             crate::run::write_atomic(&plan.join("motions.sbatch"), &ms)?;
-            let mut m = String::new();
-            let _ = writeln!(m, "#!/usr/bin/env bash");
-            let _ = writeln!(m, "#SBATCH --job-name=rockfrag-merge");
-            let _ = writeln!(m, "#SBATCH --cpus-per-task={cpus}");
-            let _ = writeln!(m, "#SBATCH --output={d}/plan/slurm-merge-%j.out");
-            let _ = writeln!(m, "set -euo pipefail\ncd {}", sh_quote(&cwd));
+            let mut m = sbatch("merge", &[], "slurm-merge-%j.out");
             let _ = writeln!(m, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
             crate::run::write_atomic(&plan.join("merge.sbatch"), &m)?;
             let mut s = String::new();

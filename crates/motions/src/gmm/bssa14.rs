@@ -41,7 +41,7 @@ fn ln_rock(r: &Row, s: &Scenario) -> f64 {
 pub(crate) fn at_row(i: usize, s: &Scenario) -> TermSet {
     let rows = rows();
     let r = &rows[i];
-    let pga_row = rows.iter().find(|r| r.period == 0.0).expect("BSSA14 has a PGA row");
+    let pga_row = &rows[super::Gmm::Bssa14.pga_row()];
     // PGA_r, the median PGA on V_s30 = 760 m/s rock (g), drives the nonlinear site term.
     let pga_r = ln_rock(pga_row, s).exp();
     let v = s.vs30_m_s;

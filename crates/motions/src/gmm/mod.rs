@@ -35,6 +35,7 @@ pub(crate) mod table;
 
 use crate::error::{MotionError, Result};
 use crate::select::{SpectrumTarget, baker_jayaram_2008};
+use std::sync::OnceLock;
 
 /// The 22 PSA periods of the ASK14 table, s, which BSSA14 tabulates too: the default
 /// periods of `rockfrag gmm`.
@@ -174,6 +175,26 @@ pub(crate) struct TermSet {
     pub(crate) phi: f64,
 }
 
+/// Rows of a coefficient table: PGA (period 0), PGV (period -1), and the PSA rows as
+/// (period, row) by increasing period.
+#[derive(Debug)]
+struct TableIndex {
+    pga: usize,
+    pgv: usize,
+    psa: Vec<(f64, usize)>,
+}
+
+impl TableIndex {
+    fn of(periods: impl Iterator<Item = f64>) -> TableIndex {
+        let periods: Vec<f64> = periods.collect();
+        let row = |p: f64| periods.iter().position(|&q| q == p).expect("the tables have PGA and PGV rows");
+        let mut psa: Vec<(f64, usize)> =
+            periods.iter().enumerate().filter(|(_, p)| **p > 0.0).map(|(i, p)| (*p, i)).collect();
+        psa.sort_by(|a, b| a.0.total_cmp(&b.0));
+        TableIndex { pga: row(0.0), pgv: row(-1.0), psa }
+    }
+}
+
 /// An NGA-West2 ground-motion model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -212,14 +233,22 @@ impl Gmm {
 
     /// The tabulated PSA periods, s, increasing.
     pub fn periods_s(&self) -> Vec<f64> {
-        self.table_periods().into_iter().filter(|&p| p > 0.0).collect()
+        self.index().psa.iter().map(|(t, _)| *t).collect()
     }
 
-    fn table_periods(&self) -> Vec<f64> {
+    /// The table's row index, built once per model.
+    fn index(&self) -> &'static TableIndex {
+        static BSSA14: OnceLock<TableIndex> = OnceLock::new();
+        static ASK14: OnceLock<TableIndex> = OnceLock::new();
         match self {
-            Gmm::Bssa14 => bssa14::rows().iter().map(|r| r.period).collect(),
-            Gmm::Ask14 => ask14::rows().iter().map(|r| r.period).collect(),
+            Gmm::Bssa14 => BSSA14.get_or_init(|| TableIndex::of(bssa14::rows().iter().map(|r| r.period))),
+            Gmm::Ask14 => ASK14.get_or_init(|| TableIndex::of(ask14::rows().iter().map(|r| r.period))),
         }
+    }
+
+    /// The row of PGA in the table.
+    pub(crate) fn pga_row(&self) -> usize {
+        self.index().pga
     }
 
     fn at_row(&self, i: usize, s: &GmmScenario) -> TermSet {
@@ -273,16 +302,15 @@ impl Gmm {
     /// The median and standard deviations of one IM.
     pub fn predict(&self, s: &GmmScenario, im: Im) -> Result<Prediction> {
         self.check(s)?;
-        let periods = self.table_periods();
-        let row_of = |p: f64| periods.iter().position(|&q| q == p).expect("PGA and PGV rows");
+        let idx = self.index();
         let t = match im {
-            Im::Pga => self.at_row(row_of(0.0), s),
+            Im::Pga => self.at_row(idx.pga, s),
             Im::Pgv => {
-                let mut t = self.at_row(row_of(-1.0), s);
+                let mut t = self.at_row(idx.pgv, s);
                 t.ln_median -= 100f64.ln(); // the tables give cm/s
                 t
             }
-            Im::Sa(period_s) => self.sa_terms(s, period_s, &periods)?,
+            Im::Sa(period_s) => self.sa_terms(s, period_s, &idx.psa)?,
         };
         Ok(Prediction {
             median: t.ln_median.exp(),
@@ -292,10 +320,7 @@ impl Gmm {
         })
     }
 
-    fn sa_terms(&self, s: &GmmScenario, period_s: f64, periods: &[f64]) -> Result<TermSet> {
-        let mut psa: Vec<(f64, usize)> =
-            periods.iter().enumerate().filter(|(_, p)| **p > 0.0).map(|(i, p)| (*p, i)).collect();
-        psa.sort_by(|a, b| a.0.total_cmp(&b.0));
+    fn sa_terms(&self, s: &GmmScenario, period_s: f64, psa: &[(f64, usize)]) -> Result<TermSet> {
         let (lo, hi) = (psa[0].0, psa[psa.len() - 1].0);
         if !(period_s.is_finite() && period_s >= lo * (1.0 - 1e-9) && period_s <= hi * (1.0 + 1e-9)) {
             return Err(MotionError::Scenario(format!(
@@ -381,8 +406,8 @@ mod tests {
     #[test]
     fn tables_parse_with_their_pga_and_pgv_rows() {
         for g in [Gmm::Bssa14, Gmm::Ask14] {
-            let p = g.table_periods();
-            assert!(p.contains(&0.0) && p.contains(&-1.0), "{g}");
+            let idx = g.index();
+            assert_ne!(idx.pga, idx.pgv, "{g}: PGA and PGV rows");
             let psa = g.periods_s();
             assert_eq!(psa.first(), Some(&0.01), "{g}");
             assert_eq!(psa.last(), Some(&10.0), "{g}");

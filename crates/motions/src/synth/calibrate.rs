@@ -19,7 +19,7 @@
 use super::{Fault, Scenario, SynthModel, SynthOptions, motion_seed, simulate};
 use crate::error::{MotionError, Result};
 use crate::gmm::{Gmm, GmmScenario, Im, Mechanism};
-use crate::{STANDARD_GRAVITY_M_S2, im_column, sa_at_period_m_s2};
+use crate::{ResponseSpectrum, STANDARD_GRAVITY_M_S2, SpectrumGrid, im_column};
 
 /// Motions of the pilot.
 pub const PILOT_MOTIONS: usize = 200;
@@ -73,12 +73,13 @@ pub fn calibrate(s: &Scenario, gmm: Gmm, seed: u64, opts: &SynthOptions) -> Resu
         target[k + 1] = gmm.predict(&gs, Im::Sa(*t))?.median.ln();
     }
     let pilot_seed = motion_seed(seed ^ 0xCA11_B8A7_E5EE_D000, 0);
+    let grid = SpectrumGrid::new(PERIODS_S.to_vec(), 0.05)?;
     let mut ln: [Vec<f64>; 4] = Default::default();
     for i in 0..PILOT_MOTIONS {
         let m = simulate(s, "pilot", pilot_seed, i as u64, opts)?;
         ln[0].push(im_column(&m.record, "pgv_m_s", &crate::ImOptions::default())?.ln());
-        for (k, t) in PERIODS_S.iter().enumerate() {
-            ln[k + 1].push((sa_at_period_m_s2(&m.record, *t, 0.05)? / STANDARD_GRAVITY_M_S2).ln());
+        for (k, a) in ResponseSpectrum::compute(&m.record, &grid).psa_m_s2.iter().enumerate() {
+            ln[k + 1].push((a / STANDARD_GRAVITY_M_S2).ln());
         }
     }
     let mut ln_ratios = [0.0; 4];
