@@ -356,3 +356,40 @@ fn near_fault_non_pulse_spectral_shape_against_bssa14() {
         assert!((0.72..1.15).contains(&r[2]), "Sa(3 s)\n{report}");
     }
 }
+
+/// Issue 19: the near-fault pulse period against the model's own predictive equation
+/// (the median of 4000 sampled T_p) and against the medians of Baker (2007) and Shahi
+/// and Baker (2011) at M 6.0-7.5 (R_rup 5 km, V_s30 400 m/s, strike-slip, s = 0).
+#[test]
+fn pulse_period_against_its_equation_and_published_models() {
+    use rockfrag_motions::synth::Scenario as S;
+    use rockfrag_motions::synth::near_fault::{
+        baker_2007_pulse_period_s, median_pulse_period_s, sample, shahi_baker_2011_pulse_period_s,
+    };
+    let mut prev: Option<f64> = None;
+    // (M, model / Baker 2007, model / Shahi-Baker 2011) as measured by this test.
+    let expected = [(6.0, 0.942, 0.911), (6.5, 0.756, 0.744), (7.0, 0.607, 0.608), (7.5, 0.487, 0.497)];
+    for (m, vs_b07, vs_sb11) in expected {
+        let s = S { pulse: PulseChoice::Yes, ..S::new(SynthModel::NearFault, m, 5.0, 400.0, Fault::StrikeSlip) };
+        let eq = median_pulse_period_s(&s);
+        let mut rng = <rand::rngs::Xoshiro256PlusPlus as rand::SeedableRng>::seed_from_u64(7);
+        let mut tp: Vec<f64> = (0..4000).map(|_| sample(&s, true, &mut rng).unwrap().pulse.unwrap().tp_s).collect();
+        tp.sort_by(f64::total_cmp);
+        let sampled = tp[tp.len() / 2];
+        let (b07, sb11) = (baker_2007_pulse_period_s(m), shahi_baker_2011_pulse_period_s(m));
+        eprintln!(
+            "M {m}: equation {eq:.2} s, sampled median {sampled:.2} s, Baker 2007 {b07:.2} s ({:.2}), Shahi-Baker 2011 {sb11:.2} s ({:.2})",
+            eq / b07,
+            eq / sb11
+        );
+        // The sampler reproduces its equation (the redraws of long pulses lower it a little).
+        assert!((sampled / eq - 1.0).abs() < 0.06, "M {m}: sampled {sampled} against equation {eq}");
+        assert!((eq / b07 - vs_b07).abs() < 2e-3, "M {m}: model / Baker 2007 = {}", eq / b07);
+        assert!((eq / sb11 - vs_sb11).abs() < 2e-3, "M {m}: model / Shahi-Baker 2011 = {}", eq / sb11);
+        if let Some(p) = prev {
+            // d ln T_p / dM of the model: 0.670 (Baker 2007: 1.11; Shahi-Baker 2011: 1.075).
+            assert!(((eq / p).ln() / 0.5 - 0.670).abs() < 1e-3, "slope {}", (eq / p).ln() / 0.5);
+        }
+        prev = Some(eq);
+    }
+}

@@ -36,8 +36,8 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1.0)]
     pub(crate) scale: f64,
     /// One-cycle pulse instead of a record: cosine or sine.
-    #[arg(long, requires_all = ["ap", "wp"])]
-    pulse: Option<String>,
+    #[arg(long, requires_all = ["ap", "wp"], value_parser = parse_pulse)]
+    pulse: Option<PulseShape>,
     /// Pulse amplitude a_p, m/s^2.
     #[arg(long)]
     ap: Option<f64>,
@@ -51,7 +51,7 @@ pub struct SimulateArgs {
     /// Column model. Rocking: flexible (default, the paper's) or rigid (one rigid body,
     /// Housner). Fixed base (--fixed-base): sdof (default; --uy, --post-yield) or fibre
     /// (the fibre beam-column with P-Delta; --section, --height-m, --mass-kg).
-    #[arg(long)]
+    #[arg(long, value_parser = ["flexible", "rigid", "sdof", "fibre"])]
     column: Option<String>,
     /// Fibre column: the section, a RON `ColumnSection` file.
     #[arg(long)]
@@ -101,6 +101,14 @@ pub struct SimulateArgs {
     json: bool,
 }
 
+fn parse_pulse(s: &str) -> Result<PulseShape, String> {
+    match s {
+        "cosine" => Ok(PulseShape::Cosine),
+        "sine" => Ok(PulseShape::Sine),
+        other => Err(format!("unknown pulse {other:?} (cosine or sine)")),
+    }
+}
+
 pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
     let motion = match (&a.record, &a.pulse) {
         (Some(path), None) => {
@@ -108,12 +116,7 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
             GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec())?
         }
         (None, Some(shape)) => {
-            let shape = match shape.as_str() {
-                "cosine" => PulseShape::Cosine,
-                "sine" => PulseShape::Sine,
-                other => bail!("unknown pulse {other:?} (cosine or sine)"),
-            };
-            GroundMotion::pulse(shape, a.ap.context("--ap is required")?, a.wp.context("--wp is required")?)?
+            GroundMotion::pulse(*shape, a.ap.context("--ap is required")?, a.wp.context("--wp is required")?)?
         }
         _ => bail!("give either --record FILE or --pulse cosine|sine --ap A --wp W"),
     };
@@ -173,19 +176,8 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         };
         let r = simulate_rocking(&bridge, &motion, &opts)?;
         if let Some(path) = &a.history {
-            let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-            w.write_record(["t_s", "u_m", "theta_rad", "u_dot_m_s", "theta_dot_rad_s", "pivot"])?;
-            for p in &r.history {
-                w.write_record([
-                    p.t_s.to_string(),
-                    p.u_m.to_string(),
-                    p.theta_rad.to_string(),
-                    p.u_dot_m_s.to_string(),
-                    p.theta_dot_rad_s.to_string(),
-                    p.pivot.to_string(),
-                ])?;
-            }
-            w.flush()?;
+            std::fs::write(path, rockfrag_study::outputs::history_csv(&r.history)?)
+                .with_context(|| format!("writing {}", path.display()))?;
         }
         if r.coarse_sampling {
             eprintln!(

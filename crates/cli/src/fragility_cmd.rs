@@ -1,8 +1,7 @@
 //! `rockfrag fragility` and `rockfrag design`.
-use crate::output::{json_num, num};
 use anyhow::{Context, Result, bail};
-use rockfrag_fragility::{Capacities, Method, ModelSet, SampleCase, alpha_sweep, fragility_curves, pgv_levels};
-use rockfrag_report::plot::{Chart, Series, Style, render_svg};
+use rockfrag_fragility::{Capacities, Method, SampleCase, alpha_sweep, fragility_curves, pgv_levels};
+use rockfrag_report::plot::render_svg;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -13,8 +12,8 @@ pub struct CaseArgs {
     #[arg(long, default_value = "paper")]
     models: String,
     /// PGV levels FROM:TO:N (m/s, log-spaced).
-    #[arg(long, default_value = "0.02:2.0:50")]
-    pgv: String,
+    #[arg(long, default_value = "0.02:2.0:50", value_parser = parse_pgv)]
+    pgv: Values,
     /// Slenderness alpha, rad (default pi/15).
     #[arg(long)]
     alpha: Option<f64>,
@@ -71,20 +70,37 @@ impl CaseArgs {
         }
     }
 
-    fn pgvs(&self) -> Result<Vec<f64>> {
-        let (a, b, n) = parse_range(&self.pgv, "--pgv")?;
-        Ok(pgv_levels(a, b, n)?)
+    fn pgvs(&self) -> Vec<f64> {
+        self.pgv.0.clone()
     }
 }
 
-/// Parses FROM:TO:N.
-pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64, usize)> {
-    Ok(rockfrag_study::outputs::parse_range(s, flag)?)
+/// The values of a `FROM:TO:N` option (one clap value, not a list of them).
+#[derive(Debug, Clone)]
+pub struct Values(pub Vec<f64>);
+
+/// `--pgv FROM:TO:N`: log-spaced positive levels, checked before any work.
+fn parse_pgv(s: &str) -> Result<Values, String> {
+    let (a, b, n) = rockfrag_study::outputs::parse_range(s, "--pgv").map_err(|e| e.to_string())?;
+    pgv_levels(a, b, n).map(Values).map_err(|e| e.to_string())
 }
 
-/// Loads a built-in set or a RON file.
-pub fn load_models(spec: &str) -> Result<ModelSet> {
-    Ok(rockfrag_study::outputs::load_models(spec)?)
+/// `--alphas FROM:TO:N`: at least one alpha (rad, linear).
+fn parse_alphas(s: &str) -> Result<Values, String> {
+    let (lo, hi, n) = rockfrag_study::outputs::parse_range(s, "--alphas").map_err(|e| e.to_string())?;
+    if n == 0 {
+        return Err("--alphas needs at least one value".into());
+    }
+    Ok(Values(rockfrag_fragility::alpha_grid(lo, hi, n)))
+}
+
+/// A positive finite number.
+fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be positive, got {v}")),
+        Err(e) => Err(format!("{s:?} is not a number: {e}")),
+    }
 }
 
 /// Arguments of `rockfrag fragility`.
@@ -113,8 +129,8 @@ pub struct DesignArgs {
     #[command(flatten)]
     case: CaseArgs,
     /// alpha values FROM:TO:N (rad, linear; default pi/30 to pi/8 in 46 steps).
-    #[arg(long)]
-    alphas: Option<String>,
+    #[arg(long, value_parser = parse_alphas)]
+    alphas: Option<Values>,
     /// Print the design answer as JSON (admissible range, the paper's reading and the
     /// risk-optimal alpha, as `summary.json`'s `design_answer`, plus the cost-optimal
     /// alpha and every alpha's binding criterion) instead of the CSV sweep.
@@ -146,7 +162,7 @@ fn fragility_bootstrap(a: &FragilityArgs, path: &std::path::Path) -> Result<Exit
     cfg.bootstrap_seed = a.bootstrap_seed;
     cfg.bootstrap_reselect = a.bootstrap_reselect;
     let table = rockfrag_study::fit::Table::read(path)?;
-    let csv = rockfrag_study::analysis::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs()?)?;
+    let csv = rockfrag_study::analysis::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs())?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), csv.as_bytes())?;
     eprintln!(
         "rockfrag fragility: paper-form refit of {} with B = {} bootstrap replicates",
@@ -160,9 +176,9 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
     if let Some(p) = a.bootstrap_cases.clone() {
         return fragility_bootstrap(&a, &p);
     }
-    let models = load_models(&a.case.models)?;
+    let models = rockfrag_study::outputs::load_models(&a.case.models)?;
     let case = a.case.case();
-    let pts = fragility_curves(&models, &Capacities::default(), &case, &a.case.pgvs()?, method(&a.case)?)?;
+    let pts = fragility_curves(&models, &Capacities::default(), &case, &a.case.pgvs(), method(&a.case)?)?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), rockfrag_study::outputs::curves_csv(&pts)?.as_bytes())?;
     if let Some(path) = &a.case.svg {
         let title = format!(
@@ -176,105 +192,34 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
 }
 
 pub fn design(a: DesignArgs) -> Result<ExitCode> {
-    let models = load_models(&a.case.models)?;
-    let pi = std::f64::consts::PI;
-    let (lo, hi) = rockfrag_fragility::DESIGN_ALPHA_RANGE_RAD;
-    let (lo, hi, n) = match &a.alphas {
-        Some(s) => parse_range(s, "--alphas")?,
-        None => (lo, hi, rockfrag_fragility::DESIGN_ALPHA_COUNT),
-    };
-    if n == 0 {
-        bail!("--alphas needs at least one value");
-    }
-    let alphas = rockfrag_fragility::alpha_grid(lo, hi, n);
+    use rockfrag_study::outputs::{design_json, sweep_csv};
+    let models = rockfrag_study::outputs::load_models(&a.case.models)?;
+    let (pi, range) = (std::f64::consts::PI, rockfrag_fragility::DESIGN_ALPHA_RANGE_RAD);
+    let alphas =
+        a.alphas.clone().map(|v| v.0).unwrap_or_else(|| {
+            rockfrag_fragility::alpha_grid(range.0, range.1, rockfrag_fragility::DESIGN_ALPHA_COUNT)
+        });
+    let (case, pgvs, m) = (a.case.case(), a.case.pgvs(), method(&a.case)?);
     if a.json {
-        let hazard = read_hazard(&a.hazard)?;
+        let hazard = rockfrag_study::outputs::load_hazard(&a.hazard)?;
         let caps = Capacities::default();
-        let m = method(&a.case)?;
-        let curves = |c: &rockfrag_fragility::SampleCase, p: &[f64]| {
-            rockfrag_fragility::fragility_curves(&models, &caps, c, p, m)
-        };
-        let d = rockfrag_fragility::decide(&curves, &a.case.case(), &alphas, &a.case.pgvs()?, &hazard)?;
-        let pair = |x: Option<(f64, f64)>| x.map(|x| serde_json::json!([json_num(x.0), json_num(x.1)]));
-        let opt = |x: Option<f64>| x.map(json_num);
-        let rows: Vec<_> = d
-            .rows
-            .iter()
-            .map(|r| {
-                serde_json::json!({
-                    "alpha_rad": json_num(r.alpha_rad),
-                    "binding": r.binding,
-                    "overturn_excess": json_num(r.overturn.max_excess),
-                    "overturn_pgv_m_s": json_num(r.overturn.pgv_m_s),
-                    "column_excess": json_num(r.column.max_excess),
-                    "column_pgv_m_s": json_num(r.column.pgv_m_s),
-                    "overturn_rate": json_num(r.overturn_rate),
-                    "asbuilt_ds4_rate": json_num(r.asbuilt_ds4_rate),
-                    "rocking_cost": json_num(r.rocking_cost),
-                    "asbuilt_cost": json_num(r.asbuilt_cost),
-                })
-            })
-            .collect();
-        crate::output::print_json(&serde_json::json!({
-            "model_set": models.name,
-            "admissible": pair(d.admissible),
-            "paper_reading": pair(d.paper_reading),
-            "risk_optimal_alpha": opt(d.risk_optimal_alpha),
-            "lower_end": opt(d.lower_end),
-            "upper_end": opt(d.upper_end),
-            "least_overturning_alpha": json_num(d.least_overturning_alpha),
-            "cost_optimal_alpha": json_num(d.cost_optimal_alpha),
-            "rocking_cheaper": d.rocking_cheaper,
-            "alphas": rows,
-        }))?;
+        let curves = |c: &SampleCase, p: &[f64]| fragility_curves(&models, &caps, c, p, m);
+        let d = rockfrag_fragility::decide(&curves, &case, &alphas, &pgvs, &hazard)?;
+        crate::output::print_json(&design_json(&models.name, &d))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let (pts, range) =
-        alpha_sweep(&models, &Capacities::default(), &a.case.case(), &alphas, &a.case.pgvs()?, method(&a.case)?)?;
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
-    w.write_record(["alpha_rad", "alpha_over_pi", "max_overturn_excess", "max_column_excess", "admissible"])?;
-    for p in &pts {
-        w.write_record([
-            num(p.alpha_rad),
-            num(p.alpha_rad / pi),
-            num(p.max_overturn_excess),
-            num(p.max_column_excess),
-            p.admissible.to_string(),
-        ])?;
-    }
-    w.flush()?;
-    match range {
+    let (pts, admissible) = alpha_sweep(&models, &Capacities::default(), &case, &alphas, &pgvs, m)?;
+    std::io::Write::write_all(&mut std::io::stdout().lock(), sweep_csv(&pts)?.as_bytes())?;
+    match admissible {
         Some((a0, a1)) => {
             eprintln!("admissible alpha: {a0:.4} to {a1:.4} rad (pi/{:.1} to pi/{:.1})", pi / a0, pi / a1)
         }
         None => eprintln!("no admissible alpha in the sweep"),
     }
     if let Some(path) = &a.case.svg {
-        let chart = Chart {
-            title: format!("Slenderness design, models {}", models.name),
-            x_label: "alpha (rad)".into(),
-            y_label: "Largest excess over the PGV range".into(),
-            x_log: false,
-            y_range: None,
-            x_range: None,
-            diagonal: false,
-            series: vec![
-                Series {
-                    name: "P_O - as-built DS4".into(),
-                    points: pts.iter().map(|p| (p.alpha_rad, p.max_overturn_excess)).collect(),
-                    style: Style::Line,
-                    color: None,
-                },
-                Series {
-                    name: "P_C - as-built DS1".into(),
-                    points: pts.iter().map(|p| (p.alpha_rad, p.max_column_excess)).collect(),
-                    style: Style::Line,
-                    color: None,
-                },
-                Series { name: "zero".into(), points: vec![(lo, 0.0), (hi, 0.0)], style: Style::Dashed, color: None },
-            ],
-        };
-        std::fs::write(path, render_svg(&chart)).with_context(|| format!("writing {}", path.display()))?;
+        let (lo, hi) = (alphas[0], alphas[alphas.len() - 1]);
+        std::fs::write(path, render_svg(&rockfrag_report::plot::design_chart(&models.name, &pts, (lo, hi))))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -290,45 +235,26 @@ pub struct RiskArgs {
     #[arg(long)]
     hazard: String,
     /// Integrate one lognormal fragility with this median instead of a model set.
-    #[arg(long, requires = "fragility_beta")]
+    #[arg(long, requires = "fragility_beta", value_parser = positive, allow_hyphen_values = true)]
     fragility_median: Option<f64>,
     /// Its dispersion.
-    #[arg(long, requires = "fragility_median")]
+    #[arg(long, requires = "fragility_median", value_parser = positive, allow_hyphen_values = true)]
     fragility_beta: Option<f64>,
     /// Print JSON (the only format).
     #[arg(long)]
     json: bool,
 }
 
-/// Reads a hazard curve: `example` or a CSV file (errors name the file and line).
-pub fn read_hazard(spec: &str) -> Result<rockfrag_fragility::HazardCurve> {
-    if spec == "example" {
-        return Ok(rockfrag_fragility::HazardCurve::example());
-    }
-    let text = std::fs::read_to_string(spec).with_context(|| format!("reading {spec}"))?;
-    Ok(rockfrag_fragility::HazardCurve::from_csv(&text, spec)?)
-}
-
 pub fn risk(a: RiskArgs) -> Result<ExitCode> {
-    let hazard = read_hazard(&a.hazard)?;
-    let p50 = |l: f64| rockfrag_fragility::probability_in_years(l, 50.0);
+    let hazard = rockfrag_study::outputs::load_hazard(&a.hazard)?;
     let out = if let (Some(m), Some(b)) = (a.fragility_median, a.fragility_beta) {
-        if !(m.is_finite() && m > 0.0 && b.is_finite() && b > 0.0) {
-            bail!("--fragility-median and --fragility-beta must be positive, got {m} and {b}");
-        }
-        let nd = statrs::distribution::Normal::standard();
-        use statrs::distribution::ContinuousCDF;
-        let l = hazard.mean_annual_frequency(|x| nd.cdf((x / m).ln() / b));
-        serde_json::json!({"annual_rate": crate::output::json_num(l), "p_50_years": crate::output::json_num(p50(l))})
+        rockfrag_study::outputs::lognormal_risk_json(&hazard, m, b)?
     } else {
-        let models = load_models(&a.case.models)?;
-        let rates = rockfrag_fragility::damage_state_rates(&models, &a.case.case(), &hazard)?;
-        let mut m = serde_json::Map::new();
-        m.insert("models".into(), serde_json::json!(models.name));
-        for (k, l) in rates {
-            m.insert(k, serde_json::json!({"annual_rate": crate::output::json_num(l), "p_50_years": crate::output::json_num(p50(l))}));
-        }
-        serde_json::Value::Object(m)
+        rockfrag_study::outputs::damage_state_risk_json(
+            &rockfrag_study::outputs::load_models(&a.case.models)?,
+            &a.case.case(),
+            &hazard,
+        )?
     };
     crate::output::print_json(&out)?;
     Ok(ExitCode::SUCCESS)

@@ -1,9 +1,10 @@
 //! `rockfrag fit`: OLS or weighted logistic regression of a CSV file.
-use crate::output::{json_num, print_json};
+use crate::output::print_json;
 use anyhow::{Result, bail};
-use rockfrag_learn::{Criterion, Dataset, Family, Fit, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise};
-use serde_json::{Map, Value, json};
-use std::path::{Path, PathBuf};
+use rockfrag_learn::{Criterion, Dataset, Family, Weights, cv_logistic, cv_ols, stepwise};
+use rockfrag_study::outputs;
+use serde_json::Value;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `rockfrag fit`.
@@ -32,8 +33,8 @@ pub struct FitArgs {
     #[arg(long)]
     stepwise: bool,
     /// Stepwise criterion: pvalue (default, 0.05 in / 0.10 out), aic or bic.
-    #[arg(long, default_value = "pvalue")]
-    criterion: String,
+    #[arg(long, default_value = "pvalue", value_parser = parse_criterion)]
+    criterion: Criterion,
     /// k-fold cross-validation of the final model.
     #[arg(long)]
     folds: Option<usize>,
@@ -45,18 +46,14 @@ pub struct FitArgs {
     json: bool,
 }
 
-/// Reads the named numeric columns of a CSV file ([`Dataset::read_csv`]).
-pub fn read_columns(path: &Path, wanted: &[String]) -> Result<Dataset> {
-    Ok(Dataset::read_csv(path, wanted)?)
-}
-
-fn keyed(names: &[String], v: &[f64]) -> Value {
-    let mut m = Map::new();
-    m.insert("intercept".into(), json_num(v[0]));
-    for (n, x) in names.iter().zip(&v[1..]) {
-        m.insert(n.clone(), json_num(*x));
+/// `--criterion`: pvalue (0.05 in / 0.10 out), aic or bic.
+fn parse_criterion(s: &str) -> Result<Criterion, String> {
+    match s {
+        "pvalue" => Ok(Criterion::default()),
+        "aic" => Ok(Criterion::Aic),
+        "bic" => Ok(Criterion::Bic),
+        other => Err(format!("unknown criterion {other:?} (pvalue, aic or bic)")),
     }
-    Value::Object(m)
 }
 
 pub fn fit(a: FitArgs) -> Result<ExitCode> {
@@ -65,80 +62,26 @@ pub fn fit(a: FitArgs) -> Result<ExitCode> {
     }
     let mut wanted = vec![a.response.clone()];
     wanted.extend(a.predictors.iter().cloned());
-    let d = read_columns(&a.data, &wanted)?;
-    let weights = match a.minority_weight {
-        Some(w) => Weights::Minority(w),
-        None => Weights::Unit,
-    };
+    let d = Dataset::read_csv(&a.data, &wanted)?;
+    let weights = a.minority_weight.map_or(Weights::Unit, Weights::Minority);
     let family = if a.logistic { Family::Binomial(weights) } else { Family::Gaussian };
-    let criterion = match a.criterion.as_str() {
-        "pvalue" => Criterion::default(),
-        "aic" => Criterion::Aic,
-        "bic" => Criterion::Bic,
-        other => bail!("unknown criterion {other:?} (pvalue, aic or bic)"),
-    };
     if a.firth {
-        let f = rockfrag_learn::fit_firth(&d, &a.response, &a.predictors, weights)?;
-        let out = json!({
-            "n": f.n, "predictors": f.predictors, "method": "firth",
-            "coefficients": keyed(&f.predictors, &f.coefficients),
-            "std_errors": keyed(&f.predictors, &f.std_errors),
-            "ci_95_lower": keyed(&f.predictors, &f.ci_lower),
-            "ci_95_upper": keyed(&f.predictors, &f.ci_upper),
-            "p_values": keyed(&f.predictors, &f.p_values),
-            "penalized_log_likelihood": json_num(f.penalized_log_likelihood),
-            "log_likelihood": json_num(f.log_likelihood),
-        });
-        print_json(&out)?;
+        print_json(&outputs::firth_json(&rockfrag_learn::fit_firth(&d, &a.response, &a.predictors, weights)?))?;
         return Ok(ExitCode::SUCCESS);
     }
     let (model, selected) = if a.stepwise {
-        let s = stepwise(&d, &a.response, &a.predictors, family, criterion)?;
+        let s = stepwise(&d, &a.response, &a.predictors, family, a.criterion)?;
         (s.fit, Some(s.selected))
-    } else if a.logistic {
-        (Fit::Logistic(fit_logistic(&d, &a.response, &a.predictors, weights)?), None)
     } else {
-        (Fit::Ols(fit_ols(&d, &a.response, &a.predictors)?), None)
+        (rockfrag_learn::fit(&d, &a.response, &a.predictors, family)?, None)
     };
-    let mut out = Map::new();
-    out.insert("n".into(), json!(d.rows()));
-    out.insert("predictors".into(), json!(model.predictors()));
-    match &model {
-        Fit::Ols(f) => {
-            out.insert("coefficients".into(), keyed(&f.predictors, &f.coefficients));
-            out.insert("std_errors".into(), keyed(&f.predictors, &f.std_errors));
-            out.insert("p_values".into(), keyed(&f.predictors, &f.p_values));
-            out.insert("r2".into(), json_num(f.r2));
-            out.insert("adj_r2".into(), json_num(f.adj_r2));
-            out.insert("residual_variance".into(), json_num(f.residual_variance));
-            out.insert("log_likelihood".into(), json_num(f.log_likelihood));
-            out.insert("aic".into(), json_num(f.aic));
-            out.insert("bic".into(), json_num(f.bic));
-        }
-        Fit::Logistic(f) => {
-            out.insert("coefficients".into(), keyed(&f.predictors, &f.coefficients));
-            out.insert("std_errors".into(), keyed(&f.predictors, &f.std_errors));
-            out.insert("p_values".into(), keyed(&f.predictors, &f.p_values));
-            out.insert("log_likelihood".into(), json_num(f.log_likelihood));
-            out.insert("accuracy".into(), json_num(f.accuracy));
-            out.insert("recall".into(), json_num(f.recall));
-            out.insert("aic".into(), json_num(f.aic));
-            out.insert("bic".into(), json_num(f.bic));
-        }
-    }
-    if let Some(s) = selected {
-        out.insert("selected".into(), json!(s));
-    }
+    let mut out = outputs::fit_json(d.rows(), &model, selected.as_deref());
     if let Some(k) = a.folds {
         let preds = model.predictors().to_vec();
         let cv = if a.logistic {
-            let c = cv_logistic(&d, &a.response, &preds, weights, k, a.seed)?;
-            json!({"folds": k, "seed": a.seed, "accuracy": json_num(c.accuracy), "recall": json_num(c.recall),
-                   "accuracy_folds": c.accuracy_folds, "recall_folds": c.recall_folds, "failed_folds": c.failed_folds})
+            outputs::cv_logistic_json(k, a.seed, &cv_logistic(&d, &a.response, &preds, weights, k, a.seed)?)
         } else {
-            let c = cv_ols(&d, &a.response, &preds, k, a.seed)?;
-            json!({"folds": k, "seed": a.seed, "r2": json_num(c.r2), "rmse": json_num(c.rmse),
-                   "residual_variance_mean": json_num(c.residual_variance_mean)})
+            outputs::cv_ols_json(k, a.seed, &cv_ols(&d, &a.response, &preds, k, a.seed)?)
         };
         out.insert("cv".into(), cv);
     }
@@ -175,26 +118,12 @@ pub struct FragilityFitArgs {
 pub fn fragility_fit(a: FragilityFitArgs) -> Result<ExitCode> {
     let mut wanted = vec![a.im.clone(), a.failed.clone()];
     wanted.extend(a.covariates.iter().cloned());
-    let d = read_columns(&a.data, &wanted)?;
+    let d = Dataset::read_csv(&a.data, &wanted)?;
     let link = if a.link == "logit" { rockfrag_learn::Link::Logit } else { rockfrag_learn::Link::Probit };
     let z: Vec<Vec<f64>> =
         a.covariates.iter().map(|c| d.column(c).map(|v| v.to_vec())).collect::<std::result::Result<_, _>>()?;
     let f = rockfrag_learn::fit_fragility(d.column(&a.im)?, d.column(&a.failed)?, &z, link)?;
-    let mut names = vec!["ln_im".to_string()];
-    names.extend(a.covariates.iter().cloned());
-    let out = json!({
-        "n": f.n,
-        "failures": f.failures,
-        "link": a.link,
-        "median": json_num(f.median),
-        "beta": json_num(f.beta),
-        "se_median": json_num(f.se_median),
-        "se_beta": json_num(f.se_beta),
-        "log_likelihood": json_num(f.log_likelihood),
-        "coefficients": keyed(&names, &f.coefficients),
-        "std_errors": keyed(&names, &f.std_errors),
-        "covariate_means": a.covariates.iter().cloned().zip(f.covariate_means.iter().map(|v| json_num(*v))).collect::<Map<String, Value>>(),
-    });
+    let out = outputs::fragility_fit_json(&f, &a.link, &a.covariates);
     print_json(&out)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,11 +1,10 @@
 //! `rockfrag ims` and `rockfrag spectrum`.
-use crate::output::num;
 use anyhow::{Context, Result};
 use rockfrag_motions::{
-    ImOptions, IntensityMeasures, Record, ResponseSpectrum, STANDARD_GRAVITY_M_S2, SeriesUnit, SpectrumGrid,
-    embedded_suite, parse_plain, read_record,
+    ImOptions, IntensityMeasures, Record, ResponseSpectrum, SeriesUnit, SpectrumGrid, embedded_suite, parse_plain,
+    read_record,
 };
-use rockfrag_study::outputs::{ims_csv_row, ims_json};
+use rockfrag_study::outputs::{ims_table_csv, ims_table_json};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,16 +28,19 @@ pub struct ImsArgs {
     #[arg(long)]
     dt: Option<f64>,
     /// Unit of plain-text values: g, m/s2, cm/s2 (with --dt).
-    #[arg(long, default_value = "g", requires = "dt")]
-    units: String,
+    #[arg(long, default_value = "g", requires = "dt", value_parser = parse_unit)]
+    units: SeriesUnit,
+}
+
+fn parse_unit(s: &str) -> Result<SeriesUnit, String> {
+    SeriesUnit::parse(s).ok_or_else(|| format!("unknown unit {s:?} (g, m/s2 or cm/s2)"))
 }
 
 /// Reads a PEER record, or a plain-text one when `dt` is given.
-pub fn load(path: &std::path::Path, dt: Option<f64>, units: &str) -> Result<Record> {
+pub fn load(path: &std::path::Path, dt: Option<f64>, unit: SeriesUnit) -> Result<Record> {
     match dt {
         None => Ok(read_record(path)?),
         Some(dt) => {
-            let unit = SeriesUnit::parse(units).with_context(|| format!("unknown unit {units:?}"))?;
             let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
             Ok(parse_plain(&text, &path.display().to_string(), dt, unit)?)
         }
@@ -68,7 +70,7 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
         }
     } else {
         for f in &a.files {
-            match load(f, a.dt, &a.units).and_then(|r| Ok(IntensityMeasures::compute(&r, &opts)?)) {
+            match load(f, a.dt, a.units).and_then(|r| Ok(IntensityMeasures::compute(&r, &opts)?)) {
                 Ok(m) => rows.push((f.display().to_string(), m)),
                 Err(e) => {
                     eprintln!("rockfrag: {e:#}");
@@ -77,31 +79,12 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
             }
         }
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    if a.json {
-        let arr: Vec<serde_json::Value> = rows
-            .iter()
-            .map(|(file, m)| {
-                let mut obj = serde_json::Map::new();
-                obj.insert("file".into(), serde_json::Value::String(file.clone()));
-                obj.extend(ims_json(m));
-                serde_json::Value::Object(obj)
-            })
-            .collect();
-        writeln!(out, "{}", serde_json::to_string_pretty(&arr)?)?;
+    let text = if a.json {
+        format!("{}\n", serde_json::to_string_pretty(&ims_table_json(&rows))?)
     } else {
-        let mut w = csv::Writer::from_writer(out);
-        let mut header = vec!["file"];
-        header.extend(IntensityMeasures::COLUMNS);
-        w.write_record(&header)?;
-        for (file, m) in &rows {
-            let mut rec = vec![file.clone()];
-            rec.extend(ims_csv_row(m));
-            w.write_record(&rec)?;
-        }
-        w.flush()?;
-    }
+        ims_table_csv(&rows)?
+    };
+    std::io::stdout().lock().write_all(text.as_bytes())?;
     Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
 
@@ -109,16 +92,6 @@ pub fn spectrum(a: SpectrumArgs) -> Result<ExitCode> {
     let rec: Record = read_record(&a.file)?;
     let grid = SpectrumGrid::new(SpectrumGrid::study_default().periods_s().to_vec(), a.damping)?;
     let s = ResponseSpectrum::compute(&rec, &grid);
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
-    w.write_record(["period_s", "sd_m", "psv_m_s", "psa_g"])?;
-    for i in 0..s.periods_s.len() {
-        w.write_record([
-            num(s.periods_s[i]),
-            num(s.sd_m[i]),
-            num(s.psv_m_s[i]),
-            num(s.psa_m_s2[i] / STANDARD_GRAVITY_M_S2),
-        ])?;
-    }
-    w.flush()?;
+    std::io::stdout().lock().write_all(rockfrag_study::outputs::spectrum_csv(&s)?.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

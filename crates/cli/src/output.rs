@@ -1,6 +1,4 @@
-//! Shared output helpers: finite-number formatting for CSV and JSON.
-
-pub use rockfrag_study::format::{json_num, num};
+//! Printing JSON to stdout (the values themselves come from `rockfrag_study::outputs`).
 
 /// Prints pretty JSON to stdout; a closed pipe is an error that `main` ends quietly.
 pub fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {

@@ -1,8 +1,6 @@
 //! `rockfrag sample`: the bridge population and the bridge-motion design.
 use anyhow::Result;
-use rockfrag_sampling::{
-    Bridge, DEFAULT_POPULATION_RON, DesignConfig, build_design, quantiles_5_50_95, sample_population,
-};
+use rockfrag_sampling::{DEFAULT_POPULATION_RON, DesignConfig, build_design, sample_population};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -58,22 +56,15 @@ pub fn sample(a: SampleArgs) -> Result<ExitCode> {
         cfg.seed = s;
     }
     cfg.validate()?;
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
     if a.design {
         let names = record_names(a.records.as_ref())?;
         let total = a.motions.unwrap_or(2 * cfg.n);
         let dcfg = DesignConfig::with_total(total, cfg.seed.wrapping_add(1));
         let d = build_design(cfg.n, &names, &dcfg)?;
-        w.write_record(["case_id", "bridge_id", "record", "scale_factor"])?;
-        for c in &d.cases {
-            w.write_record([
-                c.case_id.to_string(),
-                c.bridge_id.to_string(),
-                c.record.clone(),
-                c.scale_factor.to_string(),
-            ])?;
-        }
-        w.flush()?;
+        std::io::Write::write_all(
+            &mut std::io::stdout().lock(),
+            rockfrag_study::outputs::design_cases_csv(&d)?.as_bytes(),
+        )?;
         if !a.quiet {
             let (lo, hi) = d.record_use.iter().fold((usize::MAX, 0), |(l, h), r| (l.min(r.1), h.max(r.1)));
             eprintln!(
@@ -86,39 +77,12 @@ pub fn sample(a: SampleArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let pop = sample_population(&cfg)?;
-    drop(w);
     std::io::Write::write_all(
         &mut std::io::stdout().lock(),
         rockfrag_study::outputs::population_csv(&pop)?.as_bytes(),
     )?;
     if !a.quiet {
-        let col = |f: fn(&Bridge) -> f64| pop.bridges.iter().map(f).collect::<Vec<f64>>();
-        eprintln!(
-            "{} bridges; max |rank correlation| between LHS columns {:.3} before, {:.3} after restructuring",
-            pop.bridges.len(),
-            pop.max_rank_correlation_before,
-            pop.max_rank_correlation_after
-        );
-        if !pop.redrawn.is_empty() {
-            let ids: Vec<String> = pop.redrawn.iter().map(|(i, k)| format!("{i} ({k})")).collect();
-            eprintln!(
-                "{} bridges could not carry their axial load at the first draw and were redrawn (bridge (redraws)): {}",
-                pop.redrawn.len(),
-                ids.join(", ")
-            );
-        }
-        for (name, v) in [
-            ("tn_s", col(|b| b.props.tn_s)),
-            ("alpha_rad", col(|b| b.props.alpha_rad)),
-            ("fr_rad_s", col(|b| b.props.fr_rad_s)),
-            ("omega_n_rad_s", col(|b| b.props.omega_n_rad_s)),
-            ("uy_m", col(|b| b.props.uy_m)),
-            ("post_yield_ratio", col(|b| b.props.post_yield_ratio)),
-            ("ieff_over_ig", col(|b| b.props.ieff_over_ig)),
-        ] {
-            let q = quantiles_5_50_95(&v);
-            eprintln!("  {name:>17}: 5 % {:.4}, 50 % {:.4}, 95 % {:.4}", q[0], q[1], q[2]);
-        }
+        eprint!("{}", rockfrag_study::outputs::population_summary(&pop));
     }
     Ok(ExitCode::SUCCESS)
 }

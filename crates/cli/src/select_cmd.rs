@@ -1,15 +1,11 @@
 //! `rockfrag select`: motions and scale factors from record pools to match a target IM
 //! distribution or a target spectrum; prints (and writes) a design file that
 //! `rockfrag study` accepts.
-use crate::output::num;
 use anyhow::{Context, Result, bail};
-use rayon::prelude::*;
 use rockfrag_motions::gmm::{Gmm, conditional_spectrum};
-use rockfrag_motions::select::{
-    ImTarget, SelectOptions, SpectrumTarget, scale_exponent, select_to_im, select_to_spectrum,
-};
-use rockfrag_motions::{ImOptions, Record, ResponseSpectrum, SpectrumGrid, im_column};
+use rockfrag_motions::select::{ImTarget, SelectOptions, SpectrumTarget};
 use rockfrag_study::motion_files::load_pools;
+use rockfrag_study::selection::{Target, select_design};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,8 +27,8 @@ pub struct SelectArgs {
     #[arg(long, requires = "target_median")]
     target_dispersion: Option<f64>,
     /// Target quantiles instead of a lognormal, as `p:value,p:value,...`.
-    #[arg(long, requires = "target_im", conflicts_with = "target_median")]
-    target_quantiles: Option<String>,
+    #[arg(long, requires = "target_im", conflicts_with = "target_median", value_parser = parse_quantiles)]
+    target_quantiles: Option<Quantiles>,
     /// Target spectrum: CSV with columns period_s, mean_ln_sa_g, sd_ln_sa.
     #[arg(long, conflicts_with = "target_scenario")]
     target_spectrum: Option<PathBuf>,
@@ -93,111 +89,46 @@ fn parse_scenario(s: &str) -> Result<(f64, f64, f64), String> {
     }
 }
 
-fn parse_quantiles(s: &str) -> Result<Vec<(f64, f64)>> {
-    s.split(',')
-        .map(|pair| {
-            let (p, v) =
-                pair.split_once(':').with_context(|| format!("--target-quantiles: {pair:?} is not p:value"))?;
-            Ok((
-                p.trim().parse().with_context(|| format!("probability {p:?}"))?,
-                v.trim().parse().with_context(|| format!("value {v:?}"))?,
-            ))
-        })
-        .collect()
+/// `--target-quantiles p:value,...` (one clap value).
+#[derive(Debug, Clone)]
+struct Quantiles(Vec<(f64, f64)>);
+
+fn parse_quantiles(s: &str) -> Result<Quantiles, String> {
+    rockfrag_study::selection::parse_quantiles(s).map(Quantiles).map_err(|e| e.to_string())
 }
 
-/// A design: (record name, scale factor) plus value columns.
-pub struct Design {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
-}
-
-/// Runs a selection on loaded records.
-pub fn run_selection(a: &SelectArgs, pool: &[Record]) -> Result<(Design, String)> {
-    let opts =
-        SelectOptions { n: a.n, scale_min: a.scale_min, scale_max: a.scale_max, max_uses: a.max_uses, seed: a.seed };
-    let target = match (&a.target_spectrum, a.target_scenario) {
-        (Some(path), _) => Some(SpectrumTarget::read_csv(path)?),
-        (None, Some((m, r, vs))) => {
-            let t_star = a.conditioning_period.context("--target-scenario needs --conditioning-period")?;
-            let scenario = a.site.scenario(m, r, vs);
-            Some(conditional_spectrum(a.gmm, &scenario, t_star, a.epsilon, &a.periods)?)
-        }
-        (None, None) => None,
-    };
-    if let Some(target) = target {
-        let grid = SpectrumGrid::new(target.periods_s.clone(), a.damping)?;
-        let ln_sa: Vec<Vec<f64>> = pool
-            .par_iter()
-            .map(|r| ResponseSpectrum::compute(r, &grid).psa_g().iter().map(|v| v.ln()).collect())
-            .collect();
-        let s = select_to_spectrum(&ln_sa, &target, &opts)?;
-        let mut header = vec!["record".to_string(), "scale_factor".into()];
-        header.extend(target.periods_s.iter().map(|t| format!("psa_{t}s_g")));
-        let rows = s
-            .picks
-            .iter()
-            .map(|p| {
-                let mut r = vec![pool[p.candidate].name.clone(), num(p.scale_factor)];
-                r.extend(ln_sa[p.candidate].iter().map(|l| num(l.exp() * p.scale_factor)));
-                r
-            })
-            .collect();
-        let mut msg = String::from("spectrum match (ln Sa, set minus target):");
-        for (k, t) in target.periods_s.iter().enumerate() {
-            msg += &format!(" T={t}s mean {:+.3} sd {:+.3};", s.mean_error[k], s.sd_error[k]);
-        }
-        return Ok((Design { header, rows }, msg));
+/// The selection target from the options (a target spectrum's file read here).
+fn target(a: &SelectArgs) -> Result<Target> {
+    if let Some(path) = &a.target_spectrum {
+        return Ok(Target::Spectrum(SpectrumTarget::read_csv(path)?));
     }
-    let im = a.target_im.as_deref().context(
+    if let Some((m, r, vs)) = a.target_scenario {
+        let t_star = a.conditioning_period.context("--target-scenario needs --conditioning-period")?;
+        let scenario = a.site.scenario(m, r, vs);
+        return Ok(Target::Spectrum(conditional_spectrum(a.gmm, &scenario, t_star, a.epsilon, &a.periods)?));
+    }
+    let column = a.target_im.clone().context(
         "give --target-im with --target-median/--target-dispersion or --target-quantiles, --target-spectrum, or --target-scenario with --conditioning-period",
     )?;
-    let exponent = scale_exponent(im).with_context(|| {
-        format!(
-            "--target-im {im:?} is not a scalable IM column of rockfrag ims (e.g. pgv_m_s, pga_g, sa_1p0_g, arias_m_s)"
-        )
-    })?;
     let target = match (&a.target_quantiles, a.target_median, a.target_dispersion) {
-        (Some(q), _, _) => ImTarget::Quantiles(parse_quantiles(q)?),
+        (Some(q), _, _) => ImTarget::Quantiles(q.0.clone()),
         (None, Some(m), Some(b)) => ImTarget::Lognormal { median: m, dispersion: b },
         _ => bail!("a target IM needs --target-median and --target-dispersion, or --target-quantiles"),
     };
-    let iopts = ImOptions::default();
-    let ims: Vec<f64> = pool
-        .par_iter()
-        .map(|r| im_column(r, im, &iopts).with_context(|| format!("{im} of {}", r.name)))
-        .collect::<Result<_>>()?;
-    let s = select_to_im(&ims, exponent, &target, &opts)?;
-    let header = vec!["record".to_string(), "scale_factor".into(), im.to_string()];
-    let rows =
-        s.picks.iter().map(|p| vec![pool[p.candidate].name.clone(), num(p.scale_factor), num(p.im_scaled)]).collect();
-    let msg = format!(
-        "KS distance {:.4} (p = {:.3}) of {im} against the target, n = {}; {} target values not met exactly",
-        s.ks_distance, s.ks_p_value, a.n, s.missed
-    );
-    Ok((Design { header, rows }, msg))
-}
-
-/// Writes a design CSV to a writer.
-pub fn write_design(w: impl Write, d: &Design) -> Result<()> {
-    let mut wr = csv::Writer::from_writer(w);
-    wr.write_record(&d.header)?;
-    for r in &d.rows {
-        wr.write_record(r)?;
-    }
-    wr.flush()?;
-    Ok(())
+    Ok(Target::Im { column, target })
 }
 
 pub fn select(a: SelectArgs) -> Result<ExitCode> {
+    let target = target(&a)?;
     let pool = load_pools(&a.pool)?;
-    let (design, msg) = run_selection(&a, &pool)?;
+    let opts =
+        SelectOptions { n: a.n, scale_min: a.scale_min, scale_max: a.scale_max, max_uses: a.max_uses, seed: a.seed };
+    let (design, msg) = select_design(&pool, &target, a.damping, &opts)?;
+    let text = design.to_csv()?;
     if let Some(out) = &a.out {
-        let tmp = out.with_extension("csv.tmp");
-        write_design(std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?, &design)?;
-        std::fs::rename(&tmp, out).with_context(|| format!("writing {}", out.display()))?;
+        rockfrag_study::run::write_atomic(out, text.as_bytes())?;
     }
-    write_design(std::io::stdout().lock(), &design)?;
+    std::io::stdout().lock().write_all(text.as_bytes())?;
     eprintln!("rockfrag select: {} motions from a pool of {}; {msg}", design.rows.len(), pool.len());
     Ok(ExitCode::SUCCESS)
 }

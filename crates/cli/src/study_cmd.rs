@@ -195,13 +195,7 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
 
 /// What became of the stored motion set, for the terminal.
 fn store_line(o: Option<&StoreOutcome>, out: &std::path::Path, motion_s: f64, secs: f64) -> String {
-    let file = out.join(rockfrag_study::motion_store::STORE_FILE);
-    let what = match o {
-        Some(StoreOutcome::Reused) => format!("motion set read from {}", file.display()),
-        Some(StoreOutcome::Built) => format!("motion set built and stored in {}", file.display()),
-        Some(StoreOutcome::Rebuilt(why)) => format!("motion set rebuilt ({why})"),
-        Some(StoreOutcome::NotStored) | None => "recorded motion set read (recorded motions are not stored)".into(),
-    };
+    let what = StoreOutcome::describe(o, out);
     format!("{what} in {motion_s:.2} s; population, motions and design in {secs:.1} s")
 }
 

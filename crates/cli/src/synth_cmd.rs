@@ -13,8 +13,8 @@ use std::process::ExitCode;
 pub struct SynthArgs {
     /// Model: far-field (Rezaeian and Der Kiureghian 2010) or near-fault (Dabaghi and
     /// Der Kiureghian 2017, 2018).
-    #[arg(long, required_unless_present = "scenarios")]
-    model: Option<String>,
+    #[arg(long, required_unless_present = "scenarios", value_parser = parse_model)]
+    model: Option<SynthModel>,
     /// Moment magnitude.
     #[arg(long, required_unless_present = "scenarios")]
     magnitude: Option<f64>,
@@ -25,11 +25,11 @@ pub struct SynthArgs {
     #[arg(long, required_unless_present = "scenarios")]
     vs30: Option<f64>,
     /// Style of faulting: strike-slip or reverse.
-    #[arg(long, default_value = "strike-slip")]
-    fault: String,
+    #[arg(long, default_value = "strike-slip", value_parser = parse_fault)]
+    fault: Fault,
     /// Velocity pulse (near fault): auto (Shahi-Baker probability), yes or no.
-    #[arg(long, default_value = "auto")]
-    pulse: String,
+    #[arg(long, default_value = "auto", value_parser = parse_pulse)]
+    pulse: PulseChoice,
     /// Depth to the top of rupture, km (near fault).
     #[arg(long, default_value_t = 0.0)]
     ztor_km: f64,
@@ -64,6 +64,18 @@ pub struct SynthArgs {
 }
 
 /// The scenario rows of the arguments.
+fn parse_model(s: &str) -> Result<SynthModel, String> {
+    SynthModel::parse(s).ok_or_else(|| format!("{s:?}: use far-field or near-fault"))
+}
+
+fn parse_fault(s: &str) -> Result<Fault, String> {
+    Fault::parse(s).ok_or_else(|| format!("{s:?}: use strike-slip or reverse"))
+}
+
+fn parse_pulse(s: &str) -> Result<PulseChoice, String> {
+    PulseChoice::parse(s).ok_or_else(|| format!("{s:?}: use auto, yes or no"))
+}
+
 fn rows(a: &SynthArgs) -> Result<Vec<ScenarioCount>> {
     if let Some(p) = &a.scenarios {
         let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
@@ -72,12 +84,9 @@ fn rows(a: &SynthArgs) -> Result<Vec<ScenarioCount>> {
     if a.n == 0 {
         bail!("--n must be at least 1");
     }
-    let model = a.model.as_deref().unwrap_or_default();
-    let model = SynthModel::parse(model).with_context(|| format!("--model {model:?}: use far-field or near-fault"))?;
-    let fault = Fault::parse(&a.fault).with_context(|| format!("--fault {:?}: use strike-slip or reverse", a.fault))?;
-    let pulse = PulseChoice::parse(&a.pulse).with_context(|| format!("--pulse {:?}: use auto, yes or no", a.pulse))?;
+    let (fault, pulse) = (a.fault, a.pulse);
     let scenario = Scenario {
-        model,
+        model: a.model.context("--model is required without --scenarios")?,
         magnitude: a.magnitude.unwrap_or(f64::NAN),
         rrup_km: a.rrup_km.unwrap_or(f64::NAN),
         vs30_m_s: a.vs30.unwrap_or(f64::NAN),

@@ -121,6 +121,11 @@ pub fn accuracy_recall(y: &[f64], p: &[f64]) -> (f64, f64) {
     (acc, if pos > 0 { tp as f64 / pos as f64 } else { 0.0 })
 }
 
+/// Newton steps after which a fit that has not converged is tested for separation.
+/// The converging fits of the study take 1-20 steps (2 600 fits of the 20 000-case
+/// `learn_million` bench: 96 % within 13); a separated one never converges.
+const SEPARATION_CHECK_AFTER: usize = 30;
+
 /// Fits the weighted logistic regression of the 0/1 `response` on `predictors`.
 pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weights: Weights) -> Result<LogisticFit> {
     if let Weights::Minority(w) = weights
@@ -165,6 +170,15 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
     let mut converged = false;
     for it in 0..max_iter {
         iterations = it + 1;
+        // Not converged after `SEPARATION_CHECK_AFTER` Newton steps: the LP decides now
+        // instead of after all 200 (the answer is the same: separated data never
+        // converge, and a fit that is not separated goes on). On a large table of
+        // separated candidates this is most of the time of a stepwise search.
+        if it == SEPARATION_CHECK_AFTER
+            && let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y)
+        {
+            return Err(separation_error(s));
+        }
         // Working response and weights.
         let mut sw = vec![0.0; n];
         let mut zw = DVector::<f64>::zeros(n);
@@ -205,7 +219,10 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         }
     }
     if !converged {
-        if let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y) {
+        // The LP has already run if IRLS went past `SEPARATION_CHECK_AFTER` steps.
+        if iterations <= SEPARATION_CHECK_AFTER
+            && let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y)
+        {
             return Err(separation_error(s));
         }
         return Err(LearnError::NoConvergence(iterations));

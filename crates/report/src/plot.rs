@@ -479,6 +479,38 @@ pub fn curves_chart(title: &str, pts: &[rockfrag_fragility::CurvePoint]) -> Char
     )
 }
 
+/// The slenderness sweep of `rockfrag design --svg`: the largest excess of rocking
+/// overturning over as-built DS4 and of rocking column damage over as-built DS1, per
+/// alpha (the design admits alpha where both are at most 0), with the zero line over
+/// `alpha_range_rad`.
+pub fn design_chart(model_set: &str, pts: &[rockfrag_fragility::DesignPoint], alpha_range_rad: (f64, f64)) -> Chart {
+    let line = |name: &str, f: fn(&rockfrag_fragility::DesignPoint) -> f64| Series {
+        name: name.into(),
+        points: pts.iter().map(|p| (p.alpha_rad, f(p))).collect(),
+        style: Style::Line,
+        color: None,
+    };
+    Chart {
+        title: format!("Slenderness design, models {model_set}"),
+        x_label: "alpha (rad)".into(),
+        y_label: "Largest excess over the PGV range".into(),
+        x_log: false,
+        y_range: None,
+        x_range: None,
+        diagonal: false,
+        series: vec![
+            line("P_O - as-built DS4", |p| p.max_overturn_excess),
+            line("P_C - as-built DS1", |p| p.max_column_excess),
+            Series {
+                name: "zero".into(),
+                points: vec![(alpha_range_rad.0, 0.0), (alpha_range_rad.1, 0.0)],
+                style: Style::Dashed,
+                color: None,
+            },
+        ],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

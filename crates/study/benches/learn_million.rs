@@ -4,7 +4,8 @@
 //! rules compared), then streams a cases table of N rows (default 10^6; env
 //! `ROCKFRAG_BENCH_CASES`) built by cycling those rows with fresh case ids, reads it
 //! into the typed table and learns every model of the main rule and of the other
-//! rules (stepwise, CV, weight sensitivity). Prints the time of each stage and the
+//! rules (stepwise, CV, weight sensitivity; `ROCKFRAG_BENCH_RULES=main` stops after the
+//! main rule). Prints the time of each stage and the
 //! process's peak resident memory (VmHWM of /proc/self/status), the figure
 //! BENCHMARKS.md records.
 use rockfrag_study::fit::{Rule, Table, learn};
@@ -89,6 +90,9 @@ fn main() {
         t.elapsed().as_secs_f64(),
         peak_rss_mib()
     );
+    if std::env::var("ROCKFRAG_BENCH_RULES").is_ok_and(|v| v == "main") {
+        return;
+    }
     let t = Instant::now();
     for r in cfg.other_rules() {
         learn(&cfg, &table, Rule::Other(r)).unwrap();

@@ -447,6 +447,26 @@ mod tests {
         }
     }
 
+    /// Integer columns are held as `f32` only while every value is one exactly: a value
+    /// that is not (2^24 + 1, or 0.1) widens the column to `f64` without changing
+    /// a number; text is interned and reads back cell by cell.
+    #[test]
+    fn compact_columns_keep_every_value() {
+        let text = "case_id,impacts,record\n1,3,A.AT2\n16777217,,B.AT2\n3,0.1,A.AT2\n";
+        let t = Table::from_reader(text.as_bytes(), "t").unwrap();
+        let ids = t.f("case_id").unwrap();
+        assert_eq!(ids.as_ref(), &[1.0, 16_777_217.0, 3.0]);
+        let imp = t.f("impacts").unwrap();
+        assert_eq!((imp[0], imp[2]), (3.0, 0.1));
+        assert!(imp[1].is_nan());
+        // A widened column is borrowed as real-valued; an f32 one is not.
+        assert!(t.floats("impacts").is_ok());
+        assert_eq!(t.text("record").unwrap(), vec!["A.AT2", "B.AT2", "A.AT2"]);
+        let small = Table::from_reader("impacts\n7\n2.5\n".as_bytes(), "t").unwrap();
+        assert_eq!(small.f("impacts").unwrap().as_ref(), &[7.0, 2.5]);
+        assert!(small.floats("impacts").is_err());
+    }
+
     /// The kind a table reader infers from a name is the kind the schema gave it.
     #[test]
     fn kinds_by_name_agree_with_the_schema() {

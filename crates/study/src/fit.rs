@@ -55,15 +55,72 @@ fn parse_class(cell: &str) -> Option<Option<ResponseClass>> {
 #[derive(Debug)]
 enum Column {
     Num(Vec<f64>),
+    /// An integer column (`ColumnKind::Int`: counts, ids, flags) held as `f32` while
+    /// every value is one exactly (|v| < 2^24, or NaN for an empty cell); a value that
+    /// is not turns the column into `Num`. Half the memory, the same numbers.
+    Int(Vec<f32>),
     Class(Vec<Option<ResponseClass>>),
-    Text(Vec<String>),
+    /// Text cells interned: each distinct string once, and its index per row (a record
+    /// name is about 30 bytes; 10^6 cases use a few hundred distinct records).
+    Text {
+        values: Vec<String>,
+        at: Vec<u32>,
+        index: std::collections::HashMap<String, u32>,
+    },
     Status(Vec<CaseStatus>),
 }
 
-/// `cases.csv` as typed columns (the kinds of [`CaseRow::schema`]), parsed once: numbers as `f64` (empty cells NaN),
-/// response classes and statuses as enums, `record` and `shape` as text. Streamed row
-/// by row, so a table takes about 8 bytes a numeric cell (a 10^6-case study of the
-/// default configuration: about 0.6 GB).
+impl Column {
+    fn push_num(&mut self, v: f64) {
+        match self {
+            Column::Num(c) => c.push(v),
+            Column::Int(c) => {
+                let f = v as f32;
+                if f64::from(f) == v || v.is_nan() {
+                    c.push(f);
+                } else {
+                    let mut wide: Vec<f64> = c.iter().map(|&x| f64::from(x)).collect();
+                    wide.push(v);
+                    *self = Column::Num(wide);
+                }
+            }
+            _ => unreachable!("push_num on a column that is not numeric"),
+        }
+    }
+
+    fn push_text(&mut self, v: &str) {
+        let Column::Text { values, at, index } = self else { unreachable!("push_text on a column that is not text") };
+        let k = match index.get(v) {
+            Some(&k) => k,
+            None => {
+                let k = values.len() as u32;
+                values.push(v.to_string());
+                index.insert(v.to_string(), k);
+                k
+            }
+        };
+        at.push(k);
+    }
+
+    /// Frees the growth room of the vectors and the interning index.
+    fn shrink(&mut self) {
+        match self {
+            Column::Num(c) => c.shrink_to_fit(),
+            Column::Int(c) => c.shrink_to_fit(),
+            Column::Class(c) => c.shrink_to_fit(),
+            Column::Status(c) => c.shrink_to_fit(),
+            Column::Text { at, index, .. } => {
+                at.shrink_to_fit();
+                *index = Default::default();
+            }
+        }
+    }
+}
+
+/// `cases.csv` as typed columns (the kinds of [`CaseRow::schema`]), parsed once: numbers as `f64` (empty cells NaN;
+/// integer columns as exact `f32`), response classes and statuses as enums, `record` and
+/// `shape` as interned text. Streamed row by row; a 10^6-case table of the analysis
+/// columns ([`Table::read_for_analysis`]) takes about 0.3 GB.
 #[derive(Debug)]
 pub struct Table {
     cols: BTreeMap<String, Column>,
@@ -100,10 +157,11 @@ impl Table {
         let mut cols: Vec<Column> = h
             .iter()
             .map(|k| match CaseRow::kind_of(k) {
-                ColumnKind::Text => Column::Text(Vec::new()),
+                ColumnKind::Text => Column::Text { values: Vec::new(), at: Vec::new(), index: Default::default() },
                 ColumnKind::Status => Column::Status(Vec::new()),
                 ColumnKind::Class => Column::Class(Vec::new()),
-                ColumnKind::Int | ColumnKind::Float => Column::Num(Vec::new()),
+                ColumnKind::Int => Column::Int(Vec::new()),
+                ColumnKind::Float => Column::Num(Vec::new()),
             })
             .collect();
         let mut n = 0;
@@ -115,16 +173,17 @@ impl Table {
                     format!("{name}: line {line}, column {}: {v:?} is not a valid {:?}", h[k], CaseRow::kind_of(&h[k]))
                 };
                 match col {
-                    Column::Num(c) => {
-                        c.push(if v.is_empty() { f64::NAN } else { v.parse::<f64>().ok().with_context(bad)? })
+                    Column::Num(_) | Column::Int(_) => {
+                        col.push_num(if v.is_empty() { f64::NAN } else { v.parse::<f64>().ok().with_context(bad)? })
                     }
                     Column::Class(c) => c.push(parse_class(v).with_context(bad)?),
                     Column::Status(c) => c.push(CaseStatus::parse(v).with_context(bad)?),
-                    Column::Text(c) => c.push(v.to_string()),
+                    Column::Text { .. } => col.push_text(v),
                 }
             }
             n += 1;
         }
+        cols.iter_mut().for_each(Column::shrink);
         Ok(Table { cols: h.into_iter().zip(cols).zip(kept).filter(|x| x.1).map(|x| x.0).collect(), n })
     }
 
@@ -132,11 +191,21 @@ impl Table {
         self.cols.get(name).with_context(|| format!("cases table has no column {name}"))
     }
 
-    /// A numeric column (empty cells are NaN).
-    pub fn f(&self, name: &str) -> Result<&[f64]> {
+    /// A numeric column (empty cells are NaN): borrowed for a real-valued column, widened
+    /// from `f32` for an integer one.
+    pub fn f(&self, name: &str) -> Result<std::borrow::Cow<'_, [f64]>> {
+        match self.col(name)? {
+            Column::Num(v) => Ok(std::borrow::Cow::Borrowed(v)),
+            Column::Int(v) => Ok(std::borrow::Cow::Owned(v.iter().map(|&x| f64::from(x)).collect())),
+            _ => bail!("cases table column {name} is not numeric"),
+        }
+    }
+
+    /// A real-valued column, borrowed (an error for an integer column stored as `f32`).
+    pub fn floats(&self, name: &str) -> Result<&[f64]> {
         match self.col(name)? {
             Column::Num(v) => Ok(v),
-            _ => bail!("cases table column {name} is not numeric"),
+            _ => bail!("cases table column {name} is not a real-valued column"),
         }
     }
 
@@ -148,10 +217,10 @@ impl Table {
         }
     }
 
-    /// A text column (`record`, `shape`).
-    pub fn text(&self, name: &str) -> Result<&[String]> {
+    /// A text column (`record`, `shape`), a cell a row.
+    pub fn text(&self, name: &str) -> Result<Vec<&str>> {
         match self.col(name)? {
-            Column::Text(v) => Ok(v),
+            Column::Text { values, at, .. } => Ok(at.iter().map(|&k| values[k as usize].as_str()).collect()),
             _ => bail!("cases table column {name} is not text"),
         }
     }
@@ -402,7 +471,7 @@ fn rows_with<'a>(t: &'a Table, rule: Rule, asbuilt: &str) -> Result<Rows<'a>> {
     let asb = t.f(asbuilt)?;
     let mut cols: [&[f64]; 20] = [&[]; 20];
     for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
-        *c = t.f(name)?;
+        *c = t.floats(name)?;
     }
     let mut out = Rows { at: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0, cols };
     for i in 0..t.n {

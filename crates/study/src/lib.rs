@@ -35,6 +35,7 @@ pub mod outputs;
 pub mod parquet_out;
 pub mod plan;
 pub mod run;
+pub mod selection;
 
 pub use config::StudyConfig;
 pub use error::{Context, Result, StudyError};

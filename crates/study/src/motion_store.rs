@@ -40,6 +40,19 @@ pub enum StoreOutcome {
     NotStored,
 }
 
+impl StoreOutcome {
+    /// What happened to the motion set of the study in `dir`, for a progress line.
+    pub fn describe(outcome: Option<&StoreOutcome>, dir: &Path) -> String {
+        let file = dir.join(STORE_FILE);
+        match outcome {
+            Some(StoreOutcome::Reused) => format!("motion set read from {}", file.display()),
+            Some(StoreOutcome::Built) => format!("motion set built and stored in {}", file.display()),
+            Some(StoreOutcome::Rebuilt(why)) => format!("motion set rebuilt ({why})"),
+            Some(StoreOutcome::NotStored) | None => "recorded motion set read (recorded motions are not stored)".into(),
+        }
+    }
+}
+
 /// Whether a source is stored.
 pub fn is_stored(src: &MotionSource) -> bool {
     matches!(src, MotionSource::PaperLike { .. } | MotionSource::Synthetic { .. })

@@ -52,6 +52,29 @@ pub fn regressors(s: &Scenario) -> [f64; 8] {
     [1.0, m, (m - 6.5).max(0.0), lr, m * lr, f * s.ztor_km.min(1.0), s.vs30_m_s.min(1100.0).ln(), s.s_or_d_km]
 }
 
+/// Median pulse period of the model's predictive equation, s: exp(beta_Tp' x) with the
+/// regressors of [`regressors`] (DK 2018's T_p row; before the redraws of [`sample`],
+/// which drop pulses longer than twice their peak time and so lower the sampled median
+/// slightly). It grows by exp(0.670) per magnitude unit, against exp(1.11) in Baker
+/// (2007, ln T_p = -6.45 + 1.11 M, sigma 0.56) and exp(1.075) in Shahi and Baker (2011,
+/// ln T_p = -6.207 + 1.075 M, sigma 0.61): close to both at M 6-6.5, about half of them
+/// at M 7.5 (`pulse_period_against_its_equation_and_published_models`).
+pub fn median_pulse_period_s(s: &Scenario) -> f64 {
+    normal_means(&t::BETA_PULSE, s)[1].exp()
+}
+
+/// Median pulse period of Baker (2007), s: ln T_p = -6.45 + 1.11 M (sigma 0.56), fitted
+/// to the 91 pulse-like NGA records his wavelet classification found.
+pub fn baker_2007_pulse_period_s(magnitude: f64) -> f64 {
+    (-6.45 + 1.11 * magnitude).exp()
+}
+
+/// Median pulse period of Shahi and Baker (2011), s: ln T_p = -6.207 + 1.075 M (sigma
+/// 0.61), fitted to the 179 pulse-like NGA records of their rotated classification.
+pub fn shahi_baker_2011_pulse_period_s(magnitude: f64) -> f64 {
+    (-6.207 + 1.075 * magnitude).exp()
+}
+
 /// Shahi and Baker (2014) probability that a near-fault motion is pulse-like.
 pub fn pulse_probability(s: &Scenario) -> f64 {
     let (c0, c1, c2, c3) = match s.fault {

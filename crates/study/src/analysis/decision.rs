@@ -427,7 +427,7 @@ pub fn asbuilt_model_row(
     caps: &Capacities,
 ) -> Result<AsBuiltModelRow> {
     let d = t.f(drift)?;
-    let c = t.f(collapsed).unwrap_or(&[]);
+    let c = t.f(collapsed).unwrap_or_default();
     let ok: Vec<f64> = d.iter().copied().filter(|x| x.is_finite()).collect();
     let past_ds = std::array::from_fn(|k| ok.iter().filter(|x| **x > caps.column[k].median).count());
     let mut sorted = ok.clone();

@@ -106,9 +106,7 @@ pub fn im_choice(t: &Table, inp: &Inputs) -> Result<ImChoice> {
     let rec = t.text("record")?;
     let mr = |col: usize| -> Vec<f64> {
         rec.iter()
-            .map(|n| {
-                by_name.get(n.as_str()).and_then(|r| r.get(col)).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN)
-            })
+            .map(|n| by_name.get(*n).and_then(|r| r.get(col)).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN))
             .collect()
     };
     let h = crate::motion_set::header();

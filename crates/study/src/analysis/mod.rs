@@ -374,7 +374,7 @@ pub type Observed = (Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 /// The cases' class outcomes against PGV (Figs. 10 and 12).
 pub fn observed(t: &Table) -> Result<Observed> {
-    let pgv = t.f("pgv_m_s")?;
+    let pgv = t.floats("pgv_m_s")?;
     let class = t.class("class")?;
     let (mut up, mut ov) = (vec![], vec![]);
     for (v, c) in pgv.iter().zip(class) {
@@ -572,7 +572,7 @@ fn paper_cases(t: &Table) -> Result<Vec<(f64, f64, f64)>> {
 }
 
 fn motion_summary(cfg: &StudyConfig, inp: &Inputs, t: &Table) -> Result<MotionSummary> {
-    let pgv = t.f("pgv_m_s")?;
+    let pgv = t.floats("pgv_m_s")?;
     let paper_like = matches!(cfg.motion_source(), motion_set::MotionSource::PaperLike { .. });
     let (median, dispersion) = (motion_set::PAPER_PGV_MEDIAN_M_S, motion_set::PAPER_PGV_DISPERSION);
     let (mut implied_q, mut implied_again) = (None, None);
@@ -615,10 +615,10 @@ fn quantile_rows(inp: &Inputs, t: &Table) -> Result<Vec<QuantileRow>> {
         ("T_n (s)", bq(|b| b.props.tn_s), "mostly 0.3-1.2"),
         ("alpha (rad)", bq(|b| b.props.alpha_rad), "pi/30-pi/8 = 0.105-0.393"),
         ("f_r (rad/s)", bq(|b| b.props.fr_rad_s), "mostly 1.0-1.3"),
-        ("PGA (g)", quantiles(t.f("pga_g")?), "Fig. 7(a)"),
-        ("PGV (m/s)", quantiles(t.f("pgv_m_s")?), "Fig. 7(b)"),
-        ("omega_v (rad/s)", quantiles(t.f("omega_v_rad_s")?), "Fig. 7(c)"),
-        ("Sa(1.0 s) (g)", quantiles(t.f("sa_1p0_g")?), "Fig. 7(d)"),
+        ("PGA (g)", quantiles(t.floats("pga_g")?), "Fig. 7(a)"),
+        ("PGV (m/s)", quantiles(t.floats("pgv_m_s")?), "Fig. 7(b)"),
+        ("omega_v (rad/s)", quantiles(t.floats("omega_v_rad_s")?), "Fig. 7(c)"),
+        ("Sa(1.0 s) (g)", quantiles(t.floats("sa_1p0_g")?), "Fig. 7(d)"),
     ];
     Ok(rows.into_iter().map(|(n, q, p)| QuantileRow { name: n.into(), q, paper: p.into() }).collect())
 }
