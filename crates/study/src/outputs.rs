@@ -612,7 +612,8 @@ mod tests {
     #[test]
     fn fit_json_keys_and_values() {
         let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
-        let y: Vec<f64> = x.iter().map(|v| 1.0 + 2.0 * v + if *v as usize % 2 == 0 { 0.1 } else { -0.1 }).collect();
+        let y: Vec<f64> =
+            x.iter().map(|v| 1.0 + 2.0 * v + if (*v as usize).is_multiple_of(2) { 0.1 } else { -0.1 }).collect();
         let d = rockfrag_learn::Dataset::new(vec!["x".into(), "y".into()], vec![x, y]).unwrap();
         let f = rockfrag_learn::fit(&d, "y", &["x".into()], rockfrag_learn::Family::Gaussian).unwrap();
         let out = fit_json(10, &f, Some(&["x".to_string()]));
