@@ -1,8 +1,7 @@
-//! `rockfrag pushover` and `rockfrag simulate --fixed-base --column fibre`: the as-built
-//! column as a fibre beam-column with P-Delta (rockfrag_dynamics::column).
-use crate::dynamics_cmd::SimulateArgs;
-use anyhow::{Context, Result, bail};
-use rockfrag_dynamics::{ColumnOptions, GroundMotion, STANDARD_GRAVITY_M_S2, pushover, simulate_fibre_column};
+//! `rockfrag pushover`: the as-built column as a fibre beam-column with P-Delta
+//! (rockfrag_dynamics::column).
+use anyhow::{Context, Result};
+use rockfrag_dynamics::{ColumnOptions, pushover};
 use rockfrag_sampling::FIBRE_LAYERS;
 use rockfrag_study::outputs;
 use std::path::PathBuf;
@@ -17,10 +16,10 @@ pub struct PushoverArgs {
     #[arg(long)]
     section: PathBuf,
     /// Column height h, m (the load at the top).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::output::positive)]
     height_m: f64,
     /// Axial load, kN (compression), applied before the lateral load.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::output::non_negative)]
     axial_load_kn: f64,
     /// Largest drift ratio of the displacement-controlled pushover.
     #[arg(long, default_value_t = 0.06, allow_hyphen_values = true)]
@@ -44,17 +43,8 @@ pub struct PushoverArgs {
     csv: bool,
 }
 
-/// Reads a `ColumnSection` RON file; errors name the file and the line, column or field.
-fn positive(x: f64, what: &str) -> Result<f64> {
-    if x.is_finite() && x > 0.0 { Ok(x) } else { bail!("{what} must be positive, got {x}") }
-}
-
 pub fn pushover_cmd(a: PushoverArgs) -> Result<ExitCode> {
     let sec = outputs::read_section(&a.section)?;
-    positive(a.height_m, "--height-m")?;
-    if !(a.axial_load_kn.is_finite() && a.axial_load_kn >= 0.0) {
-        bail!("--axial-load-kn must be >= 0 (compression), got {}", a.axial_load_kn);
-    }
     let fs = sec.fibre_section(a.layers)?;
     if a.fibres {
         crate::output::print_json(&outputs::fibres_json(&fs))?;
@@ -74,26 +64,5 @@ pub fn pushover_cmd(a: PushoverArgs) -> Result<ExitCode> {
     } else {
         crate::output::print_json(&outputs::pushover_json(&pts))?;
     }
-    Ok(ExitCode::SUCCESS)
-}
-
-pub fn simulate_fibre(a: &SimulateArgs, motion: &GroundMotion) -> Result<ExitCode> {
-    if a.omega_n.is_some() {
-        bail!("--omega-n does not apply to --column fibre: w_n follows from the section after gravity");
-    }
-    let path = a.section.as_ref().context("--column fibre needs --section FILE.ron")?;
-    let sec = outputs::read_section(path)?;
-    let h = positive(a.height_m.context("--column fibre needs --height-m H")?, "--height-m")?;
-    let m = positive(a.mass_kg.context("--column fibre needs --mass-kg M")?, "--mass-kg")?;
-    let p = match a.axial_load_kn {
-        Some(p) if p.is_finite() && p >= 0.0 => p * 1e3,
-        Some(p) => bail!("--axial-load-kn must be >= 0 (compression), got {p}"),
-        None => m * STANDARD_GRAVITY_M_S2,
-    };
-    let fs = sec.fibre_section(FIBRE_LAYERS)?;
-    let opts = ColumnOptions { p_delta: !a.no_p_delta, ..Default::default() };
-    let r = simulate_fibre_column(&fs, h, m, p, a.zeta, motion, a.tail.min(10.0), opts)
-        .with_context(|| format!("fibre column of {}", path.display()))?;
-    crate::output::print_json(&rockfrag_study::outputs::fibre_json(&r, p, !a.no_p_delta))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,9 +1,10 @@
 //! `rockfrag simulate`: one rocking or fixed-base analysis.
 use anyhow::{Context, Result, bail};
 use rockfrag_dynamics::{
-    ColumnModel, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, PulseShape, RockingBridge,
-    RockingOptions, simulate_fixed_base, simulate_rocking,
+    ColumnModel, ColumnOptions, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, PulseShape,
+    RockingBridge, RockingOptions, STANDARD_GRAVITY_M_S2, simulate_fibre_column, simulate_fixed_base, simulate_rocking,
 };
+use rockfrag_sampling::FIBRE_LAYERS;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -57,13 +58,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub(crate) section: Option<PathBuf>,
     /// Fibre column: height h, m (the deck mass at the top).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::output::positive)]
     pub(crate) height_m: Option<f64>,
     /// Fibre column: deck mass, kg.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::output::positive)]
     pub(crate) mass_kg: Option<f64>,
     /// Fibre column: axial load, kN (compression; default: the deck weight M g).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::output::non_negative)]
     pub(crate) axial_load_kn: Option<f64>,
     /// Fibre column: without P-Delta.
     #[arg(long)]
@@ -122,7 +123,7 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
     };
     let column = a.column.as_deref();
     if a.fixed_base && column == Some("fibre") {
-        return crate::column_cmd::simulate_fibre(&a, &motion);
+        return simulate_fibre(&a, &motion);
     }
     if !a.fixed_base && matches!(column, Some("fibre") | Some("sdof")) {
         bail!("--column {} is an as-built column: add --fixed-base", column.unwrap_or_default());
@@ -189,5 +190,23 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         rockfrag_study::outputs::rocking_json(&r, a.impact_rule)
     };
     crate::output::print_json(&out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `rockfrag simulate --fixed-base --column fibre`: the fibre beam-column with P-Delta.
+fn simulate_fibre(a: &SimulateArgs, motion: &GroundMotion) -> Result<ExitCode> {
+    if a.omega_n.is_some() {
+        bail!("--omega-n does not apply to --column fibre: w_n follows from the section after gravity");
+    }
+    let path = a.section.as_ref().context("--column fibre needs --section FILE.ron")?;
+    let sec = rockfrag_study::outputs::read_section(path)?;
+    let h = a.height_m.context("--column fibre needs --height-m H")?;
+    let m = a.mass_kg.context("--column fibre needs --mass-kg M")?;
+    let p = a.axial_load_kn.map_or(m * STANDARD_GRAVITY_M_S2, |p| p * 1e3);
+    let fs = sec.fibre_section(FIBRE_LAYERS)?;
+    let opts = ColumnOptions { p_delta: !a.no_p_delta, ..Default::default() };
+    let r = simulate_fibre_column(&fs, h, m, p, a.zeta, motion, a.tail.min(10.0), opts)
+        .with_context(|| format!("fibre column of {}", path.display()))?;
+    crate::output::print_json(&rockfrag_study::outputs::fibre_json(&r, p, !a.no_p_delta))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -94,15 +94,6 @@ fn parse_alphas(s: &str) -> Result<Values, String> {
     Ok(Values(rockfrag_fragility::alpha_grid(lo, hi, n)))
 }
 
-/// A positive finite number.
-fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be positive, got {v}")),
-        Err(e) => Err(format!("{s:?} is not a number: {e}")),
-    }
-}
-
 /// Arguments of `rockfrag fragility`.
 #[derive(Debug, clap::Args)]
 pub struct FragilityArgs {
@@ -235,10 +226,10 @@ pub struct RiskArgs {
     #[arg(long)]
     hazard: String,
     /// Integrate one lognormal fragility with this median instead of a model set.
-    #[arg(long, requires = "fragility_beta", value_parser = positive, allow_hyphen_values = true)]
+    #[arg(long, requires = "fragility_beta", value_parser = crate::output::positive, allow_hyphen_values = true)]
     fragility_median: Option<f64>,
     /// Its dispersion.
-    #[arg(long, requires = "fragility_median", value_parser = positive, allow_hyphen_values = true)]
+    #[arg(long, requires = "fragility_median", value_parser = crate::output::positive, allow_hyphen_values = true)]
     fragility_beta: Option<f64>,
     /// Print JSON (the only format).
     #[arg(long)]

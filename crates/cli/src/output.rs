@@ -7,3 +7,21 @@ pub fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
     writeln!(o, "{}", serde_json::to_string_pretty(v)?)?;
     Ok(())
 }
+
+/// A clap value parser: a positive finite number.
+pub fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be positive, got {v}")),
+        Err(e) => Err(format!("{s:?} is not a number: {e}")),
+    }
+}
+
+/// A clap value parser: a finite number >= 0 (an axial load in compression).
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be >= 0 (compression), got {v}")),
+        Err(e) => Err(format!("{s:?} is not a number: {e}")),
+    }
+}

@@ -119,7 +119,7 @@ fn bad_column_input_is_named_and_nothing_is_printed() {
         (vec!["pushover", "--section", &negative, "--height-m", "8", "--axial-load-kn", "1000"], "hoop_spacing_m"),
         (
             vec!["pushover", "--section", &good, "--height-m", "-8", "--axial-load-kn", "1000"],
-            "--height-m must be positive",
+            "for '--height-m <HEIGHT_M>': must be positive, got -8",
         ),
         (
             vec!["pushover", "--section", &good, "--height-m", "8", "--axial-load-kn", "90000"],
@@ -146,7 +146,7 @@ fn bad_column_input_is_named_and_nothing_is_printed() {
                 "--wp",
                 "6",
             ],
-            "--mass-kg must be positive",
+            "for '--mass-kg <MASS_KG>': must be positive, got 0",
         ),
         (
             vec![

@@ -36,5 +36,5 @@ pub use firth::{FirthFit, fit_firth, fit_firth_estimate};
 pub use fragility_fit::{FragilityFit, Link, fit_fragility};
 pub use linear::{OlsFit, fit_ols};
 pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, sigmoid};
-pub use separation::{Separation, detect_separation};
+pub use separation::{Separation, detect_separation, detect_separation_columns};
 pub use stepwise::{Criterion, Family, Fit, Step, Stepwise, fit, stepwise};

@@ -175,7 +175,7 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         // converge, and a fit that is not separated goes on). On a large table of
         // separated candidates this is most of the time of a stepwise search.
         if it == SEPARATION_CHECK_AFTER
-            && let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y)
+            && let Some(s) = crate::separation::detect_separation_columns(&cols, y)
         {
             return Err(separation_error(s));
         }
@@ -221,7 +221,7 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
     if !converged {
         // The LP has already run if IRLS went past `SEPARATION_CHECK_AFTER` steps.
         if iterations <= SEPARATION_CHECK_AFTER
-            && let Some(s) = crate::separation::detect_separation(&design(data, predictors)?, y)
+            && let Some(s) = crate::separation::detect_separation_columns(&cols, y)
         {
             return Err(separation_error(s));
         }

@@ -105,20 +105,57 @@ fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<(f64, Vec<f64>)> 
 /// for separation (module docs). None: the maximum-likelihood estimate exists.
 pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
     let (n, p) = x.shape();
+    let cols: Vec<Vec<f64>> = (0..p).map(|j| x.column(j).iter().copied().collect()).collect();
+    separation_of(n, p, |i, j| x[(i, j)], &cols.iter().map(|c| c.as_slice()).collect::<Vec<_>>(), y)
+}
+
+/// [`detect_separation`] of the design [1, columns...] without building it (the
+/// logistic fit's columns; the same numbers and the same answer).
+pub fn detect_separation_columns(columns: &[&[f64]], y: &[f64]) -> Option<Separation> {
+    let n = y.len();
+    let p = columns.len() + 1;
+    let ones = vec![1.0; n];
+    let mut cols: Vec<&[f64]> = vec![&ones];
+    cols.extend_from_slice(columns);
+    separation_of(n, p, |i, j| cols[j][i], &cols, y)
+}
+
+fn separation_of(
+    n: usize,
+    p: usize,
+    x: impl Fn(usize, usize) -> f64,
+    cols: &[&[f64]],
+    y: &[f64],
+) -> Option<Separation> {
     // Column scaling keeps the unit box meaningful for predictors of any magnitude.
-    let scale: Vec<f64> = (0..p).map(|j| x.column(j).iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300)).collect();
-    let v: Vec<Vec<f64>> = (0..n)
-        .map(|i| {
-            let s = if y[i] == 1.0 { 1.0 } else { -1.0 };
-            (0..p).map(|j| s * x[(i, j)] / scale[j]).collect()
-        })
-        .collect();
+    let scale: Vec<f64> = cols.iter().map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300)).collect();
+    // The rows s_i x_i / scale, one flat n x p array (a 10^6-row design: 8 p bytes a row).
+    let mut flat = vec![0.0; n * p];
+    for i in 0..n {
+        let s = if y[i] == 1.0 { 1.0 } else { -1.0 };
+        for j in 0..p {
+            flat[i * p + j] = s * x(i, j) / scale[j];
+        }
+    }
+    let row = |i: usize| &flat[i * p..(i + 1) * p];
+    let v: Vec<&[f64]> = (0..n).map(row).collect();
     // z = [beta+, beta-]; rows: -v_i (beta+ - beta-) <= 0; beta+_j <= 1; beta-_j <= 1.
     // A row repeated exactly (the same s_i x_i) repeats its constraint: one copy is kept
     // (the feasible set and the objective, which counts every row, are unchanged).
-    let mut seen = std::collections::HashSet::new();
-    let distinct: Vec<&Vec<f64>> =
-        v.iter().filter(|vi| seen.insert(vi.iter().map(|x| x.to_bits()).collect::<Vec<u64>>())).collect();
+    // Duplicates found by sorting row indices on the rows' bits (no copy of a row); the
+    // first occurrence of each row is kept, in the original order.
+    let bits = |i: usize| v[i].iter().map(|x| x.to_bits());
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| bits(a).cmp(bits(b)).then(a.cmp(&b)));
+    let mut firsts: Vec<usize> = Vec::new();
+    for (k, &i) in order.iter().enumerate() {
+        if k == 0 || !bits(order[k - 1]).eq(bits(i)) {
+            firsts.push(i);
+        }
+    }
+    drop(order);
+    firsts.sort_unstable();
+    let distinct: Vec<&[f64]> = firsts.iter().map(|&i| v[i]).collect();
     let mut a = Vec::with_capacity(distinct.len() + 2 * p);
     let mut b = Vec::with_capacity(distinct.len() + 2 * p);
     for vi in &distinct {
@@ -160,8 +197,8 @@ pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
         Some((_, z2)) => ((0..p).map(|j| z2[j] - z2[p + j]).collect::<Vec<f64>>(), "complete"),
         None => (beta, "quasi-complete"),
     };
-    let margins: Vec<f64> = v.iter().map(|vi| vi.iter().zip(&beta).map(|(a, b)| a * b).sum::<f64>()).collect();
-    let on = if kind == "complete" { 0 } else { margins.iter().filter(|m| m.abs() <= 1e-9).count() };
+    let margin = |vi: &[f64]| vi.iter().zip(&beta).map(|(a, b)| a * b).sum::<f64>();
+    let on = if kind == "complete" { 0 } else { v.iter().filter(|vi| margin(vi).abs() <= 1e-9).count() };
     let columns = (0..p).filter(|&j| beta[j].abs() > 1e-9).collect();
     Some(Separation { kind, columns, rows_on_boundary: on })
 }

@@ -501,16 +501,20 @@ fn dataset(
     pool: &[Predictor],
     drop_rows: bool,
 ) -> Result<(Dataset, Vec<Predictor>, usize, Vec<String>)> {
-    let mut vals: Vec<Vec<f64>> =
-        pool.iter().map(|p| idx.iter().map(|&i| p.value(&r.scen(i)).unwrap_or(f64::NAN)).collect()).collect();
-    // Indices into `pool` of the predictors kept.
+    // Indices into `pool` of the predictors kept, and their values; an excluded
+    // predictor's column is dropped as soon as it is computed (a 10^6-case dataset holds
+    // only the kept columns).
     let mut keep = Vec::new();
     let mut excluded = Vec::new();
-    for (j, (p, v)) in pool.iter().zip(&vals).enumerate() {
+    let mut vals: Vec<Vec<f64>> = Vec::new();
+    for (j, p) in pool.iter().enumerate() {
+        let v: Vec<f64> = idx.iter().map(|&i| p.value(&r.scen(i)).unwrap_or(f64::NAN)).collect();
         if !drop_rows && v.iter().any(|x| !x.is_finite()) {
             excluded.push(p.name().to_string());
+            vals.push(Vec::new());
         } else {
             keep.push(j);
+            vals.push(v);
         }
     }
     let ys: Vec<f64> = idx.iter().map(|&i| y(i)).collect();
