@@ -232,4 +232,22 @@ mod tests {
         y3[10] = 0.0;
         assert!(detect_separation(&design(&x), &y3).is_none());
     }
+
+    /// The column form gives the design form's answer, and repeated rows (kept once in
+    /// the LP, first occurrences in order) do not change it.
+    #[test]
+    fn columns_and_repeats_give_the_same_answer() {
+        let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
+        let mut x2 = x.clone();
+        x2.push(10.0);
+        let mut y2: Vec<f64> = x.iter().map(|v| if *v > 10.0 { 1.0 } else { 0.0 }).collect();
+        y2.push(1.0);
+        let d = detect_separation(&design(&x2), &y2);
+        assert_eq!(detect_separation_columns(&[&x2], &y2), d);
+        let (xr, yr): (Vec<f64>, Vec<f64>) = x2.iter().chain(&x2).copied().zip(y2.iter().chain(&y2).copied()).unzip();
+        let r = detect_separation_columns(&[&xr], &yr).unwrap();
+        let d = d.unwrap();
+        assert_eq!((r.kind, &r.columns), (d.kind, &d.columns));
+        assert_eq!(r.rows_on_boundary, 2 * d.rows_on_boundary);
+    }
 }
