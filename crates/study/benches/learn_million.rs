@@ -5,7 +5,7 @@
 //! `ROCKFRAG_BENCH_CASES`) built by cycling those rows with fresh case ids, reads it
 //! into the typed table and learns every model of the main rule and of the other
 //! rules (stepwise, CV, weight sensitivity; `ROCKFRAG_BENCH_RULES=main` stops after the
-//! main rule). Prints the time of each stage and the
+//! main rule, `ROCKFRAG_BENCH_RULES=others` learns only the other rules). Prints the time of each stage and the
 //! process's peak resident memory (VmHWM of /proc/self/status), the figure
 //! BENCHMARKS.md records.
 use rockfrag_study::fit::{Rule, Table, learn};
@@ -80,17 +80,20 @@ fn main() {
         t.elapsed().as_secs_f64(),
         peak_rss_mib()
     );
-    let t = Instant::now();
-    let l = learn(&cfg, &table, Rule::Main).unwrap();
-    println!(
-        "learned the main rule ({} / {} / {} cases) in {:.1} s; peak RSS {:.0} MiB",
-        l.classes.0,
-        l.classes.1,
-        l.classes.2,
-        t.elapsed().as_secs_f64(),
-        peak_rss_mib()
-    );
-    if std::env::var("ROCKFRAG_BENCH_RULES").is_ok_and(|v| v == "main") {
+    let rules = std::env::var("ROCKFRAG_BENCH_RULES").unwrap_or_default();
+    if rules != "others" {
+        let t = Instant::now();
+        let l = learn(&cfg, &table, Rule::Main).unwrap();
+        println!(
+            "learned the main rule ({} / {} / {} cases) in {:.1} s; peak RSS {:.0} MiB",
+            l.classes.0,
+            l.classes.1,
+            l.classes.2,
+            t.elapsed().as_secs_f64(),
+            peak_rss_mib()
+        );
+    }
+    if rules == "main" {
         return;
     }
     let t = Instant::now();
