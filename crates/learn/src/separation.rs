@@ -104,29 +104,24 @@ fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<(f64, Vec<f64>)> 
 /// Tests the design `x` (rows, with the intercept column) and the 0/1 response `y`
 /// for separation (module docs). None: the maximum-likelihood estimate exists.
 pub fn detect_separation(x: &DMatrix<f64>, y: &[f64]) -> Option<Separation> {
-    let (n, p) = x.shape();
-    let cols: Vec<Vec<f64>> = (0..p).map(|j| x.column(j).iter().copied().collect()).collect();
-    separation_of(n, p, |i, j| x[(i, j)], &cols.iter().map(|c| c.as_slice()).collect::<Vec<_>>(), y)
+    // Column-major storage: column j is one contiguous run of the rows.
+    let n = x.nrows();
+    let cols: Vec<&[f64]> = (0..x.ncols()).map(|j| &x.as_slice()[j * n..(j + 1) * n]).collect();
+    separation_of(&cols, y)
 }
 
 /// [`detect_separation`] of the design [1, columns...] without building it (the
 /// logistic fit's columns; the same numbers and the same answer).
 pub fn detect_separation_columns(columns: &[&[f64]], y: &[f64]) -> Option<Separation> {
-    let n = y.len();
-    let p = columns.len() + 1;
-    let ones = vec![1.0; n];
+    let ones = vec![1.0; y.len()];
     let mut cols: Vec<&[f64]> = vec![&ones];
     cols.extend_from_slice(columns);
-    separation_of(n, p, |i, j| cols[j][i], &cols, y)
+    separation_of(&cols, y)
 }
 
-fn separation_of(
-    n: usize,
-    p: usize,
-    x: impl Fn(usize, usize) -> f64,
-    cols: &[&[f64]],
-    y: &[f64],
-) -> Option<Separation> {
+/// The test on the design's columns `cols` (the intercept's among them).
+fn separation_of(cols: &[&[f64]], y: &[f64]) -> Option<Separation> {
+    let (n, p) = (y.len(), cols.len());
     // Column scaling keeps the unit box meaningful for predictors of any magnitude.
     let scale: Vec<f64> = cols.iter().map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300)).collect();
     // The rows s_i x_i / scale, one flat n x p array (a 10^6-row design: 8 p bytes a row).
@@ -134,11 +129,10 @@ fn separation_of(
     for i in 0..n {
         let s = if y[i] == 1.0 { 1.0 } else { -1.0 };
         for j in 0..p {
-            flat[i * p + j] = s * x(i, j) / scale[j];
+            flat[i * p + j] = s * cols[j][i] / scale[j];
         }
     }
-    let row = |i: usize| &flat[i * p..(i + 1) * p];
-    let v: Vec<&[f64]> = (0..n).map(row).collect();
+    let v: Vec<&[f64]> = (0..n).map(|i| &flat[i * p..(i + 1) * p]).collect();
     // z = [beta+, beta-]; rows: -v_i (beta+ - beta-) <= 0; beta+_j <= 1; beta-_j <= 1.
     // A row repeated exactly (the same s_i x_i) repeats its constraint: one copy is kept
     // (the feasible set and the objective, which counts every row, are unchanged).
