@@ -211,7 +211,8 @@ impl Record {
         let _ = writeln!(s, "NPTS= {:7}, DT= {} SEC,", self.accel_m_s2.len(), self.dt_s);
         for chunk in self.accel_m_s2.chunks(5) {
             for v in chunk {
-                let _ = write!(s, " {:>16.9E}", v / g);
+                s.push(' ');
+                push_sci10(&mut s, v / g);
             }
             s.push('\n');
         }
@@ -232,6 +233,91 @@ impl Record {
         r.accel_m_s2.iter_mut().for_each(|a| *a *= factor);
         Ok(r)
     }
+}
+
+/// Appends `x` exactly as `format!("{x:>16.9E}")` would (ten significant digits,
+/// right-aligned in 16 columns), at a fraction of its cost: the AT2 writer's hot path.
+///
+/// The value is scaled by an exact power of ten (10^k, |k| <= 22, one rounding) to
+/// the ten-digit integer range and rounded. The rounding is decided on the f64 product
+/// only when that product is more than 1e-4 away from a rounding tie (its error is below
+/// 2e-6); every other value (ties or near-ties, zero, subnormal, huge or non-finite
+/// values) is formatted by the standard library, so the text is identical in all cases.
+fn push_sci10(s: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+        1e20, 1e21, 1e22,
+    ];
+    let fast = (|| {
+        let a = x.abs();
+        if !(a.is_normal() && (1e-13..1e13).contains(&a)) {
+            return None;
+        }
+        let mut e = a.log10().floor() as i32;
+        // Scaled into [1e9, 1e10): a * 10^(9 - e), the power exact.
+        let scale = |e: i32| {
+            let k = 9 - e;
+            if k >= 0 { a * POW10[k as usize] } else { a / POW10[(-k) as usize] }
+        };
+        let mut y = scale(e);
+        if y < 1e9 {
+            e -= 1;
+            y = scale(e);
+        } else if y >= 1e10 {
+            e += 1;
+            y = scale(e);
+        }
+        if !(1e9..1e10).contains(&y) {
+            return None;
+        }
+        let fl = y.floor();
+        if ((y - fl) - 0.5).abs() < 1e-4 {
+            return None;
+        }
+        let mut m = if y - fl > 0.5 { fl as u64 + 1 } else { fl as u64 };
+        if m == 10_000_000_000 {
+            m = 1_000_000_000;
+            e += 1;
+        }
+        Some((m, e))
+    })();
+    let Some((m, e)) = fast else {
+        let _ = write!(s, "{x:>16.9E}");
+        return;
+    };
+    // Sign, d.ddddddddd, 'E', exponent: at most 1 + 11 + 1 + 3 characters.
+    let mut buf = [0u8; 16];
+    let mut len = 0;
+    if x < 0.0 {
+        buf[len] = b'-';
+        len += 1;
+    }
+    let mut digits = [0u8; 10];
+    let mut rest = m;
+    for d in digits.iter_mut().rev() {
+        *d = b'0' + (rest % 10) as u8;
+        rest /= 10;
+    }
+    buf[len] = digits[0];
+    buf[len + 1] = b'.';
+    buf[len + 2..len + 11].copy_from_slice(&digits[1..]);
+    len += 11;
+    buf[len] = b'E';
+    len += 1;
+    if e < 0 {
+        buf[len] = b'-';
+        len += 1;
+    }
+    let ea = e.unsigned_abs();
+    if ea >= 10 {
+        buf[len] = b'0' + (ea / 10) as u8;
+        len += 1;
+    }
+    buf[len] = b'0' + (ea % 10) as u8;
+    len += 1;
+    (len..16).for_each(|_| s.push(' '));
+    buf[..len].iter().for_each(|&b| s.push(b as char));
 }
 
 fn parse_err(source_name: &str, line: usize, message: impl Into<String>) -> MotionError {
@@ -540,6 +626,75 @@ pub fn read_record(path: &Path) -> Result<Record> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    fn sci10(x: f64) -> String {
+        let mut s = String::new();
+        push_sci10(&mut s, x);
+        s
+    }
+
+    /// The fast AT2 number writer against the standard library's `{:>16.9E}` on the
+    /// edge cases: ties (an exactly representable half), rounding up to the next power
+    /// of ten, powers of ten, zero, subnormal, huge and non-finite values.
+    #[test]
+    fn at2_number_text_equals_the_standard_formatting() {
+        let cases = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            1e-13,
+            9.99999999e-14,
+            1e13,
+            1234567890.5,
+            -1234567890.5,
+            1234567891.5,
+            9.99999999996,
+            9.99999999994,
+            -9.999999999951,
+            0.99999999995,
+            1e-9,
+            1e-10,
+            12345.678905,
+            5e-324,
+            1e-300,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for x in cases {
+            assert_eq!(sci10(x), format!("{x:>16.9E}"), "{x:e}");
+        }
+        // 200 000 accelerations of a record's range (1e-8 to 10 g), SplitMix64 bits.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200_000 {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+            let x = 10f64.powf(-8.0 + 9.0 * u) * if z & 1 == 1 { -1.0 } else { 1.0 };
+            assert_eq!(sci10(x), format!("{x:>16.9E}"), "{x:e}");
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn at2_number_text_equals_the_standard_formatting_everywhere(
+            mant in 1.0f64..10.0, exp in -16i32..16, neg in proptest::bool::ANY, bits in 0u64..4096,
+        ) {
+            // Values at every scale, and their neighbours a few ulps apart.
+            let x = mant * 10f64.powi(exp) * if neg { -1.0 } else { 1.0 };
+            let y = f64::from_bits(x.to_bits() ^ (bits & 0xff));
+            proptest::prop_assert_eq!(sci10(x), format!("{x:>16.9E}"));
+            proptest::prop_assert_eq!(sci10(y), format!("{y:>16.9E}"));
+        }
+    }
 
     #[test]
     fn nga_west2_header() {

@@ -275,11 +275,48 @@ pub fn hermite_interior_peak(u0: f64, v0: f64, u1: f64, v1: f64, h: f64) -> f64 
 /// w dt <= 0.6. (Where two cycles have sampled peaks within that margin, the refinement
 /// of the other cycle is not tried; the error is then below the same margin.)
 pub(crate) fn peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the only precondition of the AVX2 build of the same function is a CPU
+        // with AVX2, checked on the line above. Without FMA (Rust never contracts a * b + c)
+        // both builds round every operation alike, so their results are bit-identical.
+        #[allow(unsafe_code)]
+        return unsafe { peak_displacements_avx2(accel, dt, periods_s, zeta) };
+    }
+    peak_displacements_portable(accel, dt, periods_s, zeta)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn peak_displacements_avx2(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
+    peak_displacements_portable(accel, dt, periods_s, zeta)
+}
+
+/// Steps per segment of the peak search: the state of every period is saved at the
+/// start of each segment and its running peak at the end.
+const SEGMENT_STEPS: usize = 128;
+
+/// [`peak_displacements`] for any CPU; inlined into the AVX2 build.
+///
+/// The sweep over the record keeps only (u, v, peak) per period, so it loads and stores
+/// three values per period and step. The step of the peak and the state before it are
+/// found afterwards: the state at the start of every [`SEGMENT_STEPS`] steps and the
+/// running peak at their ends are saved, the first segment whose running peak equals
+/// the final one holds the (first) largest sample, and that segment alone is run again,
+/// period by period, with the same arithmetic, so the state is bit for bit the one the
+/// sweep had.
+#[inline(always)]
+fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
     const BLOCK: usize = 64;
     let mut out = Vec::with_capacity(periods_s.len());
+    let steps = accel.len().saturating_sub(1);
+    let nseg = steps.div_ceil(SEGMENT_STEPS);
     // Equal blocks of at most BLOCK periods, so no lanes are wasted on padding.
     let nblocks = periods_s.len().div_ceil(BLOCK).max(1);
     let size = periods_s.len().div_ceil(nblocks).max(1);
+    let mut seg_u = vec![[0.0f64; BLOCK]; nseg];
+    let mut seg_v = vec![[0.0f64; BLOCK]; nseg];
+    let mut seg_peak = vec![[0.0f64; BLOCK]; nseg];
     for chunk in periods_s.chunks(size) {
         let n = chunk.len();
         let mut cf = [[0.0f64; BLOCK]; 8];
@@ -294,31 +331,33 @@ pub(crate) fn peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta
         let mut u = [0.0f64; BLOCK];
         let mut v = [0.0f64; BLOCK];
         let mut peak = [0.0f64; BLOCK];
-        // Step index k (state at sample k+1 is the sampled max) and the state at sample k.
-        let mut at = [0.0f64; BLOCK];
-        let mut pu = [0.0f64; BLOCK];
-        let mut pv = [0.0f64; BLOCK];
-        for (k, w) in accel.windows(2).enumerate() {
-            let (p0, p1) = (-w[0], -w[1]);
-            let kf = k as f64;
-            for j in 0..n {
-                let (u0, v0) = (u[j], v[j]);
-                let un = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
-                let vn = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
-                let better = un.abs() > peak[j];
-                peak[j] = if better { un.abs() } else { peak[j] };
-                at[j] = if better { kf } else { at[j] };
-                pu[j] = if better { u0 } else { pu[j] };
-                pv[j] = if better { v0 } else { pv[j] };
-                u[j] = un;
-                v[j] = vn;
+        // The sweep runs over whole lanes of four (AVX2): padding periods have zero
+        // coefficients and stay at rest.
+        let lanes = n.next_multiple_of(4).min(BLOCK);
+        for seg in 0..nseg {
+            seg_u[seg] = u;
+            seg_v[seg] = v;
+            for w in accel[seg * SEGMENT_STEPS..((seg + 1) * SEGMENT_STEPS + 1).min(accel.len())].windows(2) {
+                let (p0, p1) = (-w[0], -w[1]);
+                for j in 0..lanes {
+                    let (u0, v0) = (u[j], v[j]);
+                    let un = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
+                    let vn = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
+                    // max, not a conditional assignment: LLVM turns the latter into a
+                    // masked store, microcoded and slow on AMD cores. The values are
+                    // finite (records are checked), so both give the same bits.
+                    peak[j] = peak[j].max(un.abs());
+                    u[j] = un;
+                    v[j] = vn;
+                }
             }
+            seg_peak[seg] = peak;
         }
         for j in 0..n {
             if peak[j] == 0.0 {
+                out.push(0.0);
                 continue;
             }
-            let k = at[j] as usize;
             let c = NjCoefficients {
                 a11: a11[j],
                 a12: a12[j],
@@ -333,15 +372,28 @@ pub(crate) fn peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta
                 let (p0, p1) = (-accel[i], -accel[i + 1]);
                 (c.a11 * u0 + c.a12 * v0 + c.b11 * p0 + c.b12 * p1, c.a21 * u0 + c.a22 * v0 + c.b21 * p0 + c.b22 * p1)
             };
-            let (u1, v1) = step(pu[j], pv[j], k);
-            let mut best = peak[j].max(hermite_interior_peak(pu[j], pv[j], u1, v1, dt));
+            // The segment of the first largest sample, run again from its saved state:
+            // step k (the state after it is the largest sample) and the state before it.
+            let seg = seg_peak.iter().position(|p| p[j] == peak[j]).unwrap_or(0);
+            let (mut uu, mut vv) = (seg_u[seg][j], seg_v[seg][j]);
+            let mut best_so_far = if seg == 0 { 0.0 } else { seg_peak[seg - 1][j] };
+            let (mut k, mut pu, mut pv) = (seg * SEGMENT_STEPS, 0.0, 0.0);
+            for i in seg * SEGMENT_STEPS..((seg + 1) * SEGMENT_STEPS).min(steps) {
+                let (un, vn) = step(uu, vv, i);
+                if un.abs() > best_so_far {
+                    best_so_far = un.abs();
+                    (k, pu, pv) = (i, uu, vv);
+                }
+                (uu, vv) = (un, vn);
+            }
+            let (u1, v1) = step(pu, pv, k);
+            let mut best = peak[j].max(hermite_interior_peak(pu, pv, u1, v1, dt));
             if k + 2 < accel.len() {
                 let (u2, v2) = step(u1, v1, k + 1);
                 best = best.max(hermite_interior_peak(u1, v1, u2, v2, dt));
             }
-            peak[j] = best;
+            out.push(best);
         }
-        out.extend_from_slice(&peak[..n]);
     }
     out
 }
@@ -350,6 +402,124 @@ pub(crate) fn peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The single-sweep search this module used before the segmented one (it tracked
+    /// the peak's step and state in the sweep itself): the reference the segmented
+    /// search must equal bit for bit.
+    fn reference_peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
+        const BLOCK: usize = 64;
+        let mut out = Vec::with_capacity(periods_s.len());
+        // Equal blocks of at most BLOCK periods, so no lanes are wasted on padding.
+        let nblocks = periods_s.len().div_ceil(BLOCK).max(1);
+        let size = periods_s.len().div_ceil(nblocks).max(1);
+        for chunk in periods_s.chunks(size) {
+            let n = chunk.len();
+            let mut cf = [[0.0f64; BLOCK]; 8];
+            for (j, &t) in chunk.iter().enumerate() {
+                let c = NjCoefficients::new(2.0 * PI / t, zeta, dt);
+                let vals = [c.a11, c.a12, c.a21, c.a22, c.b11, c.b12, c.b21, c.b22];
+                for (row, v) in cf.iter_mut().zip(vals) {
+                    row[j] = v;
+                }
+            }
+            let [a11, a12, a21, a22, b11, b12, b21, b22] = &cf;
+            let mut u = [0.0f64; BLOCK];
+            let mut v = [0.0f64; BLOCK];
+            let mut peak = [0.0f64; BLOCK];
+            // Step index k (state at sample k+1 is the sampled max) and the state at sample k.
+            let mut at = [0.0f64; BLOCK];
+            let mut pu = [0.0f64; BLOCK];
+            let mut pv = [0.0f64; BLOCK];
+            for (k, w) in accel.windows(2).enumerate() {
+                let (p0, p1) = (-w[0], -w[1]);
+                let kf = k as f64;
+                for j in 0..n {
+                    let (u0, v0) = (u[j], v[j]);
+                    let un = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
+                    let vn = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
+                    let better = un.abs() > peak[j];
+                    peak[j] = if better { un.abs() } else { peak[j] };
+                    at[j] = if better { kf } else { at[j] };
+                    pu[j] = if better { u0 } else { pu[j] };
+                    pv[j] = if better { v0 } else { pv[j] };
+                    u[j] = un;
+                    v[j] = vn;
+                }
+            }
+            for j in 0..n {
+                if peak[j] == 0.0 {
+                    continue;
+                }
+                let k = at[j] as usize;
+                let c = NjCoefficients {
+                    a11: a11[j],
+                    a12: a12[j],
+                    a21: a21[j],
+                    a22: a22[j],
+                    b11: b11[j],
+                    b12: b12[j],
+                    b21: b21[j],
+                    b22: b22[j],
+                };
+                let step = |u0: f64, v0: f64, i: usize| {
+                    let (p0, p1) = (-accel[i], -accel[i + 1]);
+                    (
+                        c.a11 * u0 + c.a12 * v0 + c.b11 * p0 + c.b12 * p1,
+                        c.a21 * u0 + c.a22 * v0 + c.b21 * p0 + c.b22 * p1,
+                    )
+                };
+                let (u1, v1) = step(pu[j], pv[j], k);
+                let mut best = peak[j].max(hermite_interior_peak(pu[j], pv[j], u1, v1, dt));
+                if k + 2 < accel.len() {
+                    let (u2, v2) = step(u1, v1, k + 1);
+                    best = best.max(hermite_interior_peak(u1, v1, u2, v2, dt));
+                }
+                peak[j] = best;
+            }
+            out.extend_from_slice(&peak[..n]);
+        }
+        out
+    }
+
+    #[test]
+    fn segmented_peak_search_equals_the_single_sweep_bit_for_bit() {
+        let periods = log_periods(0.01, 10.0, 200);
+        let noise = |n: usize, seed: u64| -> Vec<f64> {
+            let mut s = seed;
+            (0..n)
+                .map(|i| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * (1.0 + (i as f64 * 0.003).sin())
+                })
+                .collect()
+        };
+        let mut records = vec![
+            noise(6001, 1),
+            noise(129, 2),
+            noise(128, 3),
+            noise(2, 4),
+            vec![0.0; 700],
+            (0..3000).map(|i| if i == 128 || i == 256 { 1.0 } else { 0.0 }).collect::<Vec<_>>(),
+        ];
+        // Equal sampled peaks in two segments: the first one must be taken.
+        let mut twin = vec![0.0; 1200];
+        twin[100] = 1.0;
+        twin[900] = 1.0;
+        records.push(twin);
+        for (r, a) in records.iter().enumerate() {
+            for zeta in [0.02, 0.05] {
+                let got = peak_displacements(a, 0.01, &periods, zeta);
+                let portable = peak_displacements_portable(a, 0.01, &periods, zeta);
+                let want = reference_peak_displacements(a, 0.01, &periods, zeta);
+                assert_eq!(got.len(), want.len());
+                assert_eq!(portable.len(), want.len());
+                for (p, ((x, y), z)) in got.iter().zip(&want).zip(&portable).enumerate() {
+                    assert_eq!(x.to_bits(), y.to_bits(), "record {r}, period {p}: {x} vs {y}");
+                    assert_eq!(z.to_bits(), y.to_bits(), "portable, record {r}, period {p}: {z} vs {y}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn harmonic_steady_state_amplitude() {

@@ -185,11 +185,12 @@ pub fn write_set(out: &Path, motions: &[SimulatedMotion]) -> Result<()> {
     }
     std::fs::create_dir_all(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
     let result = (|| -> Result<()> {
-        for m in motions {
+        // Formatted and written in parallel, one file per motion.
+        motions.par_iter().try_for_each(|m| {
             let path = tmp.join(&m.record.name);
             std::fs::write(&path, m.record.to_peer_at2(&format!("rockfrag synth, {}", m.scenario.label())))
-                .with_context(|| format!("writing {}", path.display()))?;
-        }
+                .with_context(|| format!("writing {}", path.display()))
+        })?;
         let path = tmp.join("motions.csv");
         std::fs::write(&path, &table).with_context(|| format!("writing {}", path.display()))?;
         Ok(())
