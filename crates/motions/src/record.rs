@@ -201,22 +201,35 @@ impl Record {
     /// in exponent notation with ten significant digits), which [`parse_peer`] reads
     /// back to within 5e-10 relative. `description` becomes the second header line.
     pub fn to_peer_at2(&self, description: &str) -> String {
-        use std::fmt::Write as _;
+        let mut out = Vec::with_capacity(self.accel_m_s2.len() * 17 + description.len() + 128);
+        // Writing into a Vec cannot fail.
+        let _ = self.write_peer_at2(&mut out, description);
+        // Valid UTF-8: the header came from a String and the numbers are ASCII.
+        String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+    }
+
+    /// [`Record::to_peer_at2`] streamed into `w` (a file, say) through a 64 KiB buffer,
+    /// without the whole text in memory.
+    pub fn write_peer_at2(&self, w: &mut impl std::io::Write, description: &str) -> std::io::Result<()> {
         let g = crate::STANDARD_GRAVITY_M_S2;
-        let mut s = String::with_capacity(self.accel_m_s2.len() * 17 + 256);
         let desc: String = description.chars().filter(|c| *c != '\n' && *c != '\r').collect();
-        let _ = writeln!(s, "PEER NGA STRONG MOTION DATABASE RECORD");
-        let _ = writeln!(s, "{desc}");
-        let _ = writeln!(s, "ACCELERATION TIME SERIES IN UNITS OF G");
-        let _ = writeln!(s, "NPTS= {:7}, DT= {} SEC,", self.accel_m_s2.len(), self.dt_s);
+        let mut buf: Vec<u8> = Vec::with_capacity(1 << 16);
+        buf.extend_from_slice(b"PEER NGA STRONG MOTION DATABASE RECORD\n");
+        buf.extend_from_slice(desc.as_bytes());
+        buf.extend_from_slice(b"\nACCELERATION TIME SERIES IN UNITS OF G\n");
+        buf.extend_from_slice(format!("NPTS= {:7}, DT= {} SEC,\n", self.accel_m_s2.len(), self.dt_s).as_bytes());
         for chunk in self.accel_m_s2.chunks(5) {
             for v in chunk {
-                s.push(' ');
-                push_sci10(&mut s, v / g);
+                buf.push(b' ');
+                push_sci10(&mut buf, v / g);
             }
-            s.push('\n');
+            buf.push(b'\n');
+            if buf.len() > (1 << 16) - 128 {
+                w.write_all(&buf)?;
+                buf.clear();
+            }
         }
-        s
+        w.write_all(&buf)
     }
 
     /// The record multiplied by `factor` (amplitude scaling; the study scales by
@@ -243,8 +256,7 @@ impl Record {
 /// only when that product is more than 1e-4 away from a rounding tie (its error is below
 /// 2e-6); every other value (ties or near-ties, zero, subnormal, huge or non-finite
 /// values) is formatted by the standard library, so the text is identical in all cases.
-fn push_sci10(s: &mut String, x: f64) {
-    use std::fmt::Write as _;
+fn push_sci10(s: &mut Vec<u8>, x: f64) {
     const POW10: [f64; 23] = [
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
         1e20, 1e21, 1e22,
@@ -254,28 +266,31 @@ fn push_sci10(s: &mut String, x: f64) {
         if !(a.is_normal() && (1e-13..1e13).contains(&a)) {
             return None;
         }
-        let mut e = a.log10().floor() as i32;
+        // The decimal exponent from the binary one (log10 2 = 0.30103; off by at most
+        // one, corrected below).
+        let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+        let mut e = (e2 as f64 * std::f64::consts::LOG10_2).floor() as i32;
         // Scaled into [1e9, 1e10): a * 10^(9 - e), the power exact.
         let scale = |e: i32| {
             let k = 9 - e;
-            if k >= 0 { a * POW10[k as usize] } else { a / POW10[(-k) as usize] }
+            let p = *POW10.get(k.unsigned_abs() as usize)?;
+            Some(if k >= 0 { a * p } else { a / p })
         };
-        let mut y = scale(e);
-        if y < 1e9 {
-            e -= 1;
-            y = scale(e);
-        } else if y >= 1e10 {
+        let mut y = scale(e)?;
+        while y >= 1e10 {
             e += 1;
-            y = scale(e);
+            y = scale(e)?;
         }
-        if !(1e9..1e10).contains(&y) {
+        while y < 1e9 {
+            e -= 1;
+            y = scale(e)?;
+        }
+        let fl = y as u64;
+        let frac = y - fl as f64;
+        if (frac - 0.5).abs() < 1e-4 {
             return None;
         }
-        let fl = y.floor();
-        if ((y - fl) - 0.5).abs() < 1e-4 {
-            return None;
-        }
-        let mut m = if y - fl > 0.5 { fl as u64 + 1 } else { fl as u64 };
+        let mut m = if frac > 0.5 { fl + 1 } else { fl };
         if m == 10_000_000_000 {
             m = 1_000_000_000;
             e += 1;
@@ -283,41 +298,39 @@ fn push_sci10(s: &mut String, x: f64) {
         Some((m, e))
     })();
     let Some((m, e)) = fast else {
-        let _ = write!(s, "{x:>16.9E}");
+        s.extend_from_slice(format!("{x:>16.9E}").as_bytes());
         return;
     };
     // Sign, d.ddddddddd, 'E', exponent: at most 1 + 11 + 1 + 3 characters.
-    let mut buf = [0u8; 16];
-    let mut len = 0;
-    if x < 0.0 {
-        buf[len] = b'-';
-        len += 1;
-    }
+    let mut buf = [b' '; 16];
     let mut digits = [0u8; 10];
     let mut rest = m;
     for d in digits.iter_mut().rev() {
         *d = b'0' + (rest % 10) as u8;
         rest /= 10;
     }
-    buf[len] = digits[0];
-    buf[len + 1] = b'.';
-    buf[len + 2..len + 11].copy_from_slice(&digits[1..]);
-    len += 11;
-    buf[len] = b'E';
-    len += 1;
-    if e < 0 {
-        buf[len] = b'-';
-        len += 1;
-    }
     let ea = e.unsigned_abs();
-    if ea >= 10 {
-        buf[len] = b'0' + (ea / 10) as u8;
-        len += 1;
+    let len = usize::from(x < 0.0) + 12 + usize::from(e < 0) + if ea >= 10 { 2 } else { 1 };
+    let mut i = 16 - len;
+    if x < 0.0 {
+        buf[i] = b'-';
+        i += 1;
     }
-    buf[len] = b'0' + (ea % 10) as u8;
-    len += 1;
-    (len..16).for_each(|_| s.push(' '));
-    buf[..len].iter().for_each(|&b| s.push(b as char));
+    buf[i] = digits[0];
+    buf[i + 1] = b'.';
+    buf[i + 2..i + 11].copy_from_slice(&digits[1..]);
+    buf[i + 11] = b'E';
+    i += 12;
+    if e < 0 {
+        buf[i] = b'-';
+        i += 1;
+    }
+    if ea >= 10 {
+        buf[i] = b'0' + (ea / 10) as u8;
+        i += 1;
+    }
+    buf[i] = b'0' + (ea % 10) as u8;
+    s.extend_from_slice(&buf);
 }
 
 fn parse_err(source_name: &str, line: usize, message: impl Into<String>) -> MotionError {
@@ -628,9 +641,9 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn sci10(x: f64) -> String {
-        let mut s = String::new();
+        let mut s = Vec::new();
         push_sci10(&mut s, x);
-        s
+        String::from_utf8(s).expect("ASCII")
     }
 
     /// The fast AT2 number writer against the standard library's `{:>16.9E}` on the

@@ -337,15 +337,32 @@ fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: 
         for seg in 0..nseg {
             seg_u[seg] = u;
             seg_v[seg] = v;
-            for w in accel[seg * SEGMENT_STEPS..((seg + 1) * SEGMENT_STEPS + 1).min(accel.len())].windows(2) {
-                let (p0, p1) = (-w[0], -w[1]);
+            let part = &accel[seg * SEGMENT_STEPS..((seg + 1) * SEGMENT_STEPS + 1).min(accel.len())];
+            // Two steps per pass over the periods (the state stays in registers between
+            // them, halving the loads and stores); an odd last step alone.
+            let pairs = (part.len() - 1) / 2;
+            for w in part[..2 * pairs + 1].windows(3).step_by(2) {
+                let (p0, p1, p2) = (-w[0], -w[1], -w[2]);
+                for j in 0..lanes {
+                    let (u0, v0) = (u[j], v[j]);
+                    let u1 = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
+                    let v1 = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
+                    let u2 = a11[j] * u1 + a12[j] * v1 + b11[j] * p1 + b12[j] * p2;
+                    let v2 = a21[j] * u1 + a22[j] * v1 + b21[j] * p1 + b22[j] * p2;
+                    // max, not a conditional assignment: LLVM turns the latter into a
+                    // masked store, microcoded and slow on AMD cores. The values are
+                    // finite (records are checked), so both give the same bits.
+                    peak[j] = peak[j].max(u1.abs()).max(u2.abs());
+                    u[j] = u2;
+                    v[j] = v2;
+                }
+            }
+            if part.len().is_multiple_of(2) {
+                let (p0, p1) = (-part[part.len() - 2], -part[part.len() - 1]);
                 for j in 0..lanes {
                     let (u0, v0) = (u[j], v[j]);
                     let un = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
                     let vn = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
-                    // max, not a conditional assignment: LLVM turns the latter into a
-                    // masked store, microcoded and slow on AMD cores. The values are
-                    // finite (records are checked), so both give the same bits.
                     peak[j] = peak[j].max(un.abs());
                     u[j] = un;
                     v[j] = vn;

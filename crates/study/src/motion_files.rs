@@ -188,7 +188,8 @@ pub fn write_set(out: &Path, motions: &[SimulatedMotion]) -> Result<()> {
         // Formatted and written in parallel, one file per motion.
         motions.par_iter().try_for_each(|m| {
             let path = tmp.join(&m.record.name);
-            std::fs::write(&path, m.record.to_peer_at2(&format!("rockfrag synth, {}", m.scenario.label())))
+            std::fs::File::create(&path)
+                .and_then(|mut f| m.record.write_peer_at2(&mut f, &format!("rockfrag synth, {}", m.scenario.label())))
                 .with_context(|| format!("writing {}", path.display()))
         })?;
         let path = tmp.join("motions.csv");

@@ -35,6 +35,7 @@ pub mod near_fault;
 mod near_fault_tables;
 pub mod scenarios;
 pub use scenarios::{PlannedMotion, ScenarioCount, parse_scenarios_csv, plan};
+mod fft;
 pub mod noise;
 
 use crate::error::{MotionError, Result};

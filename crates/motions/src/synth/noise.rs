@@ -11,18 +11,21 @@
 //!
 //! with w_i independent standard normal pulses at the sample times t_i = i dt and the
 //! filter frequency omega_f(t_i) taken at the *pulse* time, as the model defines it (the
-//! filter is not a time-varying ODE). No FFT applies to a filter that changes with the
-//! pulse time, so the sum is evaluated directly: each pulse's impulse response is a
-//! damped phasor advanced by one complex multiplication per sample, all active pulses
-//! are advanced together (a loop without dependencies between iterations, which the
-//! compiler vectorises), and a pulse is dropped once its envelope exp(-zeta omega_f t)
-//! has decayed below [`PULSE_DECAY_TOLERANCE`]. The normalisation sigma_h(t) is summed
-//! over the same pulses, so x(t) has unit variance before the modulation.
+//! filter is not a time-varying ODE). The sum is not a plain convolution (the kernel
+//! changes with the pulse), but both models make omega_f piecewise linear in the pulse
+//! time, and over a linear stretch Bluestein's chirp-z identity turns it into one; see
+//! [`modulated_filtered_noise`] for the method and for where the direct sum (each
+//! pulse's damped phasor advanced by one complex multiplication per sample) is used
+//! instead. Every pulse is followed until its envelope exp(-zeta omega_f t) has decayed
+//! below [`PULSE_DECAY_TOLERANCE`]; the normalisation sigma_h(t) is summed over the
+//! same pulses, so x(t) has unit variance before the modulation. Both ways agree with
+//! the O(n^2) sum of the definition to 5e-5 of the record's peak (tests below, six
+//! filters of both models' forms).
 
-/// A pulse's impulse response is dropped once its envelope has fallen below this
-/// fraction of its initial amplitude (exp(-6.9)): the neglected tail carries less than
-/// 1e-6 of the pulse's energy, so x and sigma_h change by less than 2e-3 relative.
-pub const PULSE_DECAY_TOLERANCE: f64 = 1e-3;
+/// Each pulse's impulse response is followed until its envelope exp(-zeta omega_f t)
+/// has fallen below this fraction of its initial amplitude (exp(-13.8)): the neglected
+/// tail carries less than 1e-12 of the pulse's energy.
+pub const PULSE_DECAY_TOLERANCE: f64 = 1e-6;
 
 /// Filter damping ratios are kept in [1e-3, 0.995]: at zeta = 1 the underdamped impulse
 /// response degenerates (omega_d = 0); 0.995 differs from it by less than 0.1 % in
@@ -30,9 +33,49 @@ pub const PULSE_DECAY_TOLERANCE: f64 = 1e-3;
 const ZETA_MAX: f64 = 0.995;
 const ZETA_MIN: f64 = 1e-3;
 
+/// Largest exponent |Re c| r^2 of a chirp factor e^(c r^2) in a window: its dynamic
+/// range e^12 costs the transform about 5 of its 16 digits.
+const CHIRP_RANGE_LN: f64 = 18.0;
+/// Smallest and largest transform of a chirp window.
+const MIN_FFT: usize = 256;
+const MAX_FFT: usize = 1 << 15;
+/// Fewest pulses a chirp window is worth; shorter stretches are summed directly.
+const MIN_CHIRP_PULSES: usize = 64;
+/// A filter frequency is linear over a window when it departs from the line through
+/// the window's end values by at most this fraction (the phase error is then below
+/// 1e-12 / zeta of a pulse's response).
+const LINEAR_TOLERANCE: f64 = 1e-12;
+/// The cost model that chooses between a chirp window and the direct sum (ns, this
+/// implementation on one x86-64 core): a butterfly per point and stage of the nine
+/// transforms of a window, and a pulse-lag of the direct sum. Only speed depends on
+/// them; the two ways agree to rounding (tests/integration: `chirp_and_direct_agree`).
+const NS_PER_FFT_POINT_STAGE: f64 = 0.8;
+const NS_PER_PULSE_LAG: f64 = 0.45;
+
 /// x(t) of the module docs for the modulating samples `q` (m/s^2), the filter
 /// frequencies at the pulse times `omega_rad_s` and the white-noise pulses `w` (all of
 /// the record's length), filter damping `zeta` and step `dt_s`.
+///
+/// # Method
+/// Pulse i's response at sample k is Im(A_i e^(kappa omega_i dt (k - i))), with
+/// kappa = -zeta + i sqrt(1 - zeta^2). Where the filter frequency is linear in the pulse
+/// time, omega_i = omega_s + beta (i - s) over a window of pulses starting at s, the
+/// cross term of the exponent factors (Bluestein's chirp-z identity,
+/// j (r - j) = (r^2 - j^2 - (r - j)^2) / 2 with j = i - s, r = k - s):
+///
+/// ```text
+/// sum_j A_j e^(kappa dt omega_j (r - j)) = e^(g r^2 / 2) sum_j [A_j e^(-g j^2 / 2)] e^(kappa dt omega_s (r - j) - g (r - j)^2 / 2),
+/// g = kappa dt beta,
+/// ```
+///
+/// a linear convolution, evaluated by FFT. sigma_h^2 needs (Im p)^2 = (|p|^2 - Re p^2) / 2,
+/// two more convolutions of the same form (2 Re kappa, 2 Re g and 2 kappa, 2 g). Windows
+/// are as long as the chirp's dynamic range allows (|Re g| r^2 <= 12, the floor of the
+/// filter frequency and the clamps of the near-fault model end them), and every pulse is
+/// followed for the lags its envelope needs to fall to [`PULSE_DECAY_TOLERANCE`]. Where a
+/// window would be too short to pay (or the frequency is not linear), the pulses are
+/// summed directly, each phasor advanced by one complex multiplication per sample.
+/// Both ways are checked against the O(n^2) sum of the definition in the tests.
 pub fn modulated_filtered_noise(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -48,55 +91,349 @@ pub fn modulated_filtered_noise(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn modulated_filtered_noise_avx2(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64) -> Vec<f64> {
-    kernel::<true>(q, omega_rad_s, zeta, w, dt_s)
+    kernel::<true>(q, omega_rad_s, zeta, w, dt_s, Ways::Planned)
 }
 
 /// [`modulated_filtered_noise`] for any CPU (the loop vectorised by the compiler, SSE2
 /// lanes on x86-64).
 fn modulated_filtered_noise_portable(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64) -> Vec<f64> {
-    kernel::<false>(q, omega_rad_s, zeta, w, dt_s)
+    kernel::<false>(q, omega_rad_s, zeta, w, dt_s, Ways::Planned)
 }
 
-/// The phasor sum; `AVX2` selects the explicit AVX2 lanes, and is true only in
-/// [`modulated_filtered_noise_avx2`] (a CPU with AVX2).
+/// Which evaluation the windows use: as planned by the cost model, or all direct (for
+/// the tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ways {
+    Planned,
+    #[cfg_attr(not(test), allow(dead_code))]
+    DirectOnly,
+}
+
+/// A stretch of pulses and how it is summed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Window {
+    /// Pulses start..start + len by the chirp convolution: transform size, lags
+    /// followed (in tiles of `seg` lags), and the frequency line omega_s + beta j.
+    Chirp { start: usize, len: usize, n_fft: usize, lags: usize, seg: usize, omega_s: f64, beta: f64 },
+    /// Pulses start..start + len by the direct sum.
+    Direct { start: usize, len: usize },
+}
+
+/// Lags for the envelope of a pulse of frequency `om` to fall to the tolerance.
+fn lags_for(om: f64, zeta: f64, dt: f64) -> usize {
+    let l = (-PULSE_DECAY_TOLERANCE.ln() / (zeta * om * dt)).ceil();
+    if l.is_finite() && l < 1e12 { l as usize + 1 } else { usize::MAX / 4 }
+}
+
+/// The windows covering pulses 0..n (see [`modulated_filtered_noise`]).
+fn plan_windows(om: &[f64], zeta: f64, dt: f64) -> Vec<Window> {
+    let n = om.len();
+    // Range minima in O(1): table[l][i] = min of om[i..i + 2^l].
+    let mut table: Vec<Vec<f64>> = vec![om.to_vec()];
+    let mut span = 1;
+    while 2 * span <= n {
+        let prev = table.last().expect("level 0 exists");
+        let next: Vec<f64> = (0..=n - 2 * span).map(|i| prev[i].min(prev[i + span])).collect();
+        table.push(next);
+        span *= 2;
+    }
+    let min_over = |a: usize, b: usize| {
+        let l = (usize::BITS - 1 - (b - a).leading_zeros()) as usize;
+        table[l][a].min(table[l][b - (1 << l)])
+    };
+    let lags_over = |a: usize, b: usize| lags_for(min_over(a, b), zeta, dt).min(n - a);
+    let mut out = Vec::new();
+    let mut s = 0;
+    while s < n {
+        let rest = n - s;
+        let beta0 = if s + 1 < n { om[s + 1] - om[s] } else { 0.0 };
+        let re_g = (zeta * dt * beta0).abs();
+        // For a transform size and a number of lag tiles: the window's pulses, the lags
+        // they are followed for (the slowest pulse's) and the lags per tile
+        // (W + tile - 1 <= size).
+        let fit = |n_fft: usize, tiles: usize| -> Option<(usize, usize, usize)> {
+            if re_g * (n_fft as f64) * (n_fft as f64) > CHIRP_RANGE_LN {
+                return None;
+            }
+            let mut lags = lags_over(s, s + 1);
+            loop {
+                let seg = lags.div_ceil(tiles);
+                if seg > n_fft {
+                    return None;
+                }
+                let len = (n_fft + 1 - seg).min(rest);
+                let need = lags_over(s, s + len);
+                if need <= lags {
+                    return (len >= MIN_CHIRP_PULSES.min(rest)).then_some((len, lags, seg));
+                }
+                lags = need;
+            }
+        };
+        let cost_of = |n_fft: usize, len: usize, lags: usize, seg: usize| {
+            9.0 * NS_PER_FFT_POINT_STAGE * (n_fft as f64) * (n_fft.trailing_zeros() as f64) * lags.div_ceil(seg) as f64
+                / len as f64
+        };
+        let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+        let mut n_fft = MIN_FFT;
+        while n_fft <= MAX_FFT {
+            for tiles in 1..=8 {
+                if let Some((len, lags, seg)) = fit(n_fft, tiles) {
+                    let cost = cost_of(n_fft, len, lags, seg);
+                    if best.is_none_or(|b| cost < b.0) {
+                        best = Some((cost, n_fft, len, lags, seg));
+                    }
+                }
+            }
+            n_fft *= 2;
+        }
+        let direct_cost = NS_PER_PULSE_LAG * lags_over(s, s + 1) as f64;
+        let mut chosen = None;
+        if let Some((cost, n_fft, mut len, lags, seg)) = best
+            && cost < direct_cost
+        {
+            // Shorten the window until the frequency is linear over it and the chirp's
+            // range holds for the line's slope.
+            while len >= MIN_CHIRP_PULSES.min(rest) {
+                let (a, b) = (om[s], om[s + len - 1]);
+                let beta = if len > 1 { (b - a) / (len - 1) as f64 } else { 0.0 };
+                let linear =
+                    (0..len).all(|j| (om[s + j] - (a + beta * j as f64)).abs() <= LINEAR_TOLERANCE * om[s + j]);
+                let r = (len + seg - 1) as f64;
+                if linear && (zeta * dt * beta).abs() * r * r <= CHIRP_RANGE_LN {
+                    // Still cheaper than the direct sum at this length?
+                    if cost_of(n_fft, len, lags, seg) < direct_cost {
+                        chosen = Some(Window::Chirp { start: s, len, n_fft, lags, seg, omega_s: a, beta });
+                    }
+                    break;
+                }
+                len /= 2;
+            }
+        }
+        let w = chosen.unwrap_or(Window::Direct { start: s, len: MIN_CHIRP_PULSES.min(rest) });
+        s += match w {
+            Window::Chirp { len, .. } | Window::Direct { len, .. } => len,
+        };
+        out.push(w);
+    }
+    // Adjacent direct windows are merged (one pass over their outputs).
+    let mut merged: Vec<Window> = Vec::with_capacity(out.len());
+    for w in out {
+        match (merged.last_mut(), w) {
+            (Some(Window::Direct { len, .. }), Window::Direct { len: l2, .. }) => *len += l2,
+            _ => merged.push(w),
+        }
+    }
+    merged
+}
+
+/// e^(c + a m + b m^2) for m = 0..len, by the recurrence v_(m+1) = v_m r_m,
+/// r_(m+1) = r_m e^(2 b), restarted from the exponential every 64 steps so rounding does
+/// not accumulate. Complex numbers as (re, im).
 #[inline(always)]
-fn kernel<const AVX2: bool>(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64) -> Vec<f64> {
+fn chirp_into(c: (f64, f64), a: (f64, f64), b: (f64, f64), out_re: &mut [f64], out_im: &mut [f64]) {
+    let cexp = |x: f64, y: f64| {
+        let e = x.exp();
+        let (s, c) = y.sin_cos();
+        (e * c, e * s)
+    };
+    let step = cexp(2.0 * b.0, 2.0 * b.1);
+    let len = out_re.len();
+    let mut m0 = 0;
+    while m0 < len {
+        let mf = m0 as f64;
+        let mut v = cexp(c.0 + a.0 * mf + b.0 * mf * mf, c.1 + a.1 * mf + b.1 * mf * mf);
+        let mut r = cexp(a.0 + b.0 * (2.0 * mf + 1.0), a.1 + b.1 * (2.0 * mf + 1.0));
+        for m in m0..(m0 + 64).min(len) {
+            out_re[m] = v.0;
+            out_im[m] = v.1;
+            v = (v.0 * r.0 - v.1 * r.1, v.0 * r.1 + v.1 * r.0);
+            r = (r.0 * step.0 - r.1 * step.1, r.0 * step.1 + r.1 * step.0);
+        }
+        m0 += 64;
+    }
+}
+
+/// Buffers of one transform size.
+#[derive(Debug)]
+struct ChirpBuffers {
+    fft: super::fft::Fft,
+    u_re: Vec<f64>,
+    u_im: Vec<f64>,
+    g_re: Vec<f64>,
+    g_im: Vec<f64>,
+    c_re: Vec<f64>,
+    c_im: Vec<f64>,
+}
+
+impl ChirpBuffers {
+    fn new(n: usize) -> ChirpBuffers {
+        ChirpBuffers {
+            fft: super::fft::Fft::new(n),
+            u_re: vec![0.0; n],
+            u_im: vec![0.0; n],
+            g_re: vec![0.0; n],
+            g_im: vec![0.0; n],
+            c_re: vec![0.0; n],
+            c_im: vec![0.0; n],
+        }
+    }
+
+    /// One tile of the window: the pulses `coef` (j = 0..len) over the lags
+    /// m = m0..m0 + seg, sum_j coef_j e^(kap m + g j m) at r = j + m - m0 for
+    /// r = 0..len + seg - 1, left in (c_re, c_im); `kap` = kappa dt omega_s and
+    /// `g` = kappa dt beta. With b = m - m0, g j m = g j m0 + g (r^2 - j^2 - b^2) / 2:
+    /// the pulses carry e^(g m0 j - g j^2 / 2), the kernel e^(kap (m0 + b) - g b^2 / 2)
+    /// and the output e^(g r^2 / 2).
+    #[inline(always)]
+    fn convolve(&mut self, coef: &[f64], kap: (f64, f64), g: (f64, f64), m0: usize, seg: usize) {
+        let n = self.fft.len();
+        let len = coef.len();
+        let out_len = (len + seg - 1).min(n);
+        let half = (0.5 * g.0, 0.5 * g.1);
+        let mf = m0 as f64;
+        chirp_into((0.0, 0.0), (g.0 * mf, g.1 * mf), (-half.0, -half.1), &mut self.u_re[..len], &mut self.u_im[..len]);
+        for ((ur, ui), c) in self.u_re.iter_mut().zip(self.u_im.iter_mut()).zip(coef) {
+            *ur *= c;
+            *ui *= c;
+        }
+        self.u_re[len..].fill(0.0);
+        self.u_im[len..].fill(0.0);
+        chirp_into((kap.0 * mf, kap.1 * mf), kap, (-half.0, -half.1), &mut self.g_re[..seg], &mut self.g_im[..seg]);
+        self.g_re[seg..].fill(0.0);
+        self.g_im[seg..].fill(0.0);
+        self.fft.forward_bitrev(&mut self.u_re, &mut self.u_im);
+        self.fft.forward_bitrev(&mut self.g_re, &mut self.g_im);
+        for k in 0..n {
+            let (a, b, c, d) = (self.u_re[k], self.u_im[k], self.g_re[k], self.g_im[k]);
+            self.c_re[k] = a * c - b * d;
+            self.c_im[k] = a * d + b * c;
+        }
+        self.fft.inverse_from_bitrev(&mut self.c_re, &mut self.c_im);
+        // The output chirp e^(g r^2 / 2), into (u_re, u_im) as scratch.
+        chirp_into((0.0, 0.0), (0.0, 0.0), half, &mut self.u_re[..out_len], &mut self.u_im[..out_len]);
+        for r in 0..out_len {
+            let (a, b, c, d) = (self.c_re[r], self.c_im[r], self.u_re[r], self.u_im[r]);
+            self.c_re[r] = a * c - b * d;
+            self.c_im[r] = a * d + b * c;
+        }
+    }
+}
+
+/// The phasor sum; `AVX2` selects the explicit AVX2 lanes of the direct windows, and is
+/// true only in [`modulated_filtered_noise_avx2`] (a CPU with AVX2).
+#[inline(always)]
+fn kernel<const AVX2: bool>(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64, ways: Ways) -> Vec<f64> {
     let n = q.len();
     debug_assert!(omega_rad_s.len() == n && w.len() == n);
     let zeta = zeta.clamp(ZETA_MIN, ZETA_MAX);
     let sq = (1.0 - zeta * zeta).sqrt();
-    // Per-pulse constants: the one-step phasor (zr, zi), the amplitude times the pulse
-    // (aw) and the squared amplitude (a2), and the pulse's lifetime in samples.
-    let mut zr = vec![0.0; n];
-    let mut zi = vec![0.0; n];
-    let mut aw = vec![0.0; n];
-    let mut a2 = vec![0.0; n];
-    let mut life = vec![0usize; n];
-    let tol_ln = -PULSE_DECAY_TOLERANCE.ln();
-    for i in 0..n {
-        let om = omega_rad_s[i].max(1e-6);
-        let decay = (-zeta * om * dt_s).exp();
-        let ph = om * sq * dt_s;
-        zr[i] = decay * ph.cos();
-        zi[i] = decay * ph.sin();
-        let amp = om / sq;
-        aw[i] = amp * w[i];
-        a2[i] = amp * amp;
-        life[i] = (tol_ln / (zeta * om * dt_s)).ceil() as usize + 1;
+    let om: Vec<f64> = omega_rad_s.iter().map(|o| o.max(1e-6)).collect();
+    // Amplitude times the pulse (aw) and the squared amplitude (a2).
+    let aw: Vec<f64> = om.iter().zip(w).map(|(o, w)| o / sq * w).collect();
+    let a2: Vec<f64> = om.iter().map(|o| (o / sq) * (o / sq)).collect();
+    let mut y = vec![0.0; n];
+    let mut s2 = vec![0.0; n];
+    let windows = match ways {
+        Ways::Planned => plan_windows(&om, zeta, dt_s),
+        Ways::DirectOnly => vec![Window::Direct { start: 0, len: n }],
+    };
+    let mut buffers: Vec<ChirpBuffers> = Vec::new();
+    for win in windows {
+        match win {
+            Window::Direct { start, len } => {
+                direct_window::<AVX2>(&om, &aw, &a2, zeta, sq, dt_s, start, len, &mut y, &mut s2);
+            }
+            Window::Chirp { start, len, n_fft, lags, seg, omega_s, beta } => {
+                let b = match buffers.iter().position(|b| b.fft.len() == n_fft) {
+                    Some(i) => &mut buffers[i],
+                    None => {
+                        buffers.push(ChirpBuffers::new(n_fft));
+                        buffers.last_mut().expect("just pushed")
+                    }
+                };
+                let kap = (-zeta * dt_s * omega_s, sq * dt_s * omega_s);
+                let g = (-zeta * dt_s * beta, sq * dt_s * beta);
+                let mut m0 = 0;
+                while m0 < lags && start + m0 < n {
+                    let sl = seg.min(lags - m0);
+                    let base = start + m0;
+                    let out_len = (len + sl - 1).min(n - base);
+                    // y: Im of the sum with the pulses' amplitudes.
+                    b.convolve(&aw[start..start + len], kap, g, m0, sl);
+                    for r in 0..out_len {
+                        y[base + r] += b.c_im[r];
+                    }
+                    // sigma_h^2 = (sum a2 |p|^2 - Re sum a2 p^2) / 2.
+                    b.convolve(&a2[start..start + len], (2.0 * kap.0, 0.0), (2.0 * g.0, 0.0), m0, sl);
+                    for r in 0..out_len {
+                        s2[base + r] += 0.5 * b.c_re[r];
+                    }
+                    b.convolve(&a2[start..start + len], (2.0 * kap.0, 2.0 * kap.1), (2.0 * g.0, 2.0 * g.1), m0, sl);
+                    for r in 0..out_len {
+                        s2[base + r] -= 0.5 * b.c_re[r];
+                    }
+                    m0 += sl;
+                }
+            }
+        }
     }
+    // At the first sample every response is zero (h(0) = 0): x = 0 there, as in the
+    // definition's limit.
+    (0..n).map(|k| if k > 0 && s2[k] > 0.0 { q[k] * y[k] / s2[k].sqrt() } else { 0.0 }).collect()
+}
+
+/// Adds the responses of pulses start..start + len to `y` and `s2` (the direct sum:
+/// each phasor advanced by one complex multiplication per sample, four lanes at a time,
+/// and dropped once its envelope is below the tolerance).
+#[inline(always)]
+fn direct_window<const AVX2: bool>(
+    om: &[f64],
+    aw_all: &[f64],
+    a2_all: &[f64],
+    zeta: f64,
+    sq: f64,
+    dt_s: f64,
+    first: usize,
+    count: usize,
+    y_out: &mut [f64],
+    s2_out: &mut [f64],
+) {
+    let n = om.len();
+    let end = first + count;
+    // Per-pulse constants: the one-step phasor (zr, zi) and the lifetime in samples.
+    let mut zr = vec![0.0; count];
+    let mut zi = vec![0.0; count];
+    let mut life = vec![0usize; count];
+    for i in 0..count {
+        let o = om[first + i];
+        let decay = (-zeta * o * dt_s).exp();
+        let (sn, cs) = (o * sq * dt_s).sin_cos();
+        zr[i] = decay * cs;
+        zi[i] = decay * sn;
+        life[i] = lags_for(o, zeta, dt_s);
+    }
+    let (aw, a2) = (&aw_all[first..end], &a2_all[first..end]);
     // Current phasors of the active pulses (re, im); pulse i starts at 1 + 0i at t_i.
-    let mut pr = vec![0.0; n];
-    let mut pi = vec![0.0; n];
-    let mut x = vec![0.0; n];
+    let mut pr = vec![0.0; count];
+    let mut pi = vec![0.0; count];
     let mut start = 0usize;
-    for k in 0..n {
-        pr[k] = 1.0;
-        pi[k] = 0.0;
-        while start < k && k - start > life[start] {
+    for k in first..n {
+        let top = (k - first).min(count - 1);
+        if k < end {
+            pr[k - first] = 1.0;
+            pi[k - first] = 0.0;
+        }
+        while start <= top && (k - first) - start > life[start] {
             start += 1;
         }
-        let (prs, pis) = (&mut pr[start..=k], &mut pi[start..=k]);
-        let (zrs, zis, aws, a2s) = (&zr[start..=k], &zi[start..=k], &aw[start..=k], &a2[start..=k]);
+        if start > top {
+            if k >= end {
+                break;
+            }
+            continue;
+        }
+        let (prs, pis) = (&mut pr[start..=top], &mut pi[start..=top]);
+        let (zrs, zis, aws, a2s) = (&zr[start..=top], &zi[start..=top], &aw[start..=top], &a2[start..=top]);
         let m = prs.len();
         let body = m - m % 4;
         #[cfg(target_arch = "x86_64")]
@@ -119,11 +456,9 @@ fn kernel<const AVX2: bool>(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64]
             prs[j] = re * zrs[j] - im * zis[j];
             pis[j] = re * zis[j] + im * zrs[j];
         }
-        let yy = (y[0] + y[1]) + (y[2] + y[3]);
-        let ss = (s2[0] + s2[1]) + (s2[2] + s2[3]);
-        x[k] = if ss > 0.0 { q[k] * yy / ss.sqrt() } else { 0.0 };
+        y_out[k] += (y[0] + y[1]) + (y[2] + y[3]);
+        s2_out[k] += (s2[0] + s2[1]) + (s2[2] + s2[3]);
     }
-    x
 }
 
 /// Advances the pulses' phasors (re, im) by one step (z) and returns the lane sums of
@@ -261,7 +596,63 @@ mod tests {
         assert!(a.iter().zip(&portable).all(|(x, y)| x.to_bits() == y.to_bits()));
         let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let err = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-        assert!(err < 2e-3 * scale, "max error {err} of {scale}");
+        assert!(err < 1e-4 * scale, "max error {err} of {scale}");
+    }
+
+    /// Filters of both models' forms (far field: a linear fall to the 0.3 Hz floor;
+    /// near fault: clamped before t_01 and after t_99), slow and fast drifts, rising
+    /// frequencies, light and heavy damping: the windowed sum (chirp and direct
+    /// windows as planned), the all-direct sum and the O(n^2) definition agree.
+    #[test]
+    fn chirp_and_direct_agree_with_the_definition() {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let dt = 0.005;
+        let n = 3000;
+        let t = move |i: usize| i as f64 * dt;
+        type Filter = Box<dyn Fn(usize) -> f64>;
+        let filters: Vec<(&str, f64, Filter)> = vec![
+            ("far field to the floor", 0.2, Box::new(move |i| two_pi * (4.0 - 0.5 * t(i)).max(0.3))),
+            ("slow fall, light damping", 0.05, Box::new(move |i| two_pi * (3.0 - 0.05 * t(i)))),
+            ("rising, heavy damping", 0.6, Box::new(move |i| two_pi * (2.0 + 0.4 * t(i)))),
+            ("near-fault clamps", 0.15, Box::new(move |i| two_pi * (5.0 - 0.3 * (t(i).clamp(2.0, 11.0) - 4.0)))),
+            ("constant", 0.3, Box::new(move |_| two_pi * 2.5)),
+            ("very light damping", 0.01, Box::new(move |i| two_pi * (6.0 - 0.2 * t(i)))),
+        ];
+        let q: Vec<f64> = (0..n).map(|i| (t(i) / 3.0).min(1.0) * (-(t(i) - 8.0).max(0.0) / 4.0).exp()).collect();
+        let w: Vec<f64> = (0..n).map(|i| (((i * 7919 + 13) % 1000) as f64 / 500.0) - 1.0).collect();
+        let mut chirped = 0;
+        for (name, zeta, f) in &filters {
+            let om: Vec<f64> = (0..n).map(f).collect();
+            let planned = kernel::<false>(&q, &om, *zeta, &w, dt, Ways::Planned);
+            let direct_only = kernel::<false>(&q, &om, *zeta, &w, dt, Ways::DirectOnly);
+            let dispatched = modulated_filtered_noise(&q, &om, *zeta, &w, dt);
+            let reference = direct(&q, &om, *zeta, &w, dt);
+            let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = |a: &[f64]| a.iter().zip(&reference).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale;
+            let apart = planned.iter().zip(&direct_only).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale;
+            // The chirp windows follow their pulses at least as long as the direct sum
+            // (to the slowest pulse's lags), so the two differ by tails below 1e-6.
+            assert!(apart < 1e-5, "{name}: planned and direct sums {apart:e} apart");
+            // The AVX2 build (where the CPU has it) rounds exactly as the portable one.
+            assert!(
+                dispatched.iter().zip(&planned).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{name}: dispatched and portable builds differ"
+            );
+            assert!(err(&planned) < 5e-5, "{name}: planned sum off by {:e} of the peak", err(&planned));
+            assert!(err(&direct_only) < 5e-5, "{name}: direct sum off by {:e}", err(&direct_only));
+            assert!(err(&dispatched) < 5e-5, "{name}: dispatched build off by {:e}", err(&dispatched));
+            let plan = plan_windows(&om, (*zeta).clamp(ZETA_MIN, ZETA_MAX), dt);
+            let covered: usize = plan
+                .iter()
+                .map(|w| match w {
+                    Window::Chirp { len, .. } | Window::Direct { len, .. } => *len,
+                })
+                .sum();
+            assert_eq!(covered, n, "{name}: the windows cover every pulse once");
+            chirped += plan.iter().filter(|w| matches!(w, Window::Chirp { .. })).count();
+        }
+        // The chirp path is taken (the study's filters are of these forms).
+        assert!(chirped >= 6, "{chirped} chirp windows");
     }
 
     #[test]
