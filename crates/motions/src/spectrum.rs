@@ -292,6 +292,12 @@ fn peak_displacements_avx2(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64)
     peak_displacements_portable(accel, dt, periods_s, zeta)
 }
 
+/// `a` if it exceeds `b`, else `b` (the sweep's running peak; x86's MAXPD).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
 /// Steps per segment of the peak search: the state of every period is saved at the
 /// start of each segment and its running peak at the end.
 const SEGMENT_STEPS: usize = 128;
@@ -349,10 +355,10 @@ fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: 
                     let v1 = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
                     let u2 = a11[j] * u1 + a12[j] * v1 + b11[j] * p1 + b12[j] * p2;
                     let v2 = a21[j] * u1 + a22[j] * v1 + b21[j] * p1 + b22[j] * p2;
-                    // max, not a conditional assignment: LLVM turns the latter into a
-                    // masked store, microcoded and slow on AMD cores. The values are
-                    // finite (records are checked), so both give the same bits.
-                    peak[j] = peak[j].max(u1.abs()).max(u2.abs());
+                    // One expression, not a conditional assignment (which LLVM turns
+                    // into a masked store, microcoded and slow on AMD cores); `larger`
+                    // is one MAXPD.
+                    peak[j] = larger(u2.abs(), larger(u1.abs(), peak[j]));
                     u[j] = u2;
                     v[j] = v2;
                 }
@@ -363,7 +369,7 @@ fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: 
                     let (u0, v0) = (u[j], v[j]);
                     let un = a11[j] * u0 + a12[j] * v0 + b11[j] * p0 + b12[j] * p1;
                     let vn = a21[j] * u0 + a22[j] * v0 + b21[j] * p0 + b22[j] * p1;
-                    peak[j] = peak[j].max(un.abs());
+                    peak[j] = larger(un.abs(), peak[j]);
                     u[j] = un;
                     v[j] = vn;
                 }

@@ -34,7 +34,8 @@ const ZETA_MAX: f64 = 0.995;
 const ZETA_MIN: f64 = 1e-3;
 
 /// Largest exponent |Re c| r^2 of a chirp factor e^(c r^2) in a window: its dynamic
-/// range e^12 costs the transform about 5 of its 16 digits.
+/// range e^18 costs the transform about 8 of its 16 digits (measured: 1e-14 of the
+/// peak at e^12, 5e-6 at e^24).
 const CHIRP_RANGE_LN: f64 = 18.0;
 /// Smallest and largest transform of a chirp window.
 const MIN_FFT: usize = 256;
@@ -46,9 +47,12 @@ const MIN_CHIRP_PULSES: usize = 64;
 /// 1e-12 / zeta of a pulse's response).
 const LINEAR_TOLERANCE: f64 = 1e-12;
 /// The cost model that chooses between a chirp window and the direct sum (ns, this
-/// implementation on one x86-64 core): a butterfly per point and stage of the nine
-/// transforms of a window, and a pulse-lag of the direct sum. Only speed depends on
-/// them; the two ways agree to rounding (tests/integration: `chirp_and_direct_agree`).
+/// implementation on one core of an AMD EPYC, AVX2): a point and stage of the nine
+/// transforms of a tile, and a pulse-lag of the direct sum. They are constants, not
+/// timings, so the plan (and the motion) depends on the filter alone. The two ways
+/// differ only by pulse tails below [`PULSE_DECAY_TOLERANCE`] (chirp windows follow
+/// every pulse for their slowest pulse's lags): 1e-5 of the peak at most in
+/// `tests::chirp_and_direct_agree_with_the_definition`.
 const NS_PER_FFT_POINT_STAGE: f64 = 0.8;
 const NS_PER_PULSE_LAG: f64 = 0.45;
 
