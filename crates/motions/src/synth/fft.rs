@@ -60,6 +60,8 @@ impl Fft {
             let q = h / 2;
             let (w1r, w1i) = self.stage(h);
             let (w2r, w2i) = self.stage(q);
+            let (w1r, w1r_hi) = w1r.split_at(q);
+            let (w1i, w1i_hi) = w1i.split_at(q);
             for (br, bi) in re.chunks_exact_mut(2 * h).zip(im.chunks_exact_mut(2 * h)) {
                 let (a_r, rest_r) = br.split_at_mut(q);
                 let (b_r, rest_r) = rest_r.split_at_mut(q);
@@ -67,6 +69,18 @@ impl Fft {
                 let (a_i, rest_i) = bi.split_at_mut(q);
                 let (b_i, rest_i) = rest_i.split_at_mut(q);
                 let (c_i, d_i) = rest_i.split_at_mut(q);
+                // Equal lengths stated once, so the loop has no bounds checks and vectorises.
+                let (b_r, c_r, d_r, a_i, b_i, c_i, d_i) = (
+                    &mut b_r[..q],
+                    &mut c_r[..q],
+                    &mut d_r[..q],
+                    &mut a_i[..q],
+                    &mut b_i[..q],
+                    &mut c_i[..q],
+                    &mut d_i[..q],
+                );
+                let (w1r, w1i, w1r_hi, w1i_hi, w2r, w2i) =
+                    (&w1r[..q], &w1i[..q], &w1r_hi[..q], &w1i_hi[..q], &w2r[..q], &w2i[..q]);
                 for j in 0..q {
                     // Stage h: the pairs (a, c) with w1[j] and (b, d) with w1[j + q].
                     let (xr, xi, yr, yi) = (a_r[j], a_i[j], c_r[j], c_i[j]);
@@ -76,7 +90,7 @@ impl Fft {
                     let (xr, xi, yr, yi) = (b_r[j], b_i[j], d_r[j], d_i[j]);
                     let (s1r, s1i) = (xr + yr, xi + yi);
                     let (dr, di) = (xr - yr, xi - yi);
-                    let (t1r, t1i) = (dr * w1r[j + q] - di * w1i[j + q], dr * w1i[j + q] + di * w1r[j + q]);
+                    let (t1r, t1i) = (dr * w1r_hi[j] - di * w1i_hi[j], dr * w1i_hi[j] + di * w1r_hi[j]);
                     // Stage q: the pairs (s0, s1) and (t0, t1) with w2[j].
                     a_r[j] = s0r + s1r;
                     a_i[j] = s0i + s1i;
@@ -138,6 +152,8 @@ impl Fft {
         while 4 * h <= self.n {
             let (w1r, w1i) = self.stage(h);
             let (w2r, w2i) = self.stage(2 * h);
+            let (w2r, w2r_hi) = w2r.split_at(h);
+            let (w2i, w2i_hi) = w2i.split_at(h);
             for (br, bi) in re.chunks_exact_mut(4 * h).zip(im.chunks_exact_mut(4 * h)) {
                 let (a_r, rest_r) = br.split_at_mut(h);
                 let (b_r, rest_r) = rest_r.split_at_mut(h);
@@ -145,13 +161,24 @@ impl Fft {
                 let (a_i, rest_i) = bi.split_at_mut(h);
                 let (b_i, rest_i) = rest_i.split_at_mut(h);
                 let (c_i, d_i) = rest_i.split_at_mut(h);
+                let (b_r, c_r, d_r, a_i, b_i, c_i, d_i) = (
+                    &mut b_r[..h],
+                    &mut c_r[..h],
+                    &mut d_r[..h],
+                    &mut a_i[..h],
+                    &mut b_i[..h],
+                    &mut c_i[..h],
+                    &mut d_i[..h],
+                );
+                let (w1r, w1i, w2r, w2i, w2r_hi, w2i_hi) =
+                    (&w1r[..h], &w1i[..h], &w2r[..h], &w2i[..h], &w2r_hi[..h], &w2i_hi[..h]);
                 for j in 0..h {
                     // Stage h: (a, b) and (c, d) with w1[j].
                     let (p0r, p0i, p1r, p1i) = bfly(a_r[j], a_i[j], b_r[j], b_i[j], w1r[j], w1i[j]);
                     let (p2r, p2i, p3r, p3i) = bfly(c_r[j], c_i[j], d_r[j], d_i[j], w1r[j], w1i[j]);
                     // Stage 2 h: (p0, p2) with w2[j], (p1, p3) with w2[j + h].
                     (a_r[j], a_i[j], c_r[j], c_i[j]) = bfly(p0r, p0i, p2r, p2i, w2r[j], w2i[j]);
-                    (b_r[j], b_i[j], d_r[j], d_i[j]) = bfly(p1r, p1i, p3r, p3i, w2r[j + h], w2i[j + h]);
+                    (b_r[j], b_i[j], d_r[j], d_i[j]) = bfly(p1r, p1i, p3r, p3i, w2r_hi[j], w2i_hi[j]);
                 }
             }
             h *= 4;

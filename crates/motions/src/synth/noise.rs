@@ -232,28 +232,48 @@ fn plan_windows(om: &[f64], zeta: f64, dt: f64) -> Vec<Window> {
 
 /// e^(c + a m + b m^2) for m = 0..len, by the recurrence v_(m+1) = v_m r_m,
 /// r_(m+1) = r_m e^(2 b), restarted from the exponential every 64 steps so rounding does
-/// not accumulate. Complex numbers as (re, im).
+/// not accumulate (within 1e-13 relative of the exponential). Four such runs of 64 are
+/// advanced together, so the multiplications of one do not wait on another's. Complex
+/// numbers as (re, im).
 #[inline(always)]
 fn chirp_into(c: (f64, f64), a: (f64, f64), b: (f64, f64), out_re: &mut [f64], out_im: &mut [f64]) {
+    const RUN: usize = 64;
     let cexp = |x: f64, y: f64| {
         let e = x.exp();
         let (s, c) = y.sin_cos();
         (e * c, e * s)
     };
+    let start = |m: usize| {
+        let mf = m as f64;
+        let v = cexp(c.0 + a.0 * mf + b.0 * mf * mf, c.1 + a.1 * mf + b.1 * mf * mf);
+        let r = cexp(a.0 + b.0 * (2.0 * mf + 1.0), a.1 + b.1 * (2.0 * mf + 1.0));
+        (v, r)
+    };
     let step = cexp(2.0 * b.0, 2.0 * b.1);
     let len = out_re.len();
     let mut m0 = 0;
     while m0 < len {
-        let mf = m0 as f64;
-        let mut v = cexp(c.0 + a.0 * mf + b.0 * mf * mf, c.1 + a.1 * mf + b.1 * mf * mf);
-        let mut r = cexp(a.0 + b.0 * (2.0 * mf + 1.0), a.1 + b.1 * (2.0 * mf + 1.0));
-        for m in m0..(m0 + 64).min(len) {
-            out_re[m] = v.0;
-            out_im[m] = v.1;
-            v = (v.0 * r.0 - v.1 * r.1, v.0 * r.1 + v.1 * r.0);
-            r = (r.0 * step.0 - r.1 * step.1, r.0 * step.1 + r.1 * step.0);
+        if m0 + 4 * RUN <= len {
+            let mut st = [start(m0), start(m0 + RUN), start(m0 + 2 * RUN), start(m0 + 3 * RUN)];
+            for i in 0..RUN {
+                for (k, (v, r)) in st.iter_mut().enumerate() {
+                    out_re[m0 + k * RUN + i] = v.0;
+                    out_im[m0 + k * RUN + i] = v.1;
+                    *v = (v.0 * r.0 - v.1 * r.1, v.0 * r.1 + v.1 * r.0);
+                    *r = (r.0 * step.0 - r.1 * step.1, r.0 * step.1 + r.1 * step.0);
+                }
+            }
+            m0 += 4 * RUN;
+        } else {
+            let (mut v, mut r) = start(m0);
+            for m in m0..(m0 + RUN).min(len) {
+                out_re[m] = v.0;
+                out_im[m] = v.1;
+                v = (v.0 * r.0 - v.1 * r.1, v.0 * r.1 + v.1 * r.0);
+                r = (r.0 * step.0 - r.1 * step.1, r.0 * step.1 + r.1 * step.0);
+            }
+            m0 += RUN;
         }
-        m0 += 64;
     }
 }
 
@@ -284,7 +304,7 @@ impl ChirpBuffers {
 
     /// One tile of the window: the pulses `coef` (j = 0..len) over the lags
     /// m = m0..m0 + seg, sum_j coef_j e^(kap m + g j m) at r = j + m - m0 for
-    /// r = 0..len + seg - 1, left in (c_re, c_im); `kap` = kappa dt omega_s and
+    /// r = 0..len + seg - 1, left in (u_re, u_im); `kap` = kappa dt omega_s and
     /// `g` = kappa dt beta. With b = m - m0, g j m = g j m0 + g (r^2 - j^2 - b^2) / 2:
     /// the pulses carry e^(g m0 j - g j^2 / 2), the kernel e^(kap (m0 + b) - g b^2 / 2)
     /// and the output e^(g r^2 / 2).
@@ -307,19 +327,29 @@ impl ChirpBuffers {
         self.g_im[seg..].fill(0.0);
         self.fft.forward_bitrev(&mut self.u_re, &mut self.u_im);
         self.fft.forward_bitrev(&mut self.g_re, &mut self.g_im);
-        for k in 0..n {
-            let (a, b, c, d) = (self.u_re[k], self.u_im[k], self.g_re[k], self.g_im[k]);
-            self.c_re[k] = a * c - b * d;
-            self.c_im[k] = a * d + b * c;
+        // Complex products, on disjoint slices of equal length (so they vectorise).
+        fn times(ar: &mut [f64], ai: &mut [f64], br: &[f64], bi: &[f64], cr: &[f64], ci: &[f64]) {
+            let n = ar.len();
+            let (ai, br, bi, cr, ci) = (&mut ai[..n], &br[..n], &bi[..n], &cr[..n], &ci[..n]);
+            for k in 0..n {
+                let (a, b, c, d) = (br[k], bi[k], cr[k], ci[k]);
+                ar[k] = a * c - b * d;
+                ai[k] = a * d + b * c;
+            }
         }
+        times(&mut self.c_re, &mut self.c_im, &self.u_re, &self.u_im, &self.g_re, &self.g_im);
         self.fft.inverse_from_bitrev(&mut self.c_re, &mut self.c_im);
-        // The output chirp e^(g r^2 / 2), into (u_re, u_im) as scratch.
-        chirp_into((0.0, 0.0), (0.0, 0.0), half, &mut self.u_re[..out_len], &mut self.u_im[..out_len]);
-        for r in 0..out_len {
-            let (a, b, c, d) = (self.c_re[r], self.c_im[r], self.u_re[r], self.u_im[r]);
-            self.c_re[r] = a * c - b * d;
-            self.c_im[r] = a * d + b * c;
-        }
+        // The output chirp e^(g r^2 / 2), into (g_re, g_im) as scratch.
+        chirp_into((0.0, 0.0), (0.0, 0.0), half, &mut self.g_re[..out_len], &mut self.g_im[..out_len]);
+        // The result, into (u_re, u_im).
+        times(
+            &mut self.u_re[..out_len],
+            &mut self.u_im[..out_len],
+            &self.c_re[..out_len],
+            &self.c_im[..out_len],
+            &self.g_re[..out_len],
+            &self.g_im[..out_len],
+        );
     }
 }
 
@@ -365,16 +395,16 @@ fn kernel<const AVX2: bool>(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64]
                     // y: Im of the sum with the pulses' amplitudes.
                     b.convolve(&aw[start..start + len], kap, g, m0, sl);
                     for r in 0..out_len {
-                        y[base + r] += b.c_im[r];
+                        y[base + r] += b.u_im[r];
                     }
                     // sigma_h^2 = (sum a2 |p|^2 - Re sum a2 p^2) / 2.
                     b.convolve(&a2[start..start + len], (2.0 * kap.0, 0.0), (2.0 * g.0, 0.0), m0, sl);
                     for r in 0..out_len {
-                        s2[base + r] += 0.5 * b.c_re[r];
+                        s2[base + r] += 0.5 * b.u_re[r];
                     }
                     b.convolve(&a2[start..start + len], (2.0 * kap.0, 2.0 * kap.1), (2.0 * g.0, 2.0 * g.1), m0, sl);
                     for r in 0..out_len {
-                        s2[base + r] -= 0.5 * b.c_re[r];
+                        s2[base + r] -= 0.5 * b.u_re[r];
                     }
                     m0 += sl;
                 }
@@ -657,6 +687,31 @@ mod tests {
         }
         // The chirp path is taken (the study's filters are of these forms).
         assert!(chirped >= 6, "{chirped} chirp windows");
+    }
+
+    /// Records of 0, 1, 2 and 70 samples, the damping at its floor and a frequency
+    /// that jumps: no panic, finite values, zero at the first sample, and the O(n^2)
+    /// definition matched.
+    #[test]
+    fn short_records_and_extreme_filters() {
+        for n in [0usize, 1, 2, 70] {
+            let q = vec![1.0; n];
+            let w: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -0.5 }).collect();
+            for (zeta, jump) in [(1e-4, false), (0.3, true), (0.999, false)] {
+                let om: Vec<f64> =
+                    (0..n).map(|i| if jump && i > n / 2 { 40.0 } else { 12.0 + 0.01 * i as f64 }).collect();
+                let x = modulated_filtered_noise(&q, &om, zeta, &w, 0.01);
+                assert_eq!(x.len(), n);
+                assert!(x.iter().all(|v| v.is_finite()));
+                if n > 0 {
+                    assert_eq!(x[0], 0.0);
+                }
+                let reference = direct(&q, &om, zeta.clamp(ZETA_MIN, ZETA_MAX), &w, 0.01);
+                for (a, b) in x.iter().zip(&reference) {
+                    assert!((a - b).abs() < 1e-4, "n {n}, zeta {zeta}: {a} vs {b}");
+                }
+            }
+        }
     }
 
     #[test]
