@@ -74,11 +74,13 @@ const NS_PER_PULSE_LAG: f64 = 0.45;
 ///
 /// a linear convolution, evaluated by FFT. sigma_h^2 needs (Im p)^2 = (|p|^2 - Re p^2) / 2,
 /// two more convolutions of the same form (2 Re kappa, 2 Re g and 2 kappa, 2 g). Windows
-/// are as long as the chirp's dynamic range allows (|Re g| r^2 <= 12, the floor of the
-/// filter frequency and the clamps of the near-fault model end them), and every pulse is
-/// followed for the lags its envelope needs to fall to [`PULSE_DECAY_TOLERANCE`]. Where a
-/// window would be too short to pay (or the frequency is not linear), the pulses are
-/// summed directly, each phasor advanced by one complex multiplication per sample.
+/// are as long as the chirp's dynamic range allows (|Re g| r^2 <= [`CHIRP_RANGE_LN`];
+/// the floor of the filter frequency and the clamps of the near-fault model end them),
+/// and every pulse is followed for the lags its window's slowest pulse needs to fall to
+/// [`PULSE_DECAY_TOLERANCE`], in tiles of lags when one transform cannot hold them all.
+/// A cost model chooses, window by window, this or the direct sum (each phasor advanced
+/// by one complex multiplication per sample), which also takes the stretches where the
+/// frequency is not linear or a window would be too short to pay.
 /// Both ways are checked against the O(n^2) sum of the definition in the tests.
 pub fn modulated_filtered_noise(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64], dt_s: f64) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
