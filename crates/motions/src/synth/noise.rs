@@ -74,7 +74,7 @@ const NS_PER_PULSE_LAG: f64 = 0.45;
 ///
 /// a linear convolution, evaluated by FFT. sigma_h^2 needs (Im p)^2 = (|p|^2 - Re p^2) / 2,
 /// two more convolutions of the same form (2 Re kappa, 2 Re g and 2 kappa, 2 g). Windows
-/// are as long as the chirp's dynamic range allows (|Re g| r^2 <= [`CHIRP_RANGE_LN`];
+/// are as long as the chirp's dynamic range allows (|Re g| r^2 <= 18, `CHIRP_RANGE_LN`;
 /// the floor of the filter frequency and the clamps of the near-fault model end them),
 /// and every pulse is followed for the lags its window's slowest pulse needs to fall to
 /// [`PULSE_DECAY_TOLERANCE`], in tiles of lags when one transform cannot hold them all.
