@@ -298,6 +298,35 @@ fn larger(a: f64, b: f64) -> f64 {
     if a > b { a } else { b }
 }
 
+/// Periods swept together (one lane per period; the state of a block stays in cache).
+const BLOCK: usize = 64;
+
+/// The periods in equal blocks of at most [`BLOCK`], so no lanes are wasted on padding.
+fn period_blocks(periods_s: &[f64]) -> std::slice::Chunks<'_, f64> {
+    let nblocks = periods_s.len().div_ceil(BLOCK).max(1);
+    periods_s.chunks(periods_s.len().div_ceil(nblocks).max(1))
+}
+
+/// The Nigam-Jennings coefficients of a block of periods, one row per coefficient
+/// (a11, a12, a21, a22, b11, b12, b21, b22), one lane per period; unused lanes zero.
+fn block_coefficients(chunk: &[f64], zeta: f64, dt: f64) -> [[f64; BLOCK]; 8] {
+    let mut cf = [[0.0f64; BLOCK]; 8];
+    for (j, &t) in chunk.iter().enumerate() {
+        let c = NjCoefficients::new(2.0 * PI / t, zeta, dt);
+        let vals = [c.a11, c.a12, c.a21, c.a22, c.b11, c.b12, c.b21, c.b22];
+        for (row, v) in cf.iter_mut().zip(vals) {
+            row[j] = v;
+        }
+    }
+    cf
+}
+
+/// Lane `j` of [`block_coefficients`] back as one period's coefficients.
+fn lane_coefficients(cf: &[[f64; BLOCK]; 8], j: usize) -> NjCoefficients {
+    let [a11, a12, a21, a22, b11, b12, b21, b22] = cf.map(|row| row[j]);
+    NjCoefficients { a11, a12, a21, a22, b11, b12, b21, b22 }
+}
+
 /// Steps per segment of the peak search: the state of every period is saved at the
 /// start of each segment and its running peak at the end.
 const SEGMENT_STEPS: usize = 128;
@@ -313,26 +342,15 @@ const SEGMENT_STEPS: usize = 128;
 /// sweep had.
 #[inline(always)]
 fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
-    const BLOCK: usize = 64;
     let mut out = Vec::with_capacity(periods_s.len());
     let steps = accel.len().saturating_sub(1);
     let nseg = steps.div_ceil(SEGMENT_STEPS);
-    // Equal blocks of at most BLOCK periods, so no lanes are wasted on padding.
-    let nblocks = periods_s.len().div_ceil(BLOCK).max(1);
-    let size = periods_s.len().div_ceil(nblocks).max(1);
     let mut seg_u = vec![[0.0f64; BLOCK]; nseg];
     let mut seg_v = vec![[0.0f64; BLOCK]; nseg];
     let mut seg_peak = vec![[0.0f64; BLOCK]; nseg];
-    for chunk in periods_s.chunks(size) {
+    for chunk in period_blocks(periods_s) {
         let n = chunk.len();
-        let mut cf = [[0.0f64; BLOCK]; 8];
-        for (j, &t) in chunk.iter().enumerate() {
-            let c = NjCoefficients::new(2.0 * PI / t, zeta, dt);
-            let vals = [c.a11, c.a12, c.a21, c.a22, c.b11, c.b12, c.b21, c.b22];
-            for (row, v) in cf.iter_mut().zip(vals) {
-                row[j] = v;
-            }
-        }
+        let cf = block_coefficients(chunk, zeta, dt);
         let [a11, a12, a21, a22, b11, b12, b21, b22] = &cf;
         let mut u = [0.0f64; BLOCK];
         let mut v = [0.0f64; BLOCK];
@@ -381,20 +399,8 @@ fn peak_displacements_portable(accel: &[f64], dt: f64, periods_s: &[f64], zeta: 
                 out.push(0.0);
                 continue;
             }
-            let c = NjCoefficients {
-                a11: a11[j],
-                a12: a12[j],
-                a21: a21[j],
-                a22: a22[j],
-                b11: b11[j],
-                b12: b12[j],
-                b21: b21[j],
-                b22: b22[j],
-            };
-            let step = |u0: f64, v0: f64, i: usize| {
-                let (p0, p1) = (-accel[i], -accel[i + 1]);
-                (c.a11 * u0 + c.a12 * v0 + c.b11 * p0 + c.b12 * p1, c.a21 * u0 + c.a22 * v0 + c.b21 * p0 + c.b22 * p1)
-            };
+            let c = lane_coefficients(&cf, j);
+            let step = |u0: f64, v0: f64, i: usize| c.step(u0, v0, accel[i], accel[i + 1]);
             // The segment of the first largest sample, run again from its saved state:
             // step k (the state after it is the largest sample) and the state before it.
             let seg = seg_peak.iter().position(|p| p[j] == peak[j]).unwrap_or(0);
@@ -430,21 +436,10 @@ mod tests {
     /// the peak's step and state in the sweep itself): the reference the segmented
     /// search must equal bit for bit.
     fn reference_peak_displacements(accel: &[f64], dt: f64, periods_s: &[f64], zeta: f64) -> Vec<f64> {
-        const BLOCK: usize = 64;
         let mut out = Vec::with_capacity(periods_s.len());
-        // Equal blocks of at most BLOCK periods, so no lanes are wasted on padding.
-        let nblocks = periods_s.len().div_ceil(BLOCK).max(1);
-        let size = periods_s.len().div_ceil(nblocks).max(1);
-        for chunk in periods_s.chunks(size) {
+        for chunk in period_blocks(periods_s) {
             let n = chunk.len();
-            let mut cf = [[0.0f64; BLOCK]; 8];
-            for (j, &t) in chunk.iter().enumerate() {
-                let c = NjCoefficients::new(2.0 * PI / t, zeta, dt);
-                let vals = [c.a11, c.a12, c.a21, c.a22, c.b11, c.b12, c.b21, c.b22];
-                for (row, v) in cf.iter_mut().zip(vals) {
-                    row[j] = v;
-                }
-            }
+            let cf = block_coefficients(chunk, zeta, dt);
             let [a11, a12, a21, a22, b11, b12, b21, b22] = &cf;
             let mut u = [0.0f64; BLOCK];
             let mut v = [0.0f64; BLOCK];
@@ -474,23 +469,8 @@ mod tests {
                     continue;
                 }
                 let k = at[j] as usize;
-                let c = NjCoefficients {
-                    a11: a11[j],
-                    a12: a12[j],
-                    a21: a21[j],
-                    a22: a22[j],
-                    b11: b11[j],
-                    b12: b12[j],
-                    b21: b21[j],
-                    b22: b22[j],
-                };
-                let step = |u0: f64, v0: f64, i: usize| {
-                    let (p0, p1) = (-accel[i], -accel[i + 1]);
-                    (
-                        c.a11 * u0 + c.a12 * v0 + c.b11 * p0 + c.b12 * p1,
-                        c.a21 * u0 + c.a22 * v0 + c.b21 * p0 + c.b22 * p1,
-                    )
-                };
+                let c = lane_coefficients(&cf, j);
+                let step = |u0: f64, v0: f64, i: usize| c.step(u0, v0, accel[i], accel[i + 1]);
                 let (u1, v1) = step(pu[j], pv[j], k);
                 let mut best = peak[j].max(hermite_interior_peak(pu[j], pv[j], u1, v1, dt));
                 if k + 2 < accel.len() {

@@ -631,39 +631,15 @@ pub fn pulse_period_from_velocity(velocity_m_s: &[f64], dt_s: f64) -> Option<f64
     let lo = ((tpk - 2.0 * t0) / dt_s).max(0.0) as usize;
     let hi = (((tpk + 2.0 * t0) / dt_s) as usize).min(n - 1);
     let yy = velocity_m_s.iter().take(hi + 1).skip(lo).fold(0.0, |s, v| s + v * v);
-    // The pulse velocity of `near_fault::pulse_velocity_acceleration`, evaluated only
-    // on its support (outside it the pulse is zero and adds nothing to the sums), its
-    // two cosines advanced by rotation from sample to sample (restarted from cos and
-    // sin every 256 samples; within 1e-13 of them).
+    // The pulse evaluated on its support only (elsewhere it adds nothing to the sums).
     let sse = |x: &[f64]| {
         let tp = x[0].exp();
         let gamma = 1.5 + x[3].exp();
         let p = PulseParameters { vp_m_s: 1.0, tp_s: tp, gamma, nu_phase: x[2], t_max_s: x[1] };
-        let fp = 1.0 / p.tp_s;
-        let half = 0.5 * p.gamma / fp;
-        let (a, phase, d) = (2.0 * PI * fp, p.nu_phase * PI, near_fault::residual_displacement_m(&p));
-        let b = a / p.gamma;
         let (mut sy, mut ff) = (0.0, 0.0);
-        let first = (((p.t_max_s - half) / dt_s).floor().max(0.0) as usize).max(lo);
-        let last = (((p.t_max_s + half) / dt_s).ceil().max(0.0) as usize).min(hi);
-        if half.is_finite() {
-            let (ra, rb) = ((a * dt_s).sin_cos(), (b * dt_s).sin_cos());
-            let (mut c1, mut s1, mut c2, mut s2) = (1.0, 0.0, 1.0, 0.0);
-            for (k, (i, &v)) in velocity_m_s.iter().enumerate().take(last + 1).skip(first).enumerate() {
-                let tau = i as f64 * dt_s - p.t_max_s;
-                if k % 256 == 0 {
-                    (s1, c1) = (a * tau + phase).sin_cos();
-                    (s2, c2) = (b * tau).sin_cos();
-                }
-                if tau.abs() <= half {
-                    let g = 0.5 * p.vp_m_s * c1 - d * fp / p.gamma;
-                    let f = g * (1.0 + c2);
-                    sy += f * v;
-                    ff += f * f;
-                }
-                (c1, s1) = (c1 * ra.1 - s1 * ra.0, s1 * ra.1 + c1 * ra.0);
-                (c2, s2) = (c2 * rb.1 - s2 * rb.0, s2 * rb.1 + c2 * rb.0);
-            }
+        for (i, f) in near_fault::pulse_velocity_samples(&p, dt_s, lo..=hi) {
+            sy += f * velocity_m_s[i];
+            ff += f * f;
         }
         if ff <= 0.0 { yy } else { yy - sy * sy / ff }
     };

@@ -169,8 +169,80 @@ pub fn pulse_velocity_acceleration(p: &PulseParameters, t_s: f64) -> (f64, f64) 
     (g * e, dg * e + g * de)
 }
 
+/// The pulse velocity of [`pulse_velocity_acceleration`] (m/s) at the sample times
+/// i dt_s, i in `range`, that lie on the pulse's support (elsewhere it is zero), as
+/// (i, v). The two cosines are advanced by rotation from sample to sample and restarted
+/// from cos and sin every 256 samples (within 1e-12 of the closed form). For fitting
+/// the pulse to a velocity record, where it is evaluated thousands of times
+/// (`synth::pulse_period_from_velocity`).
+pub fn pulse_velocity_samples(
+    p: &PulseParameters,
+    dt_s: f64,
+    range: std::ops::RangeInclusive<usize>,
+) -> impl Iterator<Item = (usize, f64)> {
+    let fp = 1.0 / p.tp_s;
+    let half = 0.5 * p.gamma / fp;
+    let (a, phase, d) = (2.0 * PI * fp, p.nu_phase * PI, residual_displacement_m(p));
+    let b = a / p.gamma;
+    let (vp, t_max, offset) = (p.vp_m_s, p.t_max_s, d * fp / p.gamma);
+    let (first, last) = if half.is_finite() {
+        (
+            (((t_max - half) / dt_s).floor().max(0.0) as usize).max(*range.start()),
+            (((t_max + half) / dt_s).ceil().max(0.0) as usize).min(*range.end()),
+        )
+    } else {
+        (1, 0)
+    };
+    let (ra, rb) = ((a * dt_s).sin_cos(), (b * dt_s).sin_cos());
+    let (mut c1, mut s1, mut c2, mut s2) = (1.0, 0.0, 1.0, 0.0);
+    (first..=last).filter_map(move |i| {
+        let tau = i as f64 * dt_s - t_max;
+        if (i - first) % 256 == 0 {
+            (s1, c1) = (a * tau + phase).sin_cos();
+            (s2, c2) = (b * tau).sin_cos();
+        }
+        let v = (tau.abs() <= half).then_some((0.5 * vp * c1 - offset) * (1.0 + c2));
+        (c1, s1) = (c1 * ra.1 - s1 * ra.0, s1 * ra.1 + c1 * ra.0);
+        (c2, s2) = (c2 * rb.1 - s2 * rb.0, s2 * rb.1 + c2 * rb.0);
+        v.map(|v| (i, v))
+    })
+}
+
 /// D of [`pulse_velocity_acceleration`], m.
 pub fn residual_displacement_m(p: &PulseParameters) -> f64 {
     let a = 2.0 * PI / p.tp_s;
     p.vp_m_s * (p.nu_phase * PI).cos() * (p.gamma * PI).sin() / (a * (1.0 - p.gamma * p.gamma))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rotated samples equal the closed form of [`pulse_velocity_acceleration`] on
+    /// the pulse's support (to 1e-12 of V_p), are absent off it, and cover every
+    /// sample where the closed form is not zero.
+    #[test]
+    fn pulse_velocity_samples_equal_the_closed_form() {
+        let dt = 0.005;
+        for (tp, gamma, nu, t_max) in [(1.2, 1.8, 0.3, 6.0), (4.5, 2.6, 1.7, 20.0), (0.6, 1.6, 0.0, 0.4)] {
+            let p = PulseParameters { vp_m_s: 0.9, tp_s: tp, gamma, nu_phase: nu, t_max_s: t_max };
+            let got: Vec<(usize, f64)> = pulse_velocity_samples(&p, dt, 0..=12_000).collect();
+            assert!(got.len() > 100);
+            for &(i, v) in &got {
+                let exact = pulse_velocity_acceleration(&p, i as f64 * dt).0;
+                assert!((v - exact).abs() < 1e-12 * p.vp_m_s, "T_p {tp}, sample {i}: {v} vs {exact}");
+            }
+            let on: Vec<usize> = got.iter().map(|g| g.0).collect();
+            for i in 0..=12_000usize {
+                if pulse_velocity_acceleration(&p, i as f64 * dt).0 != 0.0 {
+                    assert!(on.binary_search(&i).is_ok(), "T_p {tp}: sample {i} of the support missing");
+                }
+            }
+            // A range that ends before the pulse holds none of it.
+            let onset = t_max - 0.5 * gamma * tp;
+            if onset > 0.1 {
+                assert_eq!(pulse_velocity_samples(&p, dt, 0..=((onset / dt) as usize - 2)).count(), 0);
+            }
+        }
+    }
 }
