@@ -152,7 +152,7 @@ fn fragility_bootstrap(a: &FragilityArgs, path: &std::path::Path) -> Result<Exit
     cfg.bootstrap = a.bootstrap;
     cfg.bootstrap_seed = a.bootstrap_seed;
     cfg.bootstrap_reselect = a.bootstrap_reselect;
-    let table = rockfrag_study::fit::Table::read(path)?;
+    let table = rockfrag_study::table::Table::read(path)?;
     let csv = rockfrag_study::analysis::bootstrap_cases_curves(&cfg, &table, &a.case.case(), &a.case.pgvs())?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), csv.as_bytes())?;
     eprintln!(

@@ -126,7 +126,7 @@ pub fn select(a: SelectArgs) -> Result<ExitCode> {
     let (design, msg) = select_design(&pool, &target, a.damping, &opts)?;
     let text = design.to_csv()?;
     if let Some(out) = &a.out {
-        rockfrag_study::run::write_atomic(out, text.as_bytes())?;
+        rockfrag_study::io::write_atomic(out, text.as_bytes())?;
     }
     std::io::stdout().lock().write_all(text.as_bytes())?;
     eprintln!("rockfrag select: {} motions from a pool of {}; {msg}", design.rows.len(), pool.len());

@@ -2,10 +2,12 @@
 //! printing around `rockfrag-study` (stages 1-4) and `rockfrag-report` (stages 5-7).
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rockfrag_report::Report;
 use rockfrag_study::config::{self, StudyConfig};
-use rockfrag_study::motion_store::StoreOutcome;
-use rockfrag_study::run::{self, RunOptions, Shard};
-use rockfrag_study::{motion_set, parquet_out, plan};
+use rockfrag_study::plan::{self, PlanOptions};
+use rockfrag_study::run::{RunOptions, Shard, StoreOutcome};
+use rockfrag_study::table::Format;
+use rockfrag_study::{Study, StudyOptions, motion_set};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -74,7 +76,7 @@ pub struct StudyArgs {
     /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
     /// cases.csv; needs the `parquet` cargo feature).
     #[arg(long, default_value = "csv")]
-    format: parquet_out::Format,
+    format: Format,
     /// Build and store the motion set (DIR/motion_set.bin.gz and motions.csv) and exit:
     /// the step a distributed plan runs once before its shard array.
     #[arg(long, conflicts_with_all = ["plan", "shard", "cases_only"])]
@@ -138,49 +140,45 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     }
     let opts = RunOptions { resume: a.resume, keep_going: a.keep_going };
     let bar = Bar::new(a.quiet);
+    let study = Study::new(cfg);
     if a.motions_only {
-        rockfrag_study::prepare_dir(&cfg, &a.out, true)?;
         let t = Instant::now();
-        let inp = run::prepare_in(&cfg, Some(&a.out))?;
-        run::write_motions(&a.out, &inp)?;
+        let inp = study.build_motions(&a.out)?;
         if !a.quiet {
             eprintln!("{}", store_line(inp.motion_store.as_ref(), &a.out, inp.motion_set_s, t.elapsed().as_secs_f64()));
         }
         return Ok(ExitCode::SUCCESS);
     }
-    if a.plan.is_some() || a.shard.is_some() {
-        let hash = rockfrag_study::prepare_dir(&cfg, &a.out, a.shard.is_some())?;
-        if let Some(engine) = a.plan {
-            let exe = std::env::current_exe().context("locating the rockfrag executable")?;
-            let n = a.shards.unwrap_or(1) as usize;
-            let msg = plan::write(&exe, engine, &a.out, n, a.cpus_per_task as usize, a.keep_going, a.cases_only)?;
-            print!("{msg}");
-            return Ok(ExitCode::SUCCESS);
-        }
-        if let Some(shard) = a.shard {
-            let t_all = Instant::now();
-            let inp = run::prepare_in(&cfg, Some(&a.out))?;
-            let (_, csv_path) = rockfrag_study::run_shard(&cfg, &inp, &a.out, shard, &hash, opts, &bar)?;
-            if !a.quiet {
-                eprintln!(
-                    "shard {} of {}: {} cases in {} ({:.1} s)",
-                    shard.index,
-                    shard.count,
-                    shard.len_of(inp.cases.len()),
-                    csv_path.display(),
-                    t_all.elapsed().as_secs_f64()
-                );
-            }
-            return Ok(ExitCode::SUCCESS);
-        }
+    if let Some(engine) = a.plan {
+        let plan = PlanOptions {
+            exe: std::env::current_exe().context("locating the rockfrag executable")?,
+            engine,
+            shards: a.shards.unwrap_or(1) as usize,
+            cpus: a.cpus_per_task as usize,
+            keep_going: a.keep_going,
+            cases_only: a.cases_only,
+        };
+        print!("{}", study.plan(&a.out, &plan)?);
+        return Ok(ExitCode::SUCCESS);
     }
-    let run_opts = rockfrag_report::RunStudyOptions {
-        resume: a.resume,
-        keep_going: a.keep_going,
-        cases_only: a.cases_only,
-        format: a.format,
-    };
-    let done = rockfrag_report::run_study(&cfg, &a.out, run_opts, &bar)?;
+    if let Some(shard) = a.shard {
+        let t_all = Instant::now();
+        let done = study.run_shard(&a.out, shard, opts, &bar)?;
+        if !a.quiet {
+            eprintln!(
+                "shard {} of {}: {} cases in {} ({:.1} s)",
+                shard.index,
+                shard.count,
+                done.cases,
+                done.csv_path.display(),
+                t_all.elapsed().as_secs_f64()
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let run_opts =
+        StudyOptions { resume: a.resume, keep_going: a.keep_going, cases_only: a.cases_only, format: a.format };
+    let done = study.run(&a.out, run_opts, &Report, &bar)?;
     if !a.quiet {
         eprintln!("{}", store_line(done.motion_store.as_ref(), &a.out, done.motion_set_s, done.prepare_s));
     }
@@ -213,13 +211,13 @@ pub struct MergeArgs {
     /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
     /// cases.csv; needs the `parquet` cargo feature).
     #[arg(long, default_value = "csv")]
-    format: parquet_out::Format,
+    format: Format,
 }
 
 /// Runs the merge, then (unless `--cases-only`) the learning stage and the report.
 pub fn merge(a: MergeArgs) -> Result<ExitCode> {
     let t_all = Instant::now();
-    let m = rockfrag_study::merge::merge(&a.dir, a.format)?;
+    let m = Study::merge(&a.dir, a.format)?;
     if !a.quiet {
         eprintln!(
             "merged {} shards, {} cases, into {}",
@@ -232,7 +230,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let times = vec![("population, motion set, design, record IMs, merge", t_all.elapsed().as_secs_f64())];
-    rockfrag_report::finish(&m.cfg, &m.inputs, &a.dir, m.failures, times, t_all)?;
+    Study::new(m.cfg).finish(&m.inputs, &a.dir, m.failures, &Report, times, t_all)?;
     if !a.quiet {
         eprintln!("study written to {} in {:.1} s", a.dir.display(), t_all.elapsed().as_secs_f64());
     }

@@ -6,7 +6,7 @@
 use rockfrag_sampling::ScaleGroup;
 use rockfrag_study::StudyConfig;
 use rockfrag_study::motion_set::MotionSource;
-use rockfrag_study::motion_store::{STORE_FILE, decode, motion_hash};
+use rockfrag_study::run::motion_store::{STORE_FILE, decode, motion_hash};
 use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -349,6 +349,10 @@ pub fn pushover(
 /// Dynamic analysis of the fibre column of `section` (height `height_m`, deck mass
 /// `mass_kg` at the top, axial load `axial_load_n`, compression positive) under
 /// `motion`, followed by `tail_s` of free vibration (module docs).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the physical parameters of the column, each with its unit in its name, as OpenSees takes them"
+)]
 pub fn simulate_fibre_column(
     section: &FibreSection,
     height_m: f64,
@@ -452,7 +456,10 @@ pub fn simulate_fibre_column(
 
 /// One Newmark step of length `h` to ground acceleration `ag`; `false` (state not
 /// committed, to be reverted) when Newton does not converge.
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one Newmark step of the column: its state, the step and the load, each a physical quantity"
+)]
 fn newmark_step(
     col: &mut FibreColumn,
     c: &M3,

@@ -1,3 +1,6 @@
+//! The dynamics crate's one error type: an unphysical parameter (named with its value),
+//! or an analysis that cannot go on (chatter past the event limit, no convergence).
+
 /// Errors of the dynamics crate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

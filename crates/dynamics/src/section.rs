@@ -136,6 +136,10 @@ impl FibreSection {
 
     /// A rectangular section `h_m` deep in the bending direction and `b_m` wide, whose
     /// core reaches `cover_m` inside every face, in `layers` strips.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the section's dimensions and materials, each with its unit, as OpenSees' patch and layer commands take them"
+    )]
     pub fn rectangular(
         h_m: f64,
         b_m: f64,

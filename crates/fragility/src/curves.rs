@@ -307,6 +307,36 @@ pub fn fragility_curves_with(
 /// Smallest and largest admissible alpha (rad), if any.
 pub type AdmissibleRange = Option<(f64, f64)>;
 
+/// The serde form of an [`AdmissibleRange`] with named ends, `{"from_rad": lo, "to_rad":
+/// hi}` or null, for `#[serde(with = "rockfrag_fragility::named_range")]`: the report's
+/// templates read the ends by name.
+pub mod named_range {
+    use super::AdmissibleRange;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// The two ends of a range of alpha, rad.
+    #[derive(Serialize, Deserialize)]
+    struct Ends {
+        from_rad: f64,
+        to_rad: f64,
+    }
+
+    /// Serialises `r` as `{"from_rad", "to_rad"}` or null.
+    pub fn serialize<S: Serializer>(r: &AdmissibleRange, s: S) -> Result<S::Ok, S::Error> {
+        r.map(|(from_rad, to_rad)| Ends { from_rad, to_rad }).serialize(s)
+    }
+
+    /// Serialises a range that exists as `{"from_rad", "to_rad"}`.
+    pub fn serialize_pair<S: Serializer>(r: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
+        Ends { from_rad: r.0, to_rad: r.1 }.serialize(s)
+    }
+
+    /// Reads what [`serialize`] writes.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<AdmissibleRange, D::Error> {
+        Ok(Option::<Ends>::deserialize(d)?.map(|e| (e.from_rad, e.to_rad)))
+    }
+}
+
 /// One alpha of the design sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DesignPoint {
@@ -329,40 +359,4 @@ pub const DESIGN_ALPHA_COUNT: usize = 46;
 /// `n` evenly spaced slenderness values from `lo` to `hi`, rad (`lo` alone when `n` = 1).
 pub fn alpha_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| if n == 1 { lo } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 }).collect()
-}
-
-/// The slenderness design of section 5: for each alpha, whether rocking overturning P_O
-/// stays below the as-built DS4 probability and rocking column damage P_C below the
-/// as-built DS1 probability at every PGV of `pgvs` (a tolerance of 1e-3 absorbs Monte
-/// Carlo noise where both are near 0 or 1). Returns the sweep and the admissible range
-/// (smallest and largest admissible alpha), if any.
-pub fn alpha_sweep(
-    models: &ModelSet,
-    caps: &Capacities,
-    case: &SampleCase,
-    alphas: &[f64],
-    pgvs: &[f64],
-    method: Method,
-) -> Result<(Vec<DesignPoint>, AdmissibleRange)> {
-    let tol = match method {
-        Method::ClosedForm => 0.0,
-        Method::MonteCarlo { .. } => 1e-3,
-    };
-    let mut pts = Vec::with_capacity(alphas.len());
-    let cache = common_normals(method);
-    for &a in alphas {
-        let c = SampleCase { alpha_rad: a, ..*case };
-        let curve = fragility_curves_with(models, caps, &c, pgvs, method, cache.as_ref())?;
-        let mo = crate::decision::Margin::overturn(&curve).max_excess;
-        let mc = crate::decision::Margin::column(&curve).max_excess;
-        pts.push(DesignPoint {
-            alpha_rad: a,
-            max_overturn_excess: mo,
-            max_column_excess: mc,
-            admissible: mo <= tol && mc <= tol,
-        });
-    }
-    let adm: Vec<f64> = pts.iter().filter(|p| p.admissible).map(|p| p.alpha_rad).collect();
-    let range = if adm.is_empty() { None } else { Some((adm[0], adm[adm.len() - 1])) };
-    Ok((pts, range))
 }

@@ -24,8 +24,12 @@
 //! Rates integrate the curves over the hazard curve's rate decrements with 8 sub-points
 //! per hazard segment in ln IM ([`HazardCurve::integration_points_with`]).
 
-use crate::curves::{AdmissibleRange, CurvePoint, SampleCase};
+use crate::capacity::Capacities;
+use crate::curves::{
+    AdmissibleRange, CurvePoint, DesignPoint, Method, SampleCase, common_normals, fragility_curves_with,
+};
 use crate::error::Result;
+use crate::models::ModelSet;
 use crate::risk::HazardCurve;
 
 /// HAZUS-MH bridge repair-cost (damage) ratios, best estimates, for slight, moderate,
@@ -106,12 +110,14 @@ pub struct DesignDecision {
     /// The sweep.
     pub rows: Vec<AlphaDecision>,
     /// Both criteria at every PGV: (smallest, largest) admissible alpha.
+    #[serde(with = "crate::curves::named_range")]
     pub admissible: AdmissibleRange,
     /// The smallest alpha at which overturning is below as-built DS4 at every PGV.
     pub lower_end: Option<f64>,
     /// The alpha of the smallest mean P_C.
     pub upper_end: Option<f64>,
     /// The paper's reading: [lower_end, upper_end] when lower <= upper.
+    #[serde(with = "crate::curves::named_range")]
     pub paper_reading: AdmissibleRange,
     /// The alpha of the least overturning rate (when rocking is then lost less often
     /// than the as-built column reaches DS4).
@@ -230,6 +236,42 @@ pub fn summarise(rows: Vec<AlphaDecision>) -> DesignDecision {
         rocking_cheaper: cost.is_some_and(|r| r.rocking_cost < r.asbuilt_cost),
         rows,
     }
+}
+
+/// The slenderness design of section 5: for each alpha, whether rocking overturning P_O
+/// stays below the as-built DS4 probability and rocking column damage P_C below the
+/// as-built DS1 probability at every PGV of `pgvs` (a tolerance of 1e-3 absorbs Monte
+/// Carlo noise where both are near 0 or 1). Returns the sweep and the admissible range
+/// (smallest and largest admissible alpha), if any.
+pub fn alpha_sweep(
+    models: &ModelSet,
+    caps: &Capacities,
+    case: &SampleCase,
+    alphas: &[f64],
+    pgvs: &[f64],
+    method: Method,
+) -> Result<(Vec<DesignPoint>, AdmissibleRange)> {
+    let tol = match method {
+        Method::ClosedForm => 0.0,
+        Method::MonteCarlo { .. } => 1e-3,
+    };
+    let mut pts = Vec::with_capacity(alphas.len());
+    let cache = common_normals(method);
+    for &a in alphas {
+        let c = SampleCase { alpha_rad: a, ..*case };
+        let curve = fragility_curves_with(models, caps, &c, pgvs, method, cache.as_ref())?;
+        let mo = Margin::overturn(&curve).max_excess;
+        let mc = Margin::column(&curve).max_excess;
+        pts.push(DesignPoint {
+            alpha_rad: a,
+            max_overturn_excess: mo,
+            max_column_excess: mc,
+            admissible: mo <= tol && mc <= tol,
+        });
+    }
+    let adm: Vec<f64> = pts.iter().filter(|p| p.admissible).map(|p| p.alpha_rad).collect();
+    let range = if adm.is_empty() { None } else { Some((adm[0], adm[adm.len() - 1])) };
+    Ok((pts, range))
 }
 
 #[cfg(test)]

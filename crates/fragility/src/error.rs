@@ -1,3 +1,6 @@
+//! The fragility crate's one error type: a model set, capacity, hazard curve or
+//! scenario that cannot be evaluated, named with its value.
+
 /// Errors of the fragility crate.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

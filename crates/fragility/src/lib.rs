@@ -29,9 +29,9 @@ mod risk;
 pub use capacity::{Capacities, Capacity};
 pub use curves::{
     AdmissibleRange, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DesignPoint, Method, SampleCase,
-    alpha_grid, alpha_sweep, common_normals, fragility_curves, fragility_curves_with, pgv_levels, total_probability,
+    alpha_grid, common_normals, fragility_curves, fragility_curves_with, named_range, pgv_levels, total_probability,
 };
-pub use decision::{DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, decide};
+pub use decision::{DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, alpha_sweep, decide};
 pub use error::{FragilityError, Result};
 pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};
 pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};

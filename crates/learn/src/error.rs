@@ -1,3 +1,6 @@
+//! The learn crate's one error type: data that cannot be fitted (rank, separation,
+//! too few rows, non-finite values), named by predictor or row.
+
 /// Errors of the learn crate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

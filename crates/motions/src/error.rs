@@ -1,3 +1,6 @@
+//! The motions crate's one error type: a malformed record (file and line named), an
+//! unphysical parameter, or a model asked outside its range of validity.
+
 use std::path::PathBuf;
 
 /// Everything that can go wrong reading a record or computing its measures.

@@ -45,6 +45,7 @@ pub mod select;
 mod spectrum;
 mod suite;
 pub mod synth;
+mod units;
 
 pub use error::{MotionError, Result};
 pub use ims::{ImOptions, IntensityMeasures, cav_above_threshold, im_column};
@@ -57,5 +58,4 @@ pub use spectrum::{
 };
 pub use suite::{SOURCE_HASH, SuiteRecord, embedded_metadata, embedded_suite, load_record_dir};
 
-/// Standard gravity, 9.80665 m/s^2 (CGPM 1901): the one gravity constant of rockfrag.
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+pub use units::STANDARD_GRAVITY_M_S2;

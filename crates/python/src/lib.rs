@@ -64,11 +64,6 @@ fn io_kind(e: &(dyn std::error::Error + 'static)) -> Option<std::io::ErrorKind> 
                 _ => {}
             }
         }
-        if let Some(rockfrag_report::ReportError::Study(s)) = c.downcast_ref::<rockfrag_report::ReportError>()
-            && let Some(k) = io_kind(s)
-        {
-            return Some(k);
-        }
         cur = c.source();
     }
     None
@@ -464,7 +459,10 @@ fn spectrum<'py>(
 #[pyfunction]
 #[pyo3(signature = (model, magnitude, rrup_km, vs30, n = 1, seed = 1, fault = "strike-slip", pulse = "auto",
                     dt = 0.005, ztor_km = 0.0, s_or_d_km = 0.0, theta_or_phi_deg = 0.0, calibrate = None))]
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn synth<'py>(
     py: Python<'py>,
     model: &str,
@@ -533,6 +531,10 @@ fn required(x: Option<f64>, name: &str, unit: &str) -> PyResult<f64> {
 #[pyo3(signature = (acc_g, dt = None, omega_n = None, zeta = None, he = None, b = None, *, alpha = None,
                     size_r = None, impact_rule = "contact", scale = 1.0, history = false, column = "flexible",
                     tail_s = 30.0, footing_mass_ratio = 0.0, footing_inertia_ratio = None, footing_height = None))]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn simulate_rocking<'py>(
     py: Python<'py>,
     acc_g: &Bound<'py, PyAny>,
@@ -606,6 +608,10 @@ fn simulate_rocking<'py>(
 #[pyo3(signature = (acc_g, dt = None, omega_n = None, zeta = None, he = None, uy = None, post_yield = None, *,
                     hysteresis = "bilinear", scale = 1.0, tail_s = 30.0, column = "sdof", section = None,
                     height_m = None, mass_kg = None, axial_load_kn = None, p_delta = true))]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn simulate_fixed_base<'py>(
     py: Python<'py>,
     acc_g: &Bound<'py, PyAny>,
@@ -731,6 +737,10 @@ fn pgv_arg(pgv: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
 #[pyo3(signature = (models = "paper", alpha = None, pgv = None, *, fr = None, omega_n = None, zeta = None,
                     omega_p = None, omega_v = None, cav2 = None, method = "closed-form", samples = 1_000_000,
                     seed = 1, independent_levels = false))]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn fragility<'py>(
     py: Python<'py>,
     models: &str,
@@ -779,7 +789,10 @@ fn fragility<'py>(
 
 /// The model, scenario and periods of `gmm` and `conditional_spectrum` (periods default
 /// to the 22 of the ASK14 table).
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the keyword arguments of gmm and conditional_spectrum, checked in one place"
+)]
 fn gmm_inputs(
     model: &str,
     magnitude: f64,
@@ -814,7 +827,10 @@ fn gmm_inputs(
 #[pyfunction]
 #[pyo3(signature = (model, magnitude, rrup_km, vs30, periods = None, *, rjb_km = None, rx_km = None,
                     ztor_km = 0.0, dip_deg = 90.0, fault = "strike-slip"))]
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn gmm<'py>(
     py: Python<'py>,
     model: &str,
@@ -841,7 +857,10 @@ fn gmm<'py>(
 #[pyfunction]
 #[pyo3(signature = (model, magnitude, rrup_km, vs30, conditioning_period, epsilon = 0.0, periods = None, *,
                     rjb_km = None, rx_km = None, ztor_km = 0.0, dip_deg = 90.0, fault = "strike-slip"))]
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
 fn conditional_spectrum<'py>(
     py: Python<'py>,
     model: &str,
@@ -994,9 +1013,10 @@ impl PyStudy {
         cases_only: bool,
     ) -> PyResult<PyStudyResult> {
         guard(|| {
-            let opts = rockfrag_report::RunStudyOptions { resume, keep_going, cases_only, ..Default::default() };
+            let opts = rockfrag_study::StudyOptions { resume, keep_going, cases_only, ..Default::default() };
             let bar = StderrProgress { shown: progress, ..Default::default() };
-            let outcome = py.detach(|| rockfrag_report::run_study(&self.cfg, &out_dir, opts, &bar)).map_err(py_err)?;
+            let study = rockfrag_study::Study::new(self.cfg.clone());
+            let outcome = py.detach(|| study.run(&out_dir, opts, &rockfrag_report::Report, &bar)).map_err(py_err)?;
             Ok(PyStudyResult { out_dir, cases_only, failures: outcome.failures, n_cases: outcome.cases })
         })
     }
@@ -1089,7 +1109,7 @@ fn read_cases<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>
             return pandas(py)?.call_method1("read_parquet", (path,));
         }
         let p = path.clone();
-        py.detach(|| rockfrag_study::fit::Table::read(&p)).map_err(py_err)?;
+        py.detach(|| rockfrag_study::table::Table::read(&p)).map_err(py_err)?;
         read_table(py, &path)
     })
 }

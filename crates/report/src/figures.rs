@@ -19,16 +19,45 @@ pub struct Figures {
     pub f11: String,
     /// Fig. 12.
     pub f12: String,
-    /// Figs. 13, 15, 18, 20: (title, file).
-    pub predicted: Vec<(String, String)>,
+    /// Figs. 13, 15, 18, 20.
+    pub predicted: Vec<NamedFigure>,
     /// Fig. 14.
     pub f14: String,
     /// Fig. 16.
     pub f16: String,
     /// Fig. 19.
     pub f19: String,
-    /// Fig. 21: (model set, overturning file, column file).
-    pub fig21: Vec<(String, String, String)>,
+    /// Fig. 21, one pair of panels per model set.
+    pub fig21: Vec<Fig21Files>,
+}
+
+/// A figure with its title.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct NamedFigure {
+    /// Title (the figure's caption).
+    pub title: String,
+    /// File name.
+    pub file: String,
+}
+
+/// One model set's pair of Fig. 21 panels.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Fig21Files {
+    /// Model set.
+    pub label: String,
+    /// Overturning against as-built DS4.
+    pub overturn: String,
+    /// Column damage against as-built DS1.
+    pub column: String,
+}
+
+/// The decision's two figures.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DecisionFigures {
+    /// The criteria's margins against alpha (Fig. 23).
+    pub margins: String,
+    /// Rates and repair costs against alpha (Fig. 24).
+    pub rates: String,
 }
 
 /// The shaded 90 % bootstrap band of column `f`.
@@ -50,18 +79,42 @@ fn prob_chart(title: &str, series: Vec<Series>) -> Chart {
 }
 
 fn save(dir: &Path, name: &str, chart: &Chart) -> Result<String> {
-    rockfrag_study::run::write_atomic(&dir.join(name), render_svg(chart))?;
+    rockfrag_study::io::write_atomic(&dir.join(name), render_svg(chart))?;
     Ok(name.to_string())
 }
 
-/// Figures 10-21 into `dir`; returns markdown that embeds them.
+/// What the figures of Figs. 10-21 are drawn from: the output directory, the analysis,
+/// the curves with their bootstrap replicates, the paper's printed models and the
+/// Fig. 21 sample bridge.
+struct Canvas<'a> {
+    dir: &'a Path,
+    a: &'a Analysis,
+    curves: &'a Curves<'a>,
+    paper: ModelSet,
+    base: SampleCase,
+}
+
+/// Figures 10-21 into `dir`; returns their file names.
 pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
-    let (learned, others, stepwise_boot) = (&a.learned, &a.others, &a.boot.stepwise[..]);
-    let (uplift, overturn) = rockfrag_study::analysis::observed(&a.table)?;
-    let fitted = &learned.paper_form;
-    let paper = ModelSet::paper();
-    let base = SampleCase::default();
-    // Fig. 10 and 12: class probabilities with the data.
+    let cv = Canvas { dir, a, curves, paper: ModelSet::paper(), base: SampleCase::default() };
+    let (f10, f12) = fig10_12(&cv)?;
+    Ok(Figures {
+        f10,
+        f11: fig11(&cv)?,
+        f12,
+        predicted: predicted_vs_actual(&cv)?,
+        f14: fig14(&cv)?,
+        f16: fig16(&cv)?,
+        f19: fig19(&cv)?,
+        fig21: fig21(&cv)?,
+    })
+}
+
+/// Figs. 10 and 12: the class probabilities P(U) and P(O|U) at three alphas, refitted
+/// (with bands) and as printed, with the cases' outcomes.
+fn fig10_12(cv: &Canvas) -> Result<(String, String)> {
+    let (fitted, paper, base, curves) = (&cv.a.learned.paper_form, &cv.paper, cv.base, cv.curves);
+    let (uplift, overturn) = rockfrag_study::analysis::observed(&cv.a.table)?;
     let mut s10 = Vec::new();
     let mut s12 = Vec::new();
     for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
@@ -72,7 +125,7 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
         s12.push(shade(&rc, |p| p.p_overturn_given_uplift, k));
         s10.push(paired(line(&format!("P(U), alpha = {name}"), &c, |p| p.p_uplift, Style::Line), k));
         s12.push(paired(line(&format!("P(O|U), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Line), k));
-        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        let c = curves.at(paper, &SampleCase { alpha_rad: a, ..base })?;
         s10.push(paired(line(&format!("Eq. (10), alpha = {name}"), &c, |p| p.p_uplift, Style::Dashed), k));
         s12.push(paired(
             line(&format!("Eq. (11), alpha = {name}"), &c, |p| p.p_overturn_given_uplift, Style::Dashed),
@@ -87,17 +140,30 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
         color: None,
     });
     let f10 =
-        save(dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
-    let f12 =
-        save(dir, "fig12_p_overturn.svg", &prob_chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12))?;
-    // Fig. 11: weight sensitivity.
+        save(cv.dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
+    let f12 = save(
+        cv.dir,
+        "fig12_p_overturn.svg",
+        &prob_chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12),
+    )?;
+    Ok((f10, f12))
+}
+
+/// Fig. 11: the weight sensitivity of P(O|U).
+fn fig11(cv: &Canvas) -> Result<String> {
     let empty = (
         Vec::new(),
         rockfrag_learn::WeightPoint { factor: f64::NAN, weight: f64::NAN, accuracy: f64::NAN, recall: f64::NAN },
     );
-    let (pts, best) = learned.weights.as_ref().unwrap_or(&empty);
-    let f11 = save(
-        dir,
+    let (pts, best) = cv.a.learned.weights.as_ref().unwrap_or(&empty);
+    let rate = |name: &str, f: fn(&rockfrag_learn::WeightPoint) -> f64| Series {
+        name: name.into(),
+        points: pts.iter().map(|p| (p.factor, f(p))).collect(),
+        style: Style::Line,
+        color: None,
+    };
+    save(
+        cv.dir,
         "fig11_weight_sensitivity.svg",
         &Chart {
             title: format!(
@@ -111,24 +177,16 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
             y_range: Some((0.0, 1.0)),
             x_range: None,
             diagonal: false,
-            series: vec![
-                Series {
-                    name: "accuracy".into(),
-                    points: pts.iter().map(|p| (p.factor, p.accuracy)).collect(),
-                    style: Style::Line,
-                    color: None,
-                },
-                Series {
-                    name: "recall".into(),
-                    points: pts.iter().map(|p| (p.factor, p.recall)).collect(),
-                    style: Style::Line,
-                    color: None,
-                },
-            ],
+            series: vec![rate("accuracy", |p| p.accuracy), rate("recall", |p| p.recall)],
         },
-    )?;
+    )
+}
+
+/// Figs. 13, 15, 18 and 20: each demand model's out-of-fold prediction against the
+/// actual value, paper form and stepwise.
+fn predicted_vs_actual(cv: &Canvas) -> Result<Vec<NamedFigure>> {
+    let learned = &cv.a.learned;
     let mut predicted = Vec::new();
-    // Predicted versus actual (out-of-fold): Figs. 13, 15, 18, 20.
     for (key, file, title) in [
         ("drift_full_contact", "fig13_pred_vs_actual_drift_fc.svg", "Fig. 13: ln(u_max/H_e), full contact"),
         ("drift_rocking", "fig15_pred_vs_actual_drift_r.svg", "Fig. 15: ln(u_max/H_e), rocking"),
@@ -147,7 +205,7 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
             }
         }
         let f = save(
-            dir,
+            cv.dir,
             file,
             &Chart {
                 title: format!("{title}: 5-fold out-of-fold prediction"),
@@ -160,24 +218,33 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
                 series,
             },
         )?;
-        predicted.push((title.to_string(), f));
+        predicted.push(NamedFigure { title: title.to_string(), file: f });
     }
-    // Fig. 14: P(CD|FC) at H_e = 7.9 m for five omega_n.
+    Ok(predicted)
+}
+
+/// Fig. 14: P(CD|FC) at H_e = 7.9 m for five omega_n.
+fn fig14(cv: &Canvas) -> Result<String> {
+    let (fitted, paper, base, curves) = (&cv.a.learned.paper_form, &cv.paper, cv.base, cv.curves);
     let mut s14 = Vec::new();
     for (k, wn) in [5.0, 7.5, 10.0, 15.0, 20.0].into_iter().enumerate() {
         let case = SampleCase { omega_n_rad_s: wn, ..base };
         let c = curves.at(fitted, &case)?;
         s14.push(shade(&curves.replicates(&case)?, |p| p.p_cd_fc, k));
         s14.push(paired(line(&format!("w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Line), k));
-        let c = curves.at(&paper, &SampleCase { omega_n_rad_s: wn, ..base })?;
+        let c = curves.at(paper, &SampleCase { omega_n_rad_s: wn, ..base })?;
         s14.push(paired(line(&format!("Eq. (12), w_n = {wn} rad/s"), &c, |p| p.p_cd_fc, Style::Dashed), k));
     }
-    let f14 = save(
-        dir,
+    save(
+        cv.dir,
         "fig14_p_cd_fc.svg",
         &prob_chart("Fig. 14: P(CD|FC), slight damage, H_e = 7.9 m (dashed: the paper's)", s14),
-    )?;
-    // Fig. 16: P(CD|R) with alpha and with omega_n.
+    )
+}
+
+/// Fig. 16: P(CD|R) with alpha and with omega_n.
+fn fig16(cv: &Canvas) -> Result<String> {
+    let (fitted, paper, base, curves) = (&cv.a.learned.paper_form, &cv.paper, cv.base, cv.curves);
     let mut s16 = Vec::new();
     for (k, (a, name)) in
         [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 10.0, "pi/10"), (PI / 8.0, "pi/8")].into_iter().enumerate()
@@ -186,22 +253,26 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
         let c = curves.at(fitted, &case)?;
         s16.push(shade(&curves.replicates(&case)?, |p| p.p_cd_r, k));
         s16.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_cd_r, Style::Line), k));
-        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        let c = curves.at(paper, &SampleCase { alpha_rad: a, ..base })?;
         s16.push(paired(line(&format!("Eq. (13), alpha = {name}"), &c, |p| p.p_cd_r, Style::Dashed), k));
     }
     for (k, wn) in [5.0, 20.0].into_iter().enumerate() {
         let c = curves.at(fitted, &SampleCase { omega_n_rad_s: wn, ..base })?;
         s16.push(paired(line(&format!("w_n = {wn} rad/s (alpha pi/15)"), &c, |p| p.p_cd_r, Style::Points), 4 + k));
     }
-    let f16 = save(dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage (dashed: the paper's)", s16))?;
-    // Fig. 19: P(ID|R) with alpha, f_r, omega_v, CAV_2.
+    save(cv.dir, "fig16_p_cd_r.svg", &prob_chart("Fig. 16: P(CD|R), slight damage (dashed: the paper's)", s16))
+}
+
+/// Fig. 19: P(ID|R) with alpha, f_r, omega_v and CAV_2.
+fn fig19(cv: &Canvas) -> Result<String> {
+    let (fitted, paper, base, curves) = (&cv.a.learned.paper_form, &cv.paper, cv.base, cv.curves);
     let mut s19 = Vec::new();
     for (k, (a, name)) in [(PI / 30.0, "pi/30"), (PI / 15.0, "pi/15"), (PI / 8.0, "pi/8")].into_iter().enumerate() {
         let case = SampleCase { alpha_rad: a, ..base };
         let c = curves.at(fitted, &case)?;
         s19.push(shade(&curves.replicates(&case)?, |p| p.p_id_r, k));
         s19.push(paired(line(&format!("alpha = {name}"), &c, |p| p.p_id_r, Style::Line), k));
-        let c = curves.at(&paper, &SampleCase { alpha_rad: a, ..base })?;
+        let c = curves.at(paper, &SampleCase { alpha_rad: a, ..base })?;
         s19.push(paired(line(&format!("Eq. (14), alpha = {name}"), &c, |p| p.p_id_r, Style::Dashed), k));
     }
     for (j, (k, name)) in [(1.0, "w_v = f_r"), (10.0, "w_v = 10 f_r")].into_iter().enumerate() {
@@ -212,69 +283,74 @@ pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
         let c = curves.at(fitted, &SampleCase { cav2_m_s: cav, ..base })?;
         s19.push(paired(line(&format!("CAV_2 = {cav} m/s"), &c, |p| p.p_id_r, Style::Points), 5 + j));
     }
-    let f19 = save(
-        dir,
-        "fig19_p_id_r.svg",
-        &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25 (dashed: the paper's)", s19),
-    )?;
+    save(cv.dir, "fig19_p_id_r.svg", &prob_chart("Fig. 19: P(ID|R), theta_max/alpha = 0.25 (dashed: the paper's)", s19))
+}
 
-    // Fig. 21: rocking versus as-built for 8 alpha, per model set.
+/// Fig. 21: rocking against as-built at eight alphas, one pair of panels per model set
+/// (bands for the study's own sets).
+fn fig21(cv: &Canvas) -> Result<Vec<Fig21Files>> {
+    let learned = &cv.a.learned;
     let mut sets: Vec<(String, &ModelSet)> =
         vec![("study paper form".into(), &learned.paper_form), ("study stepwise".into(), &learned.stepwise)];
     let corrected = ModelSet::paper_corrected();
-    sets.push(("paper (as printed)".into(), &paper));
+    sets.push(("paper (as printed)".into(), &cv.paper));
     sets.push(("paper_corrected".into(), &corrected));
-    for (r, a) in others {
+    for (r, a) in &cv.a.others {
         sets.push((format!("study paper form, impact rule {}", r.as_str()), &a.paper_form));
     }
     let mut fig21 = Vec::new();
     for (label, set) in sets {
-        let mut so = Vec::new();
-        let mut sc = Vec::new();
-        let mut first = None;
-        let reps_of: Option<&[ModelSet]> = if std::ptr::eq(set, &learned.paper_form) {
-            Some(curves.boot)
+        let reps: Option<&[ModelSet]> = if std::ptr::eq(set, &learned.paper_form) {
+            Some(cv.curves.boot)
         } else if std::ptr::eq(set, &learned.stepwise) {
-            Some(stepwise_boot)
+            Some(&cv.a.boot.stepwise[..])
         } else {
             None
         };
-        let banded = reps_of.is_some_and(|r| !r.is_empty());
-        for (k, (a, name)) in FIG21_ALPHAS.into_iter().enumerate() {
-            let case = SampleCase { alpha_rad: a, ..base };
-            let c = curves.at(set, &case)?;
-            if banded {
-                let rc = curves.replicates_of(reps_of.unwrap_or_default(), &case)?;
-                so.push(shade(&rc, |p| p.p_overturn, k));
-                sc.push(shade(&rc, |p| p.p_column, k));
-            }
-            so.push(paired(line(&format!("P_O, alpha = {name}"), &c, |p| p.p_overturn, Style::Line), k));
-            sc.push(paired(line(&format!("P_C, alpha = {name}"), &c, |p| p.p_column, Style::Line), k));
-            first.get_or_insert(c);
-        }
-        let c = first.expect("eight alphas");
-        let n = FIG21_ALPHAS.len();
-        if banded {
-            let rc = curves.replicates_of(reps_of.unwrap_or_default(), &base)?;
-            so.push(shade(&rc, |p| p.asbuilt[3], n));
-            sc.push(shade(&rc, |p| p.asbuilt[0], n));
-        }
-        so.push(paired(line("as-built DS4", &c, |p| p.asbuilt[3], Style::Dashed), n));
-        sc.push(paired(line("as-built DS1", &c, |p| p.asbuilt[0], Style::Dashed), n));
-        let slug: String = label.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
-        let fo = save(
-            dir,
-            &format!("fig21_{slug}_overturn.svg"),
-            &prob_chart(&format!("Fig. 21: overturning vs as-built DS4, {label}"), so),
-        )?;
-        let fc = save(
-            dir,
-            &format!("fig21_{slug}_column.svg"),
-            &prob_chart(&format!("Fig. 21: column damage vs as-built DS1, {label}"), sc),
-        )?;
-        fig21.push((label, fo, fc));
+        fig21.push(fig21_pair(cv, label, set, reps.filter(|r| !r.is_empty()))?);
     }
-    Ok(Figures { f10, f11, f12, predicted, f14, f16, f19, fig21 })
+    Ok(fig21)
+}
+
+/// One model set's pair of Fig. 21 panels, with the bands of its replicates when given.
+fn fig21_pair(cv: &Canvas, label: String, set: &ModelSet, reps: Option<&[ModelSet]>) -> Result<Fig21Files> {
+    let (base, curves) = (cv.base, cv.curves);
+    let mut so = Vec::new();
+    let mut sc = Vec::new();
+    let mut first = None;
+    for (k, (a, name)) in FIG21_ALPHAS.into_iter().enumerate() {
+        let case = SampleCase { alpha_rad: a, ..base };
+        let c = curves.at(set, &case)?;
+        if let Some(reps) = reps {
+            let rc = curves.replicates_of(reps, &case)?;
+            so.push(shade(&rc, |p| p.p_overturn, k));
+            sc.push(shade(&rc, |p| p.p_column, k));
+        }
+        so.push(paired(line(&format!("P_O, alpha = {name}"), &c, |p| p.p_overturn, Style::Line), k));
+        sc.push(paired(line(&format!("P_C, alpha = {name}"), &c, |p| p.p_column, Style::Line), k));
+        first.get_or_insert(c);
+    }
+    let c = first.expect("eight alphas");
+    let n = FIG21_ALPHAS.len();
+    if let Some(reps) = reps {
+        let rc = curves.replicates_of(reps, &base)?;
+        so.push(shade(&rc, |p| p.asbuilt[3], n));
+        sc.push(shade(&rc, |p| p.asbuilt[0], n));
+    }
+    so.push(paired(line("as-built DS4", &c, |p| p.asbuilt[3], Style::Dashed), n));
+    sc.push(paired(line("as-built DS1", &c, |p| p.asbuilt[0], Style::Dashed), n));
+    let slug: String = label.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
+    let overturn = save(
+        cv.dir,
+        &format!("fig21_{slug}_overturn.svg"),
+        &prob_chart(&format!("Fig. 21: overturning vs as-built DS4, {label}"), so),
+    )?;
+    let column = save(
+        cv.dir,
+        &format!("fig21_{slug}_column.svg"),
+        &prob_chart(&format!("Fig. 21: column damage vs as-built DS1, {label}"), sc),
+    )?;
+    Ok(Fig21Files { label, overturn, column })
 }
 
 /// Fig. 7: histograms of PGA, PGV, omega_v and Sa(1.0 s) of the scaled motions of the
@@ -313,7 +389,7 @@ pub fn fig7(dir: &Path, a: &Analysis) -> Result<String> {
     ];
     let n = panels[0].values.len();
     let name = "fig07_motions.svg";
-    rockfrag_study::run::write_atomic(
+    rockfrag_study::io::write_atomic(
         &dir.join(name),
         render_histograms(&format!("IM distributions of the {n} motions of the cases (Fig. 7)"), &panels),
     )?;
@@ -350,7 +426,7 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
             color: Some(2),
         });
         let file = format!("fig22_outcomes_{k}.svg");
-        rockfrag_study::run::write_atomic(
+        rockfrag_study::io::write_atomic(
             &dir.join(&file),
             render_svg(&Chart::fragility(&format!("{}: outcomes against the PSDM route", st.name), series)),
         )?;
@@ -362,7 +438,7 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
 /// The decision against alpha for the study paper form, PSDM route (solid) and with the
 /// as-built curves from the outcomes (dashed): the criteria's margins, and the rates and
 /// repair costs on the example hazard curve. Returns the two file names.
-pub fn decision(dir: &Path, a: &Analysis) -> Result<(String, String)> {
+pub fn decision(dir: &Path, a: &Analysis) -> Result<DecisionFigures> {
     let d = &a.results.decision;
     let label = &d.sets[0].label;
     let mut margins = Vec::new();
@@ -418,5 +494,5 @@ pub fn decision(dir: &Path, a: &Analysis) -> Result<(String, String)> {
         "fig24_decision_rates.svg",
         &chart(&format!("Decision: rates and repair cost on the example hazard, {label}"), "per 1000 years", rates),
     )?;
-    Ok((f1, f2))
+    Ok(DecisionFigures { margins: f1, rates: f2 })
 }

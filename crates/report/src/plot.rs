@@ -108,65 +108,84 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-/// Renders the chart as a standalone SVG document (800 x 480 px).
-pub fn render_svg(c: &Chart) -> String {
-    let (w, h) = (800.0, 480.0);
-    let (ml, mr, mt, mb) = (80.0, 270.0, 40.0, 60.0);
-    let pts = c
-        .series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.x_log || p.0 > 0.0));
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+/// The plot area of a chart and its data ranges: where a data point lands on the
+/// canvas.
+struct Frame {
+    /// Canvas width and height, px.
+    w: f64,
+    h: f64,
+    /// Left and top margins, px.
+    ml: f64,
+    mt: f64,
+    /// Plot width and height, px.
+    pw: f64,
+    ph: f64,
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    x_log: bool,
+}
+
+impl Frame {
+    /// The frame of chart `c`: the data's extent (finite points only; positive x on a
+    /// log axis), overridden by the chart's ranges, padded by 5 % in y, squared for a
+    /// diagonal.
+    fn of(c: &Chart) -> Frame {
+        let (w, h) = (800.0, 480.0);
+        let (ml, mr, mt, mb) = (80.0, 270.0, 40.0, 60.0);
+        let pts = c.series.iter().flat_map(|s| s.points.iter()).filter(|p| c.plottable(p));
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        if !x0.is_finite() {
+            (x0, x1, y0, y1) = (if c.x_log { 0.1 } else { 0.0 }, 1.0, 0.0, 1.0);
+        }
+        if let Some((a, b)) = c.x_range {
+            (x0, x1) = (a, b);
+        }
+        if let Some((a, b)) = c.y_range {
+            (y0, y1) = (a, b);
+        } else {
+            let pad = 0.05 * (y1 - y0).max(1e-9);
+            y0 -= pad;
+            y1 += pad;
+        }
+        if c.diagonal {
+            let lo = x0.min(y0);
+            let hi = x1.max(y1);
+            (x0, x1, y0, y1) = (lo, hi, lo, hi);
+        }
+        if x1 <= x0 {
+            x1 = x0 + 1.0;
+        }
+        if y1 <= y0 {
+            y1 = y0 + 1.0;
+        }
+        Frame { w, h, ml, mt, pw: w - ml - mr, ph: h - mt - mb, x0, x1, y0, y1, x_log: c.x_log }
     }
-    if !x0.is_finite() {
-        (x0, x1, y0, y1) = (if c.x_log { 0.1 } else { 0.0 }, 1.0, 0.0, 1.0);
+
+    /// Canvas x of data x.
+    fn tx(&self, x: f64) -> f64 {
+        let (ml, pw, x0, x1) = (self.ml, self.pw, self.x0, self.x1);
+        if self.x_log { ml + (x.ln() - x0.ln()) / (x1.ln() - x0.ln()) * pw } else { ml + (x - x0) / (x1 - x0) * pw }
     }
-    if let Some((a, b)) = c.x_range {
-        (x0, x1) = (a, b);
+
+    /// Canvas y of data y.
+    fn ty(&self, y: f64) -> f64 {
+        self.mt + self.ph - (y - self.y0) / (self.y1 - self.y0) * self.ph
     }
-    if let Some((a, b)) = c.y_range {
-        (y0, y1) = (a, b);
-    } else {
-        let pad = 0.05 * (y1 - y0).max(1e-9);
-        y0 -= pad;
-        y1 += pad;
-    }
-    if c.diagonal {
-        let lo = x0.min(y0);
-        let hi = x1.max(y1);
-        (x0, x1, y0, y1) = (lo, hi, lo, hi);
-    }
-    if x1 <= x0 {
-        x1 = x0 + 1.0;
-    }
-    if y1 <= y0 {
-        y1 = y0 + 1.0;
-    }
-    let (pw, ph) = (w - ml - mr, h - mt - mb);
-    let tx = |x: f64| {
-        if c.x_log { ml + (x.ln() - x0.ln()) / (x1.ln() - x0.ln()) * pw } else { ml + (x - x0) / (x1 - x0) * pw }
-    };
-    let ty = |y: f64| mt + ph - (y - y0) / (y1 - y0) * ph;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="Helvetica, Arial, sans-serif">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="24" font-size="16" text-anchor="middle">{}</text>"#,
-        ml + pw / 2.0,
-        esc(&c.title)
-    );
-    // Grid and ticks.
-    let xt: Vec<f64> = if c.x_log {
+
+    /// The x ticks: 1, 2, 5 per decade on a log axis, nice steps otherwise.
+    fn x_ticks(&self) -> Vec<f64> {
+        let (x0, x1) = (self.x0, self.x1);
+        if !self.x_log {
+            return nice_ticks(x0, x1, 6);
+        }
         let mut v = Vec::new();
         let mut d = 10f64.powf(x0.log10().floor());
         while d <= x1 * 1.0001 {
@@ -179,11 +198,44 @@ pub fn render_svg(c: &Chart) -> String {
             d *= 10.0;
         }
         v
-    } else {
-        nice_ticks(x0, x1, 6)
-    };
-    for t in &xt {
-        let x = tx(*t);
+    }
+}
+
+impl Chart {
+    /// Whether a point can be drawn (finite; positive x on a log axis).
+    fn plottable(&self, p: &(f64, f64)) -> bool {
+        p.0.is_finite() && p.1.is_finite() && (!self.x_log || p.0 > 0.0)
+    }
+}
+
+/// Renders a line/scatter chart as a standalone SVG document (800 x 480 px): the frame and axes, the shaded
+/// bands under the lines, then each other series with its legend entry.
+pub fn render_svg(c: &Chart) -> String {
+    let f = Frame::of(c);
+    let mut s = String::new();
+    svg_axes(&mut s, c, &f);
+    svg_bands(&mut s, c, &f);
+    svg_series(&mut s, c, &f);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The canvas, the title, the grid with its ticks, the axis labels and the diagonal.
+fn svg_axes(s: &mut String, c: &Chart, f: &Frame) {
+    let (w, h, ml, mt, pw, ph) = (f.w, f.h, f.ml, f.mt, f.pw, f.ph);
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="Helvetica, Arial, sans-serif">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="24" font-size="16" text-anchor="middle">{}</text>"#,
+        ml + pw / 2.0,
+        esc(&c.title)
+    );
+    for t in &f.x_ticks() {
+        let x = f.tx(*t);
         let _ = writeln!(s, r##"<line x1="{x:.1}" y1="{mt}" x2="{x:.1}" y2="{:.1}" stroke="#e0e0e0"/>"##, mt + ph);
         let _ = writeln!(
             s,
@@ -192,8 +244,8 @@ pub fn render_svg(c: &Chart) -> String {
             fmt_tick(*t)
         );
     }
-    for t in nice_ticks(y0, y1, 6) {
-        let y = ty(t);
+    for t in nice_ticks(f.y0, f.y1, 6) {
+        let y = f.ty(t);
         let _ = writeln!(s, r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e0e0e0"/>"##, ml + pw);
         let _ = writeln!(
             s,
@@ -222,21 +274,24 @@ pub fn render_svg(c: &Chart) -> String {
         let _ = writeln!(
             s,
             r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#444" stroke-dasharray="4 3"/>"##,
-            tx(x0),
-            ty(x0),
-            tx(x1),
-            ty(x1)
+            f.tx(f.x0),
+            f.ty(f.x0),
+            f.tx(f.x1),
+            f.ty(f.x1)
         );
     }
     let _ = writeln!(s, r#"<clipPath id="plot"><rect x="{ml}" y="{mt}" width="{pw}" height="{ph}"/></clipPath>"#);
-    // Bands first, under the lines.
+}
+
+/// The bands, first, under the lines.
+fn svg_bands(s: &mut String, c: &Chart, f: &Frame) {
     for (i, ser) in c.series.iter().enumerate().filter(|(_, s)| s.style == Style::Band) {
         let col = COLORS[ser.color.unwrap_or(i) % COLORS.len()];
         let pts: Vec<String> = ser
             .points
             .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.x_log || p.0 > 0.0))
-            .map(|(x, y)| format!("{:.1},{:.1}", tx(*x), ty(y.clamp(y0, y1))))
+            .filter(|p| c.plottable(p))
+            .map(|(x, y)| format!("{:.1},{:.1}", f.tx(*x), f.ty(y.clamp(f.y0, f.y1))))
             .collect();
         let _ = writeln!(
             s,
@@ -244,33 +299,32 @@ pub fn render_svg(c: &Chart) -> String {
             pts.join(" ")
         );
     }
+}
+
+/// Every series but the bands, each with its legend entry to the right of the plot.
+fn svg_series(s: &mut String, c: &Chart, f: &Frame) {
     let mut slot = 0usize;
     for (i, ser) in c.series.iter().enumerate() {
         if ser.style == Style::Band {
             continue;
         }
         let col = COLORS[ser.color.unwrap_or(i) % COLORS.len()];
-        let ok: Vec<(f64, f64)> = ser
-            .points
-            .iter()
-            .cloned()
-            .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.x_log || p.0 > 0.0))
-            .collect();
+        let ok: Vec<(f64, f64)> = ser.points.iter().cloned().filter(|p| c.plottable(p)).collect();
+        let dash = if ser.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
         match ser.style {
             Style::Points => {
                 for (x, y) in &ok {
                     let _ = writeln!(
                         s,
                         r#"<circle cx="{:.1}" cy="{:.1}" r="2.5" fill="{col}" fill-opacity="0.6" clip-path="url(#plot)"/>"#,
-                        tx(*x),
-                        ty(*y)
+                        f.tx(*x),
+                        f.ty(*y)
                     );
                 }
             }
             Style::Band => {}
             Style::Line | Style::Dashed => {
-                let path: Vec<String> = ok.iter().map(|(x, y)| format!("{:.1},{:.1}", tx(*x), ty(*y))).collect();
-                let dash = if ser.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                let path: Vec<String> = ok.iter().map(|(x, y)| format!("{:.1},{:.1}", f.tx(*x), f.ty(*y))).collect();
                 let _ = writeln!(
                     s,
                     r#"<polyline points="{}" fill="none" stroke="{col}" stroke-width="2"{dash} clip-path="url(#plot)"/>"#,
@@ -278,15 +332,14 @@ pub fn render_svg(c: &Chart) -> String {
                 );
             }
         }
-        let ly = mt + 14.0 + 20.0 * slot as f64;
+        let ly = f.mt + 14.0 + 20.0 * slot as f64;
         slot += 1;
-        let lx = ml + pw + 12.0;
+        let lx = f.ml + f.pw + 12.0;
         match ser.style {
             Style::Points => {
                 let _ = writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{col}"/>"#, lx + 12.0, ly - 4.0);
             }
             _ => {
-                let dash = if ser.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
                 let _ = writeln!(
                     s,
                     r#"<line x1="{lx:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{col}" stroke-width="2"{dash}/>"#,
@@ -298,8 +351,6 @@ pub fn render_svg(c: &Chart) -> String {
         }
         let _ = writeln!(s, r#"<text x="{:.1}" y="{ly:.1}" font-size="12">{}</text>"#, lx + 30.0, esc(&ser.name));
     }
-    s.push_str("</svg>\n");
-    s
 }
 
 /// One histogram panel.

@@ -87,14 +87,14 @@ fn pi1(v: Value) -> String {
     format!("{:.1}", PI / number(&v))
 }
 
-/// `{{ groups|groups }}`: scale groups as `[(456, 0.8, 1.2), ...]`.
+/// `{{ groups|groups }}`: scale groups (`count`, `low`, `high`) as `[(456, 0.8, 1.2), ...]`.
 fn groups(v: Value) -> String {
     let items: Vec<String> = v
         .try_iter()
         .map(|it| {
             it.map(|g| {
-                let f = |k: usize| g.get_item_by_index(k).map(num).unwrap_or_default();
-                format!("({}, {}, {})", f(0), f(1), f(2))
+                let f = |k: &str| g.get_attr(k).map(num).unwrap_or_default();
+                format!("({}, {}, {})", f("count"), f("low"), f("high"))
             })
             .collect()
         })

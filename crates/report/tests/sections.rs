@@ -4,10 +4,10 @@
 //! every check compares the text with numbers taken from the results, formatted here.
 use rockfrag_report::render::render;
 use rockfrag_sampling::ScaleGroup;
-use rockfrag_study::analysis::{self, StudyResults};
-use rockfrag_study::fit::Table;
+use rockfrag_study::analysis::{self, Redrawn, StudyResults};
 use rockfrag_study::motion_set::MotionSource;
 use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::table::Table;
 use rockfrag_study::{NoProgress, StudyConfig};
 use std::sync::OnceLock;
 
@@ -37,9 +37,10 @@ fn results() -> &'static StudyResults {
 fn figs() -> serde_json::Value {
     serde_json::json!({
         "fig7": "fig07.svg", "f10": "f10.svg", "f11": "f11.svg", "f12": "f12.svg", "f14": "f14.svg",
-        "f16": "f16.svg", "f19": "f19.svg", "predicted": [["Fig. 13: t", "f13.svg"]],
-        "fig21": [["study paper form", "o.svg", "c.svg"]], "fig22": ["g0.svg", "g1.svg", "g2.svg", "g3.svg", "g4.svg", "g5.svg", "g6.svg"],
-        "decision": ["d1.svg", "d2.svg"],
+        "f16": "f16.svg", "f19": "f19.svg", "predicted": [{"title": "Fig. 13: t", "file": "f13.svg"}],
+        "fig21": [{"label": "study paper form", "overturn": "o.svg", "column": "c.svg"}],
+        "fig22": ["g0.svg", "g1.svg", "g2.svg", "g3.svg", "g4.svg", "g5.svg", "g6.svg"],
+        "decision": {"margins": "d1.svg", "rates": "d2.svg"},
     })
 }
 
@@ -52,9 +53,10 @@ fn the_class_table_has_one_row_per_rule() {
     let r = results();
     let md = section("classes.md.j2", r);
     assert!(md.contains("| paper | 178 | 386 | 76 |"));
-    for (rule, c) in &r.classes.rules {
+    for x in &r.classes.rules {
+        let c = &x.classes;
         let row =
-            format!("| this study, impact rule `{rule}` | {} | {} | {} |", c.full_contact, c.rocking, c.overturned);
+            format!("| this study, impact rule `{}` | {} | {} | {} |", x.rule, c.full_contact, c.rocking, c.overturned);
         assert!(md.contains(&row), "{row}\n{md}");
     }
     // The FEMA set is not the paper-like one: no paper-expected row.
@@ -74,7 +76,7 @@ fn the_setup_names_the_motion_set_and_the_rules() {
     // Redrawn bridges are named only when there are some.
     assert!(!md.contains("Redrawn bridges"));
     let mut r2 = r.clone();
-    r2.setup.redrawn = vec![(63, 51), (887, 51)];
+    r2.setup.redrawn = vec![Redrawn { bridge: 63, redraws: 51 }, Redrawn { bridge: 887, redraws: 51 }];
     let md = section("setup.md.j2", &r2);
     assert!(
         md.contains("after.\n- Redrawn bridges: 2 first draws could not carry their decks and were redrawn within their Latin-hypercube strata (bridge (redraws): 63 (51), 887 (51)).\n- Motions:"),
@@ -98,7 +100,7 @@ fn equations_show_the_refit_beside_the_printed_coefficients() {
     assert_eq!(e10.paper_coefficients, vec![8.51, 3.33]);
     assert!(md.contains(" | 8.51 |\n"), "{md}");
     match &r.weights {
-        Some((_, best)) => assert!(md.contains(&format!("Balance point: factor {:.2}", best.factor))),
+        Some(w) => assert!(md.contains(&format!("Balance point: factor {:.2}", w.balance.factor))),
         None => assert!(md.contains("Not available: P(O|U) could not be fitted.")),
     }
     // Without weights the table gives way to the sentence.

@@ -1,3 +1,6 @@
+//! The sampling crate's one error type: a population configuration or section that
+//! does not parse or is unphysical (file, field and value named).
+
 /// Errors of the sampling crate.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

@@ -8,8 +8,9 @@
 //! main rule, `ROCKFRAG_BENCH_RULES=others` learns only the other rules). Prints the time of each stage and the
 //! process's peak resident memory (VmHWM of /proc/self/status), the figure
 //! BENCHMARKS.md records.
-use rockfrag_study::fit::{Rule, Table, learn};
+use rockfrag_study::analysis::learning::{Rule, learn};
 use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::table::Table;
 use rockfrag_study::{NoProgress, StudyConfig, motion_set::MotionSource};
 use std::io::Read;
 use std::time::Instant;
@@ -72,7 +73,8 @@ fn main() {
     let bytes: usize = rows.iter().map(|r| r.len() + 1).sum::<usize>() * n / rows.len();
     let reader = std::io::Cursor::new(header.into_bytes()).chain(Cycle { rows, n, next: 0, buf: Vec::new(), pos: 0 });
     let t = Instant::now();
-    let table = Table::from_reader_with(reader, "the synthetic table", &rockfrag_study::fit::analysis_column).unwrap();
+    let table =
+        Table::from_reader_with(reader, "the synthetic table", &rockfrag_study::table::analysis_column).unwrap();
     println!(
         "read {} cases (~{:.0} MB of CSV) in {:.1} s; peak RSS {:.0} MiB",
         table.n,

@@ -370,3 +370,17 @@ impl StudyConfig {
         Ok(())
     }
 }
+
+/// The resolved configuration's file in a study directory.
+pub const CONFIG_FILE: &str = "study_config.ron";
+
+/// The configuration as RON (what `study_config.ron` holds and the hash covers).
+pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
+    Ok(ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())?)
+}
+
+/// FNV-1a 64 of the configuration's RON and the rockfrag version: shards of one
+/// configuration carry the same hash, and the merge refuses a mismatch.
+pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
+    Ok(crate::io::fnv1a_hex(&format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?)))
+}

@@ -50,6 +50,12 @@ pub enum StudyError {
     #[cfg(feature = "parquet")]
     #[error(transparent)]
     Parquet(#[from] parquet::errors::ParquetError),
+    /// The figures or the report failed to render (the renderer's error).
+    #[error(transparent)]
+    Render(Box<dyn std::error::Error + Send + Sync + 'static>),
+    /// A template of the distributed plans failed to render.
+    #[error(transparent)]
+    Template(#[from] minijinja::Error),
     /// RON input (line and column in the message).
     #[error(transparent)]
     RonSpanned(#[from] ron::error::SpannedError),

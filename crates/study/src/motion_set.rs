@@ -17,7 +17,7 @@
 //!
 //! **Simulated motions** (PaperLike and Synthetic) are rounded to f32 as they are
 //! simulated (7 significant digits, what an AT2 file keeps; a relative change below
-//! 6e-8), before any IM is computed: the stored set ([`crate::motion_store`]) then holds
+//! 6e-8), before any IM is computed: the stored set ([`crate::run::motion_store`]) then holds
 //! them exactly in half the space.
 
 use crate::motion_files::{motion_row, motions_header};
@@ -504,35 +504,34 @@ pub fn paper_expected_counts(cases: &[(f64, f64, f64)], median_m_s: f64, dispers
     (fc, ov)
 }
 
-/// The (tan alpha, f_r, scale factor) of every case of the default population under
-/// the paper's design (456 motions on [0.8, 1.2], 184 on [1.25, 2.5], two per bridge).
-#[cfg(test)]
-pub fn default_study_cases() -> Result<Vec<(f64, f64, f64)>> {
-    let cfg = crate::config::StudyConfig::default_study();
-    let mut pcfg = rockfrag_sampling::PopulationConfig::study_default();
-    pcfg.n = cfg.n_bridges;
-    pcfg.seed = cfg.population_seed;
-    let pop = rockfrag_sampling::sample_population(&pcfg)?;
-    let n_distinct = cfg.scale_groups[0].count;
-    let names: Vec<String> = (0..n_distinct).map(|i| format!("m{i}")).collect();
-    let dcfg = rockfrag_sampling::DesignConfig {
-        groups: cfg.scale_groups.clone(),
-        motions_per_bridge: cfg.motions_per_bridge,
-        seed: cfg.design_seed,
-    };
-    let d = rockfrag_sampling::build_design(cfg.n_bridges, &names, &dcfg)?;
-    Ok(d.cases
-        .iter()
-        .map(|c| {
-            let p = &pop.bridges[c.bridge_id].props;
-            (p.alpha_rad.tan(), p.fr_rad_s, c.scale_factor)
-        })
-        .collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The (tan alpha, f_r, scale factor) of every case of the default population under
+    /// the paper's design (456 motions on [0.8, 1.2], 184 on [1.25, 2.5], two per bridge).
+    fn default_study_cases() -> Result<Vec<(f64, f64, f64)>> {
+        let cfg = crate::config::StudyConfig::default_study();
+        let mut pcfg = rockfrag_sampling::PopulationConfig::study_default();
+        pcfg.n = cfg.n_bridges;
+        pcfg.seed = cfg.population_seed;
+        let pop = rockfrag_sampling::sample_population(&pcfg)?;
+        let n_distinct = cfg.scale_groups[0].count;
+        let names: Vec<String> = (0..n_distinct).map(|i| format!("m{i}")).collect();
+        let dcfg = rockfrag_sampling::DesignConfig {
+            groups: cfg.scale_groups.clone(),
+            motions_per_bridge: cfg.motions_per_bridge,
+            seed: cfg.design_seed,
+        };
+        let d = rockfrag_sampling::build_design(cfg.n_bridges, &names, &dcfg)?;
+        Ok(d.cases
+            .iter()
+            .map(|c| {
+                let p = &pop.bridges[c.bridge_id].props;
+                (p.alpha_rad.tan(), p.fr_rad_s, c.scale_factor)
+            })
+            .collect())
+    }
 
     /// The preset's target recomputed from the paper: Eqs. (10)-(11) summed over the
     /// 640 cases of the default population and design give the paper's 178 full-contact

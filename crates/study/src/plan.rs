@@ -9,9 +9,14 @@
 //! same study) and then `rockfrag merge DIR`. A shard is idempotent: a
 //! rerun replaces it, and `--resume` continues it from its complete rows.
 
+//!
+//! The scripts are minijinja templates (`templates/plan/`), rendered from a
+//! [`PlanContext`] of named, already-quoted values.
+
+use crate::io::write_atomic;
 use crate::{Context, Result, bail};
-use std::fmt::Write as _;
-use std::path::Path;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
 
 /// A distributed engine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -42,229 +47,139 @@ fn py_quote(s: &str) -> String {
     format!("{s:?}")
 }
 
-/// Writes the plan into `dir/plan` for the rockfrag executable `exe`; returns how to
-/// submit it (lines for the user).
-/// With `cases_only` the merge stops after `cases.csv`.
-pub fn write(
-    exe: &Path,
-    engine: Engine,
-    dir: &Path,
+/// What a plan is for: the engine, the shards and how each runs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlanOptions {
+    /// The rockfrag executable the scripts run.
+    pub exe: PathBuf,
+    /// The engine.
+    pub engine: Engine,
+    /// Number of shards (>= 1).
+    pub shards: usize,
+    /// CPUs (threads) of each shard task (>= 1).
+    pub cpus: usize,
+    /// Shards record failed analyses and go on (`--keep-going`).
+    pub keep_going: bool,
+    /// The merge stops after `cases.csv` (`--cases-only`).
+    pub cases_only: bool,
+}
+
+/// The values the plan templates read, each quoted for the language of its script
+/// (`_sh`: a POSIX shell word, `_py`: a Python string literal).
+#[derive(Debug, Clone, Serialize)]
+struct PlanContext {
+    engine: &'static str,
     shards: usize,
+    last_shard: usize,
     cpus: usize,
-    keep_going: bool,
-    cases_only: bool,
-) -> Result<String> {
-    if shards == 0 {
+    /// The study directory, absolute.
+    dir: String,
+    dir_sh: String,
+    dir_py: String,
+    plan_dir: String,
+    plan_dir_sh: String,
+    exe_sh: String,
+    exe_py: String,
+    cwd_sh: String,
+    cwd_py: String,
+    cfg_sh: String,
+    cfg_py: String,
+    keep_going_flag: &'static str,
+    keep_going_py: &'static str,
+    cases_only_flag: &'static str,
+    cases_only_py: &'static str,
+    /// The motion-set step every plan runs once before its shards.
+    motions_step: String,
+    /// The shard command of `hq submit --array` (quoted for `bash -c`).
+    hq_shard_command_sh: String,
+}
+
+/// The plan templates, by file name.
+const TEMPLATES: [(&str, &str); 8] = [
+    ("hq_submit.py.j2", include_str!("../templates/plan/hq_submit.py.j2")),
+    ("hq_submit.sh.j2", include_str!("../templates/plan/hq_submit.sh.j2")),
+    ("sbatch_head.j2", include_str!("../templates/plan/sbatch_head.j2")),
+    ("shards.sbatch.j2", include_str!("../templates/plan/shards.sbatch.j2")),
+    ("motions.sbatch.j2", include_str!("../templates/plan/motions.sbatch.j2")),
+    ("merge.sbatch.j2", include_str!("../templates/plan/merge.sbatch.j2")),
+    ("submit.sh.j2", include_str!("../templates/plan/submit.sh.j2")),
+    ("message.j2", include_str!("../templates/plan/message.j2")),
+];
+
+fn environment() -> Result<minijinja::Environment<'static>> {
+    let mut env = minijinja::Environment::new();
+    env.set_syntax(minijinja::syntax::SyntaxConfig::builder().keep_trailing_newline(true).build()?);
+    env.set_auto_escape_callback(|_| minijinja::AutoEscape::None);
+    env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
+    for (name, text) in TEMPLATES {
+        env.add_template(name, text)?;
+    }
+    Ok(env)
+}
+
+/// Writes the plan into `dir/plan` (the study directory must exist: the scripts name
+/// it by its absolute path); returns how to submit it (lines for the user). With
+/// `cases_only` the merge stops after `cases.csv`.
+pub fn write(dir: &Path, o: &PlanOptions) -> Result<String> {
+    if o.shards == 0 {
         bail!("--shards must be at least 1");
     }
-    if cpus == 0 {
+    if o.cpus == 0 {
         bail!("--cpus-per-task must be at least 1");
     }
-    let exe = exe.to_string_lossy().to_string();
+    let exe = o.exe.to_string_lossy().to_string();
     let dir_abs = std::fs::canonicalize(dir).with_context(|| format!("resolving {}", dir.display()))?;
     let d = dir_abs.to_string_lossy().to_string();
     let cwd = std::env::current_dir()?.to_string_lossy().to_string();
-    let cfg = format!("{d}/{}", crate::CONFIG_FILE);
-    let kg = if keep_going { " --keep-going" } else { "" };
-    let co = if cases_only { " --cases-only" } else { "" };
+    let cfg = format!("{d}/{}", crate::config::CONFIG_FILE);
     let plan = dir_abs.join("plan");
     std::fs::create_dir_all(&plan)?;
-    // The motion-set step every plan runs once before its shards.
-    let motions_step =
-        format!("{} study --quiet --motions-only --config {} --out {}", sh_quote(&exe), sh_quote(&cfg), sh_quote(&d));
-    // A Slurm batch script's head: the job's name, extra #SBATCH lines, its CPUs, its
-    // log file, and the working directory.
-    let sbatch = |name: &str, extra: &[String], log: &str| {
-        let mut h = format!("#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-{name}\n");
-        for e in extra {
-            let _ = writeln!(h, "#SBATCH {e}");
-        }
-        let _ = writeln!(h, "#SBATCH --cpus-per-task={cpus}\n#SBATCH --output={d}/plan/{log}");
-        let _ = writeln!(h, "set -euo pipefail\ncd {}", sh_quote(&cwd));
-        h
+    let (cpus, shards) = (o.cpus, o.shards);
+    let c = PlanContext {
+        engine: match o.engine {
+            Engine::Hyperqueue => "hyperqueue",
+            Engine::Slurm => "slurm",
+        },
+        shards,
+        last_shard: shards - 1,
+        cpus,
+        dir_sh: sh_quote(&d),
+        dir_py: py_quote(&d),
+        plan_dir: plan.display().to_string(),
+        plan_dir_sh: sh_quote(&format!("{d}/plan")),
+        exe_sh: sh_quote(&exe),
+        exe_py: py_quote(&exe),
+        cwd_sh: sh_quote(&cwd),
+        cwd_py: py_quote(&cwd),
+        cfg_sh: sh_quote(&cfg),
+        cfg_py: py_quote(&cfg),
+        keep_going_flag: if o.keep_going { " --keep-going" } else { "" },
+        keep_going_py: if o.keep_going { "\"--keep-going\", " } else { "" },
+        cases_only_flag: if o.cases_only { " --cases-only" } else { "" },
+        cases_only_py: if o.cases_only { "\"--cases-only\", " } else { "" },
+        motions_step: format!(
+            "{} study --quiet --motions-only --config {} --out {}",
+            sh_quote(&exe),
+            sh_quote(&cfg),
+            sh_quote(&d)
+        ),
+        hq_shard_command_sh: sh_quote(&format!(
+            "RAYON_NUM_THREADS={cpus} {} study --quiet{} --resume --config {} --out {} --shard $HQ_TASK_ID/{shards}",
+            sh_quote(&exe),
+            if o.keep_going { " --keep-going" } else { "" },
+            sh_quote(&cfg),
+            sh_quote(&d)
+        )),
+        dir: d,
     };
-    let mut msg = String::new();
-    match engine {
-        Engine::Hyperqueue => {
-            let py = hq_python(&exe, &cwd, &cfg, &d, shards, cpus, keep_going, cases_only);
-            crate::run::write_atomic(&plan.join("hq_submit.py"), &py)?;
-            let mut shs = String::new();
-            let _ = writeln!(
-                shs,
-                "#!/usr/bin/env bash\n# rockfrag study on a running HyperQueue server with the hq binary."
-            );
-            let _ = writeln!(shs, "set -euo pipefail\ncd {}", sh_quote(&cwd));
-            let _ = writeln!(shs, "hq submit --cpus {cpus} --wait -- {motions_step}");
-            let _ = writeln!(
-                shs,
-                "hq submit --array 0-{} --cpus {cpus} --crash-limit 3 --wait -- bash -c {}",
-                shards - 1,
-                sh_quote(&format!(
-                    "RAYON_NUM_THREADS={cpus} {} study --quiet{kg} --resume --config {} --out {} --shard $HQ_TASK_ID/{shards}",
-                    sh_quote(&exe),
-                    sh_quote(&cfg),
-                    sh_quote(&d)
-                ))
-            );
-            let _ = writeln!(shs, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
-            crate::run::write_atomic(&plan.join("hq_submit.sh"), &shs)?;
-            let _ = writeln!(msg, "HyperQueue plan for {shards} shards written to {}:", plan.display());
-            let _ = writeln!(
-                msg,
-                "  python3 {}/hq_submit.py                 # a local cluster of 2 workers (pip install hyperqueue)",
-                plan.display()
-            );
-            let _ = writeln!(msg, "  python3 {}/hq_submit.py --server-dir D  # a running server", plan.display());
-            let _ = writeln!(msg, "  bash {}/hq_submit.sh                    # with the hq binary", plan.display());
-        }
-        Engine::Slurm => {
-            let mut a = sbatch("shards", &[format!("--array=0-{}", shards - 1), "--requeue".into()], "slurm-%A_%a.out");
-            let _ = writeln!(a, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}");
-            let _ = writeln!(
-                a,
-                "{} study --quiet{kg} --resume --config {} --out {} --shard ${{SLURM_ARRAY_TASK_ID}}/{shards}",
-                sh_quote(&exe),
-                sh_quote(&cfg),
-                sh_quote(&d)
-            );
-            crate::run::write_atomic(&plan.join("shards.sbatch"), &a)?;
-            let mut ms = sbatch("motions", &[], "slurm-motions-%j.out");
-            let _ = writeln!(ms, "export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{cpus}}}\n{motions_step}");
-            crate::run::write_atomic(&plan.join("motions.sbatch"), &ms)?;
-            let mut m = sbatch("merge", &[], "slurm-merge-%j.out");
-            let _ = writeln!(m, "{} merge{co} {}", sh_quote(&exe), sh_quote(&d));
-            crate::run::write_atomic(&plan.join("merge.sbatch"), &m)?;
-            let mut s = String::new();
-            let _ = writeln!(
-                s,
-                "#!/usr/bin/env bash\n# Submits the motion set, the shard array after it, then the merge once every shard succeeded."
-            );
-            let _ = writeln!(s, "set -euo pipefail");
-            let _ = writeln!(s, "mid=$(sbatch --parsable {}/motions.sbatch)", sh_quote(&format!("{d}/plan")));
-            let _ = writeln!(
-                s,
-                "jid=$(sbatch --parsable --dependency=afterok:${{mid}} {}/shards.sbatch)",
-                sh_quote(&format!("{d}/plan"))
-            );
-            let _ = writeln!(s, "sbatch --dependency=afterok:${{jid}} {}/merge.sbatch", sh_quote(&format!("{d}/plan")));
-            let _ = writeln!(s, "echo \"submitted shards as job ${{jid}} and the merge after it\"");
-            crate::run::write_atomic(&plan.join("submit.sh"), &s)?;
-            let _ = writeln!(msg, "Slurm plan for {shards} shards written to {}:", plan.display());
-            let _ = writeln!(msg, "  bash {}/submit.sh", plan.display());
-        }
+    let env = environment()?;
+    let files: &[&str] = match o.engine {
+        Engine::Hyperqueue => &["hq_submit.py", "hq_submit.sh"],
+        Engine::Slurm => &["shards.sbatch", "motions.sbatch", "merge.sbatch", "submit.sh"],
+    };
+    for f in files {
+        let text = env.get_template(&format!("{f}.j2"))?.render(minijinja::Value::from(minijinja::value::Serde(&c)))?;
+        write_atomic(&plan.join(f), text)?;
     }
-    Ok(msg)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn hq_python(
-    exe: &str,
-    cwd: &str,
-    cfg: &str,
-    dir: &str,
-    shards: usize,
-    cpus: usize,
-    keep_going: bool,
-    cases_only: bool,
-) -> String {
-    let kg = if keep_going { "\"--keep-going\", " } else { "" };
-    let co = if cases_only { "\"--cases-only\", " } else { "" };
-    format!(
-        r#"#!/usr/bin/env python3
-"""rockfrag study on HyperQueue: the motion set, {shards} shard tasks, then the merge.
-
-Written by `rockfrag study --plan hyperqueue`. Without --server-dir it starts a local
-HyperQueue cluster (the `hyperqueue` package from PyPI) with --workers workers of
-{cpus} CPU(s). A shard task that fails (its process killed, its node lost) is submitted
-again with --resume, which continues it from its complete rows, up to --retries times;
-HyperQueue itself reruns tasks of crashed workers (crash_limit). The merge runs only when
-every shard succeeded.
-"""
-import argparse
-import subprocess
-import sys
-
-from hyperqueue import Client, Job
-from hyperqueue.cluster import LocalCluster, WorkerConfig
-from hyperqueue.ffi.protocol import ResourceRequest
-
-EXE = {exe}
-CWD = {cwd}
-CONFIG = {cfg}
-OUT = {dir}
-SHARDS = {shards}
-CPUS = {cpus}
-
-
-def shard_job(ids):
-    job = Job(max_fails=None)
-    for k in ids:
-        job.program(
-            [EXE, "study", "--quiet", {kg}"--resume", "--config", CONFIG, "--out", OUT, "--shard", f"{{k}}/{{SHARDS}}"],
-            env={{"RAYON_NUM_THREADS": str(CPUS)}},
-            cwd=CWD,
-            resources=ResourceRequest(cpus=CPUS),
-            crash_limit=3,
-            stdout=f"{{OUT}}/plan/hq-shard-{{k}}.out",
-            stderr=f"{{OUT}}/plan/hq-shard-{{k}}.err",
-        )
-    return job
-
-
-def motion_job():
-    job = Job()
-    job.program(
-        [EXE, "study", "--quiet", "--motions-only", "--config", CONFIG, "--out", OUT],
-        env={{"RAYON_NUM_THREADS": str(CPUS)}},
-        cwd=CWD,
-        resources=ResourceRequest(cpus=CPUS),
-        stdout=f"{{OUT}}/plan/hq-motions.out",
-        stderr=f"{{OUT}}/plan/hq-motions.err",
-    )
-    return job
-
-
-def run(client, retries):
-    # The motion set once, on a worker; every shard then reads it.
-    submitted = client.submit(motion_job())
-    client.wait_for_jobs([submitted])
-    todo = list(range(SHARDS))
-    for attempt in range(retries + 1):
-        job = shard_job(todo)
-        submitted = client.submit(job)
-        client.wait_for_jobs([submitted], raise_on_error=False)
-        failed = client.get_failed_tasks(submitted)
-        # Task ids follow the order of `todo`.
-        todo = [todo[t] for t in sorted(failed)]
-        if not todo:
-            break
-        print(f"attempt {{attempt + 1}}: shards {{todo}} failed; resubmitting with --resume", file=sys.stderr)
-    if todo:
-        sys.exit(f"shards {{todo}} still failed after {{retries}} retries")
-    subprocess.run([EXE, "merge", {co}OUT], cwd=CWD, check=True)
-
-
-def main():
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--server-dir", help="the server directory of a running HyperQueue server")
-    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster")
-    p.add_argument("--retries", type=int, default=2, help="resubmissions of failed shards")
-    a = p.parse_args()
-    if a.server_dir:
-        run(Client(a.server_dir), a.retries)
-        return
-    with LocalCluster() as cluster:
-        for _ in range(a.workers):
-            cluster.start_worker(WorkerConfig(cores=CPUS))
-        run(cluster.client(), a.retries)
-
-
-if __name__ == "__main__":
-    main()
-"#,
-        exe = py_quote(exe),
-        cwd = py_quote(cwd),
-        cfg = py_quote(cfg),
-        dir = py_quote(dir),
-    )
+    Ok(env.get_template("message.j2")?.render(minijinja::Value::from(minijinja::value::Serde(&c)))?)
 }

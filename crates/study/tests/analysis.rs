@@ -6,9 +6,9 @@
 use rockfrag_fragility::{Capacities, Method, ModelSet, SampleCase, alpha_sweep};
 use rockfrag_sampling::ScaleGroup;
 use rockfrag_study::analysis::{self, Analysis};
-use rockfrag_study::fit::Table;
 use rockfrag_study::motion_set::MotionSource;
 use rockfrag_study::run::{self, RunOptions, Shard};
+use rockfrag_study::table::Table;
 use rockfrag_study::{NoProgress, StudyConfig};
 use std::sync::OnceLock;
 
@@ -64,8 +64,9 @@ fn class_counts_equal_the_cases_table() {
     assert_eq!(r.setup.n_cases, 80);
     let rules: Vec<String> =
         std::iter::once(cfg.impact_rule).chain(cfg.other_rules()).map(|x| x.as_str().to_string()).collect();
-    assert_eq!(r.classes.rules.iter().map(|x| x.0.clone()).collect::<Vec<_>>(), rules);
-    for (k, (rule, c)) in r.classes.rules.iter().enumerate() {
+    assert_eq!(r.classes.rules.iter().map(|x| x.rule.clone()).collect::<Vec<_>>(), rules);
+    for (k, x) in r.classes.rules.iter().enumerate() {
+        let (rule, c) = (&x.rule, &x.classes);
         let col = if k == 0 { "class".to_string() } else { format!("class_{rule}") };
         assert_eq!([c.full_contact, c.rocking, c.overturned], count_from_text(text, &col), "{rule}");
     }
@@ -112,7 +113,7 @@ fn risk_rates_are_ordered_and_their_50_year_probabilities_are_poisson() {
     assert!(rate("rocking_uplift") >= rate("rocking_overturn"));
     for x in r {
         assert!((x.p_50_years - (1.0 - (-50.0 * x.rate).exp())).abs() < 1e-15, "{}", x.state);
-        assert!(x.band.0 <= x.band.1, "{}", x.state);
+        assert!(x.band.lo <= x.band.hi, "{}", x.state);
     }
 }
 

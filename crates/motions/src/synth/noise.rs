@@ -422,6 +422,10 @@ fn kernel<const AVX2: bool>(q: &[f64], omega_rad_s: &[f64], zeta: f64, w: &[f64]
 /// each phasor advanced by one complex multiplication per sample, four lanes at a time,
 /// and dropped once its envelope is below the tolerance).
 #[inline(always)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the innermost kernel: slices and scalars kept apart so the lanes read them without indirection"
+)]
 fn direct_window<const AVX2: bool>(
     om: &[f64],
     aw_all: &[f64],

@@ -186,11 +186,11 @@ pub fn banded_curves_csv(pts: &[CurvePoint], reps: &[Vec<CurvePoint>]) -> String
 /// (`rockfrag fragility --bootstrap-cases`): the [`banded_curves_csv`] text.
 pub fn bootstrap_cases_curves(
     cfg: &StudyConfig,
-    table: &crate::fit::Table,
+    table: &crate::table::Table,
     case: &SampleCase,
     pgvs: &[f64],
 ) -> Result<String> {
-    use crate::fit;
+    use super::learning as fit;
     rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
     let learned = fit::learn(cfg, table, fit::Rule::Main)?;
     let boot = fit::bootstrap(cfg, table, fit::Rule::Main, &learned)?;

@@ -13,9 +13,11 @@
 //!
 //! The decision of `summary.json` (`design_answer`) is the PSDM route's, as the paper's.
 
+use super::learning::ModelReport;
+use super::named::PerState;
 use super::outcomes::OutcomeFragility;
 use crate::Result;
-use crate::fit::{ModelReport, Table};
+use crate::table::Table;
 use rayon::prelude::*;
 use rockfrag_fragility::decision::{DesignDecision, Margin, decide, repair_cost_ratios};
 use rockfrag_fragility::{
@@ -33,33 +35,33 @@ pub struct DecisionSet {
     pub route: String,
     /// The decision.
     pub decision: DesignDecision,
-    /// Runs of equal binding criteria along the sweep: (binding, first alpha, last alpha).
-    pub binding_runs: Vec<(String, f64, f64)>,
+    /// Runs of equal binding criteria along the sweep.
+    pub binding_runs: Vec<BindingRun>,
     /// The alpha where overturning comes nearest to holding, and its margin.
-    pub tightest_overturn: (f64, Margin),
+    pub tightest_overturn: Tightest,
     /// The alpha where column damage comes nearest to holding, and its margin.
-    pub tightest_column: (f64, Margin),
+    pub tightest_column: Tightest,
 }
 
 impl DecisionSet {
     fn new(label: &str, route: &str, decision: DesignDecision) -> DecisionSet {
-        let mut runs: Vec<(String, f64, f64)> = Vec::new();
+        let mut runs: Vec<BindingRun> = Vec::new();
         for r in &decision.rows {
             match runs.last_mut() {
-                Some(last) if last.0 == r.binding => last.2 = r.alpha_rad,
-                _ => runs.push((r.binding.clone(), r.alpha_rad, r.alpha_rad)),
+                Some(last) if last.binding == r.binding => last.to_rad = r.alpha_rad,
+                _ => runs.push(BindingRun { binding: r.binding.clone(), from_rad: r.alpha_rad, to_rad: r.alpha_rad }),
             }
         }
         let tight = |f: fn(&rockfrag_fragility::decision::AlphaDecision) -> Margin| {
             decision
                 .rows
                 .iter()
-                .map(|r| (r.alpha_rad, f(r)))
-                .min_by(|a, b| a.1.max_excess.total_cmp(&b.1.max_excess))
-                .unwrap_or((
-                    f64::NAN,
-                    Margin { max_excess: f64::NAN, pgv_m_s: f64::NAN, rocking: f64::NAN, asbuilt: f64::NAN },
-                ))
+                .map(|r| Tightest { alpha_rad: r.alpha_rad, margin: f(r) })
+                .min_by(|a, b| a.margin.max_excess.total_cmp(&b.margin.max_excess))
+                .unwrap_or(Tightest {
+                    alpha_rad: f64::NAN,
+                    margin: Margin { max_excess: f64::NAN, pgv_m_s: f64::NAN, rocking: f64::NAN, asbuilt: f64::NAN },
+                })
         };
         DecisionSet {
             label: label.to_string(),
@@ -82,6 +84,7 @@ pub struct PaperMatch {
     /// `admissible` or `paper reading`.
     pub reading: String,
     /// The range, rad.
+    #[serde(serialize_with = "rockfrag_fragility::named_range::serialize_pair")]
     pub range: (f64, f64),
     /// Largest distance of an end from the paper's, rad.
     pub distance_rad: f64,
@@ -100,8 +103,8 @@ pub struct RoutePoint {
     pub psdm: f64,
     /// The outcome fit at the Fig. 21 bridge.
     pub outcomes: Option<f64>,
-    /// The binned share of the cases nearest that PGV (all bridges) and the bin's PGV.
-    pub binned: Option<(f64, f64)>,
+    /// The binned share of the cases nearest that PGV (all bridges).
+    pub binned: Option<BinnedShare>,
 }
 
 /// Bootstrap bands of the designer's alphas (study paper form, PSDM route).
@@ -110,10 +113,12 @@ pub struct DecisionBands {
     /// Replicates used.
     pub replicates: usize,
     /// 5-95 % of the risk-optimal alpha over the replicates that have one.
+    #[serde(serialize_with = "rockfrag_fragility::named_range::serialize")]
     pub risk_optimal: Option<(f64, f64)>,
     /// Share of replicates with a risk-optimal alpha (rocking lost less often).
     pub risk_optimal_share: f64,
     /// 5-95 % of the cost-optimal alpha.
+    #[serde(serialize_with = "rockfrag_fragility::named_range::serialize")]
     pub cost_optimal: Option<(f64, f64)>,
     /// Share of replicates in which rocking at its cost-optimal alpha is cheaper.
     pub cheaper_share: f64,
@@ -142,6 +147,7 @@ pub struct AsBuiltModelRow {
     /// `fibre` or `sdof`.
     pub model: String,
     /// Cases past the median drift capacity of DS1-DS4 (0.7, 1.5, 2.5, 5 %).
+    #[serde(serialize_with = "super::named::per_state")]
     pub past_ds: [usize; 4],
     /// Collapsed cases.
     pub collapsed: usize,
@@ -150,7 +156,7 @@ pub struct AsBuiltModelRow {
     /// Eq. (15) refitted (paper form).
     pub refit: ModelReport,
     /// DS1-DS4 of the Fig. 21 bridge by the refit at PGV 0.25, 0.5, 1 and 2 m/s.
-    pub ds_at: Vec<(f64, [f64; 4])>,
+    pub ds_at: Vec<StatesAt>,
 }
 
 /// The decision section.
@@ -171,9 +177,48 @@ pub struct DecisionResults {
     /// The as-built model of the study.
     pub asbuilt_model: String,
     /// HAZUS repair-cost ratios used.
+    #[serde(serialize_with = "super::named::per_state")]
     pub repair_cost_ratios: [f64; 4],
     /// Every non-empty reading against pi/15 to pi/10, nearest first.
     pub paper_matches: Vec<PaperMatch>,
+}
+
+/// A run of alphas along the sweep with the same binding criterion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BindingRun {
+    /// The failing criteria (`overturning`, `column damage`, `both`, `neither`).
+    pub binding: String,
+    /// First alpha of the run, rad.
+    pub from_rad: f64,
+    /// Last alpha of the run, rad.
+    pub to_rad: f64,
+}
+
+/// The alpha at which a criterion comes nearest to holding.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Tightest {
+    /// Alpha, rad.
+    pub alpha_rad: f64,
+    /// The criterion's margin there.
+    pub margin: Margin,
+}
+
+/// The share of the cases of the PGV bin nearest a route point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BinnedShare {
+    /// Share of the bin's cases past the state.
+    pub share: f64,
+    /// The bin's PGV, m/s.
+    pub pgv_m_s: f64,
+}
+
+/// The as-built DS1-DS4 probabilities at one PGV.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StatesAt {
+    /// PGV, m/s.
+    pub pgv_m_s: f64,
+    /// P(DS_k | PGV).
+    pub p: PerState<f64>,
 }
 
 /// The readings against the paper's range, nearest first.
@@ -276,7 +321,10 @@ pub fn replicate_decisions(replicates: &[ModelSet], caps: &Capacities, pgvs: &[f
 }
 
 /// Every decision of the report (`reps`: [`replicate_decisions`] of the main set).
-#[allow(clippy::too_many_arguments)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the decision section gathers the model sets, the bootstrap, the outcome fits and the population at one call"
+)]
 pub fn decision_results(
     sets: &[(String, &ModelSet)],
     main: &ModelSet,
@@ -409,7 +457,7 @@ fn route_points(o: &OutcomeFragility, pgvs: &[f64]) -> Vec<RoutePoint> {
                 pgv_m_s: v,
                 psdm,
                 outcomes: fit,
-                binned: near(&s.bins).map(|b| (b.1, b.0)),
+                binned: near(&s.bins).map(|b| BinnedShare { share: b.1, pgv_m_s: b.0 }),
             });
         }
     }
@@ -441,7 +489,7 @@ pub fn asbuilt_model_row(
         collapsed: c.iter().filter(|x| **x == 1.0).count(),
         median_drift,
         refit,
-        ds_at: pts.iter().map(|p| (p.pgv_m_s, p.asbuilt)).collect(),
+        ds_at: pts.iter().map(|p| StatesAt { pgv_m_s: p.pgv_m_s, p: PerState::from(p.asbuilt) }).collect(),
     })
 }
 

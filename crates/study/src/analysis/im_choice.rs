@@ -8,8 +8,8 @@
 //! ln SF (a p-value above 0.05: no evidence that the residuals depend on it).
 
 use crate::Result;
-use crate::fit::Table;
 use crate::run::Inputs;
+use crate::table::Table;
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Dataset, fit_ols};
 use rockfrag_motions::{STANDARD_GRAVITY_M_S2, sa_at_period_m_s2};
@@ -23,6 +23,7 @@ pub struct ImRow {
     /// beta_D|IM.
     pub beta: f64,
     /// p-values of the residuals against M, ln R and ln SF (None: not available).
+    #[serde(serialize_with = "super::named::sufficiency")]
     pub p: [Option<f64>; 3],
 }
 

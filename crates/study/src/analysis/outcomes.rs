@@ -5,8 +5,9 @@
 //! Fig. 21 bridge, against the PSDM route, with a likelihood-ratio statistic.
 
 use super::curves::{Curves, band_of};
+use super::learning::Learned;
 use crate::Result;
-use crate::fit::{CaseStatus, Learned, Table};
+use crate::table::{CaseStatus, Table};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rockfrag_dynamics::ResponseClass;
@@ -20,8 +21,10 @@ type Col = fn(&CurvePoint) -> f64;
 #[derive(Debug, Clone, Serialize)]
 pub struct OutcomeFit {
     /// Median PGV at the Fig. 21 bridge and its standard error, m/s.
+    #[serde(serialize_with = "super::named::estimate")]
     pub median_m_s: (f64, f64),
     /// Dispersion and its standard error.
+    #[serde(serialize_with = "super::named::estimate")]
     pub beta: (f64, f64),
     /// Log-likelihood of the fit.
     pub log_likelihood: f64,

@@ -6,7 +6,7 @@
 
 use crate::Result;
 use crate::config::Stripes;
-use crate::fit::{CaseStatus, Table};
+use crate::table::{CaseStatus, Table};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_learn::{Link, fit_fragility};
 use serde::Serialize;
@@ -121,8 +121,10 @@ pub fn stripe_results(st: &Stripes, t: &Table) -> Result<StripeResults> {
 #[derive(Debug, Clone, Serialize)]
 pub struct StripeFitValues {
     /// Median IM and its standard error.
+    #[serde(serialize_with = "super::named::estimate")]
     pub median: (f64, f64),
     /// Dispersion and its standard error.
+    #[serde(serialize_with = "super::named::estimate")]
     pub beta: (f64, f64),
     /// Cases and events of the fit.
     pub cases: usize,
@@ -151,12 +153,15 @@ pub struct StripeResults {
     /// Unit of the IM.
     pub unit: String,
     /// Scale caps.
+    #[serde(serialize_with = "super::named::caps")]
     pub scale_caps: (f64, f64),
     /// Levels.
     pub levels: Vec<f64>,
     /// (analysed, out of range, failed, full contact, rocking, overturned) per stripe.
+    #[serde(serialize_with = "super::named::stripe_counts")]
     pub counts: Vec<[usize; 6]>,
     /// Observed P(U) and P(O) per stripe (of the analysed cases).
+    #[serde(serialize_with = "super::named::observed_shares")]
     pub observed: Vec<(f64, f64)>,
     /// Cases out of the caps in all.
     pub out_of_range: usize,

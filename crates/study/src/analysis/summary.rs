@@ -1,9 +1,7 @@
 //! `summary.json`: the study's headline numbers, serialised from these types and read
 //! back with them by `cargo xtask reproduce --check`.
 
-use super::{DesignRow, ImpactRules};
-use crate::config::StudyConfig;
-use crate::fit::{Learned, ModelReport};
+use rockfrag_dynamics::ResponseClass;
 use serde::{Deserialize, Serialize};
 
 /// A map that keeps its insertion order in JSON (`{"a": .., "b": ..}`), read back in
@@ -55,8 +53,31 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
     }
 }
 
+/// Counts of the three response classes (Fig. 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ClassCounts {
+    /// Never uplifted.
+    pub full_contact: usize,
+    /// Uplifted, did not overturn.
+    pub rocking: usize,
+    /// Overturned.
+    pub overturned: usize,
+}
+
+impl ClassCounts {
+    /// Counts of a class column.
+    pub fn of(classes: &[Option<ResponseClass>]) -> ClassCounts {
+        let count = |k: ResponseClass| classes.iter().filter(|x| **x == Some(k)).count();
+        ClassCounts {
+            full_contact: count(ResponseClass::FullContact),
+            rocking: count(ResponseClass::Rocking),
+            overturned: count(ResponseClass::Overturned),
+        }
+    }
+}
+
 /// Class counts as in `summary.json`.
-pub type Classes = super::ClassCounts;
+pub type Classes = ClassCounts;
 
 /// One fitted model in `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -155,96 +176,6 @@ pub struct Summary {
     /// Every as-built model run (the study's first).
     #[serde(default)]
     pub asbuilt: Vec<AsBuiltSummary>,
-}
-
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-fn models(reps: &[ModelReport]) -> OrderedMap<ModelSummary> {
-    OrderedMap(
-        reps.iter()
-            .map(|m| {
-                (
-                    m.key.clone(),
-                    ModelSummary {
-                        predictors: m.predictors.clone(),
-                        coefficients: m.coefficients.iter().map(|x| finite(*x)).collect(),
-                        cv_r2: m.cv_r2.and_then(finite),
-                        cv_accuracy_recall: m.cv_accuracy_recall.map(|(a, r)| (finite(a), finite(r))),
-                        residual_variance: m.residual_variance.and_then(finite),
-                    },
-                )
-            })
-            .collect(),
-    )
-}
-
-impl Summary {
-    /// The summary of a study.
-    pub fn new(
-        cfg: &StudyConfig,
-        l: &Learned,
-        designs: &[DesignRow],
-        rules: &ImpactRules,
-        decision: &super::decision::DecisionResults,
-    ) -> Summary {
-        let pair = |x: Option<(f64, f64)>| x.map(|x| [x.0, x.1]);
-        Summary {
-            classes: Classes { full_contact: l.classes.0, rocking: l.classes.1, overturned: l.classes.2 },
-            failed: l.failed,
-            paper_form: models(&l.paper_form_reports),
-            stepwise: models(&l.stepwise_reports),
-            balance: l.weights.as_ref().map(|w| Balance {
-                factor: finite(w.1.factor),
-                accuracy: finite(w.1.accuracy),
-                recall: finite(w.1.recall),
-            }),
-            not_fitted: l
-                .not_fitted
-                .iter()
-                .map(|(k, why)| NotFitted { model: k.clone(), reason: why.clone() })
-                .collect(),
-            admissible_alpha: OrderedMap(
-                designs.iter().map(|d| (d.label.clone(), d.admissible.map(|x| [x.0, x.1]))).collect(),
-            ),
-            impact_rules: OrderedMap(
-                rules
-                    .rows
-                    .iter()
-                    .map(|r| {
-                        (
-                            r.rule.clone(),
-                            RuleSummary { classes: r.classes, impacts: r.impacts, truncated_sequences: r.truncated },
-                        )
-                    })
-                    .collect(),
-            ),
-            impact_rule: cfg.impact_rule.as_str().to_string(),
-            design_answer: OrderedMap(
-                decision
-                    .sets
-                    .iter()
-                    .filter(|d| d.route == "PSDM")
-                    .map(|d| {
-                        (
-                            d.label.clone(),
-                            AnswerSummary {
-                                admissible: pair(d.decision.admissible),
-                                paper_reading: pair(d.decision.paper_reading),
-                                risk_optimal_alpha: d.decision.risk_optimal_alpha,
-                            },
-                        )
-                    })
-                    .collect(),
-            ),
-            asbuilt: decision
-                .asbuilt_models
-                .iter()
-                .map(|m| AsBuiltSummary { model: m.model.clone(), past_ds: m.past_ds, collapsed: m.collapsed })
-                .collect(),
-        }
-    }
 }
 
 #[cfg(test)]

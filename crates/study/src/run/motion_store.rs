@@ -65,7 +65,7 @@ pub fn is_stored(src: &MotionSource) -> bool {
 ///
 /// [`SOURCE_HASH`]: rockfrag_motions::SOURCE_HASH
 pub fn motion_hash(src: &MotionSource, n_distinct: usize, n_motions: usize) -> Result<String> {
-    let own = [include_str!("motion_set.rs"), include_str!("motion_files.rs"), include_str!("motion_store.rs")];
+    let own = [include_str!("../motion_set.rs"), include_str!("../motion_files.rs"), include_str!("motion_store.rs")];
     let mut text = format!(
         "{}\n{}\n{}\n{}\n{n_distinct}\n{n_motions}\n",
         env!("CARGO_PKG_VERSION"),
@@ -76,7 +76,7 @@ pub fn motion_hash(src: &MotionSource, n_distinct: usize, n_motions: usize) -> R
     if let MotionSource::Synthetic { scenarios, .. } = src {
         text += &std::fs::read_to_string(scenarios).with_context(|| format!("reading {scenarios}"))?;
     }
-    Ok(crate::fnv1a_hex(&text))
+    Ok(crate::io::fnv1a_hex(&text))
 }
 
 /// The motion set of `src`, read from `dir/motion_set.bin.gz` when it holds this
@@ -105,7 +105,7 @@ pub fn build_stored(
     };
     let built = crate::motion_set::build(src, n_distinct, n_motions)?;
     let bytes = encode(&hash, &built)?;
-    crate::run::write_atomic(&path, &bytes)?;
+    crate::io::write_atomic(&path, &bytes)?;
     let (_, mut set) = decode(&bytes).with_context(|| format!("reading back {}", path.display()))?;
     let outcome = match why {
         None => StoreOutcome::Built,

@@ -42,7 +42,7 @@ enum Kind {
 fn kind(name: &str) -> Kind {
     // The cases table's own column kinds (`CaseRow::schema`): the ids as integers,
     // every other number (counts included) as an optional double, as before.
-    use crate::cases::{CaseRow, ColumnKind};
+    use super::row::{CaseRow, ColumnKind};
     match (name, CaseRow::kind_of(name)) {
         ("case_id" | "bridge_id", _) => Kind::Int,
         (_, ColumnKind::Int | ColumnKind::Float) => Kind::Float,

@@ -6,9 +6,11 @@
 //! reads the shards round-robin, one row at a time: its memory does not grow with the
 //! number of cases (the learning stage that follows reads the whole table).
 
-use crate::run::Inputs;
-use crate::run::{self, Shard};
-use crate::{CONFIG_FILE, config::StudyConfig, config_hash};
+use super::case::header;
+use super::inputs::{Inputs, prepare_in, write_motions};
+use super::shard::Shard;
+use crate::config::{CONFIG_FILE, StudyConfig, config_hash};
+use crate::table::{self, Format};
 use crate::{Context, Result, bail};
 use std::path::Path;
 
@@ -50,18 +52,18 @@ pub struct Merged {
 /// unsharded run), writes `motions.csv` and, with `format` Parquet, `cases.parquet`.
 /// A missing, incomplete, foreign, short, long or duplicated shard is refused with the
 /// command that rebuilds it.
-pub fn merge(dir: &Path, format: crate::parquet_out::Format) -> Result<Merged> {
+pub fn merge(dir: &Path, format: Format) -> Result<Merged> {
     let cfg_path = dir.join(CONFIG_FILE);
     let text = std::fs::read_to_string(&cfg_path).with_context(|| {
         format!("{}: not a study directory (run `rockfrag study --shard` first)", cfg_path.display())
     })?;
     let cfg = StudyConfig::from_ron(&text, &cfg_path.to_string_lossy())?;
     let hash = config_hash(&cfg)?;
-    if format == crate::parquet_out::Format::Parquet {
-        crate::parquet_out::ensure_available()?;
+    if format == Format::Parquet {
+        table::parquet::ensure_available()?;
     }
     let n = shard_count(dir)?;
-    let inp = run::prepare_in(&cfg, Some(dir))?;
+    let inp = prepare_in(&cfg, Some(dir))?;
     let n_cases = inp.cases.len();
     let rebuild = |k: usize| {
         format!(
@@ -101,7 +103,7 @@ pub fn merge(dir: &Path, format: crate::parquet_out::Format) -> Result<Merged> {
         }
         paths.push(csv_path);
     }
-    let header = run::header(&cfg);
+    let header = header(&cfg);
     let mut readers = Vec::new();
     for p in &paths {
         let mut r = csv::ReaderBuilder::new()
@@ -154,9 +156,9 @@ pub fn merge(dir: &Path, format: crate::parquet_out::Format) -> Result<Merged> {
         w.flush()?;
     }
     std::fs::rename(&tmp, dir.join("cases.csv"))?;
-    if format == crate::parquet_out::Format::Parquet {
-        crate::parquet_out::write(&dir.join("cases.csv"), &dir.join("cases.parquet"))?;
+    if format == Format::Parquet {
+        table::parquet::write(&dir.join("cases.csv"), &dir.join("cases.parquet"))?;
     }
-    run::write_motions(dir, &inp)?;
+    write_motions(dir, &inp)?;
     Ok(Merged { cfg, inputs: inp, shards: n, failures })
 }

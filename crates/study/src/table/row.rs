@@ -1,6 +1,6 @@
 //! One row of `cases.csv`, typed. [`CaseRow`] is the one definition of the cases table:
 //! [`CaseRow::schema`] gives the header and every column's kind (which the typed
-//! [`crate::fit::Table`] reads back and the Parquet writer uses), [`CaseRow::cells`]
+//! [`crate::table::Table`] reads back and the Parquet writer uses), [`CaseRow::cells`]
 //! the row in the same order. A column added here appears in the header, the rows,
 //! the table and the Parquet schema at once.
 //!
@@ -10,7 +10,7 @@
 //! the as-built column, the other impact rules' responses (suffix `_<rule>`), the stripe
 //! of a multiple-stripe study, and the status.
 
-use crate::config::StudyConfig;
+use crate::config::{AsBuiltModel, StudyConfig};
 use crate::format::num;
 use rockfrag_dynamics::{ImpactRule, ResponseClass};
 use rockfrag_motions::IntensityMeasures;
@@ -149,6 +149,34 @@ pub struct CaseRow {
 
 use ColumnKind::{Class, Float, Int, Status, Text};
 
+/// A column of one group: its name, its kind, and its cell from the group's values.
+/// Each group below is the one place its columns are described: the header, every
+/// column's kind ([`CaseRow::kind_of`]) and the row's cells come from it.
+struct Col<T: ?Sized> {
+    name: &'static str,
+    kind: ColumnKind,
+    cell: fn(&T) -> String,
+}
+
+const fn col<T: ?Sized>(name: &'static str, kind: ColumnKind, cell: fn(&T) -> String) -> Col<T> {
+    Col { name, kind, cell }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_default()
+}
+
+/// The case's own columns.
+const CASE: [Col<CaseRow>; 4] = [
+    col("case_id", Int, |r| r.case_id.to_string()),
+    col("bridge_id", Int, |r| r.bridge_id.to_string()),
+    col("record", Text, |r| r.record.clone()),
+    col("scale_factor", Float, |r| num(r.scale_factor)),
+];
+
+/// An analysed case's main-rule and as-built responses.
+type Analysed = (RockingCells, AsBuiltCells);
+
 /// Kinds of the population columns (`Bridge::CSV_COLUMNS` without `bridge_id`).
 fn bridge_kind(name: &str) -> ColumnKind {
     match name {
@@ -159,63 +187,88 @@ fn bridge_kind(name: &str) -> ColumnKind {
 }
 
 /// The main rule's and the as-built columns.
-const RESPONSE: [(&str, ColumnKind); 18] = [
-    ("class", Class),
-    ("drift_ratio", Float),
-    ("u_max_m", Float),
-    ("theta_ratio", Float),
-    ("theta_max_rad", Float),
-    ("impacts", Int),
-    ("impacts_1pct", Int),
-    ("uplift_time_s", Float),
-    ("overturn_time_s", Float),
-    ("energy_gain_impacts", Int),
-    ("landings_flat", Int),
-    ("landings_corner", Int),
-    ("truncated_sequences", Int),
-    ("coarse_sampling", Int),
-    ("asbuilt_drift_ratio", Float),
-    ("asbuilt_ductility", Float),
-    ("asbuilt_residual_m", Float),
-    ("asbuilt_collapsed", Int),
+const RESPONSE: [Col<Analysed>; 18] = [
+    col("class", Class, |(r, _)| r.class.as_str().to_string()),
+    col("drift_ratio", Float, |(r, _)| num(r.drift_ratio)),
+    col("u_max_m", Float, |(r, _)| num(r.u_max_m)),
+    col("theta_ratio", Float, |(r, _)| num(r.theta_ratio)),
+    col("theta_max_rad", Float, |(r, _)| num(r.theta_max_rad)),
+    col("impacts", Int, |(r, _)| r.impacts.to_string()),
+    col("impacts_1pct", Int, |(r, _)| r.impacts_1pct.to_string()),
+    col("uplift_time_s", Float, |(r, _)| opt(r.uplift_time_s)),
+    col("overturn_time_s", Float, |(r, _)| opt(r.overturn_time_s)),
+    col("energy_gain_impacts", Int, |(r, _)| r.energy_gain_impacts.to_string()),
+    col("landings_flat", Int, |(r, _)| r.landings_flat.to_string()),
+    col("landings_corner", Int, |(r, _)| r.landings_corner.to_string()),
+    col("truncated_sequences", Int, |(r, _)| r.truncated_sequences.to_string()),
+    col("coarse_sampling", Int, |(r, _)| u8::from(r.coarse_sampling).to_string()),
+    col("asbuilt_drift_ratio", Float, |(_, a)| num(a.drift_ratio)),
+    col("asbuilt_ductility", Float, |(_, a)| num(a.ductility)),
+    col("asbuilt_residual_m", Float, |(_, a)| num(a.residual_m)),
+    col("asbuilt_collapsed", Int, |(_, a)| u8::from(a.collapsed).to_string()),
 ];
 
 /// The other as-built model's columns, `asbuilt_<model>_` prefixed.
-const ALT_ASBUILT: [(&str, ColumnKind); 2] = [("drift_ratio", Float), ("collapsed", Int)];
+const ALT_ASBUILT: [Col<AltAsBuiltCells>; 2] =
+    [col("drift_ratio", Float, |a| num(a.drift_ratio)), col("collapsed", Int, |a| u8::from(a.collapsed).to_string())];
 
 /// Columns repeated for every other impact rule, suffixed `_<rule>`.
-const OTHER_RULE: [(&str, ColumnKind); 6] = [
-    ("class", Class),
-    ("drift_ratio", Float),
-    ("theta_ratio", Float),
-    ("impacts", Int),
-    ("energy_gain_impacts", Int),
-    ("truncated_sequences", Int),
+const OTHER_RULE: [Col<OtherRuleCells>; 6] = [
+    col("class", Class, |a| a.class.as_str().to_string()),
+    col("drift_ratio", Float, |a| num(a.drift_ratio)),
+    col("theta_ratio", Float, |a| num(a.theta_ratio)),
+    col("impacts", Int, |a| a.impacts.to_string()),
+    col("energy_gain_impacts", Int, |a| a.energy_gain_impacts.to_string()),
+    col("truncated_sequences", Int, |a| a.truncated_sequences.to_string()),
 ];
+
+/// A multiple-stripe case's columns: (stripe index, level).
+const STRIPE: [Col<(usize, f64)>; 2] =
+    [col("stripe", Int, |(i, _)| i.to_string()), col("stripe_level", Float, |(_, level)| num(*level))];
+
+/// The status column, last.
+const STATUS: Col<RowStatus> = col("status", Status, |s| match s {
+    RowStatus::Ok => "ok".to_string(),
+    RowStatus::OutOfRange(why) => format!("out_of_range: {why}"),
+    RowStatus::Failed(msg) => format!("failed: {msg}"),
+});
+
+/// The as-built models whose columns a study can write.
+const ASBUILT_MODELS: [AsBuiltModel; 2] = [AsBuiltModel::Fibre, AsBuiltModel::Sdof];
+
+/// The kind of an IM column (`rockfrag ims`'s columns).
+fn im_kind(name: &str) -> ColumnKind {
+    if name == "npts" { Int } else { Float }
+}
+
+/// The cells of a group, or as many empty cells when the values are missing.
+fn cells_of<T: ?Sized>(group: &[Col<T>], values: Option<&T>, row: &mut Vec<String>) {
+    match values {
+        Some(v) => row.extend(group.iter().map(|c| (c.cell)(v))),
+        None => row.extend(std::iter::repeat_n(String::new(), group.len())),
+    }
+}
 
 impl CaseRow {
     /// The header of `cases.csv` for `cfg` with each column's kind (the other rules'
     /// columns only when they are run, the stripe's only in a multiple-stripe study).
     pub fn schema(cfg: &StudyConfig) -> Vec<(String, ColumnKind)> {
-        let mut h: Vec<(String, ColumnKind)> =
-            [("case_id", Int), ("bridge_id", Int), ("record", Text), ("scale_factor", Float)]
-                .iter()
-                .map(|(n, k)| (n.to_string(), *k))
-                .collect();
+        let named = |g: &[(&str, ColumnKind)]| g.iter().map(|(n, k)| (n.to_string(), *k)).collect::<Vec<_>>();
+        let mut h = named(&CASE.iter().map(|c| (c.name, c.kind)).collect::<Vec<_>>());
         h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|n| (n.to_string(), bridge_kind(n))));
-        h.extend(IntensityMeasures::COLUMNS.iter().map(|n| (n.to_string(), if *n == "npts" { Int } else { Float })));
-        h.extend(RESPONSE.iter().map(|(n, k)| (n.to_string(), *k)));
+        h.extend(IntensityMeasures::COLUMNS.iter().map(|n| (n.to_string(), im_kind(n))));
+        h.extend(RESPONSE.iter().map(|c| (c.name.to_string(), c.kind)));
         for r in cfg.other_rules() {
-            h.extend(OTHER_RULE.iter().map(|(n, k)| (format!("{n}_{}", r.as_str()), *k)));
+            h.extend(OTHER_RULE.iter().map(|c| (format!("{}_{}", c.name, r.as_str()), c.kind)));
         }
         if cfg.compare_asbuilt {
             let m = cfg.asbuilt.other().as_str();
-            h.extend(ALT_ASBUILT.iter().map(|(n, k)| (format!("asbuilt_{m}_{n}"), *k)));
+            h.extend(ALT_ASBUILT.iter().map(|c| (format!("asbuilt_{m}_{}", c.name), c.kind)));
         }
         if cfg.stripes.is_some() {
-            h.extend([("stripe".to_string(), Int), ("stripe_level".to_string(), Float)]);
+            h.extend(STRIPE.iter().map(|c| (c.name.to_string(), c.kind)));
         }
-        h.push(("status".into(), Status));
+        h.push((STATUS.name.into(), STATUS.kind));
         h
     }
 
@@ -225,24 +278,32 @@ impl CaseRow {
     }
 
     /// The kind of any column a study can write (for a table read without its
-    /// configuration): every rule's suffix and the stripe columns included.
+    /// configuration): every rule's suffix, both as-built models' prefix and the stripe
+    /// columns included; an unknown column is read as a number.
     pub fn kind_of(name: &str) -> ColumnKind {
-        let base = [("case_id", Int), ("bridge_id", Int), ("record", Text), ("scale_factor", Float)];
-        let stripe = [("stripe", Int), ("stripe_level", Float), ("status", Status)];
-        if let Some((_, k)) = base.iter().chain(&RESPONSE).chain(&stripe).find(|(n, _)| *n == name) {
-            return *k;
+        let fixed = CASE.iter().map(|c| (c.name, c.kind)).chain(RESPONSE.iter().map(|c| (c.name, c.kind)));
+        let fixed = fixed.chain(STRIPE.iter().map(|c| (c.name, c.kind))).chain([(STATUS.name, STATUS.kind)]);
+        if let Some((_, k)) = fixed.into_iter().find(|(n, _)| *n == name) {
+            return k;
         }
         if Bridge::CSV_COLUMNS.contains(&name) {
             return bridge_kind(name);
         }
-        if name == "npts" || name == "asbuilt_fibre_collapsed" || name == "asbuilt_sdof_collapsed" {
-            return Int;
+        if IntensityMeasures::COLUMNS.contains(&name) {
+            return im_kind(name);
+        }
+        for m in ASBUILT_MODELS {
+            if let Some(stem) = name.strip_prefix(&format!("asbuilt_{}_", m.as_str()))
+                && let Some(c) = ALT_ASBUILT.iter().find(|c| c.name == stem)
+            {
+                return c.kind;
+            }
         }
         for rule in [ImpactRule::Contact, ImpactRule::Rigid, ImpactRule::Udot] {
             if let Some(stem) = name.strip_suffix(&format!("_{}", rule.as_str()))
-                && let Some((_, k)) = OTHER_RULE.iter().find(|(n, _)| *n == stem)
+                && let Some(c) = OTHER_RULE.iter().find(|c| c.name == stem)
             {
-                return *k;
+                return c.kind;
             }
         }
         Float
@@ -251,9 +312,8 @@ impl CaseRow {
     /// The row's cells in the order of [`CaseRow::schema`] for `cfg`; numbers in the
     /// shortest round-trip form, missing values empty.
     pub fn cells(&self, cfg: &StudyConfig) -> Vec<String> {
-        let width = 4 + Bridge::CSV_COLUMNS.len() - 1 + IntensityMeasures::COLUMNS.len();
-        let mut row =
-            vec![self.case_id.to_string(), self.bridge_id.to_string(), self.record.clone(), num(self.scale_factor)];
+        let width = CASE.len() + Bridge::CSV_COLUMNS.len() - 1 + IntensityMeasures::COLUMNS.len();
+        let mut row: Vec<String> = CASE.iter().map(|c| (c.cell)(self)).collect();
         if let RowStatus::Failed(msg) = &self.status {
             row.resize(Self::schema(cfg).len() - 1, String::new());
             row.push(format!("failed: {}", msg.replace(['\n', ','], " ")));
@@ -265,60 +325,22 @@ impl CaseRow {
             row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { num(*x) }));
         }
         row.resize(width, String::new());
-        let opt = |x: Option<f64>| x.map(num).unwrap_or_default();
-        match (&self.rocking, &self.asbuilt) {
-            (Some(r), Some(a)) => row.extend([
-                r.class.as_str().to_string(),
-                num(r.drift_ratio),
-                num(r.u_max_m),
-                num(r.theta_ratio),
-                num(r.theta_max_rad),
-                r.impacts.to_string(),
-                r.impacts_1pct.to_string(),
-                opt(r.uplift_time_s),
-                opt(r.overturn_time_s),
-                r.energy_gain_impacts.to_string(),
-                r.landings_flat.to_string(),
-                r.landings_corner.to_string(),
-                r.truncated_sequences.to_string(),
-                u8::from(r.coarse_sampling).to_string(),
-                num(a.drift_ratio),
-                num(a.ductility),
-                num(a.residual_m),
-                u8::from(a.collapsed).to_string(),
-            ]),
-            _ => row.extend(std::iter::repeat_n(String::new(), RESPONSE.len())),
-        }
+        let analysed = match (&self.rocking, &self.asbuilt) {
+            (Some(r), Some(a)) => Some((r.clone(), a.clone())),
+            _ => None,
+        };
+        cells_of(&RESPONSE, analysed.as_ref(), &mut row);
         for rule in cfg.other_rules() {
-            match self.other_rules.iter().find(|(r, _)| *r == rule).and_then(|(_, c)| c.as_ref()) {
-                Some(a) => row.extend([
-                    a.class.as_str().to_string(),
-                    num(a.drift_ratio),
-                    num(a.theta_ratio),
-                    a.impacts.to_string(),
-                    a.energy_gain_impacts.to_string(),
-                    a.truncated_sequences.to_string(),
-                ]),
-                None => row.extend(std::iter::repeat_n(String::new(), OTHER_RULE.len())),
-            }
+            let cells = self.other_rules.iter().find(|(r, _)| *r == rule).and_then(|(_, c)| c.as_ref());
+            cells_of(&OTHER_RULE, cells, &mut row);
         }
         if cfg.compare_asbuilt {
-            match &self.asbuilt_alt {
-                Some(a) => row.extend([num(a.drift_ratio), u8::from(a.collapsed).to_string()]),
-                None => row.extend(std::iter::repeat_n(String::new(), ALT_ASBUILT.len())),
-            }
+            cells_of(&ALT_ASBUILT, self.asbuilt_alt.as_ref(), &mut row);
         }
         if cfg.stripes.is_some() {
-            match self.stripe {
-                Some((i, level)) => row.extend([i.to_string(), num(level)]),
-                None => row.extend([String::new(), String::new()]),
-            }
+            cells_of(&STRIPE, self.stripe.as_ref(), &mut row);
         }
-        row.push(match &self.status {
-            RowStatus::Ok => "ok".to_string(),
-            RowStatus::OutOfRange(why) => format!("out_of_range: {why}"),
-            RowStatus::Failed(msg) => format!("failed: {msg}"),
-        });
+        row.push((STATUS.cell)(&self.status));
         row
     }
 }
@@ -326,7 +348,7 @@ impl CaseRow {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fit::{CaseStatus, Table};
+    use crate::table::{CaseStatus, Table};
 
     fn cfg(rules: bool, stripes: bool) -> StudyConfig {
         let mut c = StudyConfig::default_study();
@@ -501,7 +523,7 @@ mod tests {
     fn the_analysis_reader_skips_the_population_columns() {
         let c = cfg(true, false);
         let text = CaseRow::header(&c).join(",") + "\n" + &row(RowStatus::Ok).cells(&c).join(",") + "\n";
-        let t = Table::from_reader_with(text.as_bytes(), "t", &crate::fit::analysis_column).unwrap();
+        let t = Table::from_reader_with(text.as_bytes(), "t", &crate::table::analysis_column).unwrap();
         assert!(t.f("alpha_rad").is_ok() && t.f("impacts_rigid").is_ok() && t.class("class_udot").is_ok());
         assert!(t.f("footing_mass_kg").is_err() && t.f("npts").is_err());
     }

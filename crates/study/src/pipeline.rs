@@ -1,0 +1,262 @@
+//! The one entry point of a study: [`Study`] runs the stages of the paper's study into
+//! a study directory, all at once ([`Study::run`]) or one at a time, and every way of
+//! running a study goes through it: `rockfrag study` (whole, `--motions-only`,
+//! `--shard`, `--plan`), `rockfrag merge`, the Python `Study.run`, `cargo xtask
+//! reproduce` (through the binary) and the HyperQueue and Slurm plans (through the
+//! binary's `--motions-only`, `--shard` and `merge`).
+//!
+//! Stages and the files they write in the study directory:
+//! 0. [`Study::prepare_dir`]: the directory and `study_config.ron`;
+//! 1-2. [`Study::inputs`]: population, motion set (stored as `motion_set.bin.gz` when
+//!    simulated), design and record IMs; [`Study::write_motions`]: `motions.csv`;
+//! 3-4. [`Study::run_cases`] (`cases.csv`) or [`Study::run_shard`] (`shards/K-of-N.csv`
+//!    and its metadata), joined by [`Study::merge`];
+//! 5-6. [`Study::analyse`]: learning, bootstrap and every analysis into an [`Analysis`]
+//!    (pure: no file read or written);
+//! 7. [`Study::publish`]: `models*.ron`, `fragility.csv`, `decision.csv`,
+//!    `summary.json`, `timings.json`, and the figures and `report.md` drawn by a
+//!    [`Renderer`] (`rockfrag_report::Report`; this crate does not depend on it).
+
+use crate::analysis::{self, Analysis, decision::decision_csv};
+use crate::config::StudyConfig;
+use crate::io::write_atomic;
+use crate::progress::Progress;
+use crate::run::{self, Inputs, Merged, RunOptions, Shard, StoreOutcome};
+use crate::table::{self, Format, Table};
+use crate::{Result, StudyError};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Wall times of the stages of a run, s, in the order they ran (`timings.json`).
+pub type StageTimes = Vec<(&'static str, f64)>;
+
+/// The last stage: the figures and the report drawn from an analysis. Implemented by
+/// `rockfrag_report::Report`; a caller that wants no report passes
+/// [`StudyOptions::cases_only`] or a renderer of its own.
+pub trait Renderer {
+    /// Draws the figures and renders the report of `analysis` (of the study `cfg`) into
+    /// `out`; returns the wall time of each of its stages.
+    fn render(&self, cfg: &StudyConfig, analysis: &Analysis, out: &Path) -> Result<StageTimes>;
+}
+
+/// Options of a whole run ([`Study::run`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StudyOptions {
+    /// Skip the cases already in `cases.partial.csv`.
+    pub resume: bool,
+    /// Record failed analyses in the cases table and go on.
+    pub keep_going: bool,
+    /// Stop after the cases table (no learning, no report).
+    pub cases_only: bool,
+    /// The cases table's format (Parquet beside the CSV needs the `parquet` feature).
+    pub format: Format,
+}
+
+impl StudyOptions {
+    /// The options of the case runs.
+    pub fn run_options(&self) -> RunOptions {
+        RunOptions { resume: self.resume, keep_going: self.keep_going }
+    }
+}
+
+/// What [`Study::run`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyOutcome {
+    /// Cases in the table.
+    pub cases: usize,
+    /// Analyses that failed (recorded in the status column with `keep_going`).
+    pub failures: usize,
+    /// Wall time, s.
+    pub wall_s: f64,
+    /// What became of the stored motion set.
+    pub motion_store: Option<StoreOutcome>,
+    /// Wall time of the motion set, population and design stage, s.
+    pub prepare_s: f64,
+    /// Wall time of the motion set alone (built, or read from the store), s.
+    pub motion_set_s: f64,
+}
+
+/// What [`Study::run_shard`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardOutcome {
+    /// Cases of the shard.
+    pub cases: usize,
+    /// Analyses that failed.
+    pub failures: usize,
+    /// The shard's table (`shards/K-of-N.csv`).
+    pub csv_path: PathBuf,
+}
+
+/// A study of one configuration.
+#[derive(Debug, Clone)]
+pub struct Study {
+    cfg: StudyConfig,
+}
+
+impl Study {
+    /// The study of `cfg`.
+    pub fn new(cfg: StudyConfig) -> Study {
+        Study { cfg }
+    }
+
+    /// Its configuration.
+    pub fn config(&self) -> &StudyConfig {
+        &self.cfg
+    }
+
+    /// Stage 0: creates `out` and writes the resolved configuration there; a shard
+    /// (`shard = true`) refuses a directory of another configuration. Returns the
+    /// configuration hash.
+    pub fn prepare_dir(&self, out: &Path, shard: bool) -> Result<String> {
+        run::prepare_dir(&self.cfg, out, shard)
+    }
+
+    /// Stages 1-2: population, motion set, design and record IMs; with a study
+    /// directory, a simulated motion set is read from (or stored in) it.
+    pub fn inputs(&self, out: Option<&Path>) -> Result<Inputs> {
+        run::prepare_in(&self.cfg, out)
+    }
+
+    /// `motions.csv` of the inputs.
+    pub fn write_motions(&self, out: &Path, inp: &Inputs) -> Result<()> {
+        run::write_motions(out, inp)
+    }
+
+    /// Stages 0-2 alone, as the distributed plans run them once before their shards:
+    /// the directory (as a shard: another configuration's is refused), the stored
+    /// motion set and `motions.csv`.
+    pub fn build_motions(&self, out: &Path) -> Result<Inputs> {
+        self.prepare_dir(out, true)?;
+        let inp = self.inputs(Some(out))?;
+        self.write_motions(out, &inp)?;
+        Ok(inp)
+    }
+
+    /// Stages 3-4: every case into `out/cases.csv`. Returns the failed analyses.
+    pub fn run_cases(&self, inp: &Inputs, out: &Path, opts: RunOptions, progress: &dyn Progress) -> Result<usize> {
+        run::run_cases(&self.cfg, inp, &out.join("cases.csv"), Shard::ALL, opts, progress)
+    }
+
+    /// Stages 0-4 of one shard: the directory (refusing another configuration's), the
+    /// inputs, and the shard's cases into `out/shards/K-of-N.csv` with its metadata.
+    pub fn run_shard(
+        &self,
+        out: &Path,
+        shard: Shard,
+        opts: RunOptions,
+        progress: &dyn Progress,
+    ) -> Result<ShardOutcome> {
+        let hash = self.prepare_dir(out, true)?;
+        let inp = self.inputs(Some(out))?;
+        let (failures, csv_path) = run::run_shard(&self.cfg, &inp, out, shard, &hash, opts, progress)?;
+        Ok(ShardOutcome { cases: shard.len_of(inp.cases.len()), failures, csv_path })
+    }
+
+    /// The submission scripts of a distributed run into `out/plan` (after stage 0);
+    /// returns the lines that say how to submit them.
+    pub fn plan(&self, out: &Path, plan: &crate::plan::PlanOptions) -> Result<String> {
+        self.prepare_dir(out, false)?;
+        crate::plan::write(out, plan)
+    }
+
+    /// Joins the shards of the study in `dir` into `dir/cases.csv` (the study is read
+    /// from `dir/study_config.ron`).
+    pub fn merge(dir: &Path, format: Format) -> Result<Merged> {
+        run::merge(dir, format)
+    }
+
+    /// Stages 5-6 on `out/cases.csv`: learning, bootstrap and every analysis.
+    pub fn analyse(&self, inp: &Inputs, out: &Path, failures: usize) -> Result<(Analysis, StageTimes)> {
+        let table = Table::read_for_analysis(&out.join("cases.csv"))?;
+        analysis::analyse(&self.cfg, inp, table, failures)
+    }
+
+    /// Stage 7: the model files, `fragility.csv`, `decision.csv`, the figures and
+    /// `report.md` (by `renderer`), `summary.json` and `timings.json` (`times`: the
+    /// earlier stages' wall times, written there only, so that the report and the
+    /// summary are byte-identical on any number of threads).
+    pub fn publish(
+        &self,
+        a: &Analysis,
+        out: &Path,
+        renderer: &dyn Renderer,
+        mut times: StageTimes,
+        t_all: Instant,
+    ) -> Result<()> {
+        write_atomic(&out.join("models.ron"), a.learned.stepwise.to_ron())?;
+        write_atomic(&out.join("models_paper_form.ron"), a.learned.paper_form.to_ron())?;
+        for (r, al) in &a.others {
+            write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), al.paper_form.to_ron())?;
+        }
+        write_atomic(&out.join("fragility.csv"), &a.fragility_csv)?;
+        write_atomic(&out.join("decision.csv"), decision_csv(&a.results.decision))?;
+        times.extend(renderer.render(&self.cfg, a, out)?);
+        write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&a.results.summary)?)?;
+        let timings = serde_json::json!({
+            "stage_seconds": times.iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+            "wall_seconds": t_all.elapsed().as_secs_f64(),
+            "threads": rayon::current_num_threads(),
+        });
+        write_atomic(&out.join("timings.json"), serde_json::to_string_pretty(&timings)?)?;
+        Ok(())
+    }
+
+    /// Stages 5-7 on a complete cases table: [`Study::analyse`] then [`Study::publish`].
+    pub fn finish(
+        &self,
+        inp: &Inputs,
+        out: &Path,
+        failures: usize,
+        renderer: &dyn Renderer,
+        mut times: StageTimes,
+        t_all: Instant,
+    ) -> Result<()> {
+        let (a, stage_times) = self.analyse(inp, out, failures)?;
+        times.extend(stage_times);
+        self.publish(&a, out, renderer, times, t_all)
+    }
+
+    /// The whole study into `out`, not sharded: stages 0-4 and, unless
+    /// `opts.cases_only`, stages 5-7.
+    pub fn run(
+        &self,
+        out: &Path,
+        opts: StudyOptions,
+        renderer: &dyn Renderer,
+        progress: &dyn Progress,
+    ) -> Result<StudyOutcome> {
+        let t_all = Instant::now();
+        if opts.format == Format::Parquet {
+            table::parquet::ensure_available()?;
+        }
+        self.prepare_dir(out, false)?;
+        let mut times: StageTimes = Vec::new();
+        let t = Instant::now();
+        let inp = self.inputs(Some(out))?;
+        self.write_motions(out, &inp)?;
+        let prepare_s = t.elapsed().as_secs_f64();
+        times.push(("population, motion set, design, record IMs", prepare_s));
+        let t = Instant::now();
+        let failures = self.run_cases(&inp, out, opts.run_options(), progress)?;
+        times.push(("time-history analyses (rocking under each rule, as-built)", t.elapsed().as_secs_f64()));
+        if opts.format == Format::Parquet {
+            table::parquet::write(&out.join("cases.csv"), &out.join("cases.parquet"))?;
+        }
+        if !opts.cases_only {
+            self.finish(&inp, out, failures, renderer, times, t_all)?;
+        }
+        Ok(StudyOutcome {
+            cases: inp.cases.len(),
+            failures,
+            wall_s: t_all.elapsed().as_secs_f64(),
+            motion_store: inp.motion_store.clone(),
+            prepare_s,
+            motion_set_s: inp.motion_set_s,
+        })
+    }
+}
+
+/// A renderer's own error as a study error (its message kept, its source chain too).
+pub fn render_error(e: impl std::error::Error + Send + Sync + 'static) -> StudyError {
+    StudyError::Render(Box::new(e))
+}

@@ -1,0 +1,239 @@
+//! Stage 3: one case analysed, its row of the cases table: the IMs of the scaled motion,
+//! the rocking bridge under the main impact rule and the others, and the as-built
+//! column (fibre or SDOF).
+
+use super::inputs::Inputs;
+use crate::config::{AsBuiltModel, FootingModel, StudyConfig};
+use crate::table::{AltAsBuiltCells, AsBuiltCells, CaseRow, OtherRuleCells, RockingCells, RowStatus};
+use crate::{Context, Result, bail};
+use rockfrag_dynamics::{Footing, GroundMotion, RockingBridge, RockingOptions, simulate_fixed_base, simulate_rocking};
+use rockfrag_motions::{IntensityMeasures, Record, STANDARD_GRAVITY_M_S2 as G, cav_above_threshold};
+use rockfrag_sampling::Case;
+
+/// The full header of `cases.csv` for `cfg` ([`CaseRow::header`]).
+pub fn header(cfg: &StudyConfig) -> Vec<String> {
+    CaseRow::header(cfg)
+}
+
+/// IMs of the scaled motion of a case: amplitude IMs scale with the factor (Arias and
+/// I_V with its square, frequencies and ratios not at all), which is exact for a linear
+/// scaling; CAV_2 and the exceedance time are computed at g tan(alpha).
+pub fn case_ims(base: &IntensityMeasures, rec: &Record, scale: f64, alpha: f64) -> IntensityMeasures {
+    let s = scale;
+    let (cav2, t) = cav_above_threshold(rec.accel_m_s2(), rec.dt_s(), G * alpha.tan() / s);
+    IntensityMeasures {
+        pga_g: base.pga_g * s,
+        pgv_m_s: base.pgv_m_s * s,
+        pgd_m: base.pgd_m * s,
+        cav_m_s: base.cav_m_s * s,
+        cad_m: base.cad_m * s,
+        arias_m_s: base.arias_m_s * s * s,
+        iv_m2_s: base.iv_m2_s * s * s,
+        sa_0p2_g: base.sa_0p2_g * s,
+        sa_1p0_g: base.sa_1p0_g * s,
+        psv_0p2_m_s: base.psv_0p2_m_s * s,
+        psv_1p0_m_s: base.psv_1p0_m_s * s,
+        cav2_m_s: cav2 * s,
+        t_exceed_s: t,
+        ..base.clone()
+    }
+}
+
+/// The rocking bridge of a sampled bridge: the paper's massless footing, or the
+/// bridge's own footing per unit deck mass (`FootingModel::Sampled`).
+pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Result<RockingBridge> {
+    let p = &b.props;
+    let bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)?;
+    Ok(match cfg.footing {
+        FootingModel::Massless => bridge,
+        FootingModel::Sampled => bridge.with_footing(Footing::new(
+            p.footing_mass_kg / p.mass_kg,
+            p.footing_inertia_kg_m2 / p.mass_kg,
+            p.footing_height_m,
+        )?)?,
+    })
+}
+
+/// Runs one case: its row, with the bridge, the IMs of its scaled motion and every
+/// response (an out-of-range stripe case keeps the bridge and IMs, with no response).
+pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<CaseRow> {
+    let b = &inp.bridges[c.bridge_id];
+    let p = &b.props;
+    let rec = &inp.records[c.record_index];
+    let ims = case_ims(&inp.base_ims[c.record_index], rec, c.scale_factor, p.alpha_rad);
+    let stripe = cfg.stripes.as_ref().map(|st| {
+        let li = inp.case_stripe[c.case_id] as usize;
+        (li, st.levels[li])
+    });
+    let mut row = CaseRow {
+        case_id: c.case_id,
+        bridge_id: c.bridge_id,
+        record: c.record.clone(),
+        scale_factor: c.scale_factor,
+        bridge: b.csv_values().into_iter().skip(1).collect(),
+        ims: Some(ims),
+        rocking: None,
+        asbuilt: None,
+        asbuilt_alt: None,
+        other_rules: Vec::new(),
+        stripe,
+        status: RowStatus::Ok,
+    };
+    if let Some(st) = &cfg.stripes
+        && !(st.scale_min..=st.scale_max).contains(&c.scale_factor)
+    {
+        // Counted per stripe, never analysed, never dropped: the row keeps the bridge
+        // and the IMs the scaled motion would have, with empty responses.
+        row.status = RowStatus::OutOfRange(format!(
+            "scale factor {} outside [{}, {}]",
+            c.scale_factor, st.scale_min, st.scale_max
+        ));
+        return Ok(row);
+    }
+    let scaled = rec.scaled(c.scale_factor)?;
+    let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
+    let bridge = rocking_bridge(cfg, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
+    let opts = RockingOptions {
+        impact_rule: cfg.impact_rule,
+        tail_s: cfg.rocking_tail_s,
+        omega_h: cfg.rocking_omega_h,
+        ..Default::default()
+    };
+    let r =
+        simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("case {}: rocking analysis", c.case_id))?;
+    let main = asbuilt(cfg, inp, c, &motion, cfg.asbuilt)?;
+    if cfg.compare_asbuilt {
+        let alt = asbuilt(cfg, inp, c, &motion, cfg.asbuilt.other())?;
+        row.asbuilt_alt = Some(AltAsBuiltCells { drift_ratio: alt.drift_ratio, collapsed: alt.collapsed });
+    }
+    for rule in cfg.other_rules() {
+        let a = simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
+            .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?;
+        row.other_rules.push((
+            rule,
+            Some(OtherRuleCells {
+                class: a.class,
+                drift_ratio: a.drift_ratio,
+                theta_ratio: a.theta_ratio,
+                impacts: a.impacts,
+                energy_gain_impacts: a.energy_gain_impacts,
+                truncated_sequences: a.truncated_sequences,
+            }),
+        ));
+    }
+    row.rocking = Some(RockingCells {
+        class: r.class,
+        drift_ratio: r.drift_ratio,
+        u_max_m: r.u_max_m,
+        theta_ratio: r.theta_ratio,
+        theta_max_rad: r.theta_max_rad,
+        impacts: r.impacts,
+        impacts_1pct: r.impacts_1pct,
+        uplift_time_s: r.uplift_time_s,
+        overturn_time_s: r.overturn_time_s,
+        energy_gain_impacts: r.energy_gain_impacts,
+        landings_flat: r.landings_flat,
+        landings_corner: r.landings_corner,
+        truncated_sequences: r.truncated_sequences,
+        coarse_sampling: r.coarse_sampling,
+    });
+    row.asbuilt = Some(main);
+    Ok(row)
+}
+
+/// The as-built column of case `c` under `motion`: the SDOF column of the bridge's
+/// idealised section, or the fibre beam-column of its section (height H_e, where the
+/// deck mass sits; the deck segment from H to H_e taken as column adds 0.1 % to the
+/// flexibility of a rigid segment, see `cantilever_stiffness_n_m`), with P-Delta, the
+/// deck weight as axial load and the bridge's damping ratio.
+fn asbuilt(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    c: &Case,
+    motion: &GroundMotion,
+    model: AsBuiltModel,
+) -> Result<AsBuiltCells> {
+    let b = &inp.bridges[c.bridge_id];
+    let p = &b.props;
+    match model {
+        AsBuiltModel::Sdof => {
+            let col = match inp.sdof.get(c.bridge_id) {
+                Some(Ok(col)) => *col,
+                Some(Err(e)) => bail!("case {}: bridge {}: SDOF calibration: {e}", c.case_id, c.bridge_id),
+                None => bail!("case {}: the SDOF columns were not calibrated", c.case_id),
+            };
+            let fb = simulate_fixed_base(&col, motion, cfg.fixed_base_tail_s)
+                .with_context(|| format!("case {}: as-built analysis", c.case_id))?;
+            let drift =
+                if fb.collapsed { fb.drift_ratio.max(rockfrag_dynamics::COLLAPSE_DRIFT) } else { fb.drift_ratio };
+            Ok(AsBuiltCells {
+                drift_ratio: drift,
+                ductility: fb.ductility,
+                residual_m: fb.residual_m,
+                collapsed: fb.collapsed,
+            })
+        }
+        AsBuiltModel::Fibre => {
+            let opts = rockfrag_dynamics::ColumnOptions::default();
+            let fs = inp.columns[c.bridge_id]
+                .fibre_section(rockfrag_sampling::FIBRE_LAYERS)
+                .with_context(|| format!("case {}: bridge {}: fibre section", c.case_id, c.bridge_id))?;
+            let r = rockfrag_dynamics::simulate_fibre_column(
+                &fs,
+                p.he_m,
+                p.mass_kg,
+                p.axial_load_n,
+                b.sample.zeta,
+                motion,
+                cfg.fixed_base_tail_s,
+                opts,
+            )
+            .with_context(|| format!("case {}: fibre as-built analysis", c.case_id))?;
+            let drift = if r.collapsed { r.drift_ratio.max(opts.collapse_drift) } else { r.drift_ratio };
+            Ok(AsBuiltCells {
+                drift_ratio: drift,
+                ductility: drift * p.he_m / p.uy_m,
+                residual_m: r.residual_m,
+                collapsed: r.collapsed,
+            })
+        }
+    }
+}
+
+/// The row of a failed case: the case's own cells and the error.
+pub(crate) fn failed_row(c: &Case, msg: &str) -> CaseRow {
+    CaseRow {
+        case_id: c.case_id,
+        bridge_id: c.bridge_id,
+        record: c.record.clone(),
+        scale_factor: c.scale_factor,
+        bridge: Vec::new(),
+        ims: None,
+        rocking: None,
+        asbuilt: None,
+        asbuilt_alt: None,
+        other_rules: Vec::new(),
+        stripe: None,
+        status: RowStatus::Failed(msg.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rockfrag_motions::ImOptions;
+
+    #[test]
+    fn scaled_ims_equal_the_ims_of_the_scaled_record() {
+        let suite = rockfrag_motions::embedded_suite().unwrap();
+        let rec = &suite[7].record;
+        let base = IntensityMeasures::compute(rec, &ImOptions::default()).unwrap();
+        let (scale, alpha) = (1.7, 0.2f64);
+        let fast = case_ims(&base, rec, scale, alpha);
+        let opts = ImOptions { threshold_g: alpha.tan(), ..ImOptions::default() };
+        let direct = IntensityMeasures::compute(&rec.scaled(scale).unwrap(), &opts).unwrap();
+        for (k, (a, b)) in IntensityMeasures::COLUMNS.iter().zip(fast.values().iter().zip(direct.values())) {
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-12), "{k}: {a} vs {b}");
+        }
+    }
+}

@@ -1,0 +1,15 @@
+//! Running a study: its inputs (population, motion set, design), every case analysed
+//! and streamed to the cases table with resume, shards and their merge, and the motion
+//! set stored once in the study directory.
+
+mod case;
+mod inputs;
+pub mod merge;
+pub mod motion_store;
+mod shard;
+
+pub use case::{case_ims, header, rocking_bridge};
+pub use inputs::{Inputs, prepare, prepare_in, write_motions};
+pub use merge::{Merged, merge};
+pub use motion_store::StoreOutcome;
+pub use shard::{RunOptions, Shard, prepare_dir, run_cases, run_shard};
