@@ -161,7 +161,7 @@ def sample_population(
     columns of ``rockfrag sample --csv``. ``config``: a PopulationConfig RON file."""
 
 def fragility(
-    models: str = "paper",
+    models: str = "study",
     alpha: Optional[float] = None,
     pgv: Union[None, str, npt.ArrayLike] = None,
     *,
@@ -257,9 +257,11 @@ class Study:
         resume: bool = False,
         keep_going: bool = False,
         cases_only: bool = False,
+        overwrite: bool = False,
     ) -> StudyResult:
         """Runs the study into ``out_dir`` as ``rockfrag study --out`` (progress on
-        stderr)."""
+        stderr); a directory holding a study of another configuration is refused
+        unless ``overwrite``."""
 
 def read_cases(path: _Path) -> pd.DataFrame:
     """A study's ``cases.csv`` (checked by rockfrag's typed reader) or ``cases.parquet``

@@ -15,9 +15,20 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
+/// The workspace root (resolved: no `xtask/..` in the paths it prints).
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    let r = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    std::fs::canonicalize(&r).unwrap_or(r)
 }
+
+/// Files of the default study's output that the repository ships, (output file, its
+/// copy in the repository): the `study` and `study-stepwise` model sets and the
+/// README's headline figure. `--check` fails when a fresh run differs from a copy.
+const SHIPPED: [(&str, &str); 3] = [
+    ("models_paper_form.ron", "crates/fragility/data/study_paper_form.ron"),
+    ("models.ron", "crates/fragility/data/study_stepwise.ron"),
+    ("fig21_study_paper_form_overturn.svg", "docs/fig21_study_paper_form_overturn.svg"),
+];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -63,7 +74,7 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     let t0 = Instant::now();
     let status = Command::new(&cargo)
         .current_dir(root())
-        .args(["run", "--release", "--quiet", "-p", "rockfrag-cli", "--", "study", "--motions"])
+        .args(["run", "--release", "--quiet", "-p", "rockfrag-cli", "--", "study", "--overwrite", "--motions"])
         .arg(&motions)
         .arg("--out")
         .arg(&out)
@@ -76,6 +87,57 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     let summary_path = out.join("summary.json");
     let s = read_summary(&summary_path)?;
     let t = read_json(&out.join("timings.json"))?;
+    print_summary(&s, &t, &out, &motions, wall);
+    let expected_path = match motions.as_str() {
+        "paper-like" => root().join("xtask/expected_summary.json"),
+        "fema-p695" => root().join("xtask/expected_summary_fema_p695.json"),
+        _ if check || bless => bail!("--check and --bless compare the paper-like or fema-p695 sets only"),
+        _ => root().join("xtask/expected_summary.json"),
+    };
+    // What the default (paper-like) study also owns in the repository: the model sets
+    // `rockfrag fragility`, `design` and `risk` default to, and the README's figure.
+    let owned: Vec<(PathBuf, PathBuf)> = if motions == "paper-like" {
+        SHIPPED.iter().map(|(from, to)| (out.join(from), root().join(to))).collect()
+    } else {
+        Vec::new()
+    };
+    if bless {
+        std::fs::copy(&summary_path, &expected_path)
+            .with_context(|| format!("copying {} to {}", summary_path.display(), expected_path.display()))?;
+        println!("wrote {} (read its diff before committing it)", expected_path.display());
+        for (from, to) in &owned {
+            std::fs::copy(from, to).with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+            println!("wrote {}", to.display());
+        }
+    }
+    if check {
+        read_summary(&expected_path)?;
+        let mut problems = compare(&read_json(&expected_path)?, &read_json(&summary_path)?);
+        for (from, to) in &owned {
+            let (a, b) = (std::fs::read(from), std::fs::read(to));
+            if a.is_err() || a.ok() != b.ok() {
+                problems.push(format!(
+                    "{} differs from this run's {} (cargo xtask reproduce --bless replaces it)",
+                    to.display(),
+                    from.display()
+                ));
+            }
+        }
+        if problems.is_empty() {
+            println!("check: the summary equals {} exactly", expected_path.display());
+        } else {
+            for p in &problems {
+                eprintln!("check: {p}");
+            }
+            return Ok(ExitCode::FAILURE);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The one-screen summary of a run: classes, rules, refits, the balance point, the
+/// admissible ranges and answers, the as-built models, and the stage times.
+fn print_summary(s: &Summary, t: &Value, out: &Path, motions: &str, wall: f64) {
     let c = &s.classes;
     println!("rockfrag reproduce: {} (motions: {motions})", out.display());
     println!(
@@ -153,30 +215,6 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         t["wall_seconds"].as_f64().unwrap_or(f64::NAN),
         t["threads"]
     );
-    let expected_path = match motions.as_str() {
-        "paper-like" => root().join("xtask/expected_summary.json"),
-        "fema-p695" => root().join("xtask/expected_summary_fema_p695.json"),
-        _ if check || bless => bail!("--check and --bless compare the paper-like or fema-p695 sets only"),
-        _ => root().join("xtask/expected_summary.json"),
-    };
-    if bless {
-        std::fs::copy(&summary_path, &expected_path)
-            .with_context(|| format!("copying {} to {}", summary_path.display(), expected_path.display()))?;
-        println!("wrote {} (read its diff before committing it)", expected_path.display());
-    }
-    if check {
-        read_summary(&expected_path)?;
-        let problems = compare(&read_json(&expected_path)?, &read_json(&summary_path)?);
-        if problems.is_empty() {
-            println!("check: the summary equals {} exactly", expected_path.display());
-        } else {
-            for p in &problems {
-                eprintln!("check: {p}");
-            }
-            return Ok(ExitCode::FAILURE);
-        }
-    }
-    Ok(ExitCode::SUCCESS)
 }
 
 /// The summary, read with the study's own types (a missing or mistyped field is an

@@ -8,9 +8,12 @@ use std::process::ExitCode;
 /// The bridge, model and method options shared by both commands.
 #[derive(Debug, clap::Args)]
 pub struct CaseArgs {
-    /// Model set: `paper`, `paper_corrected` or a RON file (e.g. a study's models.ron).
-    #[arg(long, default_value = "paper")]
-    models: String,
+    /// Model set: `study` (the default: the paper's equation forms refitted by the
+    /// default study, whose decision the study reports), `study-stepwise`,
+    /// `paper-as-printed` (Eqs. (10)-(15) as printed), `paper-corrected` (Eq. (15)'s
+    /// omega_p sign flipped), or a RON file (e.g. a study's models.ron).
+    #[arg(long)]
+    models: Option<String>,
     /// PGV levels FROM:TO:N (m/s, log-spaced).
     #[arg(long, default_value = "0.02:2.0:50", value_parser = parse_pgv)]
     pgv: Values,
@@ -58,6 +61,16 @@ pub struct CaseArgs {
 }
 
 impl CaseArgs {
+    /// The model set of `--models` (default `study`), with a warning on stderr for the
+    /// paper's equations as printed.
+    fn models(&self) -> Result<rockfrag_fragility::ModelSet> {
+        let m = rockfrag_study::outputs::load_models(self.models.as_deref().unwrap_or("study"))?;
+        if m.is_paper_as_printed() {
+            eprintln!("{}", rockfrag_study::outputs::PAPER_AS_PRINTED_WARNING);
+        }
+        Ok(m)
+    }
+
     fn case(&self) -> SampleCase {
         SampleCase {
             alpha_rad: self.alpha.unwrap_or(std::f64::consts::PI / 15.0),
@@ -145,7 +158,7 @@ fn method(c: &CaseArgs) -> Result<Method> {
 }
 
 fn fragility_bootstrap(a: &FragilityArgs, path: &std::path::Path) -> Result<ExitCode> {
-    if a.case.models != "paper" {
+    if a.case.models.is_some() {
         bail!("--bootstrap-cases refits the models of the cases: leave --models out");
     }
     let mut cfg = rockfrag_study::StudyConfig::default_study();
@@ -167,7 +180,7 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
     if let Some(p) = a.bootstrap_cases.clone() {
         return fragility_bootstrap(&a, &p);
     }
-    let models = rockfrag_study::outputs::load_models(&a.case.models)?;
+    let models = a.case.models()?;
     let case = a.case.case();
     let pts = fragility_curves(&models, &Capacities::default(), &case, &a.case.pgvs(), method(&a.case)?)?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), rockfrag_study::outputs::curves_csv(&pts)?.as_bytes())?;
@@ -184,7 +197,7 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
 
 pub fn design(a: DesignArgs) -> Result<ExitCode> {
     use rockfrag_study::outputs::{design_json, sweep_csv};
-    let models = rockfrag_study::outputs::load_models(&a.case.models)?;
+    let models = a.case.models()?;
     let (pi, range) = (std::f64::consts::PI, rockfrag_fragility::DESIGN_ALPHA_RANGE_RAD);
     let alphas =
         a.alphas.clone().map(|v| v.0).unwrap_or_else(|| {
@@ -241,11 +254,7 @@ pub fn risk(a: RiskArgs) -> Result<ExitCode> {
     let out = if let (Some(m), Some(b)) = (a.fragility_median, a.fragility_beta) {
         rockfrag_study::outputs::lognormal_risk_json(&hazard, m, b)?
     } else {
-        rockfrag_study::outputs::damage_state_risk_json(
-            &rockfrag_study::outputs::load_models(&a.case.models)?,
-            &a.case.case(),
-            &hazard,
-        )?
+        rockfrag_study::outputs::damage_state_risk_json(&a.case.models()?, &a.case.case(), &hazard)?
     };
     crate::output::print_json(&out)?;
     Ok(ExitCode::SUCCESS)

@@ -80,10 +80,24 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) if broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("rockfrag: error: {e:#}");
+            eprintln!("rockfrag: error: {}", chain_once(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes, `outer: inner: cause`, each once: a transparent wrapper
+/// (a library error forwarding its source's message) repeats its cause's text, which is
+/// printed only the first time.
+fn chain_once(e: &anyhow::Error) -> String {
+    let mut out: Vec<String> = Vec::new();
+    for c in e.chain() {
+        let s = c.to_string();
+        if !out.iter().any(|o| o.ends_with(&s)) {
+            out.push(s);
+        }
+    }
+    out.join(": ")
 }
 
 /// A closed downstream pipe (`rockfrag sample | head`) ends output quietly.

@@ -17,6 +17,11 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s).map_err(|e| e.to_string())
 }
 
+/// `--motions`: a set's name or an existing folder, checked before any work.
+fn parse_motions(s: &str) -> Result<motion_set::MotionSource, String> {
+    motion_set::MotionSource::from_flag(s).map_err(|e| e.to_string())
+}
+
 /// `IM:FROM:TO:N` of `--stripes`, checked before any work.
 fn parse_stripes(s: &str) -> Result<config::Stripes, String> {
     config::Stripes::parse(s).map_err(|e| e.to_string())
@@ -52,8 +57,12 @@ pub struct StudyArgs {
     cases_only: bool,
     /// Motion set, overriding the configuration: paper-like, fema-p695, or a folder of
     /// AT2 files.
+    #[arg(long, value_parser = parse_motions)]
+    motions: Option<motion_set::MotionSource>,
+    /// Replace a study of another configuration in --out (refused otherwise, naming the
+    /// keys that differ).
     #[arg(long)]
-    motions: Option<String>,
+    overwrite: bool,
     /// Rerun the stepwise selection in every bootstrap replicate.
     #[arg(long)]
     bootstrap_reselect: bool,
@@ -136,11 +145,11 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     }
     if let Some(m) = &a.motions {
         cfg.records_dir = None;
-        cfg.motions = motion_set::MotionSource::from_flag(m);
+        cfg.motions = m.clone();
     }
     let opts = RunOptions { resume: a.resume, keep_going: a.keep_going };
     let bar = Bar::new(a.quiet);
-    let study = Study::new(cfg);
+    let study = Study::new(cfg).overwrite(a.overwrite);
     if a.motions_only {
         let t = Instant::now();
         let inp = study.build_motions(&a.out)?;

@@ -6,20 +6,13 @@
 #[non_exhaustive]
 pub enum FragilityError {
     /// No built-in model set of that name.
-    #[error("unknown model set {0:?} (built in: paper, paper_corrected)")]
+    #[error(
+        "unknown model set {0:?}: not a file, nor a built-in set (study, study-stepwise, paper-as-printed, paper-corrected)"
+    )]
     UnknownModelSet(String),
-    /// A model file does not parse.
-    #[error("model set {source_name}: line {line}, column {column}: {message}")]
-    Parse {
-        /// File name.
-        source_name: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// Parser message.
-        message: String,
-    },
+    /// A model file does not parse: the file, line and key or value named.
+    #[error("model set {0}")]
+    Parse(String),
     /// A model needs a quantity the scenario does not define.
     #[error("model {model} needs {quantity} for predictor {predictor}, which the scenario does not define")]
     MissingQuantity {

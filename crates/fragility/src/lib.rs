@@ -33,7 +33,7 @@ pub use curves::{
 };
 pub use decision::{DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, alpha_sweep, decide};
 pub use error::{FragilityError, Result};
-pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet};
+pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet, STUDY_PAPER_FORM_RON, STUDY_STEPWISE_RON};
 pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};
 pub use predictors::{Predictor, Scenario, evaluate};
 pub use risk::{HAZARD_EXAMPLE_CSV, HazardCurve, damage_state_rates, probability_in_years};

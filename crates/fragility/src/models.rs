@@ -5,6 +5,7 @@ use crate::predictors::{Predictor, Scenario, evaluate};
 
 /// A linear predictor b0 + sum b_j x_j over named predictors.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LinearPredictor {
     /// Intercept.
     pub intercept: f64,
@@ -25,6 +26,7 @@ impl LinearPredictor {
 
 /// Logistic class model, Eq. (9): P = 1 / (1 + exp(-eta)).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ClassModel {
     /// The linear predictor eta.
     pub eta: LinearPredictor,
@@ -39,6 +41,7 @@ impl ClassModel {
 
 /// Lognormal demand model: ln(EDP) = b' x + e, e ~ N(0, variance) (Eqs. (12)-(15)).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DemandModel {
     /// Mean of ln(EDP).
     pub mean: LinearPredictor,
@@ -55,6 +58,7 @@ impl DemandModel {
 
 /// The study's model set (section 4, Fig. 9) plus the as-built drift model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelSet {
     /// Name.
     pub name: String,
@@ -77,6 +81,14 @@ pub struct ModelSet {
 fn lp(intercept: f64, terms: &[(Predictor, f64)]) -> LinearPredictor {
     LinearPredictor { intercept, terms: terms.to_vec() }
 }
+
+/// `models_paper_form.ron` of the default study (`cargo xtask reproduce`, paper-like
+/// motions), embedded: the `study` model set. `cargo xtask reproduce --check` fails
+/// when a fresh run's file differs, and `--bless` replaces it.
+pub const STUDY_PAPER_FORM_RON: &str = include_str!("../data/study_paper_form.ron");
+
+/// `models.ron` (the stepwise models) of the default study: the `study-stepwise` set.
+pub const STUDY_STEPWISE_RON: &str = include_str!("../data/study_stepwise.ron");
 
 impl ModelSet {
     /// Eqs. (10)-(15) with the printed coefficients; error variances 0.18, 0.03, 0.40 and
@@ -151,23 +163,39 @@ impl ModelSet {
         self.predictor(key).map(|lp| std::iter::once(lp.intercept).chain(lp.terms.iter().map(|t| t.1)).collect())
     }
 
-    /// A built-in set by name (`paper`, `paper_corrected`).
+    /// The names of the built-in sets: `study` (the default of `rockfrag fragility`,
+    /// `design` and `risk`: the paper's equation forms refitted by the default study,
+    /// whose decision the study reports), `study-stepwise` (the default study's stepwise
+    /// models), `paper-as-printed` (alias `paper`) and `paper-corrected` (alias
+    /// `paper_corrected`).
+    pub const BUILTIN: [&'static str; 4] = ["study", "study-stepwise", "paper-as-printed", "paper-corrected"];
+
+    /// A built-in set by name ([`ModelSet::BUILTIN`]).
     pub fn builtin(name: &str) -> Result<ModelSet> {
         match name {
-            "paper" => Ok(ModelSet::paper()),
-            "paper_corrected" => Ok(ModelSet::paper_corrected()),
+            "study" => ModelSet::from_ron(STUDY_PAPER_FORM_RON, "the default study's models_paper_form.ron"),
+            "study-stepwise" => ModelSet::from_ron(STUDY_STEPWISE_RON, "the default study's models.ron"),
+            "paper" | "paper-as-printed" => Ok(ModelSet::paper()),
+            "paper_corrected" | "paper-corrected" => Ok(ModelSet::paper_corrected()),
             other => Err(FragilityError::UnknownModelSet(other.to_string())),
         }
     }
 
+    /// The default study's paper-form refit ([`ModelSet::builtin`]`("study")`).
+    pub fn study() -> ModelSet {
+        ModelSet::builtin("study").expect("the embedded study models read")
+    }
+
+    /// Whether the set is the paper's equations as printed, whose Eq. (15) has the sign
+    /// of the omega_p term that gives about 10 % as-built drift at PGV 0.25 m/s for the
+    /// Fig. 21 bridge (callers warn).
+    pub fn is_paper_as_printed(&self) -> bool {
+        *self == ModelSet::paper()
+    }
+
     /// Parses a RON model set; errors carry the position.
     pub fn from_ron(text: &str, source_name: &str) -> Result<ModelSet> {
-        let m: ModelSet = ron::from_str(text).map_err(|e| FragilityError::Parse {
-            source_name: source_name.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+        let m: ModelSet = rockfrag_config::from_ron(text, source_name).map_err(|e| FragilityError::Parse(e.0))?;
         for (name, d) in [
             ("drift_full_contact", &m.drift_full_contact),
             ("drift_rocking", &m.drift_rocking),

@@ -7,6 +7,7 @@ use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 /// Everything a predictor may need: the ground motion's IMs and the bridge's parameters.
 /// Undefined quantities are `None`; a model that needs one fails with a clear error.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// PGV, m/s.
     pub pgv_m_s: Option<f64>,
@@ -55,6 +56,7 @@ macro_rules! predictors {
         /// A predictor of the demand and class models. The `name` is the column name used
         /// in the study's tables and in model files.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
         #[serde(rename_all = "snake_case")]
         pub enum Predictor {
             $( #[doc = $doc] $variant, )*

@@ -734,7 +734,7 @@ fn pgv_arg(pgv: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
 /// (f_r 1.1 rad/s, omega_n 10 rad/s, zeta 4.5 %, omega_p 20 rad/s, omega_v 5 f_r,
 /// CAV_2 3 m/s, alpha pi/15).
 #[pyfunction]
-#[pyo3(signature = (models = "paper", alpha = None, pgv = None, *, fr = None, omega_n = None, zeta = None,
+#[pyo3(signature = (models = "study", alpha = None, pgv = None, *, fr = None, omega_n = None, zeta = None,
                     omega_p = None, omega_v = None, cav2 = None, method = "closed-form", samples = 1_000_000,
                     seed = 1, independent_levels = false))]
 #[allow(
@@ -759,6 +759,11 @@ fn fragility<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
         let set = outputs::load_models(models).map_err(py_err)?;
+        if set.is_paper_as_printed() {
+            let msg =
+                std::ffi::CString::new(outputs::PAPER_AS_PRINTED_WARNING).map_err(|e| value_err(e.to_string()))?;
+            PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &msg, 1)?;
+        }
         let d = rockfrag_fragility::SampleCase::default();
         let fr = fr.unwrap_or(d.fr_rad_s);
         let case = rockfrag_fragility::SampleCase {
@@ -906,8 +911,12 @@ fn merge_json(base: &mut Value, user: Value, path: &str) -> PyResult<()> {
                     }
                     None => {
                         let keys: Vec<&str> = b.keys().map(String::as_str).collect();
+                        let hint = match rockfrag_config::nearest(&k, &keys) {
+                            Some(n) => format!("did you mean {n:?}? "),
+                            None => String::new(),
+                        };
                         return Err(value_err(format!(
-                            "unknown configuration key {here:?} (known: {})",
+                            "unknown configuration key {here:?}: {hint}(known: {})",
                             keys.join(", ")
                         )));
                     }
@@ -1002,7 +1011,11 @@ impl PyStudy {
     /// Runs the whole study into `out_dir` (as `rockfrag study --out`): the population,
     /// motion set and design, every time-history analysis into `cases.csv`, then
     /// learning, the analyses, the figures and `report.md` (unless `cases_only`).
-    #[pyo3(signature = (out_dir, progress = true, resume = false, keep_going = false, cases_only = false))]
+    #[pyo3(signature = (out_dir, progress = true, resume = false, keep_going = false, cases_only = false, overwrite = false))]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "a Python signature: every parameter is one keyword argument of the function"
+    )]
     fn run(
         &self,
         py: Python<'_>,
@@ -1011,11 +1024,12 @@ impl PyStudy {
         resume: bool,
         keep_going: bool,
         cases_only: bool,
+        overwrite: bool,
     ) -> PyResult<PyStudyResult> {
         guard(|| {
             let opts = rockfrag_study::StudyOptions { resume, keep_going, cases_only, ..Default::default() };
             let bar = StderrProgress { shown: progress, ..Default::default() };
-            let study = rockfrag_study::Study::new(self.cfg.clone());
+            let study = rockfrag_study::Study::new(self.cfg.clone()).overwrite(overwrite);
             let outcome = py.detach(|| study.run(&out_dir, opts, &rockfrag_report::Report, &bar)).map_err(py_err)?;
             Ok(PyStudyResult { out_dir, cases_only, failures: outcome.failures, n_cases: outcome.cases })
         })

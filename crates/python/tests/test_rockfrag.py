@@ -399,7 +399,7 @@ def test_read_cases_refuses_a_malformed_cell(tmp_path):
                                               section="/no/section.ron", height_m=7.0, mass_kg=1e5),
          FileNotFoundError, "/no/section.ron"),
         (lambda: rockfrag.sample_population(n=0), ValueError, "n"),
-        (lambda: rockfrag.fragility(models="nope"), ValueError, "paper_corrected"),
+        (lambda: rockfrag.fragility(models="nope"), ValueError, "paper-corrected"),
         (lambda: rockfrag.fragility(pgv="0.1:1"), ValueError, "FROM:TO:N"),
         (lambda: rockfrag.fragility(method="exact"), ValueError, "monte-carlo"),
         (lambda: rockfrag.Study({"n_bridge": 3}), ValueError, "unknown configuration key \"n_bridge\""),

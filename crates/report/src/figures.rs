@@ -60,9 +60,12 @@ pub struct DecisionFigures {
     pub rates: String,
 }
 
+/// The legend's name of the bootstrap bands.
+pub const BOOTSTRAP_BAND: &str = "shaded: 90 % bootstrap band (5-95 % of the replicates)";
+
 /// The shaded 90 % bootstrap band of column `f`.
 pub fn shade(reps: &[Vec<CurvePoint>], f: fn(&CurvePoint) -> f64, color: usize) -> Series {
-    crate::plot::band(&band_of(reps, f), Some(color))
+    crate::plot::named_band(BOOTSTRAP_BAND, &band_of(reps, f), Some(color))
 }
 
 fn paired(mut s: Series, color: usize) -> Series {
@@ -404,7 +407,7 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
         let mut series = Vec::new();
         if let Ok(f) = &st.fit {
             let tri: Vec<(f64, f64, f64)> = f.curve.iter().map(|c| (c.0, c.2, c.3)).collect();
-            series.push(crate::plot::band(&tri, Some(0)));
+            series.push(crate::plot::named_band("shaded: 90 % Wald band of the outcome fit", &tri, Some(0)));
             series.push(Series {
                 name: "outcome MLE (probit)".into(),
                 points: f.curve.iter().map(|c| (c.0, c.1)).collect(),
@@ -412,7 +415,7 @@ pub fn fig22(dir: &Path, a: &Analysis) -> Result<Vec<String>> {
                 color: Some(0),
             });
         }
-        series.push(crate::plot::band(&st.psdm_band, Some(1)));
+        series.push(crate::plot::named_band("shaded: 90 % bootstrap band of the PSDM route", &st.psdm_band, Some(1)));
         series.push(Series {
             name: "PSDM route (paper-form refit)".into(),
             points: st.psdm.clone(),

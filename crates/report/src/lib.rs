@@ -15,6 +15,7 @@
 //! ```
 
 pub mod figures;
+pub mod layout;
 pub mod plot;
 pub mod render;
 

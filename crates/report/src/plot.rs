@@ -2,6 +2,7 @@
 //! figures and the study report. Hand-written: text is emitted as SVG `<text>` in a
 //! generic sans-serif font, so no font library is needed to draw or read a figure.
 
+use crate::layout::text_width;
 use std::fmt::Write;
 
 /// How a series is drawn.
@@ -16,6 +17,11 @@ pub enum Style {
     /// A shaded band: `points` holds the lower edge left to right, then the upper edge
     /// right to left (see [`band`]); not in the legend.
     Band,
+}
+
+/// [`band`] with a name for the legend (bands of one name share one entry).
+pub fn named_band(name: &str, tri: &[(f64, f64, f64)], color: Option<usize>) -> Series {
+    Series { name: name.into(), ..band(tri, color) }
 }
 
 /// A shaded band series from (x, lower, upper) triples.
@@ -132,7 +138,7 @@ impl Frame {
     /// log axis), overridden by the chart's ranges, padded by 5 % in y, squared for a
     /// diagonal.
     fn of(c: &Chart) -> Frame {
-        let (w, h) = (800.0, 480.0);
+        let (w, h): (f64, f64) = (800.0, 480.0);
         let (ml, mr, mt, mb) = (80.0, 270.0, 40.0, 60.0);
         let pts = c.series.iter().flat_map(|s| s.points.iter()).filter(|p| c.plottable(p));
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -166,7 +172,14 @@ impl Frame {
         if y1 <= y0 {
             y1 = y0 + 1.0;
         }
-        Frame { w, h, ml, mt, pw: w - ml - mr, ph: h - mt - mb, x0, x1, y0, y1, x_log: c.x_log }
+        // The canvas grows to hold the title and the legend (its widest entry, and one
+        // row of 20 px per entry), so that no text leaves the picture.
+        let entries = legend_entries(c);
+        let widest = entries.iter().map(|e| text_width(&e.name, 12.0)).fold(0.0, f64::max);
+        let legend_w = 12.0 + 30.0 + widest + 10.0;
+        let w = w.max(ml + (w - ml - mr) + legend_w).max(text_width(&c.title, 16.0) + 20.0);
+        let h = h.max(mt + 14.0 + 20.0 * entries.len() as f64 + 10.0);
+        Frame { w, h, ml, mt, pw: 800.0 - ml - mr, ph: h - mt - mb, x0, x1, y0, y1, x_log: c.x_log }
     }
 
     /// Canvas x of data x.
@@ -228,12 +241,9 @@ fn svg_axes(s: &mut String, c: &Chart, f: &Frame) {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="Helvetica, Arial, sans-serif">"#
     );
     let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="24" font-size="16" text-anchor="middle">{}</text>"#,
-        ml + pw / 2.0,
-        esc(&c.title)
-    );
+    // The title over the plot, or over the canvas when it is wider than the plot.
+    let tx_title = if text_width(&c.title, 16.0) + 20.0 <= 2.0 * (ml + pw / 2.0) { ml + pw / 2.0 } else { w / 2.0 };
+    let _ = writeln!(s, r#"<text x="{tx_title}" y="24" font-size="16" text-anchor="middle">{}</text>"#, esc(&c.title));
     for t in &f.x_ticks() {
         let x = f.tx(*t);
         let _ = writeln!(s, r##"<line x1="{x:.1}" y1="{mt}" x2="{x:.1}" y2="{:.1}" stroke="#e0e0e0"/>"##, mt + ph);
@@ -301,9 +311,9 @@ fn svg_bands(s: &mut String, c: &Chart, f: &Frame) {
     }
 }
 
-/// Every series but the bands, each with its legend entry to the right of the plot.
+/// Every series but the bands, then the legend to the right of the plot: one entry per
+/// line or point series, and one per distinct band name (a shaded swatch).
 fn svg_series(s: &mut String, c: &Chart, f: &Frame) {
-    let mut slot = 0usize;
     for (i, ser) in c.series.iter().enumerate() {
         if ser.style == Style::Band {
             continue;
@@ -332,14 +342,24 @@ fn svg_series(s: &mut String, c: &Chart, f: &Frame) {
                 );
             }
         }
+    }
+    let lx = f.ml + f.pw + 12.0;
+    for (slot, e) in legend_entries(c).iter().enumerate() {
         let ly = f.mt + 14.0 + 20.0 * slot as f64;
-        slot += 1;
-        let lx = f.ml + f.pw + 12.0;
-        match ser.style {
+        let col = e.color;
+        match e.style {
             Style::Points => {
                 let _ = writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{col}"/>"#, lx + 12.0, ly - 4.0);
             }
-            _ => {
+            Style::Band => {
+                let _ = writeln!(
+                    s,
+                    r#"<rect x="{lx:.1}" y="{:.1}" width="24" height="10" fill="{col}" fill-opacity="0.25"/>"#,
+                    ly - 9.0
+                );
+            }
+            Style::Line | Style::Dashed => {
+                let dash = if e.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
                 let _ = writeln!(
                     s,
                     r#"<line x1="{lx:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{col}" stroke-width="2"{dash}/>"#,
@@ -349,8 +369,39 @@ fn svg_series(s: &mut String, c: &Chart, f: &Frame) {
                 );
             }
         }
-        let _ = writeln!(s, r#"<text x="{:.1}" y="{ly:.1}" font-size="12">{}</text>"#, lx + 30.0, esc(&ser.name));
+        let _ = writeln!(s, r#"<text x="{:.1}" y="{ly:.1}" font-size="12">{}</text>"#, lx + 30.0, esc(&e.name));
     }
+}
+
+/// One entry of a chart's legend.
+struct LegendEntry {
+    name: String,
+    style: Style,
+    color: &'static str,
+}
+
+/// The legend of a chart: every line and point series in order, then one entry per
+/// distinct name of the named bands (in the bands' colour when they share one, grey
+/// otherwise).
+fn legend_entries(c: &Chart) -> Vec<LegendEntry> {
+    let color = |i: usize, ser: &Series| COLORS[ser.color.unwrap_or(i) % COLORS.len()];
+    let mut out: Vec<LegendEntry> = c
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.style != Style::Band)
+        .map(|(i, s)| LegendEntry { name: s.name.clone(), style: s.style, color: color(i, s) })
+        .collect();
+    let mut bands: Vec<LegendEntry> = Vec::new();
+    for (i, s) in c.series.iter().enumerate().filter(|(_, s)| s.style == Style::Band && !s.name.is_empty()) {
+        match bands.iter_mut().find(|b| b.name == s.name) {
+            Some(b) if b.color != color(i, s) => b.color = "#888888",
+            Some(_) => {}
+            None => bands.push(LegendEntry { name: s.name.clone(), style: Style::Band, color: color(i, s) }),
+        }
+    }
+    out.extend(bands);
+    out
 }
 
 /// One histogram panel.
@@ -565,6 +616,7 @@ pub fn design_chart(model_set: &str, pts: &[rockfrag_fragility::DesignPoint], al
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::layout::texts_outside;
 
     /// Checks that `svg` is well-formed XML as far as a renderer needs: every element
     /// closed in order, attributes quoted, no stray `<` or `&` in text. Returns the text
@@ -630,5 +682,73 @@ mod tests {
         for label in ["P(O) &amp; as-built &lt;DS4&gt;", "PGV (m/s)", "Probability", "overturning", "as-built DS4"] {
             assert!(texts.iter().any(|t| t.contains(label)), "no <text> holds {label:?}: {texts:?}");
         }
+    }
+
+    fn series(name: &str, style: Style, points: Vec<(f64, f64)>) -> Series {
+        Series { name: name.into(), points, style, color: None }
+    }
+
+    /// The frame maps the data's ends to the plot's edges (80 px from the left, 270 px
+    /// of legend on the right, 40 px top, 60 px bottom of 800 x 480), with 5 % padding
+    /// in y; a log axis ticks 1, 2 and 5 of every decade.
+    #[test]
+    fn the_frame_maps_the_data_to_the_plot_area() {
+        let mut c = Chart::fragility("t", vec![series("a", Style::Line, vec![(0.05, 0.0), (2.0, 1.0)])]);
+        c.y_range = None;
+        let f = Frame::of(&c);
+        assert!((f.tx(0.05) - 80.0).abs() < 1e-9 && (f.tx(2.0) - 530.0).abs() < 1e-9);
+        assert!((f.y0 + 0.05).abs() < 1e-12 && (f.y1 - 1.05).abs() < 1e-12);
+        assert!((f.ty(f.y0) - 420.0).abs() < 1e-9 && (f.ty(f.y1) - 40.0).abs() < 1e-9);
+        assert!(f.x_log);
+        assert_eq!(f.x_ticks(), vec![0.05, 0.1, 0.2, 0.5, 1.0, 2.0]);
+        // A non-finite point and, on a log axis, x <= 0 are left out of the frame.
+        c.series.push(series("b", Style::Points, vec![(0.0, 5.0), (f64::NAN, 3.0)]));
+        assert_eq!(Frame::of(&c).x0, 0.05);
+    }
+
+    /// Bands are drawn under every line, lines and points each get a legend entry in
+    /// order, a band none.
+    #[test]
+    fn bands_lie_under_the_lines_and_every_line_has_its_legend_entry() {
+        let c = Chart::fragility(
+            "t",
+            vec![
+                series("line", Style::Line, vec![(0.1, 0.1), (1.0, 0.5)]),
+                band(&[(0.1, 0.0, 0.2), (1.0, 0.4, 0.6)], Some(0)),
+                series("dashed", Style::Dashed, vec![(0.1, 0.2), (1.0, 0.7)]),
+                series("points", Style::Points, vec![(0.2, 0.3), (0.5, 0.4)]),
+            ],
+        );
+        let svg = render_svg(&c);
+        let polygon = svg.find("<polygon").expect("the band");
+        assert!(polygon < svg.find("<polyline").expect("a line"), "the band is drawn first");
+        assert_eq!(svg.matches("<polygon").count(), 1);
+        assert_eq!(svg.matches("<polyline").count(), 2);
+        // Two data points and one legend marker.
+        assert_eq!(svg.matches("<circle").count(), 3);
+        let texts = well_formed_texts(&svg);
+        let legend: Vec<&String> =
+            texts.iter().filter(|t| ["line", "dashed", "points"].contains(&t.as_str())).collect();
+        assert_eq!(legend, ["line", "dashed", "points"]);
+        assert_eq!(svg.matches("stroke-dasharray=\"6 4\"").count(), 2, "the dashed line and its legend entry");
+    }
+
+    /// A long title and long legend entries widen the canvas instead of leaving it; a
+    /// named band gets one legend entry however many bands carry the name.
+    #[test]
+    fn long_titles_and_legends_stay_inside_the_picture() {
+        let long = "rocking repair cost, as-built from outcomes, study paper form, impact rule udot";
+        let mut series = vec![series(long, Style::Line, vec![(0.1, 0.1), (1.0, 0.5)])];
+        for k in 0..3 {
+            series.push(named_band("shaded: 90 % bootstrap band", &[(0.1, 0.0, 0.2), (1.0, 0.4, 0.6)], Some(k)));
+        }
+        let c = Chart::fragility(&format!("Fig. 21: overturning vs as-built DS4, {long}"), series);
+        let svg = render_svg(&c);
+        assert!(texts_outside(&svg).is_empty(), "{:?}", texts_outside(&svg));
+        assert_eq!(svg.matches("shaded: 90 % bootstrap band").count(), 1);
+        assert!(svg.contains(r##"fill="#888888" fill-opacity="0.25""##), "bands of three colours: a grey swatch");
+        // The checker itself: a label pushed past the right edge is found.
+        let moved = svg.replacen(r#"<text x="572.0""#, r#"<text x="2572.0""#, 1);
+        assert_eq!(texts_outside(&moved).len(), 1, "{moved}");
     }
 }

@@ -134,6 +134,12 @@ pub fn environment() -> Result<Environment<'static>, RenderError> {
 /// Renders `template` (one of the section templates, or `report.md.j2` for the whole
 /// report) from the results and the figures' file names.
 pub fn render(template: &str, results: &StudyResults, figs: &impl Serialize) -> Result<String, RenderError> {
+    render_value(template, results, figs)
+}
+
+/// [`render`] from any value shaped like the results (a section reads only its part),
+/// as the tests render a section from hand-made numbers.
+pub fn render_value(template: &str, results: &impl Serialize, figs: &impl Serialize) -> Result<String, RenderError> {
     let env = environment()?;
     let t = env.get_template(template)?;
     Ok(t.render(context! { r => Value::from(Serde(results)), figs => Value::from(Serde(figs)) })?)
@@ -162,8 +168,75 @@ mod tests {
         assert_eq!(pi1(v(PI / 15.0)), "15.0");
         assert_eq!(from_firth("paper form (Firth penalised)".into()), "Firth penalised)");
         assert_eq!(from_firth("stepwise".into()), "");
-        let g = Value::from(Serde(vec![(456usize, 0.8, 1.2), (184, 1.25, 2.5)]));
+        let g = Value::from(Serde(serde_json::json!([
+            {"count": 456, "low": 0.8, "high": 1.2},
+            {"count": 184, "low": 1.25, "high": 2.5},
+        ])));
         assert_eq!(groups(g), "[(456, 0.8, 1.2), (184, 1.25, 2.5)]");
+    }
+
+    /// A macro of `macros.md.j2` on hand-made values.
+    fn macro_of(call: &str, r: serde_json::Value) -> String {
+        let env = environment().unwrap();
+        let src = format!("{{% from \"macros.md.j2\" import range, pirange, performance %}}{{{{ {call} }}}}");
+        env.render_str(&src, context! { r => Value::from(Serde(r)) }).unwrap()
+    }
+
+    /// The range macros read the ends by name; an empty range reads as none.
+    #[test]
+    fn ranges_print_both_ends_by_name() {
+        let r = serde_json::json!({"from_rad": PI / 15.0, "to_rad": PI / 10.0});
+        assert_eq!(macro_of("range(r)", r.clone()), "0.2094 to 0.3142 rad (pi/15.0 to pi/10.0)");
+        assert_eq!(macro_of("pirange(r)", r), "pi/15.0 to pi/10.0");
+        assert_eq!(macro_of("range(r)", serde_json::Value::Null), "none in pi/30 to pi/8");
+        assert_eq!(macro_of("pirange(r)", serde_json::Value::Null), "none");
+    }
+
+    /// A logistic model's performance line from hand-made numbers: accuracy and recall by
+    /// name, the minority weight, and the Firth note.
+    #[test]
+    fn a_logistic_performance_line_reads_accuracy_and_recall_by_name() {
+        let m = serde_json::json!({
+            "n": 462, "how": "paper form (Firth penalised: separated)", "cv_r2": null, "dropped_rows": 0,
+            "accuracy_recall": {"accuracy": 0.8123, "recall": 0.7}, "cv_accuracy_recall": {"accuracy": 0.81, "recall": 0.795},
+            "minority_weight": 4.56,
+        });
+        assert_eq!(
+            macro_of("performance(r)", m),
+            "n = 462, accuracy 81.2 % / recall 70.0 % on the fitted data, 5-fold CV accuracy 81.0 % / recall 79.5 %, minority weight 4.56 [Firth penalised: separated)]"
+        );
+    }
+
+    /// The class section from hand-made results: one row per rule, and the paper-implied
+    /// row only with the paper-like set.
+    #[test]
+    fn the_class_section_from_hand_made_results() {
+        let counts =
+            |f: usize, r: usize, o: usize| serde_json::json!({"full_contact": f, "rocking": r, "overturned": o});
+        let mut r = serde_json::json!({"classes": {
+            "rules": [{"rule": "contact", "classes": counts(170, 410, 60)}, {"rule": "rigid", "classes": counts(170, 400, 70)}],
+            "paper_expected": null,
+        }});
+        let md = render_value("classes.md.j2", &r, &serde_json::json!({})).unwrap();
+        assert_eq!(
+            md,
+            "\n## Response classes (Fig. 8)\n\n| | full contact | rocking | overturned |\n| --- | --- | --- | --- |\n| paper | 178 | 386 | 76 |\n| this study, impact rule `contact` | 170 | 410 | 60 |\n| this study, impact rule `rigid` | 170 | 400 | 70 |\n"
+        );
+        r["classes"]["paper_expected"] =
+            serde_json::json!({"full_contact": 177.6, "rocking": 386.2, "overturned": 76.2});
+        let md = render_value("classes.md.j2", &r, &serde_json::json!({})).unwrap();
+        assert!(
+            md.contains("| Eqs. (10)-(11) on these cases and the paper-implied PGV lognormal | 178 | 386 | 76 |\n"),
+            "{md}"
+        );
+    }
+
+    /// A field the template needs and the results lack is an error naming the
+    /// template, never a silent blank.
+    #[test]
+    fn a_missing_section_is_an_error_naming_the_template() {
+        let e = render_value("classes.md.j2", &serde_json::json!({}), &serde_json::json!({})).unwrap_err();
+        assert!(e.to_string().contains("classes.md.j2"), "{e}");
     }
 
     /// Every template parses.

@@ -9,6 +9,7 @@ pub const DEFAULT_POPULATION_RON: &str = include_str!("default_population.ron");
 
 /// A column shape with its share and discrete sizes (Fig. 5).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ColumnSpec {
     /// Shape.
     pub shape: Shape,
@@ -22,6 +23,7 @@ pub struct ColumnSpec {
 
 /// How spurious correlation between the LHS columns is reduced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Decorrelation {
     /// Plain Latin hypercube.
     None,
@@ -35,6 +37,7 @@ fn default_footing_height_m() -> f64 {
 
 /// Engineering assumptions of the mechanical model (documented in `default_population.ron`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Assumptions {
     /// Concrete unit weight, kN/m^3.
     pub concrete_unit_weight_kn_m3: f64,
@@ -76,6 +79,7 @@ pub struct Assumptions {
 
 /// The whole population definition.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PopulationConfig {
     /// Number of bridges.
     pub n: usize,
@@ -116,21 +120,24 @@ fn share_ok(x: f64, what: &str) -> Result<()> {
 }
 
 impl PopulationConfig {
-    /// Parses a RON configuration; errors carry the line and column.
+    /// Parses a RON configuration; errors carry the line and column, an unknown key the
+    /// nearest valid one. Top-level keys left out take the embedded default's values
+    /// ([`DEFAULT_POPULATION_RON`], what `rockfrag sample --print-default-config`
+    /// prints).
     pub fn from_ron(text: &str, source_name: &str) -> Result<PopulationConfig> {
-        let cfg: PopulationConfig = ron::from_str(text).map_err(|e| SamplingError::Config {
-            source_name: source_name.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+        let cfg: PopulationConfig = rockfrag_config::from_ron_with_defaults(text, DEFAULT_POPULATION_RON, source_name)
+            .map_err(|e| SamplingError::Config(e.0))?;
         cfg.validate()?;
         Ok(cfg)
     }
 
-    /// The paper's population.
+    /// The paper's population (read without defaults: the embedded file holds every
+    /// key).
     pub fn study_default() -> PopulationConfig {
-        Self::from_ron(DEFAULT_POPULATION_RON, "<default>").expect("the embedded default configuration is valid")
+        let cfg: PopulationConfig = rockfrag_config::from_ron(DEFAULT_POPULATION_RON, "<default>")
+            .expect("the embedded default configuration is valid");
+        cfg.validate().expect("the embedded default configuration is valid");
+        cfg
     }
 
     /// Checks every value.

@@ -6,6 +6,7 @@ use rand::{RngExt, SeedableRng};
 
 /// A group of motions with scale factors uniform on [low, high].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ScaleGroup {
     /// Number of motions.
     pub count: usize,
@@ -17,6 +18,7 @@ pub struct ScaleGroup {
 
 /// Design options.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DesignConfig {
     /// Scale groups (default 456 on [0.8, 1.2] and 184 on [1.25, 2.5], as the paper).
     pub groups: Vec<ScaleGroup>,
@@ -57,6 +59,7 @@ impl DesignConfig {
 
 /// One scaled motion.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Motion {
     /// 0-based motion id.
     pub motion_id: usize,
@@ -70,6 +73,7 @@ pub struct Motion {
 
 /// One bridge-motion case.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Case {
     /// 0-based case id (stable for a given configuration).
     pub case_id: usize,

@@ -6,6 +6,7 @@ use statrs::distribution::{ContinuousCDF, Normal};
 
 /// A marginal distribution sampled by its quantile function.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Dist {
     /// Normal with the given mean and standard deviation, optionally truncated to
     /// [min, max] (the quantile function of the truncated law is used, so LHS strata stay

@@ -5,18 +5,10 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SamplingError {
-    /// The RON configuration does not parse.
-    #[error("configuration {source_name}: line {line}, column {column}: {message}")]
-    Config {
-        /// File name (or `<default>`).
-        source_name: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// The parser's message.
-        message: String,
-    },
+    /// The RON configuration does not parse: the file, line and key or value named
+    /// (`rockfrag_config`: an unknown key with the nearest valid one).
+    #[error("configuration {0}")]
+    Config(String),
     /// A configured value is impossible.
     #[error("invalid {what}: {reason}")]
     Invalid {

@@ -28,6 +28,7 @@ pub const FIBRE_LAYERS: usize = 24;
 
 /// Column cross-section shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "snake_case")]
 pub enum Shape {
     /// Circular, diameter = width.
@@ -51,6 +52,7 @@ impl Shape {
 
 /// Concrete constitutive law of the fiber analysis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "snake_case")]
 pub enum ConcreteModel {
     /// Mander et al. (1988), confined core and spalling cover (the default).
@@ -63,6 +65,7 @@ pub enum ConcreteModel {
 
 /// A column section and its materials, SI units (m, Pa).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ColumnSection {
     /// Shape.
     pub shape: Shape,
@@ -99,6 +102,7 @@ pub struct ColumnSection {
 
 /// Result of the moment-curvature analysis.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MomentCurvature {
     /// Curvature at first yield phi'_y, 1/m.
     pub first_yield_curvature_1_m: f64,
@@ -319,12 +323,7 @@ impl ColumnSection {
     /// A section from RON text (as serde writes a [`ColumnSection`]): a syntax error or a
     /// missing field names the line and column, an unphysical value the field.
     pub fn from_ron(text: &str, source_name: &str) -> Result<ColumnSection> {
-        let s: ColumnSection = ron::from_str(text).map_err(|e| SamplingError::Config {
-            source_name: source_name.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+        let s: ColumnSection = rockfrag_config::from_ron(text, source_name).map_err(|e| SamplingError::Config(e.0))?;
         s.validate().map_err(|e| invalid(source_name, e.to_string()))?;
         Ok(s)
     }

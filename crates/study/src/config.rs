@@ -7,14 +7,6 @@ use std::path::Path;
 /// The embedded default study.
 pub const DEFAULT_STUDY_RON: &str = include_str!("default_study.ron");
 
-fn default_bootstrap() -> usize {
-    500
-}
-
-fn default_bootstrap_seed() -> u64 {
-    13
-}
-
 /// The study's convolution of demand and capacity.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FragilityMethod {
@@ -97,6 +89,7 @@ fn default_scale_max() -> f64 {
 /// factor falls outside [scale_min, scale_max] is written with status `out_of_range`
 /// and counted per stripe, never analysed and never dropped.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Stripes {
     /// The IM the motions are scaled to.
     pub im: StripeIm,
@@ -180,7 +173,13 @@ pub enum FootingModel {
 }
 
 /// Everything a study run depends on.
+///
+/// Read strictly (`rockfrag_config`): an unknown key is refused with the nearest valid
+/// one, and a key left out takes the value of the embedded default
+/// ([`DEFAULT_STUDY_RON`], what `rockfrag study --print-default-config` prints), the one
+/// source of defaults.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StudyConfig {
     /// Population configuration file (None: the paper's).
     pub population_file: Option<String>,
@@ -190,11 +189,8 @@ pub struct StudyConfig {
     pub population_seed: u64,
     /// Directory of AT2 records (kept for older configurations; when given it overrides
     /// `motions`, as `motions: Dir(...)` would). None: `motions` decides.
-    #[serde(default)]
     pub records_dir: Option<String>,
-    /// The motion set (default FemaP695 when absent; the embedded default study uses
-    /// the PaperLike preset).
-    #[serde(default)]
+    /// The motion set (the embedded default study uses the PaperLike preset).
     pub motions: crate::motion_set::MotionSource,
     /// Scale groups of the motion set.
     pub scale_groups: Vec<ScaleGroup>,
@@ -204,29 +200,24 @@ pub struct StudyConfig {
     pub design_seed: u64,
     /// Impact rule of the main results (default `contact`, the rule the mechanics
     /// determines).
-    #[serde(default)]
     pub impact_rule: ImpactRule,
     /// Repeat the rocking analyses under the two other impact rules (the sensitivity
     /// section of the report).
     pub compare_impact_rules: bool,
     /// A multiple-stripe study (None: the paper's cloud of scaled motions).
-    #[serde(default)]
     pub stripes: Option<Stripes>,
     /// The footing of the rocking analyses: `Sampled` (the default: each bridge's own
     /// footing, a concrete block 2b x 2b x h_f with the lower half of the column lumped
     /// in, from the population) or `Massless` (the paper's model).
-    #[serde(default)]
     pub footing: FootingModel,
     /// Free-vibration tail of the rocking analyses, s.
     pub rocking_tail_s: f64,
     /// RK4 step as w h of the rocking phase.
     pub rocking_omega_h: f64,
     /// The as-built column: `Fibre` (the default, when absent) or `Sdof`.
-    #[serde(default)]
     pub asbuilt: AsBuiltModel,
     /// Also run the other as-built model on every case (its drift and collapse in
     /// `asbuilt_<model>_*` columns; the report compares the two once).
-    #[serde(default)]
     pub compare_asbuilt: bool,
     /// Hysteresis of the SDOF as-built column.
     pub hysteresis: Hysteresis,
@@ -245,17 +236,13 @@ pub struct StudyConfig {
     /// How the fragility curves convolve demand and capacity: ClosedForm (the default,
     /// exact for lognormal demand and capacity) or MonteCarlo (the paper's procedure,
     /// with `mc_samples` and `mc_seed`). The report compares the two once either way.
-    #[serde(default)]
     pub fragility_method: FragilityMethod,
     /// Bootstrap replicates of every model (case resampling; at least 2).
-    #[serde(default = "default_bootstrap")]
     pub bootstrap: usize,
     /// Seed of the bootstrap.
-    #[serde(default = "default_bootstrap_seed")]
     pub bootstrap_seed: u64,
     /// Rerun the stepwise selection in every replicate (default: keep each model's
     /// predictors).
-    #[serde(default)]
     pub bootstrap_reselect: bool,
     /// Monte Carlo samples per level.
     pub mc_samples: usize,
@@ -298,20 +285,21 @@ impl StudyConfig {
     }
 
     /// Parses and checks a configuration (RON errors with line and column).
+    /// Keys left out take the embedded default's values; an unknown key is an error
+    /// naming it, its line and the nearest valid key.
     pub fn from_ron(text: &str, name: &str) -> Result<StudyConfig> {
-        let c: StudyConfig = ron::from_str(text).map_err(|e| {
-            crate::StudyError::Invalid(format!(
-                "{name}: line {}, column {}: {}",
-                e.span.start.line, e.span.start.col, e.code
-            ))
-        })?;
+        let c: StudyConfig = rockfrag_config::from_ron_with_defaults(text, DEFAULT_STUDY_RON, name)
+            .map_err(|e| crate::StudyError::Invalid(e.0))?;
         c.validate()?;
         Ok(c)
     }
 
-    /// The embedded default.
+    /// The embedded default (read without defaults: it holds every key).
     pub fn default_study() -> StudyConfig {
-        Self::from_ron(DEFAULT_STUDY_RON, "<default>").expect("the embedded study configuration is valid")
+        let c: StudyConfig = rockfrag_config::from_ron(DEFAULT_STUDY_RON, "<default>")
+            .expect("the embedded study configuration is valid");
+        c.validate().expect("the embedded study configuration is valid");
+        c
     }
 
     /// Loads a file, or the default.
@@ -331,6 +319,36 @@ impl StudyConfig {
             Some(d) => crate::motion_set::MotionSource::Dir(d.clone()),
             None => self.motions.clone(),
         }
+    }
+
+    /// Checks that the files and folders the configuration names exist (the motion
+    /// folder, scenario, design and population files, the selection's pools), so that
+    /// a study that cannot run fails before it writes anything.
+    pub fn check_inputs(&self) -> Result<()> {
+        use crate::motion_set::MotionSource;
+        let need = |p: &str, what: &str, dir: bool| -> Result<()> {
+            let path = Path::new(p);
+            let ok = if dir { path.is_dir() } else { path.is_file() };
+            if !ok {
+                bail!("{what} {p:?} does not exist{}", if dir { " (or is not a folder)" } else { "" });
+            }
+            Ok(())
+        };
+        let pool = |p: &String| if p == "fema-p695" { Ok(()) } else { need(p, "motion pool", true) };
+        match self.motion_source() {
+            MotionSource::Dir(d) => need(&d, "motion folder", true)?,
+            MotionSource::Synthetic { scenarios, .. } => need(&scenarios, "scenario file", false)?,
+            MotionSource::Design { file, pools } => {
+                need(&file, "design file", false)?;
+                pools.iter().try_for_each(pool)?;
+            }
+            MotionSource::Select { pools, .. } => pools.iter().try_for_each(pool)?,
+            MotionSource::FemaP695 | MotionSource::PaperLike { .. } => {}
+        }
+        if let Some(f) = &self.population_file {
+            need(f, "population file", false)?;
+        }
+        Ok(())
     }
 
     fn validate(&self) -> Result<()> {

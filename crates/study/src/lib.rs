@@ -15,11 +15,11 @@
 //! errors are [`StudyError`]s that name the file, case or value.
 //!
 //! ```no_run
-//! use rockfrag_study::{StudyConfig, Shard, run, NoProgress};
-//! let cfg = StudyConfig::default_study();
-//! let inputs = run::prepare(&cfg)?;
-//! let opts = run::RunOptions { resume: false, keep_going: false };
-//! let failed = run::run_cases(&cfg, &inputs, "out/cases.csv".as_ref(), Shard::ALL, opts, &NoProgress)?;
+//! use rockfrag_study::{NoProgress, Shard, Study, StudyConfig, run::RunOptions};
+//! let study = Study::new(StudyConfig::default_study());
+//! let out = std::path::Path::new("out");
+//! // Shard 0 of 4 of the study (the plans run this on a cluster), then the merge.
+//! study.run_shard(out, Shard::parse("0/4")?, RunOptions::default(), &NoProgress)?;
 //! # Ok::<(), rockfrag_study::StudyError>(())
 //! ```
 

@@ -49,8 +49,10 @@ fn default_seed() -> u64 {
     20201215
 }
 
-/// Where the study's motions come from (FemaP695 when a configuration names none).
+/// Where the study's motions come from. The fields of `PaperLike` left out take the
+/// values the embedded default study prints.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum MotionSource {
     /// The 100 embedded FEMA P695 components.
     #[default]
@@ -110,9 +112,13 @@ pub enum MotionSource {
 }
 
 impl MotionSource {
-    /// Parses `--motions`: `paper-like`, `fema-p695`, or a folder.
-    pub fn from_flag(s: &str) -> MotionSource {
-        match s {
+    /// The named motion sets of `--motions` (beside a folder of AT2 files).
+    pub const NAMES: [&'static str; 2] = ["paper-like", "fema-p695"];
+
+    /// Parses `--motions`: `paper-like`, `fema-p695`, or an existing folder; anything
+    /// else is an error that lists the valid names (and the nearest one).
+    pub fn from_flag(s: &str) -> Result<MotionSource> {
+        Ok(match s {
             "paper-like" => MotionSource::PaperLike {
                 near_fault: default_nf(),
                 far_field: default_ff(),
@@ -120,8 +126,17 @@ impl MotionSource {
                 seed: default_seed(),
             },
             "fema-p695" => MotionSource::FemaP695,
-            dir => MotionSource::Dir(dir.to_string()),
-        }
+            dir if std::path::Path::new(dir).is_dir() => MotionSource::Dir(dir.to_string()),
+            other => {
+                let hint = match rockfrag_config::nearest(other, &Self::NAMES) {
+                    Some(n) => format!("; did you mean `{n}`?"),
+                    None => String::new(),
+                };
+                bail!(
+                    "--motions {other:?}: not a motion set (`paper-like`, `fema-p695`) nor an existing folder of AT2 files{hint}"
+                )
+            }
+        })
     }
 
     /// A short name for the report.

@@ -252,10 +252,16 @@ pub fn curves_csv(pts: &[CurvePoint]) -> Result<String> {
     table_csv(&CurvePoint::COLUMNS, pts.iter().map(|p| p.values().iter().map(|v| num(*v)).collect()))
 }
 
-/// A model set: `paper`, `paper_corrected` (built in) or a RON file (a study's
-/// `models.ron`); a name that is neither is refused with the built-in names.
+/// The one-line warning for the paper's equations as printed (the CLI prints it on
+/// stderr, Python issues it as a `UserWarning`).
+pub const PAPER_AS_PRINTED_WARNING: &str = "rockfrag: warning: the paper's Eqs. (10)-(15) as printed: Eq. (15)'s omega_p term has the sign that puts the Fig. 21 bridge's median as-built drift at about 10 % at PGV 0.25 m/s (0.4 % elastic); --models paper-corrected flips it, the default `study` is the default study's refit";
+
+/// A model set: a built-in one (`study`, the default study's paper-form refit;
+/// `study-stepwise`; `paper-as-printed`, alias `paper`; `paper-corrected`, alias
+/// `paper_corrected`) or a RON file (a study's `models.ron`); a name that is neither is
+/// refused with the built-in names.
 pub fn load_models(spec: &str) -> Result<ModelSet> {
-    if spec == "paper" || spec == "paper_corrected" {
+    if ModelSet::BUILTIN.contains(&spec) || spec == "paper" || spec == "paper_corrected" {
         return Ok(ModelSet::builtin(spec)?);
     }
     let path = Path::new(spec);

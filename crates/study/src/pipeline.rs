@@ -16,6 +16,21 @@
 //! 7. [`Study::publish`]: `models*.ron`, `fragility.csv`, `decision.csv`,
 //!    `summary.json`, `timings.json`, and the figures and `report.md` drawn by a
 //!    [`Renderer`] (`rockfrag_report::Report`; this crate does not depend on it).
+//!
+//! ```no_run
+//! use rockfrag_study::{NoProgress, Study, StudyConfig};
+//! let mut cfg = StudyConfig::default_study();
+//! cfg.n_bridges = 40;
+//! let study = Study::new(cfg);
+//! let out = std::path::Path::new("my-study");
+//! study.prepare_dir(out, false)?;
+//! let inputs = study.inputs(Some(out))?; // population, motions, design
+//! study.write_motions(out, &inputs)?;
+//! let failed = study.run_cases(&inputs, out, Default::default(), &NoProgress)?;
+//! let (analysis, _times) = study.analyse(&inputs, out, failed)?; // no file written
+//! println!("{:?}", analysis.results.summary.design_answer);
+//! # Ok::<(), rockfrag_study::StudyError>(())
+//! ```
 
 use crate::analysis::{self, Analysis, decision::decision_csv};
 use crate::config::StudyConfig;
@@ -91,12 +106,20 @@ pub struct ShardOutcome {
 #[derive(Debug, Clone)]
 pub struct Study {
     cfg: StudyConfig,
+    overwrite: bool,
 }
 
 impl Study {
     /// The study of `cfg`.
     pub fn new(cfg: StudyConfig) -> Study {
-        Study { cfg }
+        Study { cfg, overwrite: false }
+    }
+
+    /// Whether a whole run may replace a study of another configuration in its
+    /// directory (`--overwrite`; refused by default, naming the differing keys).
+    pub fn overwrite(mut self, overwrite: bool) -> Study {
+        self.overwrite = overwrite;
+        self
     }
 
     /// Its configuration.
@@ -104,11 +127,12 @@ impl Study {
         &self.cfg
     }
 
-    /// Stage 0: creates `out` and writes the resolved configuration there; a shard
-    /// (`shard = true`) refuses a directory of another configuration. Returns the
-    /// configuration hash.
+    /// Stage 0: checks the configuration's input files, then creates `out` and writes
+    /// the resolved configuration there. A directory of another configuration is
+    /// refused for a shard (`shard = true`), and for a whole run unless
+    /// [`Study::overwrite`]. Returns the configuration hash.
     pub fn prepare_dir(&self, out: &Path, shard: bool) -> Result<String> {
-        run::prepare_dir(&self.cfg, out, shard)
+        run::prepare_dir(&self.cfg, out, shard, self.overwrite)
     }
 
     /// Stages 1-2: population, motion set, design and record IMs; with a study

@@ -172,31 +172,50 @@ pub fn run_cases(
 }
 
 /// Creates the study directory and writes the resolved configuration beside the
-/// outputs (shards and the merge read it). A shard (`shard = true`) never replaces the
-/// configuration of the shards already in the directory: a directory of another
-/// configuration is refused. Returns the configuration hash.
-pub fn prepare_dir(cfg: &StudyConfig, out: &Path, shard: bool) -> Result<String> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+/// outputs (shards and the merge read it), after the configuration's input files have
+/// been checked (nothing is written for a study that cannot run). A directory that holds
+/// a study of another configuration is refused, naming the keys that differ: always for
+/// a shard (it must join the shards already there), and for a whole study unless
+/// `overwrite`. Returns the configuration hash.
+pub fn prepare_dir(cfg: &StudyConfig, out: &Path, shard: bool, overwrite: bool) -> Result<String> {
+    cfg.check_inputs()?;
     let cfg_path = out.join(CONFIG_FILE);
     let ron_text = config_ron(cfg)?;
     let hash = config_hash(cfg)?;
     let on_disk = std::fs::read_to_string(&cfg_path).ok();
-    if shard
-        && let Some(old) = &on_disk
-        && let Ok(old_cfg) = StudyConfig::from_ron(old, &cfg_path.to_string_lossy())
-    {
-        let old_hash = config_hash(&old_cfg)?;
-        if old_hash != hash {
-            bail!(
-                "{} holds a study of another configuration (hash {old_hash} against this one's {hash}): give this shard another --out, or remove the directory",
-                out.display()
-            );
+    if let Some(old) = on_disk.as_deref().filter(|old| *old != ron_text) {
+        let differing = match StudyConfig::from_ron(old, &cfg_path.to_string_lossy()) {
+            Ok(old_cfg) if config_hash(&old_cfg)? == hash => None,
+            Ok(old_cfg) => Some(format!("differing keys: {}", differing_keys(&old_cfg, cfg)?.join(", "))),
+            Err(e) => Some(format!("its {CONFIG_FILE} does not read: {}", e.chain())),
+        };
+        if let Some(why) = differing {
+            if shard {
+                bail!(
+                    "{} holds a study of another configuration ({why}): give this shard another --out, or remove the directory",
+                    out.display()
+                );
+            }
+            if !overwrite {
+                bail!(
+                    "{} holds a study of another configuration ({why}); give another --out, or --overwrite to replace it",
+                    out.display()
+                );
+            }
         }
     }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     if on_disk.as_deref() != Some(ron_text.as_str()) {
         write_atomic(&cfg_path, &ron_text)?;
     }
     Ok(hash)
+}
+
+/// The top-level keys whose values differ between two configurations.
+fn differing_keys(a: &StudyConfig, b: &StudyConfig) -> Result<Vec<String>> {
+    let (a, b) = (serde_json::to_value(a)?, serde_json::to_value(b)?);
+    let (Some(a), Some(b)) = (a.as_object(), b.as_object()) else { return Ok(Vec::new()) };
+    Ok(a.iter().filter(|(k, v)| b.get(*k) != Some(*v)).map(|(k, _)| k.clone()).collect())
 }
 
 /// Runs shard `shard` of the study into `out/shards/K-of-N.csv` and its metadata
