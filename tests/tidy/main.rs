@@ -309,6 +309,9 @@ fn expand_into(tree: &str, prefix: &mut Vec<String>, out: &mut Vec<(Vec<String>,
     }
 }
 
+/// Which modules each module imports.
+type Graph = BTreeMap<Vec<String>, BTreeSet<Vec<String>>>;
+
 /// One crate's module graph.
 struct Crate {
     /// `#[macro_export]` macros (at the crate root whatever module defines them).
@@ -403,8 +406,8 @@ impl Crate {
 
     /// The modules each module imports (edges to the defining modules; `pub use` lines
     /// and module declarations are not imports).
-    fn edges(&self) -> (BTreeMap<Vec<String>, BTreeSet<Vec<String>>>, Vec<String>) {
-        let mut g: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
+    fn edges(&self) -> (Graph, Vec<String>) {
+        let mut g: Graph = BTreeMap::new();
         let mut lib_uses = Vec::new();
         for (m, code) in &self.code {
             let mut targets = BTreeSet::new();
@@ -436,7 +439,7 @@ impl Crate {
                     let segs: Vec<String> = path.split("::").filter(|s| !s.is_empty()).map(String::from).collect();
                     if let Some(abs) = self.absolute(m, &segs) {
                         let d = self.defining(&abs, 8);
-                        if d.as_deref() == Some(&[][..]) && !m.is_empty() && abs.len() > 0 {
+                        if d.as_deref() == Some(&[][..]) && !m.is_empty() && !abs.is_empty() {
                             lib_uses.push(format!("{} uses {}, defined in lib.rs", name(m), abs.join("::")));
                         }
                         targets.extend(d);
@@ -457,10 +460,10 @@ fn name(m: &[String]) -> String {
 }
 
 /// Every circle of the graph, as module names.
-fn circles(g: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<String> {
+fn circles(g: &Graph) -> Vec<String> {
     fn visit(
         u: &Vec<String>,
-        g: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        g: &Graph,
         state: &mut BTreeMap<Vec<String>, u8>,
         stack: &mut Vec<Vec<String>>,
         out: &mut Vec<String>,
@@ -628,8 +631,8 @@ fn files_and_functions_stay_short() {
                 let t = l.trim_start();
                 let indent = &l[..l.len() - t.len()];
                 let t = t.trim_start_matches("pub(crate) ").trim_start_matches("pub ").trim_start_matches("const ");
-                if !(t.starts_with("fn ") && l.trim_end().ends_with('{')) && !(t.starts_with("fn ") && !l.contains(';'))
-                {
+                // A function with a body (a declaration in a trait ends in `;`).
+                if !t.starts_with("fn ") || l.contains(';') {
                     continue;
                 }
                 let end = lines[i + 1..].iter().position(|x| *x == format!("{indent}}}")).map(|p| i + 1 + p);

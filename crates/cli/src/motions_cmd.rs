@@ -73,11 +73,22 @@ pub fn ims(a: ImsArgs) -> Result<ExitCode> {
             match load(f, a.dt, a.units).and_then(|r| Ok(IntensityMeasures::compute(&r, &opts)?)) {
                 Ok(m) => rows.push((f.display().to_string(), m)),
                 Err(e) => {
-                    eprintln!("rockfrag: {e:#}");
+                    // Plain text needs its time step: say so for a file that is not AT2.
+                    let at2 = f.to_string_lossy().to_ascii_lowercase();
+                    let hint = if a.dt.is_none() && !(at2.ends_with(".at2") || at2.ends_with(".at2.gz")) {
+                        " (a plain text file of accelerations needs --dt SECONDS, and --units g|cm/s2|m/s2)"
+                    } else {
+                        ""
+                    };
+                    eprintln!("rockfrag: {e:#}{hint}");
                     failed = true;
                 }
             }
         }
+    }
+    // Nothing read: no table at all (not a header over no rows).
+    if rows.is_empty() && failed {
+        return Ok(ExitCode::FAILURE);
     }
     let text = if a.json {
         format!("{}\n", serde_json::to_string_pretty(&ims_table_json(&rows))?)

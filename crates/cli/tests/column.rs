@@ -114,7 +114,7 @@ fn bad_column_input_is_named_and_nothing_is_printed() {
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (
             vec!["pushover", "--section", &missing, "--height-m", "8", "--axial-load-kn", "1000"],
-            "missing field named `cover_m`",
+            "missing field `cover_m` in the structure ColumnSection that opens at line",
         ),
         (vec!["pushover", "--section", &negative, "--height-m", "8", "--axial-load-kn", "1000"], "hoop_spacing_m"),
         (

@@ -100,10 +100,11 @@ fn the_motion_set_is_built_once_and_reused() {
     assert_eq!(std::fs::read(b.join("motions.csv")).unwrap(), motions);
     assert_eq!(std::fs::read(b.join(STORE_FILE)).unwrap(), std::fs::read(a.join(STORE_FILE)).unwrap());
 
-    // A changed motion configuration (another pool seed) is detected and rebuilt.
+    // A changed motion configuration (another pool seed) is detected and rebuilt (the
+    // directory's study replaced on purpose: --overwrite).
     let c2 = config(7);
     let cfg2 = write_config(&d, &c2, "c2.ron");
-    let e = run(&["study", "--cases-only", "--config", cfg2.to_str().unwrap(), "--out", as_]);
+    let e = run(&["study", "--cases-only", "--overwrite", "--config", cfg2.to_str().unwrap(), "--out", as_]);
     assert!(e.contains("motion set rebuilt") && e.contains("another motion configuration"), "{e}");
     assert_eq!(stored_hash(&a), motion_hash(&c2.motions, 18, n_motions).unwrap());
     assert_ne!(std::fs::read(a.join("cases.csv")).unwrap(), cases);
@@ -113,7 +114,7 @@ fn the_motion_set_is_built_once_and_reused() {
     c3.design_seed += 1;
     let cfg3 = write_config(&d, &c3, "c3.ron");
     let s2 = stamp(&a);
-    let e = run(&["study", "--cases-only", "--config", cfg3.to_str().unwrap(), "--out", as_]);
+    let e = run(&["study", "--cases-only", "--overwrite", "--config", cfg3.to_str().unwrap(), "--out", as_]);
     assert!(e.contains("motion set read from"), "{e}");
     assert_eq!(stamp(&a), s2);
 

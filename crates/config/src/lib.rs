@@ -196,8 +196,8 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=m {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=n {
         for j in 1..=m {
@@ -217,18 +217,14 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 fn opening_line(text: &str, line: usize, col: usize) -> usize {
     // The byte offset of (line, col).
     let mut offset = text.len();
-    let mut cur = 1;
-    for (i, l) in text.split_inclusive('\n').scan(0usize, |o, l| {
-        let start = *o;
-        *o += l.len();
-        Some((start, l))
-    }) {
-        if cur == line {
-            offset =
-                (i + l.char_indices().nth(col.saturating_sub(1)).map(|(k, _)| k).unwrap_or(l.len())).min(text.len());
+    let mut start = 0usize;
+    for (k, l) in text.split_inclusive('\n').enumerate() {
+        if k + 1 == line {
+            offset = (start + l.char_indices().nth(col.saturating_sub(1)).map(|(c, _)| c).unwrap_or(l.len()))
+                .min(text.len());
             break;
         }
-        cur += 1;
+        start += l.len();
     }
     // Opening parentheses before the offset, innermost last.
     let mut open: Vec<usize> = Vec::new();

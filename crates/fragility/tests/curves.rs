@@ -113,6 +113,11 @@ fn design_sweep_and_bad_input() {
     assert!(matches!(ModelSet::builtin("nope"), Err(FragilityError::UnknownModelSet(_))));
     let e = ModelSet::from_ron("ModelSet(name: \"x\",\n notes: 3)", "m.ron").unwrap_err().to_string();
     assert!(e.contains("m.ron") && e.contains("line 2"), "{e}");
+    let e = ModelSet::from_ron("ModelSet(name: \"x\",\n nots: \"y\")", "m.ron").unwrap_err().to_string();
+    assert!(e.contains("unknown field `nots`") && e.contains("line 2") && e.ends_with("did you mean `notes`?"), "{e}");
+    // The default model set is the default study's refit, shipped with the crate.
+    assert_eq!(ModelSet::study().name, "study_paper_form");
+    assert!(ModelSet::paper().is_paper_as_printed() && !ModelSet::study().is_paper_as_printed());
     let bad = SampleCase { alpha_rad: 2.0, ..SampleCase::default() };
     assert!(fragility_curves(&ModelSet::paper(), &Capacities::default(), &bad, &[0.1], Method::ClosedForm).is_err());
     assert!(pgv_levels(-1.0, 1.0, 3).is_err());

@@ -1,6 +1,7 @@
 //! `rockfrag-report`: the last stage of a study, and nothing else: it draws the figures
 //! of an analysis ([`figures`], hand-written SVG in [`plot`]) and renders `report.md`
-//! from the study's results through the section templates ([`render`]). It reads no
+//! from the study's results through the section templates ([`render`]), and
+//! `report.html` from that markdown ([`html`]: one self-contained page). It reads no
 //! cases table and runs no analysis: `rockfrag_study::Study` computes the
 //! [`rockfrag_study::Analysis`] and calls [`Report`], the [`rockfrag_study::Renderer`]
 //! this crate implements. Every file is written through a temporary name and a rename.
@@ -15,6 +16,7 @@
 //! ```
 
 pub mod figures;
+pub mod html;
 pub mod layout;
 pub mod plot;
 pub mod render;
@@ -78,10 +80,13 @@ pub fn draw_figures(out: &Path, a: &Analysis, cfg: &StudyConfig) -> Result<Figur
     })
 }
 
-/// Renders `report.md` into `out` from the results and the figures' file names.
+/// Renders `report.md` into `out` from the results and the figures' file names, and
+/// `report.html` from the same markdown with the figures of `out` inline ([`html`]).
 pub fn write_report(results: &StudyResults, figs: &FigureFiles, out: &Path) -> Result<()> {
     let md = render::render("report.md.j2", results, figs)?;
     write_atomic(&out.join("report.md"), &md)?;
+    let page = html::report_html(&md, out).map_err(StudyError::from)?;
+    write_atomic(&out.join("report.html"), &page)?;
     Ok(())
 }
 

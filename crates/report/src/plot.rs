@@ -519,7 +519,11 @@ pub fn render_histograms(title: &str, panels: &[Histogram]) -> String {
         }
         let mut sorted = vals.clone();
         sorted.sort_by(f64::total_cmp);
-        let med = sorted[sorted.len() / 2];
+        // The median as the report's tables give it (type 7: interpolated between the two
+        // middle values of an even count).
+        let pos = 0.5 * (sorted.len() - 1) as f64;
+        let (i, fr) = (pos.floor() as usize, pos.fract());
+        let med = if i + 1 < sorted.len() { sorted[i] * (1.0 - fr) + sorted[i + 1] * fr } else { sorted[i] };
         let xm = tx(f(med));
         let _ = writeln!(
             s,

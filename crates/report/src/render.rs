@@ -9,10 +9,11 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 14] = [
+const TEMPLATES: [(&str, &str); 15] = [
     ("report.md.j2", include_str!("../templates/report.md.j2")),
     ("macros.md.j2", include_str!("../templates/macros.md.j2")),
     ("setup.md.j2", include_str!("../templates/setup.md.j2")),
+    ("summary.md.j2", include_str!("../templates/summary.md.j2")),
     ("motions.md.j2", include_str!("../templates/motions.md.j2")),
     ("classes.md.j2", include_str!("../templates/classes.md.j2")),
     ("models.md.j2", include_str!("../templates/models.md.j2")),

@@ -4,16 +4,17 @@
 //! every check compares the text with numbers taken from the results, formatted here.
 use rockfrag_report::render::render;
 use rockfrag_sampling::ScaleGroup;
-use rockfrag_study::analysis::{self, Redrawn, StudyResults};
+use rockfrag_study::analysis::{self, Analysis, Redrawn, StudyResults};
 use rockfrag_study::motion_set::MotionSource;
 use rockfrag_study::run::{self, RunOptions, Shard};
 use rockfrag_study::table::Table;
 use rockfrag_study::{NoProgress, StudyConfig};
 use std::sync::OnceLock;
 
-fn results() -> &'static StudyResults {
-    static R: OnceLock<StudyResults> = OnceLock::new();
-    R.get_or_init(|| {
+/// The analysis of the small study (its results and what the figures are drawn from).
+fn analysis() -> &'static (StudyConfig, Analysis) {
+    static A: OnceLock<(StudyConfig, Analysis)> = OnceLock::new();
+    A.get_or_init(|| {
         let mut cfg = StudyConfig::default_study();
         cfg.n_bridges = 40;
         cfg.scale_groups =
@@ -30,8 +31,80 @@ fn results() -> &'static StudyResults {
         let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
         let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), failures).unwrap();
         std::fs::remove_dir_all(&dir).ok();
-        a.results
+        (cfg, a)
     })
+}
+
+fn results() -> &'static StudyResults {
+    &analysis().1.results
+}
+
+/// Every figure of the study drawn into a directory, with the report (markdown and
+/// HTML) rendered beside them.
+fn drawn() -> &'static std::path::PathBuf {
+    static D: OnceLock<std::path::PathBuf> = OnceLock::new();
+    D.get_or_init(|| {
+        let (cfg, a) = analysis();
+        let dir = std::env::temp_dir().join(format!("rockfrag-report-figures-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let figs = rockfrag_report::draw_figures(&dir, a, cfg).unwrap();
+        rockfrag_report::write_report(&a.results, &figs, &dir).unwrap();
+        dir
+    })
+}
+
+#[test]
+fn every_text_of_every_figure_lies_inside_its_picture() {
+    let dir = drawn();
+    let mut svgs: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    svgs.sort();
+    assert!(svgs.len() >= 30, "{} figures", svgs.len());
+    for f in &svgs {
+        let outside = rockfrag_report::layout::texts_outside(&std::fs::read_to_string(f).unwrap());
+        assert!(outside.is_empty(), "{}: {outside:?}", f.display());
+    }
+    // The bands say what they are.
+    let fig21 = std::fs::read_to_string(dir.join("fig21_study_paper_form_overturn.svg")).unwrap();
+    assert!(fig21.contains(rockfrag_report::figures::BOOTSTRAP_BAND), "Fig. 21's band is labelled");
+}
+
+#[test]
+fn the_report_states_its_answer_first_and_glues_no_sentences() {
+    let dir = drawn();
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    // The summary comes before every other section and names the answer.
+    let summary = md.find("## Summary").expect("a summary");
+    assert!(summary < md.find("## Set-up").unwrap() && md[..summary].matches("\n## ").count() == 0);
+    let d = &results().decision;
+    let main = d.sets.first().unwrap();
+    assert!(md[summary..].starts_with("## Summary\n\n- **The answer.**"), "{}", &md[summary..summary + 200]);
+    if main.decision.admissible.is_none() {
+        assert!(md.contains("**none** in pi/30 to pi/8"), "the summary says none");
+    }
+    // No sentence runs into the next ("compared.With").
+    let glued: Vec<&str> = md
+        .lines()
+        .filter(|l| !l.starts_with("![") && !l.contains('`'))
+        .filter(|l| {
+            l.as_bytes().windows(3).any(|w| w[0].is_ascii_lowercase() && w[1] == b'.' && w[2].is_ascii_uppercase())
+        })
+        .collect();
+    assert!(glued.is_empty(), "{glued:?}");
+    // The alphas the explanation cites are rows of the table above it.
+    let cite = |a: f64| format!("| pi/{:.1} |", std::f64::consts::PI / a);
+    for a in [main.tightest_overturn.alpha_rad, main.tightest_column.alpha_rad] {
+        assert!(md.contains(&cite(a)), "pi/{:.1} is cited but not in the table", std::f64::consts::PI / a);
+    }
+    // The web page beside it has every figure inline and the summary first.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let n_images = md.matches("![").count();
+    assert!(html.matches("<figure><svg").count() >= 30 && html.matches("<figure><svg").count() <= n_images);
+    assert!(html.find("id=\"summary\"").unwrap() < html.find("id=\"set-up\"").unwrap());
 }
 
 fn figs() -> serde_json::Value {
@@ -215,9 +288,18 @@ fn the_decision_section_explains_every_model_set_and_both_as_built_models() {
     }
     assert_eq!(d.sets.iter().filter(|s| s.route == "PSDM").count(), r.designs.len() + 1, "the as-built sdof set too");
     assert!(md.contains("| fibre (the study's) |") && md.contains("| sdof |"), "{md}");
-    // The binding table's rows: every third alpha and the last, 16 of 46.
-    let rows = md.lines().filter(|l| l.starts_with("| pi/") && l.matches(" at ").count() == 2).count();
-    assert_eq!(rows, 16);
+    // The binding table's rows: every third alpha and the last, 16 of 46, and the two
+    // alphas the explanation below it cites.
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| pi/") && l.matches(" at ").count() == 2).collect();
+    let s0 = &d.sets[0];
+    let alphas = rockfrag_study::analysis::decision::alphas();
+    let extra = [s0.tightest_overturn.alpha_rad, s0.tightest_column.alpha_rad]
+        .iter()
+        .filter_map(|a| alphas.iter().position(|x| x == a))
+        .filter(|&k| !(k % 3 == 0 || k == alphas.len() - 1))
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    assert_eq!(rows.len(), 16 + extra, "{rows:?}");
     // The readings agree with the decisions they print.
     let main = &d.sets[0].decision;
     assert_eq!(main.admissible, r.designs[0].admissible, "the same admissible range as section 5");

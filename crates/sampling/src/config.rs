@@ -230,5 +230,14 @@ mod tests {
         let bad =
             DEFAULT_POPULATION_RON.replace("UniformRange(low: 1.2, high: 1.8)", "UniformRange(low: 1.9, high: 1.8)");
         assert!(PopulationConfig::from_ron(&bad, "f").is_err());
+        // A misspelt key is named with its line and the nearest key.
+        let typo = DEFAULT_POPULATION_RON.replacen("three_span_share:", "three_span_shares:", 1);
+        let line = typo.lines().position(|l| l.contains("three_span_shares:")).unwrap() + 1;
+        let e = PopulationConfig::from_ron(&typo, "f.ron").unwrap_err().to_string();
+        assert!(e.contains(&format!("unknown field `three_span_shares` of PopulationConfig at line {line},")), "{e}");
+        assert!(e.ends_with("did you mean `three_span_share`?"), "{e}");
+        // A key left out takes the printed default.
+        let short = PopulationConfig::from_ron("PopulationConfig(n: 40)", "f.ron").unwrap();
+        assert_eq!(PopulationConfig { n: 320, ..short }, d);
     }
 }

@@ -237,6 +237,8 @@ fn bad_input_is_an_error_naming_the_value() {
     let text = std::fs::read_to_string(root().join("examples/sections/circular_1p5m.ron")).expect("file");
     let e = ColumnSection::from_ron(&text.replace("    rho_long: 0.02,\n", ""), "x.ron").unwrap_err().to_string();
     assert!(e.contains("rho_long") && e.contains("x.ron"), "{e}");
+    let e = ColumnSection::from_ron(&text.replace("rho_long:", "rho_lng:"), "x.ron").unwrap_err().to_string();
+    assert!(e.contains("unknown field `rho_lng`") && e.ends_with("did you mean `rho_long`?"), "{e}");
 }
 
 /// The calibrated SDOF column (P-Delta, the fibre pushover's backbone) on the OpenSees

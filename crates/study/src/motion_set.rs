@@ -523,6 +523,26 @@ pub fn paper_expected_counts(cases: &[(f64, f64, f64)], median_m_s: f64, dispers
 mod tests {
     use super::*;
 
+    /// The one source of defaults: the fields of `PaperLike` a file leaves out take the
+    /// values the printed default study shows, and a study file that names none of them
+    /// is the default.
+    #[test]
+    fn paper_like_defaults_are_the_printed_ones() {
+        let printed = crate::config::StudyConfig::default_study().motions;
+        assert_eq!(
+            printed,
+            MotionSource::PaperLike {
+                near_fault: default_nf(),
+                far_field: default_ff(),
+                embedded: default_true(),
+                seed: default_seed()
+            }
+        );
+        let c = crate::config::StudyConfig::from_ron("StudyConfig(motions: PaperLike())", "t.ron").unwrap();
+        assert_eq!(c.motions, printed);
+        assert_eq!(MotionSource::from_flag("paper-like").unwrap(), printed);
+    }
+
     /// The (tan alpha, f_r, scale factor) of every case of the default population under
     /// the paper's design (456 motions on [0.8, 1.2], 184 on [1.25, 2.5], two per bridge).
     fn default_study_cases() -> Result<Vec<(f64, f64, f64)>> {
