@@ -50,9 +50,10 @@ pub fn with_defaults(text: &str, defaults: &str) -> String {
     if added.is_empty() {
         return text.to_string();
     }
-    let body = text[user.open + 1..user.close].trim_end();
-    let comma = if body.is_empty() || body.ends_with(',') || body.ends_with('(') { "" } else { "," };
-    format!("{}{comma}\n{added}{}", &text[..user.open + 1 + body.len()], &text[user.close..])
+    // A comma on a line of its own ends the file's last field even when a comment
+    // follows its value.
+    let comma = if user.fields.is_empty() || user.trailing_comma { "" } else { "," };
+    format!("{}\n{comma}{added}{}", &text[..user.close], &text[user.close..])
 }
 
 /// A top-level field of a structure: its key and the byte range of its value.
@@ -63,9 +64,10 @@ struct Field {
 
 /// The top-level structure of a RON text: its parentheses and fields.
 struct TopLevel {
-    open: usize,
     close: usize,
     fields: Vec<Field>,
+    /// The last field is followed by a comma.
+    trailing_comma: bool,
 }
 
 /// The outer structure `Name( key: value, ... )` of `text`, found by a scan that skips
@@ -115,10 +117,12 @@ fn top_level(text: &str) -> Option<TopLevel> {
             }
             b')' | b']' | b'}' => {
                 if depth == 1 {
+                    open?;
+                    let trailing_comma = current.is_none();
                     if let Some((key, start)) = current.take() {
                         fields.push(Field { key, value: (start, i) });
                     }
-                    return Some(TopLevel { open: open?, close: i, fields });
+                    return Some(TopLevel { close: i, fields, trailing_comma });
                 }
                 depth = depth.checked_sub(1)?;
             }
@@ -129,9 +133,10 @@ fn top_level(text: &str) -> Option<TopLevel> {
                 entry_start = Some(i + 1);
             }
             b':' if depth == 1 && current.is_none() => {
+                // Comments between entries were skipped by the scan, not by the slice:
+                // the key is the slice's last word.
                 let key = text[entry_start?..i].trim();
-                // Comments between entries were skipped by the scan, not by the slice.
-                let key = key.rsplit('\n').next().unwrap_or(key).trim();
+                let key = key.rsplit(char::is_whitespace).next().unwrap_or(key);
                 if !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                     current = Some((key.to_string(), i + 1));
                 }
@@ -354,6 +359,13 @@ mod tests {
         );
         let s: Study = from_ron_with_defaults("()", defaults, "s.ron").unwrap();
         assert_eq!(s.n_bridges, 320);
+        // A comment after the last value, with or without its comma, or before a key.
+        for text in
+            ["Study(\n n_bridges: 4 // four\n)", "Study(\n n_bridges: 4, // four\n)", "Study(/* c */ n_bridges: 4)"]
+        {
+            let s: Study = from_ron_with_defaults(text, defaults, "s.ron").unwrap();
+            assert_eq!((s.n_bridges, s.groups.len()), (4, 1), "{text}");
+        }
         // The file's own lines keep their numbers in errors.
         let e =
             from_ron_with_defaults::<Study>("(\n  n_bridges: 4,\n  bootstrapp: 5,\n)", defaults, "s.ron").unwrap_err();
