@@ -631,8 +631,9 @@ fn files_and_functions_stay_short() {
                 let t = l.trim_start();
                 let indent = &l[..l.len() - t.len()];
                 let t = t.trim_start_matches("pub(crate) ").trim_start_matches("pub ").trim_start_matches("const ");
-                // A function with a body (a declaration in a trait ends in `;`).
-                if !t.starts_with("fn ") || l.contains(';') {
+                // A function whose body spans lines (a declaration in a trait ends in
+                // `;`, a one-line function closes on its own line).
+                if !t.starts_with("fn ") || l.contains(';') || l.trim_end().ends_with('}') {
                     continue;
                 }
                 let end = lines[i + 1..].iter().position(|x| *x == format!("{indent}}}")).map(|p| i + 1 + p);
