@@ -177,8 +177,7 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         };
         let r = simulate_rocking(&bridge, &motion, &opts)?;
         if let Some(path) = &a.history {
-            std::fs::write(path, rockfrag_study::outputs::history_csv(&r.history)?)
-                .with_context(|| format!("writing {}", path.display()))?;
+            rockfrag_study::io::write_atomic(path, rockfrag_study::outputs::history_csv(&r.history)?)?;
         }
         if r.coarse_sampling {
             eprintln!(

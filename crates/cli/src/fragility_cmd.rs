@@ -1,5 +1,5 @@
 //! `rockfrag fragility` and `rockfrag design`.
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use rockfrag_fragility::{Capacities, Method, SampleCase, alpha_sweep, fragility_curves, pgv_levels};
 use rockfrag_report::plot::render_svg;
 use std::path::PathBuf;
@@ -189,8 +189,7 @@ pub fn fragility(a: FragilityArgs) -> Result<ExitCode> {
             "Fragility, models {}, alpha = {:.4} rad, f_r = {} rad/s",
             models.name, case.alpha_rad, case.fr_rad_s
         );
-        std::fs::write(path, render_svg(&rockfrag_report::plot::curves_chart(&title, &pts)))
-            .with_context(|| format!("writing {}", path.display()))?;
+        rockfrag_study::io::write_atomic(path, render_svg(&rockfrag_report::plot::curves_chart(&title, &pts)))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -222,8 +221,10 @@ pub fn design(a: DesignArgs) -> Result<ExitCode> {
     }
     if let Some(path) = &a.case.svg {
         let (lo, hi) = (alphas[0], alphas[alphas.len() - 1]);
-        std::fs::write(path, render_svg(&rockfrag_report::plot::design_chart(&models.name, &pts, (lo, hi))))
-            .with_context(|| format!("writing {}", path.display()))?;
+        rockfrag_study::io::write_atomic(
+            path,
+            render_svg(&rockfrag_report::plot::design_chart(&models.name, &pts, (lo, hi))),
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }
