@@ -410,23 +410,17 @@ impl Crate {
         let mut g: Graph = BTreeMap::new();
         let mut lib_uses = Vec::new();
         for (m, code) in &self.code {
-            let mut targets = BTreeSet::new();
+            // Every path the module names: its use trees, then the paths in expressions
+            // and types (crate::a::b, super::a).
+            let mut named: Vec<Vec<String>> = Vec::new();
             for (_, body) in use_statements(code).into_iter().filter(|(p, _)| !*p) {
-                for (p, item) in expand_use(&body) {
-                    let mut segs = p;
+                for (mut segs, item) in expand_use(&body) {
                     if item != "*" {
                         segs.push(item);
                     }
-                    if let Some(abs) = self.absolute(m, &segs) {
-                        let d = self.defining(&abs, 8);
-                        if d.as_deref() == Some(&[][..]) && !m.is_empty() {
-                            lib_uses.push(format!("{} uses {}, defined in lib.rs", name(m), abs.join("::")));
-                        }
-                        targets.extend(d);
-                    }
+                    named.push(segs);
                 }
             }
-            // Paths in expressions and types: crate::a::b, super::a.
             for start in ["crate::", "super::"] {
                 let mut from = 0;
                 while let Some(i) = code[from..].find(start) {
@@ -436,15 +430,17 @@ impl Crate {
                         continue;
                     }
                     let path: String = code[at..].chars().take_while(|c| is_ident(*c) || *c == ':').collect();
-                    let segs: Vec<String> = path.split("::").filter(|s| !s.is_empty()).map(String::from).collect();
-                    if let Some(abs) = self.absolute(m, &segs) {
-                        let d = self.defining(&abs, 8);
-                        if d.as_deref() == Some(&[][..]) && !m.is_empty() && !abs.is_empty() {
-                            lib_uses.push(format!("{} uses {}, defined in lib.rs", name(m), abs.join("::")));
-                        }
-                        targets.extend(d);
-                    }
+                    named.push(path.split("::").filter(|s| !s.is_empty()).map(String::from).collect());
                 }
+            }
+            // Each resolved to the module that defines it.
+            let mut targets = BTreeSet::new();
+            for abs in named.iter().filter_map(|segs| self.absolute(m, segs)) {
+                let d = self.defining(&abs, 8);
+                if d.as_deref() == Some(&[][..]) && !m.is_empty() && !abs.is_empty() {
+                    lib_uses.push(format!("{} uses {}, defined in lib.rs", name(m), abs.join("::")));
+                }
+                targets.extend(d);
             }
             targets.remove(m);
             g.insert(m.clone(), targets);

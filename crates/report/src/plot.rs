@@ -131,6 +131,8 @@ struct Frame {
     y0: f64,
     y1: f64,
     x_log: bool,
+    /// The legend's entries, to the right of the plot.
+    legend: Vec<LegendEntry>,
 }
 
 impl Frame {
@@ -179,7 +181,7 @@ impl Frame {
         let legend_w = 12.0 + 30.0 + widest + 10.0;
         let w = w.max(ml + (w - ml - mr) + legend_w).max(text_width(&c.title, 16.0) + 20.0);
         let h = h.max(mt + 14.0 + 20.0 * entries.len() as f64 + 10.0);
-        Frame { w, h, ml, mt, pw: 800.0 - ml - mr, ph: h - mt - mb, x0, x1, y0, y1, x_log: c.x_log }
+        Frame { w, h, ml, mt, pw: 800.0 - ml - mr, ph: h - mt - mb, x0, x1, y0, y1, x_log: c.x_log, legend: entries }
     }
 
     /// Canvas x of data x.
@@ -344,7 +346,7 @@ fn svg_series(s: &mut String, c: &Chart, f: &Frame) {
         }
     }
     let lx = f.ml + f.pw + 12.0;
-    for (slot, e) in legend_entries(c).iter().enumerate() {
+    for (slot, e) in f.legend.iter().enumerate() {
         let ly = f.mt + 14.0 + 20.0 * slot as f64;
         let col = e.color;
         match e.style {
