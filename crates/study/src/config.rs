@@ -162,6 +162,32 @@ impl Stripes {
     }
 }
 
+/// The elastic column of the rocking bridge (issue 30, "one column, two systems"): which
+/// lateral stiffness, and so which w_n, the rocking model's column takes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum RockingColumn {
+    /// The as-built fibre column's own small-amplitude stiffness: the lateral tangent
+    /// of `rockfrag_dynamics::FibreColumn` after gravity (the stiffness the fibre
+    /// column's dynamic analysis starts from and its damping is proportional to), so that
+    /// in full contact the rocking bridge's column is the as-built column where both
+    /// stay elastic. The default (ARCHITECTURE.md, "One column, two systems").
+    #[default]
+    FibreInitial,
+    /// The population's cracked stiffness, Caltrans SDC I_eff = M_n / (E_c phi_y) (the
+    /// paper's idealisation, the study's model before issue 30).
+    Caltrans,
+}
+
+impl RockingColumn {
+    /// `fibre-initial` or `caltrans`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            RockingColumn::FibreInitial => "fibre-initial",
+            RockingColumn::Caltrans => "caltrans",
+        }
+    }
+}
+
 /// The footing of the rocking analyses.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FootingModel {
@@ -210,6 +236,10 @@ pub struct StudyConfig {
     /// footing, a concrete block 2b x 2b x h_f with the lower half of the column lumped
     /// in, from the population) or `Massless` (the paper's model).
     pub footing: FootingModel,
+    /// The rocking bridge's elastic column: `FibreInitial` (the default: the as-built
+    /// fibre column's small-amplitude stiffness, one column for both systems) or
+    /// `Caltrans` (the cracked I_eff of the population).
+    pub rocking_column: RockingColumn,
     /// Free-vibration tail of the rocking analyses, s.
     pub rocking_tail_s: f64,
     /// RK4 step as w h of the rocking phase.

@@ -2,7 +2,7 @@
 //! every record), the case list of a multiple-stripe study, and `motions.csv`.
 
 use super::motion_store::{self, StoreOutcome};
-use crate::config::{AsBuiltModel, Stripes, StudyConfig};
+use crate::config::{AsBuiltModel, RockingColumn, Stripes, StudyConfig};
 use crate::{Context, Result, bail, motion_set};
 use rayon::prelude::*;
 use rockfrag_dynamics::FixedBaseColumn;
@@ -132,8 +132,12 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     };
     let columns: Vec<rockfrag_sampling::ColumnSection> =
         pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
+    let mut bridges = pop.bridges;
+    if cfg.rocking_column == RockingColumn::FibreInitial {
+        bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?;
+    }
     let sdof = if cfg.asbuilt == AsBuiltModel::Sdof || cfg.compare_asbuilt {
-        pop.bridges
+        bridges
             .par_iter()
             .zip(&columns)
             .map(|(b, s)| {
@@ -155,7 +159,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         motion_set_s,
         columns,
         sdof,
-        bridges: pop.bridges,
+        bridges,
         cases,
         case_stripe,
         records,
@@ -167,6 +171,35 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         motion_notes: set.notes,
         explicit_motions: set.explicit.is_some(),
     })
+}
+
+/// Gives the rocking bridge of `b` the as-built fibre column's small-amplitude lateral
+/// stiffness ([`RockingColumn::FibreInitial`]): the lateral tangent after gravity of the
+/// fibre cantilever of `section` (height H_e, the deck weight as axial load, P-Delta on),
+/// which sets `k_n_m`, `omega_n_rad_s` and `tn_s`. The yield force and the Caltrans yield
+/// displacement `uy_m` (a property of the section's idealised yield, used for the
+/// ductility columns) are kept; `ieff_over_ig` keeps the population's cracked value.
+pub fn match_rocking_column(b: &mut Bridge, section: &rockfrag_sampling::ColumnSection) -> Result<()> {
+    let id = b.sample.bridge_id;
+    let k = fibre_initial_stiffness_n_m(section, b.props.he_m, b.props.axial_load_n)
+        .with_context(|| format!("bridge {id}: the fibre column's stiffness for the rocking column"))?;
+    let p = &mut b.props;
+    p.k_n_m = k;
+    p.omega_n_rad_s = (k / p.mass_kg).sqrt();
+    p.tn_s = 2.0 * std::f64::consts::PI / p.omega_n_rad_s;
+    Ok(())
+}
+
+/// The lateral tangent stiffness after gravity of the fibre cantilever of `section`
+/// (height `he_m`, axial load `axial_load_n`, P-Delta on), N/m.
+pub fn fibre_initial_stiffness_n_m(
+    section: &rockfrag_sampling::ColumnSection,
+    he_m: f64,
+    axial_load_n: f64,
+) -> Result<f64> {
+    let fs = section.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
+    let col = rockfrag_dynamics::FibreColumn::new(&fs, he_m, axial_load_n, rockfrag_dynamics::ColumnOptions::default())?;
+    Ok(col.lateral_stiffness_n_m())
 }
 
 /// The cases of a multiple-stripe study: every bridge x every motion the design uses x
