@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod assess_cmd;
 mod column_cmd;
 mod dynamics_cmd;
 mod fragility_cmd;
@@ -53,6 +54,8 @@ enum Command {
     Select(select_cmd::SelectArgs),
     /// The whole study: population, analyses, learning, fragility and the report.
     Study(study_cmd::StudyArgs),
+    /// Direct multiple-stripe analysis of one bridge as built and rocking across alpha, and the slenderness decision from it.
+    Assess(assess_cmd::AssessArgs),
     /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
     Merge(study_cmd::MergeArgs),
 }
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Gmm(a) => gmm_cmd::gmm(a),
         Command::Select(a) => select_cmd::select(a),
         Command::Study(a) => study_cmd::study(a),
+        Command::Assess(a) => assess_cmd::assess_cmd(a),
         Command::Merge(a) => study_cmd::merge(a),
     };
     match result {

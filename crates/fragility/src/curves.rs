@@ -252,20 +252,11 @@ pub fn fragility_curves_with(
         .enumerate()
         .map(|(i, &pgv)| {
             let sc = case.scenario(pgv);
-            let p_u = models.p_uplift.probability(&sc, "p_uplift")?;
-            let p_o = models.p_overturn_given_uplift.probability(&sc, "p_overturn_given_uplift")?;
-            let fc = models.drift_full_contact.ln_moments(&sc, "drift_full_contact")?;
-            let rk = models.drift_rocking.ln_moments(&sc, "drift_rocking")?;
-            let th = models.theta_rocking.ln_moments(&sc, "theta_rocking")?;
-            let ab = models.drift_asbuilt.ln_moments(&sc, "drift_asbuilt")?;
+            let m = Moments::of(models, &sc)?;
             let ds1 = caps.column[0];
+            let (fc, rk, th, ab) = (m.fc, m.rk, m.th, m.ab);
             let (p_cd_fc, p_cd_r, p_id_r, asbuilt) = match method {
-                Method::ClosedForm => (
-                    exceedance_closed(fc.0, fc.1, &ds1),
-                    exceedance_closed(rk.0, rk.1, &ds1),
-                    exceedance_closed(th.0, th.1, &caps.impact),
-                    [0, 1, 2, 3].map(|k| exceedance_closed(ab.0, ab.1, &caps.column[k])),
-                ),
+                Method::ClosedForm => m.closed_form(caps),
                 Method::MonteCarlo { samples, .. } if cache.is_some_and(|c| c.len() == samples) => {
                     let c = cache.expect("checked");
                     let a = c.exceedance(ab.0, ab.1, &caps.column, 3);
@@ -287,21 +278,68 @@ pub fn fragility_curves_with(
                     )
                 }
             };
-            let (p_column, p_impact, p_overturn) = total_probability(p_u, p_o, p_cd_fc, p_cd_r, p_id_r);
-            Ok(CurvePoint {
-                pgv_m_s: pgv,
-                p_uplift: p_u,
-                p_overturn_given_uplift: p_o,
-                p_cd_fc,
-                p_cd_r,
-                p_id_r,
-                p_column,
-                p_impact,
-                p_overturn,
-                asbuilt,
-            })
+            Ok(m.point(pgv, p_cd_fc, p_cd_r, p_id_r, asbuilt))
         })
         .collect()
+}
+
+/// The class probabilities and demand moments of the models at one scenario.
+struct Moments {
+    p_u: f64,
+    p_o: f64,
+    fc: (f64, f64),
+    rk: (f64, f64),
+    th: (f64, f64),
+    ab: (f64, f64),
+}
+
+impl Moments {
+    fn of(models: &ModelSet, sc: &Scenario) -> Result<Moments> {
+        Ok(Moments {
+            p_u: models.p_uplift.probability(sc, "p_uplift")?,
+            p_o: models.p_overturn_given_uplift.probability(sc, "p_overturn_given_uplift")?,
+            fc: models.drift_full_contact.ln_moments(sc, "drift_full_contact")?,
+            rk: models.drift_rocking.ln_moments(sc, "drift_rocking")?,
+            th: models.theta_rocking.ln_moments(sc, "theta_rocking")?,
+            ab: models.drift_asbuilt.ln_moments(sc, "drift_asbuilt")?,
+        })
+    }
+
+    /// (P(CD|FC), P(CD|R), P(ID|R), as-built DS1-DS4) in closed form.
+    fn closed_form(&self, caps: &Capacities) -> (f64, f64, f64, [f64; 4]) {
+        let ds1 = caps.column[0];
+        (
+            exceedance_closed(self.fc.0, self.fc.1, &ds1),
+            exceedance_closed(self.rk.0, self.rk.1, &ds1),
+            exceedance_closed(self.th.0, self.th.1, &caps.impact),
+            [0, 1, 2, 3].map(|k| exceedance_closed(self.ab.0, self.ab.1, &caps.column[k])),
+        )
+    }
+
+    fn point(&self, pgv: f64, p_cd_fc: f64, p_cd_r: f64, p_id_r: f64, asbuilt: [f64; 4]) -> CurvePoint {
+        let (p_column, p_impact, p_overturn) = total_probability(self.p_u, self.p_o, p_cd_fc, p_cd_r, p_id_r);
+        CurvePoint {
+            pgv_m_s: pgv,
+            p_uplift: self.p_u,
+            p_overturn_given_uplift: self.p_o,
+            p_cd_fc,
+            p_cd_r,
+            p_id_r,
+            p_column,
+            p_impact,
+            p_overturn,
+            asbuilt,
+        }
+    }
+}
+
+/// The curve point of `models` at any scenario (every IM and bridge parameter its
+/// models read, e.g. a scaled record's own IMs), in closed form; `pgv_m_s` of the point
+/// is the scenario's PGV (0 when it has none).
+pub fn scenario_point(models: &ModelSet, caps: &Capacities, sc: &Scenario) -> Result<CurvePoint> {
+    let m = Moments::of(models, sc)?;
+    let (a, b, c, d) = m.closed_form(caps);
+    Ok(m.point(sc.pgv_m_s.unwrap_or(0.0), a, b, c, d))
 }
 
 /// Smallest and largest admissible alpha (rad), if any.

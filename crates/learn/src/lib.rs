@@ -27,8 +27,8 @@ mod linear;
 mod logistic;
 pub mod seed;
 pub mod separation;
-mod stripe_fit;
 mod stepwise;
+mod stripe_fit;
 
 pub use cv::{ClassifierCv, RegressionCv, WeightPoint, cv_logistic, cv_ols, kfold, weight_sensitivity};
 pub use data::Dataset;
@@ -38,5 +38,5 @@ pub use fragility_fit::{FragilityFit, Link, fit_fragility};
 pub use linear::{OlsFit, fit_ols};
 pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, sigmoid};
 pub use separation::{Separation, detect_separation, detect_separation_columns};
-pub use stripe_fit::{StripeFragility, fit_stripe_fragility};
 pub use stepwise::{Criterion, Family, Fit, Step, Stepwise, fit, stepwise};
+pub use stripe_fit::{StripeFragility, fit_stripe_fragility};

@@ -62,7 +62,10 @@ pub fn fit_stripe_fragility(levels: &[f64], trials: &[f64], events: &[f64]) -> R
     let mut d = Vec::with_capacity(levels.len());
     for (j, ((&x, &n), &z)) in levels.iter().zip(trials).zip(events).enumerate() {
         if !(x.is_finite() && x > 0.0) {
-            return Err(LearnError::Invalid { what: "stripe level", reason: format!("stripe {j}: {x} is not positive") });
+            return Err(LearnError::Invalid {
+                what: "stripe level",
+                reason: format!("stripe {j}: {x} is not positive"),
+            });
         }
         if !(n.is_finite() && n >= 0.0 && z.is_finite() && z >= 0.0 && z <= n * (1.0 + 1e-12)) {
             return Err(LearnError::Invalid {
@@ -178,16 +181,22 @@ pub fn fit_stripe_fragility(levels: &[f64], trials: &[f64], events: &[f64]) -> R
         if separated() {
             return Err(LearnError::Invalid {
                 what: "stripe counts",
-                reason: "the stripes separate (none below a level, all above it): no finite maximum-likelihood estimate"
-                    .into(),
+                reason:
+                    "the stripes separate (none below a level, all above it): no finite maximum-likelihood estimate"
+                        .into(),
             });
         }
-        return Err(LearnError::NoConvergence(500));
+        return Err(LearnError::Invalid {
+            what: "stripe counts",
+            reason: "no finite maximum-likelihood estimate (the dispersion tends to 0: the exceedances sit at one end of the stripes or step between two levels)".into(),
+        });
     }
     if b <= 0.0 {
         return Err(LearnError::Invalid {
             what: "stripe fit",
-            reason: format!("the exceedance probability decreases with the IM (slope {b:.4}): not a fragility function"),
+            reason: format!(
+                "the exceedance probability decreases with the IM (slope {b:.4}): not a fragility function"
+            ),
         });
     }
     // Covariance of (a, b) = inverse information.

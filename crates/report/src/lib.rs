@@ -15,6 +15,7 @@
 //! # Ok::<(), rockfrag_study::StudyError>(())
 //! ```
 
+pub mod assess;
 pub mod figures;
 pub mod html;
 pub mod layout;
@@ -66,6 +67,17 @@ pub struct FigureFiles {
     pub fig22: Vec<String>,
     /// The decision's figures.
     pub decision: figures::DecisionFigures,
+    /// The direct check's figures (Fig. 25).
+    pub direct: Vec<DirectFigure>,
+}
+
+/// A figure of the direct check.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DirectFigure {
+    /// File name.
+    pub file: String,
+    /// Caption.
+    pub caption: String,
 }
 
 /// Draws every figure of `a` into `out`.
@@ -77,6 +89,13 @@ pub fn draw_figures(out: &Path, a: &Analysis, cfg: &StudyConfig) -> Result<Figur
         main: figures::figures(out, a, &curves)?,
         fig22: figures::fig22(out, a)?,
         decision: figures::decision(out, a)?,
+        direct: match &a.direct {
+            Some(d) => assess::study_figures(d, out)?
+                .into_iter()
+                .map(|(file, caption)| DirectFigure { file, caption })
+                .collect(),
+            None => Vec::new(),
+        },
     })
 }
 

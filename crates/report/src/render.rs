@@ -9,7 +9,9 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 15] = [
+const TEMPLATES: [(&str, &str); 17] = [
+    ("assess.md.j2", include_str!("../templates/assess.md.j2")),
+    ("direct.md.j2", include_str!("../templates/direct.md.j2")),
     ("report.md.j2", include_str!("../templates/report.md.j2")),
     ("macros.md.j2", include_str!("../templates/macros.md.j2")),
     ("setup.md.j2", include_str!("../templates/setup.md.j2")),

@@ -127,7 +127,14 @@ impl Stripes {
         let levels = if n == 1 {
             vec![from]
         } else {
-            (0..n).map(|i| (from.ln() + (to.ln() - from.ln()) * i as f64 / (n - 1) as f64).exp()).collect()
+            // The ends exactly as written; log-spaced between.
+            (0..n)
+                .map(|i| match i {
+                    0 => from,
+                    i if i == n - 1 => to,
+                    i => (from.ln() + (to.ln() - from.ln()) * i as f64 / (n - 1) as f64).exp(),
+                })
+                .collect()
         };
         let st = Stripes { im, levels, scale_min: default_scale_min(), scale_max: default_scale_max() };
         st.validate()?;
@@ -185,6 +192,36 @@ impl RockingColumn {
             RockingColumn::FibreInitial => "fibre-initial",
             RockingColumn::Caltrans => "caltrans",
         }
+    }
+}
+
+/// The Fig. 21 bridge assessed by direct multiple-stripe simulation on the study's own
+/// motion set (`rockfrag_study::assess`, the report's "Fig. 21 by direct simulation").
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectCheck {
+    /// Records of the study's motion set, evenly spaced (0: all of them).
+    pub records: usize,
+    /// Stripes `IM:FROM:TO:N`, as `rockfrag assess --stripes`.
+    pub stripes: String,
+    /// The sweep `FROM:TO:N`, as `rockfrag assess --alphas`.
+    pub alphas: String,
+    /// Bootstrap replicates of the records (0: none).
+    pub bootstrap: usize,
+    /// Seed of the bootstrap.
+    pub seed: u64,
+}
+
+impl DirectCheck {
+    /// The stripes (caps 0.2 and 5) and alphas, parsed.
+    pub fn parse(&self) -> Result<(Stripes, Vec<f64>)> {
+        let st = Stripes::parse(&self.stripes).map_err(|e| crate::StudyError::Invalid(format!("direct: {e}")))?;
+        let al = crate::assess::options::parse_alphas(&self.alphas)
+            .map_err(|e| crate::StudyError::Invalid(format!("direct: {e}")))?;
+        if self.bootstrap == 1 {
+            bail!("direct: bootstrap 1: use 0 (no bands) or at least 2 replicates");
+        }
+        Ok((st, al))
     }
 }
 
@@ -284,6 +321,9 @@ pub struct StudyConfig {
     pub pgv_to_m_s: f64,
     /// Number of PGV levels.
     pub pgv_levels: usize,
+    /// The Fig. 21 bridge by direct multiple-stripe simulation on the study's motion set
+    /// (None: not run).
+    pub direct: Option<DirectCheck>,
 }
 
 impl StudyConfig {
@@ -382,6 +422,9 @@ impl StudyConfig {
     }
 
     fn validate(&self) -> Result<()> {
+        if let Some(d) = &self.direct {
+            d.parse()?;
+        }
         if self.n_bridges == 0 {
             bail!("n_bridges must be at least 1");
         }

@@ -24,6 +24,7 @@
 //! ```
 
 pub mod analysis;
+pub mod assess;
 pub mod config;
 mod error;
 pub mod format;

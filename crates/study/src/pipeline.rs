@@ -195,6 +195,24 @@ impl Study {
         analysis::analyse(&self.cfg, inp, table, failures)
     }
 
+    /// Stage 6b: the Fig. 21 bridge by direct multiple-stripe simulation on the study's
+    /// own motion set (`cfg.direct`; nothing when it is None), beside the study's own
+    /// paper-form models: into `a.direct`, `a.results.direct` and `summary.json`'s
+    /// `design_answer_direct`.
+    pub fn direct(&self, inp: &Inputs, a: &mut Analysis) -> Result<()> {
+        if let Some((asm, s)) = crate::assess::direct::direct_check(&self.cfg, inp, &a.learned.paper_form)? {
+            let pair = |r: Option<crate::assess::direct::Range>| r.map(|r| [r.from_rad, r.to_rad]);
+            a.results.summary.design_answer_direct = Some(crate::analysis::AnswerSummary {
+                admissible: pair(s.admissible),
+                paper_reading: pair(s.paper_reading),
+                risk_optimal_alpha: s.risk_optimal_alpha,
+            });
+            a.results.direct = Some(s);
+            a.direct = Some(asm);
+        }
+        Ok(())
+    }
+
     /// Stage 7: the model files, `fragility.csv`, `decision.csv`, the figures and
     /// `report.md` (by `renderer`), `summary.json` and `timings.json` (`times`: the
     /// earlier stages' wall times, written there only, so that the report and the
@@ -235,8 +253,11 @@ impl Study {
         mut times: StageTimes,
         t_all: Instant,
     ) -> Result<()> {
-        let (a, stage_times) = self.analyse(inp, out, failures)?;
+        let (mut a, stage_times) = self.analyse(inp, out, failures)?;
         times.extend(stage_times);
+        let t = Instant::now();
+        self.direct(inp, &mut a)?;
+        times.push(("the Fig. 21 bridge by direct simulation", t.elapsed().as_secs_f64()));
         self.publish(&a, out, renderer, times, t_all)
     }
 

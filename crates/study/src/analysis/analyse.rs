@@ -164,6 +164,9 @@ pub fn analyse(
     };
     times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
     let impact_rules = impact_rules(cfg, &table, &learned, &others, &designs)?;
+    let column_match = super::column_match::column_match(&table, cfg.rocking_column.as_str())?;
+    let mut summary = summary(cfg, &learned, &designs, &impact_rules, &decision);
+    summary.full_contact_drift_ratio = column_match.as_ref().map(|c| [c.p10, c.p50, c.p90]);
     let results = StudyResults {
         version: env!("CARGO_PKG_VERSION").to_string(),
         setup: setup(cfg, inp, &others, mc_check, failures),
@@ -183,7 +186,9 @@ pub fn analyse(
             .weights
             .as_ref()
             .map(|(points, balance)| WeightSensitivity { points: points.clone(), balance: *balance }),
-        summary: summary(cfg, &learned, &designs, &impact_rules, &decision),
+        summary,
+        column_match,
+        direct: None,
         designs,
         bootstrap,
         risk,
@@ -193,7 +198,7 @@ pub fn analyse(
         impact_rules,
         decision,
     };
-    Ok((Analysis { table, learned, others, boot, pgvs, fragility_csv, results }, times))
+    Ok((Analysis { table, learned, others, boot, pgvs, fragility_csv, results, direct: None }, times))
 }
 
 fn setup(
@@ -605,5 +610,7 @@ fn summary(
             .iter()
             .map(|m| AsBuiltSummary { model: m.model.clone(), past_ds: m.past_ds, collapsed: m.collapsed })
             .collect(),
+        design_answer_direct: None,
+        full_contact_drift_ratio: None,
     }
 }

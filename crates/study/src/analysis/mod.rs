@@ -5,6 +5,7 @@
 //! and the study's inputs: no file is read or written here.
 
 mod analyse;
+pub mod column_match;
 pub mod curves;
 pub mod decision;
 pub mod im_choice;
@@ -21,4 +22,4 @@ pub use curves::{
     mc_against_closed, probability_columns,
 };
 pub use results::*;
-pub use summary::{ClassCounts, OrderedMap, Summary};
+pub use summary::{AnswerSummary, ClassCounts, OrderedMap, Summary};

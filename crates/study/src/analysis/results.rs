@@ -293,6 +293,11 @@ pub struct StudyResults {
     pub impact_rules: ImpactRules,
     /// The slenderness decision explained.
     pub decision: decision::DecisionResults,
+    /// The rocking model's column against the as-built one in full contact.
+    pub column_match: Option<super::column_match::ColumnMatch>,
+    /// The Fig. 21 bridge by direct simulation (`direct` of the configuration; filled by
+    /// `Study::direct` after the analysis).
+    pub direct: Option<crate::assess::direct::DirectSummary>,
     /// `summary.json`.
     pub summary: Summary,
 }
@@ -316,6 +321,8 @@ pub struct Analysis {
     pub fragility_csv: String,
     /// Every number of the report.
     pub results: StudyResults,
+    /// The direct assessment of the Fig. 21 bridge (for its figures).
+    pub direct: Option<crate::assess::Assessment>,
 }
 
 /// Three quantiles of a quantity: 5, 50 and 95 %.

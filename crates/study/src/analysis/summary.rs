@@ -176,6 +176,13 @@ pub struct Summary {
     /// Every as-built model run (the study's first).
     #[serde(default)]
     pub asbuilt: Vec<AsBuiltSummary>,
+    /// The Fig. 21 bridge's answer by direct multiple-stripe simulation (null when the
+    /// configuration runs no direct check).
+    #[serde(default)]
+    pub design_answer_direct: Option<AnswerSummary>,
+    /// Rocking / as-built column drift over the full-contact cases: 10, 50, 90 %.
+    #[serde(default)]
+    pub full_contact_drift_ratio: Option<[f64; 3]>,
 }
 
 #[cfg(test)]

@@ -198,7 +198,8 @@ pub fn fibre_initial_stiffness_n_m(
     axial_load_n: f64,
 ) -> Result<f64> {
     let fs = section.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
-    let col = rockfrag_dynamics::FibreColumn::new(&fs, he_m, axial_load_n, rockfrag_dynamics::ColumnOptions::default())?;
+    let col =
+        rockfrag_dynamics::FibreColumn::new(&fs, he_m, axial_load_n, rockfrag_dynamics::ColumnOptions::default())?;
     Ok(col.lateral_stiffness_n_m())
 }
 

@@ -1,0 +1,304 @@
+//! The one bridge of an assessment: its column section, heights, deck mass, damping and
+//! footing, as a RON file, the paper's Fig. 21 bridge, or a bridge of a population.
+//!
+//! **One column, two systems.** The rocking bridge's elastic column has the as-built
+//! fibre column's small-amplitude lateral stiffness (the tangent after gravity,
+//! `crate::run::fibre_initial_stiffness_n_m`), so w_n = sqrt(k / m) is a property of the
+//! section, the height and the deck mass, never an input.
+//!
+//! **Slenderness.** An assessment sweeps alpha at fixed H_e: the footing half-width is
+//! b = H_e tan(alpha), R = H_e / cos(alpha) and f_r = sqrt(g / R) change with it.
+//!
+//! **The Fig. 21 bridge** ([`BridgeSpec::fig21`]): the paper's sample bridge has f_r =
+//! 1.1 rad/s at alpha = pi/15, w_n = 10 rad/s and zeta = 4.5 %. rockfrag gives it a real
+//! column: H_e = (g / 1.1^2) cos(pi/15) = 7.928 m; a circular 1.5 m column of 35 MPa
+//! concrete and Grade 60 steel (rho_long 1.5 %, the population's cover, bars and hoops);
+//! clear height H_e - 0.9 m (half a 1.8 m box girder); and the deck mass m that makes
+//! the fibre column's small-amplitude stiffness under the deck's own weight m g give
+//! w_n = 10 rad/s, solved by fixed point on m = k(m g) / 10^2 (the axial load changes k
+//! through the section and P-Delta). The footing is the population's concrete block
+//! (2b x 2b x 1 m with the lower half of the column, 23.6 kN/m^3).
+
+use crate::{Context, Result, bail};
+use rockfrag_dynamics::{Footing, RockingBridge};
+use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
+use rockfrag_sampling::{ColumnSection, ConcreteModel, PopulationConfig, Shape};
+
+/// The footing of the rocking bridge.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum FootingSpec {
+    /// The paper's massless footing.
+    Massless,
+    /// A square concrete block 2b x 2b x `height_m` whose width follows alpha, with the
+    /// lower half of the column lumped into it (the population's footing).
+    Block {
+        /// Footing height h_f, m.
+        height_m: f64,
+        /// Concrete unit weight, kN/m^3.
+        unit_weight_kn_m3: f64,
+    },
+    /// A footing of given mass and rotary inertia about its centroid, whatever alpha.
+    Given {
+        /// Mass, kg.
+        mass_kg: f64,
+        /// Rotary inertia about the centroid, kg m^2.
+        inertia_kg_m2: f64,
+        /// Height, m.
+        height_m: f64,
+    },
+}
+
+/// One bridge (a RON file holds exactly this).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BridgeSpec {
+    /// A name for the outputs.
+    pub name: String,
+    /// The column section.
+    pub column: ColumnSection,
+    /// Clear column height H, m (footing top to deck soffit).
+    pub column_height_m: f64,
+    /// Height of the deck's centroid above the footing's base pivot H_e, m (the fibre
+    /// column's height, where the deck mass sits).
+    pub he_m: f64,
+    /// Deck mass carried by the column, kg (its weight is the column's axial load).
+    pub deck_mass_kg: f64,
+    /// Damping ratio of the column.
+    pub zeta: f64,
+    /// The footing.
+    pub footing: FootingSpec,
+}
+
+/// A bridge ready to analyse: the spec with the column's stiffness.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AssessBridge {
+    /// The description.
+    pub spec: BridgeSpec,
+    /// The fibre column's lateral stiffness after gravity, N/m.
+    pub k_n_m: f64,
+    /// w_n = sqrt(k / m), rad/s.
+    pub omega_n_rad_s: f64,
+    /// Axial load m g, N.
+    pub axial_load_n: f64,
+}
+
+impl BridgeSpec {
+    /// Reads a bridge RON file strictly (unknown keys named with the nearest valid one).
+    pub fn from_ron(text: &str, source_name: &str) -> Result<BridgeSpec> {
+        let spec: BridgeSpec =
+            rockfrag_config::from_ron(text, source_name).map_err(|e| crate::StudyError::Invalid(e.to_string()))?;
+        spec.validate().with_context(|| format!("bridge file {source_name}"))?;
+        Ok(spec)
+    }
+
+    /// Every field finite and physical.
+    pub fn validate(&self) -> Result<()> {
+        self.column.validate().map_err(|e| crate::StudyError::Invalid(format!("column: {e}")))?;
+        let pos = |v: f64, what: &str| -> Result<()> {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { bail!("{what} = {v}: must be a positive number") }
+        };
+        pos(self.column_height_m, "column_height_m")?;
+        pos(self.he_m, "he_m")?;
+        pos(self.deck_mass_kg, "deck_mass_kg")?;
+        if self.he_m < self.column_height_m {
+            bail!(
+                "he_m = {} is below the column_height_m = {}: the deck's centroid sits above the column",
+                self.he_m,
+                self.column_height_m
+            );
+        }
+        if !(self.zeta.is_finite() && self.zeta > 0.0 && self.zeta < 1.0) {
+            bail!("zeta = {}: the damping ratio must lie in (0, 1)", self.zeta);
+        }
+        match self.footing {
+            FootingSpec::Massless => {}
+            FootingSpec::Block { height_m, unit_weight_kn_m3 } => {
+                pos(height_m, "footing height_m")?;
+                pos(unit_weight_kn_m3, "footing unit_weight_kn_m3")?;
+            }
+            FootingSpec::Given { mass_kg, inertia_kg_m2, height_m } => {
+                pos(mass_kg, "footing mass_kg")?;
+                pos(inertia_kg_m2, "footing inertia_kg_m2")?;
+                pos(height_m, "footing height_m")?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The paper's Fig. 21 bridge (module docs).
+    pub fn fig21() -> Result<BridgeSpec> {
+        let a = PopulationConfig::study_default().assumptions;
+        let he = G / (1.1f64 * 1.1) * (std::f64::consts::PI / 15.0).cos();
+        let column = ColumnSection {
+            shape: Shape::Circular,
+            width_m: 1.5,
+            depth_m: 1.5,
+            cover_m: a.cover_m,
+            rho_long: 0.015,
+            bar_diameter_m: a.bar_diameter_m,
+            hoop_diameter_m: a.hoop_diameter_m,
+            hoop_spacing_m: a.hoop_spacing_m,
+            fc_pa: 35e6,
+            fy_pa: 414e6,
+            fyh_pa: a.fyh_mpa * 1e6,
+            es_pa: a.es_mpa * 1e6,
+            hardening_ratio: a.steel_hardening_ratio,
+            eps_su: a.eps_su,
+            concrete: ConcreteModel::Mander,
+        };
+        // m = k(m g) / w_n^2 by fixed point (module docs); converges in a few steps
+        // since k depends weakly on the axial load.
+        let target = 10.0f64;
+        let mut m = crate::run::fibre_initial_stiffness_n_m(&column, he, 0.0)? / (target * target);
+        for _ in 0..50 {
+            let k = crate::run::fibre_initial_stiffness_n_m(&column, he, m * G)?;
+            let next = k / (target * target);
+            let done = ((next - m) / m).abs() < 1e-13;
+            m = next;
+            if done {
+                break;
+            }
+        }
+        Ok(BridgeSpec {
+            name: "fig21".into(),
+            column,
+            column_height_m: he - 0.9,
+            he_m: he,
+            deck_mass_kg: m,
+            zeta: 0.045,
+            footing: FootingSpec::Block {
+                height_m: a.footing_height_m,
+                unit_weight_kn_m3: a.concrete_unit_weight_kn_m3,
+            },
+        })
+    }
+
+    /// Bridge `id` of the population `cfg`: its section, heights, deck mass, damping and
+    /// footing block (its alpha is replaced by the sweep's).
+    pub fn from_population(cfg: &PopulationConfig, id: usize) -> Result<BridgeSpec> {
+        let pop = rockfrag_sampling::sample_population(cfg)?;
+        let Some(b) = pop.bridges.get(id) else {
+            bail!("population:{id}: the population has bridges 0 to {}", pop.bridges.len().saturating_sub(1))
+        };
+        let a = &cfg.assumptions;
+        Ok(BridgeSpec {
+            name: format!("population bridge {id}"),
+            column: rockfrag_sampling::column_section(&b.sample, a),
+            column_height_m: b.sample.h_m,
+            he_m: b.props.he_m,
+            deck_mass_kg: b.props.mass_kg,
+            zeta: b.sample.zeta,
+            footing: FootingSpec::Block {
+                height_m: a.footing_height_m,
+                unit_weight_kn_m3: a.concrete_unit_weight_kn_m3,
+            },
+        })
+    }
+
+    /// The column's stiffness after gravity and w_n: the bridge ready to analyse.
+    pub fn prepare(self) -> Result<AssessBridge> {
+        self.validate()?;
+        let axial = self.deck_mass_kg * G;
+        let k = crate::run::fibre_initial_stiffness_n_m(&self.column, self.he_m, axial)
+            .with_context(|| format!("bridge {:?}: the fibre column under the deck weight {axial:.4e} N", self.name))?;
+        Ok(AssessBridge { omega_n_rad_s: (k / self.deck_mass_kg).sqrt(), k_n_m: k, axial_load_n: axial, spec: self })
+    }
+}
+
+impl AssessBridge {
+    /// f_r = sqrt(g / R), R = H_e / cos(alpha), rad/s.
+    pub fn fr_rad_s(&self, alpha_rad: f64) -> f64 {
+        (G * alpha_rad.cos() / self.spec.he_m).sqrt()
+    }
+
+    /// Footing half-width b = H_e tan(alpha), m.
+    pub fn b_m(&self, alpha_rad: f64) -> f64 {
+        self.spec.he_m * alpha_rad.tan()
+    }
+
+    /// The rocking bridge at `alpha_rad` (module docs) with `massless` overriding the
+    /// footing.
+    pub fn rocking(&self, alpha_rad: f64, massless: bool) -> Result<RockingBridge> {
+        let (he, b) = (self.spec.he_m, self.b_m(alpha_rad));
+        let bridge = RockingBridge::from_he_b(self.omega_n_rad_s, self.spec.zeta, he, b)?;
+        let m = self.spec.deck_mass_kg;
+        let footing = match self.spec.footing {
+            _ if massless => return Ok(bridge),
+            FootingSpec::Massless => return Ok(bridge),
+            FootingSpec::Block { height_m, unit_weight_kn_m3 } => {
+                let ag = self.spec.column.gross_area_m2();
+                let mass =
+                    unit_weight_kn_m3 * 1e3 / G * (4.0 * b * b * height_m + 0.5 * ag * self.spec.column_height_m);
+                Footing::new(mass / m, mass * (4.0 * b * b + height_m * height_m) / 12.0 / m, height_m)?
+            }
+            FootingSpec::Given { mass_kg, inertia_kg_m2, height_m } => {
+                Footing::new(mass_kg / m, inertia_kg_m2 / m, height_m)?
+            }
+        };
+        Ok(bridge.with_footing(footing)?)
+    }
+}
+
+/// `--bridge`: `fig21`, `population:ID` (of `population`, default the study's) or a RON
+/// file.
+pub fn parse_bridge(flag: &str, population: Option<&PopulationConfig>) -> Result<BridgeSpec> {
+    if flag == "fig21" {
+        return BridgeSpec::fig21();
+    }
+    if let Some(id) = flag.strip_prefix("population:") {
+        let id: usize = id.parse().map_err(|_| {
+            crate::StudyError::Invalid(format!("--bridge {flag:?}: {id:?} is not a bridge id (population:ID)"))
+        })?;
+        let cfg = match population {
+            Some(c) => c.clone(),
+            None => {
+                let mut c = PopulationConfig::study_default();
+                let s = crate::StudyConfig::default_study();
+                c.n = s.n_bridges;
+                c.seed = s.population_seed;
+                c
+            }
+        };
+        return BridgeSpec::from_population(&cfg, id);
+    }
+    let path = std::path::Path::new(flag);
+    if !path.is_file() {
+        let hint =
+            rockfrag_config::nearest(flag, &["fig21"]).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
+        bail!("--bridge {flag:?}: not `fig21`, `population:ID` nor an existing RON file{hint}");
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading bridge file {flag}"))?;
+    BridgeSpec::from_ron(&text, flag)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Fig. 21 bridge has the paper's w_n, f_r at pi/15 and zeta.
+    #[test]
+    fn fig21_has_the_papers_parameters() {
+        let b = BridgeSpec::fig21().unwrap().prepare().unwrap();
+        approx::assert_relative_eq!(b.omega_n_rad_s, 10.0, max_relative = 1e-10);
+        approx::assert_relative_eq!(b.fr_rad_s(std::f64::consts::PI / 15.0), 1.1, max_relative = 1e-12);
+        assert_eq!(b.spec.zeta, 0.045);
+        let r = b.rocking(std::f64::consts::PI / 15.0, false).unwrap();
+        approx::assert_relative_eq!(r.alpha_rad(), std::f64::consts::PI / 15.0, max_relative = 1e-12);
+        approx::assert_relative_eq!(r.fr_rad_s(), 1.1, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn bad_bridges_are_named() {
+        let e = parse_bridge("fig12", None).unwrap_err().to_string();
+        assert!(e.contains("did you mean `fig21`"), "{e}");
+        let e = parse_bridge("population:100000", None).unwrap_err().to_string();
+        assert!(e.contains("bridges 0 to 319"), "{e}");
+        let mut s = BridgeSpec::fig21().unwrap();
+        s.zeta = 1.5;
+        assert!(s.validate().unwrap_err().to_string().contains("zeta = 1.5"));
+        s.zeta = 0.05;
+        s.deck_mass_kg = f64::NAN;
+        assert!(s.validate().unwrap_err().to_string().contains("deck_mass_kg = NaN"));
+    }
+}

@@ -1,0 +1,211 @@
+//! The options of an assessment, checked before any analysis (`rockfrag assess` flags).
+
+use crate::config::{AsBuiltModel, StripeIm, Stripes};
+use crate::{Result, bail};
+use rockfrag_dynamics::ImpactRule;
+use rockfrag_fragility::HazardCurve;
+
+/// What `--export` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Export {
+    /// OpenQuake NRML 0.5 `fragilityModel` (`fragility.xml`).
+    Nrml,
+    /// pelicun / DamageAndLossModelLibrary CSV (`fragility_pelicun.csv`).
+    Pelicun,
+}
+
+impl std::str::FromStr for Export {
+    type Err = crate::StudyError;
+    fn from_str(s: &str) -> Result<Export> {
+        match s {
+            "nrml" => Ok(Export::Nrml),
+            "pelicun" => Ok(Export::Pelicun),
+            _ => bail!("--export {s:?}: `nrml` or `pelicun`"),
+        }
+    }
+}
+
+/// Everything an assessment depends on besides the bridge and the records.
+#[derive(Debug, Clone)]
+pub struct AssessOptions {
+    /// The stripes (IM, levels, scale-factor caps).
+    pub stripes: Stripes,
+    /// The slenderness sweep, rad, increasing, each in (0, pi/4).
+    pub alphas: Vec<f64>,
+    /// Impact rules; the first gives the main results.
+    pub rules: Vec<ImpactRule>,
+    /// The as-built model.
+    pub asbuilt: AsBuiltModel,
+    /// The hazard curve of the rates (in the stripes' IM and unit).
+    pub hazard: HazardCurve,
+    /// Bootstrap replicates (records resampled); 0: none.
+    pub bootstrap: usize,
+    /// Seed of the bootstrap.
+    pub seed: u64,
+    /// Exports.
+    pub exports: Vec<Export>,
+    /// Free-vibration tail of the rocking analyses, s (the study's 30 s).
+    pub rocking_tail_s: f64,
+    /// Free-vibration tail of the as-built analyses, s (the study's 5 s).
+    pub asbuilt_tail_s: f64,
+    /// The paper's massless footing instead of the bridge's own.
+    pub massless_footing: bool,
+    /// Points of the criteria between the first and the last level (log-spaced).
+    pub criteria_points: usize,
+}
+
+impl AssessOptions {
+    /// Defaults of `rockfrag assess`: PGV stripes 0.1-2.0 m/s in 10 levels, caps
+    /// [0.2, 5], alpha pi/30 to pi/8 in 8, the contact rule, the fibre column, the
+    /// example hazard, 500 replicates, seed 1.
+    pub fn with_defaults() -> AssessOptions {
+        AssessOptions {
+            stripes: Stripes::parse("pgv:0.1:2.0:10").expect("valid"),
+            alphas: parse_alphas("pi/30:pi/8:8").expect("valid"),
+            rules: vec![ImpactRule::Contact],
+            asbuilt: AsBuiltModel::Fibre,
+            hazard: HazardCurve::example(),
+            bootstrap: 500,
+            seed: 1,
+            exports: Vec::new(),
+            rocking_tail_s: 30.0,
+            asbuilt_tail_s: 5.0,
+            massless_footing: false,
+            criteria_points: 50,
+        }
+    }
+
+    /// Checks what the flags cannot: alphas, replicates, tails.
+    pub fn validate(&self) -> Result<()> {
+        self.stripes.validate()?;
+        check_alphas(&self.alphas)?;
+        if self.rules.is_empty() {
+            bail!("--impact-rule: at least one rule");
+        }
+        if self.bootstrap == 1 {
+            bail!("--bootstrap 1: use 0 (no bands) or at least 2 replicates");
+        }
+        for (v, what) in [(self.rocking_tail_s, "rocking tail"), (self.asbuilt_tail_s, "as-built tail")] {
+            if !(v.is_finite() && v >= 0.0) {
+                bail!("{what} {v} s: must be >= 0");
+            }
+        }
+        if self.criteria_points < 2 {
+            bail!("criteria points {}: at least 2", self.criteria_points);
+        }
+        Ok(())
+    }
+
+    /// The IM values where the decision's criteria are read: `criteria_points`
+    /// log-spaced from the first to the last level (never beyond the data).
+    pub fn criteria_ims(&self) -> Vec<f64> {
+        let (lo, hi) = (self.stripes.levels[0], *self.stripes.levels.last().expect("levels"));
+        let n = self.criteria_points;
+        (0..n).map(|i| (lo.ln() + (hi.ln() - lo.ln()) * i as f64 / (n - 1) as f64).exp()).collect()
+    }
+}
+
+/// `--impact-rule contact|rigid|udot|all`.
+pub fn parse_rules(s: &str) -> Result<Vec<ImpactRule>> {
+    if s == "all" {
+        return Ok(ImpactRule::ALL.to_vec());
+    }
+    s.parse::<ImpactRule>()
+        .map(|r| vec![r])
+        .map_err(|e| crate::StudyError::Invalid(format!("--impact-rule: {e}, or all")))
+}
+
+/// `--hazard FILE|example`: the hazard curve, in the unit of `im`'s levels.
+pub fn parse_hazard(s: &str, im: StripeIm) -> Result<HazardCurve> {
+    if s == "example" {
+        if im != StripeIm::Pgv {
+            bail!("--hazard example is a PGV curve (m/s); stripes of {} need --hazard FILE in g", im.as_str());
+        }
+        return Ok(HazardCurve::example());
+    }
+    let text = std::fs::read_to_string(s).map_err(|e| crate::StudyError::Invalid(format!("--hazard {s:?}: {e}")))?;
+    Ok(HazardCurve::from_csv(&text, s)?)
+}
+
+fn parse_angle(s: &str, whole: &str) -> Result<f64> {
+    let t = s.trim();
+    let bad = || crate::StudyError::Invalid(format!("--alphas {whole:?}: {t:?} is not an angle (0.2, pi/15, 2pi/15)"));
+    let v = if let Some(pos) = t.find("pi") {
+        let k = &t[..pos].trim_end_matches('*');
+        let k: f64 = if k.is_empty() { 1.0 } else { k.parse().map_err(|_| bad())? };
+        let rest = &t[pos + 2..];
+        let d: f64 = match rest.strip_prefix('/') {
+            Some(d) => d.parse().map_err(|_| bad())?,
+            None if rest.is_empty() => 1.0,
+            None => return Err(bad()),
+        };
+        k * std::f64::consts::PI / d
+    } else {
+        t.parse().map_err(|_| bad())?
+    };
+    Ok(v)
+}
+
+/// `--alphas FROM:TO:N` (evenly spaced, ends included; each end a number or `pi/N`,
+/// `K pi/N`) or a single angle.
+pub fn parse_alphas(s: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let out = match parts.as_slice() {
+        [one] => vec![parse_angle(one, s)?],
+        [a, b, n] => {
+            let (lo, hi) = (parse_angle(a, s)?, parse_angle(b, s)?);
+            let n: usize = n
+                .trim()
+                .parse()
+                .map_err(|_| crate::StudyError::Invalid(format!("--alphas {s:?}: N {n:?} is not a count")))?;
+            if n == 0 {
+                bail!("--alphas {s:?}: N must be at least 1");
+            }
+            if n == 1 { vec![lo] } else { (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect() }
+        }
+        _ => bail!("--alphas {s:?}: expected FROM:TO:N (e.g. pi/30:pi/8:8) or one angle"),
+    };
+    check_alphas(&out).map_err(|e| crate::StudyError::Invalid(format!("--alphas {s:?}: {e}")))?;
+    Ok(out)
+}
+
+fn check_alphas(a: &[f64]) -> Result<()> {
+    if a.is_empty() {
+        bail!("no alpha");
+    }
+    for (i, &x) in a.iter().enumerate() {
+        if !(x.is_finite() && x > 0.0 && x < std::f64::consts::FRAC_PI_4) {
+            bail!("alpha {x} rad is outside (0, pi/4)");
+        }
+        if i > 0 && x <= a[i - 1] {
+            bail!("the alphas must increase ({x} after {})", a[i - 1]);
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn alphas_parse_and_bad_ones_are_named() {
+        let a = parse_alphas("pi/30:pi/8:8").unwrap();
+        assert_eq!(a.len(), 8);
+        approx::assert_relative_eq!(a[0], PI / 30.0);
+        approx::assert_relative_eq!(a[7], PI / 8.0);
+        approx::assert_relative_eq!(parse_alphas("2pi/15").unwrap()[0], 2.0 * PI / 15.0);
+        approx::assert_relative_eq!(parse_alphas("0.2").unwrap()[0], 0.2);
+        for (bad, msg) in [
+            ("pi/3", "outside (0, pi/4)"),
+            ("0:0.3:4", "outside (0, pi/4)"),
+            ("x/3", "is not an angle"),
+            ("0.1:0.2", "expected FROM:TO:N"),
+            ("0.1:0.2:0", "at least 1"),
+        ] {
+            let e = parse_alphas(bad).unwrap_err().to_string();
+            assert!(e.contains(msg), "{bad}: {e}");
+        }
+    }
+}
