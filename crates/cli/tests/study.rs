@@ -13,6 +13,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_rockfrag");
 fn small_config(dir: &Path) -> PathBuf {
     let mut c = StudyConfig::default_study();
     c.n_bridges = 40;
+    c.direct = None;
     c.scale_groups =
         vec![ScaleGroup { count: 57, low: 0.5, high: 1.2 }, ScaleGroup { count: 23, low: 1.25, high: 2.5 }];
     c.mc_samples = 20000;

@@ -98,26 +98,8 @@ pub fn fit_stripe_fragility(levels: &[f64], trials: &[f64], events: &[f64]) -> R
             })
             .sum()
     };
-    // Start: least squares of probit(fraction) on ln x, fractions clamped to
-    // [0.5 / n, 1 - 0.5 / n]; a flat or decreasing start falls back to beta = 0.5 about
-    // the weighted mean of ln x.
     let nrm = Normal::standard();
-    let (mut sx, mut sy, mut sxx, mut sxy, mut sw) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for &(lx, n, z) in &d {
-        let f = (z / n).clamp(0.5 / n, 1.0 - 0.5 / n);
-        let y = nrm.inverse_cdf(f);
-        sw += n;
-        sx += n * lx;
-        sy += n * y;
-        sxx += n * lx * lx;
-        sxy += n * lx * y;
-    }
-    let var = sxx - sx * sx / sw;
-    let mut b = if var > 0.0 { (sxy - sx * sy / sw) / var } else { 0.0 };
-    if !(b.is_finite() && b > 0.05) {
-        b = 2.0;
-    }
-    let mut a = (sy - b * sx) / sw;
+    let (mut a, mut b) = start(&d);
     let mut cur = ll(a, b);
     let mut info = [[0.0; 2]; 2];
     let mut converged = false;
@@ -165,20 +147,8 @@ pub fn fit_stripe_fragility(levels: &[f64], trials: &[f64], events: &[f64]) -> R
             break;
         }
     }
-    let separated = || {
-        // Every stripe is all-or-nothing and the fractions step up once.
-        let allornone = d.iter().all(|&(_, n, z)| z <= 0.0 || z >= n);
-        let mut seen_one = false;
-        let monotone = d.iter().all(|&(_, n, z)| {
-            let one = z >= n;
-            let ok = !seen_one || one;
-            seen_one |= one;
-            ok
-        });
-        allornone && monotone
-    };
-    if !converged || b > 1e6 || separated() {
-        if separated() {
+    if !converged || b > 1e6 || separated(&d) {
+        if separated(&d) {
             return Err(LearnError::Invalid {
                 what: "stripe counts",
                 reason:
@@ -214,6 +184,42 @@ pub fn fit_stripe_fragility(levels: &[f64], trials: &[f64], events: &[f64]) -> R
         trials: nt,
         events: zt,
     })
+}
+
+/// The start of the scoring: least squares of probit(fraction) on ln x, fractions
+/// clamped to [0.5 / n, 1 - 0.5 / n]; a flat or decreasing start falls back to a slope
+/// of 2 (beta = 0.5) about the weighted mean of ln x.
+fn start(d: &[(f64, f64, f64)]) -> (f64, f64) {
+    let nrm = Normal::standard();
+    let (mut sx, mut sy, mut sxx, mut sxy, mut sw) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(lx, n, z) in d {
+        let f = (z / n).clamp(0.5 / n, 1.0 - 0.5 / n);
+        let y = nrm.inverse_cdf(f);
+        sw += n;
+        sx += n * lx;
+        sy += n * y;
+        sxx += n * lx * lx;
+        sxy += n * lx * y;
+    }
+    let var = sxx - sx * sx / sw;
+    let mut b = if var > 0.0 { (sxy - sx * sy / sw) / var } else { 0.0 };
+    if !(b.is_finite() && b > 0.05) {
+        b = 2.0;
+    }
+    ((sy - b * sx) / sw, b)
+}
+
+/// Every stripe all-or-nothing with the fractions stepping up once: no finite MLE.
+fn separated(d: &[(f64, f64, f64)]) -> bool {
+    let allornone = d.iter().all(|&(_, n, z)| z <= 0.0 || z >= n);
+    let mut seen_one = false;
+    let monotone = d.iter().all(|&(_, n, z)| {
+        let one = z >= n;
+        let ok = !seen_one || one;
+        seen_one |= one;
+        ok
+    });
+    allornone && monotone
 }
 
 #[cfg(test)]

@@ -327,6 +327,7 @@ SMALL_STUDY = {
     "compare_asbuilt": False,
     "bootstrap": 20,
     "weight_factors": [0.5, 1.0, 2.0],
+    "direct": None,
 }
 
 

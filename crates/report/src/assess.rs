@@ -3,9 +3,9 @@
 //! and `report.md`, rendered by `templates/assess.md.j2` from a view of the assessment
 //! with named fields only.
 
-use crate::Result;
 use crate::plot::{Chart, Series, Style, render_svg};
 use rockfrag_fragility::AdmissibleRange;
+use rockfrag_study::Result;
 use rockfrag_study::assess::Assessment;
 use rockfrag_study::assess::fit::{CurveSet, DirectCurve};
 use rockfrag_study::io::write_atomic;
@@ -324,7 +324,7 @@ pub fn write(a: &Assessment, dir: &Path) -> Result<Vec<String>> {
     let figs = figures(a, dir, "assess_", true)?;
     let mut files: Vec<String> = figs.iter().map(|f| f.file.clone()).collect();
     let v = view(a, figs);
-    let md = crate::render::render_value("assess.md.j2", &v, &())?;
+    let md = crate::render::render_value("assess.md.j2", &v, &()).map_err(rockfrag_study::pipeline::render_error)?;
     write_atomic(&dir.join("report.md"), &md)?;
     let html = crate::html::report_html(&md, dir).map_err(rockfrag_study::StudyError::from)?;
     write_atomic(&dir.join("report.html"), html)?;

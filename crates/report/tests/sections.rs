@@ -306,3 +306,48 @@ fn the_decision_section_explains_every_model_set_and_both_as_built_models() {
     assert!(md.contains("Which reading and which equations give pi/15 to pi/10"));
     assert!(!md.contains("NaN"));
 }
+
+/// "One column, two systems" and "Fig. 21 by direct simulation" rendered from a small
+/// direct check (6 FEMA P695 records, 3 stripes, 2 alphas, SDOF as-built) beside the
+/// built-in study models: the direct answer and the surrogate's as the results hold them.
+#[test]
+fn the_direct_section_renders_the_direct_check() {
+    let mut cfg = StudyConfig::default_study();
+    cfg.n_bridges = 10;
+    cfg.scale_groups =
+        vec![ScaleGroup { count: 15, low: 0.8, high: 1.5 }, ScaleGroup { count: 5, low: 1.5, high: 3.0 }];
+    cfg.motions = MotionSource::FemaP695;
+    cfg.asbuilt = rockfrag_study::config::AsBuiltModel::Sdof;
+    cfg.rocking_tail_s = 8.0;
+    cfg.direct = Some(rockfrag_study::config::DirectCheck {
+        records: 6,
+        stripes: "pgv:0.2:1.5:3".into(),
+        alphas: "pi/20:pi/10:2".into(),
+        bootstrap: 10,
+        seed: 3,
+    });
+    let inp = run::prepare(&cfg).unwrap();
+    let (asm, s) = rockfrag_study::assess::direct::direct_check(&cfg, &inp, &rockfrag_fragility::ModelSet::study())
+        .unwrap()
+        .unwrap();
+    assert_eq!((s.records, s.levels, s.rows.len()), (6, 3, 2));
+    assert_eq!(s.rocking_analyses, asm.analyses.0);
+    let cm =
+        serde_json::json!({"rocking_column": "fibre-initial", "cases": 111, "p10": 0.71, "p50": 0.945, "p90": 1.06});
+    let md = rockfrag_report::render::render_value(
+        "direct.md.j2",
+        &serde_json::json!({"column_match": cm, "direct": s}),
+        &serde_json::json!({"direct": [{"file": "fig25_direct_margins.svg", "caption": "margins"}]}),
+    )
+    .unwrap();
+    assert!(md.contains("## One column, two systems"), "{md}");
+    assert!(md.contains("has median **0.945** (10-90 %: 0.71-1.06)"), "{md}");
+    assert!(md.contains("## Fig. 21 by direct simulation"), "{md}");
+    let direct = match s.admissible {
+        Some(r) => format!("admissible {:.4} to {:.4} rad", r.from_rad, r.to_rad),
+        None => "admissible none in pi/30 to pi/8".into(),
+    };
+    assert!(md.contains(&format!("- **Direct answer:** {direct}")), "{md}");
+    assert!(md.contains(if s.surrogate_stands { "answer stands" } else { "answer does not stand" }), "{md}");
+    assert!(md.contains("![margins](fig25_direct_margins.svg)"), "{md}");
+}

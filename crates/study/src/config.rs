@@ -195,6 +195,63 @@ impl RockingColumn {
     }
 }
 
+fn parse_angle(s: &str, whole: &str) -> Result<f64> {
+    let t = s.trim();
+    let bad = || crate::StudyError::Invalid(format!("--alphas {whole:?}: {t:?} is not an angle (0.2, pi/15, 2pi/15)"));
+    let v = if let Some(pos) = t.find("pi") {
+        let k = &t[..pos].trim_end_matches('*');
+        let k: f64 = if k.is_empty() { 1.0 } else { k.parse().map_err(|_| bad())? };
+        let rest = &t[pos + 2..];
+        let d: f64 = match rest.strip_prefix('/') {
+            Some(d) => d.parse().map_err(|_| bad())?,
+            None if rest.is_empty() => 1.0,
+            None => return Err(bad()),
+        };
+        k * std::f64::consts::PI / d
+    } else {
+        t.parse().map_err(|_| bad())?
+    };
+    Ok(v)
+}
+
+/// `--alphas FROM:TO:N` (evenly spaced, ends included; each end a number or `pi/N`,
+/// `K pi/N`) or a single angle.
+pub fn parse_alphas(s: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let out = match parts.as_slice() {
+        [one] => vec![parse_angle(one, s)?],
+        [a, b, n] => {
+            let (lo, hi) = (parse_angle(a, s)?, parse_angle(b, s)?);
+            let n: usize = n
+                .trim()
+                .parse()
+                .map_err(|_| crate::StudyError::Invalid(format!("--alphas {s:?}: N {n:?} is not a count")))?;
+            if n == 0 {
+                bail!("--alphas {s:?}: N must be at least 1");
+            }
+            if n == 1 { vec![lo] } else { (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect() }
+        }
+        _ => bail!("--alphas {s:?}: expected FROM:TO:N (e.g. pi/30:pi/8:8) or one angle"),
+    };
+    check_alphas(&out).map_err(|e| crate::StudyError::Invalid(format!("--alphas {s:?}: {e}")))?;
+    Ok(out)
+}
+
+pub(crate) fn check_alphas(a: &[f64]) -> Result<()> {
+    if a.is_empty() {
+        bail!("no alpha");
+    }
+    for (i, &x) in a.iter().enumerate() {
+        if !(x.is_finite() && x > 0.0 && x < std::f64::consts::FRAC_PI_4) {
+            bail!("alpha {x} rad is outside (0, pi/4)");
+        }
+        if i > 0 && x <= a[i - 1] {
+            bail!("the alphas must increase ({x} after {})", a[i - 1]);
+        }
+    }
+    Ok(())
+}
+
 /// The Fig. 21 bridge assessed by direct multiple-stripe simulation on the study's own
 /// motion set (`rockfrag_study::assess`, the report's "Fig. 21 by direct simulation").
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -216,8 +273,7 @@ impl DirectCheck {
     /// The stripes (caps 0.2 and 5) and alphas, parsed.
     pub fn parse(&self) -> Result<(Stripes, Vec<f64>)> {
         let st = Stripes::parse(&self.stripes).map_err(|e| crate::StudyError::Invalid(format!("direct: {e}")))?;
-        let al = crate::assess::options::parse_alphas(&self.alphas)
-            .map_err(|e| crate::StudyError::Invalid(format!("direct: {e}")))?;
+        let al = parse_alphas(&self.alphas).map_err(|e| crate::StudyError::Invalid(format!("direct: {e}")))?;
         if self.bootstrap == 1 {
             bail!("direct: bootstrap 1: use 0 (no bands) or at least 2 replicates");
         }

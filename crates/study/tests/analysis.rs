@@ -15,6 +15,7 @@ use std::sync::OnceLock;
 fn small() -> StudyConfig {
     let mut c = StudyConfig::default_study();
     c.n_bridges = 40;
+    c.direct = None;
     c.scale_groups = vec![ScaleGroup { count: 60, low: 0.8, high: 1.5 }, ScaleGroup { count: 20, low: 1.5, high: 3.0 }];
     c.motions = MotionSource::FemaP695;
     c.bootstrap = 40;

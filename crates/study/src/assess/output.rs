@@ -7,13 +7,15 @@
 //! - rocking at each alpha: DS1 = column DS1 or impact damage (theta/alpha past 0.25) or
 //!   overturning (`p_any`), DS2 and DS3 = column DS2 and DS3 or overturning, DS4 =
 //!   column DS4 or overturning;
-//! - one function per taxonomy, `asbuilt` and `rocking_a0.1047` (alpha in rad to 4
-//!   decimals); a taxonomy with a state the stripes cannot fit (never or always
+//! - one function per taxonomy, `asbuilt` and `rocking_a0p1047` (alpha in rad to 4
+//!   decimals, the point written `p`: OpenQuake's IDs take letters, digits, `_`, `-`, `:`); a taxonomy with a state the stripes cannot fit (never or always
 //!   reached, or separated) is left out and named in `export_notes` of `decision.json`.
 //! - OpenQuake NRML 0.5 `fragilityModel`, continuous `logncdf`: OpenQuake's `mean` and
 //!   `stddev` are those of the lognormal IML itself, mean = theta exp(beta^2 / 2),
 //!   stddev = mean sqrt(exp(beta^2) - 1), in OpenQuake's units (PGV cm/s, SA g);
-//!   minIML and maxIML the first and last stripe.
+//!   minIML a thousandth of the lowest stripe (OpenQuake holds the curve at its minIML
+//!   value below it: at the lowest stripe itself every weak site would take its damage) and maxIML five times the highest
+//!   stripe (the lognormal extrapolated that far; OpenQuake holds it constant beyond).
 //! - pelicun (DamageAndLossModelLibrary CSV): `ID,Incomplete,Demand-Type,Demand-Unit,
 //!   Demand-Offset,Demand-Directional,LS1-Family,LS1-Theta_0,LS1-Theta_1,...`,
 //!   `lognormal` with Theta_0 the median and Theta_1 beta, units as pelicun names them
@@ -198,7 +200,7 @@ fn functions(a: &Assessment) -> (Vec<Function>, Vec<String>) {
     take("asbuilt".into(), c.asbuilt.iter().take(4).collect());
     for (k, alpha) in a.alphas.iter().enumerate() {
         let r = &c.rocking[k];
-        take(format!("rocking_a{alpha:.4}"), vec![&r[7], &r[3], &r[4], &r[5]]);
+        take(format!("rocking_a{}", format!("{alpha:.4}").replace('.', "p")), vec![&r[7], &r[3], &r[4], &r[5]]);
     }
     (out, notes)
 }
@@ -216,7 +218,7 @@ fn oq_imt(a: &Assessment) -> (String, f64) {
 fn nrml(a: &Assessment, f: &[Function]) -> String {
     let (imt, k) = oq_imt(a);
     let lo = a.levels[0] * k;
-    let hi = a.levels.last().copied().unwrap_or(lo) * k;
+    let hi = a.levels.last().copied().unwrap_or(a.levels[0]) * k;
     let mut s = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nrml xmlns=\"http://openquake.org/xmlns/nrml/0.5\">\n",
     );
@@ -231,12 +233,7 @@ fn nrml(a: &Assessment, f: &[Function]) -> String {
     s += "    <limitStates>ds1 ds2 ds3 ds4</limitStates>\n";
     for func in f {
         s += &format!("    <fragilityFunction id=\"{}\" format=\"continuous\" shape=\"logncdf\">\n", func.id);
-        s += &format!(
-            "      <imls imt=\"{imt}\" noDamageLimit=\"{}\" minIML=\"{}\" maxIML=\"{}\"/>\n",
-            num(lo * 0.1),
-            num(lo),
-            num(hi)
-        );
+        s += &format!("      <imls imt=\"{imt}\" minIML=\"{}\" maxIML=\"{}\"/>\n", num(1e-3 * lo), num(5.0 * hi));
         for (i, (m, b)) in func.states.iter().enumerate() {
             let mean = m * k * (b * b / 2.0).exp();
             let sd = mean * ((b * b).exp() - 1.0).sqrt();
