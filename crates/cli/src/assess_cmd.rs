@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rockfrag_study::assess::{self, bridge, options};
-use rockfrag_study::config::{AsBuiltModel, Stripes};
+use rockfrag_study::config::{AsBuiltModel, FibreIntegration, Stripes};
 use rockfrag_study::{motion_set, outputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -14,6 +14,16 @@ fn parse_motions(s: &str) -> Result<motion_set::MotionSource, String> {
 
 fn parse_stripes(s: &str) -> Result<Stripes, String> {
     Stripes::parse(s).map_err(|e| e.to_string())
+}
+
+fn parse_integration(s: &str) -> Result<FibreIntegration, String> {
+    match s {
+        "hinge" => Ok(FibreIntegration::HingeRadau),
+        _ => match s.strip_prefix("lobatto:").map(str::parse::<usize>) {
+            Some(Ok(n)) if (3..=7).contains(&n) => Ok(FibreIntegration::Lobatto(n)),
+            _ => Err(format!("{s:?}: `hinge` or `lobatto:N` with N from 3 to 7")),
+        },
+    }
 }
 
 fn parse_asbuilt(s: &str) -> Result<AsBuiltModel, String> {
@@ -60,6 +70,10 @@ pub struct AssessArgs {
     /// As-built column: fibre or sdof.
     #[arg(long, default_value = "fibre", value_parser = parse_asbuilt)]
     asbuilt: AsBuiltModel,
+    /// The fibre column's integration: hinge (plastic-hinge integration at the base,
+    /// mesh-objective) or lobatto:N (Gauss-Lobatto with N points, OpenSees' default).
+    #[arg(long, default_value = "hinge", value_parser = parse_integration)]
+    integration: FibreIntegration,
     /// The study's models beside the direct curves (a models.ron or a built-in name).
     #[arg(long)]
     models: Option<String>,
@@ -102,6 +116,7 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
         alphas: options::parse_alphas(&a.alphas)?,
         rules: options::parse_rules(&a.impact_rule)?,
         asbuilt: a.asbuilt,
+        integration: a.integration,
         bootstrap: a.bootstrap,
         seed: a.seed,
         exports: exports.clone(),

@@ -30,6 +30,12 @@ pub struct PushoverArgs {
     /// Without P-Delta.
     #[arg(long)]
     no_p_delta: bool,
+    /// Plastic-hinge integration at the base with this hinge length, m (Scott and
+    /// Fenves 2006, OpenSees' HingeRadau with lp_J = 0: a softening branch that does not
+    /// depend on the mesh); `auto`: Priestley et al. (1996) Eq. (5.31) for the height.
+    /// Without it: Gauss-Lobatto with 5 points over the height, OpenSees' default.
+    #[arg(long)]
+    hinge_length_m: Option<String>,
     /// Fibre strips across the section.
     #[arg(long, default_value_t = FIBRE_LAYERS)]
     layers: usize,
@@ -50,7 +56,15 @@ pub fn pushover_cmd(a: PushoverArgs) -> Result<ExitCode> {
         crate::output::print_json(&outputs::fibres_json(&fs))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let opts = ColumnOptions { p_delta: !a.no_p_delta, ..Default::default() };
+    let hinge = match a.hinge_length_m.as_deref() {
+        None => None,
+        Some("auto") => Some(sec.plastic_hinge_length_m(a.height_m)),
+        Some(v) => Some(v.parse::<f64>().with_context(|| format!("--hinge-length-m {v:?}: a length in m or `auto`"))?),
+    };
+    let opts = match hinge {
+        Some(lp) => ColumnOptions { p_delta: !a.no_p_delta, ..ColumnOptions::hinge(lp) },
+        None => ColumnOptions { p_delta: !a.no_p_delta, ..Default::default() },
+    };
     let pts = pushover(&fs, a.height_m, a.axial_load_kn * 1e3, a.drift_to, a.steps, opts)
         .with_context(|| format!("pushover of {}", a.section.display()))?;
     if pts.len() < a.steps + 1 {

@@ -39,11 +39,26 @@ pub struct ColumnOptions {
     pub integration_points: usize,
     /// Drift ratio beyond which the column has collapsed (0.15 by default).
     pub collapse_drift: f64,
+    /// Plastic-hinge integration (`crate::element::hinge_radau`) with this hinge length
+    /// at the base, m, and `integration_points - 2` Gauss-Legendre sections in the
+    /// interior; None (the default, OpenSees' `forceBeamColumn` default): Gauss-Lobatto
+    /// over the whole height, whose softening branch depends on the number of points.
+    #[serde(default)]
+    pub hinge_length_m: Option<f64>,
 }
 
 impl Default for ColumnOptions {
     fn default() -> Self {
-        ColumnOptions { p_delta: true, integration_points: 5, collapse_drift: 0.15 }
+        ColumnOptions { p_delta: true, integration_points: 5, collapse_drift: 0.15, hinge_length_m: None }
+    }
+}
+
+impl ColumnOptions {
+    /// The mesh-objective column: plastic-hinge integration with hinge length `lp_m`
+    /// (Scott and Fenves 2006, OpenSees' `HingeRadau` with its 2 interior points: 4
+    /// sections), P-Delta, collapse at 15 % drift.
+    pub fn hinge(lp_m: f64) -> ColumnOptions {
+        ColumnOptions { integration_points: 4, hinge_length_m: Some(lp_m), ..Default::default() }
     }
 }
 
@@ -131,7 +146,19 @@ impl FibreColumn {
         if axial_load_n >= squash {
             return Err(DynamicsError::AxialLoad { axial_load_n, squash_load_n: squash });
         }
-        let elem = ForceBeamColumn::new(height_m, section, options.integration_points)?;
+        let elem = match options.hinge_length_m {
+            None => ForceBeamColumn::new(height_m, section, options.integration_points)?,
+            Some(lp) => {
+                if !(3..=7).contains(&options.integration_points) {
+                    return Err(invalid(
+                        "integration_points",
+                        options.integration_points as f64,
+                        "a hinge integration takes 3 to 7 sections (2 in the hinge, 1 to 5 inside)",
+                    ));
+                }
+                ForceBeamColumn::with_hinge(height_m, section, lp, options.integration_points - 2)?
+            }
+        };
         let mut col =
             FibreColumn { elem, height_m, axial_load_n, options, d: [0.0; 3], dc: [0.0; 3], k_lateral_n_m: 0.0 };
         // Gravity in 10 increments of load control.
@@ -531,17 +558,23 @@ pub fn calibrate_sdof(
     axial_load_n: f64,
     zeta: f64,
 ) -> Result<(crate::FixedBaseColumn, Vec<PushoverPoint>)> {
+    calibrate_sdof_with(section, height_m, mass_kg, axial_load_n, zeta, ColumnOptions::default())
+}
+
+/// [`calibrate_sdof`] on the pushover of the fibre column with `options` (its
+/// integration; the pushover itself runs without P-Delta, which the SDOF column adds).
+pub fn calibrate_sdof_with(
+    section: &FibreSection,
+    height_m: f64,
+    mass_kg: f64,
+    axial_load_n: f64,
+    zeta: f64,
+    options: ColumnOptions,
+) -> Result<(crate::FixedBaseColumn, Vec<PushoverPoint>)> {
     if !(mass_kg.is_finite() && mass_kg > 0.0) {
         return Err(invalid("mass_kg", mass_kg, "the deck mass must be positive"));
     }
-    let po = pushover(
-        section,
-        height_m,
-        axial_load_n,
-        0.10,
-        50,
-        ColumnOptions { p_delta: false, ..ColumnOptions::default() },
-    )?;
+    let po = pushover(section, height_m, axial_load_n, 0.10, 50, ColumnOptions { p_delta: false, ..options })?;
     let pts: Vec<(f64, f64)> = po.iter().map(|p| (p.drift_ratio * height_m, p.base_shear_n)).collect();
     let (ip, &(up, fp)) = pts.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).ok_or(invalid(
         "steps",

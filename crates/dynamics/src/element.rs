@@ -50,6 +50,69 @@ pub fn lobatto(n: usize) -> Result<(Vec<f64>, Vec<f64>)> {
     Ok((x.iter().map(|x| 0.5 * (x + 1.0)).collect(), w.iter().map(|w| 0.5 * w).collect()))
 }
 
+/// Gauss-Legendre points and weights on [0, 1] for 1 to 5 points.
+pub fn legendre(n: usize) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (x, w): (Vec<f64>, Vec<f64>) = match n {
+        1 => (vec![0.0], vec![2.0]),
+        2 => {
+            let a = (1.0f64 / 3.0).sqrt();
+            (vec![-a, a], vec![1.0, 1.0])
+        }
+        3 => {
+            let a = (3.0f64 / 5.0).sqrt();
+            (vec![-a, 0.0, a], vec![5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0])
+        }
+        4 => {
+            let r = (6.0f64 / 5.0).sqrt() * 2.0 / 7.0;
+            let (a, b) = ((3.0 / 7.0 - r).sqrt(), (3.0 / 7.0 + r).sqrt());
+            let s30 = 30.0f64.sqrt();
+            let (wa, wb) = ((18.0 + s30) / 36.0, (18.0 - s30) / 36.0);
+            (vec![-b, -a, a, b], vec![wb, wa, wa, wb])
+        }
+        5 => {
+            let r = 2.0 * (10.0f64 / 7.0).sqrt();
+            let (a, b) = ((5.0 - r).sqrt() / 3.0, (5.0 + r).sqrt() / 3.0);
+            let s70 = 70.0f64.sqrt();
+            let (wa, wb) = ((322.0 + 13.0 * s70) / 900.0, (322.0 - 13.0 * s70) / 900.0);
+            (vec![-b, -a, 0.0, a, b], vec![wb, wa, 128.0 / 225.0, wa, wb])
+        }
+        _ => {
+            return Err(DynamicsError::InvalidParameter {
+                name: "interior_points",
+                value: n as f64,
+                reason: "the interior of a hinge integration takes 1 to 5 Gauss-Legendre points",
+            });
+        }
+    };
+    Ok((x.iter().map(|x| 0.5 * (x + 1.0)).collect(), w.iter().map(|w| 0.5 * w).collect()))
+}
+
+/// Plastic-hinge integration of a cantilever with its hinge at the base (x = 0): Scott
+/// and Fenves (2006), "Plastic hinge integration methods for force-based beam-column
+/// elements", J. Struct. Eng. 132(2), the modified Gauss-Radau rule of OpenSees'
+/// `HingeRadau` with lp_J = 0. The hinge region [0, 4 l_p] is integrated by two-point
+/// Gauss-Radau, sections at 0 and 8 l_p / 3 with weights l_p and 3 l_p, so the base
+/// section's weight is exactly l_p whatever the mesh: the curvature past peak strength
+/// localises over the hinge length, not over an integration weight, and the softening
+/// branch is objective. The interior [4 l_p, L] is integrated by `interior` Gauss-Legendre
+/// points (OpenSees: 2). Sections as fractions of L and weights as fractions of L.
+pub fn hinge_radau(length_m: f64, lp_m: f64, interior: usize) -> Result<(Vec<f64>, Vec<f64>)> {
+    if !(lp_m.is_finite() && lp_m > 0.0 && 4.0 * lp_m < length_m) {
+        return Err(DynamicsError::InvalidParameter {
+            name: "hinge_length_m",
+            value: lp_m,
+            reason: "the hinge length must be positive and its region 4 l_p shorter than the element",
+        });
+    }
+    let (gx, gw) = legendre(interior)?;
+    let (a, l0) = (4.0 * lp_m / length_m, 1.0 - 4.0 * lp_m / length_m);
+    let mut xi = vec![0.0, 8.0 / 3.0 * lp_m / length_m];
+    let mut wt = vec![lp_m / length_m, 3.0 * lp_m / length_m];
+    xi.extend(gx.iter().map(|x| a + l0 * x));
+    wt.extend(gw.iter().map(|w| l0 * w));
+    Ok((xi, wt))
+}
+
 type M3 = [[f64; 3]; 3];
 
 /// Inverse of a 3 x 3 matrix, `None` when singular.
@@ -137,6 +200,20 @@ impl ForceBeamColumn {
     /// An element of length `length_m` with `points` Gauss-Lobatto sections, each a copy
     /// of `section` in its virgin state.
     pub fn new(length_m: f64, section: &FibreSection, points: usize) -> Result<ForceBeamColumn> {
+        Self::check_length(length_m)?;
+        let (xi, wt) = lobatto(points)?;
+        Self::with_points(length_m, section, xi, wt)
+    }
+
+    /// An element integrated by [`hinge_radau`]: the hinge at the base with length
+    /// `lp_m` and `interior` Gauss-Legendre sections in the rest.
+    pub fn with_hinge(length_m: f64, section: &FibreSection, lp_m: f64, interior: usize) -> Result<ForceBeamColumn> {
+        Self::check_length(length_m)?;
+        let (xi, wt) = hinge_radau(length_m, lp_m, interior)?;
+        Self::with_points(length_m, section, xi, wt)
+    }
+
+    fn check_length(length_m: f64) -> Result<()> {
         if !(length_m.is_finite() && length_m > 0.0) {
             return Err(DynamicsError::InvalidParameter {
                 name: "height_m",
@@ -144,7 +221,12 @@ impl ForceBeamColumn {
                 reason: "the element's length must be positive",
             });
         }
-        let (xi, wt) = lobatto(points)?;
+        Ok(())
+    }
+
+    /// An element with sections at `xi` (fractions of the length) of weights `wt`.
+    fn with_points(length_m: f64, section: &FibreSection, xi: Vec<f64>, wt: Vec<f64>) -> Result<ForceBeamColumn> {
+        let points = xi.len();
         let k0 = section.initial_tangent();
         let f0 = inv2(&k0).ok_or(DynamicsError::InvalidParameter {
             name: "section",

@@ -30,7 +30,8 @@ pub mod section;
 
 pub use batch::run_batch;
 pub use column::{
-    ColumnOptions, FibreColumn, FibreColumnResponse, PushoverPoint, calibrate_sdof, pushover, simulate_fibre_column,
+    ColumnOptions, FibreColumn, FibreColumnResponse, PushoverPoint, calibrate_sdof, calibrate_sdof_with, pushover,
+    simulate_fibre_column,
 };
 pub use element::ForceBeamColumn;
 pub use error::{DynamicsError, Result};

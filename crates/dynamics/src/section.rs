@@ -180,10 +180,23 @@ impl FibreSection {
         cover: &Concrete04,
         steel: &Steel02,
     ) -> Result<FibreSection> {
+        let edges: Vec<f64> = (0..=layers).map(|k| -0.5 * h_m + h_m * k as f64 / layers as f64).collect();
+        Self::from_strip_edges(&edges, strip, bars, core, cover, steel)
+    }
+
+    /// [`FibreSection::from_strips`] with the strips between consecutive `edges`
+    /// (increasing heights, m, from one face to the other).
+    pub fn from_strip_edges(
+        edges: &[f64],
+        strip: impl Fn(f64, f64) -> ((f64, f64), (f64, f64)),
+        bars: &[(f64, f64)],
+        core: &Concrete04,
+        cover: &Concrete04,
+        steel: &Steel02,
+    ) -> Result<FibreSection> {
         let mut fibres = Vec::new();
-        for k in 0..layers {
-            let y = |k: usize| -0.5 * h_m + h_m * k as f64 / layers as f64;
-            let ((ao, so), (ac, sc)) = strip(y(k), y(k + 1));
+        for w in edges.windows(2) {
+            let ((ao, so), (ac, sc)) = strip(w[0], w[1]);
             if ac > 0.0 {
                 fibres.push(Fibre { y_m: sc / ac, area_m2: ac, material: FibreMaterial::Concrete(core.clone()) });
             }

@@ -431,6 +431,15 @@ impl ColumnSection {
         out
     }
 
+    /// Plastic hinge length of a column of shear span `shear_span_m` (the cantilever's
+    /// height), m: Priestley, Seible and Calvi (1996), Eq. (5.31), l_p = 0.08 L + 0.022
+    /// f_y d_bl >= 0.044 f_y d_bl (f_y in MPa, lengths in m), as the population's
+    /// bilinear column takes it.
+    pub fn plastic_hinge_length_m(&self, shear_span_m: f64) -> f64 {
+        let fy_db = self.fy_pa * 1e-6 * self.bar_diameter_m;
+        (0.08 * shear_span_m + 0.022 * fy_db).max(0.044 * fy_db)
+    }
+
     /// The fibre section of the as-built column (issue 18) in `layers` strips across the
     /// bending direction: the core inside the hoops (the section less the cover on every
     /// face) of Mander confined concrete as [`ColumnSection::confined_core`] gives it,
@@ -439,6 +448,14 @@ impl ColumnSection {
     /// OpenSees' `Steel02` (R0 = 18, cR1 = 0.925, cR2 = 0.15, the section's hardening
     /// ratio). Strips are integrated exactly for every shape.
     pub fn fibre_section(&self, layers: usize) -> Result<rockfrag_dynamics::section::FibreSection> {
+        let h = self.width_m;
+        let edges: Vec<f64> = (0..=layers).map(|k| -0.5 * h + h * k as f64 / layers as f64).collect();
+        self.fibre_section_edges(&edges)
+    }
+
+    /// [`ColumnSection::fibre_section`] with the strips between `edges` (heights from
+    /// the section's centre, m, increasing from -width/2 to width/2).
+    pub fn fibre_section_edges(&self, edges: &[f64]) -> Result<rockfrag_dynamics::section::FibreSection> {
         use rockfrag_dynamics::materials::{Concrete04, Steel02};
         self.validate()?;
         if self.concrete != ConcreteModel::Mander {
@@ -455,9 +472,8 @@ impl ColumnSection {
         let shape = self.shape;
         let strip =
             |y1: f64, y2: f64| (shape_strip(shape, h, d, y1, y2), shape_strip(shape, h - 2.0 * c, d - 2.0 * c, y1, y2));
-        rockfrag_dynamics::section::FibreSection::from_strips(
-            h,
-            layers,
+        rockfrag_dynamics::section::FibreSection::from_strip_edges(
+            edges,
             strip,
             &self.fibre_bars(),
             &core,

@@ -281,6 +281,49 @@ impl DirectCheck {
     }
 }
 
+/// How the fibre as-built column integrates its sections along the height (issue 30,
+/// "an as-built softening branch that does not depend on the mesh").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum FibreIntegration {
+    /// Plastic-hinge integration at the base (Scott and Fenves 2006, OpenSees'
+    /// `HingeRadau` with lp_J = 0 and 2 interior points), the hinge length of Priestley,
+    /// Seible and Calvi (1996) Eq. (5.31) for the column's height: the default. Past
+    /// peak strength the curvature localises over l_p, so the softening branch, DS4 and
+    /// collapse do not depend on the number of sections.
+    #[default]
+    HingeRadau,
+    /// Gauss-Lobatto with this many points (3 to 7) over the whole height, OpenSees'
+    /// `forceBeamColumn` default (the study before issue 30 used 5): its softening
+    /// branch localises over the base point's weight and changes with the count.
+    Lobatto(usize),
+}
+
+impl FibreIntegration {
+    /// The column options of `section` as a cantilever of height `height_m`.
+    pub fn options(
+        &self,
+        section: &rockfrag_sampling::ColumnSection,
+        height_m: f64,
+    ) -> rockfrag_dynamics::ColumnOptions {
+        match self {
+            FibreIntegration::HingeRadau => {
+                rockfrag_dynamics::ColumnOptions::hinge(section.plastic_hinge_length_m(height_m))
+            }
+            FibreIntegration::Lobatto(n) => {
+                rockfrag_dynamics::ColumnOptions { integration_points: *n, ..Default::default() }
+            }
+        }
+    }
+
+    /// `hinge-radau` or `lobatto-N`.
+    pub fn label(&self) -> String {
+        match self {
+            FibreIntegration::HingeRadau => "hinge-radau".into(),
+            FibreIntegration::Lobatto(n) => format!("lobatto-{n}"),
+        }
+    }
+}
+
 /// The footing of the rocking analyses.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FootingModel {
@@ -339,6 +382,9 @@ pub struct StudyConfig {
     pub rocking_omega_h: f64,
     /// The as-built column: `Fibre` (the default, when absent) or `Sdof`.
     pub asbuilt: AsBuiltModel,
+    /// How the fibre column integrates along its height: `HingeRadau` (the default) or
+    /// `Lobatto(N)`.
+    pub fibre_integration: FibreIntegration,
     /// Also run the other as-built model on every case (its drift and collapse in
     /// `asbuilt_<model>_*` columns; the report compares the two once).
     pub compare_asbuilt: bool,
@@ -478,6 +524,11 @@ impl StudyConfig {
     }
 
     fn validate(&self) -> Result<()> {
+        if let FibreIntegration::Lobatto(n) = self.fibre_integration
+            && !(3..=7).contains(&n)
+        {
+            bail!("fibre_integration: Lobatto({n}): Gauss-Lobatto takes 3 to 7 points");
+        }
         if let Some(d) = &self.direct {
             d.parse()?;
         }

@@ -64,7 +64,7 @@ fn every_fraction_equals_independent_analyses_of_the_scaled_records() {
                 bridge.spec.zeta,
                 &m,
                 5.0,
-                ColumnOptions::default(),
+                ColumnOptions::hinge(bridge.spec.column.plastic_hinge_length_m(bridge.spec.he_m)),
             )
             .unwrap();
             n += 1.0;

@@ -90,6 +90,7 @@ pub fn direct_check(cfg: &StudyConfig, inp: &Inputs, models: &ModelSet) -> Resul
         alphas,
         rules: vec![cfg.impact_rule],
         asbuilt: cfg.asbuilt,
+        integration: cfg.fibre_integration,
         bootstrap: d.bootstrap,
         seed: d.seed,
         rocking_tail_s: cfg.rocking_tail_s,

@@ -198,7 +198,7 @@ pub fn assess(
     let rec_im = run::record_ims(opts.stripes.im, records, ims, tn)?;
     let tasks = run::tasks(opts, &names, &rec_im)?;
     let fs = bridge.spec.column.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
-    let sdof = run::asbuilt_model(&bridge, &fs, opts.asbuilt)?;
+    let sdof = run::asbuilt_model(&bridge, &fs, opts)?;
     let asb_model = match &sdof {
         Some(c) => run::AsBuilt::Sdof(*c),
         None => run::AsBuilt::Fibre(&fs),

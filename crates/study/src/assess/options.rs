@@ -37,6 +37,8 @@ pub struct AssessOptions {
     pub rules: Vec<ImpactRule>,
     /// The as-built model.
     pub asbuilt: AsBuiltModel,
+    /// The fibre column's integration along its height.
+    pub integration: crate::config::FibreIntegration,
     /// The hazard curve of the rates (in the stripes' IM and unit).
     pub hazard: HazardCurve,
     /// Bootstrap replicates (records resampled); 0: none.
@@ -65,6 +67,7 @@ impl AssessOptions {
             alphas: parse_alphas("pi/30:pi/8:8").expect("valid"),
             rules: vec![ImpactRule::Contact],
             asbuilt: AsBuiltModel::Fibre,
+            integration: crate::config::FibreIntegration::HingeRadau,
             hazard: HazardCurve::example(),
             bootstrap: 500,
             seed: 1,

@@ -9,7 +9,7 @@ use crate::config::{AsBuiltModel, StripeIm};
 use crate::{Context, Result, bail};
 use rayon::prelude::*;
 use rockfrag_dynamics::{
-    ColumnOptions, FixedBaseColumn, GroundMotion, ImpactRule, ResponseClass, RockingOptions, simulate_fibre_column,
+    FixedBaseColumn, GroundMotion, ImpactRule, ResponseClass, RockingOptions, simulate_fibre_column,
     simulate_fixed_base,
 };
 use rockfrag_motions::{IntensityMeasures, Record};
@@ -140,7 +140,7 @@ pub fn run_tasks(
             let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
             let asb = match asbuilt {
                 AsBuilt::Fibre(fs) => {
-                    let o = ColumnOptions::default();
+                    let o = opts.integration.options(&bridge.spec.column, bridge.spec.he_m);
                     let r = simulate_fibre_column(
                         fs,
                         bridge.spec.he_m,
@@ -190,17 +190,18 @@ pub fn run_tasks(
 pub fn asbuilt_model(
     bridge: &AssessBridge,
     fs: &rockfrag_dynamics::section::FibreSection,
-    model: AsBuiltModel,
+    opts: &AssessOptions,
 ) -> Result<Option<FixedBaseColumn>> {
-    Ok(match model {
+    Ok(match opts.asbuilt {
         AsBuiltModel::Fibre => None,
         AsBuiltModel::Sdof => Some(
-            rockfrag_dynamics::calibrate_sdof(
+            rockfrag_dynamics::calibrate_sdof_with(
                 fs,
                 bridge.spec.he_m,
                 bridge.spec.deck_mass_kg,
                 bridge.axial_load_n,
                 bridge.spec.zeta,
+                opts.integration.options(&bridge.spec.column, bridge.spec.he_m),
             )
             .context("the SDOF column calibrated to the fibre pushover")?
             .0,

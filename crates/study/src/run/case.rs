@@ -174,7 +174,7 @@ fn asbuilt(
             })
         }
         AsBuiltModel::Fibre => {
-            let opts = rockfrag_dynamics::ColumnOptions::default();
+            let opts = cfg.fibre_integration.options(&inp.columns[c.bridge_id], p.he_m);
             let fs = inp.columns[c.bridge_id]
                 .fibre_section(rockfrag_sampling::FIBRE_LAYERS)
                 .with_context(|| format!("case {}: bridge {}: fibre section", c.case_id, c.bridge_id))?;

@@ -143,8 +143,10 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
             .map(|(b, s)| {
                 let fs = s.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(|e| e.to_string())?;
                 let p = &b.props;
-                let (col, _) = rockfrag_dynamics::calibrate_sdof(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta)
-                    .map_err(|e| e.to_string())?;
+                let o = cfg.fibre_integration.options(s, p.he_m);
+                let (col, _) =
+                    rockfrag_dynamics::calibrate_sdof_with(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta, o)
+                        .map_err(|e| e.to_string())?;
                 Ok(match cfg.hysteresis {
                     rockfrag_dynamics::Hysteresis::Degrading => col,
                     h => FixedBaseColumn { hysteresis: h, softening: None, ..col },
