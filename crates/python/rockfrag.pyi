@@ -263,6 +263,30 @@ class Study:
         stderr); a directory holding a study of another configuration is refused
         unless ``overwrite``."""
 
+def assess(
+    out_dir: _Path,
+    bridge: str = "fig21",
+    motions: str = "fema-p695",
+    records: Optional[int] = None,
+    stripes: str = "pgv:0.1:2.0:10",
+    alphas: str = "pi/30:pi/8:8",
+    impact_rule: str = "contact",
+    asbuilt: str = "fibre",
+    integration: str = "hinge",
+    models: Optional[str] = None,
+    hazard: str = "example",
+    bootstrap: int = 500,
+    seed: int = 1,
+    export: list[str] = ...,
+    scale_min: float = 0.2,
+    scale_max: float = 5.0,
+    population: Optional[str] = None,
+    massless_footing: bool = False,
+) -> dict[str, Any]:
+    """`rockfrag assess` into `out_dir` (the binary's files and report); returns
+    decision.json as a dict. Bad input raises ValueError before any analysis."""
+    ...
+
 def read_cases(path: _Path) -> pd.DataFrame:
     """A study's ``cases.csv`` (checked by rockfrag's typed reader) or ``cases.parquet``
     (through pandas and pyarrow)."""

@@ -202,6 +202,18 @@ fn print_summary(s: &Summary, t: &Value, out: &Path, motions: &str, wall: f64) {
             v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
         );
     }
+    if let Some(v) = &s.design_answer_direct {
+        println!(
+            "  {:40} {} | {} | {}",
+            "Fig. 21 bridge by direct simulation",
+            range(&v.admissible),
+            range(&v.paper_reading),
+            v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
+        );
+    }
+    if let Some([p10, p50, p90]) = s.full_contact_drift_ratio {
+        println!("rocking / as-built column drift in full contact: median {p50:.3} (10-90 %: {p10:.2}-{p90:.2})");
+    }
     for a in &s.asbuilt {
         println!("as-built {}: cases past DS1-DS4 {:?}, collapsed {}", a.model, a.past_ds, a.collapsed);
     }

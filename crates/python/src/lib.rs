@@ -1128,6 +1128,83 @@ fn read_cases<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>
     })
 }
 
+/// `rockfrag assess` (direct multiple-stripe analysis of one bridge as built and rocking
+/// across alpha) into `out_dir`, with the binary's files and report; returns
+/// `decision.json` as a dict. Every argument is the flag of the same name.
+#[pyfunction]
+#[pyo3(signature = (
+    out_dir, bridge = "fig21", motions = "fema-p695", records = None, stripes = "pgv:0.1:2.0:10",
+    alphas = "pi/30:pi/8:8", impact_rule = "contact", asbuilt = "fibre", integration = "hinge",
+    models = None, hazard = "example", bootstrap = 500, seed = 1, export = Vec::new(),
+    scale_min = 0.2, scale_max = 5.0, population = None, massless_footing = false
+))]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a Python signature: every parameter is one keyword argument of the function"
+)]
+fn assess<'py>(
+    py: Python<'py>,
+    out_dir: PathBuf,
+    bridge: &str,
+    motions: &str,
+    records: Option<usize>,
+    stripes: &str,
+    alphas: &str,
+    impact_rule: &str,
+    asbuilt: &str,
+    integration: &str,
+    models: Option<String>,
+    hazard: &str,
+    bootstrap: usize,
+    seed: u64,
+    export: Vec<String>,
+    scale_min: f64,
+    scale_max: f64,
+    population: Option<String>,
+    massless_footing: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let req = rockfrag_study::assess::request::AssessRequest {
+            bridge: bridge.into(),
+            population,
+            motions: motions.into(),
+            records,
+            stripes: stripes.into(),
+            scale_min,
+            scale_max,
+            alphas: alphas.into(),
+            impact_rule: impact_rule.into(),
+            asbuilt: asbuilt.into(),
+            integration: integration.into(),
+            models,
+            hazard: hazard.into(),
+            bootstrap,
+            seed,
+            massless_footing,
+            export,
+        };
+        let out = out_dir.clone();
+        py.detach(move || -> Result<(), StudyError> {
+            let p = req.prepare()?;
+            let a = rockfrag_study::assess::assess(
+                p.bridge,
+                &p.motions,
+                &p.records,
+                &p.ims,
+                &p.options,
+                p.models.as_ref(),
+                &|| {},
+            )?;
+            rockfrag_study::assess::output::write(&a, &out, &p.exports)?;
+            rockfrag_report::assess::write(&a, &out)?;
+            Ok(())
+        })
+        .map_err(py_err)?;
+        let text = read_text(&out_dir.join("decision.json"))?;
+        py.import("json")?.call_method1("loads", (text,))
+    })
+}
+
 /// Panics with `message`: the test hook of the panic guard (a panic must reach
 /// Python as `RuntimeError`, never as PyO3's `PanicException`).
 #[pyfunction]
@@ -1154,6 +1231,7 @@ fn rockfrag(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gmm, m)?)?;
     m.add_function(wrap_pyfunction!(conditional_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(read_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(assess, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     Ok(())
 }

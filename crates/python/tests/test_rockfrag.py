@@ -353,6 +353,24 @@ def test_study_equals_rockfrag_study(cli, tmp_path):
     assert (tmp_path / "only" / "cases.csv").read_bytes() == (tmp_path / "cli" / "cases.csv").read_bytes()
 
 
+ASSESS = ["--bridge", "fig21", "--motions", "fema-p695", "--records", "4", "--stripes", "pgv:0.2:1.5:3",
+          "--alphas", "pi/20:pi/10:2", "--asbuilt", "sdof", "--bootstrap", "10", "--export", "nrml", "--quiet"]
+
+
+def test_assess_equals_rockfrag_assess(cli, tmp_path):
+    d = rockfrag.assess(tmp_path / "py", records=4, stripes="pgv:0.2:1.5:3", alphas="pi/20:pi/10:2",
+                        asbuilt="sdof", bootstrap=10, export=["nrml"])
+    cli("assess", *ASSESS, "--out", tmp_path / "cli")
+    for name in ("assess.csv", "curves.csv", "decision.json", "fragility.xml", "report.md"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert d["bridge"] == "fig21"
+    assert set(d["design_answer"]) == {"admissible", "paper_reading", "risk_optimal_alpha"}
+    assert len(d["binding"]) == 2
+    with pytest.raises(ValueError, match="outside \\(0, pi/4\\)"):
+        rockfrag.assess(tmp_path / "bad", alphas="0.1:1.0:3")
+    assert not (tmp_path / "bad").exists()
+
+
 def test_read_cases_refuses_a_malformed_cell(tmp_path):
     res = rockfrag.Study(SMALL_STUDY).run(tmp_path / "s", progress=False, cases_only=True)
     text = (tmp_path / "s" / "cases.csv").read_text().splitlines()

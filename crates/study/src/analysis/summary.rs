@@ -223,6 +223,12 @@ mod tests {
                 AnswerSummary { admissible: None, paper_reading: Some([0.1, 0.2]), risk_optimal_alpha: Some(0.39) },
             )]),
             asbuilt: vec![AsBuiltSummary { model: "fibre".into(), past_ds: [4, 3, 2, 1], collapsed: 1 }],
+            design_answer_direct: Some(AnswerSummary {
+                admissible: Some([0.22, 0.31]),
+                paper_reading: None,
+                risk_optimal_alpha: None,
+            }),
+            full_contact_drift_ratio: Some([0.7, 0.94, 1.06]),
         };
         let text = serde_json::to_string_pretty(&s).unwrap();
         assert!(text.contains("\"paper_reading\": [\n        0.1,\n        0.2\n      ]"), "{text}");

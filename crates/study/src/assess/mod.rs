@@ -19,6 +19,7 @@ pub mod direct;
 pub mod fit;
 pub mod options;
 pub mod output;
+pub mod request;
 pub mod run;
 mod surrogate;
 

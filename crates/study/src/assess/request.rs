@@ -1,0 +1,159 @@
+//! An assessment as a user asks for it (the flags of `rockfrag assess`, the arguments of
+//! Python's `rockfrag.assess`), checked and resolved into options, a bridge and records
+//! before any analysis: the binary and the Python package both go through here.
+
+use super::bridge::{AssessBridge, parse_bridge};
+use super::options::{self, AssessOptions, Export};
+use super::pick_records;
+use crate::config::{AsBuiltModel, FibreIntegration, Stripes};
+use crate::motion_set::{self, MotionSource};
+use crate::{Context, Result, bail};
+use rockfrag_fragility::ModelSet;
+use rockfrag_motions::{IntensityMeasures, Record};
+
+/// The request, as strings and numbers (defaults: [`AssessRequest::default`]).
+#[derive(Debug, Clone)]
+pub struct AssessRequest {
+    /// `fig21`, `population:ID` or a RON bridge file.
+    pub bridge: String,
+    /// A population RON file for `population:ID`.
+    pub population: Option<String>,
+    /// `paper-like`, `fema-p695` or a folder of AT2 files.
+    pub motions: String,
+    /// Records of the set, evenly spaced (None: all).
+    pub records: Option<usize>,
+    /// `IM:FROM:TO:N`.
+    pub stripes: String,
+    /// Smallest scale factor analysed.
+    pub scale_min: f64,
+    /// Largest.
+    pub scale_max: f64,
+    /// `FROM:TO:N` of alpha.
+    pub alphas: String,
+    /// `contact`, `rigid`, `udot` or `all`.
+    pub impact_rule: String,
+    /// `fibre` or `sdof`.
+    pub asbuilt: String,
+    /// `hinge` or `lobatto:N`.
+    pub integration: String,
+    /// A models.ron or a built-in model set name.
+    pub models: Option<String>,
+    /// A hazard CSV or `example`.
+    pub hazard: String,
+    /// Bootstrap replicates.
+    pub bootstrap: usize,
+    /// Seed.
+    pub seed: u64,
+    /// The paper's massless footing.
+    pub massless_footing: bool,
+    /// `nrml`, `pelicun`.
+    pub export: Vec<String>,
+}
+
+impl Default for AssessRequest {
+    fn default() -> Self {
+        AssessRequest {
+            bridge: "fig21".into(),
+            population: None,
+            motions: "fema-p695".into(),
+            records: None,
+            stripes: "pgv:0.1:2.0:10".into(),
+            scale_min: 0.2,
+            scale_max: 5.0,
+            alphas: "pi/30:pi/8:8".into(),
+            impact_rule: "contact".into(),
+            asbuilt: "fibre".into(),
+            integration: "hinge".into(),
+            models: None,
+            hazard: "example".into(),
+            bootstrap: 500,
+            seed: 1,
+            massless_footing: false,
+            export: Vec::new(),
+        }
+    }
+}
+
+/// A request resolved: what [`super::assess`] takes.
+#[derive(Debug)]
+pub struct Prepared {
+    /// The bridge with its column's stiffness.
+    pub bridge: AssessBridge,
+    /// The options.
+    pub options: AssessOptions,
+    /// The records.
+    pub records: Vec<Record>,
+    /// Their unscaled IMs.
+    pub ims: Vec<IntensityMeasures>,
+    /// The motion set's label.
+    pub motions: String,
+    /// The surrogate's models.
+    pub models: Option<ModelSet>,
+    /// The exports.
+    pub exports: Vec<Export>,
+}
+
+/// `hinge` or `lobatto:N`.
+pub fn parse_integration(s: &str) -> Result<FibreIntegration> {
+    match s {
+        "hinge" => Ok(FibreIntegration::HingeRadau),
+        _ => match s.strip_prefix("lobatto:").map(str::parse::<usize>) {
+            Some(Ok(n)) if (3..=7).contains(&n) => Ok(FibreIntegration::Lobatto(n)),
+            _ => bail!("--integration {s:?}: `hinge` or `lobatto:N` with N from 3 to 7"),
+        },
+    }
+}
+
+/// `fibre` or `sdof`.
+pub fn parse_asbuilt(s: &str) -> Result<AsBuiltModel> {
+    match s {
+        "fibre" => Ok(AsBuiltModel::Fibre),
+        "sdof" => Ok(AsBuiltModel::Sdof),
+        _ => bail!("--asbuilt {s:?}: `fibre` or `sdof`"),
+    }
+}
+
+impl AssessRequest {
+    /// Checks every value and resolves the bridge, the models and the motion set; no
+    /// analysis runs and nothing is written.
+    pub fn prepare(&self) -> Result<Prepared> {
+        let mut stripes = Stripes::parse(&self.stripes)?;
+        stripes.scale_min = self.scale_min;
+        stripes.scale_max = self.scale_max;
+        stripes.validate()?;
+        let exports: Vec<Export> = self.export.iter().map(|s| s.parse()).collect::<Result<_>>()?;
+        let options = AssessOptions {
+            hazard: options::parse_hazard(&self.hazard, stripes.im)?,
+            stripes,
+            alphas: options::parse_alphas(&self.alphas)?,
+            rules: options::parse_rules(&self.impact_rule)?,
+            asbuilt: parse_asbuilt(&self.asbuilt)?,
+            integration: parse_integration(&self.integration)?,
+            bootstrap: self.bootstrap,
+            seed: self.seed,
+            exports: exports.clone(),
+            massless_footing: self.massless_footing,
+            ..AssessOptions::with_defaults()
+        };
+        options.validate()?;
+        if self.records == Some(0) {
+            bail!("--records 0: at least one record");
+        }
+        let source = MotionSource::from_flag(&self.motions)?;
+        let models = self.models.as_deref().map(crate::outputs::load_models).transpose()?;
+        let population = match &self.population {
+            Some(p) => {
+                let t = std::fs::read_to_string(p).with_context(|| format!("reading {p}"))?;
+                Some(rockfrag_sampling::PopulationConfig::from_ron(&t, p)?)
+            }
+            None => None,
+        };
+        let bridge = parse_bridge(&self.bridge, population.as_ref())?.prepare()?;
+        let d = crate::StudyConfig::default_study();
+        let n_motions = d.n_bridges * d.motions_per_bridge;
+        let n_distinct = d.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
+        let set = motion_set::build(&source, n_distinct, n_motions)?;
+        let (records, ims) = pick_records(set.records, set.ims, self.records);
+        Ok(Prepared { bridge, options, records, ims, motions: source.label(), models, exports })
+    }
+}
