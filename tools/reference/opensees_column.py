@@ -62,7 +62,7 @@ def fibres(section):
     return json.loads(out)["fibres"]
 
 
-def build(section, h, p_n, p_delta=True):
+def build(section, h, p_n, p_delta=True, integration=("Lobatto", 1, 1, 5)):
     ops.wipe(); ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0); ops.node(2, 0.0, h); ops.fix(1, 1, 1, 1)
     ops.section("Fiber", 1)
@@ -75,7 +75,7 @@ def build(section, h, p_n, p_delta=True):
             ops.uniaxialMaterial("Concrete04", tag, *f["parameters"])
         ops.fiber(f["y_m"], 0.0, f["area_m2"], tag)
     ops.geomTransf("PDelta" if p_delta else "Linear", 1)
-    ops.beamIntegration("Lobatto", 1, 1, 5)
+    ops.beamIntegration(*integration)
     ops.element("forceBeamColumn", 1, 1, 2, 1, 1, "-iter", 20, 1e-10)
     ops.timeSeries("Linear", 1); ops.pattern("Plain", 1, 1); ops.load(2, 0.0, -p_n, 0.0)
     ops.constraints("Plain"); ops.numberer("Plain"); ops.system("FullGeneral")
@@ -85,8 +85,8 @@ def build(section, h, p_n, p_delta=True):
     ops.loadConst("-time", 0.0)
 
 
-def pushover(section, h, p_kn, drift_to=0.06, steps=60, p_delta=True):
-    build(section, h, p_kn * 1e3, p_delta)
+def pushover(section, h, p_kn, drift_to=0.06, steps=60, p_delta=True, integration=("Lobatto", 1, 1, 5)):
+    build(section, h, p_kn * 1e3, p_delta, integration)
     ops.timeSeries("Linear", 2); ops.pattern("Plain", 2, 2); ops.load(2, 1.0, 0.0, 0.0)
     ops.wipeAnalysis(); ops.constraints("Plain"); ops.numberer("Plain"); ops.system("FullGeneral")
     ops.test("NormDispIncr", 1e-10, 100); ops.algorithm("Newton")

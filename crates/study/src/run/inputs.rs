@@ -97,6 +97,13 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     pcfg.n = cfg.n_bridges;
     pcfg.seed = cfg.population_seed;
     let pop = sample_population(&pcfg)?;
+    // The rocking column is the as-built column (before anything reads w_n or T_n).
+    let columns: Vec<rockfrag_sampling::ColumnSection> =
+        pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
+    let mut bridges = pop.bridges;
+    if cfg.rocking_column == RockingColumn::FibreInitial {
+        bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?;
+    }
     let n_motions = cfg.n_bridges * cfg.motions_per_bridge;
     let n_distinct = cfg.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
     let t_motions = std::time::Instant::now();
@@ -128,14 +135,8 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     let base_ims = set.ims;
     let (cases, case_stripe) = match &cfg.stripes {
         None => (design.cases, Vec::new()),
-        Some(st) => stripe_cases(st, &pop.bridges, &records, &base_ims, &design.cases)?,
+        Some(st) => stripe_cases(st, &bridges, &records, &base_ims, &design.cases)?,
     };
-    let columns: Vec<rockfrag_sampling::ColumnSection> =
-        pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
-    let mut bridges = pop.bridges;
-    if cfg.rocking_column == RockingColumn::FibreInitial {
-        bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?;
-    }
     let sdof = if cfg.asbuilt == AsBuiltModel::Sdof || cfg.compare_asbuilt {
         bridges
             .par_iter()
