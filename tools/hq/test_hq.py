@@ -36,6 +36,12 @@ def config_text():
         ("motions: PaperLike(near_fault: 600, far_field: 600, embedded: true, seed: 20201215)", "motions: FemaP695"),
         ("bootstrap: 500", "bootstrap: 20"),
         ("mc_samples: 1000000", "mc_samples: 10000"),
+        # The direct check of the Fig. 21 bridge is no part of sharding (it runs once, in
+        # the merge's analysis) and takes minutes in a debug build.
+        (
+            'direct: Some(DirectCheck(records: 100, stripes: "pgv:0.1:2.0:10", alphas: "pi/30:pi/8:8", bootstrap: 200, seed: 21))',
+            "direct: None",
+        ),
     ]:
         assert a in text, a
         text = text.replace(a, b)
