@@ -15,36 +15,23 @@ use rockfrag_study::motion_set::MotionSource;
 use rockfrag_study::run;
 use std::time::Instant;
 
+/// A variant: its name, the fibre strips and the column options from the hinge length.
+type Variant = (&'static str, usize, fn(f64) -> ColumnOptions);
+
 fn main() {
     let mut cfg = StudyConfig::default_study();
     if let Ok(m) = std::env::var("ROCKFRAG_BENCH_MOTIONS") {
         cfg.motions = MotionSource::from_flag(&m).expect("motions");
     }
     let inp = run::prepare(&cfg).expect("inputs");
-    let variants: Vec<(&str, usize, Box<dyn Fn(f64, f64) -> ColumnOptions + Sync>)> = vec![
-        (
-            "Lobatto 4 points, 24 strips",
-            24,
-            Box::new(|_, _| ColumnOptions { integration_points: 4, ..Default::default() }),
-        ),
-        ("Lobatto 5 points, 24 strips", 24, Box::new(|_, _| ColumnOptions::default())),
-        (
-            "Lobatto 6 points, 24 strips",
-            24,
-            Box::new(|_, _| ColumnOptions { integration_points: 6, ..Default::default() }),
-        ),
-        ("hinge, 4 sections, 24 strips", 24, Box::new(|lp, _| ColumnOptions::hinge(lp))),
-        (
-            "hinge, 5 sections, 24 strips",
-            24,
-            Box::new(|lp, _| ColumnOptions { integration_points: 5, ..ColumnOptions::hinge(lp) }),
-        ),
-        (
-            "hinge, 6 sections, 24 strips",
-            24,
-            Box::new(|lp, _| ColumnOptions { integration_points: 6, ..ColumnOptions::hinge(lp) }),
-        ),
-        ("hinge, 4 sections, 80 strips", 80, Box::new(|lp, _| ColumnOptions::hinge(lp))),
+    let variants: Vec<Variant> = vec![
+        ("Lobatto 4 points, 24 strips", 24, |_| ColumnOptions { integration_points: 4, ..Default::default() }),
+        ("Lobatto 5 points, 24 strips", 24, |_| ColumnOptions::default()),
+        ("Lobatto 6 points, 24 strips", 24, |_| ColumnOptions { integration_points: 6, ..Default::default() }),
+        ("hinge, 4 sections, 24 strips", 24, ColumnOptions::hinge),
+        ("hinge, 5 sections, 24 strips", 24, |lp| ColumnOptions { integration_points: 5, ..ColumnOptions::hinge(lp) }),
+        ("hinge, 6 sections, 24 strips", 24, |lp| ColumnOptions { integration_points: 6, ..ColumnOptions::hinge(lp) }),
+        ("hinge, 4 sections, 80 strips", 80, ColumnOptions::hinge),
     ];
     println!("{} cases, {}", inp.cases.len(), cfg.motion_source().label());
     for (name, strips, opts) in &variants {
@@ -59,7 +46,7 @@ fn main() {
                 let fs = sec.fibre_section(*strips).expect("fibres");
                 let rec = inp.records[c.record_index].scaled(c.scale_factor).expect("scale");
                 let g = GroundMotion::new(rec.dt_s(), rec.accel_m_s2().to_vec()).expect("motion");
-                let o = opts(sec.plastic_hinge_length_m(p.he_m), p.he_m);
+                let o = opts(sec.plastic_hinge_length_m(p.he_m));
                 let r = simulate_fibre_column(
                     &fs,
                     p.he_m,
