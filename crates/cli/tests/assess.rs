@@ -97,7 +97,8 @@ fn the_fig21_bridge_with_exports_and_json() {
     assert!(asb.contains(&format!("lognormal,{},{}", c[2], c[3])), "{asb}");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
-        report.starts_with("# rockfrag assess: fig21\n\n**Admissible slenderness by direct simulation:"),
+        report
+            .starts_with("# rockfrag assess: fig21\n\n## Summary\n\n- **Admissible slenderness by direct simulation:"),
         "{report}"
     );
 }
