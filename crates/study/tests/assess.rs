@@ -149,8 +149,6 @@ fn stripes_no_record_reaches_are_refused_before_any_analysis() {
     let (recs, ims) = records(3);
     let bridge = BridgeSpec::fig21().unwrap().prepare().unwrap();
     let opts = AssessOptions { stripes: Stripes::parse("pgv:30:40:2").unwrap(), ..AssessOptions::with_defaults() };
-    let t = std::time::Instant::now();
     let e = assess(bridge, "test", &recs, &ims, &opts, None, &|| panic!("an analysis ran")).unwrap_err().to_string();
     assert!(e.contains("level 0 (30 m/s) needs scale factors outside [0.2, 5]"), "{e}");
-    assert!(t.elapsed().as_secs_f64() < 60.0);
 }

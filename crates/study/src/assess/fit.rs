@@ -212,7 +212,13 @@ impl CurveSet {
         hazard: &rockfrag_fragility::HazardCurve,
     ) -> Result<rockfrag_fragility::decision::DesignDecision> {
         let f = |c: &rockfrag_fragility::SampleCase, pts: &[f64]| -> rockfrag_fragility::Result<_> {
-            let a = alphas.iter().position(|&x| x == c.alpha_rad).unwrap_or(0);
+            // `decide` passes the sweep's own values back, so the lookup is exact.
+            let a =
+                alphas.iter().position(|&x| x == c.alpha_rad).ok_or(rockfrag_fragility::FragilityError::Invalid {
+                    what: "alpha_rad",
+                    value: c.alpha_rad,
+                    reason: "not an alpha of the assessed sweep",
+                })?;
             Ok(self.points(a, levels, pts))
         };
         let case = rockfrag_fragility::SampleCase { alpha_rad: alphas[0], ..Default::default() };

@@ -45,8 +45,6 @@ pub struct AssessOptions {
     pub bootstrap: usize,
     /// Seed of the bootstrap.
     pub seed: u64,
-    /// Exports.
-    pub exports: Vec<Export>,
     /// Free-vibration tail of the rocking analyses, s (the study's 30 s).
     pub rocking_tail_s: f64,
     /// Free-vibration tail of the as-built analyses, s (the study's 5 s).
@@ -71,7 +69,6 @@ impl AssessOptions {
             hazard: HazardCurve::example(),
             bootstrap: 500,
             seed: 1,
-            exports: Vec::new(),
             rocking_tail_s: 30.0,
             asbuilt_tail_s: 5.0,
             massless_footing: false,

@@ -23,9 +23,9 @@
 
 use super::fit::DirectCurve;
 use super::{Assessment, options::Export};
+use crate::Result;
 use crate::format::num;
 use crate::io::write_atomic;
-use crate::{Result, config::StripeIm};
 use std::path::Path;
 
 fn opt(x: Option<f64>) -> String {
@@ -301,12 +301,4 @@ pub fn write(a: &Assessment, out: &Path, exports: &[Export]) -> Result<Vec<Strin
     let notes = if exports.is_empty() { Vec::new() } else { notes };
     put("decision.json", serde_json::to_string_pretty(&decision_json(a, &notes))? + "\n")?;
     Ok(files)
-}
-
-/// The IM's unit as the export names it (for docs and tests).
-pub fn export_unit(im: StripeIm) -> &'static str {
-    match im {
-        StripeIm::Pgv => "cm/s (NRML), mps (pelicun)",
-        _ => "g",
-    }
 }

@@ -131,7 +131,6 @@ impl AssessRequest {
             integration: parse_integration(&self.integration)?,
             bootstrap: self.bootstrap,
             seed: self.seed,
-            exports: exports.clone(),
             massless_footing: self.massless_footing,
             ..AssessOptions::with_defaults()
         };
