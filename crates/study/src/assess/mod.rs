@@ -32,7 +32,7 @@ use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::decision::DesignDecision;
 use rockfrag_fragility::{Capacities, ModelSet};
 use rockfrag_motions::{IntensityMeasures, Record};
-pub use surrogate::{SurrogateComparison, SurrogateRow};
+pub use surrogate::{LargestDifference, QUANTITIES, SurrogateComparison, SurrogateRow};
 
 /// The observed fractions at one (rule, alpha, level): a row of `assess.csv`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
