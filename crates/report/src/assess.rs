@@ -220,20 +220,9 @@ struct View {
     surrogate_admissible: Option<String>,
     surrogate_paper_reading: Option<String>,
     same_answer: Option<bool>,
-    largest: Vec<Largest>,
+    largest: Vec<rockfrag_study::assess::LargestDifference>,
     other_rules: Vec<RuleView>,
     figures: Vec<Figure>,
-}
-
-#[derive(Debug, Clone, Serialize)]
-struct Largest {
-    quantity: String,
-    route: String,
-    difference: f64,
-    alpha_rad: f64,
-    im: f64,
-    direct: f64,
-    surrogate: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -293,20 +282,7 @@ fn view(a: &Assessment, figures: Vec<Figure>) -> View {
         surrogate_admissible: sd.map(|s| range_text(&s.admissible)),
         surrogate_paper_reading: sd.map(|s| range_text(&s.paper_reading)),
         same_answer: a.surrogate.as_ref().and_then(|s| s.same_answer),
-        largest: a
-            .surrogate
-            .iter()
-            .flat_map(|s| s.largest.iter().take(6))
-            .map(|l| Largest {
-                quantity: l.quantity.clone(),
-                route: l.route.clone(),
-                difference: l.difference,
-                alpha_rad: l.alpha_rad,
-                im: l.im,
-                direct: l.direct,
-                surrogate: l.surrogate,
-            })
-            .collect(),
+        largest: a.surrogate.iter().flat_map(|s| s.largest.iter().take(6)).cloned().collect(),
         other_rules: a
             .rules
             .iter()

@@ -485,6 +485,13 @@ impl StudyConfig {
         }
     }
 
+    /// (distinct motions the scale groups need first, motions in all): the sizes a
+    /// motion set is built to ([`crate::motion_set::build`]).
+    pub fn motion_counts(&self) -> (usize, usize) {
+        let n_motions = self.n_bridges * self.motions_per_bridge;
+        (self.scale_groups.first().map(|g| g.count).unwrap_or(n_motions), n_motions)
+    }
+
     /// The motion source, with `records_dir` read as `Dir`.
     pub fn motion_source(&self) -> crate::motion_set::MotionSource {
         match &self.records_dir {

@@ -148,9 +148,7 @@ impl AssessRequest {
             None => None,
         };
         let bridge = parse_bridge(&self.bridge, population.as_ref())?.prepare()?;
-        let d = crate::StudyConfig::default_study();
-        let n_motions = d.n_bridges * d.motions_per_bridge;
-        let n_distinct = d.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
+        let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
         let set = motion_set::build(&source, n_distinct, n_motions)?;
         let (records, ims) = pick_records(set.records, set.ims, self.records);
         Ok(Prepared { bridge, options, records, ims, motions: source.label(), models, exports })

@@ -104,8 +104,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     if cfg.rocking_column == RockingColumn::FibreInitial {
         bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?;
     }
-    let n_motions = cfg.n_bridges * cfg.motions_per_bridge;
-    let n_distinct = cfg.scale_groups.first().map(|g| g.count).unwrap_or(n_motions);
+    let (n_distinct, n_motions) = cfg.motion_counts();
     let t_motions = std::time::Instant::now();
     let (set, motion_store) = match dir {
         Some(d) => {
