@@ -11,6 +11,7 @@ mod gmm_cmd;
 mod learn_cmd;
 mod motions_cmd;
 mod output;
+mod portfolio_cmd;
 mod sampling_cmd;
 mod select_cmd;
 mod study_cmd;
@@ -58,6 +59,8 @@ enum Command {
     Assess(assess_cmd::AssessArgs),
     /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
     Merge(study_cmd::MergeArgs),
+    /// Scenario damage and annual risk of a bridge inventory under spatially correlated ground motion.
+    Portfolio(portfolio_cmd::PortfolioArgs),
 }
 
 fn main() -> ExitCode {
@@ -79,6 +82,7 @@ fn main() -> ExitCode {
         Command::Study(a) => study_cmd::study(a),
         Command::Assess(a) => assess_cmd::assess_cmd(a),
         Command::Merge(a) => study_cmd::merge(a),
+        Command::Portfolio(a) => portfolio_cmd::portfolio(a),
     };
     match result {
         Ok(code) => code,

@@ -9,7 +9,9 @@
 //!   column DS4 or overturning;
 //! - one function per taxonomy, `asbuilt` and `rocking_a0p1047` (alpha in rad to 4
 //!   decimals, the point written `p`: OpenQuake's IDs take letters, digits, `_`, `-`, `:`); a taxonomy with a state the stripes cannot fit (never or always
-//!   reached, or separated) is left out and named in `export_notes` of `decision.json`.
+//!   reached, or separated) is left out and named in `export_notes` of `decision.json`;
+//!   where a higher state's fitted median falls at or below a lower one's, the lower takes
+//!   the higher's less 1e-6 (conservative; noted there too): medians must increase.
 //! - OpenQuake NRML 0.5 `fragilityModel`, continuous `logncdf`: OpenQuake's `mean` and
 //!   `stddev` are those of the lognormal IML itself, mean = theta exp(beta^2 / 2),
 //!   stddev = mean sqrt(exp(beta^2) - 1), in OpenQuake's units (PGV cm/s, SA g);
@@ -189,10 +191,26 @@ fn functions(a: &Assessment) -> (Vec<Function>, Vec<String>) {
             .map(|(k, c)| format!("DS{} ({})", k + 1, c.note))
             .collect();
         if bad.is_empty() {
-            out.push(Function {
-                id,
-                states: curves.iter().filter_map(|c| c.fit.map(|f| (f.median, f.beta))).collect(),
-            });
+            let mut states: Vec<(f64, f64)> = curves.iter().filter_map(|c| c.fit.map(|f| (f.median, f.beta))).collect();
+            // Fitted one state at a time, a higher state's median can fall below a lower
+            // one's (curves with different betas cross): a fragility model needs
+            // increasing medians, so the lower state takes the higher one's median less
+            // 1e-6 (the conservative side: the lower state comes earlier).
+            for k in (0..states.len().saturating_sub(1)).rev() {
+                if states[k].0 >= states[k + 1].0 {
+                    notes.push(format!(
+                        "{id}: DS{}'s fitted median {} lay at or above DS{}'s {}; DS{} takes {} (1e-6 below)",
+                        k + 1,
+                        num(states[k].0),
+                        k + 2,
+                        num(states[k + 1].0),
+                        k + 1,
+                        num(states[k + 1].0 * (1.0 - 1e-6))
+                    ));
+                    states[k].0 = states[k + 1].0 * (1.0 - 1e-6);
+                }
+            }
+            out.push(Function { id, states });
         } else {
             notes.push(format!("{id} not exported: no fit for {}", bad.join(", ")));
         }
