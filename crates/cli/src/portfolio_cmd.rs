@@ -3,6 +3,7 @@
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rockfrag_portfolio::request::{self, ScenarioRequest, Shard};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -132,6 +133,7 @@ fn request_of(c: &Common, rupture: Option<PathBuf>, write_fields: bool) -> Resul
         taxonomy: c.taxonomy.clone(),
         cost_ratios: c.cost_ratios.clone(),
         write_fields,
+        base_dir: None,
     })
 }
 
@@ -170,8 +172,8 @@ pub fn portfolio(a: PortfolioArgs) -> Result<ExitCode> {
         PortfolioCommand::Risk(r) => risk(r),
         PortfolioCommand::Merge(m) => {
             let (n, files) = request::merge(&m.dir)?;
-            println!("merged {n} shards into {}: {}", m.dir.display(), files.join(", "));
-            println!("{}", headline(&m.dir.join("summary.json"))?);
+            writeln!(std::io::stdout(), "merged {n} shards into {}: {}", m.dir.display(), files.join(", "))?;
+            writeln!(std::io::stdout(), "{}", headline(&m.dir.join("summary.json"))?)?;
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -187,7 +189,7 @@ fn scenario(a: ScenarioArgs) -> Result<ExitCode> {
         let exe = std::env::current_exe()?;
         let msg =
             rockfrag_portfolio::plan::write_plan(&req, &c.out, engine, a.shards.unwrap_or(1), a.cpus_per_task, &exe)?;
-        println!("{msg}");
+        writeln!(std::io::stdout(), "{msg}")?;
         return Ok(ExitCode::SUCCESS);
     }
     let t0 = std::time::Instant::now();
@@ -196,7 +198,8 @@ fn scenario(a: ScenarioArgs) -> Result<ExitCode> {
         let pb = bar(c.quiet, 0);
         let blocks = request::run_shard(&req, &c.out, shard, &|n| pb.inc(n as u64))?;
         pb.finish_and_clear();
-        println!(
+        writeln!(
+            std::io::stdout(),
             "shard {} of {}: blocks {}..{} ({:.1} s); `rockfrag portfolio merge {}` joins the shards",
             shard.index,
             shard.count,
@@ -204,14 +207,15 @@ fn scenario(a: ScenarioArgs) -> Result<ExitCode> {
             blocks.end,
             t0.elapsed().as_secs_f64(),
             c.out.display()
-        );
+        )?;
         return Ok(ExitCode::SUCCESS);
     }
     let s = req.prepare()?;
     let pb = bar(c.quiet, req.fields as u64);
     let (_, files) = request::run_prepared(&s, req.write_fields, &c.out, &|n| pb.inc(n as u64))?;
     pb.finish_and_clear();
-    println!(
+    writeln!(
+        std::io::stdout(),
         "{} bridges x {} fields ({} correlation nodes) in {:.1} s; wrote {} in {}",
         s.inventory.bridges.len(),
         req.fields,
@@ -219,11 +223,11 @@ fn scenario(a: ScenarioArgs) -> Result<ExitCode> {
         t0.elapsed().as_secs_f64(),
         files.join(", "),
         c.out.display()
-    );
+    )?;
     for note in &s.inventory.assumed {
-        println!("assumed: {note}");
+        writeln!(std::io::stdout(), "assumed: {note}")?;
     }
-    println!("{}", headline(&c.out.join("summary.json"))?);
+    writeln!(std::io::stdout(), "{}", headline(&c.out.join("summary.json"))?)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -234,20 +238,23 @@ fn risk(a: RiskArgs) -> Result<ExitCode> {
     let pb = bar(c.quiet, 0);
     let (r, files) = request::run_risk(&req, &a.ruptures, &c.out, &|n| pb.inc(n as u64))?;
     pb.finish_and_clear();
-    println!(
+    writeln!(
+        std::io::stdout(),
         "{} ruptures in {:.1} s; wrote {} files in {}",
         r.ruptures.len(),
         t0.elapsed().as_secs_f64(),
         files.len(),
         c.out.display()
-    );
+    )?;
     let h = r.headline_state;
     for (k, name) in r.systems.iter().enumerate() {
         let eal = r.expected_annual_loss[k].map(|l| format!(", expected annual loss {l:.4e}")).unwrap_or_default();
-        println!(
+        writeln!(
+            std::io::stdout(),
             "{name}: {:.4e} bridges per year at or beyond {}{eal}",
-            r.annual_bridges_at_or_beyond[k][h], r.limit_states[h]
-        );
+            r.annual_bridges_at_or_beyond[k][h],
+            r.limit_states[h]
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

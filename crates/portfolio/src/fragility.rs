@@ -202,7 +202,10 @@ impl CompiledFunction {
         }
         let mut cap = 1.0f64;
         for ((o, m), ib) in out.iter_mut().zip(&self.ln_median).zip(&self.inv_beta) {
-            let p = crate::normal::phi((x - m) * ib).min(cap);
+            let z = (x - m) * ib;
+            // Below z = -8.5, Phi < 1e-17 (under the 2^-52 of the sums): 0, and so every
+            // higher state (capped by this one).
+            let p = if z < -8.5 { 0.0 } else { crate::normal::phi(z).min(cap) };
             *o = p;
             cap = p;
         }
@@ -341,7 +344,7 @@ fn parse_nrml(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<Stri
             (None, None) => None,
             (a, b) => {
                 let (a, b) = (a.unwrap_or(0.0) * k, b.map(|v| v * k).unwrap_or(f64::INFINITY));
-                if !(a < b) {
+                if a.partial_cmp(&b) != Some(std::cmp::Ordering::Less) {
                     return Err(parse_err(src, line(imls), format!("<imls> minIML must be below maxIML ({a} / {b})")));
                 }
                 Some((a, b))

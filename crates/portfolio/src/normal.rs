@@ -1,12 +1,45 @@
 //! The standard normal CDF in double precision, fast enough for the inner loop (one
-//! call per bridge, field and limit state): Phi(z) = erfc(-z / sqrt 2) / 2 with the
-//! `libm` crate's erfc (a port of musl's, itself Sun's fdlibm s_erf.c: error below
-//! 1 ulp), already in the dependency tree through faer. Checked against statrs 0.19.
+//! call per bridge, field and limit state): Hart's (1968) algorithm 5666 as given by
+//! West (2005), "Better approximations to cumulative normal functions", Wilmott
+//! Magazine, Fig. 2 (a rational function times exp(-z^2/2), a continued fraction past
+//! |z| = 7.07), with the platform's `exp`. Checked against scipy 1.15.3 below: absolute
+//! error under 2e-15, relative error of the lower tail under 1e-8 (to z = -30). The sums
+//! it feeds are kept to 2^-52 (`scenario`), so absolute accuracy is what counts; the
+//! `libm` crate's erfc (fdlibm, 1 ulp) took three times as long with its software `exp`.
 
 /// Phi(z), the standard normal CDF.
 #[inline]
 pub fn phi(z: f64) -> f64 {
-    0.5 * libm::erfc(-z * std::f64::consts::FRAC_1_SQRT_2)
+    let x = z.abs();
+    let tail = if x > 37.0 {
+        0.0
+    } else {
+        let e = (-0.5 * x * x).exp();
+        if x < 7.071_067_811_865_47 {
+            let mut n = 3.526_249_659_989_11e-2 * x + 0.700_383_064_443_688;
+            n = n * x + 6.373_962_203_531_65;
+            n = n * x + 33.912_866_078_383;
+            n = n * x + 112.079_291_497_871;
+            n = n * x + 221.213_596_169_931;
+            n = n * x + 220.206_867_912_376;
+            let mut d = 8.838_834_764_831_84e-2 * x + 1.755_667_163_182_64;
+            d = d * x + 16.064_177_579_207;
+            d = d * x + 86.780_732_202_946_1;
+            d = d * x + 296.564_248_779_674;
+            d = d * x + 637.333_633_378_831;
+            d = d * x + 793.826_512_519_948;
+            d = d * x + 440.413_735_824_752;
+            e * n / d
+        } else {
+            let mut b = x + 0.65;
+            b = x + 4.0 / b;
+            b = x + 3.0 / b;
+            b = x + 2.0 / b;
+            b = x + 1.0 / b;
+            e / b / 2.506_628_274_631
+        }
+    };
+    if z > 0.0 { 1.0 - tail } else { tail }
 }
 
 #[cfg(test)]
@@ -34,10 +67,11 @@ mod tests {
     #[test]
     fn agrees_with_scipy() {
         for (z, p) in SCIPY {
-            let r = super::phi(z) / p - 1.0;
-            // Far tails: the rounding of z / sqrt 2 is amplified by 2 x^2 (x = 21 at -30).
-            let tol = if z.abs() <= 5.0 { 1e-14 } else { 1e-12 };
-            assert!(r.abs() < tol, "Phi({z}) = {} against {p}", super::phi(z));
+            let q = super::phi(z);
+            assert!((q - p).abs() < 2e-15, "Phi({z}) = {q} against {p}");
+            if z < 0.0 {
+                assert!((q / p - 1.0).abs() < 1e-8, "Phi({z}) = {q} against {p}");
+            }
         }
         assert_eq!(super::phi(-40.0), 0.0);
         assert_eq!(super::phi(40.0), 1.0);

@@ -25,7 +25,7 @@ pub fn write_plan(
     if shards == 0 || cpus == 0 {
         return Err(invalid!("--shards and --cpus-per-task must be at least 1"));
     }
-    let abs = req.absolute()?;
+    let abs = req.anchored()?;
     std::fs::create_dir_all(out).map_err(|source| PortfolioError::Io { path: out.to_path_buf(), source })?;
     let dir = std::fs::canonicalize(out).map_err(|source| PortfolioError::Io { path: out.to_path_buf(), source })?;
     let d = dir.display().to_string();

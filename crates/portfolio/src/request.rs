@@ -4,7 +4,8 @@
 //!
 //! Sharding: `run_shard` reduces the blocks of shard K of N (blocks K*B/N .. (K+1)*B/N
 //! of the B blocks) into `DIR/shards/K-of-N.json` (and its part of `gmf.csv`), beside
-//! the request (`DIR/portfolio_request.json`, paths made absolute); `merge` joins them
+//! the request (`DIR/portfolio_request.json`, with the directory its relative paths are
+//! relative to); `merge` joins them
 //! and writes the outputs, byte-identical to one process ([`crate::scenario`]).
 
 use crate::correlation::SpatialModel;
@@ -57,6 +58,11 @@ pub struct ScenarioRequest {
     pub cost_ratios: Option<Vec<f64>>,
     /// Write `gmf.csv`.
     pub write_fields: bool,
+    /// The directory relative paths are relative to (a request file records the
+    /// submitting process's working directory; None: the current one). Outputs name the
+    /// files as given.
+    #[serde(default)]
+    pub base_dir: Option<PathBuf>,
 }
 
 impl Default for ScenarioRequest {
@@ -77,9 +83,14 @@ impl Default for ScenarioRequest {
             taxonomy: None,
             cost_ratios: None,
             write_fields: false,
+            base_dir: None,
         }
     }
 }
+
+/// The inputs a scenario and a risk run share: the inventory, the fragility functions
+/// and the retrofit's taxonomies (with the number of bridges it changes).
+pub type Common = (Inventory, FragilitySet, Option<(Vec<String>, usize)>);
 
 /// Shard K of N.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -157,21 +168,30 @@ impl ScenarioRequest {
         })
     }
 
+    /// A path of the request, resolved against `base_dir`.
+    pub fn resolve(&self, p: &Path) -> PathBuf {
+        match &self.base_dir {
+            Some(b) if p.is_relative() => b.join(p),
+            _ => p.to_path_buf(),
+        }
+    }
+
     /// Reads the inventory, the fragility files and the retrofit map.
-    pub fn read_common(&self) -> Result<(Inventory, FragilitySet, Option<(Vec<String>, usize)>)> {
-        let inv = Inventory::read(
-            &self.inventory,
+    pub fn read_common(&self) -> Result<Common> {
+        let mut inv = Inventory::read(
+            &self.resolve(&self.inventory),
             &InventoryDefaults { vs30_m_s: self.vs30_m_s, taxonomy: self.taxonomy.clone() },
         )?;
+        inv.source = self.inventory.display().to_string();
         if self.fragility.is_empty() {
             return Err(invalid!("no fragility file (--fragility FILE.xml|FILE.csv)"));
         }
         let mut set = FragilitySet::default();
         for f in &self.fragility {
-            set.add_file(f)?;
+            set.add_file(&self.resolve(f))?;
         }
         let retrofit = match &self.retrofit {
-            Some(p) => Some(inv.retrofit_taxonomies(p)?),
+            Some(p) => Some(inv.retrofit_taxonomies(&self.resolve(p))?),
             None => None,
         };
         Ok((inv, set, retrofit))
@@ -181,22 +201,20 @@ impl ScenarioRequest {
     pub fn prepare(&self) -> Result<Scenario> {
         let options = self.options()?;
         let (inv, set, retrofit) = self.read_common()?;
-        let rupture = Rupture::read(&self.rupture)?;
+        let mut rupture = Rupture::read(&self.resolve(&self.rupture))?;
+        rupture.source = self.rupture.display().to_string();
         Scenario::prepare(inv, rupture, &set, retrofit, options)
     }
 
-    /// The request with every path absolute (for a request file that shards on other
-    /// machines read).
-    pub fn absolute(&self) -> Result<ScenarioRequest> {
-        let abs =
-            |p: &Path| std::fs::canonicalize(p).map_err(|source| PortfolioError::Io { path: p.to_path_buf(), source });
-        Ok(ScenarioRequest {
-            inventory: abs(&self.inventory)?,
-            rupture: abs(&self.rupture)?,
-            fragility: self.fragility.iter().map(|p| abs(p)).collect::<Result<_>>()?,
-            retrofit: self.retrofit.as_deref().map(abs).transpose()?,
-            ..self.clone()
-        })
+    /// The request with its base directory set (the current one, absolute, if it has
+    /// none): the form a request file keeps, so that shards started elsewhere read the
+    /// same files and the outputs still name them as given.
+    pub fn anchored(&self) -> Result<ScenarioRequest> {
+        if self.base_dir.is_some() {
+            return Ok(self.clone());
+        }
+        let cwd = std::env::current_dir().map_err(|source| PortfolioError::Io { path: ".".into(), source })?;
+        Ok(ScenarioRequest { base_dir: Some(cwd), ..self.clone() })
     }
 }
 
@@ -294,8 +312,7 @@ pub fn run_shard(
     let p = reduce(&s, blocks.clone(), req.write_fields.then_some(gmf.as_path()), false, progress)?;
     let text = serde_json::to_string(&p).map_err(|e| invalid!("{e}"))?;
     write_atomic(&dir.join(format!("{}.json", shard.stem())), &text)?;
-    let abs = req.absolute()?;
-    let rq = serde_json::to_string_pretty(&abs).map_err(|e| invalid!("{e}"))? + "\n";
+    let rq = serde_json::to_string_pretty(&req.anchored()?).map_err(|e| invalid!("{e}"))? + "\n";
     write_atomic(&out.join(REQUEST_FILE), &rq)?;
     Ok(blocks)
 }

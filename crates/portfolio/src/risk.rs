@@ -118,7 +118,7 @@ pub struct RiskResult {
 fn levels(values: impl Iterator<Item = f64>) -> Vec<f64> {
     let v: Vec<f64> = values.filter(|x| *x > 0.0).collect();
     let (lo, hi) = v.iter().fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
-    if v.is_empty() || !(hi > 0.0) {
+    if v.is_empty() || hi <= 0.0 {
         return Vec::new();
     }
     let lo = lo.max(hi * 1e-4);

@@ -9,11 +9,14 @@
 //!   and the down-dip direction (the corners as given, the down-dip side made
 //!   orthogonal to the top edge): the point is projected onto the plane and clamped to
 //!   the rectangle;
-//! - R_JB, R_x and R_y0 are measured in the local horizontal plane (east, north) at the
-//!   rupture's top-left corner: R_JB to the surface projection of the four corners (0
-//!   inside it), R_x the signed distance from the top edge's line, positive on the side
-//!   the fault dips to (to the right of the strike direction, Aki-Richards), R_y0 the
-//!   distance along strike beyond the ends of the top edge;
+//! - R_JB is measured in the local horizontal plane (east, north) at the rupture's
+//!   top-left corner, to the surface projection of the four corners (0 inside it);
+//! - R_x and R_y0 are spherical, as OpenQuake's `get_rx_distance` and
+//!   `get_ry0_distance` for a planar surface: R_x is the cross-track distance from the
+//!   great circle through the top-left corner along the strike (the initial bearing from
+//!   top-left to top-right), positive to its right, the side the fault dips to
+//!   (Aki-Richards); R_y0 is zero between the great circles through the two top corners
+//!   at strike + 90 degrees and the smaller cross-track distance to them outside;
 //! - Z_tor is the shallower depth of the two top corners; the width is the down-dip
 //!   length; the mechanism is taken from the rake as BSSA14 and OpenQuake do
 //!   (strike-slip for |rake| <= 30 or >= 150, normal for -150 < rake < -30, reverse for
@@ -125,8 +128,10 @@ pub struct RuptureGeometry {
     top0: [f64; 3],
     /// Surface projection of the corners (TL, TR, BR, BL), local (east, north) km.
     polygon: [[f64; 2]; 4],
-    strike2: [f64; 2],
-    top_len2_km: f64,
+    /// (lon, lat) of the two top corners, degrees.
+    top_lonlat: [[f64; 2]; 2],
+    /// Initial bearing from top-left to top-right, degrees.
+    strike_deg: f64,
 }
 
 impl Rupture {
@@ -276,9 +281,8 @@ impl Rupture {
             local(surface(&self.corners[3])),
             local(surface(&self.corners[2])),
         ];
-        let s = [polygon[1][0] - polygon[0][0], polygon[1][1] - polygon[0][1]];
-        let top_len2_km = (s[0] * s[0] + s[1] * s[1]).sqrt();
         let _ = br;
+        let top_lonlat = [[c0.lon_deg, c0.lat_deg], [self.corners[1].lon_deg, self.corners[1].lat_deg]];
         RuptureGeometry {
             origin: tl,
             u,
@@ -290,8 +294,8 @@ impl Rupture {
             north,
             top0,
             polygon,
-            strike2: [s[0] / top_len2_km, s[1] / top_len2_km],
-            top_len2_km,
+            strike_deg: azimuth_deg(top_lonlat[0], top_lonlat[1]),
+            top_lonlat,
         }
     }
 
@@ -346,11 +350,11 @@ impl RuptureGeometry {
                 .map(|k| segment_distance(x, self.polygon[k], self.polygon[(k + 1) % 4]))
                 .fold(f64::INFINITY, f64::min)
         };
-        let (s, t) = (self.strike2, [x[0] - self.polygon[0][0], x[1] - self.polygon[0][1]]);
-        let along = t[0] * s[0] + t[1] * s[1];
-        // To the right of the strike direction: (s_n, -s_e) in (east, north).
-        let rx_km = t[0] * s[1] - t[1] * s[0];
-        let ry0_km = (-along).max(along - self.top_len2_km).max(0.0);
+        let [tl, tr] = self.top_lonlat;
+        let rx_km = cross_track_km(tl, self.strike_deg, [lon_deg, lat_deg]);
+        let d1 = cross_track_km(tl, self.strike_deg + 90.0, [lon_deg, lat_deg]);
+        let d2 = cross_track_km(tr, self.strike_deg + 90.0, [lon_deg, lat_deg]);
+        let ry0_km = if d1.signum() == d2.signum() { d1.abs().min(d2.abs()) } else { 0.0 };
         SiteDistances { rrup_km, rjb_km, rx_km, ry0_km }
     }
 
@@ -369,6 +373,23 @@ fn need_child<'a, 'i>(
 ) -> Result<roxmltree::Node<'a, 'i>> {
     crate::fragility::el(parent, name)
         .ok_or_else(|| parse_err(source, line, format!("<{}> has no <{name}>", parent.tag_name().name())))
+}
+
+/// Initial bearing from `a` to `b` (lon, lat degrees), degrees clockwise from north.
+pub fn azimuth_deg(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (p1, p2) = (a[1].to_radians(), b[1].to_radians());
+    let dl = (b[0] - a[0]).to_radians();
+    let y = dl.sin() * p2.cos();
+    let x = p1.cos() * p2.sin() - p1.sin() * p2.cos() * dl.cos();
+    y.atan2(x).to_degrees().rem_euclid(360.0)
+}
+
+/// Signed distance of `p` from the great circle through `a` with bearing `az_deg`, km,
+/// positive to its right (OpenQuake's `distance_to_arc`).
+pub fn cross_track_km(a: [f64; 2], az_deg: f64, p: [f64; 2]) -> f64 {
+    let d = geodetic_distance_km(a[0], a[1], p[0], p[1]) / EARTH_RADIUS_KM;
+    let t = (azimuth_deg(a, p) - az_deg).to_radians();
+    (d.sin() * t.sin()).asin() * EARTH_RADIUS_KM
 }
 
 fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {

@@ -49,6 +49,12 @@ use rockfrag_motions::gmm::Gmm;
 use std::ops::Range;
 use std::sync::Arc;
 
+/// A receiver of each block's fields (block index, ln IM per IMT), in block order.
+pub type FieldSink<'a> = dyn FnMut(usize, &[Mat<f64>]) -> Result<()> + 'a;
+
+/// One reduced block: its fields when they are kept, its bridge sums, its events.
+type BlockOut = (Option<Vec<Mat<f64>>>, Vec<Vec<u128>>, Vec<EventRow>);
+
 /// Fields per block (part of the definition of the random stream: a given seed gives
 /// the same fields whatever the threads or shards).
 pub const BLOCK: usize = 128;
@@ -173,15 +179,39 @@ pub struct Partial {
     pub events: Vec<EventRow>,
 }
 
-/// One field's network outcome.
+/// One field's network outcome (in shard files, floats as their IEEE-754 bits, so that
+/// a merge reads back exactly what the shard computed).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EventRow {
     /// Field index, 0-based.
     pub event_id: usize,
     /// Per system: expected number of bridges at or beyond each limit state.
+    #[serde(with = "f64_bits_2d")]
     pub at_or_beyond: Vec<Vec<f64>>,
     /// Per system: loss (0 without costs).
+    #[serde(with = "f64_bits")]
     pub loss: Vec<f64>,
+}
+
+mod f64_bits {
+    use serde::{Deserialize, Deserializer, Serializer};
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        serde::Serialize::serialize(&v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>(), s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<u64>::deserialize(d)?.into_iter().map(f64::from_bits).collect())
+    }
+}
+
+mod f64_bits_2d {
+    use serde::{Deserialize, Deserializer, Serializer};
+    pub fn serialize<S: Serializer>(v: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+        let t: Vec<Vec<u64>> = v.iter().map(|r| r.iter().map(|x| x.to_bits()).collect()).collect();
+        serde::Serialize::serialize(&t, s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+        Ok(Vec::<Vec<u64>>::deserialize(d)?.into_iter().map(|r| r.into_iter().map(f64::from_bits).collect()).collect())
+    }
 }
 
 mod u128_strings {
@@ -495,18 +525,27 @@ impl Scenario {
         let mut sums = vec![vec![0u128; n * nl]; self.systems.len()];
         let mut events = Vec::with_capacity(len);
         let mut p = vec![0.0; nl];
+        let ns = self.systems.len();
+        let mut q = vec![0.0; nl];
         for e in 0..len {
-            let mut at = vec![vec![0.0; nl]; self.systems.len()];
-            let mut loss = vec![0.0; self.systems.len()];
-            for (s, sys) in self.systems.iter().enumerate() {
-                for i in 0..n {
+            let mut at = vec![vec![0.0; nl]; ns];
+            let mut loss = vec![0.0; ns];
+            for i in 0..n {
+                let mut last = usize::MAX;
+                for (s, sys) in self.systems.iter().enumerate() {
                     let f = sys.function_of[i];
-                    let x = fields[self.imt_of_function[f]][(i, e)];
-                    self.functions[f].exceedance(x, &mut p);
+                    // A bridge the retrofit leaves alone reuses its probabilities.
+                    if f != last {
+                        let x = fields[self.imt_of_function[f]][(i, e)];
+                        self.functions[f].exceedance(x, &mut q);
+                        p.copy_from_slice(&q);
+                        last = f;
+                    }
                     let row = &mut sums[s][i * nl..(i + 1) * nl];
                     let mut li = 0.0;
                     for k in 0..nl {
-                        row[k] += (p[k] * FIX).round() as u128;
+                        // p in [0, 1]: p 2^52 + 1/2 fits u64; truncation rounds half up.
+                        row[k] += (p[k] * FIX + 0.5) as u64 as u128;
                         at[s][k] += p[k];
                         li += p[k] * inc[k];
                     }
@@ -526,7 +565,7 @@ impl Scenario {
     pub fn run_blocks(
         &self,
         blocks: Range<usize>,
-        mut on_fields: Option<&mut dyn FnMut(usize, &[Mat<f64>]) -> Result<()>>,
+        mut on_fields: Option<&mut FieldSink<'_>>,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<Partial> {
         if blocks.end > self.blocks() || blocks.start > blocks.end {
@@ -540,7 +579,7 @@ impl Scenario {
         let list: Vec<usize> = blocks.clone().collect();
         let keep = on_fields.is_some();
         for group in list.chunks(chunk) {
-            let out: Vec<(Option<Vec<Mat<f64>>>, Vec<Vec<u128>>, Vec<EventRow>)> = group
+            let out: Vec<BlockOut> = group
                 .par_iter()
                 .map(|&b| {
                     let f = self.block_fields(b);
@@ -576,8 +615,12 @@ fn fingerprint(
     options: &ScenarioOptions,
     ls: &[String],
 ) -> String {
-    let text =
-        format!("{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{BLOCK}", inventory.bridges, rupture, funcs, retrofit, options, ls);
+    // Contents only: the same inputs under other paths (a plan's absolute ones) agree.
+    let rupture = Rupture { source: String::new(), ..rupture.clone() };
+    let funcs: Vec<FragilityFunction> =
+        funcs.iter().map(|f| FragilityFunction { source: String::new(), ..(*f).clone() }).collect();
+    let bridges: Vec<_> = inventory.bridges.iter().map(|b| crate::inventory::Bridge { line: 0, ..b.clone() }).collect();
+    let text = format!("{bridges:?}|{rupture:?}|{funcs:?}|{retrofit:?}|{options:?}|{ls:?}|{BLOCK}");
     format!("{:016x}", fnv1a(text.as_bytes()))
 }
 

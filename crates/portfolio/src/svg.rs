@@ -81,8 +81,8 @@ pub fn map(s: &Scenario, r: &ScenarioResult, k: usize) -> String {
     let m = &r.systems[k].bridges_at_or_beyond[h].moments;
     let _ = writeln!(
         o,
-        r##"<text x="{ox}" y="50" fill="#444">M {} {}, {}, {} fields: {:.1} of {} bridges at or beyond {} on average (90 %: {:.1})</text>"##,
-        format!("{:.1}", s.rupture.magnitude),
+        r##"<text x="{ox}" y="50" fill="#444">M {:.1} {}, {}, {} fields: {:.1} of {} bridges at or beyond {} on average (90 %: {:.1})</text>"##,
+        s.rupture.magnitude,
         crate::rupture::mechanism_name(s.rupture.mechanism()),
         s.options.gmm.name(),
         r.fields,

@@ -44,7 +44,7 @@ fn mean_damage_matches_the_closed_form() {
     let p = s.run().unwrap();
     let ex = p.mean_exceedance(40_000, 4);
     let f = &fragility().functions["b"];
-    for i in 0..2 {
+    for (i, got) in ex[0].iter().enumerate() {
         let (mu, tau, phi) = s.site_model(0, i);
         for (k, ls) in f.states.iter().enumerate() {
             let sd = (ls.beta * ls.beta + tau * tau + phi * phi).sqrt();
@@ -52,7 +52,7 @@ fn mean_damage_matches_the_closed_form() {
             // Standard error of the field mean: the between-event term is one draw per
             // field, so at most sqrt(p(1-p)/F).
             let se = (want * (1.0 - want) / 40_000.0).sqrt();
-            assert!((ex[0][i][k] - want).abs() < 4.0 * se, "bridge {i} LS{k}: {} against {want}", ex[0][i][k]);
+            assert!((got[k] - want).abs() < 4.0 * se, "bridge {i} LS{k}: {} against {want}", got[k]);
         }
     }
 }
