@@ -287,6 +287,48 @@ def assess(
     decision.json as a dict. Bad input raises ValueError before any analysis."""
     ...
 
+def portfolio_scenario(
+    out_dir: _Path,
+    inventory: _Path,
+    rupture: _Path,
+    fragility: list[_Path],
+    gmm: str = "bssa14",
+    correlation: str = "jb2009",
+    vs30_clustering: bool = False,
+    truncation: Optional[float] = None,
+    fields: int = 10000,
+    seed: int = 42,
+    cluster_km: str = "auto",
+    retrofit: Optional[_Path] = None,
+    vs30: Optional[float] = None,
+    taxonomy: Optional[str] = None,
+    cost_ratios: Optional[list[float]] = None,
+    write_fields: bool = False,
+) -> dict[str, Any]:
+    """`rockfrag portfolio scenario` into `out_dir` (the binary's files); returns
+    summary.json as a dict. Bad input raises ValueError before any field."""
+    ...
+
+def portfolio_risk(
+    out_dir: _Path,
+    ruptures: _Path,
+    inventory: _Path,
+    fragility: list[_Path],
+    gmm: str = "bssa14",
+    correlation: str = "jb2009",
+    vs30_clustering: bool = False,
+    truncation: Optional[float] = None,
+    fields: int = 10000,
+    seed: int = 42,
+    cluster_km: str = "auto",
+    retrofit: Optional[_Path] = None,
+    vs30: Optional[float] = None,
+    taxonomy: Optional[str] = None,
+    cost_ratios: Optional[list[float]] = None,
+) -> dict[str, Any]:
+    """`rockfrag portfolio risk` into `out_dir`; returns risk_summary.json as a dict."""
+    ...
+
 def read_cases(path: _Path) -> pd.DataFrame:
     """A study's ``cases.csv`` (checked by rockfrag's typed reader) or ``cases.parquet``
     (through pandas and pyarrow)."""

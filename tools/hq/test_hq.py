@@ -9,6 +9,9 @@
    partial table holds some of its cases, which is what a lost node looks like to the
    shard; the plan resubmits it with --resume, which continues from those rows.
 4. cases.csv, summary.json and report.md must equal the unsharded run's byte for byte.
+5. Issue 31: `rockfrag portfolio scenario --plan hyperqueue --shards 3` on the Bay Area
+   example (512 fields, with the retrofit), run by its hq_submit.py on a LocalCluster;
+   the merged outputs must equal one process's byte for byte.
 
 The cluster, its server directory and every file are removed on every exit path.
 Usage: test_hq.py PATH/TO/rockfrag
@@ -106,8 +109,31 @@ def main():
             assert a == b, f"{name} of the HyperQueue run differs from the unsharded run's"
         n = sum(1 for _ in open(os.path.join(hq, "cases.csv"))) - 1
         print(f"hyperqueue: 4 shards, {n} cases, shard 1 killed (pid {pid}) with {rows} cases on disk, resumed; merge byte-identical")
+        portfolio(root)
     finally:
         shutil.rmtree(root, ignore_errors=True)
+
+
+def portfolio(root):
+    ex = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "portfolio")
+    args = ["portfolio", "scenario", "--quiet", "--inventory", os.path.join(ex, "bayarea_inventory.csv"),
+            "--rupture", os.path.join(ex, "hayward_m7.xml"), "--fragility", os.path.join(ex, "fig21_fragility.xml"),
+            "--retrofit", os.path.join(ex, "retrofit_pre1971.csv"), "--fields", "512"]
+    one = os.path.join(root, "pf-one")
+    subprocess.run([EXE, *args, "--out", one], check=True, stdout=subprocess.DEVNULL)
+    hq = os.path.join(root, "pf-hq")
+    subprocess.run([EXE, *args, "--out", hq, "--plan", "hyperqueue", "--shards", "3"], check=True)
+    r = subprocess.run([sys.executable, os.path.join(hq, "plan", "hq_submit.py"), "--workers", "2"],
+                       env=dict(os.environ, TMPDIR=root), capture_output=True, text=True, timeout=600)
+    sys.stderr.write(r.stderr[-2000:])
+    assert r.returncode == 0, f"the portfolio plan failed ({r.returncode})"
+    assert len([f for f in os.listdir(os.path.join(hq, "shards")) if f.endswith(".json")]) == 3
+    for name in ["damage_by_bridge.csv", "damage_by_event.csv", "summary.json", "comparison.csv",
+                 "retrofit/damage_by_bridge.csv", "map.svg"]:
+        a = open(os.path.join(one, name), "rb").read()
+        b = open(os.path.join(hq, name), "rb").read()
+        assert a == b, f"portfolio {name} of the HyperQueue run differs from one process's"
+    print("hyperqueue: portfolio, 3 shards of 512 fields merged; byte-identical to one process")
 
 
 if __name__ == "__main__":

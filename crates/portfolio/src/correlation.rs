@@ -25,15 +25,17 @@
 //!
 //! **Across IMTs** (when the fragility functions use several): the independent
 //! normals of each node are first correlated across IMTs by the Cholesky factor of the
-//! Baker and Jayaram (2008) matrix (PGA at T = 0.01 s, PGV at T = 1 s), then spatially
-//! by each IMT's own factor; the between-event residuals are correlated across IMTs by
-//! the same matrix. At one site the resulting cross-IMT correlation is rho_BJ08(T1, T2)
+//! matrix of [`cross_imt_correlation`] (Baker and Jayaram 2008 between spectral
+//! accelerations, PGA taken at T = 0.01 s; Bradley 2012 between PGV and PGA or SA), then
+//! spatially by each IMT's own factor; the between-event residuals are correlated across
+//! IMTs by the same matrix. At one site the resulting cross-IMT correlation is rho_BJ08(T1, T2)
 //! times sum_k L1[i,k] L2[i,k] (1 for equal ranges b, slightly less otherwise): a
 //! separable approximation of the Loth and Baker (2013) linear model of
 //! coregionalisation, stated here because OpenQuake (JB2009, no cross-correlation) has
 //! no counterpart.
 
 use crate::error::{PortfolioError, Result};
+use crate::fragility::Imt;
 use crate::rupture::geodetic_distance_km;
 use faer::Mat;
 
@@ -196,16 +198,44 @@ pub fn cholesky_lower_in_place(a: &mut Mat<f64>) -> Result<usize> {
     Ok(info.dynamic_regularization_count)
 }
 
-/// The lower Cholesky factor of the Baker-Jayaram (2008) correlation of several IMTs'
-/// residuals (periods in s; 0 for PGA is taken at 0.01 s), row-major K x K.
-pub fn cross_imt_factor(periods_s: &[f64]) -> Result<Vec<Vec<f64>>> {
-    let k = periods_s.len();
-    let t: Vec<f64> = periods_s.iter().map(|&p| p.max(0.01)).collect();
+/// Correlation of PGV's residual with that of PGA or SA(T): Bradley (2012), "Empirical
+/// correlations between peak ground velocity and spectrum-based intensity measures",
+/// Earthquake Spectra 28(1), 17-35, Eq. (2): rho = (a_n + b_n)/2 - (a_n - b_n)/2
+/// tanh(d_n ln(T / c_n)) for e_(n-1) <= T < e_n, T in 0.01-10 s (PGA at 0.01 s).
+pub fn bradley_2012_pgv(period_s: f64) -> f64 {
+    const A: [f64; 4] = [0.73, 0.54, 0.80, 0.76];
+    const B: [f64; 4] = [0.54, 0.81, 0.76, 0.70];
+    const C: [f64; 4] = [0.045, 0.28, 1.1, 5.0];
+    const D: [f64; 4] = [1.8, 1.5, 3.0, 3.2];
+    const E: [f64; 3] = [0.1, 0.75, 2.5];
+    let t = period_s.clamp(0.01, 10.0);
+    let n = E.iter().position(|e| t < *e).unwrap_or(3);
+    (A[n] + B[n]) / 2.0 - (A[n] - B[n]) / 2.0 * (D[n] * (t / C[n]).ln()).tanh()
+}
+
+/// Correlation of two IMTs' residuals at one site (module docs).
+pub fn cross_imt_correlation(a: &Imt, b: &Imt) -> f64 {
+    let t = |m: &Imt| match m {
+        Imt::Pga => 0.01,
+        Imt::Sa { period_s } => *period_s,
+        Imt::Pgv => f64::NAN,
+    };
+    match (a, b) {
+        (Imt::Pgv, Imt::Pgv) => 1.0,
+        (Imt::Pgv, o) | (o, Imt::Pgv) => bradley_2012_pgv(t(o)),
+        _ => rockfrag_motions::select::baker_jayaram_2008(t(a).max(0.01), t(b).max(0.01)),
+    }
+}
+
+/// The lower Cholesky factor of the correlation of several IMTs' residuals
+/// ([`cross_imt_correlation`]), row-major K x K.
+pub fn cross_imt_factor(imts: &[Imt]) -> Result<Vec<Vec<f64>>> {
+    let k = imts.len();
     let mut a = Mat::from_fn(k, k, |i, j| {
         if i == j {
             1.0
         } else if i > j {
-            rockfrag_motions::select::baker_jayaram_2008(t[i], t[j])
+            cross_imt_correlation(&imts[i], &imts[j])
         } else {
             0.0
         }
@@ -287,6 +317,17 @@ mod tests {
                 assert!((s - c[(i, j)]).abs() < 1e-12, "{i} {j}");
             }
         }
+    }
+
+    /// Bradley (2012) Fig. 4 by hand: about 0.73 at 0.01 s, 0.54 near 0.1 s, 0.79 at 1 s.
+    #[test]
+    fn pgv_cross_correlation() {
+        assert!((bradley_2012_pgv(1.0) - (0.78 + 0.02 * (3.0 * (1.1f64).ln()).tanh())).abs() < 1e-12);
+        assert!((bradley_2012_pgv(0.01) - 0.729).abs() < 2e-3);
+        assert!((bradley_2012_pgv(0.1) - 0.58).abs() < 0.03);
+        assert_eq!(cross_imt_correlation(&Imt::Pgv, &Imt::Pgv), 1.0);
+        let f = cross_imt_factor(&[Imt::Pgv, Imt::Sa { period_s: 1.0 }]).unwrap();
+        assert!((f[1][0] - bradley_2012_pgv(1.0)).abs() < 1e-15);
     }
 
     #[test]

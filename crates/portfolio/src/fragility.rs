@@ -546,7 +546,8 @@ mod tests {
         assert!(e.starts_with("f.xml:7:") && e.contains("MMI"), "{e}");
     }
 
-    /// HAZUS v5.1 HWB.GS.8 in pelicun's DLML form (Sa(1.0 s), g): the values pass through.
+    /// A HAZUS-style bridge entry in pelicun's DLML form (Sa(1.0 s) in g; illustrative
+    /// values, not copied from the library): the values pass through.
     #[test]
     fn pelicun_csv() {
         let t = "ID,Incomplete,Demand-Type,Demand-Unit,Demand-Offset,Demand-Directional,LS1-Family,LS1-Theta_0,LS1-Theta_1,LS1-DamageStateWeights,LS2-Family,LS2-Theta_0,LS2-Theta_1,LS2-DamageStateWeights,LS3-Family,LS3-Theta_0,LS3-Theta_1,LS3-DamageStateWeights,LS4-Family,LS4-Theta_0,LS4-Theta_1,LS4-DamageStateWeights\n\

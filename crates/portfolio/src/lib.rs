@@ -31,6 +31,7 @@ pub mod rupture;
 pub mod scenario;
 pub mod stats;
 pub mod svg;
+pub mod text;
 
 pub use error::{PortfolioError, Result};
 pub use fragility::{FragilityFunction, FragilitySet, Imt, LimitState};

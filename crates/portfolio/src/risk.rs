@@ -205,7 +205,7 @@ impl RiskResult {
     /// Writes `risk_summary.json`, `bridges_exceedance.csv/.svg` and, with costs,
     /// `loss_exceedance.csv/.svg` into `out`; returns the files.
     pub fn write(&self, out: &Path) -> Result<Vec<String>> {
-        use crate::output::{num, write_atomic};
+        use crate::text::{num, write_atomic};
         let mut files = Vec::new();
         let ls = &self.limit_states[self.headline_state];
         let mut put = |name: &str, text: String| -> Result<()> {

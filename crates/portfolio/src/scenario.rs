@@ -347,7 +347,7 @@ impl Scenario {
                 }
             }
         }
-        let cross = cross_imt_factor(&imts.iter().map(|m| m.imt.correlation_period_s()).collect::<Vec<_>>())?;
+        let cross = cross_imt_factor(&imts.iter().map(|m| m.imt).collect::<Vec<_>>())?;
         let functions = funcs.iter().map(|f| f.compiled()).collect();
         let fingerprint = fingerprint(&inventory, &rupture, &funcs, &retrofit_taxonomies, &options, &ls);
         Ok(Scenario {
@@ -575,26 +575,54 @@ impl Scenario {
         let nl = self.limit_states.len();
         let mut sums = vec![vec![0u128; n * nl]; self.systems.len()];
         let mut events: Vec<EventRow> = Vec::new();
-        let chunk = if on_fields.is_some() { 2 * rayon::current_num_threads().max(1) } else { blocks.len().max(1) };
+        let add = |acc: &mut Vec<Vec<u128>>, part: Vec<Vec<u128>>| {
+            for (a, p) in acc.iter_mut().zip(part) {
+                a.iter_mut().zip(p).for_each(|(x, y)| *x += y);
+            }
+        };
         let list: Vec<usize> = blocks.clone().collect();
-        let keep = on_fields.is_some();
-        for group in list.chunks(chunk) {
+        if on_fields.is_none() {
+            // Blocks reduced as they finish (integer sums: any order gives the same
+            // bytes); memory O(n x BLOCK) per thread whatever the number of fields.
+            let zero = || (vec![vec![0u128; n * nl]; self.systems.len()], Vec::new());
+            let (s, mut e) = list
+                .par_iter()
+                .fold(zero, |(mut acc, mut ev): (Vec<Vec<u128>>, Vec<EventRow>), &b| {
+                    let f = self.block_fields(b);
+                    let (s, e) = self.reduce_block(b, &f);
+                    progress(e.len());
+                    add(&mut acc, s);
+                    ev.extend(e);
+                    (acc, ev)
+                })
+                .reduce(zero, |(mut a, mut ea), (b, eb)| {
+                    add(&mut a, b);
+                    ea.extend(eb);
+                    (a, ea)
+                });
+            e.sort_by_key(|r| r.event_id);
+            sums = s;
+            events = e;
+        }
+        // With a receiver of the fields: a few blocks per thread at a time, handed over
+        // in block order.
+        let chunk = 4 * rayon::current_num_threads().max(1);
+        let groups: Vec<&[usize]> = if on_fields.is_some() { list.chunks(chunk).collect() } else { Vec::new() };
+        for group in groups {
             let out: Vec<BlockOut> = group
                 .par_iter()
                 .map(|&b| {
                     let f = self.block_fields(b);
                     let (s, e) = self.reduce_block(b, &f);
                     progress(e.len());
-                    (if keep { Some(f) } else { None }, s, e)
+                    (Some(f), s, e)
                 })
                 .collect();
             for (k, (f, s, e)) in out.into_iter().enumerate() {
                 if let (Some(cb), Some(f)) = (on_fields.as_mut(), f) {
                     cb(group[k], &f)?;
                 }
-                for (acc, part) in sums.iter_mut().zip(s) {
-                    acc.iter_mut().zip(part).for_each(|(a, x)| *a += x);
-                }
+                add(&mut sums, s);
                 events.extend(e);
             }
         }

@@ -3,9 +3,9 @@
 //! the distribution over fields of the number of bridges at or beyond it, and the
 //! exceedance curve of a risk run.
 
-use crate::output::num;
 use crate::results::ScenarioResult;
 use crate::scenario::Scenario;
+use crate::text::num;
 use std::fmt::Write;
 
 /// Viridis, sampled at 9 stops (matplotlib's `viridis`).

@@ -187,3 +187,42 @@ fn bad_inputs_are_refused_by_name() {
     let e = inv("id,lon,lat,vs30_m_s,taxonomy\nb0,-122,x,400,b\n").unwrap_err().to_string();
     assert!(e.contains("inv.csv:2") && e.contains("`lat`"), "{e}");
 }
+
+/// Two IMTs (PGV and SA(1.0 s)): at one site their within-event and between-event
+/// residuals are correlated by Bradley (2012), 0.786 at 1 s (one JB2009 range, 25.7
+/// km, for both: the spatial factors are equal).
+#[test]
+fn two_imts_are_cross_correlated() {
+    let mut set = fragility();
+    let sa = r#"<nrml xmlns="http://openquake.org/xmlns/nrml/0.5"><fragilityModel id="s" assetCategory="buildings" lossCategory="structural">
+<description>s</description><limitStates>slight moderate extensive complete</limitStates>
+<fragilityFunction id="s" format="continuous" shape="logncdf"><imls imt="SA(1.0)"/>
+<params ls="slight" mean="0.2" stddev="0.1"/><params ls="moderate" mean="0.4" stddev="0.2"/>
+<params ls="extensive" mean="0.7" stddev="0.3"/><params ls="complete" mean="1.2" stddev="0.5"/></fragilityFunction>
+</fragilityModel></nrml>"#;
+    set.add_nrml(sa, "s.xml").unwrap();
+    let t = "id,lon,lat,vs30_m_s,taxonomy\nb0,-122.0,37.6,400,b\nb1,-122.0,37.6,400,s\nb2,-122.2,37.8,400,s\n";
+    let inv = Inventory::parse(t, "inv.csv", &InventoryDefaults::default()).unwrap();
+    let o = ScenarioOptions { fields: 12_800, seed: 4, ..Default::default() };
+    let s = Scenario::prepare(inv, Rupture::parse(RUPTURE, "r.xml").unwrap(), &set, None, o).unwrap();
+    assert_eq!(s.imts().len(), 2);
+    let (mut w, mut b) = (Vec::new(), Vec::new());
+    for blk in 0..s.blocks() {
+        let (eps, eta) = s.block_residuals(blk);
+        let node = s.nodes.of_site[0];
+        assert_eq!(node, s.nodes.of_site[1]);
+        w.extend((0..eps[0].ncols()).map(|e| (eps[0][(node, e)], eps[1][(node, e)])));
+        b.extend(eta[0].iter().zip(&eta[1]).map(|(x, y)| (*x, *y)));
+    }
+    let corr = |v: &[(f64, f64)]| {
+        let n = v.len() as f64;
+        let (ma, mb) = (v.iter().map(|p| p.0).sum::<f64>() / n, v.iter().map(|p| p.1).sum::<f64>() / n);
+        let c: f64 = v.iter().map(|p| (p.0 - ma) * (p.1 - mb)).sum();
+        c / (v.iter().map(|p| (p.0 - ma).powi(2)).sum::<f64>() * v.iter().map(|p| (p.1 - mb).powi(2)).sum::<f64>())
+            .sqrt()
+    };
+    let want = rockfrag_portfolio::correlation::bradley_2012_pgv(1.0);
+    let se = (1.0 - want * want) / 12_800f64.sqrt();
+    assert!((corr(&w) - want).abs() < 4.0 * se, "within {} against {want}", corr(&w));
+    assert!((corr(&b) - want).abs() < 4.0 * se, "between {} against {want}", corr(&b));
+}

@@ -371,6 +371,29 @@ def test_assess_equals_rockfrag_assess(cli, tmp_path):
     assert not (tmp_path / "bad").exists()
 
 
+EXAMPLES = pathlib.Path(REPO) / "examples" / "portfolio"
+
+
+def test_portfolio_scenario_equals_rockfrag_portfolio(cli, tmp_path):
+    args = dict(inventory=EXAMPLES / "bayarea_inventory.csv", rupture=EXAMPLES / "hayward_m7.xml",
+                fragility=[EXAMPLES / "fig21_fragility.xml"], retrofit=EXAMPLES / "retrofit_pre1971.csv",
+                fields=256)
+    s = rockfrag.portfolio_scenario(tmp_path / "py", **args)
+    cli("portfolio", "scenario", "--inventory", args["inventory"], "--rupture", args["rupture"],
+        "--fragility", args["fragility"][0], "--retrofit", args["retrofit"], "--fields", "256",
+        "--quiet", "--out", tmp_path / "cli")
+    for name in ("damage_by_bridge.csv", "damage_by_event.csv", "retrofit/damage_by_event.csv", "map.svg"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert s["limit_states"] == ["ds1", "ds2", "ds3", "ds4"]
+    assert s["retrofit"]["bridges_at_or_beyond"]["ds3"]["mean"] < s["as_built"]["bridges_at_or_beyond"]["ds3"]["mean"]
+    with pytest.raises(ValueError, match="--fields 0"):
+        rockfrag.portfolio_scenario(tmp_path / "bad", **{**args, "fields": 0})
+    assert not (tmp_path / "bad").exists()
+    r = rockfrag.portfolio_risk(tmp_path / "risk", EXAMPLES / "ruptures.csv", args["inventory"],
+                                args["fragility"], fields=128)
+    assert r["expected_annual_loss"][0] > 0
+
+
 def test_read_cases_refuses_a_malformed_cell(tmp_path):
     res = rockfrag.Study(SMALL_STUDY).run(tmp_path / "s", progress=False, cases_only=True)
     text = (tmp_path / "s" / "cases.csv").read_text().splitlines()
