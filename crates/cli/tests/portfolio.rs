@@ -90,7 +90,7 @@ fn scenario_writes_the_outputs_and_shards_merge_to_the_same_bytes() {
     );
     assert!(r3 < a3 && a3 > 1.0, "{a3} {r3}");
     assert_eq!(s["retrofit"]["retrofitted_bridges"], 1044);
-    for f in ["map.svg", "distribution.svg", "retrofit/map.svg", "comparison.csv", "sites.csv"] {
+    for f in ["map.svg", "distribution.svg", "retrofit/map.svg", "comparison.csv", "sites.csv", "report.html"] {
         assert!(one.join(f).exists(), "{f}");
     }
     let svg = std::fs::read_to_string(one.join("map.svg")).unwrap();

@@ -20,6 +20,7 @@
 pub mod correlation;
 mod error;
 pub mod fragility;
+pub mod html;
 pub mod inventory;
 pub mod normal;
 pub mod output;

@@ -9,7 +9,8 @@
 //!   (and of the loss, with costs);
 //! - `sites.csv`: each bridge's distances (R_rup, R_JB, R_x, R_y0) and the model's
 //!   median, tau and phi of each IMT;
-//! - `map.svg` and `distribution.svg` (see [`crate::svg`]);
+//! - `map.svg` and `distribution.svg` (see [`crate::svg`]), and `report.html`, the
+//!   page with the answer first ([`crate::html`]);
 //! - with a retrofit, the same files for the retrofitted inventory in `retrofit/` and
 //!   `comparison.csv` side by side.
 //!
@@ -207,18 +208,29 @@ pub fn write_all(s: &Scenario, r: &ScenarioResult, out: &Path) -> Result<Vec<Str
         files.push(name.to_string());
         Ok(())
     };
+    let mut figures = Vec::new();
+    let ls = &r.limit_states[r.headline_state()];
     for k in 0..r.systems.len() {
         let dir = if k == 0 { "" } else { "retrofit/" };
         put(&format!("{dir}damage_by_bridge.csv"), damage_by_bridge(s, r, k))?;
         put(&format!("{dir}damage_by_event.csv"), damage_by_event(s, r, k))?;
-        put(&format!("{dir}map.svg"), crate::svg::map(s, r, k))?;
+        let map = crate::svg::map(s, r, k);
+        put(&format!("{dir}map.svg"), map.clone())?;
+        let sys = if k == 0 { "as built" } else { "retrofitted" };
+        figures.push((
+            format!("{dir}map.svg: each bridge's probability of {ls} or worse, {sys} (the mean over the fields)"),
+            map,
+        ));
     }
-    put("distribution.svg", crate::svg::distribution(r))?;
+    let dist = crate::svg::distribution(r);
+    put("distribution.svg", dist.clone())?;
+    figures.push((format!("distribution.svg: the number of bridges at or beyond {ls} over the fields"), dist));
     put("sites.csv", sites(s))?;
     if r.systems.len() > 1 {
         put("comparison.csv", comparison(r))?;
     }
     let text = serde_json::to_string_pretty(&summary(s, r)).map_err(|e| PortfolioError::Invalid(e.to_string()))? + "\n";
     put("summary.json", text)?;
+    put("report.html", crate::html::report_html(s, r, &figures))?;
     Ok(files)
 }

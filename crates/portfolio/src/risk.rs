@@ -2,7 +2,8 @@
 //! `event_based_damage` over a stochastic event set, here with the rates given).
 //!
 //! Each rupture r with annual rate nu_r is run as a scenario with F fields (its own seed,
-//! from the user seed and r). Then
+//! `stream_seed(seed, 1_000_003 + r)`: an index no scenario run's block takes, so a risk
+//! run's fields are not those of `scenario --seed` on the same rupture). Then
 //! - the expected annual number of bridges at or beyond each state is
 //!   sum_r nu_r mean_e N_r(e), and the expected annual loss sum_r nu_r mean_e L_r(e);
 //! - the annual rate of the network loss (or number of bridges at or beyond the

@@ -1,0 +1,156 @@
+//! `report.html`: one self-contained page of a scenario run, the answer first (the
+//! number of bridges at or beyond the headline state, as built and retrofitted, and the
+//! loss), then the table of every state, the figures inline and the inputs with what was
+//! assumed. The page checks itself when it loads (`data-check` on `<body>`: inline
+//! figures, the summary above the fold, tables, script errors), the protocol of
+//! `tools/browser/check_report.py`, which `.ci/run` runs on it in Chromium.
+
+use crate::results::ScenarioResult;
+use crate::scenario::Scenario;
+use std::fmt::Write;
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn money(x: f64) -> String {
+    if x.abs() >= 1e9 {
+        format!("{:.2} billion", x / 1e9)
+    } else if x.abs() >= 1e6 {
+        format!("{:.2} million", x / 1e6)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+/// Strips the XML prolog of an SVG so that it can be inlined.
+fn inline(svg: &str) -> &str {
+    svg.find("<svg").map(|k| &svg[k..]).unwrap_or(svg)
+}
+
+const CHECK: &str = r#"<script>
+(function () {
+  var errors = [];
+  window.addEventListener('error', function (e) { errors.push(String(e.message)); });
+  window.addEventListener('load', function () {
+    var summary = document.getElementById('summary');
+    var top = summary ? summary.getBoundingClientRect().top : -1;
+    document.body.setAttribute('data-check', JSON.stringify({
+      figures: document.querySelectorAll('figure svg').length,
+      expected_figures: parseInt(document.body.getAttribute('data-figures'), 10),
+      summary_top: top,
+      viewport_height: window.innerHeight,
+      summary_above_fold: summary !== null && top >= 0 && top < window.innerHeight,
+      tables: document.querySelectorAll('table').length,
+      errors: errors
+    }));
+  });
+})();
+</script>"#;
+
+/// The page (module docs); `figures` are the SVG texts of the maps and the distribution,
+/// with their captions.
+pub fn report_html(s: &Scenario, r: &ScenarioResult, figures: &[(String, String)]) -> String {
+    let h = r.headline_state();
+    let ls = &r.limit_states[h];
+    let n = s.inventory.bridges.len();
+    let mut o = String::new();
+    let _ = write!(
+        o,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rockfrag portfolio: M {:.1} {}, {n} bridges</title>\n\
+<style>body{{font-family:sans-serif;max-width:1000px;margin:1.5em auto;padding:0 1em;color:#222}}\
+table{{border-collapse:collapse;margin:0.8em 0}}td,th{{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}}\
+th{{background:#f2f4f7}}td:first-child,th:first-child{{text-align:left}}.answer{{font-size:1.15em;background:#f4f8fb;\
+border-left:4px solid #3b6ea5;padding:0.6em 1em}}figure{{margin:1.2em 0}}figure svg{{max-width:100%;height:auto}}\
+figcaption{{color:#555;font-size:0.9em}}</style></head>\n<body data-figures=\"{}\">\n",
+        s.rupture.magnitude,
+        crate::rupture::mechanism_name(s.rupture.mechanism()),
+        figures.len()
+    );
+    let _ = writeln!(
+        o,
+        "<h1>Scenario damage of {n} bridges: M {:.1} {}, {}, {} fields</h1>",
+        s.rupture.magnitude,
+        crate::rupture::mechanism_name(s.rupture.mechanism()),
+        s.options.gmm.name(),
+        r.fields
+    );
+    let _ = writeln!(o, "<h2 id=\"summary\">Summary</h2>\n<div class=\"answer\">");
+    for sys in &r.systems {
+        let m = &sys.bridges_at_or_beyond[h].moments;
+        let name = if sys.name == "as_built" { "As built" } else { "Retrofitted" };
+        let loss = sys.loss_moments.map(|l| format!("; mean repair cost {}", money(l.mean))).unwrap_or_default();
+        let _ = writeln!(
+            o,
+            "<p><b>{name}: {:.1} of {n} bridges at or beyond {} on average</b> (90 % of fields: {:.1}, 99 %: {:.1}){loss}.</p>",
+            m.mean,
+            esc(ls),
+            m.p90,
+            m.p99
+        );
+    }
+    if r.systems.len() > 1 {
+        let _ = writeln!(
+            o,
+            "<p>The retrofit changes {} bridges; both systems see the same fields, so the difference carries no noise from them.</p>",
+            s.retrofitted
+        );
+    }
+    o += "</div>\n<h2 id=\"states\">Bridges at or beyond each damage state</h2>\n<table><thead><tr><th>system</th><th>state</th><th>mean</th><th>sd</th><th>50 %</th><th>90 %</th><th>99 %</th></tr></thead><tbody>\n";
+    for sys in &r.systems {
+        for m in &sys.bridges_at_or_beyond {
+            let q = &m.moments;
+            let _ = writeln!(
+                o,
+                "<tr><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td></tr>",
+                esc(&sys.name),
+                esc(&m.limit_state),
+                q.mean,
+                q.std,
+                q.p50,
+                q.p90,
+                q.p99
+            );
+        }
+    }
+    o += "</tbody></table>\n";
+    for (k, (cap, svg)) in figures.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "<figure id=\"figure-{}\">{}<figcaption>{}</figcaption></figure>",
+            k + 1,
+            inline(svg),
+            esc(cap)
+        );
+    }
+    let corr = match s.options.correlation {
+        crate::correlation::SpatialModel::Jb2009 { vs30_clustering } => {
+            format!("Jayaram and Baker (2009), case {}", if vs30_clustering { 2 } else { 1 })
+        }
+        crate::correlation::SpatialModel::None => "none (independent sites)".into(),
+    };
+    o += "<h2 id=\"inputs\">Inputs</h2>\n<table><tbody>\n";
+    let rows = [
+        ("inventory", format!("{} ({n} bridges)", s.inventory.source)),
+        ("rupture", s.rupture.source.clone()),
+        ("ground-motion model", s.options.gmm.name().to_string()),
+        ("spatial correlation", corr),
+        (
+            "correlation nodes",
+            format!("{}{}", s.nodes.len(), s.nodes.cell_km.map(|c| format!(" (grid of {c} km)")).unwrap_or_default()),
+        ),
+        ("truncation", s.options.truncation.map(|k| format!("{k} sd")).unwrap_or_else(|| "none".into())),
+        ("fields, seed", format!("{}, {}", r.fields, s.options.seed)),
+        ("limit states", r.limit_states.join(", ")),
+    ];
+    for (k, v) in rows {
+        let _ = writeln!(o, "<tr><td>{k}</td><td>{}</td></tr>", esc(&v));
+    }
+    for a in &s.inventory.assumed {
+        let _ = writeln!(o, "<tr><td>assumed</td><td>{}</td></tr>", esc(a));
+    }
+    o += "</tbody></table>\n<p>Files beside this page: damage_by_bridge.csv (mean state probabilities per bridge), damage_by_event.csv (expected numbers per field), summary.json, sites.csv and the figures.</p>\n";
+    o += CHECK;
+    o += "\n</body></html>\n";
+    o
+}
