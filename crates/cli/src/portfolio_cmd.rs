@@ -251,7 +251,7 @@ fn risk(a: RiskArgs) -> Result<ExitCode> {
         let eal = r.expected_annual_loss[k].map(|l| format!(", expected annual loss {l:.4e}")).unwrap_or_default();
         writeln!(
             std::io::stdout(),
-            "{name}: {:.4e} bridges per year at or beyond {}{eal}",
+            "{name}: {:.4} bridges per year at or beyond {}{eal}",
             r.annual_bridges_at_or_beyond[k][h],
             r.limit_states[h]
         )?;

@@ -3,7 +3,9 @@
 //! loss), then the table of every state, the figures inline and the inputs with what was
 //! assumed. The page checks itself when it loads (`data-check` on `<body>`: inline
 //! figures, the summary above the fold, tables, script errors), the protocol of
-//! `tools/browser/check_report.py`, which `.ci/run` runs on it in Chromium.
+//! `tools/browser/check_report.py`, which `.ci/run` runs on it in Chromium (the study's
+//! report, `rockfrag-report`'s html.rs, sets the same attribute; this crate does not
+//! depend on that one).
 
 use crate::results::ScenarioResult;
 use crate::scenario::Scenario;

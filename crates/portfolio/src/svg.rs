@@ -267,20 +267,32 @@ pub fn distribution(r: &ScenarioResult) -> String {
             num((t * ymax * 1e4).round() / 1e4)
         );
     }
+    axis_labels(
+        &mut o,
+        [ox, oy, pw, ph],
+        &format!("expected number of bridges at or beyond {ls} in the field"),
+        "share of fields",
+    );
+    o
+}
+
+/// The x label under and the y label left of the plot area [x, y, width, height], and
+/// the closing tag.
+fn axis_labels(o: &mut String, [ox, oy, pw, ph]: [f64; 4], x_label: &str, y_label: &str) {
     let _ = writeln!(
         o,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">expected number of bridges at or beyond {} in the field</text>"#,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
         ox + pw / 2.0,
         oy + ph + 42.0,
-        esc(ls)
+        esc(x_label)
     );
     let _ = writeln!(
         o,
-        r#"<text transform="translate(18,{:.1}) rotate(-90)" text-anchor="middle">share of fields</text>"#,
-        oy + ph / 2.0
+        r#"<text transform="translate(18,{:.1}) rotate(-90)" text-anchor="middle">{}</text>"#,
+        oy + ph / 2.0,
+        esc(y_label)
     );
-    o += "</svg>\n";
-    o
+    *o += "</svg>\n";
 }
 
 /// An exceedance-curve figure: annual rate of exceeding x, log-log, one or two series.
@@ -348,18 +360,6 @@ pub fn exceedance(title: &str, x_label: &str, series: &[(&str, Vec<(f64, f64)>)]
             esc(name)
         );
     }
-    let _ = writeln!(
-        o,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-        ox + pw / 2.0,
-        oy + ph + 42.0,
-        esc(x_label)
-    );
-    let _ = writeln!(
-        o,
-        r#"<text transform="translate(20,{:.1}) rotate(-90)" text-anchor="middle">annual rate of exceedance (1/yr)</text>"#,
-        oy + ph / 2.0
-    );
-    o += "</svg>\n";
+    axis_labels(&mut o, [ox, oy, pw, ph], x_label, "annual rate of exceedance (1/yr)");
     o
 }
