@@ -199,11 +199,24 @@ impl ScenarioRequest {
 
     /// Reads and checks every input and prepares the run (nothing is written).
     pub fn prepare(&self) -> Result<Scenario> {
+        self.prepare_with(true)
+    }
+
+    /// [`ScenarioRequest::prepare`] without the correlation factors (a merge's outputs).
+    pub fn prepare_for_outputs(&self) -> Result<Scenario> {
+        self.prepare_with(false)
+    }
+
+    fn prepare_with(&self, factors: bool) -> Result<Scenario> {
         let options = self.options()?;
         let (inv, set, retrofit) = self.read_common()?;
         let mut rupture = Rupture::read(&self.resolve(&self.rupture))?;
         rupture.source = self.rupture.display().to_string();
-        Scenario::prepare(inv, rupture, &set, retrofit, options)
+        if factors {
+            Scenario::prepare(inv, rupture, &set, retrofit, options)
+        } else {
+            Scenario::prepare_for_outputs(inv, rupture, &set, retrofit, options)
+        }
     }
 
     /// The request with its base directory set (the current one, absolute, if it has
@@ -328,7 +341,7 @@ pub fn read_request(path: &Path) -> Result<ScenarioRequest> {
 /// and the files written.
 pub fn merge(out: &Path) -> Result<(usize, Vec<String>)> {
     let req = read_request(&out.join(REQUEST_FILE))?;
-    let s = req.prepare()?;
+    let s = req.prepare_for_outputs()?;
     let dir = out.join("shards");
     let mut parts = Vec::new();
     let mut stems = Vec::new();

@@ -241,6 +241,30 @@ impl Scenario {
         retrofit: Option<(Vec<String>, usize)>,
         options: ScenarioOptions,
     ) -> Result<Scenario> {
+        Scenario::prepare_with(inventory, rupture, fragility, retrofit, options, true)
+    }
+
+    /// [`Scenario::prepare`] without the correlation factors: for writing the outputs of
+    /// merged shards, which need the inputs but no field (at 10^4 sites the factor is
+    /// 10 s and 800 MB). Its [`Scenario::run_blocks`] refuses to make fields.
+    pub fn prepare_for_outputs(
+        inventory: Inventory,
+        rupture: Rupture,
+        fragility: &FragilitySet,
+        retrofit: Option<(Vec<String>, usize)>,
+        options: ScenarioOptions,
+    ) -> Result<Scenario> {
+        Scenario::prepare_with(inventory, rupture, fragility, retrofit, options, false)
+    }
+
+    fn prepare_with(
+        inventory: Inventory,
+        rupture: Rupture,
+        fragility: &FragilitySet,
+        retrofit: Option<(Vec<String>, usize)>,
+        options: ScenarioOptions,
+        factors: bool,
+    ) -> Result<Scenario> {
         if options.fields == 0 {
             return Err(invalid!("--fields 0: a scenario needs at least one field"));
         }
@@ -333,7 +357,7 @@ impl Scenario {
             (_, Grouping::Exact) => Nodes::exact(&lonlat),
             (_, Grouping::Grid { cell_km }) => Nodes::grid(&lonlat, cell_km),
         };
-        if let SpatialModel::Jb2009 { vs30_clustering } = options.correlation {
+        if let (SpatialModel::Jb2009 { vs30_clustering }, true) = (options.correlation, factors) {
             // One factor per distinct JB2009 range.
             let mut done: Vec<(f64, usize)> = Vec::new();
             for k in 0..imts.len() {
@@ -568,6 +592,13 @@ impl Scenario {
         mut on_fields: Option<&mut FieldSink<'_>>,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<Partial> {
+        if matches!(self.options.correlation, SpatialModel::Jb2009 { .. })
+            && self.imts.iter().any(|m| m.factor.is_none())
+        {
+            return Err(PortfolioError::Shard(
+                "this scenario was prepared for outputs only: it has no correlation factor".into(),
+            ));
+        }
         if blocks.end > self.blocks() || blocks.start > blocks.end {
             return Err(PortfolioError::Shard(format!("blocks {blocks:?} are outside the run's 0..{}", self.blocks())));
         }

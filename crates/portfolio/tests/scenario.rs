@@ -226,3 +226,22 @@ fn two_imts_are_cross_correlated() {
     assert!((corr(&w) - want).abs() < 4.0 * se, "within {} against {want}", corr(&w));
     assert!((corr(&b) - want).abs() < 4.0 * se, "between {} against {want}", corr(&b));
 }
+
+/// A scenario prepared for outputs only has the same fingerprint (so merged shards are
+/// accepted) and refuses to make fields without its correlation factor.
+#[test]
+fn prepared_for_outputs_makes_no_fields() {
+    let o = ScenarioOptions { fields: 300, ..Default::default() };
+    let r = || Rupture::parse(RUPTURE, "r.xml").unwrap();
+    let full = Scenario::prepare(inventory(&bay_sites(20)), r(), &fragility(), None, o.clone()).unwrap();
+    let out = Scenario::prepare_for_outputs(inventory(&bay_sites(20)), r(), &fragility(), None, o).unwrap();
+    assert_eq!(full.fingerprint, out.fingerprint);
+    let p = full.run().unwrap();
+    let a = rockfrag_portfolio::ScenarioResult::new(&full, &p).unwrap();
+    let b = rockfrag_portfolio::ScenarioResult::new(&out, &p).unwrap();
+    assert_eq!(
+        rockfrag_portfolio::output::damage_by_event(&full, &a, 0),
+        rockfrag_portfolio::output::damage_by_event(&out, &b, 0)
+    );
+    assert!(out.run().unwrap_err().to_string().contains("outputs only"));
+}
