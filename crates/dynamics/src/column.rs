@@ -400,6 +400,9 @@ pub fn simulate_fibre_column(
         return Err(invalid("tail_s", tail_s, "must be non-negative"));
     }
     let mut col = FibreColumn::new(section, height_m, axial_load_n, options)?;
+    // Gravity by every fibre; the time steps by the sums of the fibres on straight
+    // pieces (`FibreSection`, issue 32).
+    col.elem.set_linear_pieces(true);
     let omega = (col.k_lateral_n_m / mass_kg).sqrt();
     let c = {
         let k0 = col.global(&col.elem.initial_basic_stiffness());

@@ -401,6 +401,12 @@ impl ForceBeamColumn {
         false
     }
 
+    /// Section trials by the sums of fibres on straight pieces or by every fibre
+    /// ([`FibreSection::set_linear_pieces`]).
+    pub fn set_linear_pieces(&mut self, on: bool) {
+        self.sections.iter_mut().for_each(|s| s.set_linear_pieces(on));
+    }
+
     /// Accepts the trial state.
     pub fn commit(&mut self) {
         self.sections.iter_mut().for_each(|s| s.commit());

@@ -17,6 +17,30 @@ fn check(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Resu
     if ok && value.is_finite() { Ok(()) } else { Err(DynamicsError::InvalidParameter { name, value, reason }) }
 }
 
+/// The straight piece of a material's law that its committed state lies on: for every
+/// strain strictly between `lo` and `hi` on the side `direction` of the committed strain
+/// (+1: at or above it, -1: at or below it, 0: either), a trial from the committed state
+/// gives the stress `slope_pa * eps + intercept_pa` and the tangent `tangent_pa` (to
+/// rounding: the trial evaluates the same line in another arithmetic order), and it
+/// changes no history: committing it moves only the committed point along the line. The
+/// fibre section sums the fibres on such pieces once and evaluates only the others per
+/// trial (issue 32).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearPiece {
+    /// Lower end of the strain interval (open).
+    pub lo: f64,
+    /// Upper end of the strain interval (open).
+    pub hi: f64,
+    /// The side of the committed strain on which the piece holds (+1, -1 or 0).
+    pub direction: f64,
+    /// d(stress)/d(strain) of the line, Pa.
+    pub slope_pa: f64,
+    /// Stress of the line at zero strain, Pa.
+    pub intercept_pa: f64,
+    /// The tangent a trial reports on the piece, Pa.
+    pub tangent_pa: f64,
+}
+
 /// Menegotto-Pinto steel (OpenSees `Steel02` with a1 = a3 = 0, a2 = a4 = 1).
 ///
 /// Between reversals the stress follows
@@ -60,8 +84,10 @@ struct Steel02State {
     /// precision and the curve is evaluated without powers (bit-identical; 0 until the
     /// first branch is set).
     x_lin: f64,
-    /// The branch's constants: R, 1 / (eps_0 - eps_r) and (sig_0 - sig_r) / (eps_0 - eps_r).
+    /// The branch's constants: R, 1 / R, 1 / (eps_0 - eps_r) and
+    /// (sig_0 - sig_r) / (eps_0 - eps_r).
     r: f64,
+    inv_r: f64,
     inv_span: f64,
     slope: f64,
 }
@@ -91,6 +117,7 @@ impl Steel02 {
             sig_r: 0.0,
             x_lin: 0.0,
             r: r0,
+            inv_r: 1.0 / r0,
             inv_span: 0.0,
             slope: 0.0,
         };
@@ -114,7 +141,7 @@ impl Steel02 {
     }
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
-    #[inline]
+    #[inline(always)]
     pub fn trial(&mut self, eps: f64) -> (f64, f64) {
         let c = &self.committed;
         let deps = eps - c.eps;
@@ -141,19 +168,26 @@ impl Steel02 {
             (x * (t.sig_0 - t.sig_r) + t.sig_r, t.slope)
         } else {
             // R is R0 exactly until the first plastic excursion (xi = 0): an integral R0
-            // (18 in the study) takes repeated multiplication instead of a power.
+            // (18 in the study) takes repeated multiplication instead of a power. Past it,
+            // |x|^R = exp(R ln|x|) and (1 + y)^(-1/R) = exp(-ln(1 + y) / R): two logarithms
+            // and two exponentials cost about half of two `pow` calls (issue 32; both
+            // within a few ulps, the peaks of the benchmark records within 1e-12).
             let ax = x.abs();
-            let y = if r == 18.0 { ax.powi(18) } else { ax.powf(r) };
+            let y = if r == 18.0 { ax.powi(18) } else { (r * ax.ln()).exp() };
             let d1 = 1.0 + y;
-            // (1 + y)^(1/R) by its series when y is small (error below y^3 / R < 1e-24).
-            let d2 = if y < 1e-8 { 1.0 + y / r + (1.0 / r) * (1.0 / r - 1.0) * 0.5 * y * y } else { d1.powf(1.0 / r) };
-            let id2 = 1.0 / d2;
+            // (1 + y)^(-1/R) by its series when y is small (error below y^3 / R < 1e-24).
+            let id2 = if y < 1e-8 {
+                1.0 / (1.0 + y * t.inv_r + t.inv_r * (t.inv_r - 1.0) * 0.5 * y * y)
+            } else {
+                (-d1.ln() * t.inv_r).exp()
+            };
             let star = b * x + (1.0 - b) * x * id2;
             (star * (t.sig_0 - t.sig_r) + t.sig_r, (b + (1.0 - b) * id2 / d1) * t.slope)
         }
     }
 
     /// The general trial: branch changes included.
+    #[inline(never)]
     fn trial_general(&mut self, eps: f64) -> (f64, f64) {
         self.shares_branch = false;
         let c = self.committed;
@@ -199,6 +233,7 @@ impl Steel02 {
         if t.branch != c.branch || t.eps_0 != c.eps_0 || c.x_lin == 0.0 {
             let xi = ((t.eps_pl - t.eps_0) / ey).abs();
             t.r = self.r0 * (1.0 - self.cr1 * xi / (self.cr2 + xi));
+            t.inv_r = 1.0 / t.r;
             t.x_lin = (-39.2 / t.r).exp();
             let span = t.eps_0 - t.eps_r;
             t.inv_span = 1.0 / span;
@@ -209,21 +244,61 @@ impl Steel02 {
         (t.sig, t.tangent_pa)
     }
 
-    /// Accepts the last trial state.
+    /// Accepts the last trial state (on the committed branch only its strain, stress and
+    /// tangent are new).
+    #[inline]
     pub fn commit(&mut self) {
-        self.committed = self.trial;
-        self.shares_branch = true;
+        if self.shares_branch {
+            let t = &self.trial;
+            (self.committed.eps, self.committed.sig, self.committed.tangent_pa) = (t.eps, t.sig, t.tangent_pa);
+        } else {
+            self.committed = self.trial;
+            self.shares_branch = true;
+        }
     }
 
     /// Returns to the committed state.
+    #[inline]
     pub fn revert(&mut self) {
-        self.trial = self.committed;
-        self.shares_branch = true;
+        if self.shares_branch {
+            let c = &self.committed;
+            (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (c.eps, c.sig, c.tangent_pa);
+        } else {
+            self.trial = self.committed;
+            self.shares_branch = true;
+        }
     }
 
     /// Committed strain and stress (Pa).
     pub fn committed(&self) -> (f64, f64) {
         (self.committed.eps, self.committed.sig)
+    }
+
+    /// The elastic part of the committed branch, where 1 + |x|^R is 1 in double
+    /// precision, in the direction the branch loads (a reversal starts a new branch),
+    /// or `None` (virgin steel, or the committed point already on the curve).
+    pub fn linear_piece(&self) -> Option<LinearPiece> {
+        let c = &self.committed;
+        if c.x_lin == 0.0 || c.branch == 0 {
+            return None;
+        }
+        // |x| < x_lin as a strain interval about eps_r, drawn in by 1e-9 of itself so
+        // that rounding at its ends never puts a curved point on the line; the branch
+        // holds while the strain moves on in its direction (a reversal starts another).
+        let half = c.x_lin * (c.eps_0 - c.eps_r).abs() * (1.0 - 1e-9);
+        let (lo, hi) = (c.eps_r - half, c.eps_r + half);
+        if !(c.eps >= lo && c.eps < hi || c.eps > lo && c.eps <= hi) {
+            return None;
+        }
+        let slope = (c.sig_0 - c.sig_r) * c.inv_span;
+        Some(LinearPiece {
+            lo,
+            hi,
+            direction: if c.branch == 1 { 1.0 } else { -1.0 },
+            slope_pa: slope,
+            intercept_pa: c.sig_r - slope * c.eps_r,
+            tangent_pa: c.slope,
+        })
     }
 }
 
@@ -373,22 +448,31 @@ impl Concrete04 {
     }
 
     /// Stress (Pa) and tangent (Pa) at strain `eps` from the committed state.
-    #[inline]
+    #[inline(always)]
     pub fn trial(&mut self, eps: f64) -> (f64, f64) {
         // Fast paths, the same values as the general one: the unloading-reloading line and
-        // the zero stress beyond it (inside the envelope, compression), and no tension.
+        // the zero stress beyond it (inside the envelope, compression), and a crack that
+        // stays open without tension (the history already has no tensile slope).
         let c = &self.committed;
-        if eps < 0.0 && eps > c.eps_min && (eps - c.eps).abs() >= f64::EPSILON {
+        let (sig, tan) = if eps < 0.0 && eps > c.eps_min && (eps - c.eps).abs() >= f64::EPSILON {
             let on_line = if eps <= c.eps { eps < c.eps_end } else { eps <= c.eps_end };
-            let (sig, tan) =
-                if on_line { (c.unload_slope_pa * (eps - c.eps_end), c.unload_slope_pa) } else { (0.0, 0.0) };
-            if !self.shares_history {
-                self.trial = self.committed;
-                self.shares_history = true;
-            }
-            (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (eps, sig, tan);
-            return (sig, tan);
+            if on_line { (c.unload_slope_pa * (eps - c.eps_end), c.unload_slope_pa) } else { (0.0, 0.0) }
+        } else if eps > 0.0 && self.fct_pa == 0.0 && c.ten_slope_pa == 0.0 {
+            (0.0, 0.0)
+        } else {
+            return self.trial_general(eps);
+        };
+        if !self.shares_history {
+            self.trial = self.committed;
+            self.shares_history = true;
         }
+        (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (eps, sig, tan);
+        (sig, tan)
+    }
+
+    /// The general trial: new history included.
+    #[inline(never)]
+    fn trial_general(&mut self, eps: f64) -> (f64, f64) {
         self.shares_history = false;
         let c = self.committed;
         let mut t = c;
@@ -434,16 +518,69 @@ impl Concrete04 {
         (t.sig, t.tangent_pa)
     }
 
-    /// Accepts the last trial state.
+    /// The straight piece of the committed state: the unloading-reloading line or the
+    /// zero stress beyond it inside the envelope, or an open crack without tension;
+    /// `None` on the envelope's loading side only (virgin, or tension with strength).
+    pub fn linear_piece(&self) -> Option<LinearPiece> {
+        let c = &self.committed;
+        if c.eps < 0.0 && c.eps >= c.eps_min {
+            if c.eps < c.eps_end {
+                let k = c.unload_slope_pa;
+                return Some(LinearPiece {
+                    lo: c.eps_min,
+                    hi: c.eps_end,
+                    direction: 0.0,
+                    slope_pa: k,
+                    intercept_pa: -k * c.eps_end,
+                    tangent_pa: k,
+                });
+            }
+            let lo = c.eps_end.max(c.eps_min);
+            return Some(LinearPiece {
+                lo,
+                hi: 0.0,
+                direction: 0.0,
+                slope_pa: 0.0,
+                intercept_pa: 0.0,
+                tangent_pa: 0.0,
+            });
+        }
+        if c.eps > 0.0 && self.fct_pa == 0.0 && c.ten_slope_pa == 0.0 {
+            return Some(LinearPiece {
+                lo: 0.0,
+                hi: f64::INFINITY,
+                direction: 0.0,
+                slope_pa: 0.0,
+                intercept_pa: 0.0,
+                tangent_pa: 0.0,
+            });
+        }
+        None
+    }
+
+    /// Accepts the last trial state (with the committed history only its strain, stress
+    /// and tangent are new).
+    #[inline]
     pub fn commit(&mut self) {
-        self.committed = self.trial;
-        self.shares_history = true;
+        if self.shares_history {
+            let t = &self.trial;
+            (self.committed.eps, self.committed.sig, self.committed.tangent_pa) = (t.eps, t.sig, t.tangent_pa);
+        } else {
+            self.committed = self.trial;
+            self.shares_history = true;
+        }
     }
 
     /// Returns to the committed state.
+    #[inline]
     pub fn revert(&mut self) {
-        self.trial = self.committed;
-        self.shares_history = true;
+        if self.shares_history {
+            let c = &self.committed;
+            (self.trial.eps, self.trial.sig, self.trial.tangent_pa) = (c.eps, c.sig, c.tangent_pa);
+        } else {
+            self.trial = self.committed;
+            self.shares_history = true;
+        }
     }
 }
 

@@ -1,5 +1,6 @@
 //! Statistical learning of the rockfrag study (section 4.1): Gaussian GLMs in log space
-//! by QR ([`fit_ols`], Eqs. (8), (12)-(15)), weighted logistic regression by IRLS
+//! by QR ([`fit_ols`], Eqs. (8), (12)-(15)), weighted logistic regression by IRLS in
+//! its normal equations
 //! ([`fit_logistic`], Eqs. (9)-(11)), forward-backward [`stepwise`] selection by p-value,
 //! AIC or BIC, seeded k-fold cross-validation ([`cv_ols`], [`cv_logistic`]) and the
 //! minority-weight sensitivity of Fig. 11 ([`weight_sensitivity`]). Conventions follow
@@ -25,6 +26,7 @@ mod firth;
 mod fragility_fit;
 mod linear;
 mod logistic;
+mod rows;
 pub mod seed;
 pub mod separation;
 mod stepwise;
@@ -36,7 +38,7 @@ pub use error::{LearnError, Result};
 pub use firth::{FirthFit, fit_firth, fit_firth_estimate};
 pub use fragility_fit::{FragilityFit, Link, fit_fragility};
 pub use linear::{OlsFit, fit_ols};
-pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, sigmoid};
+pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, fit_logistic_from, sigmoid};
 pub use separation::{Separation, detect_separation, detect_separation_columns};
 pub use stepwise::{Criterion, Family, Fit, Step, Stepwise, fit, stepwise};
 pub use stripe_fit::{StripeFragility, fit_stripe_fragility};

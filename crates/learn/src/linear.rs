@@ -25,12 +25,6 @@ pub(crate) fn linear_predictor(cols: &[&[f64]], n: usize, b: &DVector<f64>) -> D
     eta
 }
 
-/// diag(s) [1, x_1, ..., x_k], built from the columns (the one n x p matrix of an IRLS
-/// step: no unweighted copy is kept beside it).
-pub(crate) fn weighted_design(cols: &[&[f64]], s: &[f64]) -> DMatrix<f64> {
-    DMatrix::from_fn(s.len(), cols.len() + 1, |i, j| if j == 0 { s[i] } else { s[i] * cols[j - 1][i] })
-}
-
 /// Q' z for the QR of a design, applied by the Householder reflections (no explicit
 /// n x p Q); the first p entries of the result are the thin Q' z.
 pub(crate) fn q_transpose_times(

@@ -1,18 +1,28 @@
-//! Weighted logistic regression, Eq. (9), by iteratively reweighted least squares.
+//! Weighted logistic regression, Eq. (9), by Newton's method (iteratively reweighted
+//! least squares).
 //!
 //! Maximises the weighted log-likelihood sum w_i [y_i ln p_i + (1 - y_i) ln(1 - p_i)]
-//! with p = 1 / (1 + exp(-x' beta)). Each Newton step is the weighted least-squares
-//! problem of IRLS (McCullagh and Nelder 1989, section 4.4), solved by QR of
-//! diag(sqrt(w p (1 - p))) X, with step halving whenever the likelihood would fall.
+//! with p = 1 / (1 + exp(-x' beta)). Each Newton step solves I(beta) step = U(beta) with
+//! the information I = X' diag(w p (1 - p)) X and the score U = X' w (y - p) (the
+//! weighted least-squares problem of IRLS in its normal equations; McCullagh and Nelder
+//! 1989, section 4.4), by the Cholesky factor of I scaled to a unit diagonal, with step
+//! halving whenever the likelihood would fall. The sums over rows run in fixed blocks,
+//! in parallel on large tables ([`crate::rows`]): no n x p matrix is formed, and a
+//! 10^6-row fit is a few passes over its columns per step (issue 32; until then each
+//! step was a Householder QR of the weighted n x p design). The fixed point is the zero
+//! of the score, which is summed exactly as before, so the estimate is the same MLE;
+//! the two agree to 1e-10 on the study's fits (`tests/logistic.rs`).
+//!
 //! Converged when the change of the log-likelihood is below 1e-12 (relative) and the
 //! largest coefficient change below 1e-10 (relative). Standard errors are the square
-//! roots of the diagonal of (X' diag(w p (1 - p)) X)^-1 and p-values are Wald's,
-//! 2 Phi(-|z|), as statsmodels' GLM with `freq_weights` reports them.
+//! roots of the diagonal of I^-1 at the estimate and p-values are Wald's, 2 Phi(-|z|),
+//! as statsmodels' GLM with `freq_weights` reports them.
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
-use crate::linear::{checked_qr, columns, design, linear_predictor, q_transpose_times, weighted_design};
-use nalgebra::{DMatrix, DVector};
+use crate::linear::{checked_qr, columns, design};
+use crate::rows::{ScaledCholesky, information_and_score};
+use nalgebra::DVector;
 use statrs::distribution::{ContinuousCDF, Normal};
 
 /// Observation weights of a logistic fit.
@@ -89,10 +99,74 @@ pub fn sigmoid(eta: f64) -> f64 {
     }
 }
 
-/// Weighted log-likelihood, stable for p near 0 or 1:
-/// y ln p + (1 - y) ln(1 - p) = y eta - ln(1 + e^eta).
-fn loglik(y: &[f64], w: &[f64], eta: &DVector<f64>) -> f64 {
-    y.iter().zip(w).zip(eta.iter()).map(|((&yi, &wi), &e)| wi * (yi * e - log1pexp(e))).sum()
+/// The fit at coefficients `b`: the linear predictor eta = b_0 + sum_j b_j x_j (terms
+/// added in column order), the probabilities p = 1 / (1 + e^-eta), the weighted
+/// log-likelihood, stable for p near 0 or 1 (sum w (y eta - ln(1 + e^eta)) with
+/// ln(1 + e^eta) = max(eta, 0) + ln(1 + e^-|eta|): one exponential per row for both),
+/// and the information and score of the Newton step from there, all in one pass over
+/// the rows in blocks (in parallel on large tables, the block sums added in order).
+struct Point {
+    prob: Vec<f64>,
+    llf: f64,
+    info: nalgebra::DMatrix<f64>,
+    score: DVector<f64>,
+}
+
+fn evaluate(cols: &[&[f64]], n: usize, b: &DVector<f64>, y: &[f64], w: &[f64]) -> Point {
+    use crate::rows::{BLOCK, PARALLEL_ROWS, information_block, information_from, information_width};
+    use rayon::prelude::*;
+    let p = cols.len() + 1;
+    let width = information_width(p) + 1;
+    let mut prob = vec![0.0; n];
+    let block = |(k, pc): (usize, &mut [f64])| -> Vec<f64> {
+        let (a, m) = (k * BLOCK, pc.len());
+        let mut eta = vec![b[0]; m];
+        for (j, c) in cols.iter().enumerate() {
+            let bj = b[j + 1];
+            eta.iter_mut().zip(&c[a..a + m]).for_each(|(e, x)| *e += bj * x);
+        }
+        let (mut cw, mut dw) = (vec![0.0; m], vec![0.0; m]);
+        let mut l = 0.0;
+        for i in 0..m {
+            let t = eta[i];
+            let e = (-t.abs()).exp();
+            let pi = if t >= 0.0 { 1.0 / (1.0 + e) } else { e / (1.0 + e) };
+            pc[i] = pi;
+            let (wi, yi) = (w[a + i], y[a + i]);
+            l += wi * (yi * t - (t.max(0.0) + e.ln_1p()));
+            cw[i] = wi * (pi * (1.0 - pi)).max(1e-300);
+            dw[i] = wi * (yi - pi);
+        }
+        let mut out = vec![0.0; width];
+        information_block(cols, a, &cw, &dw, &mut out[1..]);
+        out[0] = l;
+        out
+    };
+    let parts: Vec<Vec<f64>> = if n >= PARALLEL_ROWS {
+        prob.par_chunks_mut(BLOCK).enumerate().map(block).collect()
+    } else {
+        prob.chunks_mut(BLOCK).enumerate().map(block).collect()
+    };
+    let mut total = vec![0.0; width];
+    for q in &parts {
+        total.iter_mut().zip(q).for_each(|(t, v)| *t += v);
+    }
+    let (info, score) = information_from(p, &total[1..]);
+    Point { prob, llf: total[0], info, score }
+}
+
+/// The columns' rank, as the QR of the unweighted design would judge it (a column whose
+/// |R_jj| is below 1e-9 of its norm is a combination of the ones before it): decided from
+/// the Gram matrix's scaled Cholesky pivots, (R_jj / ||x_j||)^2, when every one is above
+/// 1e-6, and by the QR itself otherwise (rare: nearly collinear candidates).
+fn check_rank(data: &Dataset, cols: &[&[f64]], n: usize, predictors: &[String]) -> Result<()> {
+    let (g, _) = information_and_score(cols, n, |_| (1.0, 0.0));
+    if let Some(c) = ScaledCholesky::new(&g)
+        && c.pivots().iter().all(|&d| d > 1e-6)
+    {
+        return Ok(());
+    }
+    checked_qr(design(data, predictors)?, predictors).map(|_| ())
 }
 
 impl LogisticFit {
@@ -128,6 +202,21 @@ const SEPARATION_CHECK_AFTER: usize = 30;
 
 /// Fits the weighted logistic regression of the 0/1 `response` on `predictors`.
 pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weights: Weights) -> Result<LogisticFit> {
+    fit_logistic_from(data, response, predictors, weights, None)
+}
+
+/// [`fit_logistic`] with Newton's method started at `start` ([intercept, predictors...],
+/// used when it has that length and is finite) instead of the intercept of the weighted
+/// mean: the warm start of a stepwise candidate from the model it extends (its
+/// coefficients and 0 for the new term), which takes about half the steps. The
+/// estimate is the same MLE to the convergence tolerance.
+pub fn fit_logistic_from(
+    data: &Dataset,
+    response: &str,
+    predictors: &[String],
+    weights: Weights,
+    start: Option<&[f64]>,
+) -> Result<LogisticFit> {
     if let Weights::Minority(w) = weights
         && !(w.is_finite() && w > 0.0)
     {
@@ -139,18 +228,18 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
     }
     let cols = columns(data, predictors)?;
     let (n, p) = (data.rows(), cols.len() + 1);
-    // Rank check once on the unweighted design. The design is not kept: each IRLS step
-    // builds its weighted design from the columns and factors it in place (one n x p
-    // matrix at a time, issue 17); the separation LP builds it again if needed.
-    checked_qr(design(data, predictors)?, predictors)?;
+    // Rank check once on the unweighted design (its Gram matrix: no n x p matrix).
+    check_rank(data, &cols, n, predictors)?;
     let w: Vec<f64> = y.iter().map(|&v| weights.of(v)).collect();
     let mut beta = DVector::<f64>::zeros(p);
     // Start from the intercept of the weighted mean.
     let (sw, swy) = w.iter().zip(y).fold((0.0, 0.0), |(a, b), (wi, yi)| (a + wi, b + wi * yi));
     let ybar = (swy / sw).clamp(1e-6, 1.0 - 1e-6);
     beta[0] = (ybar / (1.0 - ybar)).ln();
-    let mut eta = linear_predictor(&cols, n, &beta);
-    let mut llf = loglik(y, &w, &eta);
+    if let Some(b) = start.filter(|b| b.len() == p && b.iter().all(|v| v.is_finite())) {
+        beta.copy_from_slice(b);
+    }
+    let mut at = evaluate(&cols, n, &beta, y, &w);
     let names = predictors.to_vec();
     // Separation is decided by the linear program of `separation` (Konis 2007), which
     // names the separating predictors. It runs when IRLS has not converged: a converged
@@ -179,35 +268,21 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         {
             return Err(separation_error(s));
         }
-        // Working response and weights.
-        let mut sw = vec![0.0; n];
-        let mut zw = DVector::<f64>::zeros(n);
-        for i in 0..n {
-            let pi = sigmoid(eta[i]);
-            let v = (pi * (1.0 - pi)).max(1e-300);
-            let s = (w[i] * v).sqrt();
-            sw[i] = s;
-            zw[i] = s * (eta[i] + (y[i] - pi) / v);
-        }
-        let qr = weighted_design(&cols, &sw).qr();
-        let r = qr.r();
-        let Some(rinv) = r.try_inverse() else { break };
-        let target = &rinv * q_transpose_times(&qr, &zw);
-        drop(qr);
-        let mut step = &target - &beta;
+        // The Newton step from the information and score at the current estimate.
+        let Some(chol) = ScaledCholesky::new(&at.info) else { break };
+        let mut step = chol.solve(&at.score);
         let mut accepted = false;
         for _ in 0..40 {
             let cand = &beta + &step;
-            let eta_c = linear_predictor(&cols, n, &cand);
-            let l = loglik(y, &w, &eta_c);
+            let next = evaluate(&cols, n, &cand, y, &w);
+            let (l, llf) = (next.llf, at.llf);
             if l >= llf - 1e-12 * llf.abs().max(1.0) {
                 let dl = (l - llf).abs();
                 let db = step.iter().zip(cand.iter()).map(|(s, b)| s.abs() / (1.0 + b.abs())).fold(0.0, f64::max);
                 beta = cand;
-                eta = eta_c;
-                llf = l;
+                at = next;
                 accepted = true;
-                if dl <= 1e-12 * (llf.abs() + 1.0) && db <= 1e-10 {
+                if dl <= 1e-12 * (l.abs() + 1.0) && db <= 1e-10 {
                     converged = true;
                 }
                 break;
@@ -227,26 +302,18 @@ pub fn fit_logistic(data: &Dataset, response: &str, predictors: &[String], weigh
         }
         return Err(LearnError::NoConvergence(iterations));
     }
-    // Covariance from the information at the estimate.
-    let sw: Vec<f64> = (0..n)
-        .map(|i| {
-            let pi = sigmoid(eta[i]);
-            (w[i] * pi * (1.0 - pi)).sqrt()
-        })
-        .collect();
-    let qr = weighted_design(&cols, &sw).qr();
-    let rinv: DMatrix<f64> = qr.r().try_inverse().ok_or(LearnError::Separation {
-        kind: "quasi-complete",
-        rows: 0,
-        predictors: predictors.to_vec(),
-    })?;
-    let se: Vec<f64> = (0..p).map(|j| rinv.row(j).norm()).collect();
+    // Covariance from the information at the estimate (p (1 - p) not floored here).
+    let (prob, llf) = (at.prob, at.llf);
+    let (info, _) = information_and_score(&cols, n, |i| (w[i] * prob[i] * (1.0 - prob[i]), 0.0));
+    let cov_diag = ScaledCholesky::new(&info)
+        .ok_or(LearnError::Separation { kind: "quasi-complete", rows: 0, predictors: predictors.to_vec() })?
+        .inverse_diagonal();
+    let se: Vec<f64> = cov_diag.iter().map(|v| v.sqrt()).collect();
     let coefficients: Vec<f64> = beta.iter().cloned().collect();
     let z: Vec<f64> = coefficients.iter().zip(&se).map(|(b, s)| b / s).collect();
     let normal = Normal::standard();
     let pv = z.iter().map(|z| (2.0 * normal.cdf(-z.abs())).min(1.0)).collect();
-    let probs: Vec<f64> = eta.iter().map(|&e| sigmoid(e)).collect();
-    let (accuracy, recall) = accuracy_recall(y, &probs);
+    let (accuracy, recall) = accuracy_recall(y, &prob);
     Ok(LogisticFit {
         predictors: names,
         coefficients,

@@ -3,7 +3,7 @@
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
 use crate::linear::{OlsFit, fit_ols};
-use crate::logistic::{LogisticFit, Weights, fit_logistic};
+use crate::logistic::{LogisticFit, Weights, fit_logistic, fit_logistic_from};
 
 /// Model family.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -88,6 +88,22 @@ pub fn fit(data: &Dataset, response: &str, predictors: &[String], family: Family
     }
 }
 
+/// [`fit`] of a model near `from` (a fitted model of the same data): a logistic fit
+/// starts from `from`'s coefficients, 0 for a predictor `from` does not have
+/// ([`fit_logistic_from`]); OLS is direct.
+fn fit_near(data: &Dataset, response: &str, predictors: &[String], family: Family, from: &Fit) -> Result<Fit> {
+    match (family, from) {
+        (Family::Binomial(w), Fit::Logistic(f)) => {
+            let coef = |name: &String| {
+                f.predictors.iter().position(|q| q == name).map(|k| f.coefficients[k + 1]).unwrap_or(0.0)
+            };
+            let start: Vec<f64> = std::iter::once(f.coefficients[0]).chain(predictors.iter().map(coef)).collect();
+            fit_logistic_from(data, response, predictors, w, Some(&start)).map(Fit::Logistic)
+        }
+        _ => fit(data, response, predictors, family),
+    }
+}
+
 /// One step of the selection.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Step {
@@ -146,7 +162,7 @@ pub fn stepwise(
             }
             let mut trial = model.clone();
             trial.push(c.clone());
-            let Ok(f) = fit(data, response, &trial, family) else { continue };
+            let Ok(f) = fit_near(data, response, &trial, family, &current) else { continue };
             let key = match criterion {
                 Criterion::PValue { .. } => *f.p_values().last().unwrap_or(&1.0),
                 _ => score(&f),
@@ -177,7 +193,7 @@ pub fn stepwise(
                     if pw > remove {
                         let gone = model.remove(worst);
                         steps.push(Step::Remove(gone, pw));
-                        current = fit(data, response, &model, family)?;
+                        current = fit_near(data, response, &model, family, &current)?;
                         changed = true;
                     }
                 }
@@ -186,7 +202,7 @@ pub fn stepwise(
                     for i in 0..model.len() {
                         let mut trial = model.clone();
                         trial.remove(i);
-                        let Ok(f) = fit(data, response, &trial, family) else { continue };
+                        let Ok(f) = fit_near(data, response, &trial, family, &current) else { continue };
                         let s = score(&f);
                         if best.as_ref().is_none_or(|b| s < b.1) {
                             best = Some((i, s, f));

@@ -50,6 +50,10 @@ fn main() {
         ("rectangular_1p2x1p8m.ron", 6.0, 5.0e6),
         ("oblong_2p4x1p2m.ron", 12.0, 9.0e6),
     ] {
+        // ROCKFRAG_BENCH_ONLY: the sections whose file name contains it.
+        if std::env::var("ROCKFRAG_BENCH_ONLY").is_ok_and(|o| !file.contains(&o)) {
+            continue;
+        }
         let text = std::fs::read_to_string(root.join(file)).expect("section");
         let sec = ColumnSection::from_ron(&text, file).expect("section");
         for &l in &layers {
@@ -66,6 +70,9 @@ fn main() {
                     simulate_fibre_column(&fs, h, p / STANDARD_GRAVITY_M_S2, p, 0.05, &m, 0.0, ColumnOptions::default())
                 };
                 let r = run().expect("run");
+                if std::env::var("ROCKFRAG_BENCH_DUMP").is_ok() {
+                    eprintln!("dump {file} {pga} {:?}", r);
+                }
                 let ms = median_ms(
                     || {
                         std::hint::black_box(run().expect("run"));

@@ -1,0 +1,14 @@
+//! The integration tests of this crate as one test binary (issue 32: one link of the
+//! library stack instead of one per file; each file is a module).
+
+mod assess;
+mod column;
+mod gmm;
+mod motion_sets;
+mod motion_store;
+mod new_user;
+mod portfolio;
+mod readme;
+mod shards;
+mod simulate;
+mod study;

@@ -1,0 +1,8 @@
+//! The integration tests of this crate as one test binary (issue 32: one link of the
+//! library stack instead of one per file; each file is a module).
+
+mod bootstrap;
+mod fragility_fit;
+mod learn;
+mod logistic;
+mod stripe_fit;

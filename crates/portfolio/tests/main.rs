@@ -1,0 +1,5 @@
+//! The integration tests of this crate as one test binary (issue 32: one link of the
+//! library stack instead of one per file; each file is a module).
+
+mod openquake;
+mod scenario;
