@@ -2,6 +2,7 @@
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
+use crate::rows::{ScaledCholesky, information_and_score, reduce_blocks};
 use nalgebra::{DMatrix, DVector};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
@@ -23,18 +24,6 @@ pub(crate) fn linear_predictor(cols: &[&[f64]], n: usize, b: &DVector<f64>) -> D
         eta.iter_mut().zip(c.iter()).for_each(|(e, x)| *e += bj * x);
     }
     eta
-}
-
-/// Q' z for the QR of a design, applied by the Householder reflections (no explicit
-/// n x p Q); the first p entries of the result are the thin Q' z.
-pub(crate) fn q_transpose_times(
-    qr: &nalgebra::linalg::QR<f64, nalgebra::Dyn, nalgebra::Dyn>,
-    z: &DVector<f64>,
-) -> DVector<f64> {
-    let p = qr.r().ncols();
-    let mut w = z.clone();
-    qr.q_tr_mul(&mut w);
-    w.rows(0, p).into_owned()
 }
 
 /// Builds [1, x_1, ..., x_k] from named predictors.
@@ -63,6 +52,25 @@ pub(crate) fn checked_qr(
     }
     let rinv = r.try_inverse().ok_or_else(|| LearnError::RankDeficient { predictor: "intercept".into() })?;
     Ok((qr, rinv))
+}
+
+/// The columns' rank, as the QR of the unweighted design would judge it (a column whose
+/// |R_jj| is below 1e-9 of its norm is a combination of the ones before it): decided from
+/// the Gram matrix's scaled Cholesky pivots, (R_jj / ||x_j||)^2, when every one is above
+/// 1e-6, and by the QR itself otherwise (rare: nearly collinear candidates).
+pub(crate) fn check_rank(data: &Dataset, cols: &[&[f64]], n: usize, predictors: &[String]) -> Result<()> {
+    let (g, _) = information_and_score(cols, n, |_| (1.0, 0.0));
+    check_rank_of(data, &g, predictors)
+}
+
+/// [`check_rank`] from the Gram matrix X'X of the design, already summed.
+pub(crate) fn check_rank_of(data: &Dataset, gram: &DMatrix<f64>, predictors: &[String]) -> Result<()> {
+    if let Some(c) = ScaledCholesky::new(gram)
+        && c.pivots().iter().all(|&d| d > 1e-6)
+    {
+        return Ok(());
+    }
+    checked_qr(design(data, predictors)?, predictors).map(|_| ())
 }
 
 /// Two-sided p-value of a t statistic with `df` degrees of freedom, from the lower tail
@@ -111,7 +119,13 @@ impl OlsFit {
     }
 }
 
-/// Fits y = b0 + sum b_j x_j + e by least squares (QR, not normal equations).
+/// Fits y = b0 + sum b_j x_j + e by least squares: the normal equations X'X b = X'y by
+/// the Cholesky factor of X'X scaled to a unit diagonal, then one step of iterative
+/// refinement on the residual (b += (X'X)^-1 X'(y - X b)), which takes the error of the
+/// normal equations (of order cond(X)^2 eps) to that of QR; the sums over rows in fixed
+/// blocks ([`crate::rows`]: no n x p matrix, parallel on large tables, the same bits
+/// on any number of threads). Until issue 32 this was a Householder QR of the n x p
+/// design; the two agree to 1e-12 on the study's fits.
 pub fn fit_ols(data: &Dataset, response: &str, predictors: &[String]) -> Result<OlsFit> {
     let y = DVector::from_column_slice(data.column(response)?);
     let cols = columns(data, predictors)?;
@@ -119,18 +133,22 @@ pub fn fit_ols(data: &Dataset, response: &str, predictors: &[String]) -> Result<
     if n <= p {
         return Err(LearnError::TooFewRows { rows: n, params: p });
     }
-    // One n x p matrix at a time: the design is factored in place and Q' y applied by
-    // its reflections (a 10^6-case table's fits stay within memory, issue 17).
-    let (qr, rinv) = checked_qr(design(data, predictors)?, predictors)?;
-    let beta = &rinv * q_transpose_times(&qr, &y);
-    drop(qr);
+    let ys = y.as_slice();
+    let (gram, xty) = information_and_score(&cols, n, |i| (1.0, ys[i]));
+    check_rank_of(data, &gram, predictors)?;
+    let chol = ScaledCholesky::new(&gram).ok_or_else(|| LearnError::RankDeficient { predictor: "intercept".into() })?;
+    let mut beta = chol.solve(&xty);
+    // One refinement step: X' r at the first solution.
+    let r0 = &y - linear_predictor(&cols, n, &beta);
+    let xtr = crate::rows::cross(&cols, n, r0.as_slice());
+    beta += chol.solve(&xtr);
     let resid = &y - linear_predictor(&cols, n, &beta);
-    let sse = resid.norm_squared();
+    let sse = reduce_blocks(n, 1, |a, b, out| out[0] = resid.as_slice()[a..b].iter().map(|r| r * r).sum())[0];
     let ybar = y.mean();
     let sst = y.iter().map(|v| (v - ybar).powi(2)).sum::<f64>();
     let df = (n - p) as f64;
     let s2 = sse / df;
-    let cov_diag: Vec<f64> = (0..p).map(|j| rinv.row(j).norm_squared() * s2).collect();
+    let cov_diag: Vec<f64> = chol.inverse_diagonal().iter().map(|v| v * s2).collect();
     let se: Vec<f64> = cov_diag.iter().map(|v| v.sqrt()).collect();
     let coefficients: Vec<f64> = beta.iter().cloned().collect();
     let t: Vec<f64> = coefficients.iter().zip(&se).map(|(b, s)| if *s > 0.0 { b / s } else { 0.0 }).collect();

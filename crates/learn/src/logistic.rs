@@ -20,7 +20,7 @@
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
-use crate::linear::{checked_qr, columns, design};
+use crate::linear::{check_rank, columns};
 use crate::rows::{ScaledCholesky, information_and_score};
 use nalgebra::DVector;
 use statrs::distribution::{ContinuousCDF, Normal};
@@ -153,20 +153,6 @@ fn evaluate(cols: &[&[f64]], n: usize, b: &DVector<f64>, y: &[f64], w: &[f64]) -
     }
     let (info, score) = information_from(p, &total[1..]);
     Point { prob, llf: total[0], info, score }
-}
-
-/// The columns' rank, as the QR of the unweighted design would judge it (a column whose
-/// |R_jj| is below 1e-9 of its norm is a combination of the ones before it): decided from
-/// the Gram matrix's scaled Cholesky pivots, (R_jj / ||x_j||)^2, when every one is above
-/// 1e-6, and by the QR itself otherwise (rare: nearly collinear candidates).
-fn check_rank(data: &Dataset, cols: &[&[f64]], n: usize, predictors: &[String]) -> Result<()> {
-    let (g, _) = information_and_score(cols, n, |_| (1.0, 0.0));
-    if let Some(c) = ScaledCholesky::new(&g)
-        && c.pivots().iter().all(|&d| d > 1e-6)
-    {
-        return Ok(());
-    }
-    checked_qr(design(data, predictors)?, predictors).map(|_| ())
 }
 
 impl LogisticFit {

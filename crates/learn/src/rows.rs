@@ -59,7 +59,8 @@ pub(crate) fn information_width(p: usize) -> usize {
 }
 
 /// The partial sums of X' diag(c) X (upper triangle, row by row) and X' d over the rows
-/// [a, a + c.len()) of the design [1, cols], into `out`.
+/// [a, a + c.len()) of the design [1, cols], into `out`. (A register-tiled 4 x 4 kernel
+/// was measured slower than these dot products on the 2-core machine: BENCHMARKS.md.)
 pub(crate) fn information_block(cols: &[&[f64]], a: usize, c: &[f64], d: &[f64], out: &mut [f64]) {
     let (p, m) = (cols.len() + 1, c.len());
     let tri = p * (p + 1) / 2;
@@ -114,6 +115,18 @@ pub(crate) fn information_and_score(
         information_block(cols, a, &c, &d, out);
     });
     information_from(p, &total)
+}
+
+/// X' d for the design [1, cols], in blocks.
+pub(crate) fn cross(cols: &[&[f64]], n: usize, d: &[f64]) -> DVector<f64> {
+    let p = cols.len() + 1;
+    let total = reduce_blocks(n, p, |a, b, out| {
+        out[0] = d[a..b].iter().sum::<f64>();
+        for (j, c) in cols.iter().enumerate() {
+            out[j + 1] = dot(&d[a..b], &c[a..b]);
+        }
+    });
+    DVector::from_vec(total)
 }
 
 /// A symmetric positive-definite matrix factored after scaling its diagonal to 1
