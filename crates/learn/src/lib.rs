@@ -1,11 +1,12 @@
 //! Statistical learning of the rockfrag study (section 4.1): Gaussian GLMs in log space
-//! by QR ([`fit_ols`], Eqs. (8), (12)-(15)), weighted logistic regression by IRLS in
-//! its normal equations
-//! ([`fit_logistic`], Eqs. (9)-(11)), forward-backward [`stepwise`] selection by p-value,
-//! AIC or BIC, seeded k-fold cross-validation ([`cv_ols`], [`cv_logistic`]) and the
-//! minority-weight sensitivity of Fig. 11 ([`weight_sensitivity`]). Conventions follow
-//! statsmodels (OLS p-values from Student's t with n - p degrees of freedom; logistic
-//! standard errors from the inverse of X' diag(w p (1 - p)) X; weighted log-likelihood).
+//! by the normal equations ([`fit_ols`], Eqs. (8), (12)-(15)), weighted logistic
+//! regression by IRLS in its normal equations ([`fit_logistic`], Eqs. (9)-(11); both sum
+//! their rows in fixed blocks, in parallel on large tables), forward-backward
+//! [`stepwise`] selection by p-value, AIC or BIC, seeded k-fold cross-validation
+//! ([`cv_ols`], [`cv_logistic`]) and the minority-weight sensitivity of Fig. 11
+//! ([`weight_sensitivity`]). Conventions follow statsmodels (OLS p-values from Student's
+//! t with n - p degrees of freedom; logistic standard errors from the inverse of
+//! X' diag(w p (1 - p)) X; weighted log-likelihood).
 //! The crate knows nothing of bridges.
 //!
 //! ```

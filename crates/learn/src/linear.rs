@@ -1,4 +1,6 @@
-//! Ordinary least squares (the Gaussian GLM of Eqs. (8) and (12)-(15)) by Householder QR.
+//! Ordinary least squares (the Gaussian GLM of Eqs. (8) and (12)-(15)) by the normal
+//! equations with iterative refinement, and the Householder QR that judges rank near
+//! collinearity.
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};

@@ -80,3 +80,110 @@ fn firth_matches_the_independent_modified_score() {
         }
     }
 }
+
+/// The Householder-QR IRLS that `fit_logistic` used until issue 32 (diag(sqrt(w v)) X
+/// factored each Newton step, the target R^-1 Q' z, standard errors the row norms of
+/// R^-1), from the intercept of the weighted mean, to the same convergence test: the
+/// reference of the normal-equation fit.
+fn qr_irls(x: &[Vec<f64>], y: &[f64], w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    use nalgebra::{DMatrix, DVector};
+    let (n, p) = (y.len(), x.len() + 1);
+    let design = DMatrix::from_fn(n, p, |i, j| if j == 0 { 1.0 } else { x[j - 1][i] });
+    let sig = |e: f64| 1.0 / (1.0 + (-e).exp());
+    let ll = |eta: &DVector<f64>| -> f64 {
+        (0..n).map(|i| w[i] * (y[i] * eta[i] - (eta[i].max(0.0) + (-eta[i].abs()).exp().ln_1p()))).sum()
+    };
+    let (sw, swy) = (w.iter().sum::<f64>(), w.iter().zip(y).map(|(a, b)| a * b).sum::<f64>());
+    let ybar = swy / sw;
+    let mut beta = DVector::zeros(p);
+    beta[0] = (ybar / (1.0 - ybar)).ln();
+    let mut eta = &design * &beta;
+    let mut llf = ll(&eta);
+    for _ in 0..200 {
+        let s: Vec<f64> = (0..n).map(|i| (w[i] * sig(eta[i]) * (1.0 - sig(eta[i]))).sqrt()).collect();
+        let z = DVector::from_fn(n, |i, _| {
+            let p = sig(eta[i]);
+            s[i] * (eta[i] + (y[i] - p) / (p * (1.0 - p)))
+        });
+        let xw = DMatrix::from_fn(n, p, |i, j| s[i] * design[(i, j)]);
+        let qr = xw.qr();
+        let target = qr.r().try_inverse().unwrap() * (qr.q().transpose() * z);
+        let mut step = &target - &beta;
+        let mut done = false;
+        for _ in 0..40 {
+            let cand = &beta + &step;
+            let e = &design * &cand;
+            let l = ll(&e);
+            if l >= llf - 1e-12 * llf.abs().max(1.0) {
+                let db = step.iter().zip(cand.iter()).map(|(s, b)| s.abs() / (1.0 + b.abs())).fold(0.0, f64::max);
+                done = (l - llf).abs() <= 1e-12 * (l.abs() + 1.0) && db <= 1e-10;
+                (beta, eta, llf) = (cand, e, l);
+                break;
+            }
+            step *= 0.5;
+        }
+        if done {
+            break;
+        }
+    }
+    let s: Vec<f64> = (0..n).map(|i| (w[i] * sig(eta[i]) * (1.0 - sig(eta[i]))).sqrt()).collect();
+    let rinv = DMatrix::from_fn(n, p, |i, j| s[i] * design[(i, j)]).qr().r().try_inverse().unwrap();
+    (beta.iter().copied().collect(), (0..p).map(|j| rinv.row(j).norm()).collect())
+}
+
+/// Issue 32's change of algorithm: on a table with columns in very different units (a
+/// log-IM near 0, a slenderness in radians, a mass in kg) and a minority weight, the
+/// fit by the scaled normal equations equals the QR-based IRLS it replaced to 1e-10 in
+/// every coefficient and standard error; a warm start converges to the same estimate;
+/// and a table large enough to be summed in parallel gives the same bits on one thread
+/// as on two.
+#[test]
+fn normal_equations_equal_the_qr_irls_and_do_not_depend_on_threads() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(32);
+    let n = 3000;
+    let x1: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let x2: Vec<f64> = (0..n).map(|_| rng.random_range(0.05..0.35)).collect();
+    let x3: Vec<f64> = (0..n).map(|_| rng.random_range(2.0e5..9.0e5)).collect();
+    let y: Vec<f64> = (0..n)
+        .map(|i| {
+            let eta = -1.0 + 1.5 * x1[i] - 8.0 * x2[i] + 2.0e-6 * x3[i];
+            if rng.random::<f64>() < 1.0 / (1.0 + (-eta).exp()) { 1.0 } else { 0.0 }
+        })
+        .collect();
+    let names: Vec<String> = ["x1", "x2", "x3"].iter().map(|s| s.to_string()).collect();
+    let d = Dataset::new(
+        vec!["x1".into(), "x2".into(), "x3".into(), "y".into()],
+        vec![x1.clone(), x2.clone(), x3.clone(), y.clone()],
+    )
+    .unwrap();
+    let wt = 2.5;
+    let f = fit_logistic(&d, "y", &names, Weights::Minority(wt)).unwrap();
+    let w: Vec<f64> = y.iter().map(|&v| if v == 1.0 { wt } else { 1.0 }).collect();
+    let (b, se) = qr_irls(&[x1.clone(), x2.clone(), x3.clone()], &y, &w);
+    for j in 0..4 {
+        assert!(
+            (f.coefficients[j] - b[j]).abs() <= 1e-10 * b[j].abs().max(1e-3),
+            "b{j}: {} vs {}",
+            f.coefficients[j],
+            b[j]
+        );
+        assert!((f.std_errors[j] - se[j]).abs() <= 1e-10 * se[j], "se{j}: {} vs {}", f.std_errors[j], se[j]);
+    }
+    let start = [f.coefficients[0], f.coefficients[1], 0.0, 0.0];
+    let g = rockfrag_learn::fit_logistic_from(&d, "y", &names, Weights::Minority(wt), Some(&start)).unwrap();
+    for j in 0..4 {
+        assert!((g.coefficients[j] - b[j]).abs() <= 1e-10 * b[j].abs().max(1e-3), "warm b{j}");
+    }
+    // 70 000 rows (parallel blocks): one thread and two give the same fit.
+    let big: Vec<usize> = (0..70_000).map(|i| i % n).collect();
+    let db = d.subset(&big);
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let f2 = two.install(|| fit_logistic(&db, "y", &names, Weights::Unit).unwrap());
+    let f1 = one.install(|| fit_logistic(&db, "y", &names, Weights::Unit).unwrap());
+    assert_eq!(f1, f2);
+    let o2 = two.install(|| rockfrag_learn::fit_ols(&db, "x1", &names[1..]).unwrap());
+    let o1 = one.install(|| rockfrag_learn::fit_ols(&db, "x1", &names[1..]).unwrap());
+    assert_eq!(o1, o2);
+}

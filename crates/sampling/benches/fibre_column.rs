@@ -1,6 +1,10 @@
 //! Plain benchmark harness of the fibre as-built column (issue 18):
 //! `cargo bench -p rockfrag-sampling --bench fibre_column`. One 40 s motion at
 //! dt = 0.005 s (8000 steps) on one core, for the example sections and strip counts.
+//! Env: `ROCKFRAG_BENCH_ONLY=oblong` (the sections whose file name contains it),
+//! `ROCKFRAG_BENCH_MIN` (the fastest run instead of the median), `ROCKFRAG_BENCH_ONCE`
+//! (one run each, for instruction counts under valgrind), `ROCKFRAG_BENCH_DUMP` (every
+//! response to stderr with all its digits, to compare two builds), `ROCKFRAG_BENCH_LAYERS`.
 use rockfrag_dynamics::{ColumnOptions, GroundMotion, STANDARD_GRAVITY_M_S2, pushover, simulate_fibre_column};
 use rockfrag_sampling::{ColumnSection, FIBRE_LAYERS};
 use std::time::Instant;
