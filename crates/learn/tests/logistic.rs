@@ -172,8 +172,8 @@ fn normal_equations_equal_the_qr_irls_and_do_not_depend_on_threads() {
     }
     let start = [f.coefficients[0], f.coefficients[1], 0.0, 0.0];
     let g = rockfrag_learn::fit_logistic_from(&d, "y", &names, Weights::Minority(wt), Some(&start)).unwrap();
-    for j in 0..4 {
-        assert!((g.coefficients[j] - b[j]).abs() <= 1e-10 * b[j].abs().max(1e-3), "warm b{j}");
+    for (j, (gj, bj)) in g.coefficients.iter().zip(&b).enumerate() {
+        assert!((gj - bj).abs() <= 1e-10 * bj.abs().max(1e-3), "warm b{j}: {gj} vs {bj}");
     }
     // 70 000 rows (parallel blocks): one thread and two give the same fit.
     let big: Vec<usize> = (0..70_000).map(|i| i % n).collect();
