@@ -239,15 +239,23 @@ impl<M: LayerMaterial> Layer<M> {
         self.evaluated.clear();
         for i in 0..self.material.len() {
             let y = self.y_m[i];
-            let m = &mut self.material[i];
-            if self.synced[i] != commits {
-                m.trial(at.0 - y * at.1);
-                m.commit();
-                self.synced[i] = commits;
-            }
-            let (s, e) = m.trial(eps_a - y * kappa_1_m);
+            self.sync(i, at, commits);
+            let (s, e) = self.material[i].trial(eps_a - y * kappa_1_m);
             sums.add(s, e, y, self.area_m2[i]);
             self.evaluated.push(i as u32);
+        }
+    }
+
+    /// Fibre `i`'s material to its committed strain on its piece (the section committed
+    /// at `at`, commit number `commits`), by the trial and commit fibre-by-fibre
+    /// evaluation made there, if it stayed on the piece since its last commit.
+    #[inline(always)]
+    fn sync(&mut self, i: usize, at: (f64, f64), commits: u64) {
+        if self.synced[i] != commits {
+            let m = &mut self.material[i];
+            m.trial(at.0 - self.y_m[i] * at.1);
+            m.commit();
+            self.synced[i] = commits;
         }
     }
 
@@ -255,15 +263,8 @@ impl<M: LayerMaterial> Layer<M> {
     #[inline(always)]
     fn evaluate(&mut self, i: usize, eps: f64, at: (f64, f64), commits: u64, sums: &mut Sums) {
         let (y, a, p) = (self.y_m[i], self.area_m2[i], self.piece[i]);
-        let m = &mut self.material[i];
-        if self.synced[i] != commits {
-            // The material to its committed strain on the piece, by the trial and commit
-            // fibre-by-fibre evaluation made there.
-            m.trial(at.0 - y * at.1);
-            m.commit();
-            self.synced[i] = commits;
-        }
-        let (s, e) = m.trial(eps);
+        self.sync(i, at, commits);
+        let (s, e) = self.material[i].trial(eps);
         sums.add(s - (p.slope_pa * eps + p.intercept_pa), e - p.tangent_pa, y, a);
     }
 
