@@ -282,6 +282,7 @@ def assess(
     scale_max: float = 5.0,
     population: Optional[str] = None,
     massless_footing: bool = False,
+    tolerance: float = 0.01,
 ) -> dict[str, Any]:
     """`rockfrag assess` into `out_dir` (the binary's files and report); returns
     decision.json as a dict. Bad input raises ValueError before any analysis."""

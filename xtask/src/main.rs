@@ -74,7 +74,18 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     let t0 = Instant::now();
     let status = Command::new(&cargo)
         .current_dir(root())
-        .args(["run", "--release", "--quiet", "-p", "rockfrag-cli", "--", "study", "--overwrite", "--motions"])
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "rockfrag-cli",
+            "--",
+            "study",
+            "--overwrite",
+            "--validate",
+            "--motions",
+        ])
         .arg(&motions)
         .arg("--out")
         .arg(&out)
@@ -210,6 +221,24 @@ fn print_summary(s: &Summary, t: &Value, out: &Path, motions: &str, wall: f64) {
             range(&v.paper_reading),
             v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
         );
+    }
+    if let Some(v) = &s.validation {
+        println!(
+            "held-out validation on {} bridges (largest mean | largest |surrogate - direct|, P_O / P_C / DS4):",
+            v.bridges
+        );
+        let f = |x: &[Option<f64>; 3]| x.map(|v| v.map(|v| format!("{v:.3}")).unwrap_or("-".into())).join(" / ");
+        for (k, m) in &v.sets.0 {
+            println!(
+                "  {k:52} {:2} of {} bridges within | {} | {} | {}",
+                m.bridges_passing,
+                v.bridges,
+                f(&m.worst_mean),
+                f(&m.worst_max),
+                if m.passes { "passes" } else { "fails" }
+            );
+        }
+        println!("  the study's answer comes from: {}", v.trusted_route);
     }
     if let Some([p10, p50, p90]) = s.full_contact_drift_ratio {
         println!("rocking / as-built column drift in full contact: median {p50:.3} (10-90 %: {p10:.2}-{p90:.2})");

@@ -61,6 +61,10 @@ pub struct AssessArgs {
     /// The paper's massless footing instead of the bridge's own.
     #[arg(long)]
     massless_footing: bool,
+    /// The decision's tolerance: a criterion fails only where P_rocking - P_as-built
+    /// exceeds this absolute probability, read from the first to the last stripe.
+    #[arg(long, default_value_t = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE)]
+    tolerance: f64,
     /// Export the fragilities: nrml (fragility.xml) and/or pelicun (fragility_pelicun.csv).
     #[arg(long, value_delimiter = ',')]
     export: Vec<String>,
@@ -94,6 +98,7 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
         seed: a.seed,
         massless_footing: a.massless_footing,
         export: a.export,
+        tolerance: a.tolerance,
     };
     // Everything is checked before any analysis or file.
     let p = req.prepare()?;

@@ -144,6 +144,11 @@ pub struct DesignArgs {
     /// or a CSV file of `im,annual_rate` (PGV in m/s).
     #[arg(long, default_value = "example")]
     hazard: String,
+    /// A criterion fails only where P_rocking - P_as-built exceeds this absolute
+    /// probability (default 0.01: the binomial standard error of a 1 % share from 100
+    /// records; `rockfrag_fragility::decision`).
+    #[arg(long, default_value_t = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE)]
+    tolerance: f64,
 }
 
 fn method(c: &CaseArgs) -> Result<Method> {
@@ -203,15 +208,17 @@ pub fn design(a: DesignArgs) -> Result<ExitCode> {
             rockfrag_fragility::alpha_grid(range.0, range.1, rockfrag_fragility::DESIGN_ALPHA_COUNT)
         });
     let (case, pgvs, m) = (a.case.case(), a.case.pgvs(), method(&a.case)?);
+    let rule = rockfrag_fragility::DecisionRule { tolerance: a.tolerance, data_range: None };
+    rule.validate()?;
     if a.json {
         let hazard = rockfrag_study::outputs::load_hazard(&a.hazard)?;
         let caps = Capacities::default();
         let curves = |c: &SampleCase, p: &[f64]| fragility_curves(&models, &caps, c, p, m);
-        let d = rockfrag_fragility::decide(&curves, &case, &alphas, &pgvs, &hazard)?;
+        let d = rockfrag_fragility::decide(&curves, &case, &alphas, &pgvs, &hazard, &rule)?;
         crate::output::print_json(&design_json(&models.name, &d))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let (pts, admissible) = alpha_sweep(&models, &Capacities::default(), &case, &alphas, &pgvs, m)?;
+    let (pts, admissible) = alpha_sweep(&models, &Capacities::default(), &case, &alphas, &pgvs, m, &rule)?;
     std::io::Write::write_all(&mut std::io::stdout().lock(), sweep_csv(&pts)?.as_bytes())?;
     match admissible {
         Some((a0, a1)) => {

@@ -16,6 +16,7 @@ mod sampling_cmd;
 mod select_cmd;
 mod study_cmd;
 mod synth_cmd;
+mod validate_cmd;
 
 /// Probabilistic seismic fragility of single-column bridges with rocking isolation.
 #[derive(Debug, Parser)]
@@ -57,6 +58,8 @@ enum Command {
     Study(study_cmd::StudyArgs),
     /// Direct multiple-stripe analysis of one bridge as built and rocking across alpha, and the slenderness decision from it.
     Assess(assess_cmd::AssessArgs),
+    /// Every model set of a finished study against direct simulation on held-out bridges (reliability and multiple stripes).
+    Validate(validate_cmd::ValidateArgs),
     /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
     Merge(study_cmd::MergeArgs),
     /// Scenario damage and annual risk of a bridge inventory under spatially correlated ground motion.
@@ -82,6 +85,7 @@ fn main() -> ExitCode {
         Command::Study(a) => study_cmd::study(a),
         Command::Assess(a) => assess_cmd::assess_cmd(a),
         Command::Merge(a) => study_cmd::merge(a),
+        Command::Validate(a) => validate_cmd::validate(a),
         Command::Portfolio(a) => portfolio_cmd::portfolio(a),
     };
     match result {

@@ -66,6 +66,11 @@ pub struct StudyArgs {
     /// Rerun the stepwise selection in every bootstrap replicate.
     #[arg(long)]
     bootstrap_reselect: bool,
+    /// Check every model set against direct simulation on held-out bridges (the
+    /// configuration's `validation`, or its default: 12 bridges), into the report's
+    /// "The surrogates against direct simulation on held-out bridges".
+    #[arg(long)]
+    validate: bool,
     /// A multiple-stripe study, IM:FROM:TO:N with IM pgv, satn or sa1 and N levels evenly
     /// spaced in ln IM, e.g. pgv:0.05:2.0:12 (overrides the configuration's `stripes`).
     #[arg(long, value_parser = parse_stripes)]
@@ -139,6 +144,9 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     }
     if a.bootstrap_reselect {
         cfg.bootstrap_reselect = true;
+    }
+    if a.validate && cfg.validation.is_none() {
+        cfg.validation = Some(rockfrag_study::validation::Validation::default());
     }
     if let Some(st) = &a.stripes {
         cfg.stripes = Some(st.clone());

@@ -168,3 +168,26 @@ fn the_default_models_answer_like_the_study() {
     assert_eq!(v["admissible"], study["admissible"], "{v}");
     assert_eq!(v["paper_reading"], study["paper_reading"], "{v}");
 }
+
+/// `rockfrag validate` refuses what it cannot check before any analysis: a directory
+/// that holds no study, stripes of an IM the model sets do not read, and a study with
+/// no model files; each error names the file or the value.
+#[test]
+fn validate_refuses_what_it_cannot_check() {
+    let d = tmp("validate");
+    let o = run(&["validate", "--study", d.to_str().unwrap(), "--out", d.join("v").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("has no study_config.ron"), "{}", stderr(&o));
+    let o = run(&["validate", "--study", d.to_str().unwrap(), "--stripes", "sa1:0.1:1:3"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("the model sets are PGV models"), "{}", stderr(&o));
+    let o = run(&["validate", "--study", d.to_str().unwrap(), "--bridges", "0"]);
+    assert!(stderr(&o).contains("bridges 0"), "{}", stderr(&o));
+    // A planned study has its configuration but no models yet.
+    let s = d.join("planned");
+    assert!(planned_study(&s, None).status.success());
+    let o = run(&["validate", "--study", s.to_str().unwrap(), "--out", d.join("v2").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("holds no study models"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -23,12 +23,25 @@
 //!
 //! Rates integrate the curves over the hazard curve's rate decrements with 8 sub-points
 //! per hazard segment in ln IM ([`HazardCurve::integration_points_with`]).
+//!
+//! **Tolerance and the range of the data** ([`DecisionRule`], issue 39). A criterion
+//! fails only where its excess P_rocking - P_as-built is larger than a stated absolute
+//! tolerance, and only at PGV levels within the range of the data the curves were
+//! fitted to. The default tolerance, 0.01 ([`DEFAULT_DECISION_TOLERANCE`]), is the
+//! binomial standard error of an observed share near 1 % from 100 records
+//! (sqrt(0.01 x 0.99 / 100) = 0.00995): an excess below it is below what a study of
+//! that size can observe at any stripe, and the curves' tails that cross there (two
+//! lognormals at PGV 0.02-0.05 m/s, 1e-5 to 4e-4 apart, where no case was observed)
+//! are an artefact of the curves' forms, not a finding. The sweep's spacing is the
+//! resolution of each end ([`DesignDecision::alpha_step_rad`]); [`RangeEnds`] says,
+//! for each end, the alpha beyond it and the criterion, level and margin that fail
+//! there.
 
 use crate::capacity::Capacities;
 use crate::curves::{
     AdmissibleRange, CurvePoint, DesignPoint, Method, SampleCase, common_normals, fragility_curves_with,
 };
-use crate::error::Result;
+use crate::error::{FragilityError, Result};
 use crate::models::ModelSet;
 use crate::risk::HazardCurve;
 
@@ -39,6 +52,98 @@ pub const HAZUS_REPAIR_COST_RATIOS: [f64; 4] = [0.03, 0.08, 0.25, 1.0];
 
 /// Sub-points per hazard segment of the decision's rate integrals.
 pub const DECISION_HAZARD_SUBPOINTS: usize = 8;
+
+/// The default tolerance of a criterion, absolute probability (module docs).
+pub const DEFAULT_DECISION_TOLERANCE: f64 = 0.01;
+
+/// How the criteria are read (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DecisionRule {
+    /// A criterion fails only where P_rocking - P_as-built exceeds this (absolute
+    /// probability, in [0, 1)).
+    pub tolerance: f64,
+    /// The IM range of the data, (from, to) in the unit of the levels (PGV: m/s): the
+    /// criteria are read only at levels within it; None: at every level.
+    pub data_range: Option<(f64, f64)>,
+}
+
+impl Default for DecisionRule {
+    /// [`DEFAULT_DECISION_TOLERANCE`], every level.
+    fn default() -> Self {
+        DecisionRule { tolerance: DEFAULT_DECISION_TOLERANCE, data_range: None }
+    }
+}
+
+impl DecisionRule {
+    /// The default tolerance within `data_range`.
+    pub fn within(data_range: (f64, f64)) -> DecisionRule {
+        DecisionRule { data_range: Some(data_range), ..Default::default() }
+    }
+
+    /// Checks the tolerance and the range.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tolerance.is_finite() && (0.0..1.0).contains(&self.tolerance)) {
+            return Err(FragilityError::Invalid {
+                what: "decision tolerance",
+                value: self.tolerance,
+                reason: "must lie in [0, 1)",
+            });
+        }
+        if let Some((lo, hi)) = self.data_range
+            && !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo)
+        {
+            return Err(FragilityError::Invalid {
+                what: "decision data range (from)",
+                value: lo,
+                reason: "the range must be finite, positive and increasing",
+            });
+        }
+        Ok(())
+    }
+
+    /// The levels of `pgvs` within the data range (a relative 1e-9 of slack at its
+    /// ends); an error naming the range when none is.
+    pub fn levels(&self, pgvs: &[f64]) -> Result<Vec<f64>> {
+        self.validate()?;
+        let Some((lo, hi)) = self.data_range else { return Ok(pgvs.to_vec()) };
+        let v: Vec<f64> = pgvs.iter().copied().filter(|&x| x >= lo * (1.0 - 1e-9) && x <= hi * (1.0 + 1e-9)).collect();
+        if v.is_empty() {
+            return Err(FragilityError::Invalid {
+                what: "decision levels",
+                value: pgvs.first().copied().unwrap_or(f64::NAN),
+                reason: "no level lies within the range of the data",
+            });
+        }
+        Ok(v)
+    }
+
+    /// Whether an excess fails the criterion.
+    pub fn fails(&self, excess: f64) -> bool {
+        excess > self.tolerance
+    }
+}
+
+/// What sets one end of an admissible range.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RangeEnd {
+    /// The end, rad.
+    pub alpha_rad: f64,
+    /// The first alpha of the sweep beyond it (None: the end of the sweep).
+    pub beyond_rad: Option<f64>,
+    /// What fails there: `overturning`, `column damage`, `both`, or `end of the sweep`.
+    pub criterion: String,
+    /// The failing criterion's margin there (the larger excess when both fail).
+    pub margin: Option<Margin>,
+}
+
+/// What sets each end of an admissible range.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RangeEnds {
+    /// The smallest admissible alpha and the alpha below it.
+    pub lower: RangeEnd,
+    /// The largest admissible alpha and the alpha above it.
+    pub upper: RangeEnd,
+}
 
 /// One criterion at one alpha.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -128,6 +233,14 @@ pub struct DesignDecision {
     pub cost_optimal_alpha: f64,
     /// Rocking at the cost-optimal alpha costs less a year than the as-built bridge.
     pub rocking_cheaper: bool,
+    /// The rule the criteria were read with.
+    pub rule: DecisionRule,
+    /// The first and last level the criteria were read at.
+    pub levels_read: (f64, f64),
+    /// The largest spacing of the alpha sweep, rad: the resolution of each end.
+    pub alpha_step_rad: f64,
+    /// What sets each end of the admissible range (None without one).
+    pub ends: Option<RangeEnds>,
 }
 
 /// The three numbers of `summary.json`'s `design_answer` for one model set (radians).
@@ -165,28 +278,35 @@ pub fn repair_cost_ratios(p: &CurvePoint) -> (f64, f64) {
 /// The curves of a decision route: curve points of a case at the given PGVs.
 pub type CurveFn<'a> = dyn Fn(&SampleCase, &[f64]) -> Result<Vec<CurvePoint>> + Sync + 'a;
 
+/// The failing criteria's name: `neither`, `overturning`, `column damage` or `both`.
+pub fn binding_name(overturn_fails: bool, column_fails: bool) -> &'static str {
+    match (overturn_fails, column_fails) {
+        (false, false) => "neither",
+        (true, false) => "overturning",
+        (false, true) => "column damage",
+        (true, true) => "both",
+    }
+}
+
 /// The decision over `alphas` (module docs) for the bridge `case` (its alpha replaced),
-/// the criteria over `pgvs`, the rates on `hazard`, with `curves` giving the route's
-/// probabilities.
+/// the criteria over the levels of `pgvs` within `rule`'s data range and with its
+/// tolerance, the rates on `hazard`, with `curves` giving the route's probabilities.
 pub fn decide(
     curves: &CurveFn,
     case: &SampleCase,
     alphas: &[f64],
     pgvs: &[f64],
     hazard: &HazardCurve,
+    rule: &DecisionRule,
 ) -> Result<DesignDecision> {
+    let pgvs = rule.levels(pgvs)?;
     let (pts, w) = hazard.integration_points_with(DECISION_HAZARD_SUBPOINTS);
     let mut rows = Vec::with_capacity(alphas.len());
     for &a in alphas {
         let c = SampleCase { alpha_rad: a, ..*case };
-        let curve = curves(&c, pgvs)?;
+        let curve = curves(&c, &pgvs)?;
         let (overturn, column) = (Margin::overturn(&curve), Margin::column(&curve));
-        let binding = match (overturn.max_excess > 0.0, column.max_excess > 0.0) {
-            (false, false) => "neither",
-            (true, false) => "overturning",
-            (false, true) => "column damage",
-            (true, true) => "both",
-        };
+        let binding = binding_name(rule.fails(overturn.max_excess), rule.fails(column.max_excess));
         let mean_p_column = curve.iter().map(|p| p.p_column).sum::<f64>() / curve.len().max(1) as f64;
         let hz = curves(&c, &pts)?;
         let sum = |f: &dyn Fn(&CurvePoint) -> f64| hz.iter().zip(&w).map(|(p, w)| w * f(p)).sum::<f64>();
@@ -202,7 +322,7 @@ pub fn decide(
             asbuilt_cost: sum(&|p| repair_cost_ratios(p).1),
         });
     }
-    Ok(summarise(rows))
+    Ok(summarise(rows, *rule, (pgvs[0], pgvs[pgvs.len() - 1])))
 }
 
 fn argmin(rows: &[AlphaDecision], f: impl Fn(&AlphaDecision) -> f64) -> Option<&AlphaDecision> {
@@ -212,11 +332,39 @@ fn argmin(rows: &[AlphaDecision], f: impl Fn(&AlphaDecision) -> f64) -> Option<&
     })
 }
 
-/// The readings of a sweep (module docs).
-pub fn summarise(rows: Vec<AlphaDecision>) -> DesignDecision {
-    let adm: Vec<f64> = rows.iter().filter(|r| r.binding == "neither").map(|r| r.alpha_rad).collect();
-    let admissible = (!adm.is_empty()).then(|| (adm[0], adm[adm.len() - 1]));
-    let lower_end = rows.iter().find(|r| r.overturn.max_excess <= 0.0).map(|r| r.alpha_rad);
+/// What sets one end: the row beyond it (None at the end of the sweep).
+fn range_end(end: &AlphaDecision, beyond: Option<&AlphaDecision>) -> RangeEnd {
+    let Some(b) = beyond else {
+        return RangeEnd {
+            alpha_rad: end.alpha_rad,
+            beyond_rad: None,
+            criterion: "end of the sweep".to_string(),
+            margin: None,
+        };
+    };
+    let margin = match b.binding.as_str() {
+        "overturning" => Some(b.overturn),
+        "column damage" => Some(b.column),
+        "both" => Some(if b.overturn.max_excess >= b.column.max_excess { b.overturn } else { b.column }),
+        _ => None,
+    };
+    RangeEnd { alpha_rad: end.alpha_rad, beyond_rad: Some(b.alpha_rad), criterion: b.binding.clone(), margin }
+}
+
+/// The readings of a sweep (module docs) whose bindings were read with `rule` at the
+/// levels from `levels_read.0` to `levels_read.1`.
+pub fn summarise(rows: Vec<AlphaDecision>, rule: DecisionRule, levels_read: (f64, f64)) -> DesignDecision {
+    let ok: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].binding == "neither").collect();
+    let admissible = (!ok.is_empty()).then(|| (rows[ok[0]].alpha_rad, rows[ok[ok.len() - 1]].alpha_rad));
+    let ends = (!ok.is_empty()).then(|| {
+        let (lo, hi) = (ok[0], ok[ok.len() - 1]);
+        RangeEnds {
+            lower: range_end(&rows[lo], lo.checked_sub(1).map(|i| &rows[i])),
+            upper: range_end(&rows[hi], rows.get(hi + 1)),
+        }
+    });
+    let alpha_step_rad = rows.windows(2).map(|p| (p[1].alpha_rad - p[0].alpha_rad).abs()).fold(0.0, f64::max);
+    let lower_end = rows.iter().find(|r| !rule.fails(r.overturn.max_excess)).map(|r| r.alpha_rad);
     let upper_end = argmin(&rows, |r| r.mean_p_column).map(|r| r.alpha_rad);
     let paper_reading = match (lower_end, upper_end) {
         (Some(lo), Some(hi)) if lo <= hi => Some((lo, hi)),
@@ -234,14 +382,19 @@ pub fn summarise(rows: Vec<AlphaDecision>) -> DesignDecision {
         least_overturning_alpha: least.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
         cost_optimal_alpha: cost.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
         rocking_cheaper: cost.is_some_and(|r| r.rocking_cost < r.asbuilt_cost),
+        rule,
+        levels_read,
+        alpha_step_rad,
+        ends,
         rows,
     }
 }
 
 /// The slenderness design of section 5: for each alpha, whether rocking overturning P_O
 /// stays below the as-built DS4 probability and rocking column damage P_C below the
-/// as-built DS1 probability at every PGV of `pgvs` (a tolerance of 1e-3 absorbs Monte
-/// Carlo noise where both are near 0 or 1). Returns the sweep and the admissible range
+/// as-built DS1 probability, within `rule`'s tolerance, at every PGV of `pgvs` within
+/// its data range (with Monte Carlo the tolerance is at least 1e-3, which absorbs the
+/// noise where both are near 0 or 1). Returns the sweep and the admissible range
 /// (smallest and largest admissible alpha), if any.
 pub fn alpha_sweep(
     models: &ModelSet,
@@ -250,10 +403,12 @@ pub fn alpha_sweep(
     alphas: &[f64],
     pgvs: &[f64],
     method: Method,
+    rule: &DecisionRule,
 ) -> Result<(Vec<DesignPoint>, AdmissibleRange)> {
+    let pgvs = &rule.levels(pgvs)?;
     let tol = match method {
-        Method::ClosedForm => 0.0,
-        Method::MonteCarlo { .. } => 1e-3,
+        Method::ClosedForm => rule.tolerance,
+        Method::MonteCarlo { .. } => rule.tolerance.max(1e-3),
     };
     let mut pts = Vec::with_capacity(alphas.len());
     let cache = common_normals(method);
@@ -303,6 +458,9 @@ mod tests {
         assert!((r - (0.05 + 0.03 * 0.4)).abs() < 1e-15, "{r}");
     }
 
+    /// Criteria read with no tolerance at every level.
+    const EXACT: DecisionRule = DecisionRule { tolerance: 0.0, data_range: None };
+
     fn row(alpha: f64, o: f64, c: f64, mean_pc: f64, rate_o: f64, rate4: f64, cost: f64) -> AlphaDecision {
         let m = |x: f64| Margin { max_excess: x, pgv_m_s: 1.0, rocking: 0.0, asbuilt: 0.0 };
         AlphaDecision {
@@ -336,7 +494,7 @@ mod tests {
             row(0.25, -0.02, -0.01, 0.25, 8e-4, 1e-3, 0.4),
             row(0.3, -0.03, 0.02, 0.2, 5e-4, 1e-3, 0.45),
         ];
-        let d = summarise(rows);
+        let d = summarise(rows, EXACT, (1.0, 1.0));
         assert_eq!(d.admissible, Some((0.2, 0.25)));
         assert_eq!(d.lower_end, Some(0.2));
         assert_eq!(d.upper_end, Some(0.3));
@@ -345,7 +503,11 @@ mod tests {
         assert_eq!(d.cost_optimal_alpha, 0.25);
         assert!(d.rocking_cheaper);
         // A sweep where overturning never falls below: no lower end, no reading.
-        let d = summarise(vec![row(0.1, 0.2, -0.1, 0.5, 1e-2, 1e-3, 0.9), row(0.2, 0.1, -0.1, 0.4, 5e-3, 1e-3, 0.8)]);
+        let d = summarise(
+            vec![row(0.1, 0.2, -0.1, 0.5, 1e-2, 1e-3, 0.9), row(0.2, 0.1, -0.1, 0.4, 5e-3, 1e-3, 0.8)],
+            EXACT,
+            (1.0, 1.0),
+        );
         assert_eq!((d.admissible, d.lower_end, d.paper_reading, d.risk_optimal_alpha), (None, None, None, None));
         assert_eq!(d.least_overturning_alpha, 0.2);
         assert!(!d.rocking_cheaper);
@@ -370,7 +532,7 @@ mod tests {
     fn decide_on_hand_designed_curves() {
         let hazard = HazardCurve::example();
         let alphas = [0.1, 0.15, 0.22, 0.24, 0.3];
-        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard).unwrap();
+        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &EXACT).unwrap();
         let binding: Vec<&str> = d.rows.iter().map(|r| r.binding.as_str()).collect();
         assert_eq!(binding, ["overturning", "overturning", "neither", "neither", "column damage"]);
         assert_eq!(d.admissible, Some((0.22, 0.24)));
@@ -399,6 +561,53 @@ mod tests {
         // the least overturning rate at the widest footing, below the as-built DS4 rate.
         assert_eq!((d.lower_end, d.upper_end, d.paper_reading), (Some(0.22), Some(0.1), None));
         assert_eq!((d.least_overturning_alpha, d.risk_optimal_alpha), (0.3, Some(0.3)));
+    }
+
+    #[test]
+    fn tolerance_data_range_and_the_ends_of_the_range() {
+        // The hand curves: P_O - P_DS4 = PGV (0.2 - alpha), P_C - P_DS1 = PGV (alpha - 0.25).
+        let hazard = HazardCurve::example();
+        let alphas = [0.17, 0.19, 0.22, 0.24, 0.26, 0.28];
+        // Exactly: 0.22-0.24 admissible; 0.19 fails on overturning by 0.01 at PGV 1, 0.26
+        // on column damage by 0.01 at PGV 1.
+        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &EXACT).unwrap();
+        assert_eq!(d.admissible, Some((0.22, 0.24)));
+        let e = d.ends.as_ref().unwrap();
+        assert_eq!(
+            (e.lower.alpha_rad, e.lower.beyond_rad, e.lower.criterion.as_str()),
+            (0.22, Some(0.19), "overturning")
+        );
+        let m = e.lower.margin.unwrap();
+        assert!((m.max_excess - 0.01).abs() < 1e-12 && m.pgv_m_s == 1.0, "{m:?}");
+        assert_eq!(
+            (e.upper.alpha_rad, e.upper.beyond_rad, e.upper.criterion.as_str()),
+            (0.24, Some(0.26), "column damage")
+        );
+        assert!((e.upper.margin.unwrap().max_excess - 0.01).abs() < 1e-12);
+        assert!((d.alpha_step_rad - 0.03).abs() < 1e-12 && d.levels_read == (0.5, 1.0));
+        // A tolerance of 0.015 lets both excesses of 0.01 pass: 0.19-0.26; 0.17 fails by
+        // 0.03 > 0.015 and 0.28 by 0.03.
+        let tol = DecisionRule { tolerance: 0.015, data_range: None };
+        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &tol).unwrap();
+        assert_eq!(d.admissible, Some((0.19, 0.26)));
+        assert_eq!(d.lower_end, Some(0.19));
+        let e = d.ends.unwrap();
+        assert_eq!((e.lower.beyond_rad, e.upper.beyond_rad), (Some(0.17), Some(0.28)));
+        // Reading only PGV 0.5 (the data's range): the excesses halve, to 0.015 at 0.17
+        // and 0.28, within a tolerance of 0.016, so the range reaches the sweep's ends.
+        let within = DecisionRule { tolerance: 0.016, data_range: Some((0.4, 0.6)) };
+        let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &within).unwrap();
+        assert_eq!(d.levels_read, (0.5, 0.5));
+        assert_eq!(d.admissible, Some((0.17, 0.28)));
+        let e = d.ends.unwrap();
+        assert_eq!((e.lower.beyond_rad, e.lower.criterion.as_str()), (None, "end of the sweep"));
+        // No level in the range, a negative tolerance, a reversed range: errors.
+        let none = DecisionRule { tolerance: 0.01, data_range: Some((3.0, 4.0)) };
+        assert!(decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &none).is_err());
+        assert!(DecisionRule { tolerance: -0.1, data_range: None }.validate().is_err());
+        assert!(DecisionRule { tolerance: f64::NAN, data_range: None }.validate().is_err());
+        assert!(DecisionRule { tolerance: 0.0, data_range: Some((2.0, 1.0)) }.validate().is_err());
+        assert_eq!(DecisionRule::default().tolerance, DEFAULT_DECISION_TOLERANCE);
     }
 
     #[test]

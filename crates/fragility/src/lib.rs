@@ -32,7 +32,10 @@ pub use curves::{
     alpha_grid, common_normals, fragility_curves, fragility_curves_with, named_range, pgv_levels, scenario_point,
     total_probability,
 };
-pub use decision::{DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, alpha_sweep, decide};
+pub use decision::{
+    DEFAULT_DECISION_TOLERANCE, DecisionRule, DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, alpha_sweep,
+    decide,
+};
 pub use error::{FragilityError, Result};
 pub use models::{ClassModel, DemandModel, LinearPredictor, ModelSet, STUDY_PAPER_FORM_RON, STUDY_STEPWISE_RON};
 pub use montecarlo::{CommonNormals, exceedance_closed, exceedance_mc};

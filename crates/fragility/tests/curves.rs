@@ -3,6 +3,9 @@
 use approx::assert_relative_eq;
 use rockfrag_fragility::*;
 
+/// The criteria read exactly (no tolerance) at every level.
+const EXACT: DecisionRule = DecisionRule { tolerance: 0.0, data_range: None };
+
 #[test]
 fn paper_models_by_monte_carlo_agree_with_the_closed_form() {
     let pgvs = pgv_levels(0.05, 2.0, 12).unwrap();
@@ -91,7 +94,7 @@ fn design_sweep_and_bad_input() {
     // corrected Eq. (15) none is (the study's "none"): both outcomes are checked.
     for (models, all) in [(ModelSet::paper(), true), (ModelSet::paper_corrected(), false)] {
         let (pts, range) =
-            alpha_sweep(&models, &caps, &SampleCase::default(), &alphas, &pgvs, Method::ClosedForm).unwrap();
+            alpha_sweep(&models, &caps, &SampleCase::default(), &alphas, &pgvs, Method::ClosedForm, &EXACT).unwrap();
         assert_eq!(pts.len(), 21);
         let mut admissible = Vec::new();
         for (p, &a) in pts.iter().zip(&alphas) {

@@ -28,6 +28,36 @@ pub fn kfold(n: usize, k: usize, seed: u64) -> Result<Vec<Vec<usize>>> {
     Ok(folds)
 }
 
+/// Test-row indices of `k` folds grouped by `groups[i]` (e.g. a case's bridge): every
+/// row of a group falls in one fold, so that a fold's test rows are groups the
+/// training rows never saw (grouped k-fold, as scikit-learn's `GroupKFold` means it;
+/// here the distinct groups are shuffled by [`kfold`] with `seed` and dealt to the
+/// folds in turn). Rows of each fold in increasing order.
+pub fn group_kfold(groups: &[usize], k: usize, seed: u64) -> Result<Vec<Vec<usize>>> {
+    let mut distinct: Vec<usize> = groups.to_vec();
+    distinct.sort_unstable();
+    distinct.dedup();
+    if k < 2 || k > distinct.len() {
+        return Err(LearnError::Invalid {
+            what: "folds",
+            reason: format!("need 2 <= k <= groups, got k = {k}, {} groups", distinct.len()),
+        });
+    }
+    let group_folds = kfold(distinct.len(), k, seed)?;
+    let mut fold_of = vec![0usize; distinct.len()];
+    for (f, members) in group_folds.iter().enumerate() {
+        for &g in members {
+            fold_of[g] = f;
+        }
+    }
+    let mut folds = vec![Vec::new(); k];
+    for (i, g) in groups.iter().enumerate() {
+        let pos = distinct.binary_search(g).expect("every group is in the distinct list");
+        folds[fold_of[pos]].push(i);
+    }
+    Ok(folds)
+}
+
 fn train_of(n: usize, test: &[usize]) -> Vec<usize> {
     let mut mark = vec![true; n];
     test.iter().for_each(|&i| mark[i] = false);
@@ -185,4 +215,31 @@ pub fn weight_sensitivity(
         .min_by(|a, b| (a.accuracy - a.recall).abs().total_cmp(&(b.accuracy - b.recall).abs()))
         .ok_or(LearnError::Invalid { what: "weight factors", reason: "none given".into() })?;
     Ok((pts, best))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Grouped folds keep each group whole, cover every row once, and are the same for
+    /// the same seed (hand-checked property of the construction).
+    #[test]
+    fn group_kfold_keeps_groups_whole() {
+        let groups: Vec<usize> = (0..60).map(|i| (i / 3) * 7).collect();
+        let folds = group_kfold(&groups, 5, 11).unwrap();
+        let mut seen = vec![0; groups.len()];
+        for f in &folds {
+            assert!(!f.is_empty());
+            for &i in f {
+                seen[i] += 1;
+                // Every row of i's group is in this fold.
+                assert!(groups.iter().enumerate().filter(|(_, g)| **g == groups[i]).all(|(j, _)| f.contains(&j)));
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+        // 20 groups of 3 rows dealt to 5 folds: 4 groups, 12 rows each.
+        assert!(folds.iter().all(|f| f.len() == 12));
+        assert_eq!(folds, group_kfold(&groups, 5, 11).unwrap());
+        assert!(group_kfold(&groups, 21, 11).is_err());
+    }
 }

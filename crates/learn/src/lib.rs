@@ -20,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod bootstrap;
+mod calibration;
 mod cv;
 mod data;
 mod error;
@@ -33,7 +34,8 @@ pub mod separation;
 mod stepwise;
 mod stripe_fit;
 
-pub use cv::{ClassifierCv, RegressionCv, WeightPoint, cv_logistic, cv_ols, kfold, weight_sensitivity};
+pub use calibration::{ReliabilityBin, brier, prior_corrected, reliability};
+pub use cv::{ClassifierCv, RegressionCv, WeightPoint, cv_logistic, cv_ols, group_kfold, kfold, weight_sensitivity};
 pub use data::Dataset;
 pub use error::{LearnError, Result};
 pub use firth::{FirthFit, fit_firth, fit_firth_estimate};

@@ -1136,7 +1136,8 @@ fn read_cases<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>
     out_dir, bridge = "fig21", motions = "fema-p695", records = None, stripes = "pgv:0.1:2.0:10",
     alphas = "pi/30:pi/8:8", impact_rule = "contact", asbuilt = "fibre", integration = "hinge",
     models = None, hazard = "example", bootstrap = 500, seed = 1, export = Vec::new(),
-    scale_min = 0.2, scale_max = 5.0, population = None, massless_footing = false
+    scale_min = 0.2, scale_max = 5.0, population = None, massless_footing = false,
+    tolerance = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE
 ))]
 #[allow(
     clippy::too_many_arguments,
@@ -1162,6 +1163,7 @@ fn assess<'py>(
     scale_max: f64,
     population: Option<String>,
     massless_footing: bool,
+    tolerance: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
         let req = rockfrag_study::assess::request::AssessRequest {
@@ -1182,6 +1184,7 @@ fn assess<'py>(
             seed,
             massless_footing,
             export,
+            tolerance,
         };
         let out = out_dir.clone();
         py.detach(move || -> Result<(), StudyError> {

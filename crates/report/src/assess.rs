@@ -6,8 +6,8 @@
 use crate::plot::{Chart, Series, Style, render_svg};
 use rockfrag_fragility::AdmissibleRange;
 use rockfrag_study::Result;
-use rockfrag_study::assess::Assessment;
 use rockfrag_study::assess::fit::{CurveSet, DirectCurve};
+use rockfrag_study::assess::{Assessment, Q_DS4, Q_P_C, Q_P_O};
 use rockfrag_study::io::write_atomic;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -124,27 +124,27 @@ fn figures(a: &Assessment, dir: &Path, prefix: &str, per_alpha: bool) -> Result<
                 curve_series("P_O direct (fit)", &c.rocking[i][1], &a.levels, xs, 1, Style::Line),
                 Series {
                     name: "P_O direct (observed)".into(),
-                    points: pts(&|r| Some(r.direct[0])),
+                    points: pts(&|r| Some(r.direct[Q_P_O])),
                     style: Style::Points,
                     color: Some(1),
                 },
                 Series {
                     name: "P_O surrogate, own IMs".into(),
-                    points: pts(&|r| Some(r.own[0])),
+                    points: pts(&|r| Some(r.own[Q_P_O])),
                     style: Style::Dashed,
                     color: Some(1),
                 },
                 curve_series("P_C direct (fit)", &c.rocking[i][2], &a.levels, xs, 2, Style::Line),
                 Series {
                     name: "P_C surrogate, own IMs".into(),
-                    points: pts(&|r| Some(r.own[1])),
+                    points: pts(&|r| Some(r.own[Q_P_C])),
                     style: Style::Dashed,
                     color: Some(2),
                 },
                 curve_series("as built DS4 direct (fit)", &c.asbuilt[3], &a.levels, xs, 0, Style::Line),
                 Series {
                     name: "as built DS4 surrogate, own IMs".into(),
-                    points: pts(&|r| Some(r.own[4])),
+                    points: pts(&|r| Some(r.own[Q_DS4])),
                     style: Style::Dashed,
                     color: Some(0),
                 },
@@ -152,7 +152,7 @@ fn figures(a: &Assessment, dir: &Path, prefix: &str, per_alpha: bool) -> Result<
             if rows.iter().any(|r| r.fixed.is_some()) {
                 s.push(Series {
                     name: "P_O surrogate, Fig. 21 fixed IMs".into(),
-                    points: pts(&|r| r.fixed.map(|f| f[0])),
+                    points: pts(&|r| r.fixed.map(|f| f[Q_P_O])),
                     style: Style::Points,
                     color: Some(4),
                 });
@@ -214,6 +214,9 @@ struct View {
     risk_optimal: String,
     cost_optimal: String,
     rocking_cheaper: bool,
+    tolerance: f64,
+    alpha_step_rad: f64,
+    ends: Option<rockfrag_fragility::decision::RangeEnds>,
     rows: Vec<AlphaView>,
     replicates: usize,
     any_admissible_share: Option<f64>,
@@ -276,6 +279,9 @@ fn view(a: &Assessment, figures: Vec<Figure>) -> View {
         risk_optimal: opt_alpha(d.risk_optimal_alpha),
         cost_optimal: opt_alpha(Some(d.cost_optimal_alpha)),
         rocking_cheaper: d.rocking_cheaper,
+        tolerance: d.rule.tolerance,
+        alpha_step_rad: d.alpha_step_rad,
+        ends: d.ends.clone(),
         rows,
         replicates: a.bootstrap.as_ref().map(|b| b.replicates).unwrap_or(0),
         any_admissible_share: a.bootstrap.as_ref().map(|b| b.any_admissible_share),

@@ -499,3 +499,53 @@ pub fn decision(dir: &Path, a: &Analysis) -> Result<DecisionFigures> {
     )?;
     Ok(DecisionFigures { margins: f1, rates: f2 })
 }
+
+/// Fig. 26: reliability diagrams of the held-out cloud, one chart per model set of the
+/// first two (the study's paper form and stepwise) and one of P(O|U) by every set:
+/// predicted probability against the observed share per bin, with the diagonal.
+/// Returns (file, caption) pairs.
+pub fn validation(dir: &Path, v: &rockfrag_study::validation::ValidationResults) -> Result<Vec<(String, String)>> {
+    let chart = |title: String, series: Vec<Series>| Chart {
+        title,
+        x_label: "predicted probability".into(),
+        y_label: "observed share".into(),
+        x_log: false,
+        y_range: Some((0.0, 1.0)),
+        x_range: Some((0.0, 1.0)),
+        diagonal: true,
+        series,
+    };
+    let pts = |r: &rockfrag_study::validation::CloudRow| -> Vec<(f64, f64)> {
+        r.bins.iter().filter(|b| b.n >= 5).map(|b| (b.predicted, b.observed)).collect()
+    };
+    let mut out = Vec::new();
+    let mut sets: Vec<&str> = Vec::new();
+    for r in &v.cloud {
+        if !sets.contains(&r.set.as_str()) {
+            sets.push(&r.set);
+        }
+    }
+    let show = ["p_u", "p_o_given_u", "p_o", "p_c", "asbuilt_ds4"];
+    for (k, set) in sets.iter().take(2).enumerate() {
+        let series: Vec<Series> = v
+            .cloud
+            .iter()
+            .filter(|r| r.set == *set && show.contains(&r.quantity.as_str()))
+            .enumerate()
+            .map(|(c, r)| Series { name: r.quantity.clone(), points: pts(r), style: Style::Line, color: Some(c) })
+            .collect();
+        let title = format!("Held-out cloud: reliability of {set} (bins of at least 5 cases)");
+        let file = save(dir, &format!("fig26_validation_reliability_{k}.svg"), &chart(title.clone(), series))?;
+        out.push((file, title));
+    }
+    let series: Vec<Series> = v
+        .cloud
+        .iter()
+        .filter(|r| r.quantity == "p_o_given_u")
+        .enumerate()
+        .map(|(c, r)| Series { name: r.set.clone(), points: pts(r), style: Style::Line, color: Some(c) })
+        .collect();
+    let title = "Held-out cloud: reliability of P(O|U) by every model set".to_string();
+    out.push((save(dir, "fig26_validation_p_o_given_u.svg", &chart(title.clone(), series))?, title));
+    Ok(out)
+}

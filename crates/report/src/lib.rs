@@ -69,6 +69,8 @@ pub struct FigureFiles {
     pub decision: figures::DecisionFigures,
     /// The direct check's figures (Fig. 25).
     pub direct: Vec<DirectFigure>,
+    /// The held-out validation's reliability diagrams (Fig. 26; empty without one).
+    pub validation: Vec<DirectFigure>,
 }
 
 /// A figure of the direct check.
@@ -96,6 +98,12 @@ pub fn draw_figures(out: &Path, a: &Analysis, cfg: &StudyConfig) -> Result<Figur
                 .collect(),
             None => Vec::new(),
         },
+        validation: match &a.results.validation {
+            Some(v) => {
+                figures::validation(out, v)?.into_iter().map(|(file, caption)| DirectFigure { file, caption }).collect()
+            }
+            None => Vec::new(),
+        },
     })
 }
 
@@ -103,6 +111,27 @@ pub fn draw_figures(out: &Path, a: &Analysis, cfg: &StudyConfig) -> Result<Figur
 /// `report.html` from the same markdown with the figures of `out` inline ([`html`]).
 pub fn write_report(results: &StudyResults, figs: &FigureFiles, out: &Path) -> Result<()> {
     let md = render::render("report.md.j2", results, figs)?;
+    write_atomic(&out.join("report.md"), &md)?;
+    let page = html::report_html(&md, out).map_err(StudyError::from)?;
+    write_atomic(&out.join("report.html"), &page)?;
+    Ok(())
+}
+
+/// `rockfrag validate`'s report: the held-out validation's figures (Fig. 26) and
+/// `report.md` / `report.html` of its section alone, into `out`.
+pub fn write_validation_report(v: &rockfrag_study::validation::ValidationResults, out: &Path) -> Result<()> {
+    let figs: Vec<DirectFigure> =
+        figures::validation(out, v)?.into_iter().map(|(file, caption)| DirectFigure { file, caption }).collect();
+    #[derive(serde::Serialize)]
+    struct Results<'a> {
+        validation: &'a rockfrag_study::validation::ValidationResults,
+    }
+    #[derive(serde::Serialize)]
+    struct Figs {
+        validation: Vec<DirectFigure>,
+    }
+    let md = render::render_value("validation.md.j2", &Results { validation: v }, &Figs { validation: figs })?;
+    let md = format!("# rockfrag validate\n{md}");
     write_atomic(&out.join("report.md"), &md)?;
     let page = html::report_html(&md, out).map_err(StudyError::from)?;
     write_atomic(&out.join("report.html"), &page)?;

@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 17] = [
+const TEMPLATES: [(&str, &str); 18] = [
     ("assess.md.j2", include_str!("../templates/assess.md.j2")),
     ("direct.md.j2", include_str!("../templates/direct.md.j2")),
     ("report.md.j2", include_str!("../templates/report.md.j2")),
@@ -27,6 +27,7 @@ const TEMPLATES: [(&str, &str); 17] = [
     ("stripes.md.j2", include_str!("../templates/stripes.md.j2")),
     ("impact_rules.md.j2", include_str!("../templates/impact_rules.md.j2")),
     ("closing.md.j2", include_str!("../templates/closing.md.j2")),
+    ("validation.md.j2", include_str!("../templates/validation.md.j2")),
 ];
 
 /// Errors of rendering: a template that does not parse or a value it cannot print.

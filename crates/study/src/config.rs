@@ -423,9 +423,16 @@ pub struct StudyConfig {
     pub pgv_to_m_s: f64,
     /// Number of PGV levels.
     pub pgv_levels: usize,
+    /// The slenderness decision's tolerance: a criterion fails only where
+    /// P_rocking - P_as-built exceeds it (absolute probability), read within the PGV
+    /// range of the cases (`rockfrag_fragility::decision::DecisionRule`; 0.01 by default).
+    pub decision_tolerance: f64,
     /// The Fig. 21 bridge by direct multiple-stripe simulation on the study's motion set
     /// (None: not run).
     pub direct: Option<DirectCheck>,
+    /// Every model set checked against direct simulation on held-out bridges
+    /// (`crate::validation`; None: not run, `rockfrag study --validate` sets the default).
+    pub validation: Option<Validation>,
 }
 
 impl StudyConfig {
@@ -560,6 +567,12 @@ impl StudyConfig {
         if !(self.pgv_from_m_s > 0.0 && self.pgv_to_m_s >= self.pgv_from_m_s && self.pgv_levels >= 2) {
             bail!("PGV levels: need 0 < from <= to and at least 2 levels");
         }
+        if let Some(v) = &self.validation {
+            v.check()?;
+        }
+        if !(self.decision_tolerance.is_finite() && (0.0..1.0).contains(&self.decision_tolerance)) {
+            bail!("decision_tolerance must lie in [0, 1), got {}", self.decision_tolerance);
+        }
         if self.weight_factors.iter().any(|w| !(w.is_finite() && *w > 0.0)) || self.weight_factors.is_empty() {
             bail!("weight_factors must be positive");
         }
@@ -588,4 +601,55 @@ pub fn config_ron(cfg: &StudyConfig) -> Result<String> {
 /// configuration carry the same hash, and the merge refuses a mismatch.
 pub fn config_hash(cfg: &StudyConfig) -> Result<String> {
     Ok(crate::io::fnv1a_hex(&format!("{}\n{}", env!("CARGO_PKG_VERSION"), config_ron(cfg)?)))
+}
+
+/// The validation of a study (`validation` of the configuration).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Validation {
+    /// Held-out bridges K.
+    pub bridges: usize,
+    /// Seed of their population, and of the cloud's motions and design.
+    pub seed: u64,
+    /// Motions per bridge of the held-out cloud (a).
+    pub motions: usize,
+    /// Records of the study's motion set for the stripes (b), evenly spaced (0: all).
+    pub records: usize,
+    /// Stripes of (b), `IM:FROM:TO:N` (PGV).
+    pub stripes: String,
+    /// The sweep of (b), `FROM:TO:N`.
+    pub alphas: String,
+}
+
+impl Default for Validation {
+    /// K = 12 bridges, seed 20261224, 40 motions each, 50 records on 6 PGV stripes from
+    /// 0.25 to 2 m/s, alpha pi/20 to pi/8 in 4.
+    fn default() -> Self {
+        Validation {
+            bridges: 12,
+            seed: 20261224,
+            motions: 40,
+            records: 50,
+            stripes: "pgv:0.25:2.0:6".into(),
+            alphas: "pi/20:pi/8:4".into(),
+        }
+    }
+}
+
+impl Validation {
+    /// Checks the values (the stripes and alphas as `assess` takes them).
+    pub fn check(&self) -> Result<()> {
+        if self.bridges == 0 {
+            bail!("validation: bridges 0: at least one held-out bridge");
+        }
+        if self.motions == 0 {
+            bail!("validation: motions 0: at least one motion per held-out bridge");
+        }
+        let st = Stripes::parse(&self.stripes).map_err(|e| crate::StudyError::Invalid(format!("validation: {e}")))?;
+        if st.im != StripeIm::Pgv {
+            bail!("validation: stripes {:?}: the model sets are PGV models; use pgv:FROM:TO:N", self.stripes);
+        }
+        parse_alphas(&self.alphas).map_err(|e| crate::StudyError::Invalid(format!("validation: {e}")))?;
+        Ok(())
+    }
 }

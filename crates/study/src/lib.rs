@@ -38,6 +38,7 @@ mod progress;
 pub mod run;
 pub mod selection;
 pub mod table;
+pub mod validation;
 
 pub use analysis::{Analysis, StudyResults};
 pub use config::{CONFIG_FILE, StudyConfig, config_hash, config_ron};

@@ -393,7 +393,22 @@ pub fn design_json(model_set: &str, d: &DesignDecision) -> Value {
         "least_overturning_alpha": json_num(d.least_overturning_alpha),
         "cost_optimal_alpha": json_num(d.cost_optimal_alpha),
         "rocking_cheaper": d.rocking_cheaper,
+        "tolerance": json_num(d.rule.tolerance),
+        "levels_read_m_s": [json_num(d.levels_read.0), json_num(d.levels_read.1)],
+        "alpha_step_rad": json_num(d.alpha_step_rad),
+        "ends": d.ends.as_ref().map(|e| json!({"lower": end_json(&e.lower), "upper": end_json(&e.upper)})),
         "alphas": rows,
+    })
+}
+
+/// What sets one end of an admissible range, as `design --json` prints it.
+fn end_json(e: &rockfrag_fragility::decision::RangeEnd) -> Value {
+    json!({
+        "alpha_rad": json_num(e.alpha_rad),
+        "beyond_rad": e.beyond_rad.map(json_num),
+        "criterion": e.criterion,
+        "excess": e.margin.map(|m| json_num(m.max_excess)),
+        "pgv_m_s": e.margin.map(|m| json_num(m.pgv_m_s)),
     })
 }
 

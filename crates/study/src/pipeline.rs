@@ -213,6 +213,50 @@ impl Study {
         Ok(())
     }
 
+    /// Stage 6c: every model set against direct simulation on held-out bridges
+    /// (`cfg.validation`; nothing when it is None), the held-out cloud's files in
+    /// `out/validation/`: into `a.results.validation` and `summary.json`'s `validation`.
+    pub fn validate(&self, inp: &Inputs, out: &Path, a: &mut Analysis) -> Result<()> {
+        if self.cfg.validation.is_none() {
+            return Ok(());
+        }
+        let (paper, corrected) =
+            (rockfrag_fragility::ModelSet::paper(), rockfrag_fragility::ModelSet::paper_corrected());
+        let l = &a.learned;
+        let mut sets: Vec<(String, &rockfrag_fragility::ModelSet)> =
+            vec![(analysis::paper_form_label(None), &l.paper_form), ("study, stepwise".into(), &l.stepwise)];
+        if let Some(w) = &l.paper_weighting {
+            sets.push(("study, paper form, paper weighting".into(), &w.weighted));
+            sets.push(("study, paper form, paper weighting prior-corrected".into(), &w.corrected));
+        }
+        sets.push(("paper (as printed)".into(), &paper));
+        sets.push(("paper_corrected".into(), &corrected));
+        let v = crate::validation::validate(&self.cfg, inp, &sets, &out.join("validation"))?;
+        a.results.summary.validation = Some(crate::analysis::summary::ValidationSummary {
+            bridges: v.config.bridges,
+            trusted_route: v.trusted.route.clone(),
+            sets: crate::analysis::OrderedMap(
+                v.verdicts
+                    .iter()
+                    .map(|s| {
+                        (
+                            s.set.clone(),
+                            crate::analysis::summary::SetSummary {
+                                bridges_passing: s.bridges_passing,
+                                worst_mean: s.worst_mean,
+                                worst_max: s.worst_max,
+                                worst_bin_gap: s.worst_bin_gap,
+                                passes: s.passes,
+                            },
+                        )
+                    })
+                    .collect(),
+            ),
+        });
+        a.results.validation = Some(v);
+        Ok(())
+    }
+
     /// Stage 7: the model files, `fragility.csv`, `decision.csv`, the figures and
     /// `report.md` (by `renderer`), `summary.json` and `timings.json` (`times`: the
     /// earlier stages' wall times, written there only, so that the report and the
@@ -232,6 +276,14 @@ impl Study {
         }
         write_atomic(&out.join("fragility.csv"), &a.fragility_csv)?;
         write_atomic(&out.join("decision.csv"), decision_csv(&a.results.decision))?;
+        if let Some(w) = &a.learned.paper_weighting {
+            write_atomic(&out.join("models_paper_weighting.ron"), w.weighted.to_ron())?;
+            write_atomic(&out.join("models_paper_weighting_prior_corrected.ron"), w.corrected.to_ron())?;
+        }
+        if let Some(v) = &a.results.validation {
+            write_atomic(&out.join("validation.csv"), crate::validation::validation_csv(v))?;
+            write_atomic(&out.join("validation_reliability.csv"), crate::validation::reliability_csv(v))?;
+        }
         times.extend(renderer.render(&self.cfg, a, out)?);
         write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&a.results.summary)?)?;
         let timings = serde_json::json!({
@@ -258,6 +310,11 @@ impl Study {
         let t = Instant::now();
         self.direct(inp, &mut a)?;
         times.push(("the Fig. 21 bridge by direct simulation", t.elapsed().as_secs_f64()));
+        let t = Instant::now();
+        self.validate(inp, out, &mut a)?;
+        if self.cfg.validation.is_some() {
+            times.push(("the surrogates against direct simulation on held-out bridges", t.elapsed().as_secs_f64()));
+        }
         self.publish(&a, out, renderer, times, t_all)
     }
 

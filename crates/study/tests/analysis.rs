@@ -80,9 +80,18 @@ fn class_counts_equal_the_cases_table() {
 
 #[test]
 fn the_design_sweep_is_the_stated_grid() {
-    let (_, _, a) = study();
-    // pi/30 to pi/8 in 45 equal steps, at the Fig. 21 bridge, closed form.
+    let (cfg, text, a) = study();
+    // pi/30 to pi/8 in 45 equal steps, at the Fig. 21 bridge, closed form, each
+    // criterion read with the configured tolerance at the levels within the PGV range of
+    // the analysed cases (read here from the CSV text).
     let pi = std::f64::consts::PI;
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let (kp, ks) = (h.iter().position(|x| x == "pgv_m_s").unwrap(), h.iter().position(|x| x == "status").unwrap());
+    let pgv: Vec<f64> =
+        r.records().map(|x| x.unwrap()).filter(|x| &x[ks] == "ok").map(|x| x[kp].parse().unwrap()).collect();
+    let range = (pgv.iter().copied().fold(f64::INFINITY, f64::min), pgv.iter().copied().fold(0.0, f64::max));
+    let rule = rockfrag_fragility::DecisionRule { tolerance: cfg.decision_tolerance, data_range: Some(range) };
     let alphas: Vec<f64> = (0..46).map(|k| pi / 30.0 + (pi / 8.0 - pi / 30.0) * k as f64 / 45.0).collect();
     let (_, range) = alpha_sweep(
         &ModelSet::paper(),
@@ -91,11 +100,12 @@ fn the_design_sweep_is_the_stated_grid() {
         &alphas,
         &a.pgvs,
         Method::ClosedForm,
+        &rule,
     )
     .unwrap();
     let row = a.results.designs.iter().find(|d| d.label == "paper (as printed)").unwrap();
     assert_eq!(row.admissible, range);
-    assert_eq!(a.results.designs.len(), 6, "four model sets and two other rules");
+    assert_eq!(a.results.designs.len(), 8, "four model sets, the paper weighting and its correction, two other rules");
     // The summary lists the same ranges in the same order.
     let labels: Vec<&str> = a.results.summary.admissible_alpha.0.iter().map(|x| x.0.as_str()).collect();
     assert_eq!(labels, a.results.designs.iter().map(|d| d.label.as_str()).collect::<Vec<_>>());

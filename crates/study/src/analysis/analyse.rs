@@ -2,7 +2,7 @@
 //! bootstrap, the curves' analyses and every number of the report, gathered into one
 //! [`StudyResults`]; nothing here formats prose.
 
-use super::curves::{Curves, McCheck, banded_curves_csv, design, levels, mc_against_closed};
+use super::curves::{Curves, McCheck, banded_curves_csv, decision_rule, design, levels, mc_against_closed};
 use super::decision::{self, DecisionResults};
 use super::learning::{self, Bootstrap, Learned, ModelReport, Rule};
 use super::results::*;
@@ -78,28 +78,34 @@ pub fn analyse(
     let t = std::time::Instant::now();
     let caps = Capacities::default();
     let pgvs = levels(cfg)?;
+    let rule = decision_rule(cfg, &table)?;
     let curves = Curves::new(pgvs.clone(), cfg.method(), &caps, &boot.paper_form);
     let mc_check =
         mc_against_closed(&learned.paper_form, &caps, &SampleCase::default(), &pgvs, cfg.mc_samples, cfg.mc_seed)?;
     let paper = ModelSet::paper();
     let corrected = ModelSet::paper_corrected();
     let mut designs = Vec::new();
-    for (label, set) in [
+    let weighted_sets = weighting_sets(&learned);
+    let mut main_sets: Vec<(String, &ModelSet)> = vec![
         (paper_form_label(None), &learned.paper_form),
         ("study, stepwise".to_string(), &learned.stepwise),
         ("paper (as printed)".to_string(), &paper),
         ("paper_corrected".to_string(), &corrected),
-    ] {
-        designs.push(DesignRow { label, admissible: design(set, &caps, &pgvs)?.1 });
+    ];
+    main_sets.extend(weighted_sets.iter().map(|(l, s)| (l.clone(), *s)));
+    for (label, set) in &main_sets {
+        designs.push(DesignRow { label: label.clone(), admissible: design(set, &caps, &pgvs, &rule)?.1 });
     }
     for (r, al) in &others {
-        designs
-            .push(DesignRow { label: paper_form_label(Some(*r)), admissible: design(&al.paper_form, &caps, &pgvs)?.1 });
+        designs.push(DesignRow {
+            label: paper_form_label(Some(*r)),
+            admissible: design(&al.paper_form, &caps, &pgvs, &rule)?.1,
+        });
     }
     // The replicates' decisions serve the bootstrap section and the decision section.
-    let rep_decisions = decision::replicate_decisions(&boot.paper_form, &caps, &pgvs)?;
+    let rep_decisions = decision::replicate_decisions(&boot.paper_form, &caps, &pgvs, &rule)?;
     let (bootstrap, fragility_csv) =
-        bootstrap_summary(&learned, &boot, &rep_decisions, &curves, &caps, &pgvs, cfg.bootstrap_reselect)?;
+        bootstrap_summary(&learned, &boot, &rep_decisions, &curves, &caps, &pgvs, &rule, cfg.bootstrap_reselect)?;
     let risk = risk_rows(&learned, &boot)?;
     let outcomes = outcomes::outcome_fragility(&table, &learned, &caps, &curves, cfg.bootstrap_seed ^ 0x0C0A)?;
     // The as-built models compared, and the model set with the other model's Eq. (15).
@@ -134,12 +140,7 @@ pub fn analyse(
         )?);
         alt_set = Some((format!("study, paper form, as-built {other}"), set));
     }
-    let mut decision_sets: Vec<(String, &ModelSet)> = vec![
-        (paper_form_label(None), &learned.paper_form),
-        ("study, stepwise".to_string(), &learned.stepwise),
-        ("paper (as printed)".to_string(), &paper),
-        ("paper_corrected".to_string(), &corrected),
-    ];
+    let mut decision_sets = main_sets.clone();
     for (r, al) in &others {
         decision_sets.push((paper_form_label(Some(*r)), &al.paper_form));
     }
@@ -153,6 +154,7 @@ pub fn analyse(
         &outcomes,
         &caps,
         &pgvs,
+        &rule,
         &inp.bridges,
         asbuilt_rows,
         main_model,
@@ -186,9 +188,11 @@ pub fn analyse(
             .weights
             .as_ref()
             .map(|(points, balance)| WeightSensitivity { points: points.clone(), balance: *balance }),
+        weighting: weighting(&learned, &caps)?,
         summary,
         column_match,
         direct: None,
+        validation: None,
         designs,
         bootstrap,
         risk,
@@ -350,6 +354,56 @@ fn equations(l: &Learned) -> Vec<EquationRow> {
         .collect()
 }
 
+/// The calibration of the class models and P_O of the Fig. 21 bridge at pi/15 and pi/10
+/// by each fit of P(O|U).
+fn weighting(l: &Learned, caps: &Capacities) -> Result<Weighting> {
+    use std::f64::consts::PI;
+    let mut p_overturn = Vec::new();
+    if let Some(w) = &l.paper_weighting {
+        let levels = [0.25, 0.5, 1.0, 2.0];
+        for alpha_rad in [PI / 15.0, PI / 10.0] {
+            let c = SampleCase { alpha_rad, ..SampleCase::default() };
+            let po = |m: &ModelSet| -> Result<Vec<f64>> {
+                let pts =
+                    rockfrag_fragility::fragility_curves(m, caps, &c, &levels, rockfrag_fragility::Method::ClosedForm)?;
+                Ok(pts.iter().map(|p| p.p_overturn).collect())
+            };
+            let (a, b, d) = (po(&l.paper_form)?, po(&w.weighted)?, po(&w.corrected)?);
+            for (k, &pgv_m_s) in levels.iter().enumerate() {
+                p_overturn.push(WeightingPoint {
+                    alpha_rad,
+                    pgv_m_s,
+                    calibrated: a[k],
+                    weighted: b[k],
+                    corrected: d[k],
+                });
+            }
+        }
+    }
+    Ok(Weighting {
+        weight: l.paper_weighting.as_ref().and_then(|w| w.report.minority_weight),
+        calibration: l.calibration.clone(),
+        p_overturn,
+    })
+}
+
+/// The model sets of the paper's class-balancing weight of P(O|U) and its prior
+/// correction, labelled for the design and decision tables (empty without a P(O|U)
+/// fit).
+fn weighting_sets(l: &Learned) -> Vec<(String, &ModelSet)> {
+    match &l.paper_weighting {
+        Some(w) => vec![
+            ("study, paper form, paper weighting".to_string(), &w.weighted),
+            ("study, paper form, paper weighting prior-corrected".to_string(), &w.corrected),
+        ],
+        None => Vec::new(),
+    }
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the bootstrap section reads the fits, the replicates and the curves at once"
+)]
 fn bootstrap_summary(
     learned: &Learned,
     boot: &Bootstrap,
@@ -357,6 +411,7 @@ fn bootstrap_summary(
     curves: &Curves,
     caps: &Capacities,
     pgvs: &[f64],
+    rule: &rockfrag_fragility::DecisionRule,
     reselect: bool,
 ) -> Result<(BootstrapSummary, String)> {
     use rayon::prelude::*;
@@ -365,7 +420,7 @@ fn bootstrap_summary(
     let c = curves.at(&learned.paper_form, &base)?;
     let reps = curves.replicates(&base)?;
     // Admissible slenderness over the replicates.
-    let base_pts = design(&learned.paper_form, caps, pgvs)?;
+    let base_pts = design(&learned.paper_form, caps, pgvs, rule)?;
     let per: Vec<(Vec<bool>, rockfrag_fragility::AdmissibleRange)> =
         rep_decisions.iter().map(|d| (d.rows.iter().map(|r| r.binding == "neither").collect(), d.admissible)).collect();
     let n_alpha = base_pts.0.len();
@@ -388,7 +443,7 @@ fn bootstrap_summary(
     let sw_nonempty = boot
         .stepwise
         .par_iter()
-        .map(|m| design(m, caps, pgvs).map(|(_, r)| r.is_some()))
+        .map(|m| design(m, caps, pgvs, rule).map(|(_, r)| r.is_some()))
         .collect::<Result<Vec<bool>>>()?
         .iter()
         .filter(|x| **x)
@@ -411,7 +466,7 @@ fn bootstrap_summary(
         admissible: base_pts.1,
         nonempty_share: nonempty.len() as f64 / b as f64,
         ends,
-        stepwise_admissible: design(&learned.stepwise, caps, pgvs)?.1,
+        stepwise_admissible: design(&learned.stepwise, caps, pgvs, rule)?.1,
         stepwise_nonempty_share: sw_nonempty as f64 / boot.stepwise.len().max(1) as f64,
         alpha_shares: base_pts
             .0
@@ -612,5 +667,6 @@ fn summary(
             .collect(),
         design_answer_direct: None,
         full_contact_drift_ratio: None,
+        validation: None,
     }
 }

@@ -5,8 +5,8 @@
 use crate::Result;
 use crate::config::StudyConfig;
 use rockfrag_fragility::{
-    Capacities, CommonNormals, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DesignPoint, Method, ModelSet,
-    SampleCase, alpha_grid, alpha_sweep, common_normals, fragility_curves_with, pgv_levels,
+    Capacities, CommonNormals, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DecisionRule, DesignPoint,
+    Method, ModelSet, SampleCase, alpha_grid, alpha_sweep, common_normals, fragility_curves_with, pgv_levels,
 };
 use std::f64::consts::PI;
 
@@ -76,15 +76,35 @@ pub fn levels(cfg: &StudyConfig) -> Result<Vec<f64>> {
 }
 
 /// The design sweep of section 5 for a model set at the Fig. 21 bridge over pi/30 to
-/// pi/8 (46 values, closed form): (table rows, admissible range).
+/// pi/8 (46 values, closed form), the criteria read with `rule`: (table rows,
+/// admissible range).
 pub fn design(
     models: &ModelSet,
     caps: &Capacities,
     pgvs: &[f64],
+    rule: &DecisionRule,
 ) -> Result<(Vec<DesignPoint>, rockfrag_fragility::AdmissibleRange)> {
     let (lo, hi) = DESIGN_ALPHA_RANGE_RAD;
     let alphas = alpha_grid(lo, hi, DESIGN_ALPHA_COUNT);
-    Ok(alpha_sweep(models, caps, &SampleCase::default(), &alphas, pgvs, Method::ClosedForm)?)
+    Ok(alpha_sweep(models, caps, &SampleCase::default(), &alphas, pgvs, Method::ClosedForm, rule)?)
+}
+
+/// The study's decision rule: `cfg.decision_tolerance`, read within the PGV range of
+/// the analysed cases of `table` (the scaled PGV of every case with a response).
+pub fn decision_rule(cfg: &StudyConfig, table: &crate::table::Table) -> Result<DecisionRule> {
+    let pgv = table.floats("pgv_m_s")?;
+    let status = table.status()?;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for (v, s) in pgv.iter().zip(status) {
+        if *s == crate::table::CaseStatus::Ok && v.is_finite() && *v > 0.0 {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+    }
+    let data_range = (hi >= lo).then_some((lo, hi));
+    let rule = DecisionRule { tolerance: cfg.decision_tolerance, data_range };
+    rule.validate()?;
+    Ok(rule)
 }
 
 /// The paper's Monte Carlo against the closed form on one curve set.

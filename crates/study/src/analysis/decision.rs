@@ -19,7 +19,7 @@ use super::outcomes::OutcomeFragility;
 use crate::Result;
 use crate::table::Table;
 use rayon::prelude::*;
-use rockfrag_fragility::decision::{DesignDecision, Margin, decide, repair_cost_ratios};
+use rockfrag_fragility::decision::{DecisionRule, DesignDecision, Margin, decide, repair_cost_ratios};
 use rockfrag_fragility::{
     Capacities, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, HazardCurve, Method, ModelSet, SampleCase,
     alpha_grid, fragility_curves,
@@ -312,11 +312,16 @@ fn psdm<'a>(
 /// The PSDM decision of each bootstrap replicate of a model set at the Fig. 21 bridge on
 /// the example hazard curve: the bands of the designer's alphas and, per alpha, the
 /// share of replicates in which it is admissible (the bootstrap section).
-pub fn replicate_decisions(replicates: &[ModelSet], caps: &Capacities, pgvs: &[f64]) -> Result<Vec<DesignDecision>> {
+pub fn replicate_decisions(
+    replicates: &[ModelSet],
+    caps: &Capacities,
+    pgvs: &[f64],
+    rule: &DecisionRule,
+) -> Result<Vec<DesignDecision>> {
     let (hazard, base, alphas) = (HazardCurve::example(), SampleCase::default(), alphas());
     Ok(replicates
         .par_iter()
-        .map(|m| decide(&psdm(m, caps), &base, &alphas, pgvs, &hazard))
+        .map(|m| decide(&psdm(m, caps), &base, &alphas, pgvs, &hazard, rule))
         .collect::<std::result::Result<_, _>>()?)
 }
 
@@ -332,6 +337,7 @@ pub fn decision_results(
     outcomes: &OutcomeFragility,
     caps: &Capacities,
     pgvs: &[f64],
+    rule: &DecisionRule,
     bridges: &[rockfrag_sampling::Bridge],
     asbuilt_models: Vec<AsBuiltModelRow>,
     asbuilt_model: &str,
@@ -343,14 +349,18 @@ pub fn decision_results(
     let mut out = Vec::new();
     for (label, m) in sets {
         let f = psdm(m, caps);
-        out.push(DecisionSet::new(label, "PSDM", decide(&f, &base, &alphas, pgvs, &hazard)?));
+        out.push(DecisionSet::new(label, "PSDM", decide(&f, &base, &alphas, pgvs, &hazard, rule)?));
         if oc.asbuilt.is_some() {
             let g = |c: &SampleCase, p: &[f64]| {
                 let mut pts = fragility_curves(m, caps, c, p, Method::ClosedForm)?;
                 oc.apply(c, &mut pts, false);
                 Ok(pts)
             };
-            out.push(DecisionSet::new(label, "as-built from outcomes", decide(&g, &base, &alphas, pgvs, &hazard)?));
+            out.push(DecisionSet::new(
+                label,
+                "as-built from outcomes",
+                decide(&g, &base, &alphas, pgvs, &hazard, rule)?,
+            ));
         }
     }
     if oc.asbuilt.is_some() && oc.rocking.is_some() {
@@ -362,7 +372,7 @@ pub fn decision_results(
         out.push(DecisionSet::new(
             "study outcomes (Fig. 22 fits)",
             "outcomes",
-            decide(&g, &base, &alphas, pgvs, &hazard)?,
+            decide(&g, &base, &alphas, pgvs, &hazard, rule)?,
         ));
     }
     let band = |mut v: Vec<f64>| {

@@ -14,7 +14,8 @@ pub mod named;
 pub mod outcomes;
 mod results;
 pub mod stripes;
-mod summary;
+pub mod summary;
+pub mod validation;
 
 pub use analyse::{Observed, analyse, observed, paper_form_label};
 pub use curves::{

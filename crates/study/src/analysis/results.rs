@@ -277,6 +277,8 @@ pub struct StudyResults {
     pub not_fitted: Vec<NotFitted>,
     /// Weight sensitivity of P(O|U) and its balance point.
     pub weights: Option<WeightSensitivity>,
+    /// What the paper's class-balancing weight of P(O|U) does to the probabilities.
+    pub weighting: Weighting,
     /// Admissible slenderness of every model set.
     pub designs: Vec<DesignRow>,
     /// The bootstrap.
@@ -298,8 +300,39 @@ pub struct StudyResults {
     /// The Fig. 21 bridge by direct simulation (`direct` of the configuration; filled by
     /// `Study::direct` after the analysis).
     pub direct: Option<crate::assess::direct::DirectSummary>,
+    /// The surrogates against direct simulation on held-out bridges (`validation` of the
+    /// configuration; filled by `Study::validate`).
+    pub validation: Option<crate::analysis::validation::ValidationResults>,
     /// `summary.json`.
     pub summary: Summary,
+}
+
+/// The class models' calibration and what the paper's weighting of P(O|U) does to the
+/// Fig. 21 bridge's overturning probability (issue 39).
+#[derive(Debug, Clone, Serialize)]
+pub struct Weighting {
+    /// The paper's minority weight (the balance point), None without a P(O|U) fit.
+    pub weight: Option<f64>,
+    /// Out-of-fold calibration of each class model and fit.
+    pub calibration: Vec<super::learning::Calibration>,
+    /// P_O of the Fig. 21 bridge by the unweighted, weighted and prior-corrected P(O|U).
+    pub p_overturn: Vec<WeightingPoint>,
+}
+
+/// P_O at one alpha and PGV by the three fits of P(O|U) (the rest of the paper form the
+/// same).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WeightingPoint {
+    /// Slenderness, rad.
+    pub alpha_rad: f64,
+    /// PGV, m/s.
+    pub pgv_m_s: f64,
+    /// Unweighted MLE (the study's).
+    pub calibrated: f64,
+    /// The paper's weighting.
+    pub weighted: f64,
+    /// The paper's weighting, prior-corrected.
+    pub corrected: f64,
 }
 
 /// Everything the report is rendered from: the typed cases table, the fitted models and

@@ -183,6 +183,36 @@ pub struct Summary {
     /// Rocking / as-built column drift over the full-contact cases: 10, 50, 90 %.
     #[serde(default)]
     pub full_contact_drift_ratio: Option<[f64; 3]>,
+    /// The held-out validation (null when the configuration runs none).
+    #[serde(default)]
+    pub validation: Option<ValidationSummary>,
+}
+
+/// The held-out validation in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValidationSummary {
+    /// Held-out bridges.
+    pub bridges: usize,
+    /// `surrogate` or `direct simulation`: the route of the study's answer.
+    pub trusted_route: String,
+    /// Per model set: bridges within the targets, largest mean and max |difference| of
+    /// P_O, P_C and DS4, largest reliability-bin gap, passes.
+    pub sets: OrderedMap<SetSummary>,
+}
+
+/// One model set's validation in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetSummary {
+    /// Bridges within the targets.
+    pub bridges_passing: usize,
+    /// Largest mean |difference| (P_O, P_C, DS4).
+    pub worst_mean: [Option<f64>; 3],
+    /// Largest |difference| (P_O, P_C, DS4).
+    pub worst_max: [Option<f64>; 3],
+    /// Largest counted reliability-bin gap.
+    pub worst_bin_gap: Option<f64>,
+    /// Passes.
+    pub passes: bool,
 }
 
 #[cfg(test)]
@@ -229,6 +259,7 @@ mod tests {
                 risk_optimal_alpha: None,
             }),
             full_contact_drift_ratio: Some([0.7, 0.94, 1.06]),
+            validation: None,
         };
         let text = serde_json::to_string_pretty(&s).unwrap();
         assert!(text.contains("\"paper_reading\": [\n        0.1,\n        0.2\n      ]"), "{text}");

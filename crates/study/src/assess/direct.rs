@@ -96,6 +96,7 @@ pub fn direct_check(cfg: &StudyConfig, inp: &Inputs, models: &ModelSet) -> Resul
         rocking_tail_s: cfg.rocking_tail_s,
         asbuilt_tail_s: cfg.fixed_base_tail_s,
         massless_footing: cfg.footing == FootingModel::Massless,
+        tolerance: cfg.decision_tolerance,
         ..AssessOptions::with_defaults()
     };
     let n = (d.records > 0).then_some(d.records);

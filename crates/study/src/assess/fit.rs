@@ -202,14 +202,15 @@ impl CurveSet {
     }
 
     /// The decision over `alphas` (the study's criteria and readings,
-    /// `rockfrag_fragility::decision::decide`) with criteria at `xs` and rates on
-    /// `hazard`.
+    /// `rockfrag_fragility::decision::decide`) with criteria at `xs` read with `rule` and
+    /// rates on `hazard`.
     pub fn decide(
         &self,
         alphas: &[f64],
         levels: &[f64],
         xs: &[f64],
         hazard: &rockfrag_fragility::HazardCurve,
+        rule: &rockfrag_fragility::DecisionRule,
     ) -> Result<rockfrag_fragility::decision::DesignDecision> {
         let f = |c: &rockfrag_fragility::SampleCase, pts: &[f64]| -> rockfrag_fragility::Result<_> {
             // `decide` passes the sweep's own values back, so the lookup is exact.
@@ -222,7 +223,7 @@ impl CurveSet {
             Ok(self.points(a, levels, pts))
         };
         let case = rockfrag_fragility::SampleCase { alpha_rad: alphas[0], ..Default::default() };
-        Ok(rockfrag_fragility::decision::decide(&f, &case, alphas, xs, hazard)?)
+        Ok(rockfrag_fragility::decision::decide(&f, &case, alphas, xs, hazard, rule)?)
     }
 }
 

@@ -32,7 +32,7 @@ use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::decision::DesignDecision;
 use rockfrag_fragility::{Capacities, ModelSet};
 use rockfrag_motions::{IntensityMeasures, Record};
-pub use surrogate::{LargestDifference, QUANTITIES, SurrogateComparison, SurrogateRow};
+pub use surrogate::{LargestDifference, Q_DS4, Q_P_C, Q_P_O, QUANTITIES, SurrogateComparison, SurrogateRow};
 
 /// The observed fractions at one (rule, alpha, level): a row of `assess.csv`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -190,6 +190,21 @@ pub fn assess(
     models: Option<&ModelSet>,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Assessment> {
+    let sets: Vec<&ModelSet> = models.into_iter().collect();
+    Ok(assess_sets(bridge, motions, records, ims, opts, &sets, tick)?.0)
+}
+
+/// [`assess`] with every model set of `models` compared with the direct simulation (the
+/// held-out validation); the assessment's own `surrogate` is the first set's.
+pub fn assess_sets(
+    bridge: AssessBridge,
+    motions: &str,
+    records: &[Record],
+    ims: &[IntensityMeasures],
+    opts: &AssessOptions,
+    models: &[&ModelSet],
+    tick: &(dyn Fn() + Sync),
+) -> Result<(Assessment, Vec<SurrogateComparison>)> {
     opts.validate()?;
     if records.is_empty() {
         crate::bail!("the motion set has no records");
@@ -270,7 +285,7 @@ pub fn assess(
     }
     let xs = opts.criteria_ims();
     let decisions: Vec<DesignDecision> =
-        sets.iter().map(|s| s.decide(&opts.alphas, levels, &xs, &opts.hazard)).collect::<Result<_>>()?;
+        sets.iter().map(|s| s.decide(&opts.alphas, levels, &xs, &opts.hazard, &opts.rule())).collect::<Result<_>>()?;
     // Bootstrap of the main rule: records resampled, one stream per replicate.
     let reps: Vec<(CurveSet, DesignDecision)> = (0..opts.bootstrap as u64)
         .into_par_iter()
@@ -280,17 +295,18 @@ pub fn assess(
                 w[i] += 1.0;
             }
             let s = CurveSet::fit(&asb, &rock[0], &w, levels);
-            let d = s.decide(&opts.alphas, levels, &xs, &opts.hazard)?;
+            let d = s.decide(&opts.alphas, levels, &xs, &opts.hazard, &opts.rule())?;
             Ok((s, d))
         })
         .collect::<Result<_>>()?;
     let curves = curve_rows(opts, &sets, &reps);
     let bootstrap = (!reps.is_empty()).then(|| decision_bootstrap(&opts.alphas, &reps));
-    let surrogate = match models {
-        Some(m) => Some(surrogate::compare(m, &caps, &bridge, records, ims, &done, opts, &rows, &decisions[0])?),
-        None => None,
-    };
-    Ok(Assessment {
+    let surrogates: Vec<SurrogateComparison> = models
+        .iter()
+        .map(|m| surrogate::compare(m, &caps, &bridge, records, ims, &done, opts, &rows, &decisions[0]))
+        .collect::<Result<_>>()?;
+    let surrogate = surrogates.first().cloned();
+    let a = Assessment {
         motions: motions.to_string(),
         records: names,
         im: opts.stripes.im.as_str().into(),
@@ -311,7 +327,8 @@ pub fn assess(
         criteria_ims: xs,
         analyses_s,
         bridge,
-    })
+    };
+    Ok((a, surrogates))
 }
 
 fn band(mut v: Vec<f64>) -> (Option<f64>, Option<f64>) {

@@ -53,6 +53,9 @@ pub struct AssessOptions {
     pub massless_footing: bool,
     /// Points of the criteria between the first and the last level (log-spaced).
     pub criteria_points: usize,
+    /// A criterion fails only where P_rocking - P_as-built exceeds this absolute
+    /// probability (`rockfrag_fragility::decision::DecisionRule`).
+    pub tolerance: f64,
 }
 
 impl AssessOptions {
@@ -73,7 +76,15 @@ impl AssessOptions {
             asbuilt_tail_s: 5.0,
             massless_footing: false,
             criteria_points: 50,
+            tolerance: rockfrag_fragility::DEFAULT_DECISION_TOLERANCE,
         }
+    }
+
+    /// The decision rule: [`AssessOptions::tolerance`], read from the first to the last
+    /// stripe (the range of the data).
+    pub fn rule(&self) -> rockfrag_fragility::DecisionRule {
+        let (lo, hi) = (self.stripes.levels[0], *self.stripes.levels.last().expect("levels"));
+        rockfrag_fragility::DecisionRule { tolerance: self.tolerance, data_range: Some((lo, hi)) }
     }
 
     /// Checks what the flags cannot: alphas, replicates, tails.
@@ -93,6 +104,9 @@ impl AssessOptions {
         }
         if self.criteria_points < 2 {
             bail!("criteria points {}: at least 2", self.criteria_points);
+        }
+        if !(self.tolerance.is_finite() && (0.0..1.0).contains(&self.tolerance)) {
+            bail!("--tolerance {}: an absolute probability in [0, 1)", self.tolerance);
         }
         Ok(())
     }

@@ -114,7 +114,7 @@ pub fn surrogate_csv(a: &Assessment) -> Option<String> {
         ];
         cells.extend(r.direct.iter().map(|v| num(*v)));
         cells.extend(r.own.iter().map(|v| num(*v)));
-        cells.extend((0..5).map(|k| r.fixed.map(|f| num(f[k])).unwrap_or_default()));
+        cells.extend((0..q.len()).map(|k| r.fixed.map(|f| num(f[k])).unwrap_or_default()));
         s.push_str(&cells.join(","));
         s.push('\n');
     }

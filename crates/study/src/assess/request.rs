@@ -48,6 +48,8 @@ pub struct AssessRequest {
     pub massless_footing: bool,
     /// `nrml`, `pelicun`.
     pub export: Vec<String>,
+    /// The decision's tolerance (absolute probability).
+    pub tolerance: f64,
 }
 
 impl Default for AssessRequest {
@@ -70,6 +72,7 @@ impl Default for AssessRequest {
             seed: 1,
             massless_footing: false,
             export: Vec::new(),
+            tolerance: rockfrag_fragility::DEFAULT_DECISION_TOLERANCE,
         }
     }
 }
@@ -132,6 +135,7 @@ impl AssessRequest {
             bootstrap: self.bootstrap,
             seed: self.seed,
             massless_footing: self.massless_footing,
+            tolerance: self.tolerance,
             ..AssessOptions::with_defaults()
         };
         options.validate()?;

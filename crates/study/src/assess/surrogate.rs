@@ -21,8 +21,16 @@ use rockfrag_fragility::{
 };
 use rockfrag_motions::{IntensityMeasures, Record, STANDARD_GRAVITY_M_S2 as G};
 
-/// The quantities compared: P_O, P_C, P_I, as-built DS1 and DS4.
-pub const QUANTITIES: [&str; 5] = ["p_o", "p_c", "p_i", "asbuilt_ds1", "asbuilt_ds4"];
+/// The quantities compared: P_U, P_O, P_C, P_I and as-built DS1 to DS4.
+pub const QUANTITIES: [&str; 8] =
+    ["p_u", "p_o", "p_c", "p_i", "asbuilt_ds1", "asbuilt_ds2", "asbuilt_ds3", "asbuilt_ds4"];
+
+/// Index of P_O in [`QUANTITIES`].
+pub const Q_P_O: usize = 1;
+/// Index of P_C in [`QUANTITIES`].
+pub const Q_P_C: usize = 2;
+/// Index of as-built DS4 in [`QUANTITIES`].
+pub const Q_DS4: usize = 7;
 
 /// One (alpha, level).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -34,16 +42,16 @@ pub struct SurrogateRow {
     /// The level.
     pub im: f64,
     /// The direct simulation's observed values, [`QUANTITIES`] order.
-    pub direct: [f64; 5],
+    pub direct: [f64; 8],
     /// The models at the records' own IMs.
-    pub own: [f64; 5],
+    pub own: [f64; 8],
     /// Records the own-IM route averaged over.
     pub own_records: usize,
     /// Records at which the models are undefined (a predictor's log of zero, e.g. CAV_2
     /// of a record that never exceeds g tan(alpha)), left out of the own-IM average.
     pub own_undefined: usize,
     /// The models at the Fig. 21 fixed secondary IMs (PGV stripes).
-    pub fixed: Option<[f64; 5]>,
+    pub fixed: Option<[f64; 8]>,
 }
 
 /// The largest difference of one quantity and route.
@@ -78,8 +86,9 @@ pub struct SurrogateComparison {
     pub same_answer: Option<bool>,
 }
 
-fn values(p: &CurvePoint) -> [f64; 5] {
-    [p.p_overturn, p.p_column, p.p_impact, p.asbuilt[0], p.asbuilt[3]]
+fn values(p: &CurvePoint) -> [f64; 8] {
+    let a = p.asbuilt;
+    [p.p_uplift, p.p_overturn, p.p_column, p.p_impact, a[0], a[1], a[2], a[3]]
 }
 
 /// The scenario of a scaled record at alpha for `bridge`.
@@ -142,7 +151,7 @@ pub fn compare(
     let main_rule = opts.rules[0].as_str();
     for r in rows.iter().filter(|r| r.impact_rule == main_rule) {
         let a = r.alpha_rad;
-        let mut sum = [0.0; 5];
+        let mut sum = [0.0; 8];
         let mut n = 0.0;
         let mut undefined = 0usize;
         for t in done.iter().filter(|t| t.level == r.level && t.result.is_some()) {
@@ -173,7 +182,7 @@ pub fn compare(
             alpha_rad: a,
             level: r.level,
             im: r.im,
-            direct: [r.p_o, r.p_c, r.p_i, r.asbuilt[0], r.asbuilt[3]],
+            direct: [1.0 - r.full_contact, r.p_o, r.p_c, r.p_i, r.asbuilt[0], r.asbuilt[1], r.asbuilt[2], r.asbuilt[3]],
             own,
             own_records: n as usize,
             own_undefined: undefined,
@@ -212,6 +221,7 @@ pub fn compare(
             &opts.alphas,
             &opts.criteria_ims(),
             &opts.hazard,
+            &opts.rule(),
         )?)
     } else {
         None

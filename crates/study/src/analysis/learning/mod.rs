@@ -11,7 +11,15 @@ use rockfrag_learn::{
     Criterion, Dataset, Family, Fit, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise,
     weight_sensitivity,
 };
-use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
+
+mod bootstrap;
+mod calibration;
+mod scenarios;
+pub use bootstrap::{Bootstrap, bootstrap};
+pub use calibration::Calibration;
+use calibration::{BRIDGE_COLUMN, calibration};
+use scenarios::scenario_at;
+pub use scenarios::table_scenarios;
 
 /// The candidates that the fragility sample case defines (PGV, omega_p, omega_v, CAV_2
 /// and the bridge parameters): the pool of the models that go into `models.ron`, so the
@@ -88,9 +96,55 @@ fn accuracy_recall<S: serde::Serializer>(x: &Option<(f64, f64)>, s: S) -> std::r
     serde::Serialize::serialize(&x.map(|(accuracy, recall)| AccuracyRecall { accuracy, recall }), s)
 }
 
+/// The paper form with P(O|U) fitted as the paper fits it, with the minority weight of
+/// the accuracy-recall balance point (Fig. 11), and the same fit prior-corrected (King
+/// and Zeng 2001): the two model sets that show what the weighting does to the curves
+/// and to the answer (issue 39).
+#[derive(Debug, Clone)]
+pub struct PaperWeighting {
+    /// The weighted P(O|U) fit.
+    pub report: ModelReport,
+    /// The paper form with the weighted P(O|U) (`study_paper_weighting`).
+    pub weighted: ModelSet,
+    /// The paper form with the weighted P(O|U), its intercept less ln w
+    /// (`study_paper_weighting_prior_corrected`).
+    pub corrected: ModelSet,
+}
+
+impl PaperWeighting {
+    fn new(paper_form: &ModelSet, m: &ModelReport) -> Result<PaperWeighting> {
+        let w = m.minority_weight.map_or(Weights::Unit, Weights::Minority);
+        let corrected = rockfrag_learn::prior_corrected(&m.coefficients, w)?;
+        let set = |coef: &[f64], name: &str, note: &str| -> Result<ModelSet> {
+            let fits: Vec<Coefs> = vec![(m.key.clone(), m.predictors.clone(), coef.to_vec(), None)];
+            let mut s = model_set_from(&fits, name, format!("{} {note}", paper_form.notes), paper_form)?;
+            s.name = name.to_string();
+            Ok(s)
+        };
+        Ok(PaperWeighting {
+            weighted: set(
+                &m.coefficients,
+                "study_paper_weighting",
+                "P(O|U) fitted with the paper's class-balancing minority weight (not a calibrated probability).",
+            )?,
+            corrected: set(
+                &corrected,
+                "study_paper_weighting_prior_corrected",
+                "P(O|U) fitted with the paper's minority weight w, its intercept less ln w (King and Zeng 2001).",
+            )?,
+            report: m.clone(),
+        })
+    }
+}
+
 /// Everything stage 5 produces.
 #[derive(Debug)]
 pub struct Learned {
+    /// The paper's weighting of P(O|U), for comparison (None when P(O|U) was not fitted).
+    pub paper_weighting: Option<PaperWeighting>,
+    /// The out-of-fold calibration of the class models (the unweighted fits, and P(O|U)
+    /// with the paper's weighting and with its prior correction).
+    pub calibration: Vec<Calibration>,
     /// The stepwise models (written to models.ron).
     pub stepwise: ModelSet,
     /// The paper's equation forms refitted to this study's data.
@@ -145,6 +199,8 @@ struct Rows<'t> {
     failed: usize,
     /// The 20 scenario columns, in the order of [`Rows::scen`].
     cols: [&'t [f64]; 20],
+    /// The table's `bridge_id` column (the groups of the grouped folds).
+    bridge: Vec<f64>,
 }
 
 impl Rows<'_> {
@@ -155,30 +211,7 @@ impl Rows<'_> {
 
     /// The scenario of analysed case `k` (accelerations from g to m/s^2).
     fn scen(&self, k: usize) -> Scenario {
-        let i = self.at[k];
-        let c = |j: usize| Some(self.cols[j][i]);
-        Scenario {
-            pgv_m_s: c(0),
-            pga_m_s2: Some(self.cols[1][i] * G),
-            pgd_m: c(2),
-            cav_m_s: c(3),
-            cad_m: c(4),
-            arias_m_s: c(5),
-            iv_m2_s: c(6),
-            sa_0p2_m_s2: Some(self.cols[7][i] * G),
-            sa_1p0_m_s2: Some(self.cols[8][i] * G),
-            psv_0p2_m_s: c(9),
-            psv_1p0_m_s: c(10),
-            omega_p_rad_s: c(11),
-            omega_v_rad_s: c(12),
-            cav2_m_s: c(13),
-            t_exceed_s: c(14),
-            alpha_rad: c(15),
-            fr_rad_s: c(16),
-            omega_n_rad_s: c(17),
-            zeta: c(18),
-            he_m: c(19),
-        }
+        scenario_at(&self.cols, self.at[k])
     }
 }
 
@@ -198,7 +231,9 @@ fn rows_with<'a>(t: &'a Table, rule: Rule, asbuilt: &str) -> Result<Rows<'a>> {
     for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
         *c = t.floats(name)?;
     }
-    let mut out = Rows { at: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0, cols };
+    let bridge = t.f("bridge_id")?.into_owned();
+    let mut out =
+        Rows { at: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0, cols, bridge };
     for i in 0..t.n {
         let (CaseStatus::Ok, Some(c)) = (status[i], class[i]) else {
             out.failed += 1;
@@ -255,6 +290,9 @@ fn dataset(
         cols.push(if all { std::mem::take(&mut vals[j]) } else { ok.iter().map(|&k| vals[j][k]).collect() });
     }
     drop(vals);
+    // The bridge of each row, for folds grouped by bridge (not a predictor).
+    names.push(BRIDGE_COLUMN.to_string());
+    cols.push(ok.iter().map(|&k| r.bridge[r.at[idx[k]]]).collect());
     let keep = keep.into_iter().map(|j| pool[j]).collect();
     Ok((Dataset::new(names, cols)?, keep, dropped, excluded))
 }
@@ -276,8 +314,16 @@ fn names(ps: &[Predictor]) -> Vec<String> {
 type FullPool = (String, Vec<String>, Option<f64>);
 /// Weight sensitivity points and the balance point.
 type Sensitivity = (Vec<WeightPoint>, WeightPoint);
-/// One model's paper-form and stepwise reports, its exploratory selection and weights.
-type Fitted = (ModelReport, ModelReport, Option<FullPool>, Option<Sensitivity>);
+/// One model's paper-form and stepwise reports, its exploratory selection, weights and
+/// (P(O|U) only) the paper form fitted with the paper's class-balancing weight.
+struct Fitted {
+    paper_form: ModelReport,
+    stepwise: ModelReport,
+    full_pool: Option<FullPool>,
+    weights: Option<Sensitivity>,
+    paper_weighting: Option<ModelReport>,
+    calibration: Vec<Calibration>,
+}
 
 struct Spec<'a> {
     key: &'a str,
@@ -379,8 +425,8 @@ pub fn asbuilt_refit(cfg: &StudyConfig, table: &Table, asbuilt: &str) -> Result<
     let specs = specs(&r, &all);
     let s = specs.iter().find(|s| s.key == "drift_asbuilt").context("the as-built model")?;
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
-    let (pf, sw, _, _) = fit_spec(cfg, &r, s, crit).with_context(|| format!("Eq. (15) on {asbuilt}"))?;
-    Ok((pf, sw))
+    let f = fit_spec(cfg, &r, s, crit).with_context(|| format!("Eq. (15) on {asbuilt}"))?;
+    Ok((f.paper_form, f.stepwise))
 }
 
 /// A model set with its as-built model replaced by the paper-form report `pf`.
@@ -392,115 +438,9 @@ pub fn with_asbuilt(set: &ModelSet, pf: &ModelReport, name: &str) -> Result<Mode
     Ok(out)
 }
 
-/// The bootstrap of a study's models: B replicate model sets of the paper forms and of
-/// the stepwise models.
-#[derive(Debug)]
-pub struct Bootstrap {
-    /// Replicates of the paper-form set.
-    pub paper_form: Vec<ModelSet>,
-    /// Replicates of the stepwise set.
-    pub stepwise: Vec<ModelSet>,
-    /// Logistic refits that needed Firth's penalised fit (separated resamples).
-    pub firth_refits: usize,
-    /// Replicates left out: a separated resample on which Firth's fit did not converge,
-    /// or a resample with too few cases of a class for a refit.
-    pub skipped: usize,
-}
-
 /// Cases a bootstrap refit needs: 20 for a logistic model, 10 for a linear one.
-fn bootstrap_min_rows(logistic: bool) -> usize {
+pub(super) fn bootstrap_min_rows(logistic: bool) -> usize {
     if logistic { 20 } else { 10 }
-}
-
-/// Case-resampling bootstrap (B = `cfg.bootstrap`, seed `cfg.bootstrap_seed`, one
-/// stream per replicate): every model of `learned` is refitted on each resample with
-/// its predictors and minority weight fixed, or with the stepwise selection rerun when
-/// `cfg.bootstrap_reselect`; separated logistic resamples are refitted by Firth. A
-/// resample with too few cases of a class for a refit (rare: the models are fitted only
-/// on twice that many) is left out and counted with the replicates whose Firth fit does
-/// not converge; past 10 % of B it is an error.
-pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned) -> Result<Bootstrap> {
-    use rayon::prelude::*;
-    rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
-    let r = rows(table, rule)?;
-    let n = r.len();
-    let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
-    let out: Vec<Option<(ModelSet, ModelSet, usize)>> = (0..cfg.bootstrap as u64)
-        .into_par_iter()
-        .map(|rep| -> Result<Option<(ModelSet, ModelSet, usize)>> {
-            let pool = rockfrag_learn::bootstrap::resample(n, rep, cfg.bootstrap_seed);
-            let sp = specs(&r, &pool);
-            let mut firth = 0usize;
-            let mut sets = Vec::new();
-            for reps in [&learned.paper_form_reports, &learned.stepwise_reports] {
-                let mut fits: Vec<Coefs> = Vec::new();
-                for m in reps {
-                    let s = sp.iter().find(|s| s.key == m.key).expect("six specs");
-                    if s.idx.len() < bootstrap_min_rows(s.logistic) {
-                        // A resample with too few cases of the class for a refit: left out
-                        // and counted with the non-converged ones (at most 10 %).
-                        return Ok(None);
-                    }
-                    let reselect = cfg.bootstrap_reselect && m.how.starts_with("stepwise");
-                    let fixed: Vec<Predictor> = m
-                        .predictors
-                        .iter()
-                        .map(|p| Predictor::from_name(p).with_context(|| format!("unknown predictor {p}")))
-                        .collect::<Result<_>>()?;
-                    let (d, keep, _, _) = if reselect {
-                        dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?
-                    } else {
-                        dataset(&r, &s.idx, &*s.y, &fixed, true)?
-                    };
-                    let w = m.minority_weight.map(Weights::Minority).unwrap_or(Weights::Unit);
-                    let preds = if reselect {
-                        let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
-                        stepwise(&d, "y", &names(&keep), fam, crit).map(|x| x.selected).unwrap_or_else(|_| names(&keep))
-                    } else {
-                        names(&keep)
-                    };
-                    if s.logistic {
-                        match fit_logistic(&d, "y", &preds, w) {
-                            Ok(f) => fits.push((m.key.clone(), preds, f.coefficients, None)),
-                            Err(rockfrag_learn::LearnError::Separation { .. }) => {
-                                let Ok(f) = rockfrag_learn::fit_firth_estimate(&d, "y", &preds, w) else {
-                                    // An extreme separated resample whose penalised fit does not
-                                    // converge numerically: the replicate is left out and counted.
-                                    return Ok(None);
-                                };
-                                firth += 1;
-                                fits.push((m.key.clone(), preds, f.coefficients, None));
-                            }
-                            Err(e) => {
-                                return Err(
-                                    crate::StudyError::from(e).context(format!("bootstrap replicate {rep}: {}", m.key))
-                                );
-                            }
-                        }
-                    } else {
-                        let f = fit_ols(&d, "y", &preds)
-                            .with_context(|| format!("bootstrap replicate {rep}: {}", m.key))?;
-                        fits.push((m.key.clone(), preds, f.coefficients, Some(f.residual_variance)));
-                    }
-                }
-                sets.push(fits);
-            }
-            let pf = model_set_from(&sets[0], "bootstrap paper form", String::new(), &learned.paper_form)?;
-            let sw = model_set_from(&sets[1], "bootstrap stepwise", String::new(), &learned.stepwise)?;
-            Ok(Some((pf, sw, firth)))
-        })
-        .collect::<Result<_>>()?;
-    let skipped = out.iter().filter(|x| x.is_none()).count();
-    if skipped * 10 > cfg.bootstrap {
-        bail!(
-            "{skipped} of {} bootstrap replicates had a class too small for a refit or a separated logistic resample that even Firth's penalised fit could not converge on: too few cases of the minority class for a bootstrap (enlarge the study)",
-            cfg.bootstrap
-        );
-    }
-    let out: Vec<(ModelSet, ModelSet, usize)> = out.into_iter().flatten().collect();
-    let firth_refits = out.iter().map(|x| x.2).sum();
-    let (paper_form, stepwise): (Vec<ModelSet>, Vec<ModelSet>) = out.into_iter().map(|x| (x.0, x.1)).unzip();
-    Ok(Bootstrap { paper_form, stepwise, firth_refits, skipped })
 }
 
 fn ols_report(
@@ -664,6 +604,13 @@ fn firth_report(
 
 /// Fits one model: its paper form (with the weight sensitivity of P(O|U)), the stepwise
 /// selection over the fragility pool and the exploratory selection over every IM.
+///
+/// Every logistic model that the fragility curves use as a probability is the
+/// unweighted maximum-likelihood fit (Firth's where separated): a calibrated
+/// probability (issue 39). The paper fits P(O|U) with the minority weight of its
+/// accuracy-recall balance point (section 4.2, Fig. 11), which multiplies the fitted
+/// odds of overturning by about that weight (`rockfrag_learn::prior_corrected`); that
+/// fit is kept as the `paper weighting` report, beside the calibrated paper form.
 fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fitted> {
     // Twice the bootstrap's minimum, so that a resample of the class falls short of
     // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
@@ -677,24 +624,36 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     }
     // Paper form. Each dataset is dropped before the next is built (a 10^6-case
     // table holds one model's columns at a time).
-    let (pf, wts) = {
+    let (pf, wts, weighted, calib) = {
         let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &s.paper, true)?;
         let preds = names(&keep);
         let mut wts = None;
+        let mut weighted = None;
+        let mut calib = Vec::new();
         let pf = if s.logistic {
-            let w = if s.key == "p_overturn_given_uplift" {
+            calib.push(calibration(cfg, s.key, "unweighted MLE", &d, &preds, Weights::Unit, false)?);
+            if s.key == "p_overturn_given_uplift" {
                 let (pts, best) = weight_sensitivity(&d, "y", &preds, &cfg.weight_factors, cfg.folds, cfg.cv_seed)?;
-                let w = best.weight;
+                let w = Weights::Minority(best.weight);
                 wts = Some((pts, best));
-                Weights::Minority(w)
-            } else {
-                Weights::Unit
-            };
-            logit_report(cfg, s.key, "paper form", &d, &preds, w, dropped, excluded)?
+                calib.push(calibration(cfg, s.key, "paper weighting", &d, &preds, w, false)?);
+                calib.push(calibration(cfg, s.key, "paper weighting, prior-corrected", &d, &preds, w, true)?);
+                weighted = Some(logit_report(
+                    cfg,
+                    s.key,
+                    "paper form, paper weighting",
+                    &d,
+                    &preds,
+                    w,
+                    dropped,
+                    excluded.clone(),
+                )?);
+            }
+            logit_report(cfg, s.key, "paper form", &d, &preds, Weights::Unit, dropped, excluded)?
         } else {
             ols_report(cfg, s.key, "paper form", &d, &preds, dropped, excluded)?
         };
-        (pf, wts)
+        (pf, wts, weighted, calib)
     };
     let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
     // Stepwise over the fragility pool.
@@ -703,11 +662,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         let cands = names(&keep);
         let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
         if s.logistic {
-            let w = match &wts {
-                Some((_, best)) => Weights::Minority(best.weight),
-                None => Weights::Unit,
-            };
-            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, w, dropped, excluded)?
+            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, Weights::Unit, dropped, excluded)?
         } else {
             ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
         }
@@ -721,7 +676,14 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         };
         (s.key.to_string(), full.selected, score)
     });
-    Ok((pf, sw, full, wts))
+    Ok(Fitted {
+        paper_form: pf,
+        stepwise: sw,
+        full_pool: full,
+        weights: wts,
+        paper_weighting: weighted,
+        calibration: calib,
+    })
 }
 
 /// Runs stage 5 on `cases.csv` for the given impact rule's responses.
@@ -740,17 +702,23 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let mut pf_reports = Vec::new();
     let mut full_pool = Vec::new();
     let mut weights_out = None;
+    let mut weighted_report = None;
+    let mut calibrations = Vec::new();
     let mut not_fitted = Vec::new();
     for s in &specs {
         let one = || fit_spec(cfg, &r, s, crit);
         match one() {
-            Ok((pf, sw, full, wts)) => {
-                pf_reports.push(pf);
-                sw_reports.push(sw);
-                full_pool.extend(full);
-                if wts.is_some() {
-                    weights_out = wts;
+            Ok(f) => {
+                pf_reports.push(f.paper_form);
+                sw_reports.push(f.stepwise);
+                full_pool.extend(f.full_pool);
+                if f.weights.is_some() {
+                    weights_out = f.weights;
                 }
+                if f.paper_weighting.is_some() {
+                    weighted_report = f.paper_weighting;
+                }
+                calibrations.extend(f.calibration);
             }
             Err(e) => not_fitted.push((s.key.to_string(), e.chain())),
         }
@@ -771,17 +739,24 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
         Rule::Main => cfg.impact_rule.as_str(),
         Rule::Other(r) => r.as_str(),
     };
+    let paper_form = to_set(
+        &pf_reports,
+        "study_paper_form",
+        &format!("The paper's equation forms refitted by rockfrag study ({rule_name} impact rule)."),
+    )?;
+    let paper_weighting = match &weighted_report {
+        Some(m) => Some(PaperWeighting::new(&paper_form, m)?),
+        None => None,
+    };
     Ok(Learned {
+        paper_weighting,
+        calibration: calibrations,
         stepwise: to_set(
             &sw_reports,
             "study_stepwise",
             &format!("Stepwise models fitted by rockfrag study ({rule_name} impact rule)."),
         )?,
-        paper_form: to_set(
-            &pf_reports,
-            "study_paper_form",
-            &format!("The paper's equation forms refitted by rockfrag study ({rule_name} impact rule)."),
-        )?,
+        paper_form,
         stepwise_reports: sw_reports,
         paper_form_reports: pf_reports,
         weights: weights_out,
