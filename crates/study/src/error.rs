@@ -34,6 +34,9 @@ pub enum StudyError {
     /// Fragility curves, design and risk.
     #[error(transparent)]
     Fragility(#[from] rockfrag_fragility::FragilityError),
+    /// A direct assessment (`rockfrag-assess`).
+    #[error(transparent)]
+    Assess(#[from] rockfrag_assess::AssessError),
     /// Reading or writing a file.
     #[error(transparent)]
     Io(#[from] std::io::Error),

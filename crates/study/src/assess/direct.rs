@@ -78,7 +78,7 @@ pub struct DirectSummary {
     /// Per alpha.
     pub rows: Vec<DirectAlpha>,
     /// The largest surrogate - direct differences (quantity, route, where).
-    pub largest: Vec<super::surrogate::LargestDifference>,
+    pub largest: Vec<super::LargestDifference>,
 }
 
 /// Runs the direct check of `cfg.direct` (None when the configuration has none).

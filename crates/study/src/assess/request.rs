@@ -124,7 +124,8 @@ impl AssessRequest {
         stripes.scale_min = self.scale_min;
         stripes.scale_max = self.scale_max;
         stripes.validate()?;
-        let exports: Vec<Export> = self.export.iter().map(|s| s.parse()).collect::<Result<_>>()?;
+        let exports: Vec<Export> =
+            self.export.iter().map(|s| s.parse()).collect::<std::result::Result<_, rockfrag_assess::AssessError>>()?;
         let options = AssessOptions {
             hazard: options::parse_hazard(&self.hazard, stripes.im)?,
             stripes,
@@ -151,7 +152,15 @@ impl AssessRequest {
             }
             None => None,
         };
-        let bridge = parse_bridge(&self.bridge, population.as_ref())?.prepare()?;
+        // `population:ID` without a population file: the default study's population.
+        let population = population.unwrap_or_else(|| {
+            let mut c = rockfrag_sampling::PopulationConfig::study_default();
+            let s = crate::StudyConfig::default_study();
+            c.n = s.n_bridges;
+            c.seed = s.population_seed;
+            c
+        });
+        let bridge = parse_bridge(&self.bridge, &population)?.prepare()?;
         let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
         let set = motion_set::build(&source, n_distinct, n_motions)?;
         let (records, ims) = pick_records(set.records, set.ims, self.records);

@@ -192,18 +192,7 @@ pub fn match_rocking_column(b: &mut Bridge, section: &rockfrag_sampling::ColumnS
     Ok(())
 }
 
-/// The lateral tangent stiffness after gravity of the fibre cantilever of `section`
-/// (height `he_m`, axial load `axial_load_n`, P-Delta on), N/m.
-pub fn fibre_initial_stiffness_n_m(
-    section: &rockfrag_sampling::ColumnSection,
-    he_m: f64,
-    axial_load_n: f64,
-) -> Result<f64> {
-    let fs = section.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
-    let col =
-        rockfrag_dynamics::FibreColumn::new(&fs, he_m, axial_load_n, rockfrag_dynamics::ColumnOptions::default())?;
-    Ok(col.lateral_stiffness_n_m())
-}
+pub use rockfrag_assess::bridge::fibre_initial_stiffness_n_m;
 
 /// The cases of a multiple-stripe study: every bridge x every motion the design uses x
 /// every level, case id ((bridge * motions) + motion) * levels + level, scale factor =

@@ -24,10 +24,11 @@
 //!   (`mps`, `g`).
 
 use super::fit::DirectCurve;
-use super::{Assessment, options::Export};
 use crate::Result;
+use crate::assessment::Assessment;
 use crate::format::num;
 use crate::io::write_atomic;
+use crate::options::Export;
 use std::path::Path;
 
 fn opt(x: Option<f64>) -> String {

@@ -3,7 +3,7 @@
 //!
 //! **One column, two systems.** The rocking bridge's elastic column has the as-built
 //! fibre column's small-amplitude lateral stiffness (the tangent after gravity,
-//! `crate::run::fibre_initial_stiffness_n_m`), so w_n = sqrt(k / m) is a property of the
+//! [`fibre_initial_stiffness_n_m`]), so w_n = sqrt(k / m) is a property of the
 //! section, the height and the deck mass, never an input.
 //!
 //! **Slenderness.** An assessment sweeps alpha at fixed H_e: the footing half-width is
@@ -87,14 +87,14 @@ impl BridgeSpec {
     /// Reads a bridge RON file strictly (unknown keys named with the nearest valid one).
     pub fn from_ron(text: &str, source_name: &str) -> Result<BridgeSpec> {
         let spec: BridgeSpec =
-            rockfrag_config::from_ron(text, source_name).map_err(|e| crate::StudyError::Invalid(e.to_string()))?;
+            rockfrag_config::from_ron(text, source_name).map_err(|e| crate::AssessError::Invalid(e.to_string()))?;
         spec.validate().with_context(|| format!("bridge file {source_name}"))?;
         Ok(spec)
     }
 
     /// Every field finite and physical.
     pub fn validate(&self) -> Result<()> {
-        self.column.validate().map_err(|e| crate::StudyError::Invalid(format!("column: {e}")))?;
+        self.column.validate().map_err(|e| crate::AssessError::Invalid(format!("column: {e}")))?;
         let pos = |v: f64, what: &str| -> Result<()> {
             if v.is_finite() && v > 0.0 { Ok(()) } else { bail!("{what} = {v}: must be a positive number") }
         };
@@ -150,9 +150,9 @@ impl BridgeSpec {
         // m = k(m g) / w_n^2 by fixed point (module docs); converges in a few steps
         // since k depends weakly on the axial load.
         let target = 10.0f64;
-        let mut m = crate::run::fibre_initial_stiffness_n_m(&column, he, 0.0)? / (target * target);
+        let mut m = fibre_initial_stiffness_n_m(&column, he, 0.0)? / (target * target);
         for _ in 0..50 {
-            let k = crate::run::fibre_initial_stiffness_n_m(&column, he, m * G)?;
+            let k = fibre_initial_stiffness_n_m(&column, he, m * G)?;
             let next = k / (target * target);
             let done = ((next - m) / m).abs() < 1e-13;
             m = next;
@@ -200,7 +200,7 @@ impl BridgeSpec {
     pub fn prepare(self) -> Result<AssessBridge> {
         self.validate()?;
         let axial = self.deck_mass_kg * G;
-        let k = crate::run::fibre_initial_stiffness_n_m(&self.column, self.he_m, axial)
+        let k = fibre_initial_stiffness_n_m(&self.column, self.he_m, axial)
             .with_context(|| format!("bridge {:?}: the fibre column under the deck weight {axial:.4e} N", self.name))?;
         Ok(AssessBridge { omega_n_rad_s: (k / self.deck_mass_kg).sqrt(), k_n_m: k, axial_load_n: axial, spec: self })
     }
@@ -240,27 +240,29 @@ impl AssessBridge {
     }
 }
 
-/// `--bridge`: `fig21`, `population:ID` (of `population`, default the study's) or a RON
-/// file.
-pub fn parse_bridge(flag: &str, population: Option<&PopulationConfig>) -> Result<BridgeSpec> {
+/// The lateral tangent stiffness after gravity of the fibre cantilever of `section`
+/// (height `he_m`, axial load `axial_load_n`, P-Delta on), N/m.
+pub fn fibre_initial_stiffness_n_m(
+    section: &rockfrag_sampling::ColumnSection,
+    he_m: f64,
+    axial_load_n: f64,
+) -> Result<f64> {
+    let fs = section.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
+    let col =
+        rockfrag_dynamics::FibreColumn::new(&fs, he_m, axial_load_n, rockfrag_dynamics::ColumnOptions::default())?;
+    Ok(col.lateral_stiffness_n_m())
+}
+
+/// `--bridge`: `fig21`, `population:ID` (bridge ID of `population`) or a RON file.
+pub fn parse_bridge(flag: &str, population: &PopulationConfig) -> Result<BridgeSpec> {
     if flag == "fig21" {
         return BridgeSpec::fig21();
     }
     if let Some(id) = flag.strip_prefix("population:") {
         let id: usize = id.parse().map_err(|_| {
-            crate::StudyError::Invalid(format!("--bridge {flag:?}: {id:?} is not a bridge id (population:ID)"))
+            crate::AssessError::Invalid(format!("--bridge {flag:?}: {id:?} is not a bridge id (population:ID)"))
         })?;
-        let cfg = match population {
-            Some(c) => c.clone(),
-            None => {
-                let mut c = PopulationConfig::study_default();
-                let s = crate::StudyConfig::default_study();
-                c.n = s.n_bridges;
-                c.seed = s.population_seed;
-                c
-            }
-        };
-        return BridgeSpec::from_population(&cfg, id);
+        return BridgeSpec::from_population(population, id);
     }
     let path = std::path::Path::new(flag);
     if !path.is_file() {
@@ -290,9 +292,11 @@ mod tests {
 
     #[test]
     fn bad_bridges_are_named() {
-        let e = parse_bridge("fig12", None).unwrap_err().to_string();
+        let mut pop = PopulationConfig::study_default();
+        pop.n = 320;
+        let e = parse_bridge("fig12", &pop).unwrap_err().to_string();
         assert!(e.contains("did you mean `fig21`"), "{e}");
-        let e = parse_bridge("population:100000", None).unwrap_err().to_string();
+        let e = parse_bridge("population:100000", &pop).unwrap_err().to_string();
         assert!(e.contains("bridges 0 to 319"), "{e}");
         let mut s = BridgeSpec::fig21().unwrap();
         s.zeta = 1.5;

@@ -1,7 +1,7 @@
 //! The options of an assessment, checked before any analysis (`rockfrag assess` flags).
 
-pub use crate::config::parse_alphas;
-use crate::config::{AsBuiltModel, StripeIm, Stripes, check_alphas};
+pub use crate::spec::parse_alphas;
+use crate::spec::{AsBuiltModel, StripeIm, Stripes, check_alphas};
 use crate::{Result, bail};
 use rockfrag_dynamics::ImpactRule;
 use rockfrag_fragility::HazardCurve;
@@ -16,7 +16,7 @@ pub enum Export {
 }
 
 impl std::str::FromStr for Export {
-    type Err = crate::StudyError;
+    type Err = crate::AssessError;
     fn from_str(s: &str) -> Result<Export> {
         match s {
             "nrml" => Ok(Export::Nrml),
@@ -38,7 +38,7 @@ pub struct AssessOptions {
     /// The as-built model.
     pub asbuilt: AsBuiltModel,
     /// The fibre column's integration along its height.
-    pub integration: crate::config::FibreIntegration,
+    pub integration: crate::spec::FibreIntegration,
     /// The hazard curve of the rates (in the stripes' IM and unit).
     pub hazard: HazardCurve,
     /// Bootstrap replicates (records resampled); 0: none.
@@ -68,7 +68,7 @@ impl AssessOptions {
             alphas: parse_alphas("pi/30:pi/8:8").expect("valid"),
             rules: vec![ImpactRule::Contact],
             asbuilt: AsBuiltModel::Fibre,
-            integration: crate::config::FibreIntegration::HingeRadau,
+            integration: crate::spec::FibreIntegration::HingeRadau,
             hazard: HazardCurve::example(),
             bootstrap: 500,
             seed: 1,
@@ -127,7 +127,7 @@ pub fn parse_rules(s: &str) -> Result<Vec<ImpactRule>> {
     }
     s.parse::<ImpactRule>()
         .map(|r| vec![r])
-        .map_err(|e| crate::StudyError::Invalid(format!("--impact-rule: {e}, or all")))
+        .map_err(|e| crate::AssessError::Invalid(format!("--impact-rule: {e}, or all")))
 }
 
 /// `--hazard FILE|example`: the hazard curve, in the unit of `im`'s levels.
@@ -138,7 +138,7 @@ pub fn parse_hazard(s: &str, im: StripeIm) -> Result<HazardCurve> {
         }
         return Ok(HazardCurve::example());
     }
-    let text = std::fs::read_to_string(s).map_err(|e| crate::StudyError::Invalid(format!("--hazard {s:?}: {e}")))?;
+    let text = std::fs::read_to_string(s).map_err(|e| crate::AssessError::Invalid(format!("--hazard {s:?}: {e}")))?;
     Ok(HazardCurve::from_csv(&text, s)?)
 }
 

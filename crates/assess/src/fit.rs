@@ -227,10 +227,45 @@ impl CurveSet {
     }
 }
 
+/// The observed fractions at one (rule, alpha, level): a row of `assess.csv`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StripeRow {
+    /// Impact rule.
+    pub impact_rule: String,
+    /// Slenderness, rad.
+    pub alpha_rad: f64,
+    /// Stripe index.
+    pub level: usize,
+    /// The level, in the IM's unit.
+    pub im: f64,
+    /// Records analysed.
+    pub analysed: usize,
+    /// Records whose scale factor is outside the caps.
+    pub out_of_range: usize,
+    /// Fraction in full contact.
+    pub full_contact: f64,
+    /// Fraction rocking (not overturned).
+    pub rocking: f64,
+    /// Fraction overturned.
+    pub overturned: f64,
+    /// Mean P_O (the overturned fraction).
+    pub p_o: f64,
+    /// Mean P_C, Eq. (5) (column DS1 or overturned).
+    pub p_c: f64,
+    /// Mean P_I, Eq. (6) (impact damage or overturned).
+    pub p_i: f64,
+    /// Mean as-built P(DS1) ... P(DS4).
+    pub asbuilt: [f64; 4],
+    /// Fraction of as-built analyses that collapsed.
+    pub asbuilt_collapsed: f64,
+    /// Mean rocking column P(DS2), P(DS3), P(DS4) (or overturned).
+    pub p_c_higher: [f64; 3],
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assess::run::{AsBuiltOutcome, RockingOutcome};
+    use crate::run::{AsBuiltOutcome, RockingOutcome};
     use rockfrag_dynamics::ResponseClass;
 
     /// Hand calculation: drift 1 % against DS1 (0.7 %, beta 0.35) is Phi(ln(1/0.7)/0.35)

@@ -5,7 +5,7 @@
 
 use super::bridge::AssessBridge;
 use super::options::AssessOptions;
-use crate::config::{AsBuiltModel, StripeIm};
+use crate::spec::{AsBuiltModel, StripeIm};
 use crate::{Context, Result, bail};
 use rayon::prelude::*;
 use rockfrag_dynamics::{

@@ -9,12 +9,12 @@
 //!   CAV_2 3 m/s) and this bridge's w_n, zeta and f_r(alpha); its decision is the
 //!   surrogate's answer for this bridge.
 
-use super::StripeRow;
 use super::bridge::AssessBridge;
 use super::options::AssessOptions;
 use super::run::Task;
 use crate::Result;
-use crate::config::StripeIm;
+use crate::fit::StripeRow;
+use crate::spec::StripeIm;
 use rockfrag_fragility::decision::DesignDecision;
 use rockfrag_fragility::{
     Capacities, CurvePoint, Method, ModelSet, SampleCase, Scenario, fragility_curves, scenario_point,
@@ -155,7 +155,7 @@ pub fn compare(
         let mut n = 0.0;
         let mut undefined = 0usize;
         for t in done.iter().filter(|t| t.level == r.level && t.result.is_some()) {
-            let case = crate::run::case_ims(&ims[t.record], &records[t.record], t.scale, a);
+            let case = crate::ims::case_ims(&ims[t.record], &records[t.record], t.scale, a);
             let p = match scenario_point(models, caps, &scenario(&case, bridge, a)) {
                 Ok(p) => p,
                 // A predictor the record leaves undefined (ln CAV_2 of a record that never
