@@ -225,6 +225,7 @@ impl Study {
         let l = &a.learned;
         let mut sets: Vec<(String, &rockfrag_fragility::ModelSet)> =
             vec![(analysis::paper_form_label(None), &l.paper_form), ("study, stepwise".into(), &l.stepwise)];
+        sets.push((crate::analysis::HELD_OUT_LABEL.into(), &l.held_out));
         if let Some(w) = &l.paper_weighting {
             sets.push(("study, paper form, paper weighting".into(), &w.weighted));
             sets.push(("study, paper form, paper weighting prior-corrected".into(), &w.corrected));
@@ -271,6 +272,7 @@ impl Study {
     ) -> Result<()> {
         write_atomic(&out.join("models.ron"), a.learned.stepwise.to_ron())?;
         write_atomic(&out.join("models_paper_form.ron"), a.learned.paper_form.to_ron())?;
+        write_atomic(&out.join("models_held_out.ron"), a.learned.held_out.to_ron())?;
         for (r, al) in &a.others {
             write_atomic(&out.join(format!("models_paper_form_{}.ron", r.as_str())), al.paper_form.to_ron())?;
         }

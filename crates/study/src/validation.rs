@@ -324,6 +324,7 @@ pub fn study_sets(dir: &Path) -> Result<Vec<(String, ModelSet)>> {
     let files = [
         ("models_paper_form.ron", crate::analysis::paper_form_label(None)),
         ("models.ron", "study, stepwise".to_string()),
+        ("models_held_out.ron", crate::analysis::HELD_OUT_LABEL.to_string()),
         ("models_paper_weighting.ron", "study, paper form, paper weighting".to_string()),
         (
             "models_paper_weighting_prior_corrected.ron",

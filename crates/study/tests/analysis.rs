@@ -105,7 +105,11 @@ fn the_design_sweep_is_the_stated_grid() {
     .unwrap();
     let row = a.results.designs.iter().find(|d| d.label == "paper (as printed)").unwrap();
     assert_eq!(row.admissible, range);
-    assert_eq!(a.results.designs.len(), 8, "four model sets, the paper weighting and its correction, two other rules");
+    assert_eq!(
+        a.results.designs.len(),
+        9,
+        "five model sets (the held-out selection among them), the paper weighting and its correction, two other rules"
+    );
     // The summary lists the same ranges in the same order.
     let labels: Vec<&str> = a.results.summary.admissible_alpha.0.iter().map(|x| x.0.as_str()).collect();
     assert_eq!(labels, a.results.designs.iter().map(|d| d.label.as_str()).collect::<Vec<_>>());

@@ -89,6 +89,7 @@ pub fn analyse(
     let mut main_sets: Vec<(String, &ModelSet)> = vec![
         (paper_form_label(None), &learned.paper_form),
         ("study, stepwise".to_string(), &learned.stepwise),
+        (HELD_OUT_LABEL.to_string(), &learned.held_out),
         ("paper (as printed)".to_string(), &paper),
         ("paper_corrected".to_string(), &corrected),
     ];
@@ -380,12 +381,26 @@ fn weighting(l: &Learned, caps: &Capacities) -> Result<Weighting> {
             }
         }
     }
+    let held_out = l
+        .held_out_reports
+        .iter()
+        .map(|m| super::results::HeldOutSelection {
+            key: m.key.clone(),
+            predictors: m.predictors.clone(),
+            coefficients: m.coefficients.clone(),
+            steps: l.held_out_paths.iter().find(|p| p.0 == m.key).map(|p| p.1.clone()).unwrap_or_default(),
+        })
+        .collect();
     Ok(Weighting {
         weight: l.paper_weighting.as_ref().and_then(|w| w.report.minority_weight),
         calibration: l.calibration.clone(),
         p_overturn,
+        held_out,
     })
 }
+
+/// The label of the stepwise set with its class models selected by held-out error.
+pub const HELD_OUT_LABEL: &str = "study, held-out selection";
 
 /// The model sets of the paper's class-balancing weight of P(O|U) and its prior
 /// correction, labelled for the design and decision tables (empty without a P(O|U)

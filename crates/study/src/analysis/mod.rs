@@ -17,7 +17,7 @@ pub mod stripes;
 pub mod summary;
 pub mod validation;
 
-pub use analyse::{Observed, analyse, observed, paper_form_label};
+pub use analyse::{HELD_OUT_LABEL, Observed, analyse, observed, paper_form_label};
 pub use curves::{
     Column, Curves, FIG21_ALPHAS, McCheck, band_of, banded_curves_csv, bootstrap_cases_curves, design, levels,
     mc_against_closed, probability_columns,

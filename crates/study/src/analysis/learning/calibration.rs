@@ -32,7 +32,7 @@ pub(super) const BRIDGE_COLUMN: &str = "bridge_id";
 /// The study's `folds` folds of `d` grouped by bridge: a fold's test cases are bridges
 /// the training cases never saw, as a surrogate is used (on a bridge it was not fitted
 /// to); fewer bridges than folds: one fold per bridge; a single bridge: by case.
-fn bridge_folds(cfg: &StudyConfig, d: &Dataset) -> Result<Vec<Vec<usize>>> {
+pub(super) fn bridge_folds(cfg: &StudyConfig, d: &Dataset) -> Result<Vec<Vec<usize>>> {
     let groups: Vec<usize> = d.column(BRIDGE_COLUMN)?.iter().map(|&b| b as usize).collect();
     let mut distinct = groups.clone();
     distinct.sort_unstable();

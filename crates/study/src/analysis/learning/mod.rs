@@ -8,16 +8,18 @@ use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
 use rockfrag_learn::{
-    Criterion, Dataset, Family, Fit, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols, stepwise,
-    weight_sensitivity,
+    Criterion, Dataset, Family, Fit, SelectionStep, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols,
+    stepwise, weight_sensitivity,
 };
 
 mod bootstrap;
 mod calibration;
+mod report;
 mod scenarios;
 pub use bootstrap::{Bootstrap, bootstrap};
 pub use calibration::Calibration;
-use calibration::{BRIDGE_COLUMN, calibration};
+use calibration::{BRIDGE_COLUMN, bridge_folds, calibration};
+pub use report::ModelReport;
 use scenarios::scenario_at;
 pub use scenarios::table_scenarios;
 
@@ -44,57 +46,6 @@ pub const FRAGILITY_POOL: &[Predictor] = &[
     Predictor::LnOmegaVOverWn,
     Predictor::LnWnOverFr,
 ];
-
-/// One fitted model, as the report shows it.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct ModelReport {
-    /// Key (`p_uplift`, ...).
-    pub key: String,
-    /// How it was chosen (`stepwise`, `paper form`).
-    pub how: String,
-    /// Rows used.
-    pub n: usize,
-    /// Rows dropped for non-finite predictors.
-    pub dropped_rows: usize,
-    /// Candidates excluded (non-finite in too many rows).
-    pub excluded: Vec<String>,
-    /// Predictors in order of entry.
-    pub predictors: Vec<String>,
-    /// [intercept, ...].
-    pub coefficients: Vec<f64>,
-    /// Standard errors.
-    pub std_errors: Vec<f64>,
-    /// p-values.
-    pub p_values: Vec<f64>,
-    /// R^2 (OLS) on the fitted data.
-    pub r2: Option<f64>,
-    /// Residual variance (OLS).
-    pub residual_variance: Option<f64>,
-    /// Accuracy and recall at 0.5 on the fitted data (logistic).
-    #[serde(serialize_with = "accuracy_recall")]
-    pub accuracy_recall: Option<(f64, f64)>,
-    /// Cross-validated R^2 (OLS).
-    pub cv_r2: Option<f64>,
-    /// Cross-validated accuracy and recall (logistic).
-    #[serde(serialize_with = "accuracy_recall")]
-    pub cv_accuracy_recall: Option<(f64, f64)>,
-    /// Minority weight (logistic P(O|U)).
-    pub minority_weight: Option<f64>,
-    /// Out-of-fold predictions and actual values (OLS), for the predicted-versus-actual plots.
-    #[serde(skip)]
-    pub oof: Vec<(f64, f64)>,
-}
-
-/// An (accuracy, recall) pair with its names, `{"accuracy", "recall"}` or null, for
-/// the report's templates.
-fn accuracy_recall<S: serde::Serializer>(x: &Option<(f64, f64)>, s: S) -> std::result::Result<S::Ok, S::Error> {
-    #[derive(serde::Serialize)]
-    struct AccuracyRecall {
-        accuracy: f64,
-        recall: f64,
-    }
-    serde::Serialize::serialize(&x.map(|(accuracy, recall)| AccuracyRecall { accuracy, recall }), s)
-}
 
 /// The paper form with P(O|U) fitted as the paper fits it, with the minority weight of
 /// the accuracy-recall balance point (Fig. 11), and the same fit prior-corrected (King
@@ -165,6 +116,13 @@ pub struct Learned {
     pub failed: usize,
     /// Exploratory stepwise selections over the full IM pool (key, selected).
     pub full_pool: Vec<(String, Vec<String>, Option<f64>)>,
+    /// The stepwise set with its class models (P(U), P(O|U)) selected by held-out log
+    /// loss on folds grouped by bridge (`rockfrag_learn::cv_forward_select`).
+    pub held_out: ModelSet,
+    /// Reports of those class models.
+    pub held_out_reports: Vec<ModelReport>,
+    /// Their selection paths (key, steps).
+    pub held_out_paths: Vec<(String, Vec<SelectionStep>)>,
 }
 
 /// Which response columns to learn from (the main impact rule or one of the others).
@@ -323,7 +281,11 @@ struct Fitted {
     weights: Option<Sensitivity>,
     paper_weighting: Option<ModelReport>,
     calibration: Vec<Calibration>,
+    held_out: Option<(ModelReport, Vec<SelectionStep>)>,
 }
+
+/// The most predictors the held-out selection of a class model takes.
+pub const HELD_OUT_MAX_TERMS: usize = 5;
 
 struct Spec<'a> {
     key: &'a str,
@@ -667,6 +629,19 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
             ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
         }
     };
+    // Selected by held-out error (issue 39): the class models only, where the decision
+    // reads probabilities; folds grouped by bridge.
+    let held_out = if s.logistic {
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+        let folds = bridge_folds(cfg, &d)?;
+        let path = rockfrag_learn::cv_forward_select(&d, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
+            .with_context(|| format!("held-out selection of {}", s.key))?;
+        let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
+        let rep = logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?;
+        Some((rep, path))
+    } else {
+        None
+    };
     // Exploratory: the full IM pool.
     let (d, keep, _, _) = dataset(r, &s.idx, &*s.y, Predictor::ALL, false)?;
     let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
@@ -683,6 +658,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         weights: wts,
         paper_weighting: weighted,
         calibration: calib,
+        held_out,
     })
 }
 
@@ -704,6 +680,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
     let mut weights_out = None;
     let mut weighted_report = None;
     let mut calibrations = Vec::new();
+    let mut held_out = Vec::new();
     let mut not_fitted = Vec::new();
     for s in &specs {
         let one = || fit_spec(cfg, &r, s, crit);
@@ -719,6 +696,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
                     weighted_report = f.paper_weighting;
                 }
                 calibrations.extend(f.calibration);
+                held_out.extend(f.held_out);
             }
             Err(e) => not_fitted.push((s.key.to_string(), e.chain())),
         }
@@ -748,7 +726,21 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
         Some(m) => Some(PaperWeighting::new(&paper_form, m)?),
         None => None,
     };
+    // The stepwise set with its class models replaced by the held-out selections.
+    let held_out_reports: Vec<ModelReport> = held_out.iter().map(|h| h.0.clone()).collect();
+    let held_out_set: Vec<ModelReport> =
+        sw_reports.iter().map(|m| held_out_reports.iter().find(|h| h.key == m.key).unwrap_or(m).clone()).collect();
+    let held_out_set = to_set(
+        &held_out_set,
+        "study_held_out",
+        &format!(
+            "Stepwise models fitted by rockfrag study ({rule_name} impact rule), P(U) and P(O|U) selected by held-out log loss on folds grouped by bridge."
+        ),
+    )?;
     Ok(Learned {
+        held_out: held_out_set,
+        held_out_paths: held_out.into_iter().map(|(m, p)| (m.key, p)).collect(),
+        held_out_reports,
         paper_weighting,
         calibration: calibrations,
         stepwise: to_set(

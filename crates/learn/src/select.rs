@@ -1,0 +1,149 @@
+//! Forward selection of a logistic model by held-out error: each step adds the candidate
+//! whose model has the least pooled out-of-fold log loss on the given folds (folds
+//! grouped by bridge in the study, so that the error is the error on bridges the fit
+//! never saw), and the selection stops when no candidate lowers it by at least one nat
+//! over the whole data set (1 / n per case: half the AIC's penalty of a term, so a term
+//! must pay for itself in prediction, not in fit).
+//!
+//! Each fold's fit is the unweighted maximum-likelihood fit, or Firth's estimate where
+//! the fold's data are separated or the iteration does not converge, so that every
+//! candidate is scored on every fold.
+
+use crate::data::Dataset;
+use crate::error::{LearnError, Result};
+use crate::firth::fit_firth_estimate;
+use crate::logistic::{Weights, fit_logistic, sigmoid};
+
+/// One step of [`cv_forward_select`]: the predictors after it and their loss.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SelectionStep {
+    /// The predictors, in order of entry (empty: the intercept alone).
+    pub predictors: Vec<String>,
+    /// Pooled out-of-fold log loss, nats per case.
+    pub log_loss: f64,
+}
+
+/// Probabilities are kept within [1e-12, 1 - 1e-12] in the log loss (a fold that
+/// predicts an observed outcome as impossible costs 27.6 nats, not infinity).
+const P_FLOOR: f64 = 1e-12;
+
+/// Pooled out-of-fold log loss of the logistic model of `predictors` on `folds` (test
+/// rows of each fold; every row in exactly one).
+pub fn cv_log_loss(data: &Dataset, response: &str, predictors: &[String], folds: &[Vec<usize>]) -> Result<f64> {
+    let n = data.rows();
+    let y = data.column(response)?;
+    let cols: Vec<&[f64]> = predictors.iter().map(|p| data.column(p)).collect::<Result<_>>()?;
+    let mut loss = 0.0;
+    let mut counted = 0usize;
+    for test in folds {
+        let mut is_test = vec![false; n];
+        test.iter().for_each(|&i| is_test[i] = true);
+        let train: Vec<usize> = (0..n).filter(|&i| !is_test[i]).collect();
+        if train.is_empty() {
+            return Err(LearnError::Invalid { what: "folds", reason: "a fold holds every row".into() });
+        }
+        let coef = if predictors.is_empty() {
+            let m = train.iter().map(|&i| y[i]).sum::<f64>() / train.len() as f64;
+            let m = m.clamp(P_FLOOR, 1.0 - P_FLOOR);
+            vec![(m / (1.0 - m)).ln()]
+        } else {
+            let sub = data.subset(&train);
+            match fit_logistic(&sub, response, predictors, Weights::Unit) {
+                Ok(f) => f.coefficients,
+                Err(LearnError::Separation { .. }) | Err(LearnError::NoConvergence(_)) => {
+                    fit_firth_estimate(&sub, response, predictors, Weights::Unit)?.coefficients
+                }
+                Err(e) => return Err(e),
+            }
+        };
+        for &i in test {
+            let eta = coef[0] + cols.iter().zip(&coef[1..]).map(|(c, b)| b * c[i]).sum::<f64>();
+            let p = sigmoid(eta).clamp(P_FLOOR, 1.0 - P_FLOOR);
+            loss -= y[i] * p.ln() + (1.0 - y[i]) * (1.0 - p).ln();
+            counted += 1;
+        }
+    }
+    if counted != n {
+        return Err(LearnError::Invalid { what: "folds", reason: format!("they test {counted} of {n} rows") });
+    }
+    Ok(loss / n as f64)
+}
+
+/// Forward selection over `candidates` by [`cv_log_loss`] on `folds`, at most
+/// `max_terms` predictors: the path from the intercept alone, each step the best
+/// addition, until none lowers the loss by at least 1 / n nats per case. The last
+/// step is the selected model.
+pub fn cv_forward_select(
+    data: &Dataset,
+    response: &str,
+    candidates: &[String],
+    folds: &[Vec<usize>],
+    max_terms: usize,
+) -> Result<Vec<SelectionStep>> {
+    let n = data.rows();
+    if n == 0 {
+        return Err(LearnError::Invalid { what: "selection", reason: "no rows".into() });
+    }
+    let min_gain = 1.0 / n as f64;
+    let mut path = vec![SelectionStep { predictors: vec![], log_loss: cv_log_loss(data, response, &[], folds)? }];
+    let mut left: Vec<String> = candidates.to_vec();
+    while path.len() <= max_terms && !left.is_empty() {
+        let current = path.last().expect("the path starts with the intercept");
+        let mut best: Option<(usize, f64)> = None;
+        for (k, c) in left.iter().enumerate() {
+            let mut trial = current.predictors.clone();
+            trial.push(c.clone());
+            // A candidate whose fit fails on some fold (collinear with the model) is
+            // not a candidate at this step.
+            let Ok(l) = cv_log_loss(data, response, &trial, folds) else { continue };
+            if l.is_finite() && best.is_none_or(|(_, b)| l < b) {
+                best = Some((k, l));
+            }
+        }
+        match best {
+            Some((k, l)) if current.log_loss - l >= min_gain => {
+                let mut predictors = current.predictors.clone();
+                predictors.push(left.remove(k));
+                path.push(SelectionStep { predictors, log_loss: l });
+            }
+            _ => break,
+        }
+    }
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The intercept-only loss is the binary entropy of the training share, by hand:
+    /// 2 folds of 4 rows, y = (1, 0, 0, 0 | 1, 1, 0, 0). Fold 1 tests rows 0-3 with the
+    /// share 1/2 of rows 4-7: 4 ln 2; fold 2 tests rows 4-7 with 1/4: -(2 ln 1/4 + 2 ln
+    /// 3/4). Mean over 8 rows.
+    #[test]
+    fn the_intercept_loss_is_the_held_out_entropy() {
+        let y = vec![1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0];
+        let d = Dataset::new(vec!["y".into()], vec![y]).unwrap();
+        let folds = vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]];
+        let l = cv_log_loss(&d, "y", &[], &folds).unwrap();
+        let by_hand = (4.0 * 2f64.ln() - 2.0 * 0.25f64.ln() - 2.0 * 0.75f64.ln()) / 8.0;
+        assert!((l - by_hand).abs() < 1e-14, "{l} vs {by_hand}");
+    }
+
+    /// The informative predictor enters and the noise one does not.
+    #[test]
+    fn the_informative_predictor_is_selected_and_noise_is_not() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let n = 600;
+        let x: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let z: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let y: Vec<f64> =
+            x.iter().map(|&x| if rng.random_range(0.0..1.0) < sigmoid(-0.5 + 2.0 * x) { 1.0 } else { 0.0 }).collect();
+        let d = Dataset::new(vec!["y".into(), "x".into(), "z".into()], vec![y, x, z]).unwrap();
+        let folds = crate::kfold(n, 10, 3).unwrap();
+        let path = cv_forward_select(&d, "y", &["z".into(), "x".into()], &folds, 4).unwrap();
+        assert_eq!(path.last().unwrap().predictors, vec!["x".to_string()]);
+        assert!(path[1].log_loss < path[0].log_loss);
+    }
+}
