@@ -286,6 +286,9 @@ struct Fitted {
 
 /// The most predictors the held-out selection of a class model takes.
 pub const HELD_OUT_MAX_TERMS: usize = 5;
+/// The most cases the held-out selection scores candidates on (a larger table: every
+/// k-th case), so that a 10^6-case study selects in seconds, not hours.
+pub const HELD_OUT_MAX_ROWS: usize = 20_000;
 
 struct Spec<'a> {
     key: &'a str,
@@ -633,9 +636,14 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // reads probabilities; folds grouped by bridge.
     let held_out = if s.logistic {
         let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
-        let folds = bridge_folds(cfg, &d)?;
-        let path = rockfrag_learn::cv_forward_select(&d, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
+        // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
+        // still grouped by bridge; the selected model is then fitted on every case.
+        let stride = d.rows().div_ceil(HELD_OUT_MAX_ROWS).max(1);
+        let sub = if stride > 1 { d.subset(&(0..d.rows()).step_by(stride).collect::<Vec<_>>()) } else { d.clone() };
+        let folds = bridge_folds(cfg, &sub)?;
+        let path = rockfrag_learn::cv_forward_select(&sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
             .with_context(|| format!("held-out selection of {}", s.key))?;
+        drop(sub);
         let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
         let rep = logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?;
         Some((rep, path))
