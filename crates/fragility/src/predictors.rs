@@ -190,6 +190,8 @@ predictors! {
     LnPgvOverPgdWn => "ln_pgv_over_pgd_wn", "ln(PGV / (PGD w_n))", |q| (q.pgv()? / (q.pgd()? * q.wn()?)).ln();
     LnFrTExceed => "ln_fr_t_exceed", "ln(f_r t_exceed)", |q| (q.fr()? * q.texc()?).ln();
     LnWnOverFr => "ln_wn_over_fr", "ln(w_n / f_r)", |q| (q.wn()? / q.fr()?).ln();
+    LnOmegaPOverFr => "ln_omega_p_over_fr", "ln(w_p / f_r) (issue 39: the pulse against the rocking frequency)", |q| (q.wp()? / q.fr()?).ln();
+    LnRestitution => "ln_restitution", "ln(1 - 1.5 sin^2 a): the rigid block's restitution of angular velocity at an impact (Housner 1963), the energy an impact takes growing with alpha", |q| (1.0 - 1.5 * q.tan_a()?.atan().sin().powi(2)).ln();
 }
 
 /// Evaluates `p` for `sc`, mapping a missing quantity to [`FragilityError::MissingQuantity`]
@@ -201,4 +203,29 @@ pub fn evaluate(p: Predictor, sc: &Scenario, model: &str) -> Result<f64> {
         quantity,
     })?;
     if v.is_finite() { Ok(v) } else { Err(FragilityError::NonFinitePredictor { predictor: p.name().to_string() }) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The issue-39 predictors by hand: at alpha = pi/15, sin^2(pi/15) = 0.043227,
+    /// 1 - 1.5 x 0.043227 = 0.935159, ln = -0.067039; w_p = 2.2 rad/s against f_r =
+    /// 1.1 rad/s: ln 2 = 0.693147.
+    #[test]
+    fn restitution_and_pulse_ratio_by_hand() {
+        let sc = Scenario {
+            alpha_rad: Some(std::f64::consts::PI / 15.0),
+            omega_p_rad_s: Some(2.2),
+            fr_rad_s: Some(1.1),
+            ..Scenario::default()
+        };
+        let s2 = (std::f64::consts::PI / 15.0).sin().powi(2);
+        assert!((s2 - 0.043227).abs() < 1e-6);
+        let r = Predictor::LnRestitution.value(&sc).unwrap();
+        assert!((r - (1.0 - 1.5 * s2).ln()).abs() < 1e-14 && (r + 0.067039).abs() < 1e-6, "{r}");
+        let w = Predictor::LnOmegaPOverFr.value(&sc).unwrap();
+        assert!((w - 2f64.ln()).abs() < 1e-14);
+        assert_eq!(Predictor::from_name("ln_restitution"), Some(Predictor::LnRestitution));
+    }
 }

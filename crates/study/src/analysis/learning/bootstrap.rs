@@ -2,7 +2,7 @@
 //! stream each): every model refitted on each resample, Firth's fit where a resample
 //! separates, a replicate left out and counted where no refit exists (issue 39).
 
-use super::{Coefs, FRAGILITY_POOL, Learned, Rule, bootstrap_min_rows, dataset, model_set_from, names, rows, specs};
+use super::{Coefs, Learned, Rule, bootstrap_min_rows, dataset, model_set_from, names, pool_of, rows, specs};
 use crate::config::StudyConfig;
 use crate::table::Table;
 use crate::{Context, Result, bail};
@@ -60,7 +60,7 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                         .map(|p| Predictor::from_name(p).with_context(|| format!("unknown predictor {p}")))
                         .collect::<Result<_>>()?;
                     let (d, keep, _, _) = if reselect {
-                        dataset(&r, &s.idx, &*s.y, FRAGILITY_POOL, false)?
+                        dataset(&r, &s.idx, &*s.y, &pool_of(s.key), false)?
                     } else {
                         dataset(&r, &s.idx, &*s.y, &fixed, true)?
                     };

@@ -45,7 +45,20 @@ pub const FRAGILITY_POOL: &[Predictor] = &[
     Predictor::LnOmegaVOverFr,
     Predictor::LnOmegaVOverWn,
     Predictor::LnWnOverFr,
+    Predictor::LnOmegaPOverFr,
+    Predictor::LnRestitution,
 ];
+
+/// The candidates of the rocking models only (issue 39): the pulse against the rocking
+/// frequency and the impact restitution describe the rocking footing, of which the
+/// as-built column knows nothing; its drift model is not offered them.
+pub const ROCKING_ONLY: &[Predictor] = &[Predictor::LnOmegaPOverFr, Predictor::LnRestitution];
+
+/// The stepwise candidate pool of the model `key`: [`FRAGILITY_POOL`], without
+/// [`ROCKING_ONLY`] for the as-built drift.
+pub fn pool_of(key: &str) -> Vec<Predictor> {
+    FRAGILITY_POOL.iter().copied().filter(|p| key != "drift_asbuilt" || !ROCKING_ONLY.contains(p)).collect()
+}
 
 /// The paper form with P(O|U) fitted as the paper fits it, with the minority weight of
 /// the accuracy-recall balance point (Fig. 11), and the same fit prior-corrected (King
@@ -623,7 +636,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
     // Stepwise over the fragility pool.
     let sw = {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(s.key), false)?;
         let cands = names(&keep);
         let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
         if s.logistic {
@@ -635,7 +648,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // Selected by held-out error (issue 39): the class models only, where the decision
     // reads probabilities; folds grouped by bridge.
     let held_out = if s.logistic {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, FRAGILITY_POOL, false)?;
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(s.key), false)?;
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
         // still grouped by bridge; the selected model is then fitted on every case.
         let stride = d.rows().div_ceil(HELD_OUT_MAX_ROWS).max(1);
