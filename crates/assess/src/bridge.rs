@@ -181,8 +181,13 @@ impl BridgeSpec {
         let Some(b) = pop.bridges.get(id) else {
             bail!("population:{id}: the population has bridges 0 to {}", pop.bridges.len().saturating_sub(1))
         };
-        let a = &cfg.assumptions;
-        Ok(BridgeSpec {
+        Ok(BridgeSpec::from_bridge(b, &cfg.assumptions, id))
+    }
+
+    /// A sampled bridge (bridge `id` of a population drawn with the assumptions `a`):
+    /// its section, heights, deck mass, damping and footing block.
+    pub fn from_bridge(b: &rockfrag_sampling::Bridge, a: &rockfrag_sampling::Assumptions, id: usize) -> BridgeSpec {
+        BridgeSpec {
             name: format!("population bridge {id}"),
             column: rockfrag_sampling::column_section(&b.sample, a),
             column_height_m: b.sample.h_m,
@@ -193,7 +198,7 @@ impl BridgeSpec {
                 height_m: a.footing_height_m,
                 unit_weight_kn_m3: a.concrete_unit_weight_kn_m3,
             },
-        })
+        }
     }
 
     /// The column's stiffness after gravity and w_n: the bridge ready to analyse.

@@ -27,46 +27,75 @@ pub struct SelectionStep {
 /// predicts an observed outcome as impossible costs 27.6 nats, not infinity).
 const P_FLOOR: f64 = 1e-12;
 
-/// Pooled out-of-fold log loss of the logistic model of `predictors` on `folds` (test
-/// rows of each fold; every row in exactly one).
-pub fn cv_log_loss(data: &Dataset, response: &str, predictors: &[String], folds: &[Vec<usize>]) -> Result<f64> {
+/// Out-of-fold linear predictors of the logistic model of `predictors` fitted with
+/// `weights` on `folds` (test rows of each fold; every row in exactly one): row i's
+/// eta from the fit on the other folds (the weighted share's logit for the intercept
+/// alone; Firth's estimate where a fold separates or does not converge).
+pub fn oof_linear_predictors(
+    data: &Dataset,
+    response: &str,
+    predictors: &[String],
+    weights: Weights,
+    folds: &[Vec<usize>],
+) -> Result<Vec<f64>> {
     let n = data.rows();
     let y = data.column(response)?;
     let cols: Vec<&[f64]> = predictors.iter().map(|p| data.column(p)).collect::<Result<_>>()?;
-    let mut loss = 0.0;
-    let mut counted = 0usize;
+    let w1 = match weights {
+        Weights::Minority(w) => w,
+        _ => 1.0,
+    };
+    let mut eta = vec![f64::NAN; n];
     for test in folds {
         let mut is_test = vec![false; n];
-        test.iter().for_each(|&i| is_test[i] = true);
+        for &i in test {
+            if !eta[i].is_nan() || is_test[i] {
+                return Err(LearnError::Invalid { what: "folds", reason: format!("row {i} is tested twice") });
+            }
+            is_test[i] = true;
+        }
         let train: Vec<usize> = (0..n).filter(|&i| !is_test[i]).collect();
         if train.is_empty() {
             return Err(LearnError::Invalid { what: "folds", reason: "a fold holds every row".into() });
         }
         let coef = if predictors.is_empty() {
-            let m = train.iter().map(|&i| y[i]).sum::<f64>() / train.len() as f64;
-            let m = m.clamp(P_FLOOR, 1.0 - P_FLOOR);
+            let (pos, all) = train.iter().fold((0.0, 0.0), |(p, a), &i| (p + w1 * y[i], a + w1 * y[i] + (1.0 - y[i])));
+            let m = (pos / all).clamp(P_FLOOR, 1.0 - P_FLOOR);
             vec![(m / (1.0 - m)).ln()]
         } else {
             let sub = data.subset(&train);
-            match fit_logistic(&sub, response, predictors, Weights::Unit) {
+            match fit_logistic(&sub, response, predictors, weights) {
                 Ok(f) => f.coefficients,
                 Err(LearnError::Separation { .. }) | Err(LearnError::NoConvergence(_)) => {
-                    fit_firth_estimate(&sub, response, predictors, Weights::Unit)?.coefficients
+                    fit_firth_estimate(&sub, response, predictors, weights)?.coefficients
                 }
                 Err(e) => return Err(e),
             }
         };
         for &i in test {
-            let eta = coef[0] + cols.iter().zip(&coef[1..]).map(|(c, b)| b * c[i]).sum::<f64>();
-            let p = sigmoid(eta).clamp(P_FLOOR, 1.0 - P_FLOOR);
-            loss -= y[i] * p.ln() + (1.0 - y[i]) * (1.0 - p).ln();
-            counted += 1;
+            eta[i] = coef[0] + cols.iter().zip(&coef[1..]).map(|(c, b)| b * c[i]).sum::<f64>();
         }
     }
-    if counted != n {
-        return Err(LearnError::Invalid { what: "folds", reason: format!("they test {counted} of {n} rows") });
+    if let Some(i) = eta.iter().position(|e| e.is_nan()) {
+        return Err(LearnError::Invalid { what: "folds", reason: format!("row {i} is in no fold") });
     }
-    Ok(loss / n as f64)
+    Ok(eta)
+}
+
+/// Pooled out-of-fold log loss of the unweighted logistic model of `predictors` on
+/// `folds` ([`oof_linear_predictors`]), nats per case.
+pub fn cv_log_loss(data: &Dataset, response: &str, predictors: &[String], folds: &[Vec<usize>]) -> Result<f64> {
+    let y = data.column(response)?;
+    let eta = oof_linear_predictors(data, response, predictors, Weights::Unit, folds)?;
+    let loss: f64 = eta
+        .iter()
+        .zip(y)
+        .map(|(&e, &y)| {
+            let p = sigmoid(e).clamp(P_FLOOR, 1.0 - P_FLOOR);
+            -(y * p.ln() + (1.0 - y) * (1.0 - p).ln())
+        })
+        .sum();
+    Ok(loss / eta.len() as f64)
 }
 
 /// Forward selection over `candidates` by [`cv_log_loss`] on `folds`, at most
@@ -129,6 +158,11 @@ mod tests {
         let l = cv_log_loss(&d, "y", &[], &folds).unwrap();
         let by_hand = (4.0 * 2f64.ln() - 2.0 * 0.25f64.ln() - 2.0 * 0.75f64.ln()) / 8.0;
         assert!((l - by_hand).abs() < 1e-14, "{l} vs {by_hand}");
+        // Weighted 2 on y = 1: fold 1's training share 2 x 2 / (2 x 2 + 2) = 2/3, eta
+        // ln 2; fold 2's 2 / (2 + 3) = 2/5, eta ln(2/3).
+        let eta = oof_linear_predictors(&d, "y", &[], Weights::Minority(2.0), &folds).unwrap();
+        assert!((eta[0] - 2f64.ln()).abs() < 1e-14 && (eta[7] - (2.0f64 / 3.0).ln()).abs() < 1e-14, "{eta:?}");
+        assert!(oof_linear_predictors(&d, "y", &[], Weights::Unit, &folds[..1]).is_err(), "rows in no fold");
     }
 
     /// The informative predictor enters and the noise one does not.

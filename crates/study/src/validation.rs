@@ -41,12 +41,13 @@ pub use crate::config::Validation;
 
 use crate::analysis::learning::table_scenarios;
 use crate::assess::bridge::BridgeSpec;
+use crate::assess::direct::study_options;
 use crate::assess::fit::{asbuilt_values, rocking_values};
-use crate::assess::options::AssessOptions;
 use crate::assess::run::{AsBuiltOutcome, RockingOutcome};
 use crate::assess::{QUANTITIES, assess_sets, pick_records};
-use crate::config::{DirectCheck, FootingModel, StudyConfig};
+use crate::config::{DirectCheck, StudyConfig};
 use crate::motion_set::MotionSource;
+use crate::outputs::load_population_config;
 use crate::run::Inputs;
 use crate::table::{CaseStatus, Table};
 use crate::{Context, NoProgress, Result, bail};
@@ -124,7 +125,8 @@ pub fn validate(
     .context("validation: the held-out cloud's analyses")?;
     let table = Table::read_for_analysis(&dir.join("cases.csv"))?;
     let cloud = cloud_rows(&table, sets, &caps)?;
-    // (b) Multiple stripes on each held-out bridge.
+    // (b) Multiple stripes on each held-out bridge: the cloud's own bridges (the same
+    // population, drawn once), with the options of the study's direct check.
     let check = DirectCheck {
         records: v.records,
         stripes: v.stripes.clone(),
@@ -132,35 +134,15 @@ pub fn validate(
         bootstrap: 0,
         seed: v.seed,
     };
-    let (stripes, alphas) = check.parse()?;
-    let opts = AssessOptions {
-        stripes,
-        alphas,
-        rules: vec![cfg.impact_rule],
-        asbuilt: cfg.asbuilt,
-        integration: cfg.fibre_integration,
-        bootstrap: 0,
-        seed: v.seed,
-        rocking_tail_s: cfg.rocking_tail_s,
-        asbuilt_tail_s: cfg.fixed_base_tail_s,
-        massless_footing: cfg.footing == FootingModel::Massless,
-        tolerance: cfg.decision_tolerance,
-        ..AssessOptions::with_defaults()
-    };
+    let opts = study_options(cfg, &check)?;
     let n = (v.records > 0).then_some(v.records);
     let (records, ims) = pick_records(inp.records.clone(), inp.base_ims.clone(), n);
-    let mut pop = rockfrag_sampling::PopulationConfig::study_default();
-    if let Some(p) = &cfg.population_file {
-        let t = std::fs::read_to_string(p).with_context(|| format!("reading {p}"))?;
-        pop = rockfrag_sampling::PopulationConfig::from_ron(&t, p)?;
-    }
-    pop.n = v.bridges;
-    pop.seed = v.seed;
+    let assumptions = load_population_config(cfg.population_file.as_deref().map(Path::new))?.assumptions;
     let label = cfg.motion_source().label();
     let model_refs: Vec<&ModelSet> = sets.iter().map(|s| s.1).collect();
     let mut bridges = Vec::with_capacity(v.bridges);
     for id in 0..v.bridges {
-        let spec = BridgeSpec::from_population(&pop, id)?;
+        let spec = BridgeSpec::from_bridge(&vin.bridges[id], &assumptions, id);
         let bridge = spec.prepare().with_context(|| format!("validation: held-out bridge {id}"))?;
         let (omega_n_rad_s, he_m, zeta) = (bridge.omega_n_rad_s, bridge.spec.he_m, bridge.spec.zeta);
         let (a, comps) = assess_sets(bridge, &label, &records, &ims, &opts, &model_refs, &|| {})

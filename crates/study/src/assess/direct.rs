@@ -4,7 +4,7 @@
 //! surrogate's answer stands.
 
 use super::{Assessment, assess, bridge::BridgeSpec, options::AssessOptions, pick_records};
-use crate::config::{FootingModel, StudyConfig};
+use crate::config::{DirectCheck, FootingModel, StudyConfig};
 use crate::run::Inputs;
 use crate::{Context, Result};
 use rockfrag_fragility::{AdmissibleRange, ModelSet};
@@ -81,24 +81,32 @@ pub struct DirectSummary {
     pub largest: Vec<super::LargestDifference>,
 }
 
-/// Runs the direct check of `cfg.direct` (None when the configuration has none).
-pub fn direct_check(cfg: &StudyConfig, inp: &Inputs, models: &ModelSet) -> Result<Option<(Assessment, DirectSummary)>> {
-    let Some(d) = &cfg.direct else { return Ok(None) };
-    let (stripes, alphas) = d.parse()?;
-    let opts = AssessOptions {
+/// The options of a direct assessment on a study's terms (`check`'s stripes, sweep,
+/// bootstrap and seed; the study's impact rule, as-built column and its integration,
+/// time-history tails, footing model and decision tolerance): the Fig. 21 check here
+/// and the held-out validation's stripes.
+pub fn study_options(cfg: &StudyConfig, check: &DirectCheck) -> Result<AssessOptions> {
+    let (stripes, alphas) = check.parse()?;
+    Ok(AssessOptions {
         stripes,
         alphas,
         rules: vec![cfg.impact_rule],
         asbuilt: cfg.asbuilt,
         integration: cfg.fibre_integration,
-        bootstrap: d.bootstrap,
-        seed: d.seed,
+        bootstrap: check.bootstrap,
+        seed: check.seed,
         rocking_tail_s: cfg.rocking_tail_s,
         asbuilt_tail_s: cfg.fixed_base_tail_s,
         massless_footing: cfg.footing == FootingModel::Massless,
         tolerance: cfg.decision_tolerance,
         ..AssessOptions::with_defaults()
-    };
+    })
+}
+
+/// Runs the direct check of `cfg.direct` (None when the configuration has none).
+pub fn direct_check(cfg: &StudyConfig, inp: &Inputs, models: &ModelSet) -> Result<Option<(Assessment, DirectSummary)>> {
+    let Some(d) = &cfg.direct else { return Ok(None) };
+    let opts = study_options(cfg, d)?;
     let n = (d.records > 0).then_some(d.records);
     let (records, ims) = pick_records(inp.records.clone(), inp.base_ims.clone(), n);
     let bridge = BridgeSpec::fig21()?.prepare()?;

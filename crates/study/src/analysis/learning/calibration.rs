@@ -4,7 +4,7 @@
 
 use crate::Result;
 use crate::config::StudyConfig;
-use rockfrag_learn::{Dataset, Weights, fit_logistic};
+use rockfrag_learn::{Dataset, Weights};
 
 /// How well a class model's probabilities match the observed shares: out-of-fold
 /// predictions of the paper form (the study's folds, grouped by bridge) against the cases' classes.
@@ -48,26 +48,11 @@ pub(super) fn bridge_folds(cfg: &StudyConfig, d: &Dataset) -> Result<Vec<Vec<usi
 /// corrected when `correct`), on the study's folds grouped by bridge ([`bridge_folds`]);
 /// Firth's fit on a separated fold.
 fn oof_probabilities(cfg: &StudyConfig, d: &Dataset, preds: &[String], w: Weights, correct: bool) -> Result<Vec<f64>> {
-    let cols: Vec<&[f64]> = preds.iter().map(|p| d.column(p)).collect::<std::result::Result<_, _>>()?;
     let folds = bridge_folds(cfg, d)?;
-    let mut out = vec![f64::NAN; d.rows()];
-    for test in &folds {
-        let mut is_test = vec![false; d.rows()];
-        for &i in test {
-            is_test[i] = true;
-        }
-        let train: Vec<usize> = (0..d.rows()).filter(|&i| !is_test[i]).collect();
-        let sub = d.subset(&train);
-        let coef = match fit_logistic(&sub, "y", preds, w) {
-            Ok(f) => f.coefficients,
-            Err(_) => rockfrag_learn::fit_firth_estimate(&sub, "y", preds, w)?.coefficients,
-        };
-        let coef = if correct { rockfrag_learn::prior_corrected(&coef, w)? } else { coef };
-        for &i in test {
-            out[i] = rockfrag_learn::sigmoid(coef[0] + cols.iter().zip(&coef[1..]).map(|(c, b)| b * c[i]).sum::<f64>());
-        }
-    }
-    Ok(out)
+    let eta = rockfrag_learn::oof_linear_predictors(d, "y", preds, w, &folds)?;
+    // The prior correction moves the intercept by -ln w (0 without a weight).
+    let shift = if correct { rockfrag_learn::prior_corrected(&[0.0], w)?[0] } else { 0.0 };
+    Ok(eta.iter().map(|e| rockfrag_learn::sigmoid(e + shift)).collect())
 }
 
 /// The calibration of one fit (its out-of-fold predictions against `d`'s response).

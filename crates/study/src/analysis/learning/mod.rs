@@ -652,11 +652,12 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
         // still grouped by bridge; the selected model is then fitted on every case.
         let stride = d.rows().div_ceil(HELD_OUT_MAX_ROWS).max(1);
-        let sub = if stride > 1 { d.subset(&(0..d.rows()).step_by(stride).collect::<Vec<_>>()) } else { d.clone() };
-        let folds = bridge_folds(cfg, &sub)?;
-        let path = rockfrag_learn::cv_forward_select(&sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
+        let thinned = (stride > 1).then(|| d.subset(&(0..d.rows()).step_by(stride).collect::<Vec<_>>()));
+        let sub = thinned.as_ref().unwrap_or(&d);
+        let folds = bridge_folds(cfg, sub)?;
+        let path = rockfrag_learn::cv_forward_select(sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
             .with_context(|| format!("held-out selection of {}", s.key))?;
-        drop(sub);
+        drop(thinned);
         let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
         let rep = logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?;
         Some((rep, path))
