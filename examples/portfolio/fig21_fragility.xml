@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <nrml xmlns="http://openquake.org/xmlns/nrml/0.5">
   <fragilityModel id="rockfrag_fig21" assetCategory="buildings" lossCategory="structural">
-    <description>rockfrag assess: fig21 as built and rocking, direct multiple-stripe fragilities</description>
+    <description>rockfrag assess: fig21 as built and rocking, direct multiple-stripe fragilities. Damage states: as built (asbuilt), ds1-ds4 = column drift past 0.7 / 1.5 / 2.5 / 5 %, collapse counted in every state; rocking (rocking_aXpXXXX, alpha in rad), ds1 = column damage (drift past 0.7 %), impact damage (theta/alpha past 0.25) or overturning, ds2 and ds3 = column drift past 1.5 and 2.5 % or overturning, ds4 = column drift past 5 % or overturning</description>
     <limitStates>ds1 ds2 ds3 ds4</limitStates>
     <fragilityFunction id="asbuilt" format="continuous" shape="logncdf">
       <imls imt="PGV" minIML="0.01" maxIML="1000"/>

@@ -10,7 +10,7 @@
 //!   holds only module declarations and re-exports);
 //! - a report or plan template indexes a value by position (`x[0]`) or unpacks a tuple
 //!   in a loop (`for a, b in ...`): every value a template reads has a field name;
-//! - a source file of `crates/study`, `crates/assess` or `crates/report` is longer than 800 lines, or a
+//! - a source file of the workspace (tests excepted) is longer than 800 lines, or a
 //!   function anywhere is longer than 150 lines.
 //!
 //! The module graph is built from the paths a file names (`crate::a::b`, `super::x`,
@@ -620,12 +620,11 @@ fn files_and_functions_stay_short() {
         for f in rust_files(&dir) {
             let text = read(&f);
             let lines: Vec<&str> = text.lines().collect();
-            if (name == "study" || name == "report" || name == "assess") && lines.len() > 800 {
-                problems.push(format!(
-                    "{}: {} lines (at most 800 in study, assess and report)",
-                    f.display(),
-                    lines.len()
-                ));
+            // Every source file of the workspace (issue 43); tests excepted (the `tests`
+            // package and each crate's `tests/` folder).
+            let is_test = name == "tests" || f.strip_prefix(&dir).is_ok_and(|r| r.starts_with("tests"));
+            if !is_test && lines.len() > 800 {
+                problems.push(format!("{}: {} lines (at most 800 a file)", f.display(), lines.len()));
             }
             for (i, l) in lines.iter().enumerate() {
                 let t = l.trim_start();
@@ -714,3 +713,5 @@ mod checks {
         assert!(g["learn"].is_empty());
     }
 }
+
+mod readme;

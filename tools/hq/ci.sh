@@ -8,5 +8,5 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 "$venv/bin/pip" install --quiet --disable-pip-version-check "hyperqueue==0.27.0"
-cargo build --quiet -p rockfrag-cli
+cargo test --workspace --no-run --quiet  # the one build (issue 43): its binary, Fresh after `cargo test`
 "$venv/bin/python" tools/hq/test_hq.py target/debug/rockfrag

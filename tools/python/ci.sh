@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Python package of issue 20: `pip install ./crates/python` into a project-local
 # virtual environment (never a system-wide install), then its pytest suite against
-# the `rockfrag` binary built in the same cargo profile as the wheel (release, which
-# `cargo xtask reproduce` has built before in .ci/run).
+# the `rockfrag` binary built in the same cargo profile as the wheel (dev, optimised,
+# which `cargo test` and `cargo xtask reproduce` have built before in .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 venv="$PWD/target/py-venv"
@@ -13,6 +13,6 @@ pip=("$venv/bin/pip" install --quiet --disable-pip-version-check)
 # The versions the suite was written against (pyrotd is the spectrum's reference).
 "${pip[@]}" "numpy==2.4.6" "pandas==3.1.2" "pytest==9.2.0" "pyrotd==0.6.1" "matplotlib==3.11.2"
 "${pip[@]}" --force-reinstall --no-deps ./crates/python
-cargo build --quiet --release -p rockfrag-cli
+cargo test --workspace --no-run --quiet  # the one build (issue 43): its binary, Fresh after `cargo test`
 cd target  # import the installed package, not the source tree
-ROCKFRAG_BIN="$PWD/release/rockfrag" "$venv/bin/python" -m pytest -q ../crates/python/tests
+ROCKFRAG_BIN="$PWD/debug/rockfrag" "$venv/bin/python" -m pytest -q ../crates/python/tests

@@ -1,4 +1,9 @@
-"""Minimal PEER AT2 reader shared by the reference scripts (values in m/s^2; .gz read too)."""
+"""Minimal PEER AT2 reader shared by the reference scripts (values in m/s^2; .gz read too).
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6
+"""
 import gzip
 import numpy as np
 

@@ -9,6 +9,10 @@ fibres rockfrag prints, forceBeamColumn, 5 Lobatto points, PDelta, Newmark, Norm
 record reading included). Each is timed as the median of 3 runs.
 
 Usage: tools/reference/bench_opensees_column.py [path/to/rockfrag]
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0
 """
 import json, math, os, statistics, subprocess, sys, tempfile, time
 import numpy as np

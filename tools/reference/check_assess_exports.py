@@ -11,6 +11,10 @@ read by crates/study/tests/assess_exports.rs):
   (`Assessment.damage.load_model_parameters`), its parsed Theta_0 and Theta_1 read back.
 
     .venv/bin/python tools/reference/check_assess_exports.py target/release/rockfrag > crates/study/tests/data/assess_exports_check.json
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 "pandas<3" pelicun==3.10.0  # and OpenQuake 3.26.2 as in openquake_portfolio.py
 """
 import json, os, subprocess, sys, tempfile
 

@@ -5,6 +5,10 @@ conditional covariance sigma_i sigma_j (rho_ij - rho_i* rho_j*) (Jayaram, Lin an
 2011) in numpy from pygmm's Baker-Jayaram (2008) correlations.
 
     .venv/bin/python tools/reference/cms_reference.py > tests/data/cms_reference.json
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 pygmm==0.8.0
 """
 import json
 

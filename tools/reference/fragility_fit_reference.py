@@ -6,6 +6,10 @@ scipy.optimize.minimize (negative log-likelihood in ln theta, ln beta; Nelder-Me
 of the coefficients of a + b ln im.
 
     .venv/bin/python tools/reference/fragility_fit_reference.py > crates/learn/tests/data/fragility_fit_reference.json
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 statsmodels==0.15.0
 """
 import json
 

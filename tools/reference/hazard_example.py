@@ -14,6 +14,10 @@ location and not a design hazard:
 lambda(PGV > x) = sum over sources and magnitudes of rate * P(PGV > x | M, R).
 
     .venv/bin/python tools/reference/hazard_example.py > crates/fragility/data/hazard_example_pgv.csv
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 pygmm==0.8.0
 """
 import numpy as np
 import pygmm

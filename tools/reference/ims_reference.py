@@ -4,6 +4,10 @@ Generates crates/motions/tests/data/reference_ims.json with values from
 eqsig 1.2.17 (peaks, CAV, Arias, spectra by its own Nigam-Jennings implementation),
 pyrotd 0.6.1 (Sa by frequency-domain response; an independent algorithm) and numpy
 trapezoidal integration. Usage: python3 ims_reference.py
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 eqsig==1.2.17 pyrotd==0.6.1
 """
 import json, os, sys
 import numpy as np

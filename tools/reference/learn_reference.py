@@ -4,6 +4,10 @@ Writes crates/learn/tests/data/: longley.csv, spector.csv, stepwise_ols.csv,
 stepwise_logit.csv and reference.json with statsmodels' coefficients, standard errors,
 p-values, R^2, log-likelihoods, and a forward-backward p-value stepwise selection
 (implemented here on top of statsmodels fits, thresholds 0.05 in / 0.10 out).
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 pandas==3.1.2 statsmodels==0.15.0
 """
 import json, os
 import numpy as np

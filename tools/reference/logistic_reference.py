@@ -8,7 +8,7 @@
    with h the diagonal of the weighted hat matrix, on a completely separated set,
    unweighted and with minority weight 3 (frequency weights as R's logistf).
 
-    python3 -m venv .venv && .venv/bin/pip install numpy scipy statsmodels
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 statsmodels==0.15.0
     .venv/bin/python tools/reference/logistic_reference.py > crates/learn/tests/data/logistic_reference.json
 """
 import json

@@ -4,11 +4,15 @@ reference of `rockfrag portfolio scenario` (crates/portfolio/tests/openquake.rs)
 speed comparison of BENCHMARKS.md ("portfolio").
 
 Install (a virtual environment; the engine's pinned GDAL build needs headers, so fiona
-comes from its own wheel and the engine without its dependencies):
+comes from its own wheel and the engine without its dependencies). pandas stays below 3:
+pandas 3's copy-on-write hands the engine read-only arrays, on which its numba kernels
+fail with "No matching definition for argument type(s) readonly array(uint32, 1d, C)"
+(2.3.3 and numba 0.61.2 run; tools/reference/check_installs.sh checks every install line
+of this folder in a fresh environment):
 
     python3 -m venv /tmp/oqvenv && . /tmp/oqvenv/bin/activate
-    pip install fiona geopandas numpy scipy pandas h5py "django<5,>=4.2" psutil requests \
-        pyzmq h3 "decorator~=5.1.1" pillow toml "numba~=0.61.2" alpha_shapes \
+    pip install fiona geopandas numpy scipy "pandas<3" h5py "django<5,>=4.2" psutil requests \
+        pyzmq h3 "decorator~=5.1.1" pillow toml "numba==0.61.2" alpha_shapes \
         "docutils~=0.19.0" django_cors_headers "pyproj~=3.7.2" shapely
     pip install --no-deps openquake-engine==3.26.2
 
@@ -17,7 +21,7 @@ Usage:
     python3 tools/reference/openquake_portfolio.py reference \
         --out crates/portfolio/tests/data/openquake_reference.json
     python3 tools/reference/openquake_portfolio.py time --inventory FILE --vs30 360 \
-        --taxonomy asbuilt --fields 2000 [--rockfrag target/release/rockfrag]
+        --taxonomy asbuilt --fields 2000 [--rockfrag target/debug/rockfrag]
 
 `reference` runs the committed small case (crates/portfolio/tests/data: 286 Bay Area
 bridges with varied V_s30, two taxonomies, the Hayward-like rupture, BSSA14,
@@ -44,7 +48,8 @@ DATA = os.path.join(ROOT, "crates", "portfolio", "tests", "data")
 
 
 def read_inventory(path, vs30=None, taxonomy=None):
-    rows = list(csv.DictReader(open(path)))
+    # rockfrag inventories may open with "# assumption: ..." comment lines.
+    rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
     out = []
     for r in rows:
         out.append(dict(

@@ -21,6 +21,10 @@ and the comparison isolates the element, the transformation and the solvers.
   a step that fails retried in 2, 4, ... 64 substeps; peak |u_x| of node 2 over h.
 
 Usage: tools/reference/opensees_column.py [path/to/rockfrag]   (needs numpy, openseespy)
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0   # needs libblas3 liblapack3
 """
 import json, os, subprocess, sys, time
 import numpy as np

@@ -9,6 +9,10 @@ Writes crates/sampling/tests/data/opensees_hinge.json, read by
 crates/sampling/tests/hinge.rs.
 
 Usage: tools/reference/opensees_hinge.py [path/to/rockfrag]   (needs numpy, openseespy)
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0   # needs libblas3 liblapack3
 """
 import json, os, sys
 import opensees_column as oc

@@ -5,6 +5,10 @@ Model: unit mass on a zeroLength element with Steel01(Fy = w^2 uy, E0 = w^2, b),
 c = 2 zeta w through `rayleigh 0 0 betaKinit 0` (betaKinit = 2 zeta / w), ground motion
 by UniformExcitation, Newmark average acceleration at dt/20 with the record linearly
 interpolated (OpenSees Path -dt interpolates linearly).
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0   # needs libblas3 liblapack3
 """
 import json, os
 import numpy as np

@@ -12,6 +12,10 @@ max_step dt/2 so every kink of the interpolant is resolved); with `contact`,
 scipy_rocking_contact.json and scipy_rocking_records_contact.json; with `udot` (u'+ =
 u'-, the angular momentum about the new corner conserved), scipy_rocking_udot.json
 (pulses only).
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1
 """
 import json, os, sys
 import numpy as np

@@ -5,6 +5,10 @@ z_j as rockfrag assess convolves capacities), giving a + b ln x; theta = exp(-a 
 beta = 1 / b, and the log-likelihood sum z ln P + (n - z) ln(1 - P).
 
     .venv/bin/python tools/reference/stripe_fit_reference.py > crates/learn/tests/data/stripe_fit_reference.json
+
+Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
+
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 statsmodels==0.15.0
 """
 import json
 

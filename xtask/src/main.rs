@@ -3,13 +3,13 @@
 //! * `cargo xtask reproduce [--motions paper-like|fema-p695|DIR] [--check] [--bless]
 //!   [--out DIR]`: runs the paper's study (the embedded default configuration, all seeds
 //!   pinned; by default on the paper-like motion set, `--motions fema-p695` on the
-//!   embedded FEMA P695 records) in release into `target/reproduce/`, then prints a
-//!   one-screen summary. `--check` compares the summary with
+//!   embedded FEMA P695 records) into `target/reproduce/` with the binary of the one
+//!   build (`cargo test --workspace --no-run`, which `cargo test` then reuses: issue
+//!   43), then prints its one-screen summary (`rockfrag summary`). `--check` compares the summary with
 //!   `xtask/expected_summary.json` (paper-like) or `xtask/expected_summary_fema_p695.json`
 //!   exactly (the study is byte-deterministic) and names every difference; `--bless`
 //!   copies this run's summary over that file, a deliberate act whose diff is read.
 use anyhow::{Context, Result, bail};
-use rockfrag_study::analysis::Summary;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -27,7 +27,8 @@ fn root() -> PathBuf {
 const SHIPPED: [(&str, &str); 3] = [
     ("models_paper_form.ron", "crates/fragility/data/study_paper_form.ron"),
     ("models.ron", "crates/fragility/data/study_stepwise.ron"),
-    ("fig21_study_paper_form_overturn.svg", "docs/fig21_study_paper_form_overturn.svg"),
+    // The README's figure: the answer the README states (direct simulation).
+    ("fig25_direct_overturn.svg", "docs/fig25_direct_overturn.svg"),
 ];
 
 fn main() -> ExitCode {
@@ -72,20 +73,22 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     };
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let t0 = Instant::now();
-    let status = Command::new(&cargo)
+    // The one build (issue 43): the binary as `cargo test --workspace` builds it, with the
+    // features the tests' dependencies unify to, so that the tests reuse every crate
+    // (`cargo build -p rockfrag-cli` resolves other features and compiles the stack
+    // again). Not --quiet: cargo's progress shows (a fresh clone builds for minutes).
+    let built = Command::new(&cargo)
         .current_dir(root())
-        .args([
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "rockfrag-cli",
-            "--",
-            "study",
-            "--overwrite",
-            "--validate",
-            "--motions",
-        ])
+        .args(["test", "--workspace", "--no-run"])
+        .status()
+        .context("running cargo")?;
+    if !built.success() {
+        bail!("the build failed");
+    }
+    let bin = root().join("target/debug/rockfrag");
+    let status = Command::new(&bin)
+        .current_dir(root())
+        .args(["study", "--overwrite", "--validate", "--motions"])
         .arg(&motions)
         .arg("--out")
         .arg(&out)
@@ -96,9 +99,11 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
     }
     let wall = t0.elapsed().as_secs_f64();
     let summary_path = out.join("summary.json");
-    let s = read_summary(&summary_path)?;
-    let t = read_json(&out.join("timings.json"))?;
-    print_summary(&s, &t, &out, &motions, wall);
+    let screen = Command::new(&bin).arg("summary").arg(&out).args(["--motions", &motions]).status()?;
+    if !screen.success() {
+        bail!("{} does not read as a study summary", summary_path.display());
+    }
+    println!("with the build: {wall:.1} s");
     let expected_path = match motions.as_str() {
         "paper-like" => root().join("xtask/expected_summary.json"),
         "fema-p695" => root().join("xtask/expected_summary_fema_p695.json"),
@@ -122,7 +127,6 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         }
     }
     if check {
-        read_summary(&expected_path)?;
         let mut problems = compare(&read_json(&expected_path)?, &read_json(&summary_path)?);
         for (from, to) in &owned {
             let (a, b) = (std::fs::read(from), std::fs::read(to));
@@ -144,125 +148,6 @@ fn reproduce(args: &[String]) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The one-screen summary of a run: classes, rules, refits, the balance point, the
-/// admissible ranges and answers, the as-built models, and the stage times.
-fn print_summary(s: &Summary, t: &Value, out: &Path, motions: &str, wall: f64) {
-    let c = &s.classes;
-    println!("rockfrag reproduce: {} (motions: {motions})", out.display());
-    println!(
-        "classes (full contact / rocking / overturned): {} / {} / {}   paper: 178 / 386 / 76",
-        c.full_contact, c.rocking, c.overturned
-    );
-    println!("impact rules (main: {}):", s.impact_rule);
-    for (k, v) in &s.impact_rules.0 {
-        let c = &v.classes;
-        println!(
-            "  {k:8} classes {} / {} / {}, impacts {}, truncated sequences {}",
-            c.full_contact, c.rocking, c.overturned, v.impacts, v.truncated_sequences
-        );
-    }
-    println!("paper-form refits (this study | paper):");
-    let paper = rockfrag_fragility::ModelSet::paper();
-    let f2 = |v: &Option<f64>| format!("{:.2}", v.unwrap_or(f64::NAN));
-    for (key, eq, _, _) in rockfrag_study::analysis::PAPER_PERFORMANCE {
-        let Some(m) = s.paper_form.get(key) else {
-            println!("  {eq:9} {key:24} not fitted");
-            continue;
-        };
-        let coef: Vec<String> = m.coefficients.iter().map(f2).collect();
-        let pp: Vec<String> = paper.coefficients(key).unwrap_or_default().iter().map(|v| format!("{v:.2}")).collect();
-        let perf = if let Some(r2) = m.cv_r2 {
-            format!("CV R2 {r2:.2}")
-        } else if let Some((a, r)) = &m.cv_accuracy_recall {
-            format!("CV acc {} rec {}", f2(a), f2(r))
-        } else {
-            String::new()
-        };
-        println!("  {eq:9} [{}] | [{}]  {perf}", coef.join(", "), pp.join(", "));
-    }
-    if let Some(b) = &s.balance {
-        println!(
-            "P(O|U) balance point: {} n0/n1, accuracy {:.3}, recall {:.3}   paper: 0.9, 0.81",
-            f2(&b.factor),
-            b.accuracy.unwrap_or(f64::NAN),
-            b.recall.unwrap_or(f64::NAN)
-        );
-    }
-    println!("admissible alpha (paper: pi/15 to pi/10):");
-    for (k, v) in &s.admissible_alpha.0 {
-        match v {
-            Some([a, b]) => {
-                println!("  {k:40} pi/{:.1} to pi/{:.1}", std::f64::consts::PI / a, std::f64::consts::PI / b)
-            }
-            None => println!("  {k:40} none"),
-        }
-    }
-    let pi_of = |x: f64| format!("pi/{:.1}", std::f64::consts::PI / x);
-    let range = |r: &Option<[f64; 2]>| match r {
-        Some([a, b]) => format!("{} to {}", pi_of(*a), pi_of(*b)),
-        None => "none".to_string(),
-    };
-    println!("design answer (admissible | the paper's reading | risk-optimal alpha):");
-    for (k, v) in &s.design_answer.0 {
-        println!(
-            "  {k:40} {} | {} | {}",
-            range(&v.admissible),
-            range(&v.paper_reading),
-            v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
-        );
-    }
-    if let Some(v) = &s.design_answer_direct {
-        println!(
-            "  {:40} {} | {} | {}",
-            "Fig. 21 bridge by direct simulation",
-            range(&v.admissible),
-            range(&v.paper_reading),
-            v.risk_optimal_alpha.map(pi_of).unwrap_or_else(|| "none".into())
-        );
-    }
-    if let Some(v) = &s.validation {
-        println!(
-            "held-out validation on {} bridges (largest mean | largest |surrogate - direct|, P_O / P_C / DS4):",
-            v.bridges
-        );
-        let f = |x: &[Option<f64>; 3]| x.map(|v| v.map(|v| format!("{v:.3}")).unwrap_or("-".into())).join(" / ");
-        for (k, m) in &v.sets.0 {
-            println!(
-                "  {k:52} {:2} of {} bridges within | {} | {} | {}",
-                m.bridges_passing,
-                v.bridges,
-                f(&m.worst_mean),
-                f(&m.worst_max),
-                if m.passes { "passes" } else { "fails" }
-            );
-        }
-        println!("  the study's answer comes from: {}", v.trusted_route);
-    }
-    if let Some([p10, p50, p90]) = s.full_contact_drift_ratio {
-        println!("rocking / as-built column drift in full contact: median {p50:.3} (10-90 %: {p10:.2}-{p90:.2})");
-    }
-    for a in &s.asbuilt {
-        println!("as-built {}: cases past DS1-DS4 {:?}, collapsed {}", a.model, a.past_ds, a.collapsed);
-    }
-    if let Some(m) = t["stage_seconds"].as_object() {
-        for (k, v) in m {
-            println!("  {k:50} {:6.2} s", v.as_f64().unwrap_or(f64::NAN));
-        }
-    }
-    println!(
-        "study wall time {:.2} s ({} threads); with the release build {wall:.1} s",
-        t["wall_seconds"].as_f64().unwrap_or(f64::NAN),
-        t["threads"]
-    );
-}
-
-/// The summary, read with the study's own types (a missing or mistyped field is an
-/// error naming it).
-fn read_summary(p: &Path) -> Result<Summary> {
-    let t = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-    serde_json::from_str(&t).with_context(|| format!("parsing {} as a study summary", p.display()))
 }
 
 /// Exact comparison: the study is byte-deterministic, so every field of the summary
@@ -325,12 +210,5 @@ mod tests {
         let a = serde_json::json!({"x": 0.020000000000000004});
         let b = serde_json::json!({"x": 0.02});
         assert_eq!(compare(&a, &b).len(), 1);
-    }
-
-    #[test]
-    fn the_committed_expectations_are_summaries() {
-        for f in ["expected_summary.json", "expected_summary_fema_p695.json"] {
-            read_summary(&root().join("xtask").join(f)).unwrap();
-        }
     }
 }

@@ -139,6 +139,26 @@ pub fn assess(
     Ok(assess_sets(bridge, motions, records, ims, opts, &sets, tick)?.0)
 }
 
+/// The records' names and the task list of an assessment, checked before any analysis:
+/// the options, a record at every level within the scale caps (callers that write a
+/// directory run this before they claim it).
+pub fn check_stripes(
+    bridge: &AssessBridge,
+    records: &[Record],
+    ims: &[IntensityMeasures],
+    opts: &AssessOptions,
+) -> Result<(Vec<String>, Vec<run::Task>)> {
+    opts.validate()?;
+    if records.is_empty() {
+        bail!("the motion set has no records");
+    }
+    let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
+    let tn = 2.0 * std::f64::consts::PI / bridge.omega_n_rad_s;
+    let rec_im = run::record_ims(opts.stripes.im, records, ims, tn)?;
+    let tasks = run::tasks(opts, &names, &rec_im)?;
+    Ok((names, tasks))
+}
+
 /// [`assess`] with every model set of `models` compared with the direct simulation (the
 /// held-out validation); the assessment's own `surrogate` is the first set's.
 pub fn assess_sets(
@@ -150,14 +170,7 @@ pub fn assess_sets(
     models: &[&ModelSet],
     tick: &(dyn Fn() + Sync),
 ) -> Result<(Assessment, Vec<SurrogateComparison>)> {
-    opts.validate()?;
-    if records.is_empty() {
-        bail!("the motion set has no records");
-    }
-    let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
-    let tn = 2.0 * std::f64::consts::PI / bridge.omega_n_rad_s;
-    let rec_im = run::record_ims(opts.stripes.im, records, ims, tn)?;
-    let tasks = run::tasks(opts, &names, &rec_im)?;
+    let (names, tasks) = check_stripes(&bridge, records, ims, opts)?;
     let fs = bridge.spec.column.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
     let sdof = run::asbuilt_model(&bridge, &fs, opts)?;
     let asb_model = match &sdof {
@@ -331,7 +344,7 @@ fn decision_bootstrap(alphas: &[f64], reps: &[(CurveSet, DesignDecision)]) -> De
     let per_alpha = |f: &dyn Fn(&rockfrag_fragility::decision::AlphaDecision) -> bool| -> Vec<f64> {
         (0..alphas.len()).map(|a| reps.iter().filter(|r| f(&r.1.rows[a])).count() as f64 / n).collect()
     };
-    let (lo, hi) = band(reps.iter().map(|r| r.1.cost_optimal_alpha).collect());
+    let (lo, hi) = band(reps.iter().filter_map(|r| r.1.cost_optimal_alpha).collect());
     DecisionBootstrap {
         replicates: reps.len(),
         admissible_share: per_alpha(&|r| r.binding == "neither"),

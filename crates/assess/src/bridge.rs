@@ -84,14 +84,6 @@ pub struct AssessBridge {
 }
 
 impl BridgeSpec {
-    /// Reads a bridge RON file strictly (unknown keys named with the nearest valid one).
-    pub fn from_ron(text: &str, source_name: &str) -> Result<BridgeSpec> {
-        let spec: BridgeSpec =
-            rockfrag_config::from_ron(text, source_name).map_err(|e| crate::AssessError::Invalid(e.to_string()))?;
-        spec.validate().with_context(|| format!("bridge file {source_name}"))?;
-        Ok(spec)
-    }
-
     /// Every field finite and physical.
     pub fn validate(&self) -> Result<()> {
         self.column.validate().map_err(|e| crate::AssessError::Invalid(format!("column: {e}")))?;
@@ -258,30 +250,10 @@ pub fn fibre_initial_stiffness_n_m(
     Ok(col.lateral_stiffness_n_m())
 }
 
-/// `--bridge`: `fig21`, `population:ID` (bridge ID of `population`) or a RON file.
-pub fn parse_bridge(flag: &str, population: &PopulationConfig) -> Result<BridgeSpec> {
-    if flag == "fig21" {
-        return BridgeSpec::fig21();
-    }
-    if let Some(id) = flag.strip_prefix("population:") {
-        let id: usize = id.parse().map_err(|_| {
-            crate::AssessError::Invalid(format!("--bridge {flag:?}: {id:?} is not a bridge id (population:ID)"))
-        })?;
-        return BridgeSpec::from_population(population, id);
-    }
-    let path = std::path::Path::new(flag);
-    if !path.is_file() {
-        let hint =
-            rockfrag_config::nearest(flag, &["fig21"]).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
-        bail!("--bridge {flag:?}: not `fig21`, `population:ID` nor an existing RON file{hint}");
-    }
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading bridge file {flag}"))?;
-    BridgeSpec::from_ron(&text, flag)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bridge_file::parse_bridge;
 
     /// The Fig. 21 bridge has the paper's w_n, f_r at pi/15 and zeta.
     #[test]

@@ -16,6 +16,7 @@
 
 pub mod assessment;
 pub mod bridge;
+pub mod bridge_file;
 mod error;
 pub mod fit;
 pub mod format;

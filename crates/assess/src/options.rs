@@ -165,5 +165,15 @@ mod tests {
             let e = parse_alphas(bad).unwrap_err().to_string();
             assert!(e.contains(msg), "{bad}: {e}");
         }
+        // An end out of range is named as typed, not as an interior alpha in rad.
+        let e = parse_alphas("pi/30:pi/2:4").unwrap_err().to_string();
+        assert!(e.contains("the end \"pi/2\" (1.5708 rad) is outside (0, pi/4)"), "{e}");
+    }
+
+    #[test]
+    fn the_stripes_im_reads_in_any_case() {
+        let a = crate::spec::Stripes::parse("PGV:0.1:2.0:4").unwrap();
+        assert_eq!(a, crate::spec::Stripes::parse("pgv:0.1:2.0:4").unwrap());
+        assert_eq!(crate::spec::Stripes::parse("Sa1:0.1:1:2").unwrap().im, crate::spec::StripeIm::Sa1);
     }
 }

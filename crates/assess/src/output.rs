@@ -158,10 +158,11 @@ pub fn decision_json(a: &Assessment, export_notes: &[String]) -> serde_json::Val
         .collect();
     serde_json::json!({
         "bridge": a.bridge.spec.name,
+        "route": "direct simulation",
         "design_answer": answer,
         "binding": binding,
-        "lower_end": d.lower_end,
-        "upper_end": d.upper_end,
+        "overturning_holds_from_rad": d.overturning_holds_from_rad,
+        "least_column_damage_rad": d.least_column_damage_rad,
         "least_overturning_alpha": d.least_overturning_alpha,
         "cost_optimal_alpha": d.cost_optimal_alpha,
         "rocking_cheaper": d.rocking_cheaper,
@@ -170,7 +171,42 @@ pub fn decision_json(a: &Assessment, export_notes: &[String]) -> serde_json::Val
         "surrogate_design_answer": a.surrogate.as_ref().and_then(|s| s.decision.as_ref().map(|d| d.answer())),
         "surrogate_same_answer": a.surrogate.as_ref().and_then(|s| s.same_answer),
         "export_notes": export_notes,
+        "definitions": definitions_json(),
     })
+}
+
+/// The decision keys' definitions ([`rockfrag_fragility::decision::DECISION_KEY_DEFINITIONS`])
+/// and those of this file's own keys, as one JSON object.
+pub fn definitions_json() -> serde_json::Value {
+    let mut m: serde_json::Map<String, serde_json::Value> = rockfrag_fragility::decision::DECISION_KEY_DEFINITIONS
+        .iter()
+        .map(|(k, v)| (k.to_string(), serde_json::Value::from(*v)))
+        .collect();
+    for (k, v) in [
+        ("route", "How the answer was reached: the bridge simulated directly at every stripe (not a surrogate)."),
+        ("design_answer", "admissible, paper_reading and risk_optimal_alpha of the main impact rule."),
+        (
+            "binding",
+            "Per alpha of the sweep: the criteria that fail and their largest excesses (rocking minus as built).",
+        ),
+        ("surrogate_design_answer", "The same decision from the given regression models at this bridge: a comparison."),
+        ("surrogate_same_answer", "The surrogate's admissible range and paper reading equal the direct ones."),
+    ] {
+        m.insert(k.to_string(), serde_json::Value::from(v));
+    }
+    serde_json::Value::Object(m)
+}
+
+/// The NRML model's description: what it is and what its damage states mean (module
+/// docs), which `rockfrag portfolio` repeats on its page.
+pub fn nrml_description(bridge: &str) -> String {
+    format!(
+        "rockfrag assess: {bridge} as built and rocking, direct multiple-stripe fragilities. Damage states: as built \
+         (asbuilt), ds1-ds4 = column drift past 0.7 / 1.5 / 2.5 / 5 %, collapse counted in every state; rocking \
+         (rocking_aXpXXXX, alpha in rad), ds1 = column damage (drift past 0.7 %), impact damage (theta/alpha past \
+         0.25) or overturning, ds2 and ds3 = column drift past 1.5 and 2.5 % or overturning, ds4 = column drift past \
+         5 % or overturning"
+    )
 }
 
 /// One exported fragility function: taxonomy and (median, beta) per state, in the IM's
@@ -245,10 +281,7 @@ fn nrml(a: &Assessment, f: &[Function]) -> String {
         "  <fragilityModel id=\"rockfrag_{}\" assetCategory=\"buildings\" lossCategory=\"structural\">\n",
         a.bridge.spec.name.replace(' ', "_")
     );
-    s += &format!(
-        "    <description>rockfrag assess: {} as built and rocking, direct multiple-stripe fragilities</description>\n",
-        a.bridge.spec.name
-    );
+    s += &format!("    <description>{}</description>\n", nrml_description(&a.bridge.spec.name));
     s += "    <limitStates>ds1 ds2 ds3 ds4</limitStates>\n";
     for func in f {
         s += &format!("    <fragilityFunction id=\"{}\" format=\"continuous\" shape=\"logncdf\">\n", func.id);

@@ -97,7 +97,7 @@ impl Stripes {
         if parts.len() != 4 {
             bail!("--stripes {s:?}: expected IM:FROM:TO:N, e.g. pgv:0.05:2.0:12");
         }
-        let im = match parts[0] {
+        let im = match parts[0].to_ascii_lowercase().as_str() {
             "pgv" => StripeIm::Pgv,
             "satn" => StripeIm::SaTn,
             "sa1" => StripeIm::Sa1,
@@ -183,6 +183,12 @@ pub fn parse_alphas(s: &str) -> Result<Vec<f64>> {
         [one] => vec![parse_angle(one, s)?],
         [a, b, n] => {
             let (lo, hi) = (parse_angle(a, s)?, parse_angle(b, s)?);
+            // An end out of range is named as the user wrote it.
+            for (end, v) in [(a, lo), (b, hi)] {
+                if !(v.is_finite() && v > 0.0 && v < std::f64::consts::FRAC_PI_4) {
+                    bail!("--alphas {s:?}: the end {:?} ({v:.4} rad) is outside (0, pi/4)", end.trim());
+                }
+            }
             let n: usize = n
                 .trim()
                 .parse()

@@ -2,7 +2,7 @@
 //! (`rockfrag_study::assess`), its files and report (`rockfrag_report::assess`).
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rockfrag_study::assess::{self, request::AssessRequest};
+use rockfrag_study::assess::request::AssessRequest;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -10,9 +10,11 @@ use std::process::ExitCode;
 #[derive(Debug, clap::Args)]
 pub struct AssessArgs {
     /// The bridge: `fig21` (the paper's sample bridge), `population:ID` (a bridge of the
-    /// default population, or of --population) or a RON bridge file (name, column
-    /// (a ColumnSection), column_height_m, he_m, deck_mass_kg, zeta, footing: Massless,
-    /// Block(height_m, unit_weight_kn_m3) or Given(mass_kg, inertia_kg_m2, height_m)).
+    /// default population, or of --population) or a RON bridge file (name, column (a
+    /// section inline or a section file's path), column_height_m, he_m, deck_mass_kg,
+    /// zeta, footing: Massless, Block(height_m: .., unit_weight_kn_m3: ..) or
+    /// Given(mass_kg: .., inertia_kg_m2: .., height_m: ..)); see --print-default-bridge
+    /// and examples/bridges/.
     #[arg(long, default_value = "fig21")]
     bridge: String,
     /// Population RON file for `population:ID`.
@@ -71,15 +73,29 @@ pub struct AssessArgs {
     /// Output directory.
     #[arg(long, default_value = "rockfrag-assess")]
     out: PathBuf,
+    /// Replace another run's results in --out (refused otherwise, naming the options
+    /// that differ); the earlier run's files are removed first.
+    #[arg(long)]
+    overwrite: bool,
     /// Print decision.json.
     #[arg(long)]
     json: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Print the Fig. 21 bridge as a bridge file to start from, and exit.
+    #[arg(long)]
+    print_default_bridge: bool,
+    /// Make the bridge's plausibility warnings (axial load ratio, T_n) errors.
+    #[arg(long)]
+    strict: bool,
 }
 
 pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
+    if a.print_default_bridge {
+        print!("{}", rockfrag_study::assess::bridge_file::default_bridge_ron()?);
+        return Ok(ExitCode::SUCCESS);
+    }
     let req = AssessRequest {
         bridge: a.bridge,
         population: a.population,
@@ -99,9 +115,13 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
         massless_footing: a.massless_footing,
         export: a.export,
         tolerance: a.tolerance,
+        strict: a.strict,
     };
     // Everything is checked before any analysis or file.
     let p = req.prepare()?;
+    for w in &p.warnings {
+        eprintln!("rockfrag: warning: {w}");
+    }
     let tasks = (p.records.len() * p.options.stripes.levels.len()) as u64;
     let pb = if a.quiet {
         ProgressBar::hidden()
@@ -112,10 +132,12 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
         pb
     };
     let tick = || pb.inc(1);
-    let res = assess::assess(p.bridge, &p.motions, &p.records, &p.ims, &p.options, p.models.as_ref(), &tick)?;
+    let run = req.run_into(p, &a.out, a.overwrite, &tick, &rockfrag_report::assess::write)?;
     pb.finish_and_clear();
-    let mut files = assess::output::write(&res, &a.out, &p.exports)?;
-    files.extend(rockfrag_report::assess::write(&res, &a.out)?);
+    let (res, files) = (run.assessment, run.files);
+    if let Some(note) = run.claim.note(&a.out).filter(|_| !a.quiet) {
+        eprintln!("rockfrag: {note}");
+    }
     if a.json {
         print!("{}", std::fs::read_to_string(a.out.join("decision.json"))?);
     } else {

@@ -12,6 +12,7 @@ mod learn_cmd;
 mod motions_cmd;
 mod output;
 mod portfolio_cmd;
+mod progress;
 mod sampling_cmd;
 mod select_cmd;
 mod study_cmd;
@@ -62,6 +63,8 @@ enum Command {
     Validate(validate_cmd::ValidateArgs),
     /// Join the shards of a sharded study (`study --shard K/N`) and finish it.
     Merge(study_cmd::MergeArgs),
+    /// The one-screen summary of a finished study directory.
+    Summary(study_cmd::SummaryArgs),
     /// Scenario damage and annual risk of a bridge inventory under spatially correlated ground motion.
     Portfolio(portfolio_cmd::PortfolioArgs),
 }
@@ -85,6 +88,7 @@ fn main() -> ExitCode {
         Command::Study(a) => study_cmd::study(a),
         Command::Assess(a) => assess_cmd::assess_cmd(a),
         Command::Merge(a) => study_cmd::merge(a),
+        Command::Summary(a) => study_cmd::summary(a),
         Command::Validate(a) => validate_cmd::validate(a),
         Command::Portfolio(a) => portfolio_cmd::portfolio(a),
     };

@@ -69,6 +69,10 @@ struct Common {
     /// Output directory.
     #[arg(long, default_value = "rockfrag-portfolio")]
     out: PathBuf,
+    /// Replace another run's results in --out (refused otherwise, naming the options
+    /// that differ); the earlier run's files are removed first.
+    #[arg(long)]
+    overwrite: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -212,8 +216,11 @@ fn scenario(a: ScenarioArgs) -> Result<ExitCode> {
     }
     let s = req.prepare()?;
     let pb = bar(c.quiet, req.fields as u64);
-    let (_, files) = request::run_prepared(&s, req.write_fields, &c.out, &|n| pb.inc(n as u64))?;
+    let (_, files, claim) = request::run_prepared_into(&req, &s, &c.out, c.overwrite, &|n| pb.inc(n as u64))?;
     pb.finish_and_clear();
+    if let Some(note) = claim.note(&c.out).filter(|_| !c.quiet) {
+        eprintln!("rockfrag: {note}");
+    }
     writeln!(
         std::io::stdout(),
         "{} bridges x {} fields ({} correlation nodes) in {:.1} s; wrote {} in {}",
@@ -236,7 +243,7 @@ fn risk(a: RiskArgs) -> Result<ExitCode> {
     let req = request_of(c, None, false)?;
     let t0 = std::time::Instant::now();
     let pb = bar(c.quiet, 0);
-    let (r, files) = request::run_risk(&req, &a.ruptures, &c.out, &|n| pb.inc(n as u64))?;
+    let (r, files) = request::run_risk(&req, &a.ruptures, &c.out, c.overwrite, &|n| pb.inc(n as u64))?;
     pb.finish_and_clear();
     writeln!(
         std::io::stdout(),

@@ -1,7 +1,7 @@
 //! `rockfrag study` and `rockfrag merge`: argument parsing, the progress bar and
 //! printing around `rockfrag-study` (stages 1-4) and `rockfrag-report` (stages 5-7).
+use crate::progress::Bar;
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rockfrag_report::Report;
 use rockfrag_study::config::{self, StudyConfig};
 use rockfrag_study::plan::{self, PlanOptions};
@@ -100,38 +100,6 @@ pub struct StudyArgs {
     cpus_per_task: u64,
 }
 
-/// The CLI's progress bar behind the study's [`rockfrag_study::Progress`].
-struct Bar(ProgressBar);
-
-impl Bar {
-    fn new(quiet: bool) -> Bar {
-        let pb = ProgressBar::new(0);
-        if quiet {
-            pb.set_draw_target(ProgressDrawTarget::hidden());
-        }
-        pb.set_style(
-            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed_precise} elapsed, ETA {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
-        Bar(pb)
-    }
-}
-
-impl rockfrag_study::Progress for Bar {
-    fn start(&self, stage: &str, total: u64) {
-        self.0.set_prefix(stage.to_string());
-        self.0.set_length(total);
-        self.0.set_position(0);
-    }
-    fn inc(&self, n: u64) {
-        self.0.inc(n);
-    }
-    fn finish(&self) {
-        self.0.finish_and_clear();
-    }
-}
-
 /// Runs the study.
 pub fn study(a: StudyArgs) -> Result<ExitCode> {
     if a.print_default_config {
@@ -205,6 +173,9 @@ pub fn study(a: StudyArgs) -> Result<ExitCode> {
     if !a.quiet && !a.cases_only {
         eprintln!("study written to {} in {:.1} s", a.out.display(), done.wall_s);
     }
+    if let Some(ans) = &done.answer {
+        println!("{}", ans.line());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -247,9 +218,29 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let times = vec![("population, motion set, design, record IMs, merge", t_all.elapsed().as_secs_f64())];
-    Study::new(m.cfg).finish(&m.inputs, &a.dir, m.failures, &Report, times, t_all)?;
+    let bar = Bar::new(a.quiet);
+    let answer = Study::new(m.cfg).finish(&m.inputs, &a.dir, m.failures, &Report, times, t_all, &bar)?;
     if !a.quiet {
         eprintln!("study written to {} in {:.1} s", a.dir.display(), t_all.elapsed().as_secs_f64());
     }
+    if let Some(ans) = &answer {
+        println!("{}", ans.line());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `rockfrag summary`.
+#[derive(Debug, clap::Args)]
+pub struct SummaryArgs {
+    /// A finished study's directory (its summary.json and timings.json).
+    dir: PathBuf,
+    /// The motion set's label for the heading.
+    #[arg(long, default_value = "the study's")]
+    motions: String,
+}
+
+/// Prints the one-screen summary of a finished study (`rockfrag_study::screen`).
+pub fn summary(a: SummaryArgs) -> Result<ExitCode> {
+    print!("{}", rockfrag_study::screen::screen_of(&a.dir, &a.motions)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -62,8 +62,11 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
         v.bridges * v.motions,
         v.stripes
     );
-    let r = validation::validate_study(&a.study, Some(sets), v, &a.out, a.overwrite)?;
-    rockfrag_report::write_validation_report(&r, &a.out)?;
+    let report = |r: &validation::ValidationResults, out: &std::path::Path| {
+        rockfrag_report::write_validation_report(r, out).map_err(rockfrag_study::pipeline::render_error)
+    };
+    let bar = crate::progress::Bar::new(false);
+    let r = validation::validate_study(&a.study, Some(sets), v, &a.out, a.overwrite, &report, &bar)?;
     for s in &r.verdicts {
         let f = |x: &[Option<f64>; 3]| x.map(|v| v.map(|v| format!("{v:.3}")).unwrap_or("-".into())).join(" / ");
         println!(

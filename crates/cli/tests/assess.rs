@@ -159,6 +159,32 @@ fn bad_input_is_named_before_any_analysis_and_nothing_is_written() {
         (vec!["--impact-rule", "elastic"], "unknown impact rule"),
         (vec!["--export", "hazus"], "`nrml` or `pelicun`"),
     ];
+    // Issue 42: more records than the set holds; an implausible deck with --strict.
+    let light = d.join("light.ron");
+    std::fs::write(
+        &light,
+        Command::new(BIN)
+            .args(["assess", "--print-default-bridge"])
+            .output()
+            .map(|o| String::from_utf8(o.stdout).unwrap())
+            .unwrap()
+            .replacen("deck_mass_kg: 480266.67034339247", "deck_mass_kg: 600.0", 1),
+    )
+    .unwrap();
+    for (k, (args, msg)) in [
+        (vec!["--records", "200"], "--records 200 is more than the 100 records"),
+        (vec!["--records", "3", "--bridge", light.to_str().unwrap(), "--strict"], "is deck_mass_kg in kg?"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = d.join(format!("more{k}"));
+        let mut a = vec!["assess", "--motions", "fema-p695", "--quiet", "--out", out.to_str().unwrap()];
+        a.extend_from_slice(args);
+        let o = run(&a);
+        assert!(!o.status.success() && text(&o).contains(msg), "{args:?}: {}", text(&o));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
     for (k, (args, msg)) in cases.iter().enumerate() {
         let out = d.join(format!("out{k}"));
         let mut a =

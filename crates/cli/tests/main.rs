@@ -7,6 +7,7 @@ mod gmm;
 mod motion_sets;
 mod motion_store;
 mod new_user;
+mod outdir;
 mod portfolio;
 mod readme;
 mod shards;

@@ -93,6 +93,29 @@ fn scenario_writes_the_outputs_and_shards_merge_to_the_same_bytes() {
     for f in ["map.svg", "distribution.svg", "retrofit/map.svg", "comparison.csv", "sites.csv", "report.html"] {
         assert!(one.join(f).exists(), "{f}");
     }
+    // Issue 42: every assumption, by flag or stated by a file, in summary.json and on the page.
+    let assumed: Vec<&str> = s["assumptions"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+    for want in [
+        "V_s30 = 360 m/s at every bridge (the inventory has no vs30_m_s column)",
+        "taxonomy `asbuilt` for every bridge",
+        "retrofit_cost is illustrative: 20 % of the bridge's replacement_cost (US dollars) (stated by retrofit_pre1971.csv)",
+        "ds2 and ds3 = column drift past 1.5 and 2.5 % or overturning",
+    ] {
+        assert!(assumed.iter().any(|a| a.contains(want)), "{want} not in {assumed:?}");
+    }
+    assert!(s["retrofit"]["cost"].as_f64().unwrap() > 1e8, "{}", s["retrofit"]["cost"]);
+    assert_eq!(s["inputs"]["retrofit"], "retrofit_pre1971.csv");
+    assert!(s["field"].as_str().unwrap().contains("one realisation of the ground motion at every bridge"));
+    let files: Vec<&str> = s["files"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+    let page = std::fs::read_to_string(one.join("report.html")).unwrap();
+    for f in &files {
+        assert!(one.join(f).exists(), "summary.json lists {f}, which is not there");
+        assert!(page.contains(&format!("<a href=\"{f}\">")), "the page does not link {f}");
+    }
+    assert!(files.contains(&"comparison.csv") && files.contains(&"retrofit/map.svg"), "{files:?}");
+    for want in ["What this run assumes", "Damage states", "unit of the inventory&#39;s replacement_cost", "costs "] {
+        assert!(page.contains(want) || page.contains(&want.replace("&#39;", "'")), "the page lacks {want:?}");
+    }
     let svg = std::fs::read_to_string(one.join("map.svg")).unwrap();
     assert!(svg.contains("rupture top edge") && svg.contains(" km</text>") && svg.matches("<circle").count() > 2000);
     // Shards 0/3, 2/3, 1/3 and the merge.
@@ -215,28 +238,37 @@ fn bad_input_is_refused_before_any_work_and_nothing_is_written() {
     }
     // A malformed NRML rupture and decreasing medians: file, line and element named.
     std::fs::write(&inv, "id,lon,lat,vs30_m_s,taxonomy\nb0,-122.1,37.7,400,asbuilt\n").unwrap();
-    let rup = d.join("r.xml");
-    std::fs::write(
-        &rup,
-        std::fs::read_to_string(ex("hayward_m7.xml"))
-            .unwrap()
-            .replace("<magnitude>7.0</magnitude>", "<magnitude>seven</magnitude>"),
-    )
-    .unwrap();
-    let o = run(&[
-        "portfolio",
-        "scenario",
-        "--inventory",
-        inv.to_str().unwrap(),
-        "--rupture",
-        rup.to_str().unwrap(),
-        "--fragility",
-        &ex("fig21_fragility.xml"),
-        "--out",
-        d.join("x").to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
+    // The scenario's stderr with the example rupture's magnitude written as `magnitude`.
+    let with_magnitude = |file: &str, magnitude: &str| {
+        let rup = d.join(file);
+        let text = std::fs::read_to_string(ex("hayward_m7.xml")).unwrap();
+        std::fs::write(
+            &rup,
+            text.replace("<magnitude>7.0</magnitude>", &format!("<magnitude>{magnitude}</magnitude>")),
+        )
+        .unwrap();
+        let out = d.join(format!("{file}.out"));
+        let o = run(&[
+            "portfolio",
+            "scenario",
+            "--inventory",
+            inv.to_str().unwrap(),
+            "--rupture",
+            rup.to_str().unwrap(),
+            "--fragility",
+            &ex("fig21_fragility.xml"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(!o.status.success() && !out.exists(), "{file}");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let err = with_magnitude("r.xml", "seven");
     assert!(err.contains("r.xml:7") && err.contains("<magnitude>"), "{err}");
+    // A magnitude outside the model's range is the rupture's error, not a bridge's.
+    let err = with_magnitude("m99.xml", "9.9");
+    assert!(err.contains("m99.xml: the rupture (magnitude 9.9") && err.contains("3-8.5"), "{err}");
+    assert!(!err.contains("bridge b0"), "{err}");
     let frag = d.join("f.xml");
     std::fs::write(
         &frag,

@@ -115,3 +115,40 @@ fn placeholders_are_recognised() {
     assert!(runs_a_study("rockfrag study --motions paper-like --out x"));
     assert!(!runs_a_study("rockfrag study --print-default-config"));
 }
+
+/// Every `ron` block of the README reads as what it shows (issue 42): a bridge file
+/// (its column paths relative to `examples/bridges/`, where such a file would live),
+/// or else a study configuration.
+#[test]
+fn the_readmes_ron_snippets_parse() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(repo.join("README.md")).unwrap();
+    let mut blocks = Vec::new();
+    let mut cur: Option<String> = None;
+    for line in text.lines() {
+        match (&mut cur, line.trim()) {
+            (None, "```ron") => cur = Some(String::new()),
+            (Some(b), "```") => {
+                blocks.push(std::mem::take(b));
+                cur = None;
+            }
+            (Some(b), _) => {
+                b.push_str(line);
+                b.push('\n');
+            }
+            _ => {}
+        }
+    }
+    assert!(!blocks.is_empty(), "the README shows no bridge file");
+    for b in &blocks {
+        if b.trim_start().starts_with("BridgeSpec(") {
+            let spec =
+                rockfrag_study::assess::bridge_file::bridge_from_ron(b, "README", &repo.join("examples/bridges"))
+                    .unwrap_or_else(|e| panic!("README's bridge file does not read: {e}\n{b}"));
+            let prepared = spec.prepare().unwrap();
+            assert!(rockfrag_study::assess::bridge_file::plausibility(&prepared).is_empty(), "{b}");
+        } else {
+            rockfrag_study::StudyConfig::from_ron(b, "README").unwrap_or_else(|e| panic!("README's RON: {e}\n{b}"));
+        }
+    }
+}

@@ -12,11 +12,14 @@
 //!   alpha at which the rocking column-damage probability P_C is smallest over alpha
 //!   (P_C averaged over the PGV levels, which are log-spaced, i.e. over ln PGV). The
 //!   range is [lower, upper] when lower <= upper, else none.
-//! - **Risk-optimal alpha**: the alpha that minimises the mean annual frequency of
-//!   losing the bridge (overturning for rocking), reported when at that alpha rocking is
-//!   lost less often than the as-built column reaches DS4; otherwise none.
-//! - **Cost-optimal alpha**: the alpha that minimises the expected annual repair-cost
-//!   ratio with the HAZUS bridge repair-cost ratios ([`HAZUS_REPAIR_COST_RATIOS`]):
+//! - **Risk-optimal alpha**: the admissible alpha that minimises the mean annual
+//!   frequency of losing the bridge (overturning for rocking), reported when at that
+//!   alpha rocking is lost less often than the as-built column reaches DS4; otherwise
+//!   none. An optimum is only ever offered inside the admissible range (issue 42): with
+//!   no admissible alpha there is none. [`DesignDecision::least_overturning_alpha`]
+//!   keeps the unconstrained minimum, as a diagnostic.
+//! - **Cost-optimal alpha**: the admissible alpha that minimises the expected annual
+//!   repair-cost ratio with the HAZUS bridge repair-cost ratios ([`HAZUS_REPAIR_COST_RATIOS`]):
 //!   as built, sum_k RCR_k (P(DS_k) - P(DS_k+1)); rocking, 1.0 P_O + RCR_slight
 //!   ((P_C - P_O) + (P_I - P_O)): overturning is complete damage, column damage and
 //!   impact (footing) damage without overturning are slight repairs each.
@@ -217,21 +220,28 @@ pub struct DesignDecision {
     /// Both criteria at every PGV: (smallest, largest) admissible alpha.
     #[serde(with = "crate::curves::named_range")]
     pub admissible: AdmissibleRange,
-    /// The smallest alpha at which overturning is below as-built DS4 at every PGV.
-    pub lower_end: Option<f64>,
-    /// The alpha of the smallest mean P_C.
-    pub upper_end: Option<f64>,
-    /// The paper's reading: [lower_end, upper_end] when lower <= upper.
+    /// The smallest alpha at which overturning is below as-built DS4 at every PGV
+    /// (within the tolerance), rad: the lower end of the paper's reading.
+    pub overturning_holds_from_rad: Option<f64>,
+    /// The alpha of the smallest mean P_C over the sweep, rad: the upper end of the
+    /// paper's reading when it is not below the lower end (it may be; then there is no
+    /// reading).
+    pub least_column_damage_rad: Option<f64>,
+    /// The paper's reading of section 5 (module docs): [overturning_holds_from_rad,
+    /// least_column_damage_rad] when the first is not above the second, else none.
     #[serde(with = "crate::curves::named_range")]
     pub paper_reading: AdmissibleRange,
-    /// The alpha of the least overturning rate (when rocking is then lost less often
-    /// than the as-built column reaches DS4).
+    /// The admissible alpha of the least overturning rate (when rocking is then lost
+    /// less often than the as-built column reaches DS4); None without an admissible alpha.
     pub risk_optimal_alpha: Option<f64>,
-    /// The alpha of the least overturning rate, whatever the comparison.
+    /// The alpha of the least overturning rate over the whole sweep, admissible or not
+    /// (a diagnostic, never offered as a design).
     pub least_overturning_alpha: f64,
-    /// The alpha of the least expected repair cost.
-    pub cost_optimal_alpha: f64,
-    /// Rocking at the cost-optimal alpha costs less a year than the as-built bridge.
+    /// The admissible alpha of the least expected repair cost; None without an
+    /// admissible alpha.
+    pub cost_optimal_alpha: Option<f64>,
+    /// Rocking at the cost-optimal alpha costs less a year than the as-built bridge
+    /// (false without one).
     pub rocking_cheaper: bool,
     /// The rule the criteria were read with.
     pub rule: DecisionRule,
@@ -242,6 +252,49 @@ pub struct DesignDecision {
     /// What sets each end of the admissible range (None without one).
     pub ends: Option<RangeEnds>,
 }
+
+/// What each key of a decision's JSON (`decision.json`, `design --json`, the study's
+/// `decision`) means, written into the JSON beside the values (issue 42: every key is
+/// defined where it is printed). All alphas in rad.
+pub const DECISION_KEY_DEFINITIONS: &[(&str, &str)] = &[
+    (
+        "admissible",
+        "[smallest, largest] alpha at which both criteria of section 5 hold at every PGV level read \
+         (overturning P_O against as-built DS4, rocking column damage P_C against as-built DS1, each within \
+         the tolerance); null when no alpha is admissible. This is the answer.",
+    ),
+    (
+        "paper_reading",
+        "The wording of section 5: [overturning_holds_from_rad, least_column_damage_rad] when the first is not \
+         above the second, else null. A comparison with the paper, not the answer.",
+    ),
+    (
+        "overturning_holds_from_rad",
+        "The smallest alpha at which P_O is below as-built DS4 at every level read (within the tolerance).",
+    ),
+    (
+        "least_column_damage_rad",
+        "The alpha of the smallest mean P_C over the sweep, admissible or not; it may lie below \
+         overturning_holds_from_rad, and then paper_reading is null.",
+    ),
+    (
+        "risk_optimal_alpha",
+        "The admissible alpha of the least mean annual rate of overturning on the example hazard curve, when \
+         rocking is then lost less often than the as-built column reaches DS4; null otherwise or without an \
+         admissible alpha.",
+    ),
+    (
+        "least_overturning_alpha",
+        "The alpha of the least overturning rate over the whole sweep, admissible or not: a diagnostic, not a design.",
+    ),
+    (
+        "cost_optimal_alpha",
+        "The admissible alpha of the least expected annual repair-cost ratio (HAZUS-MH repair-cost ratios); null \
+         without an admissible alpha.",
+    ),
+    ("rocking_cheaper", "At cost_optimal_alpha rocking costs less a year than the as-built bridge."),
+    ("tolerance", "The absolute excess of probability a criterion may have before it fails."),
+];
 
 /// The three numbers of `summary.json`'s `design_answer` for one model set (radians).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -325,8 +378,11 @@ pub fn decide(
     Ok(summarise(rows, *rule, (pgvs[0], pgvs[pgvs.len() - 1])))
 }
 
-fn argmin(rows: &[AlphaDecision], f: impl Fn(&AlphaDecision) -> f64) -> Option<&AlphaDecision> {
-    rows.iter().fold(None, |best: Option<&AlphaDecision>, r| match best {
+fn argmin<'a>(
+    rows: impl IntoIterator<Item = &'a AlphaDecision>,
+    f: impl Fn(&AlphaDecision) -> f64,
+) -> Option<&'a AlphaDecision> {
+    rows.into_iter().fold(None, |best: Option<&AlphaDecision>, r| match best {
         Some(b) if f(b) <= f(r) => Some(b),
         _ => Some(r),
     })
@@ -364,23 +420,25 @@ pub fn summarise(rows: Vec<AlphaDecision>, rule: DecisionRule, levels_read: (f64
         }
     });
     let alpha_step_rad = rows.windows(2).map(|p| (p[1].alpha_rad - p[0].alpha_rad).abs()).fold(0.0, f64::max);
-    let lower_end = rows.iter().find(|r| !rule.fails(r.overturn.max_excess)).map(|r| r.alpha_rad);
-    let upper_end = argmin(&rows, |r| r.mean_p_column).map(|r| r.alpha_rad);
-    let paper_reading = match (lower_end, upper_end) {
+    let overturning_holds_from_rad = rows.iter().find(|r| !rule.fails(r.overturn.max_excess)).map(|r| r.alpha_rad);
+    let least_column_damage_rad = argmin(&rows, |r| r.mean_p_column).map(|r| r.alpha_rad);
+    let paper_reading = match (overturning_holds_from_rad, least_column_damage_rad) {
         (Some(lo), Some(hi)) if lo <= hi => Some((lo, hi)),
         _ => None,
     };
     let least = argmin(&rows, |r| r.overturn_rate);
-    let risk_optimal_alpha = least.filter(|r| r.overturn_rate < r.asbuilt_ds4_rate).map(|r| r.alpha_rad);
-    let cost = argmin(&rows, |r| r.rocking_cost);
+    // The optima only among the admissible alphas (module docs).
+    let risk = argmin(ok.iter().map(|&i| &rows[i]), |r| r.overturn_rate);
+    let risk_optimal_alpha = risk.filter(|r| r.overturn_rate < r.asbuilt_ds4_rate).map(|r| r.alpha_rad);
+    let cost = argmin(ok.iter().map(|&i| &rows[i]), |r| r.rocking_cost);
     DesignDecision {
         admissible,
-        lower_end,
-        upper_end,
+        overturning_holds_from_rad,
+        least_column_damage_rad,
         paper_reading,
         risk_optimal_alpha,
         least_overturning_alpha: least.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
-        cost_optimal_alpha: cost.map(|r| r.alpha_rad).unwrap_or(f64::NAN),
+        cost_optimal_alpha: cost.map(|r| r.alpha_rad),
         rocking_cheaper: cost.is_some_and(|r| r.rocking_cost < r.asbuilt_cost),
         rule,
         levels_read,
@@ -496,11 +554,14 @@ mod tests {
         ];
         let d = summarise(rows, EXACT, (1.0, 1.0));
         assert_eq!(d.admissible, Some((0.2, 0.25)));
-        assert_eq!(d.lower_end, Some(0.2));
-        assert_eq!(d.upper_end, Some(0.3));
+        assert_eq!(d.overturning_holds_from_rad, Some(0.2));
+        assert_eq!(d.least_column_damage_rad, Some(0.3));
         assert_eq!(d.paper_reading, Some((0.2, 0.3)));
-        assert_eq!(d.risk_optimal_alpha, Some(0.3));
-        assert_eq!(d.cost_optimal_alpha, 0.25);
+        // The optima among the admissible alphas only: the least overturning rate over
+        // the sweep is at 0.3 (column damage fails there), the admissible one at 0.25.
+        assert_eq!(d.least_overturning_alpha, 0.3);
+        assert_eq!(d.risk_optimal_alpha, Some(0.25));
+        assert_eq!(d.cost_optimal_alpha, Some(0.25));
         assert!(d.rocking_cheaper);
         // A sweep where overturning never falls below: no lower end, no reading.
         let d = summarise(
@@ -508,7 +569,12 @@ mod tests {
             EXACT,
             (1.0, 1.0),
         );
-        assert_eq!((d.admissible, d.lower_end, d.paper_reading, d.risk_optimal_alpha), (None, None, None, None));
+        assert_eq!(
+            (d.admissible, d.overturning_holds_from_rad, d.paper_reading, d.risk_optimal_alpha),
+            (None, None, None, None)
+        );
+        // No admissible alpha, so no optimum is offered; the diagnostic minimum stays.
+        assert_eq!(d.cost_optimal_alpha, None);
         assert_eq!(d.least_overturning_alpha, 0.2);
         assert!(!d.rocking_cheaper);
     }
@@ -559,8 +625,13 @@ mod tests {
         // The readings: overturning first holds at 0.22; the least mean P_C is at 0.1,
         // below it, so the paper's reading (lower end <= upper end) has no range here;
         // the least overturning rate at the widest footing, below the as-built DS4 rate.
-        assert_eq!((d.lower_end, d.upper_end, d.paper_reading), (Some(0.22), Some(0.1), None));
-        assert_eq!((d.least_overturning_alpha, d.risk_optimal_alpha), (0.3, Some(0.3)));
+        assert_eq!(
+            (d.overturning_holds_from_rad, d.least_column_damage_rad, d.paper_reading),
+            (Some(0.22), Some(0.1), None)
+        );
+        // The least rate over the sweep at the widest footing (column damage fails
+        // there); the risk-optimal alpha is the admissible one of least rate, 0.24.
+        assert_eq!((d.least_overturning_alpha, d.risk_optimal_alpha), (0.3, Some(0.24)));
     }
 
     #[test]
@@ -590,7 +661,7 @@ mod tests {
         let tol = DecisionRule { tolerance: 0.015, data_range: None };
         let d = decide(&hand_curves, &SampleCase::default(), &alphas, &[0.5, 1.0], &hazard, &tol).unwrap();
         assert_eq!(d.admissible, Some((0.19, 0.26)));
-        assert_eq!(d.lower_end, Some(0.19));
+        assert_eq!(d.overturning_holds_from_rad, Some(0.19));
         let e = d.ends.unwrap();
         assert_eq!((e.lower.beyond_rad, e.upper.beyond_rad), (Some(0.17), Some(0.28)));
         // Reading only PGV 0.5 (the data's range): the excesses halve, to 0.015 at 0.17

@@ -59,6 +59,9 @@ pub enum MotionError {
     /// A record named in the embedded suite or a suite directory is missing.
     #[error("record {0:?} not found")]
     UnknownRecord(String),
+    /// A record folder with no record in it.
+    #[error("{0}: no *.AT2 or *.AT2.gz record in this folder")]
+    EmptyRecordDir(std::path::PathBuf),
 }
 
 /// Result alias of this crate.

@@ -73,7 +73,7 @@ pub fn load_record_dir(dir: &Path) -> Result<Vec<Record>> {
         .collect();
     paths.sort();
     if paths.is_empty() {
-        return Err(MotionError::UnknownRecord(format!("no *.AT2 file in {}", dir.display())));
+        return Err(MotionError::EmptyRecordDir(dir.to_path_buf()));
     }
     paths.iter().map(|p| read_record(p)).collect()
 }
@@ -92,5 +92,14 @@ mod tests {
         assert_eq!(ff01a.record.name, "FF01a_RSN953_NORTHR_MUL009.AT2");
         assert_eq!(ff01a.record.npts(), 2999);
         assert!((ff01a.magnitude - 6.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_empty_record_folder_is_named_as_such() {
+        let d = std::env::temp_dir().join(format!("rockfrag-emptyrec-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let e = load_record_dir(&d).unwrap_err().to_string();
+        assert_eq!(e, format!("{}: no *.AT2 or *.AT2.gz record in this folder", d.display()));
+        std::fs::remove_dir_all(&d).ok();
     }
 }

@@ -45,6 +45,9 @@ pub enum PortfolioError {
     /// Shards that do not belong together, or a shard missing.
     #[error("{0}")]
     Shard(String),
+    /// The output directory holds another run's results (`--overwrite`).
+    #[error(transparent)]
+    OutDir(#[from] rockfrag_outdir::OutDirError),
 }
 
 fn line_suffix(line: usize) -> String {

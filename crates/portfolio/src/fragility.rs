@@ -130,6 +130,10 @@ pub struct FragilitySet {
     pub functions: BTreeMap<String, FragilityFunction>,
     /// Names of the limit states (from the first file; every file must have as many).
     pub limit_states: Vec<String>,
+    /// What each file says of itself, by file name: an NRML model's `<description>`
+    /// (rockfrag's exports define their damage states there), a CSV's `# assumption:`
+    /// lines (issue 42).
+    pub stated: Vec<(String, String)>,
 }
 
 impl FragilityFunction {
@@ -228,11 +232,13 @@ impl FragilitySet {
         let text = crate::error::read_text(path)?;
         let src = path.display().to_string();
         let is_xml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"));
-        let (funcs, names) = if is_xml { parse_nrml(&text, &src)? } else { parse_pelicun(&text, &src)? };
-        self.add(funcs, names, &src)
+        let file = crate::text::file_name(path);
+        let parsed = if is_xml { parse_nrml(&text, &src)? } else { parse_pelicun(&text, &src)? };
+        self.add(parsed, &src, &file)
     }
 
-    fn add(&mut self, funcs: Vec<FragilityFunction>, names: Vec<String>, src: &str) -> Result<()> {
+    fn add(&mut self, (funcs, names, stated): Parsed, src: &str, file: &str) -> Result<()> {
+        self.stated.extend(stated.into_iter().map(|t| (file.to_string(), t)));
         if self.limit_states.is_empty() {
             self.limit_states = names;
         } else if names.len() != self.limit_states.len() {
@@ -265,18 +271,20 @@ impl FragilitySet {
 
     /// Parses NRML text (tests, Python).
     pub fn add_nrml(&mut self, text: &str, src: &str) -> Result<()> {
-        let (f, n) = parse_nrml(text, src)?;
-        self.add(f, n, src)
+        self.add(parse_nrml(text, src)?, src, src)
     }
 
     /// Parses pelicun CSV text.
     pub fn add_pelicun(&mut self, text: &str, src: &str) -> Result<()> {
-        let (f, n) = parse_pelicun(text, src)?;
-        self.add(f, n, src)
+        self.add(parse_pelicun(text, src)?, src, src)
     }
 }
 
-fn parse_nrml(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<String>)> {
+/// A parsed fragility file: its functions, the names of its limit states, and what it
+/// states of itself ([`FragilitySet::stated`]).
+type Parsed = (Vec<FragilityFunction>, Vec<String>, Vec<String>);
+
+fn parse_nrml(text: &str, src: &str) -> Result<Parsed> {
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| parse_err(src, e.pos().row as usize, format!("not well-formed XML: {e}")))?;
     let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
@@ -291,6 +299,13 @@ fn parse_nrml(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<Stri
     if names.is_empty() {
         return Err(parse_err(src, line(ls), "<limitStates> is empty"));
     }
+    // The model's <description>, white space folded.
+    let stated: Vec<String> = el(model, "description")
+        .and_then(|d| d.text())
+        .map(|t| t.split_whitespace().collect::<Vec<_>>().join(" "))
+        .filter(|t| !t.is_empty())
+        .into_iter()
+        .collect();
     let num = |n: roxmltree::Node, a: &str, need: bool| -> Result<Option<f64>> {
         match n.attribute(a) {
             None if need => Err(parse_err(src, line(n), format!("<{}> has no attribute {a}", n.tag_name().name()))),
@@ -397,7 +412,7 @@ fn parse_nrml(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<Stri
     if out.is_empty() {
         return Err(parse_err(src, line(model), "<fragilityModel> has no <fragilityFunction>"));
     }
-    Ok((out, names))
+    Ok((out, names, stated))
 }
 
 /// The first child element of `parent` named `name`.
@@ -405,12 +420,17 @@ pub(crate) fn el<'a, 'i>(parent: roxmltree::Node<'a, 'i>, name: &str) -> Option<
     parent.children().find(|n| n.is_element() && n.tag_name().name() == name)
 }
 
-fn parse_pelicun(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<String>)> {
+fn parse_pelicun(text: &str, src: &str) -> Result<Parsed> {
+    // Leading `# assumption: ...` lines (crate::text::split_assumptions); line numbers
+    // in messages count them.
+    let (stated, text, skipped) = crate::text::split_assumptions(text);
     let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-    let h = rdr.headers().map_err(|e| parse_err(src, 1, e.to_string()))?.clone();
+    let h = rdr.headers().map_err(|e| parse_err(src, skipped + 1, e.to_string()))?.clone();
     let col = |n: &str| h.iter().position(|c| c == n);
     let need = |n: &str| {
-        col(n).ok_or_else(|| parse_err(src, 1, format!("no column `{n}` (pelicun's DamageAndLossModelLibrary format)")))
+        col(n).ok_or_else(|| {
+            parse_err(src, skipped + 1, format!("no column `{n}` (pelicun's DamageAndLossModelLibrary format)"))
+        })
     };
     let (i_id, i_type, i_unit) = (need("ID")?, need("Demand-Type")?, need("Demand-Unit")?);
     let mut n_ls = 0;
@@ -418,12 +438,12 @@ fn parse_pelicun(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<S
         n_ls += 1;
     }
     if n_ls == 0 {
-        return Err(parse_err(src, 1, "no limit-state columns (LS1-Family, LS1-Theta_0, LS1-Theta_1)"));
+        return Err(parse_err(src, skipped + 1, "no limit-state columns (LS1-Family, LS1-Theta_0, LS1-Theta_1)"));
     }
     let names: Vec<String> = (1..=n_ls).map(|k| format!("LS{k}")).collect();
     let mut out = Vec::new();
     for (r, rec) in rdr.records().enumerate() {
-        let line = r + 2;
+        let line = skipped + r + 2;
         let rec = rec.map_err(|e| parse_err(src, line, e.to_string()))?;
         let get = |i: usize| rec.get(i).unwrap_or("").trim();
         let id = get(i_id).to_string();
@@ -490,7 +510,7 @@ fn parse_pelicun(text: &str, src: &str) -> Result<(Vec<FragilityFunction>, Vec<S
     if out.is_empty() {
         return Err(parse_err(src, 0, "no fragility functions"));
     }
-    Ok((out, names))
+    Ok((out, names, stated))
 }
 
 #[cfg(test)]
@@ -517,6 +537,7 @@ mod tests {
         let mut s = FragilitySet::default();
         s.add_nrml(NRML, "f.xml").unwrap();
         let f = &s.functions["a"];
+        assert_eq!(s.stated, [("f.xml".to_string(), "t".to_string())], "the model's description");
         assert_eq!(f.imt, Imt::Pgv);
         let m = 40.0f64 * 40.0 / (20.0f64 * 20.0 + 40.0 * 40.0).sqrt() / 100.0;
         assert!((f.states[0].median - m).abs() < 1e-15);
@@ -558,5 +579,14 @@ HWB.GS.8,0,Spectral Acceleration|1.0,g,0,1,lognormal,0.35,0.6,,lognormal,0.45,0.
         assert_eq!(f.imt, Imt::Sa { period_s: 1.0 });
         assert_eq!(f.states[3], LimitState { median: 0.8, beta: 0.6 });
         assert_eq!(s.limit_states, ["LS1", "LS2", "LS3", "LS4"]);
+        // Leading `# assumption:` lines are what the file states, and the line numbers of
+        // messages count them: the bad theta is on line 4 of the file.
+        let stated = format!("# assumption: HAZUS class, illustrative\n# a note\n{t}");
+        let mut s = FragilitySet::default();
+        s.add_pelicun(&stated, "h.csv").unwrap();
+        assert_eq!(s.stated, [("h.csv".to_string(), "HAZUS class, illustrative".to_string())]);
+        let bad = stated.replace(",0.8,0.6,", ",x,0.6,");
+        let e = FragilitySet::default().add_pelicun(&bad, "h.csv").unwrap_err().to_string();
+        assert!(e.starts_with("h.csv:4:"), "{e}");
     }
 }

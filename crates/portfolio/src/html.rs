@@ -51,8 +51,8 @@ const CHECK: &str = r#"<script>
 </script>"#;
 
 /// The page (module docs); `figures` are the SVG texts of the maps and the distribution,
-/// with their captions.
-pub fn report_html(s: &Scenario, r: &ScenarioResult, figures: &[(String, String)]) -> String {
+/// with their captions; `files` every file of the run, linked at the end.
+pub fn report_html(s: &Scenario, r: &ScenarioResult, figures: &[(String, String)], files: &[String]) -> String {
     let h = r.headline_state();
     let ls = &r.limit_states[h];
     let n = s.inventory.bridges.len();
@@ -92,13 +92,54 @@ figcaption{{color:#555;font-size:0.9em}}</style></head>\n<body data-figures=\"{}
         );
     }
     if r.systems.len() > 1 {
+        let (a, b) = (&r.systems[0], &r.systems[1]);
+        let avoided = a.bridges_at_or_beyond[h].moments.mean - b.bridges_at_or_beyond[h].moments.mean;
+        let file = s.inventory.retrofit.as_ref().map(|x| x.0.clone()).unwrap_or_default();
+        let cost = s.inventory.retrofit.as_ref().and_then(|x| x.1);
+        let loss_avoided = a.loss_moments.zip(b.loss_moments).map(|(x, y)| x.mean - y.mean);
+        let cost_text = match cost {
+            Some(c) => format!("costs {}", money(c)),
+            None => format!("has no stated cost (a <code>retrofit_cost</code> column in {} gives one)", esc(&file)),
+        };
+        let benefit = match (loss_avoided, cost) {
+            (Some(l), Some(c)) if c > 0.0 => {
+                format!("; it avoids {} of repair cost in this scenario on average, {:.3} of its cost", money(l), l / c)
+            }
+            (Some(l), _) => format!("; it avoids {} of repair cost in this scenario on average", money(l)),
+            _ => String::new(),
+        };
         let _ = writeln!(
             o,
-            "<p>The retrofit changes {} bridges; both systems see the same fields, so the difference carries no noise from them.</p>",
-            s.retrofitted
+            "<p>The retrofit ({}) changes {} bridges and {cost_text}: {avoided:.1} fewer bridges at or beyond {} on average{benefit}. Both systems see the same fields, so the difference carries no noise from them.</p>",
+            esc(&file),
+            s.retrofitted,
+            esc(ls)
         );
     }
-    o += "</div>\n<h2 id=\"states\">Bridges at or beyond each damage state</h2>\n<table><thead><tr><th>system</th><th>state</th><th>mean</th><th>sd</th><th>50 %</th><th>90 %</th><th>99 %</th></tr></thead><tbody>\n";
+    o += "</div>\n<h2 id=\"assumptions\">What this run assumes</h2>\n<ul>\n";
+    for a in crate::notes::assumptions(s) {
+        let _ = writeln!(o, "<li>{}</li>", esc(&a));
+    }
+    let _ = writeln!(
+        o,
+        "<li>Fields: {}.</li>\n<li>Costs: {}.</li>\n</ul>",
+        esc(crate::notes::FIELD_DEFINITION),
+        esc(crate::notes::CURRENCY_NOTE)
+    );
+    o += "<h2 id=\"damage-states\">Damage states</h2>\n";
+    let _ = writeln!(
+        o,
+        "<p>The limit states {} of the fragility functions used ({}), as their files define them:</p>\n<ul>",
+        esc(&r.limit_states.join(", ")),
+        esc(&s.function_ids.join(", "))
+    );
+    if s.fragility_stated.is_empty() {
+        o += "<li>The fragility files do not define their damage states (an NRML &lt;description&gt; or a CSV <code># assumption:</code> line would).</li>\n";
+    }
+    for (f, t) in &s.fragility_stated {
+        let _ = writeln!(o, "<li>{}: {}</li>", esc(f), esc(t));
+    }
+    o += "</ul>\n<h2 id=\"states\">Bridges at or beyond each damage state</h2>\n<table><thead><tr><th>system</th><th>state</th><th>mean</th><th>sd</th><th>50 %</th><th>90 %</th><th>99 %</th></tr></thead><tbody>\n";
     for sys in &r.systems {
         for m in &sys.bridges_at_or_beyond {
             let q = &m.moments;
@@ -151,7 +192,11 @@ figcaption{{color:#555;font-size:0.9em}}</style></head>\n<body data-figures=\"{}
     for a in &s.inventory.assumed {
         let _ = writeln!(o, "<tr><td>assumed</td><td>{}</td></tr>", esc(a));
     }
-    o += "</tbody></table>\n<p>Files beside this page: damage_by_bridge.csv (mean state probabilities per bridge), damage_by_event.csv (expected numbers per field), summary.json, sites.csv and the figures.</p>\n";
+    o += "</tbody></table>\n<h2 id=\"files\">Files</h2>\n<p>Beside this page (damage_by_bridge.csv: mean state probabilities per bridge; damage_by_event.csv: expected numbers per field; comparison.csv: as built against retrofitted; retrofit/: the retrofitted system's files):</p>\n<ul>\n";
+    for f in files {
+        let _ = writeln!(o, "<li><a href=\"{0}\">{0}</a></li>", esc(f));
+    }
+    o += "</ul>\n";
     o += CHECK;
     o += "\n</body></html>\n";
     o

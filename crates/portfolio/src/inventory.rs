@@ -38,10 +38,14 @@ pub struct Inventory {
     pub extra_columns: Vec<String>,
     /// The extra columns' values, one row per bridge.
     pub extra_values: Vec<Vec<String>>,
-    /// What was assumed where the file has no column (for the summary).
+    /// What was assumed: where the file has no column (flags), and what the inventory
+    /// and the retrofit map state of themselves (`# assumption:` lines).
     pub assumed: Vec<String>,
     /// The file (for messages).
     pub source: String,
+    /// The retrofit map's file and its total cost (the sum of its optional
+    /// `retrofit_cost` column, in the unit of `replacement_cost`), once read.
+    pub retrofit: Option<(String, Option<f64>)>,
 }
 
 /// Values for columns the inventory does not have.
@@ -64,20 +68,23 @@ impl Inventory {
 
     /// Parses inventory text; `source` names it in messages.
     pub fn parse(text: &str, source: &str, defaults: &InventoryDefaults) -> Result<Inventory> {
+        // Leading `# assumption: ...` lines (crate::text::split_assumptions).
+        let (stated, text, skipped) = crate::text::split_assumptions(text);
         let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-        let headers = rdr.headers().map_err(|e| parse_err(source, 1, e.to_string()))?.clone();
+        let headers = rdr.headers().map_err(|e| parse_err(source, skipped + 1, e.to_string()))?.clone();
         let col = |name: &str| headers.iter().position(|h| h == name);
         let need = |name: &str| {
             col(name).ok_or_else(|| {
                 parse_err(
                     source,
-                    1,
+                    skipped + 1,
                     format!("no column `{name}` (the inventory needs id, lon, lat, vs30_m_s, taxonomy)"),
                 )
             })
         };
         let (i_id, i_lon, i_lat) = (need("id")?, need("lon")?, need("lat")?);
-        let mut assumed = Vec::new();
+        let file = crate::text::file_name(Path::new(source));
+        let mut assumed: Vec<String> = stated.iter().map(|a| format!("{a} (stated by {file})")).collect();
         let i_vs30 = match (col("vs30_m_s"), defaults.vs30_m_s) {
             (Some(i), _) => Some(i),
             (None, Some(v)) => {
@@ -88,7 +95,11 @@ impl Inventory {
                 None
             }
             (None, None) => {
-                return Err(parse_err(source, 1, "no column `vs30_m_s` (or give a V_s30 for every bridge, --vs30)"));
+                return Err(parse_err(
+                    source,
+                    skipped + 1,
+                    "no column `vs30_m_s` (or give a V_s30 for every bridge, --vs30)",
+                ));
             }
         };
         let i_tax = match (col("taxonomy"), &defaults.taxonomy) {
@@ -98,7 +109,11 @@ impl Inventory {
                 None
             }
             (None, None) => {
-                return Err(parse_err(source, 1, "no column `taxonomy` (or give one for every bridge, --taxonomy)"));
+                return Err(parse_err(
+                    source,
+                    skipped + 1,
+                    "no column `taxonomy` (or give one for every bridge, --taxonomy)",
+                ));
             }
         };
         let i_cost = col("replacement_cost");
@@ -107,7 +122,7 @@ impl Inventory {
         let mut extra_values = Vec::new();
         let mut seen = HashSet::new();
         for (k, rec) in rdr.records().enumerate() {
-            let line = k + 2;
+            let line = skipped + k + 2;
             let rec = rec.map_err(|e| parse_err(source, line, e.to_string()))?;
             let cell = |i: usize, name: &str| -> Result<&str> {
                 match rec.get(i) {
@@ -176,6 +191,7 @@ impl Inventory {
             extra_values,
             assumed,
             source: source.to_string(),
+            retrofit: None,
         })
     }
 
@@ -186,21 +202,27 @@ impl Inventory {
 
     /// Replaces taxonomies from a retrofit map (CSV `id,taxonomy`): bridges it names take
     /// its taxonomy, the others keep theirs. Returns the taxonomies, one per bridge, and
-    /// the number of bridges the map changed.
-    pub fn retrofit_taxonomies(&self, map_path: &Path) -> Result<(Vec<String>, usize)> {
+    /// the number of bridges the map changed. The map's own `# assumption:` lines join
+    /// the inventory's `assumed`.
+    pub fn retrofit_taxonomies(&mut self, map_path: &Path) -> Result<(Vec<String>, usize)> {
         let text = crate::error::read_text(map_path)?;
         let src = map_path.display().to_string();
+        let (stated, text, skipped) = crate::text::split_assumptions(&text);
+        let file = crate::text::file_name(map_path);
+        self.assumed.extend(stated.iter().map(|a| format!("{a} (stated by {file})")));
         let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-        let h = rdr.headers().map_err(|e| parse_err(&src, 1, e.to_string()))?.clone();
+        let h = rdr.headers().map_err(|e| parse_err(&src, skipped + 1, e.to_string()))?.clone();
         let (Some(ii), Some(it)) = (h.iter().position(|c| c == "id"), h.iter().position(|c| c == "taxonomy")) else {
-            return Err(parse_err(&src, 1, "a retrofit map needs the columns id,taxonomy"));
+            return Err(parse_err(&src, skipped + 1, "a retrofit map needs the columns id,taxonomy"));
         };
         let index: std::collections::HashMap<&str, usize> =
             self.bridges.iter().enumerate().map(|(k, b)| (b.id.as_str(), k)).collect();
         let mut tax: Vec<String> = self.bridges.iter().map(|b| b.taxonomy.clone()).collect();
         let mut changed = 0;
+        let i_cost = h.iter().position(|c| c == "retrofit_cost");
+        let mut cost = 0.0;
         for (k, rec) in rdr.records().enumerate() {
-            let line = k + 2;
+            let line = skipped + k + 2;
             let rec = rec.map_err(|e| parse_err(&src, line, e.to_string()))?;
             let id = rec.get(ii).unwrap_or("");
             let t = rec.get(it).unwrap_or("");
@@ -214,7 +236,21 @@ impl Inventory {
                 changed += 1;
             }
             tax[b] = t.to_string();
+            if let Some(i) = i_cost {
+                let s = rec.get(i).unwrap_or("");
+                match s.parse::<f64>() {
+                    Ok(c) if c.is_finite() && c >= 0.0 => cost += c,
+                    _ => {
+                        return Err(parse_err(
+                            &src,
+                            line,
+                            format!("bridge {id:?}: retrofit_cost {s:?} is not a cost (a number >= 0)"),
+                        ));
+                    }
+                }
+            }
         }
+        self.retrofit = Some((file, i_cost.map(|_| cost)));
         Ok((tax, changed))
     }
 }

@@ -23,6 +23,7 @@ pub mod fragility;
 pub mod html;
 pub mod inventory;
 pub mod normal;
+pub mod notes;
 pub mod output;
 pub mod plan;
 pub mod request;

@@ -119,12 +119,26 @@ fn system_json(sys: &SystemResult) -> serde_json::Value {
     })
 }
 
-/// `summary.json`.
-pub fn summary(s: &Scenario, r: &ScenarioResult) -> serde_json::Value {
+/// `summary.json`; `files` are every file the run writes (relative to its directory).
+pub fn summary(s: &Scenario, r: &ScenarioResult, files: &[String]) -> serde_json::Value {
     let g = s.rupture.geometry();
     let o = &s.options;
     let mut v = json!({
         "rockfrag_version": env!("CARGO_PKG_VERSION"),
+        "assumptions": crate::notes::assumptions(s),
+        "inputs": {
+            "inventory": s.inventory.source,
+            "rupture": s.rupture.source,
+            "fragility": s.fragility_files,
+            "retrofit": s.inventory.retrofit.as_ref().map(|r| r.0.clone()),
+        },
+        "damage_states": {
+            "limit_states": r.limit_states,
+            "definitions": s.fragility_stated.iter().map(|(f, t)| json!({"file": f, "text": t})).collect::<Vec<_>>(),
+        },
+        "field": crate::notes::FIELD_DEFINITION,
+        "currency": crate::notes::CURRENCY_NOTE,
+        "files": files,
         "inventory": {
             "file": s.inventory.source,
             "bridges": s.inventory.bridges.len(),
@@ -169,6 +183,7 @@ pub fn summary(s: &Scenario, r: &ScenarioResult) -> serde_json::Value {
         let diff: Vec<f64> = a.at_or_beyond.iter().zip(&b.at_or_beyond).map(|(x, y)| x[h] - y[h]).collect();
         v["retrofit"] = system_json(b);
         v["retrofit"]["retrofitted_bridges"] = json!(s.retrofitted);
+        v["retrofit"]["cost"] = json!(s.inventory.retrofit.as_ref().and_then(|r| r.1));
         v["retrofit_reduction"] = json!({
             "limit_state": r.limit_states[h],
             "bridges_avoided": crate::stats::Moments::of(&diff),
@@ -229,8 +244,11 @@ pub fn write_all(s: &Scenario, r: &ScenarioResult, out: &Path) -> Result<Vec<Str
     if r.systems.len() > 1 {
         put("comparison.csv", comparison(r))?;
     }
-    let text = serde_json::to_string_pretty(&summary(s, r)).map_err(|e| PortfolioError::Invalid(e.to_string()))? + "\n";
-    put("summary.json", text)?;
-    put("report.html", crate::html::report_html(s, r, &figures))?;
-    Ok(files)
+    let mut all = files.clone();
+    all.extend(["summary.json".to_string(), "report.html".to_string()]);
+    let text =
+        serde_json::to_string_pretty(&summary(s, r, &all)).map_err(|e| PortfolioError::Invalid(e.to_string()))? + "\n";
+    write_atomic(&out.join("summary.json"), &text)?;
+    write_atomic(&out.join("report.html"), &crate::html::report_html(s, r, &figures, &all))?;
+    Ok(all)
 }

@@ -286,11 +286,39 @@ fn reduce(
 pub fn run_scenario(
     req: &ScenarioRequest,
     out: &Path,
+    overwrite: bool,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<(Scenario, ScenarioResult, Vec<String>)> {
     let s = req.prepare()?;
-    let (r, files) = run_prepared(&s, req.write_fields, out, progress)?;
+    let (r, files, _) = run_prepared_into(req, &s, out, overwrite, progress)?;
     Ok((s, r, files))
+}
+
+/// The output directory's key of a run ([`rockfrag_outdir`]): the request with its
+/// paths anchored, and for a risk run its rupture list.
+fn run_key(req: &ScenarioRequest, ruptures: Option<&Path>) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(req.anchored()?).map_err(|e| invalid!("{e}"))?;
+    if let (Some(r), Some(m)) = (ruptures, v.as_object_mut()) {
+        m.insert("ruptures".into(), serde_json::Value::from(r.to_string_lossy().to_string()));
+    }
+    Ok(v)
+}
+
+/// The scenario `s` of `req` into `out` under the output-directory rule
+/// ([`rockfrag_outdir::claim`]: another run's results refused unless `overwrite`, and
+/// then removed first; the run recorded when done). Returns the result, the files and
+/// what the claim removed or kept.
+pub fn run_prepared_into(
+    req: &ScenarioRequest,
+    s: &Scenario,
+    out: &Path,
+    overwrite: bool,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<(ScenarioResult, Vec<String>, rockfrag_outdir::Claim)> {
+    let claim = rockfrag_outdir::claim(out, "portfolio scenario", &run_key(req, None)?, overwrite)?;
+    let (r, files) = run_prepared(s, req.write_fields, out, progress)?;
+    rockfrag_outdir::complete(out)?;
+    Ok((r, files, claim))
 }
 
 /// A prepared run into `out`.
@@ -358,6 +386,11 @@ pub fn merge(out: &Path) -> Result<(usize, Vec<String>)> {
     }
     let n = parts.len();
     let p = Partial::merge(parts)?;
+    // The merged run is the directory's: claimed (with the shards' own request as key)
+    // unless a whole run of the same request did, recorded when written.
+    if rockfrag_outdir::read_manifest(out)?.is_none() {
+        rockfrag_outdir::claim(out, "portfolio scenario", &run_key(&req, None)?, true)?;
+    }
     let r = ScenarioResult::new(&s, &p)?;
     let mut files = crate::output::write_all(&s, &r, out)?;
     if req.write_fields {
@@ -376,16 +409,19 @@ pub fn merge(out: &Path) -> Result<(usize, Vec<String>)> {
         std::fs::rename(&tmp, &path).map_err(io_err(&path))?;
         files.push("gmf.csv".into());
     }
+    rockfrag_outdir::complete(out)?;
     Ok((n, files))
 }
 
 /// A risk run: every rupture of `ruptures` (CSV `rupture,annual_rate[,name]`) as a
 /// scenario of `req` (its `rupture` unused), each with its own seed; per-rupture
-/// outputs in `out/ruptures/NAME/`, the risk files in `out`.
+/// outputs in `out/ruptures/NAME/`, the risk files in `out`, under the output-directory
+/// rule ([`rockfrag_outdir::claim`], as [`run_prepared_into`]).
 pub fn run_risk(
     req: &ScenarioRequest,
     ruptures: &Path,
     out: &Path,
+    overwrite: bool,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<(crate::risk::RiskResult, Vec<String>)> {
     let list = crate::risk::read_ruptures(ruptures)?;
@@ -401,6 +437,7 @@ pub fn run_risk(
         scenarios.push(s0.with_rupture(r, seed(k + 1))?);
     }
     scenarios.insert(0, s0);
+    rockfrag_outdir::claim(out, "portfolio risk", &run_key(req, Some(ruptures))?, overwrite)?;
     let mut results = Vec::new();
     let mut files = Vec::new();
     for (l, s) in list.iter().zip(&scenarios) {
@@ -411,5 +448,6 @@ pub fn run_risk(
     }
     let risk = crate::risk::RiskResult::new(&list, &scenarios, &results);
     files.extend(risk.write(out)?);
+    rockfrag_outdir::complete(out)?;
     Ok((risk, files))
 }

@@ -253,7 +253,7 @@ impl RiskResult {
                 "loss_exceedance.svg",
                 crate::svg::exceedance(
                     "Annual rate of exceeding a network loss",
-                    "network repair cost in an event",
+                    "network repair cost in an event (the unit of the inventory's replacement_cost)",
                     &series,
                 ),
             )?;

@@ -161,6 +161,11 @@ pub struct Scenario {
     pub retrofitted: usize,
     /// A hash of every input and option (shards of one run share it).
     pub fingerprint: String,
+    /// The fragility files the functions used come from, and what they say of
+    /// themselves ([`FragilitySet::stated`]).
+    pub fragility_files: Vec<String>,
+    /// See `fragility_files`.
+    pub fragility_stated: Vec<(String, String)>,
 }
 
 /// The reduction of a range of blocks: what shards carry and merge.
@@ -320,6 +325,9 @@ impl Scenario {
             None => (None, 0),
         };
         let funcs: Vec<&FragilityFunction> = function_ids.iter().map(|id| &fragility.functions[id]).collect();
+        let mut fragility_files: Vec<String> = funcs.iter().map(|f| f.source.clone()).collect();
+        fragility_files.sort();
+        fragility_files.dedup();
         let mut imt_list: Vec<Imt> = Vec::new();
         let imt_of_function: Vec<usize> = funcs
             .iter()
@@ -391,6 +399,8 @@ impl Scenario {
             costs,
             retrofitted,
             fingerprint,
+            fragility_files,
+            fragility_stated: fragility.stated.clone(),
         })
     }
 
@@ -423,6 +433,8 @@ impl Scenario {
             costs: self.costs.clone(),
             retrofitted: self.retrofitted,
             fingerprint: format!("{fp}-{}", self.fingerprint),
+            fragility_files: self.fragility_files.clone(),
+            fragility_stated: self.fragility_stated.clone(),
         })
     }
 
@@ -693,6 +705,18 @@ fn site_values(
 ) -> Result<(Vec<SiteDistances>, Vec<ImtSites>)> {
     let n = inventory.bridges.len();
     let geom = rupture.geometry();
+    // What the rupture alone decides (its magnitude and mechanism) is checked against
+    // the model first, at a site well inside every range (10 km, V_s30 760 m/s), so
+    // that it is reported against the rupture file and not the inventory's first bridge.
+    let (mut probe, _) = rupture.scenario_at(&geom, 0.0, 0.0, 760.0);
+    (probe.rrup_km, probe.rjb_km, probe.rx_km) = (10.0, 10.0, 10.0);
+    gmm.check(&probe).map_err(|source| PortfolioError::Gmm {
+        context: format!(
+            "{}: the rupture (magnitude {}, rake {} deg)",
+            rupture.source, rupture.magnitude, rupture.rake_deg
+        ),
+        source,
+    })?;
     let mut distances = Vec::with_capacity(n);
     let mut imts: Vec<ImtSites> = imt_list
         .iter()

@@ -41,6 +41,12 @@ fn nice_ceiling(x: f64) -> f64 {
         .unwrap_or(10.0 * e)
 }
 
+/// A tick label: the value to 6 decimals, printed shortest (`0.3`, not the
+/// `0.30000000000000004` of 0.1 x 3).
+pub fn tick(x: f64) -> String {
+    num((x * 1e6).round() / 1e6)
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
@@ -155,7 +161,7 @@ pub fn map(s: &Scenario, r: &ScenarioResult, k: usize) -> String {
     for j in 0..=4 {
         let t = j as f64 / 4.0;
         let _ =
-            writeln!(o, r#"<text x="{:.1}" y="{:.1}">{}</text>"#, cx + 24.0, cy + ch * (1.0 - t) + 4.0, num(t * vmax));
+            writeln!(o, r#"<text x="{:.1}" y="{:.1}">{}</text>"#, cx + 24.0, cy + ch * (1.0 - t) + 4.0, tick(t * vmax));
     }
     let _ = writeln!(o, r##"<text x="{cx:.1}" y="{:.1}" fill="#b30000">&#9644; rupture</text>"##, cy + ch + 30.0);
     let _ = writeln!(
@@ -339,7 +345,7 @@ pub fn exceedance(title: &str, x_label: &str, series: &[(&str, Vec<(f64, f64)>)]
         );
     }
     let colours = ["#3b6ea5", "#e08214"];
-    for (k, (name, s)) in series.iter().enumerate() {
+    for (k, (_, s)) in series.iter().enumerate() {
         let path: Vec<String> = s
             .iter()
             .filter(|(x, y)| *x > 0.0 && *y > 0.0)
@@ -351,15 +357,60 @@ pub fn exceedance(title: &str, x_label: &str, series: &[(&str, Vec<(f64, f64)>)]
             path.join(" "),
             colours[k % 2]
         );
+    }
+    // The legend: a framed box in the top-right corner, each name beside a sample of
+    // its line (issue 42: a bare label sat on the other curve).
+    let (lx, ly) = (ox + pw - 190.0, oy + 10.0);
+    let _ = writeln!(
+        o,
+        r##"<rect x="{lx:.1}" y="{ly:.1}" width="180" height="{:.1}" fill="#ffffff" fill-opacity="0.9" stroke="#999"/>"##,
+        10.0 + 18.0 * series.len() as f64
+    );
+    for (k, (name, _)) in series.iter().enumerate() {
+        let y = ly + 18.0 + 18.0 * k as f64;
         let _ = writeln!(
             o,
-            r#"<text x="{:.1}" y="{:.1}" fill="{}">{}</text>"#,
-            ox + pw - 200.0,
-            oy + 20.0 + 18.0 * k as f64,
+            r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-width="2.2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            lx + 8.0,
+            y - 4.0,
+            lx + 36.0,
+            y - 4.0,
             colours[k % 2],
+            lx + 44.0,
+            y,
             esc(name)
         );
     }
     axis_labels(&mut o, [ox, oy, pw, ph], x_label, "annual rate of exceedance (1/yr)");
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_print_with_sensible_precision() {
+        assert_eq!(tick(0.1 * 3.0), "0.3");
+        assert_eq!(tick(0.75 * 0.4), "0.3");
+        assert_eq!(tick(2.5e-7), "0");
+        assert_eq!(tick(12.0), "12");
+    }
+
+    #[test]
+    fn every_curve_has_its_own_legend_line_and_the_axes_their_units() {
+        let svg = exceedance(
+            "t",
+            "network repair cost in an event (the unit of the inventory's replacement_cost)",
+            &[("as built", vec![(1.0, 0.1), (10.0, 0.01)]), ("retrofitted", vec![(1.0, 0.05), (10.0, 0.001)])],
+        );
+        // A line sample of each colour beside each name, inside one framed box.
+        for (name, colour) in [("as built", "#3b6ea5"), ("retrofitted", "#e08214")] {
+            let i = svg.find(&format!(">{name}</text>")).unwrap();
+            let before = &svg[..i];
+            let line = before.rfind("<line").unwrap();
+            assert!(before[line..].contains(&format!("stroke=\"{colour}\"")), "{name}");
+        }
+        assert!(svg.contains("replacement_cost)</text>") && svg.contains("annual rate of exceedance (1/yr)"));
+    }
 }

@@ -16,13 +16,13 @@ def _binary():
     env = os.environ.get("ROCKFRAG_BIN")
     if env:
         return pathlib.Path(env)
-    for profile in ("release", "debug"):
+    for profile in ("debug", "release"):
         p = REPO / "target" / profile / "rockfrag"
         if p.exists():
             return p
     raise RuntimeError(
         "no rockfrag binary to compare with: set ROCKFRAG_BIN or run "
-        "`cargo build --release -p rockfrag-cli`"
+        "`cargo build -p rockfrag-cli`"
     )
 
 

@@ -277,7 +277,7 @@ fn view(a: &Assessment, figures: Vec<Figure>) -> View {
         admissible: range_text(&d.admissible),
         paper_reading: range_text(&d.paper_reading),
         risk_optimal: opt_alpha(d.risk_optimal_alpha),
-        cost_optimal: opt_alpha(Some(d.cost_optimal_alpha)),
+        cost_optimal: opt_alpha(d.cost_optimal_alpha),
         rocking_cheaper: d.rocking_cheaper,
         tolerance: d.rule.tolerance,
         alpha_step_rad: d.alpha_step_rad,

@@ -13,20 +13,8 @@ use std::path::Path;
 /// The files of Figs. 10-21.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Figures {
-    /// Fig. 10.
-    pub f10: String,
-    /// Fig. 11.
-    pub f11: String,
-    /// Fig. 12.
-    pub f12: String,
-    /// Figs. 13, 15, 18, 20.
-    pub predicted: Vec<NamedFigure>,
-    /// Fig. 14.
-    pub f14: String,
-    /// Fig. 16.
-    pub f16: String,
-    /// Fig. 19.
-    pub f19: String,
+    /// Figs. 10-20 in the order of their numbers (issue 42: the report shows them so).
+    pub ordered: Vec<NamedFigure>,
     /// Fig. 21, one pair of panels per model set.
     pub fig21: Vec<Fig21Files>,
 }
@@ -101,16 +89,13 @@ struct Canvas<'a> {
 pub fn figures(dir: &Path, a: &Analysis, curves: &Curves) -> Result<Figures> {
     let cv = Canvas { dir, a, curves, paper: ModelSet::paper(), base: SampleCase::default() };
     let (f10, f12) = fig10_12(&cv)?;
-    Ok(Figures {
-        f10,
-        f11: fig11(&cv)?,
-        f12,
-        predicted: predicted_vs_actual(&cv)?,
-        f14: fig14(&cv)?,
-        f16: fig16(&cv)?,
-        f19: fig19(&cv)?,
-        fig21: fig21(&cv)?,
-    })
+    let named = |title: &str, file: String| NamedFigure { title: title.into(), file };
+    let mut ordered = vec![named("Fig. 10", f10), named("Fig. 11", fig11(&cv)?), named("Fig. 12", f12)];
+    ordered.extend(predicted_vs_actual(&cv)?);
+    ordered.extend([named("Fig. 14", fig14(&cv)?), named("Fig. 16", fig16(&cv)?), named("Fig. 19", fig19(&cv)?)]);
+    // By the number in the file name (figNN_...).
+    ordered.sort_by_key(|f| f.file.get(3..5).and_then(|n| n.parse::<u32>().ok()).unwrap_or(u32::MAX));
+    Ok(Figures { ordered, fig21: fig21(&cv)? })
 }
 
 /// Figs. 10 and 12: the class probabilities P(U) and P(O|U) at three alphas, refitted
@@ -135,21 +120,48 @@ fn fig10_12(cv: &Canvas) -> Result<(String, String)> {
             k,
         ));
     }
-    s10.push(Series { name: "cases: uplift 1 / contact 0".into(), points: uplift, style: Style::Points, color: None });
-    s12.push(Series {
-        name: "uplifted: overturn 1 / rock 0".into(),
-        points: overturn,
+    // The cases as observed shares per PGV bin (issue 42: 0/1 markers on the frame's
+    // edges were hard to see), and the axis cut to the cases' PGV range.
+    s10.push(Series {
+        name: "cases: share uplifted per PGV bin".into(),
+        points: binned_shares(&uplift),
         style: Style::Points,
-        color: None,
+        color: Some(7),
     });
-    let f10 =
-        save(cv.dir, "fig10_p_uplift.svg", &prob_chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
-    let f12 = save(
-        cv.dir,
-        "fig12_p_overturn.svg",
-        &prob_chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12),
-    )?;
+    s12.push(Series {
+        name: "uplifted cases: share overturned per PGV bin".into(),
+        points: binned_shares(&overturn),
+        style: Style::Points,
+        color: Some(7),
+    });
+    let range = data_range(&uplift);
+    let chart = |title: &str, series| Chart { x_range: range, ..prob_chart(title, series) };
+    let f10 = save(cv.dir, "fig10_p_uplift.svg", &chart("Fig. 10: P(U), refitted (solid) and Eq. (10) (dashed)", s10))?;
+    let f12 =
+        save(cv.dir, "fig12_p_overturn.svg", &chart("Fig. 12: P(O|U), refitted (solid) and Eq. (11) (dashed)", s12))?;
     Ok((f10, f12))
+}
+
+/// The smallest and largest x of `(x, outcome)` points (None without points).
+fn data_range(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let xs = points.iter().map(|p| p.0).filter(|x| x.is_finite() && *x > 0.0);
+    let (lo, hi) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+    (lo < hi).then_some((lo, hi))
+}
+
+/// `(x, outcome 0/1)` points as the observed share per bin: 10 bins evenly spaced in
+/// ln x over the points' range, each with at least 5 points, at the geometric mean of
+/// its x.
+pub fn binned_shares(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let Some((lo, hi)) = data_range(points) else { return Vec::new() };
+    let bins = 10;
+    let (a, w) = (lo.ln(), (hi.ln() - lo.ln()) / bins as f64);
+    let mut acc = vec![(0.0, 0.0, 0usize); bins];
+    for &(x, y) in points.iter().filter(|p| p.0.is_finite() && p.0 > 0.0) {
+        let k = (((x.ln() - a) / w) as usize).min(bins - 1);
+        acc[k] = (acc[k].0 + x.ln(), acc[k].1 + y, acc[k].2 + 1);
+    }
+    acc.into_iter().filter(|b| b.2 >= 5).map(|(lx, y, n)| ((lx / n as f64).exp(), y / n as f64)).collect()
 }
 
 /// Fig. 11: the weight sensitivity of P(O|U).
@@ -548,4 +560,24 @@ pub fn validation(dir: &Path, v: &rockfrag_study::validation::ValidationResults)
     let title = "Held-out cloud: reliability of P(O|U) by every model set".to_string();
     out.push((save(dir, "fig26_validation_p_o_given_u.svg", &chart(title.clone(), series))?, title));
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    /// Ten bins evenly spaced in ln x over [0.1, 10]: ten points at x = 0.1 (all 1) fill
+    /// the first bin, share 1 at x = 0.1; six at x = 10 (half 1) the last, share 0.5 at
+    /// 10; four at x = 1 (below the 5-point minimum) are left out.
+    #[test]
+    fn binned_shares_by_hand() {
+        let mut pts = vec![(0.1, 1.0); 10];
+        pts.extend([(10.0, 1.0), (10.0, 0.0), (10.0, 1.0), (10.0, 0.0), (10.0, 1.0), (10.0, 0.0)]);
+        pts.extend([(1.0, 1.0); 4]);
+        pts.push((f64::NAN, 1.0));
+        let b = super::binned_shares(&pts);
+        assert_eq!(b.len(), 2, "{b:?}");
+        assert!((b[0].0 - 0.1).abs() < 1e-12 && b[0].1 == 1.0, "{b:?}");
+        assert!((b[1].0 - 10.0).abs() < 1e-9 && b[1].1 == 0.5, "{b:?}");
+        assert_eq!(super::data_range(&pts), Some((0.1, 10.0)));
+        assert_eq!(super::binned_shares(&[]), Vec::<(f64, f64)>::new());
+    }
 }

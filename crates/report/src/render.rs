@@ -81,6 +81,13 @@ fn g3(v: Value) -> String {
     }
 }
 
+/// `{{ x|p3 }}`: a probability or a difference of probabilities, as `g3` but `0` below
+/// 5e-7 in magnitude (issue 42: `-3.151e-18` is rounding noise of two curves that are
+/// both 0 or 1 there, and no study resolves a probability that small).
+fn p3(v: Value) -> String {
+    if number(&v).abs() < 5e-7 { "0".into() } else { g3(v) }
+}
+
 /// `{{ x|pct }}`: a share as `12.3 %`.
 fn pct(v: Value) -> String {
     format!("{:.1} %", 100.0 * number(&v))
@@ -128,6 +135,7 @@ pub fn environment() -> Result<Environment<'static>, RenderError> {
     env.add_filter("e", sci);
     env.add_filter("num", num);
     env.add_filter("g3", g3);
+    env.add_filter("p3", p3);
     env.add_filter("pct", pct);
     env.add_filter("pi1", pi1);
     env.add_filter("groups", groups);
@@ -168,6 +176,9 @@ mod tests {
         assert_eq!(g3(v(0.000_123_4)), "1.234e-4");
         assert_eq!(g3(v(12_345.0)), "1.234e4");
         assert_eq!(g3(v(-1.23456)), "-1.235");
+        assert_eq!(p3(v(-3.151e-18)), "0");
+        assert_eq!(p3(v(3.078e-4)), "3.078e-4");
+        assert_eq!(p3(v(-0.027)), "-0.027");
         assert_eq!(pct(v(0.9412)), "94.1 %");
         assert_eq!(pi1(v(PI / 15.0)), "15.0");
         assert_eq!(from_firth("paper form (Firth penalised)".into()), "Firth penalised)");

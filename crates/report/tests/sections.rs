@@ -105,12 +105,23 @@ fn the_report_states_its_answer_first_and_glues_no_sentences() {
     let n_images = md.matches("![").count();
     assert!(html.matches("<figure><svg").count() >= 30 && html.matches("<figure><svg").count() <= n_images);
     assert!(html.find("id=\"summary\"").unwrap() < html.find("id=\"set-up\"").unwrap());
+    // Issue 42: the figures section shows Figs. 10-20 in the order of their numbers.
+    let figures = md.split("## Figures").nth(1).unwrap().split("\n## ").next().unwrap();
+    let numbers: Vec<u32> = figures
+        .lines()
+        .filter_map(|l| l.split("](fig").nth(1))
+        .filter_map(|f| f.get(..2).and_then(|n| n.parse().ok()))
+        .collect();
+    assert!(numbers.len() >= 10 && numbers.windows(2).all(|w| w[0] <= w[1]), "{numbers:?}");
+    // Figs. 10 and 12 stop at the cases' largest PGV and show the cases as binned shares.
+    let f10 = std::fs::read_to_string(dir.join("fig10_p_uplift.svg")).unwrap();
+    assert!(f10.contains("share uplifted per PGV bin") && !f10.contains(">5</text>"));
 }
 
 fn figs() -> serde_json::Value {
     serde_json::json!({
-        "fig7": "fig07.svg", "f10": "f10.svg", "f11": "f11.svg", "f12": "f12.svg", "f14": "f14.svg",
-        "f16": "f16.svg", "f19": "f19.svg", "predicted": [{"title": "Fig. 13: t", "file": "f13.svg"}],
+        "fig7": "fig07.svg",
+        "ordered": [{"title": "Fig. 10", "file": "fig10.svg"}, {"title": "Fig. 13: t", "file": "fig13.svg"}],
         "fig21": [{"label": "study paper form", "overturn": "o.svg", "column": "c.svg"}],
         "fig22": ["g0.svg", "g1.svg", "g2.svg", "g3.svg", "g4.svg", "g5.svg", "g6.svg"],
         "decision": {"margins": "d1.svg", "rates": "d2.svg"},
@@ -335,9 +346,14 @@ fn the_direct_section_renders_the_direct_check() {
         seed: 3,
     });
     let inp = run::prepare(&cfg).unwrap();
-    let (asm, s) = rockfrag_study::assess::direct::direct_check(&cfg, &inp, &rockfrag_fragility::ModelSet::study())
-        .unwrap()
-        .unwrap();
+    let (asm, s) = rockfrag_study::assess::direct::direct_check(
+        &cfg,
+        &inp,
+        &rockfrag_fragility::ModelSet::study(),
+        &rockfrag_study::NoProgress,
+    )
+    .unwrap()
+    .unwrap();
     assert_eq!((s.records, s.levels, s.rows.len()), (6, 3, 2));
     assert_eq!(s.rocking_analyses, asm.analyses.0);
     let cm =

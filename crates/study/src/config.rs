@@ -327,11 +327,29 @@ impl StudyConfig {
         }
         let total: usize = self.scale_groups.iter().map(|g| g.count).sum();
         if total != self.n_bridges * self.motions_per_bridge {
+            let need = self.n_bridges * self.motions_per_bridge;
+            // The default groups' shares, rescaled to `need`, as a ready edit.
+            let mut counts: Vec<usize> = self
+                .scale_groups
+                .iter()
+                .map(|g| (g.count as f64 * need as f64 / total.max(1) as f64).round() as usize)
+                .collect();
+            let drift = need as i64 - counts.iter().sum::<usize>() as i64;
+            if let Some(last) = counts.last_mut() {
+                *last = (*last as i64 + drift).max(0) as usize;
+            }
+            let groups: Vec<String> = self
+                .scale_groups
+                .iter()
+                .zip(&counts)
+                .map(|(g, c)| format!("(count: {c}, low: {}, high: {})", g.low, g.high))
+                .collect();
             bail!(
-                "the scale groups hold {total} motions, but {} bridges x {} motions need {}",
+                "the scale groups hold {total} motions, but {} bridges x {} motions need {need}: edit `scale_groups` so \
+                 that their counts sum to {need}, e.g. scale_groups: [{}]",
                 self.n_bridges,
                 self.motions_per_bridge,
-                self.n_bridges * self.motions_per_bridge
+                groups.join(", ")
             );
         }
         Ok(())
@@ -400,5 +418,25 @@ impl Validation {
         }
         parse_alphas(&self.alphas).map_err(|e| crate::StudyError::Invalid(format!("validation: {e}")))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fewer bridges than the default groups hold: the message gives the edit, the
+    /// default groups' shares rescaled to the motions needed.
+    #[test]
+    fn scale_groups_that_do_not_fit_the_bridges_say_what_to_edit() {
+        let mut c = StudyConfig::default_study();
+        c.n_bridges = 20;
+        let e = c.validate().unwrap_err().to_string();
+        let need = 20 * c.motions_per_bridge;
+        assert!(e.contains(&format!("edit `scale_groups` so that their counts sum to {need}")), "{e}");
+        let total: usize = c.scale_groups.iter().map(|g| g.count).sum();
+        let first = (c.scale_groups[0].count as f64 * need as f64 / total as f64).round() as usize;
+        assert!(e.contains(&format!("scale_groups: [(count: {first}, low: {}", c.scale_groups[0].low)), "{e}");
+        assert!(e.contains(&format!("(count: {}, low: {}", need - first, c.scale_groups[1].low)), "{e}");
     }
 }

@@ -40,6 +40,9 @@ pub enum StudyError {
     /// Reading or writing a file.
     #[error(transparent)]
     Io(#[from] std::io::Error),
+    /// The output directory (another run's results, `--overwrite`).
+    #[error(transparent)]
+    OutDir(#[from] rockfrag_outdir::OutDirError),
     /// A CSV table.
     #[error(transparent)]
     Csv(#[from] csv::Error),

@@ -36,6 +36,7 @@ pub mod pipeline;
 pub mod plan;
 mod progress;
 pub mod run;
+pub mod screen;
 pub mod selection;
 pub mod table;
 pub mod validation;

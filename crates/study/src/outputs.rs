@@ -388,16 +388,22 @@ pub fn design_json(model_set: &str, d: &DesignDecision) -> Value {
         "admissible": pair(d.admissible),
         "paper_reading": pair(d.paper_reading),
         "risk_optimal_alpha": d.risk_optimal_alpha.map(json_num),
-        "lower_end": d.lower_end.map(json_num),
-        "upper_end": d.upper_end.map(json_num),
+        "overturning_holds_from_rad": d.overturning_holds_from_rad.map(json_num),
+        "least_column_damage_rad": d.least_column_damage_rad.map(json_num),
         "least_overturning_alpha": json_num(d.least_overturning_alpha),
-        "cost_optimal_alpha": json_num(d.cost_optimal_alpha),
+        "cost_optimal_alpha": d.cost_optimal_alpha.map(json_num),
         "rocking_cheaper": d.rocking_cheaper,
         "tolerance": json_num(d.rule.tolerance),
         "levels_read_m_s": [json_num(d.levels_read.0), json_num(d.levels_read.1)],
         "alpha_step_rad": json_num(d.alpha_step_rad),
         "ends": d.ends.as_ref().map(|e| json!({"lower": end_json(&e.lower), "upper": end_json(&e.upper)})),
         "alphas": rows,
+        "definitions": Value::Object(
+            rockfrag_fragility::decision::DECISION_KEY_DEFINITIONS
+                .iter()
+                .map(|(k, v)| (k.to_string(), Value::from(*v)))
+                .collect()
+        ),
     })
 }
 

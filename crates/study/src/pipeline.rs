@@ -89,6 +89,8 @@ pub struct StudyOutcome {
     pub prepare_s: f64,
     /// Wall time of the motion set alone (built, or read from the store), s.
     pub motion_set_s: f64,
+    /// The study's answer (None with `cases_only`).
+    pub answer: Option<crate::analysis::answer::StudyAnswer>,
 }
 
 /// What [`Study::run_shard`] did.
@@ -180,7 +182,11 @@ impl Study {
     /// returns the lines that say how to submit them.
     pub fn plan(&self, out: &Path, plan: &crate::plan::PlanOptions) -> Result<String> {
         self.prepare_dir(out, false)?;
-        crate::plan::write(out, plan)
+        let lines = crate::plan::write(out, plan)?;
+        // The plan is a run of its own: recorded, so that another configuration's
+        // --overwrite removes exactly its files (the shards and the merge add theirs).
+        rockfrag_outdir::complete(out)?;
+        Ok(lines)
     }
 
     /// Joins the shards of the study in `dir` into `dir/cases.csv` (the study is read
@@ -199,8 +205,8 @@ impl Study {
     /// own motion set (`cfg.direct`; nothing when it is None), beside the study's own
     /// paper-form models: into `a.direct`, `a.results.direct` and `summary.json`'s
     /// `design_answer_direct`.
-    pub fn direct(&self, inp: &Inputs, a: &mut Analysis) -> Result<()> {
-        if let Some((asm, s)) = crate::assess::direct::direct_check(&self.cfg, inp, &a.learned.paper_form)? {
+    pub fn direct(&self, inp: &Inputs, a: &mut Analysis, progress: &dyn Progress) -> Result<()> {
+        if let Some((asm, s)) = crate::assess::direct::direct_check(&self.cfg, inp, &a.learned.paper_form, progress)? {
             let pair = |r: Option<crate::assess::direct::Range>| r.map(|r| [r.from_rad, r.to_rad]);
             a.results.summary.design_answer_direct = Some(crate::analysis::AnswerSummary {
                 admissible: pair(s.admissible),
@@ -213,10 +219,22 @@ impl Study {
         Ok(())
     }
 
+    /// The study's one answer from the analysis, the direct check and the validation
+    /// (`analysis::answer`): into `a.results.answer` and `summary.json`'s `answer`.
+    pub fn answer(a: &mut Analysis) {
+        let r = &a.results;
+        let Some(main) = r.decision.sets.first() else { return };
+        let share = (r.bootstrap.replicates > 0).then_some(r.bootstrap.nonempty_share);
+        let v = r.validation.as_ref().map(|v| (v.trusted.route.as_str(), v.trusted.why.as_str()));
+        let ans = crate::analysis::answer::study_answer(main, share, r.direct.as_ref(), v);
+        a.results.summary.answer = Some(ans.clone());
+        a.results.answer = Some(ans);
+    }
+
     /// Stage 6c: every model set against direct simulation on held-out bridges
     /// (`cfg.validation`; nothing when it is None), the held-out cloud's files in
     /// `out/validation/`: into `a.results.validation` and `summary.json`'s `validation`.
-    pub fn validate(&self, inp: &Inputs, out: &Path, a: &mut Analysis) -> Result<()> {
+    pub fn validate(&self, inp: &Inputs, out: &Path, a: &mut Analysis, progress: &dyn Progress) -> Result<()> {
         if self.cfg.validation.is_none() {
             return Ok(());
         }
@@ -232,7 +250,7 @@ impl Study {
         }
         sets.push(("paper (as printed)".into(), &paper));
         sets.push(("paper_corrected".into(), &corrected));
-        let v = crate::validation::validate(&self.cfg, inp, &sets, &out.join("validation"))?;
+        let v = crate::validation::validate(&self.cfg, inp, &sets, &out.join("validation"), progress)?;
         a.results.summary.validation = Some(crate::analysis::summary::ValidationSummary {
             bridges: v.config.bridges,
             trusted_route: v.trusted.route.clone(),
@@ -269,7 +287,9 @@ impl Study {
         renderer: &dyn Renderer,
         mut times: StageTimes,
         t_all: Instant,
+        progress: &dyn Progress,
     ) -> Result<()> {
+        progress.start("figures and report", 0);
         write_atomic(&out.join("models.ron"), a.learned.stepwise.to_ron())?;
         write_atomic(&out.join("models_paper_form.ron"), a.learned.paper_form.to_ron())?;
         write_atomic(&out.join("models_held_out.ron"), a.learned.held_out.to_ron())?;
@@ -287,6 +307,7 @@ impl Study {
             write_atomic(&out.join("validation_reliability.csv"), crate::validation::reliability_csv(v))?;
         }
         times.extend(renderer.render(&self.cfg, a, out)?);
+        progress.finish();
         write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&a.results.summary)?)?;
         let timings = serde_json::json!({
             "stage_seconds": times.iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
@@ -294,10 +315,12 @@ impl Study {
             "threads": rayon::current_num_threads(),
         });
         write_atomic(&out.join("timings.json"), serde_json::to_string_pretty(&timings)?)?;
-        Ok(())
+        run::record_run(&self.cfg, out)
     }
 
-    /// Stages 5-7 on a complete cases table: [`Study::analyse`] then [`Study::publish`].
+    /// Stages 5-7 on a complete cases table: [`Study::analyse`] then [`Study::publish`],
+    /// each stage reported to `progress`. Returns the study's answer.
+    #[allow(clippy::too_many_arguments, reason = "the stages' inputs, the renderer, the clock and the progress")]
     pub fn finish(
         &self,
         inp: &Inputs,
@@ -306,18 +329,24 @@ impl Study {
         renderer: &dyn Renderer,
         mut times: StageTimes,
         t_all: Instant,
-    ) -> Result<()> {
-        let (mut a, stage_times) = self.analyse(inp, out, failures)?;
+        progress: &dyn Progress,
+    ) -> Result<Option<crate::analysis::answer::StudyAnswer>> {
+        progress.start(&format!("learning, {} bootstrap replicates and the analyses", self.cfg.bootstrap), 0);
+        let analysed = self.analyse(inp, out, failures);
+        progress.finish();
+        let (mut a, stage_times) = analysed?;
         times.extend(stage_times);
         let t = Instant::now();
-        self.direct(inp, &mut a)?;
+        self.direct(inp, &mut a, progress)?;
         times.push(("the Fig. 21 bridge by direct simulation", t.elapsed().as_secs_f64()));
         let t = Instant::now();
-        self.validate(inp, out, &mut a)?;
+        self.validate(inp, out, &mut a, progress)?;
         if self.cfg.validation.is_some() {
             times.push(("the surrogates against direct simulation on held-out bridges", t.elapsed().as_secs_f64()));
         }
-        self.publish(&a, out, renderer, times, t_all)
+        Study::answer(&mut a);
+        self.publish(&a, out, renderer, times, t_all, progress)?;
+        Ok(a.results.answer.clone())
     }
 
     /// The whole study into `out`, not sharded: stages 0-4 and, unless
@@ -336,7 +365,10 @@ impl Study {
         self.prepare_dir(out, false)?;
         let mut times: StageTimes = Vec::new();
         let t = Instant::now();
-        let inp = self.inputs(Some(out))?;
+        progress.start("population, motion set, design and record IMs", 0);
+        let inp = self.inputs(Some(out));
+        progress.finish();
+        let inp = inp?;
         self.write_motions(out, &inp)?;
         let prepare_s = t.elapsed().as_secs_f64();
         times.push(("population, motion set, design, record IMs", prepare_s));
@@ -346,10 +378,10 @@ impl Study {
         if opts.format == Format::Parquet {
             table::parquet::write(&out.join("cases.csv"), &out.join("cases.parquet"))?;
         }
-        if !opts.cases_only {
-            self.finish(&inp, out, failures, renderer, times, t_all)?;
-        }
+        let answer =
+            if opts.cases_only { None } else { self.finish(&inp, out, failures, renderer, times, t_all, progress)? };
         Ok(StudyOutcome {
+            answer,
             cases: inp.cases.len(),
             failures,
             wall_s: t_all.elapsed().as_secs_f64(),

@@ -50,7 +50,7 @@ use crate::motion_set::MotionSource;
 use crate::outputs::load_population_config;
 use crate::run::Inputs;
 use crate::table::{CaseStatus, Table};
-use crate::{Context, NoProgress, Result, bail};
+use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{Capacities, ModelSet, scenario_point};
 use std::path::Path;
@@ -105,6 +105,7 @@ pub fn validate(
     inp: &Inputs,
     sets: &[(String, &ModelSet)],
     dir: &Path,
+    progress: &dyn crate::Progress,
 ) -> Result<ValidationResults> {
     let Some(v) = &cfg.validation else { bail!("the configuration has no validation") };
     v.check()?;
@@ -113,14 +114,16 @@ pub fn validate(
     // (a) The held-out cloud.
     let vcfg = cloud_config(cfg, v);
     crate::run::prepare_dir(&vcfg, dir, false, true).context("validation: the held-out cloud's directory")?;
+    progress.start("validation: the held-out cloud's population and motions", 0);
     let vin = crate::run::prepare_in(&vcfg, Some(dir)).context("validation: the held-out cloud's inputs")?;
+    progress.finish();
     let failed = crate::run::run_cases(
         &vcfg,
         &vin,
         &dir.join("cases.csv"),
         crate::run::Shard::ALL,
         Default::default(),
-        &NoProgress,
+        &crate::progress::Prefixed("validation: the held-out cloud, ", progress),
     )
     .context("validation: the held-out cloud's analyses")?;
     let table = Table::read_for_analysis(&dir.join("cases.csv"))?;
@@ -141,11 +144,16 @@ pub fn validate(
     let label = cfg.motion_source().label();
     let model_refs: Vec<&ModelSet> = sets.iter().map(|s| s.1).collect();
     let mut bridges = Vec::with_capacity(v.bridges);
+    let tasks_per_bridge = (records.len() * opts.stripes.levels.len()) as u64;
+    progress.start(
+        "validation: the held-out bridges by direct simulation (records x levels)",
+        tasks_per_bridge * v.bridges as u64,
+    );
     for id in 0..v.bridges {
         let spec = BridgeSpec::from_bridge(&vin.bridges[id], &assumptions, id);
         let bridge = spec.prepare().with_context(|| format!("validation: held-out bridge {id}"))?;
         let (omega_n_rad_s, he_m, zeta) = (bridge.omega_n_rad_s, bridge.spec.he_m, bridge.spec.zeta);
-        let (a, comps) = assess_sets(bridge, &label, &records, &ims, &opts, &model_refs, &|| {})
+        let (a, comps) = assess_sets(bridge, &label, &records, &ims, &opts, &model_refs, &|| progress.inc(1))
             .with_context(|| format!("validation: held-out bridge {id} by direct simulation"))?;
         let checks = comps
             .iter()
@@ -194,6 +202,7 @@ pub fn validate(
             sets: checks,
         });
     }
+    progress.finish();
     let step = crate::config::parse_alphas(&v.alphas)?.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
     let verdicts: Vec<SetVerdict> = sets.iter().map(|(name, _)| verdict(name, &cloud, &bridges, step)).collect();
     let trusted = match verdicts.first() {
@@ -334,14 +343,18 @@ pub fn study_sets(dir: &Path) -> Result<Vec<(String, ModelSet)>> {
 /// `rockfrag validate`: the validation `v` of model sets (`sets`, or the study's own,
 /// [`study_sets`]) for the finished study in `study_dir` (its `study_config.ron` and
 /// its motion set), into `out`: the held-out cloud in `out/validation/`,
-/// `validation.csv`, `validation_reliability.csv` and `validation.json`. A directory
-/// that already holds a validation is refused unless `overwrite`.
+/// `validation.csv`, `validation_reliability.csv` and `validation.json`, then the
+/// report by `report` (`rockfrag_report::write_validation_report`). The directory is
+/// claimed by the output-directory rule ([`rockfrag_outdir`]): another run's results are
+/// refused unless `overwrite`, and then removed first.
 pub fn validate_study(
     study_dir: &Path,
     sets: Option<Vec<(String, ModelSet)>>,
     v: Validation,
     out: &Path,
     overwrite: bool,
+    report: &dyn Fn(&ValidationResults, &Path) -> Result<()>,
+    progress: &dyn crate::Progress,
 ) -> Result<ValidationResults> {
     let cfg_path = study_dir.join(crate::config::CONFIG_FILE);
     if !cfg_path.exists() {
@@ -358,18 +371,19 @@ pub fn validate_study(
         Some(s) if !s.is_empty() => s,
         _ => study_sets(study_dir)?,
     };
-    if out.join("validation.json").exists() && !overwrite {
-        bail!(
-            "{} already holds a validation (validation.json); give another --out, or --overwrite to replace it",
-            out.display()
-        );
-    }
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let key = serde_json::json!({
+        "study": study_dir.to_string_lossy(),
+        "config_hash": crate::config_hash(&cfg)?,
+        "models": sets.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+    });
+    rockfrag_outdir::claim(out, "validate", &key, overwrite)?;
     let inp = crate::run::prepare_in(&cfg, Some(study_dir))?;
     let refs: Vec<(String, &ModelSet)> = sets.iter().map(|(n, m)| (n.clone(), m)).collect();
-    let r = validate(&cfg, &inp, &refs, &out.join("validation"))?;
+    let r = validate(&cfg, &inp, &refs, &out.join("validation"), progress)?;
     crate::io::write_atomic(&out.join("validation.csv"), validation_csv(&r))?;
     crate::io::write_atomic(&out.join("validation_reliability.csv"), reliability_csv(&r))?;
     crate::io::write_atomic(&out.join("validation.json"), serde_json::to_string_pretty(&r)?)?;
+    report(&r, out)?;
+    rockfrag_outdir::complete(out)?;
     Ok(r)
 }

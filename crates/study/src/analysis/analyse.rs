@@ -194,6 +194,7 @@ pub fn analyse(
         column_match,
         direct: None,
         validation: None,
+        answer: None,
         designs,
         bootstrap,
         risk,
@@ -683,5 +684,6 @@ fn summary(
         design_answer_direct: None,
         full_contact_drift_ratio: None,
         validation: None,
+        answer: None,
     }
 }

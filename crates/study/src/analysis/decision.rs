@@ -387,14 +387,15 @@ pub fn decision_results(
         replicates: reps.len(),
         risk_optimal: band(reps.iter().filter_map(|d| d.risk_optimal_alpha).collect()),
         risk_optimal_share: share(&|d| d.risk_optimal_alpha.is_some()),
-        cost_optimal: band(reps.iter().map(|d| d.cost_optimal_alpha).collect()),
+        cost_optimal: band(reps.iter().filter_map(|d| d.cost_optimal_alpha).collect()),
         cheaper_share: share(&|d| d.rocking_cheaper),
         admissible_share: share(&|d| d.admissible.is_some()),
         paper_reading_share: share(&|d| d.paper_reading.is_some()),
     };
-    // The population at the main set's cost-optimal alpha.
+    // The population at the main set's cost-optimal alpha (without an admissible alpha,
+    // at the alpha of its least overturning rate: the population block names the alpha).
     let main_dec = &out[0].decision;
-    let a = main_dec.cost_optimal_alpha;
+    let a = main_dec.cost_optimal_alpha.unwrap_or(main_dec.least_overturning_alpha);
     let (pts, w) = hazard.integration_points_with(rockfrag_fragility::decision::DECISION_HAZARD_SUBPOINTS);
     let per_bridge: Vec<(bool, bool)> = bridges
         .par_iter()

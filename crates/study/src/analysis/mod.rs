@@ -5,6 +5,7 @@
 //! and the study's inputs: no file is read or written here.
 
 mod analyse;
+pub mod answer;
 pub mod column_match;
 pub mod curves;
 pub mod decision;

@@ -303,6 +303,8 @@ pub struct StudyResults {
     /// The surrogates against direct simulation on held-out bridges (`validation` of the
     /// configuration; filled by `Study::validate`).
     pub validation: Option<crate::analysis::validation::ValidationResults>,
+    /// The study's one answer (`analysis::answer`; filled by `Study::answer`).
+    pub answer: Option<super::answer::StudyAnswer>,
     /// `summary.json`.
     pub summary: Summary,
 }

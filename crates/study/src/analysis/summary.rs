@@ -152,6 +152,10 @@ pub struct AsBuiltSummary {
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The study's one answer: the trusted route's (`analysis::answer`); first, so that
+    /// `summary.json` leads with it.
+    #[serde(default)]
+    pub answer: Option<super::answer::StudyAnswer>,
     /// Classes under the main rule.
     pub classes: Classes,
     /// Rows whose analyses failed.
@@ -260,6 +264,7 @@ mod tests {
             }),
             full_contact_drift_ratio: Some([0.7, 0.94, 1.06]),
             validation: None,
+            answer: None,
         };
         let text = serde_json::to_string_pretty(&s).unwrap();
         assert!(text.contains("\"paper_reading\": [\n        0.1,\n        0.2\n      ]"), "{text}");

@@ -65,8 +65,18 @@ pub struct DirectSummary {
     pub admissible: Option<Range>,
     /// The direct paper reading.
     pub paper_reading: Option<Range>,
-    /// The direct risk-optimal alpha.
+    /// The direct risk-optimal alpha (an admissible one).
     pub risk_optimal_alpha: Option<f64>,
+    /// The direct cost-optimal alpha (an admissible one).
+    pub cost_optimal_alpha: Option<f64>,
+    /// Rocking costs less a year than as built at the cost-optimal alpha.
+    pub rocking_cheaper: bool,
+    /// What sets each end of the direct range.
+    pub ends: Option<rockfrag_fragility::decision::RangeEnds>,
+    /// The sweep's largest spacing, rad.
+    pub alpha_step_rad: f64,
+    /// The criteria's tolerance.
+    pub tolerance: f64,
     /// The surrogate's admissible range at this bridge.
     pub surrogate_admissible: Option<Range>,
     /// The surrogate's paper reading.
@@ -104,15 +114,25 @@ pub fn study_options(cfg: &StudyConfig, check: &DirectCheck) -> Result<AssessOpt
 }
 
 /// Runs the direct check of `cfg.direct` (None when the configuration has none).
-pub fn direct_check(cfg: &StudyConfig, inp: &Inputs, models: &ModelSet) -> Result<Option<(Assessment, DirectSummary)>> {
+pub fn direct_check(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    models: &ModelSet,
+    progress: &dyn crate::Progress,
+) -> Result<Option<(Assessment, DirectSummary)>> {
     let Some(d) = &cfg.direct else { return Ok(None) };
     let opts = study_options(cfg, d)?;
     let n = (d.records > 0).then_some(d.records);
     let (records, ims) = pick_records(inp.records.clone(), inp.base_ims.clone(), n);
     let bridge = BridgeSpec::fig21()?.prepare()?;
     let label = cfg.motion_source().label();
-    let a = assess(bridge, &label, &records, &ims, &opts, Some(models), &|| {})
+    progress.start(
+        "the Fig. 21 bridge by direct simulation (records x levels)",
+        (records.len() * opts.stripes.levels.len()) as u64,
+    );
+    let a = assess(bridge, &label, &records, &ims, &opts, Some(models), &|| progress.inc(1))
         .context("the Fig. 21 bridge by direct simulation")?;
+    progress.finish();
     let s = summarise(&a);
     Ok(Some((a, s)))
 }
@@ -134,6 +154,11 @@ fn summarise(a: &Assessment) -> DirectSummary {
         admissible: range(d.admissible),
         paper_reading: range(d.paper_reading),
         risk_optimal_alpha: d.risk_optimal_alpha,
+        cost_optimal_alpha: d.cost_optimal_alpha,
+        rocking_cheaper: d.rocking_cheaper,
+        ends: d.ends.clone(),
+        alpha_step_rad: d.alpha_step_rad,
+        tolerance: d.rule.tolerance,
         surrogate_admissible: sd.and_then(|s| range(s.admissible)),
         surrogate_paper_reading: sd.and_then(|s| range(s.paper_reading)),
         surrogate_stands: sur.and_then(|s| s.same_answer).unwrap_or(false),

@@ -2,7 +2,8 @@
 //! Python's `rockfrag.assess`), checked and resolved into options, a bridge and records
 //! before any analysis: the binary and the Python package both go through here.
 
-use super::bridge::{AssessBridge, parse_bridge};
+use super::bridge::AssessBridge;
+use super::bridge_file::parse_bridge;
 use super::options::{self, AssessOptions, Export};
 use super::pick_records;
 use crate::config::{AsBuiltModel, FibreIntegration, Stripes};
@@ -11,8 +12,10 @@ use crate::{Context, Result, bail};
 use rockfrag_fragility::ModelSet;
 use rockfrag_motions::{IntensityMeasures, Record};
 
-/// The request, as strings and numbers (defaults: [`AssessRequest::default`]).
-#[derive(Debug, Clone)]
+/// The request, as strings and numbers (defaults: [`AssessRequest::default`]). Its
+/// JSON is the output directory's key ([`rockfrag_outdir`]): another request's
+/// directory is refused unless `--overwrite`.
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct AssessRequest {
     /// `fig21`, `population:ID` or a RON bridge file.
     pub bridge: String,
@@ -50,6 +53,8 @@ pub struct AssessRequest {
     pub export: Vec<String>,
     /// The decision's tolerance (absolute probability).
     pub tolerance: f64,
+    /// The bridge's plausibility warnings are errors (`--strict`).
+    pub strict: bool,
 }
 
 impl Default for AssessRequest {
@@ -73,6 +78,7 @@ impl Default for AssessRequest {
             massless_footing: false,
             export: Vec::new(),
             tolerance: rockfrag_fragility::DEFAULT_DECISION_TOLERANCE,
+            strict: false,
         }
     }
 }
@@ -94,6 +100,8 @@ pub struct Prepared {
     pub models: Option<ModelSet>,
     /// The exports.
     pub exports: Vec<Export>,
+    /// The bridge's plausibility warnings (`bridge_file::plausibility`).
+    pub warnings: Vec<String>,
 }
 
 /// `hinge` or `lobatto:N`.
@@ -161,9 +169,55 @@ impl AssessRequest {
             c
         });
         let bridge = parse_bridge(&self.bridge, &population)?.prepare()?;
+        let warnings = rockfrag_assess::bridge_file::check_plausible(&bridge, self.strict)?;
         let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
         let set = motion_set::build(&source, n_distinct, n_motions)?;
+        if let Some(n) = self.records.filter(|&n| n > set.records.len()) {
+            bail!(
+                "--records {n} is more than the {} records of the motion set ({}); give at most {}, or leave --records out for all",
+                set.records.len(),
+                source.label(),
+                set.records.len()
+            );
+        }
         let (records, ims) = pick_records(set.records, set.ims, self.records);
-        Ok(Prepared { bridge, options, records, ims, motions: source.label(), models, exports })
+        // Every stripe reachable within the scale caps, before any file is written.
+        rockfrag_assess::assessment::check_stripes(&bridge, &records, &ims, &options)?;
+        Ok(Prepared { bridge, options, records, ims, motions: source.label(), models, exports, warnings })
+    }
+}
+
+/// What [`AssessRequest::run_into`] did.
+#[derive(Debug)]
+pub struct AssessRun {
+    /// The assessment.
+    pub assessment: super::Assessment,
+    /// The files written, relative to the directory.
+    pub files: Vec<String>,
+    /// What claiming the directory removed or kept ([`rockfrag_outdir::claim`]).
+    pub claim: rockfrag_outdir::Claim,
+}
+
+impl AssessRequest {
+    /// The whole assessment into `out` (the binary and the Python package both call
+    /// this): the directory claimed for this request ([`rockfrag_outdir::claim`]: another
+    /// run's results refused unless `overwrite`, and then removed first), the analyses
+    /// (`tick` after each record and level), `output::write`, the report by `report`
+    /// (`rockfrag_report::assess::write`; this crate does not depend on it), and the run
+    /// recorded ([`rockfrag_outdir::complete`]).
+    pub fn run_into(
+        &self,
+        p: Prepared,
+        out: &std::path::Path,
+        overwrite: bool,
+        tick: &(dyn Fn() + Sync),
+        report: &dyn Fn(&super::Assessment, &std::path::Path) -> Result<Vec<String>>,
+    ) -> Result<AssessRun> {
+        let claim = rockfrag_outdir::claim(out, "assess", &serde_json::to_value(self)?, overwrite)?;
+        let a = super::assess(p.bridge, &p.motions, &p.records, &p.ims, &p.options, p.models.as_ref(), tick)?;
+        let mut files = super::output::write(&a, out, &p.exports)?;
+        files.extend(report(&a, out)?);
+        rockfrag_outdir::complete(out)?;
+        Ok(AssessRun { assessment: a, files, claim })
     }
 }

@@ -12,4 +12,4 @@ pub use case::{case_ims, header, rocking_bridge};
 pub use inputs::{Inputs, fibre_initial_stiffness_n_m, match_rocking_column, prepare, prepare_in, write_motions};
 pub use merge::{Merged, merge};
 pub use motion_store::StoreOutcome;
-pub use shard::{RunOptions, Shard, prepare_dir, run_cases, run_shard};
+pub use shard::{RunOptions, Shard, prepare_dir, record_run, run_cases, run_shard};

@@ -204,11 +204,39 @@ pub fn prepare_dir(cfg: &StudyConfig, out: &Path, shard: bool, overwrite: bool) 
             }
         }
     }
+    // The output-directory rule of every command (`rockfrag_outdir`): the study's check
+    // above decides (it names the differing keys, and shards never replace), so the
+    // claim is made with overwrite; a study of another configuration being replaced
+    // loses every file it recorded, and nothing of it is left beside the new one.
+    // Shards share the directory and do not claim it; the merge's publication does.
+    if !shard {
+        // Past the check above, a directory with a configuration holds this one's, or
+        // `overwrite` replaces it: either way the claim may go ahead. The stored motion
+        // set checks its own configuration hash and is reused by a study of the same
+        // motions (`motion_store`), so an overwrite keeps it.
+        let decided = overwrite || on_disk.is_some();
+        rockfrag_outdir::claim_reusing(out, "study", &run_key(&hash), decided, &[super::motion_store::STORE_FILE])?;
+    }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     if on_disk.as_deref() != Some(ron_text.as_str()) {
         write_atomic(&cfg_path, &ron_text)?;
     }
     Ok(hash)
+}
+
+/// The output directory's key of a study ([`rockfrag_outdir`]): its configuration hash.
+pub fn run_key(hash: &str) -> serde_json::Value {
+    serde_json::json!({ "config_hash": hash })
+}
+
+/// Records a published study in its directory's manifest ([`rockfrag_outdir::complete`]),
+/// claiming it first when no whole run did (a study made of shards).
+pub fn record_run(cfg: &StudyConfig, out: &Path) -> Result<()> {
+    if rockfrag_outdir::read_manifest(out)?.is_none() {
+        rockfrag_outdir::claim(out, "study", &run_key(&config_hash(cfg)?), true)?;
+    }
+    rockfrag_outdir::complete(out)?;
+    Ok(())
 }
 
 /// The top-level keys whose values differ between two configurations.
