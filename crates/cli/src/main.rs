@@ -36,7 +36,7 @@ enum Command {
     /// One rocking (or fixed-base) time-history analysis.
     Simulate(dynamics_cmd::SimulateArgs),
     /// Displacement-controlled pushover of the fibre as-built column (P-Delta on).
-    Pushover(column_cmd::PushoverArgs),
+    Pushover(rockfrag_study::commands::pushover::PushoverRequest),
     /// The Latin-hypercube bridge population, or with --design the bridge-motion cases.
     Sample(sampling_cmd::SampleArgs),
     /// OLS or weighted logistic regression of a CSV file, with stepwise selection and CV.
@@ -50,9 +50,9 @@ enum Command {
     /// The slenderness sweep of section 5 and the admissible alpha range.
     Design(fragility_cmd::DesignArgs),
     /// Stochastic ground motions of earthquake scenarios (AT2 files and motions.csv).
-    Synth(synth_cmd::SynthArgs),
+    Synth(rockfrag_study::commands::synth::SynthRequest),
     /// Median and ln standard deviation of PGA, PGV and PSA from an NGA-West2 model.
-    Gmm(gmm_cmd::GmmArgs),
+    Gmm(rockfrag_study::commands::gmm::GmmRequest),
     /// Select and scale motions from record pools to a target IM distribution or spectrum.
     Select(select_cmd::SelectArgs),
     /// The whole study: population, analyses, learning, fragility and the report.

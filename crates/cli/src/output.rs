@@ -1,27 +1,11 @@
-//! Printing JSON to stdout (the values themselves come from `rockfrag_study::outputs`).
+//! Printing a command's output (the values themselves come from the libraries).
 
-/// Prints pretty JSON to stdout; a closed pipe is an error that `main` ends quietly.
-pub fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
+/// Prints a command's output: its warnings to stderr, its text to stdout.
+pub fn emit(p: rockfrag_study::commands::Printed) -> anyhow::Result<std::process::ExitCode> {
     use std::io::Write;
-    let mut o = std::io::stdout().lock();
-    writeln!(o, "{}", serde_json::to_string_pretty(v)?)?;
-    Ok(())
-}
-
-/// A clap value parser: a positive finite number.
-pub fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be positive, got {v}")),
-        Err(e) => Err(format!("{s:?} is not a number: {e}")),
+    for line in &p.stderr {
+        eprintln!("{line}");
     }
-}
-
-/// A clap value parser: a finite number >= 0 (an axial load in compression).
-pub fn non_negative(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be >= 0 (compression), got {v}")),
-        Err(e) => Err(format!("{s:?} is not a number: {e}")),
-    }
+    std::io::stdout().lock().write_all(p.stdout.as_bytes())?;
+    Ok(std::process::ExitCode::SUCCESS)
 }

@@ -25,6 +25,7 @@
 
 pub mod analysis;
 pub mod assess;
+pub mod commands;
 pub mod config;
 mod error;
 pub mod format;

@@ -12,48 +12,76 @@ use crate::{Context, Result, bail};
 use rockfrag_fragility::ModelSet;
 use rockfrag_motions::{IntensityMeasures, Record};
 
-/// The request, as strings and numbers (defaults: [`AssessRequest::default`]). Its
+/// The request, as strings and numbers (defaults: [`AssessRequest::default`]; with the
+/// `clap` feature it is also the flags of `rockfrag assess`, with the same defaults). Its
 /// JSON is the output directory's key ([`rockfrag_outdir`]): another request's
 /// directory is refused unless `--overwrite`.
 #[derive(Debug, Clone, serde::Serialize)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 pub struct AssessRequest {
-    /// `fig21`, `population:ID` or a RON bridge file.
+    /// The bridge: `fig21` (the paper's sample bridge), `population:ID` (a bridge of the
+    /// default population, or of --population) or a RON bridge file (name, column (a
+    /// section inline or a section file's path), column_height_m, he_m, deck_mass_kg,
+    /// zeta, footing: Massless, Block(height_m: .., unit_weight_kn_m3: ..) or
+    /// Given(mass_kg: .., inertia_kg_m2: .., height_m: ..)); see --print-default-bridge
+    /// and examples/bridges/.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "fig21"))]
     pub bridge: String,
-    /// A population RON file for `population:ID`.
+    /// Population RON file for `population:ID`.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub population: Option<String>,
-    /// `paper-like`, `fema-p695` or a folder of AT2 files.
+    /// Motion set: paper-like, fema-p695, or a folder of AT2 files.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "fema-p695"))]
     pub motions: String,
-    /// Records of the set, evenly spaced (None: all).
+    /// Use N records of the set, evenly spaced (default: all).
+    #[cfg_attr(feature = "clap", arg(long))]
     pub records: Option<usize>,
-    /// `IM:FROM:TO:N`.
+    /// Stripes IM:FROM:TO:N (N levels log-spaced; IM pgv in m/s, sa1 or satn in g).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "pgv:0.1:2.0:10"))]
     pub stripes: String,
     /// Smallest scale factor analysed.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.2))]
     pub scale_min: f64,
-    /// Largest.
+    /// Largest scale factor analysed.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 5.0))]
     pub scale_max: f64,
-    /// `FROM:TO:N` of alpha.
+    /// The slenderness sweep FROM:TO:N (ends as numbers in rad or pi/N), in (0, pi/4).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "pi/30:pi/8:8"))]
     pub alphas: String,
-    /// `contact`, `rigid`, `udot` or `all`.
+    /// Impact rule: contact, rigid, udot or all (the first of all gives the main results).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "contact"))]
     pub impact_rule: String,
-    /// `fibre` or `sdof`.
+    /// As-built column: fibre or sdof.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "fibre"))]
     pub asbuilt: String,
-    /// `hinge` or `lobatto:N`.
+    /// The fibre column's integration: hinge (plastic-hinge integration at the base,
+    /// mesh-objective) or lobatto:N (Gauss-Lobatto with N points, OpenSees' default).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "hinge"))]
     pub integration: String,
-    /// A models.ron or a built-in model set name.
+    /// The study's models beside the direct curves (a models.ron or a built-in name).
+    #[cfg_attr(feature = "clap", arg(long))]
     pub models: Option<String>,
-    /// A hazard CSV or `example`.
+    /// Hazard curve CSV (im,annual_rate in the stripes' unit) or `example` (PGV).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "example"))]
     pub hazard: String,
-    /// Bootstrap replicates.
+    /// Bootstrap replicates (records resampled); 0 for none.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 500))]
     pub bootstrap: usize,
-    /// Seed.
+    /// Seed of the bootstrap.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1))]
     pub seed: u64,
-    /// The paper's massless footing.
+    /// The paper's massless footing instead of the bridge's own.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub massless_footing: bool,
-    /// `nrml`, `pelicun`.
+    /// Export the fragilities: nrml (fragility.xml) and/or pelicun (fragility_pelicun.csv).
+    #[cfg_attr(feature = "clap", arg(long, value_delimiter = ','))]
     pub export: Vec<String>,
-    /// The decision's tolerance (absolute probability).
+    /// The decision's tolerance: a criterion fails only where P_rocking - P_as-built
+    /// exceeds this absolute probability, read from the first to the last stripe.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE))]
     pub tolerance: f64,
-    /// The bridge's plausibility warnings are errors (`--strict`).
+    /// Make the bridge's plausibility warnings (axial load ratio, T_n) errors.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub strict: bool,
 }
 
