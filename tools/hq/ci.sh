@@ -3,6 +3,8 @@
 # hyperqueue package (never a system-wide install), then tools/hq/test_hq.py.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# The motion-set cache beside the build, as for every run cargo starts (.cargo/config.toml).
+export ROCKFRAG_CACHE_DIR="$PWD/target/rockfrag-cache"
 venv=target/hq-venv
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"

@@ -5,6 +5,8 @@
 # which `cargo test` and `cargo xtask reproduce` have built before in .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# The motion-set cache beside the build, as for every run cargo starts (.cargo/config.toml).
+export ROCKFRAG_CACHE_DIR="$PWD/target/rockfrag-cache"
 venv="$PWD/target/py-venv"
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"

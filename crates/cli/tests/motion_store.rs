@@ -36,8 +36,14 @@ fn write_config(dir: &Path, c: &StudyConfig, name: &str) -> PathBuf {
     p
 }
 
+/// Runs the binary with the motion-set cache off (these tests are about the directory's
+/// own file), or in `cache` with [`run_cached`].
 fn run(args: &[&str]) -> String {
-    let o = Command::new(BIN).args(args).env("RAYON_NUM_THREADS", "2").output().unwrap();
+    run_cached(args, Path::new(""))
+}
+
+fn run_cached(args: &[&str], cache: &Path) -> String {
+    let o = Command::new(BIN).args(args).env("RAYON_NUM_THREADS", "2").env("ROCKFRAG_CACHE_DIR", cache).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert!(o.status.success(), "rockfrag {args:?}: {err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -147,5 +153,37 @@ fn recorded_sets_are_not_stored() {
     let e = run(&["study", "--cases-only", "--config", cfg.to_str().unwrap(), "--out", o.to_str().unwrap()]);
     assert!(e.contains("recorded motions are not stored"), "{e}");
     assert!(!o.join(STORE_FILE).exists());
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The motion-set cache: a set built in one directory is put in the cache, and a study
+/// in a new directory copies it from there (the same bytes, the same cases) instead of
+/// simulating it; a corrupt cached file is rebuilt and replaced; a stale directory file
+/// is rebuilt, not taken from the cache.
+#[test]
+fn the_cache_serves_a_new_directory_with_the_same_bytes() {
+    let d = tmp("cache");
+    let cache = d.join("cache");
+    let c = config(424242);
+    let cfg = write_config(&d, &c, "c.ron");
+    let cs = cfg.to_str().unwrap();
+    let n_motions = c.n_bridges * c.motions_per_bridge;
+    let hash = motion_hash(&c.motions, c.scale_groups[0].count, n_motions).unwrap();
+    let cached = cache.join("motion-sets").join(format!("{hash}.bin.gz"));
+    let (a, b) = (d.join("a"), d.join("b"));
+    let e = run_cached(&["study", "--cases-only", "--config", cs, "--out", a.to_str().unwrap()], &cache);
+    assert!(e.contains("motion set built and stored"), "{e}");
+    assert_eq!(std::fs::read(&cached).unwrap(), std::fs::read(a.join(STORE_FILE)).unwrap());
+    let e = run_cached(&["study", "--cases-only", "--config", cs, "--out", b.to_str().unwrap()], &cache);
+    assert!(e.contains("motion set read from the cache") && e.contains(&hash), "{e}");
+    assert_eq!(std::fs::read(b.join(STORE_FILE)).unwrap(), std::fs::read(a.join(STORE_FILE)).unwrap());
+    assert_eq!(std::fs::read(b.join("cases.csv")).unwrap(), std::fs::read(a.join("cases.csv")).unwrap());
+    // A corrupt cached file is not used: the set is rebuilt and the cache mended.
+    let good = std::fs::read(&cached).unwrap();
+    std::fs::write(&cached, &good[..good.len() / 2]).unwrap();
+    let c2 = d.join("c2");
+    let e = run_cached(&["study", "--cases-only", "--config", cs, "--out", c2.to_str().unwrap()], &cache);
+    assert!(e.contains("motion set built and stored"), "{e}");
+    assert_eq!(std::fs::read(&cached).unwrap(), good);
     std::fs::remove_dir_all(&d).ok();
 }

@@ -15,6 +15,17 @@
 //! checked) is rebuilt, and the report's motion notes say why. The file is written to a
 //! temporary name and renamed, so an interrupted write never leaves half a file; shards
 //! that build it at once write the same bytes.
+//!
+//! **The cache.** A study directory without a stored set first looks in the user's
+//! motion-set cache ([`cache_dir`]: `$ROCKFRAG_CACHE_DIR`, else
+//! `$XDG_CACHE_HOME/rockfrag`, else `~/.cache/rockfrag`; `ROCKFRAG_CACHE_DIR=` (empty)
+//! turns it off) for `motion-sets/<hash>.bin.gz`, and copies it into the directory when
+//! it decodes and carries this configuration's hash; a set that is built is also put
+//! there. So the default study simulates its 1200 motions once per machine and
+//! configuration (issue 43: 8.5 of its 46 s), and a run reads the same bytes whether it
+//! built the set or read it. The cache keeps the [`CACHE_KEEP`] most recently written
+//! sets; a cache that cannot be written is skipped (it is only a cache), and the
+//! directory's own file is what every later step reads.
 
 use crate::motion_set::{MotionSet, MotionSource};
 use crate::{Context, Result, bail};
@@ -27,11 +38,16 @@ pub const STORE_FILE: &str = "motion_set.bin.gz";
 const MAGIC: &[u8; 8] = b"RFMSET01";
 const TRAILER: &[u8; 8] = b"RFMSEND1";
 
+/// Sets kept in the motion-set cache (the most recently written).
+pub const CACHE_KEEP: usize = 8;
+
 /// What [`build_stored`] did.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StoreOutcome {
     /// The stored set was read.
     Reused,
+    /// The directory had no set: copied from the motion-set cache (this file).
+    FromCache(std::path::PathBuf),
     /// No stored set: built and stored.
     Built,
     /// A stored set was stale or unreadable (why): rebuilt and stored.
@@ -46,6 +62,9 @@ impl StoreOutcome {
         let file = dir.join(STORE_FILE);
         match outcome {
             Some(StoreOutcome::Reused) => format!("motion set read from {}", file.display()),
+            Some(StoreOutcome::FromCache(c)) => {
+                format!("motion set read from the cache {} and stored in {}", c.display(), file.display())
+            }
             Some(StoreOutcome::Built) => format!("motion set built and stored in {}", file.display()),
             Some(StoreOutcome::Rebuilt(why)) => format!("motion set rebuilt ({why})"),
             Some(StoreOutcome::NotStored) | None => "recorded motion set read (recorded motions are not stored)".into(),
@@ -103,9 +122,21 @@ pub fn build_stored(
             Err(e) => Some(format!("{} is unreadable ({e})", path.display())),
         },
     };
+    let cached = cache_dir().map(|c| c.join("motion-sets").join(format!("{hash}.bin.gz")));
+    if let (None, Some(c)) = (&why, &cached)
+        && let Ok(bytes) = std::fs::read(c)
+        && let Ok((h, set)) = decode(&bytes)
+        && h == hash
+    {
+        crate::io::write_atomic(&path, &bytes)?;
+        return Ok((set, StoreOutcome::FromCache(c.clone())));
+    }
     let built = crate::motion_set::build(src, n_distinct, n_motions)?;
     let bytes = encode(&hash, &built)?;
     crate::io::write_atomic(&path, &bytes)?;
+    if let Some(c) = &cached {
+        put_in_cache(c, &bytes);
+    }
     let (_, mut set) = decode(&bytes).with_context(|| format!("reading back {}", path.display()))?;
     let outcome = match why {
         None => StoreOutcome::Built,
@@ -115,6 +146,39 @@ pub fn build_stored(
         }
     };
     Ok((set, outcome))
+}
+
+/// The motion-set cache's directory (module docs); None when it is turned off or no
+/// home directory is known.
+pub fn cache_dir() -> Option<std::path::PathBuf> {
+    match std::env::var_os("ROCKFRAG_CACHE_DIR") {
+        Some(d) if d.is_empty() => None,
+        Some(d) => Some(d.into()),
+        None => std::env::var_os("XDG_CACHE_HOME")
+            .filter(|d| !d.is_empty())
+            .map(|d| std::path::PathBuf::from(d).join("rockfrag"))
+            .or_else(|| std::env::var_os("HOME").filter(|d| !d.is_empty()).map(|h| Path::new(&h).join(".cache/rockfrag"))),
+    }
+}
+
+/// Writes a built set into the cache (atomically) and keeps the [`CACHE_KEEP`] newest;
+/// any failure leaves the cache as it was.
+fn put_in_cache(file: &Path, bytes: &[u8]) {
+    let Some(dir) = file.parent() else { return };
+    if std::fs::create_dir_all(dir).is_err() || crate::io::write_atomic(file, bytes).is_err() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut sets: Vec<(std::time::SystemTime, std::path::PathBuf)> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.to_string_lossy().ends_with(".bin.gz"))
+        .filter_map(|p| Some((std::fs::metadata(&p).ok()?.modified().ok()?, p)))
+        .collect();
+    sets.sort_by(|a, b| b.0.cmp(&a.0));
+    for (_, old) in sets.iter().skip(CACHE_KEEP) {
+        std::fs::remove_file(old).ok();
+    }
 }
 
 /// The set as gzip-compressed bytes (see the module docs for the layout).
