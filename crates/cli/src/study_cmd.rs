@@ -88,7 +88,7 @@ pub struct StudyArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     shards: Option<u64>,
     /// Format of the cases table: csv (the default), or parquet (cases.parquet beside
-    /// cases.csv; needs the `parquet` cargo feature).
+    /// cases.csv; the `parquet` feature, on by default).
     #[arg(long, default_value = "csv")]
     format: Format,
     /// Build and store the motion set (DIR/motion_set.bin.gz and motions.csv) and exit:
@@ -197,7 +197,7 @@ pub struct MergeArgs {
     #[arg(long)]
     quiet: bool,
     /// Format of the cases table: csv (the default) or parquet (cases.parquet beside
-    /// cases.csv; needs the `parquet` cargo feature).
+    /// cases.csv; the `parquet` feature, on by default).
     #[arg(long, default_value = "csv")]
     format: Format,
 }

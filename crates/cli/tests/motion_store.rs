@@ -43,7 +43,8 @@ fn run(args: &[&str]) -> String {
 }
 
 fn run_cached(args: &[&str], cache: &Path) -> String {
-    let o = Command::new(BIN).args(args).env("RAYON_NUM_THREADS", "2").env("ROCKFRAG_CACHE_DIR", cache).output().unwrap();
+    let o =
+        Command::new(BIN).args(args).env("RAYON_NUM_THREADS", "2").env("ROCKFRAG_CACHE_DIR", cache).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert!(o.status.success(), "rockfrag {args:?}: {err}");
     assert!(!err.contains("panicked"), "{err}");

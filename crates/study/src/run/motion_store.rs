@@ -157,7 +157,9 @@ pub fn cache_dir() -> Option<std::path::PathBuf> {
         None => std::env::var_os("XDG_CACHE_HOME")
             .filter(|d| !d.is_empty())
             .map(|d| std::path::PathBuf::from(d).join("rockfrag"))
-            .or_else(|| std::env::var_os("HOME").filter(|d| !d.is_empty()).map(|h| Path::new(&h).join(".cache/rockfrag"))),
+            .or_else(|| {
+                std::env::var_os("HOME").filter(|d| !d.is_empty()).map(|h| Path::new(&h).join(".cache/rockfrag"))
+            }),
     }
 }
 
@@ -175,7 +177,7 @@ fn put_in_cache(file: &Path, bytes: &[u8]) {
         .filter(|p| p.to_string_lossy().ends_with(".bin.gz"))
         .filter_map(|p| Some((std::fs::metadata(&p).ok()?.modified().ok()?, p)))
         .collect();
-    sets.sort_by(|a, b| b.0.cmp(&a.0));
+    sets.sort_by_key(|s| std::cmp::Reverse(s.0));
     for (_, old) in sets.iter().skip(CACHE_KEEP) {
         std::fs::remove_file(old).ok();
     }

@@ -163,7 +163,7 @@ pub fn ensure_available() -> Result<()> {
         return Ok(());
     }
     crate::bail!(
-        "this rockfrag was built without Parquet support: build it with `cargo build --release -p rockfrag-cli --features parquet` (or use the default CSV)"
+        "this rockfrag was built without Parquet support: build rockfrag-cli with its default features (`parquet` is one of them), or use the default CSV"
     )
 }
 
