@@ -12,7 +12,7 @@ Usage: tools/reference/bench_opensees_column.py [path/to/rockfrag]
 
 Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
 
-    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.7.1.2   # OpenSees 3.7.1; needs libblas3 liblapack3
 """
 import json, math, os, statistics, subprocess, sys, tempfile, time
 import numpy as np

@@ -12,7 +12,7 @@ CI), on the inputs of rockfrag's own benchmarks:
    call with an EnvelopeNode recorder.
 
 Each is the median of 7 runs in this process. Usage:
-    python3 -m venv .venv && .venv/bin/pip install eqsig==1.2.17 openseespy==3.8.0.0 numpy==2.4.6
+    python3 -m venv .venv && .venv/bin/pip install eqsig==1.2.17 openseespy==3.7.1.2 numpy==2.4.6   # OpenSees 3.7.1; needs libblas3 liblapack3
     .venv/bin/python tools/reference/bench_reference_tools.py
 """
 import csv

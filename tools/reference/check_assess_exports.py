@@ -10,11 +10,17 @@ read by crates/study/tests/assess_exports.rs):
 - pelicun 3.10: `fragility_pelicun.csv` loaded as a damage model
   (`Assessment.damage.load_model_parameters`), its parsed Theta_0 and Theta_1 read back.
 
-    .venv/bin/python tools/reference/check_assess_exports.py target/release/rockfrag > crates/study/tests/data/assess_exports_check.json
+    .venv/bin/python tools/reference/check_assess_exports.py target/debug/rockfrag > crates/study/tests/data/assess_exports_check.json
 
 Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
 
-    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 scipy==1.17.1 "pandas<3" pelicun==3.10.0  # and OpenQuake 3.26.2 as in openquake_portfolio.py
+    python3 -m venv .venv && .venv/bin/pip install "scipy<1.16" "pandas<3" pelicun==3.10.0 \
+        fiona geopandas h5py "django<5,>=4.2" psutil requests pyzmq h3 "decorator~=5.1.1" pillow \
+        toml "numba==0.61.2" alpha_shapes "docutils~=0.19.0" django_cors_headers "pyproj~=3.7.2" shapely
+    .venv/bin/pip install --no-deps openquake-engine==3.26.2
+
+(pelicun 3.10.0 needs scipy < 1.16 and pandas < 3; OpenQuake's dependencies as in
+openquake_portfolio.py, numba 0.61.2 choosing its numpy.)
 """
 import json, os, subprocess, sys, tempfile
 

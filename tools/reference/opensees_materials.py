@@ -5,7 +5,7 @@ Writes crates/dynamics/tests/data/opensees_steel02.json: for each case the mater
 parameters, the strain history and OpenSees' stress and tangent at every strain
 (testUniaxialMaterial / setStrain / getStress / getTangent, one commit per strain).
 
-    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0   # needs libblas3 liblapack3
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.7.1.2   # OpenSees 3.7.1; needs libblas3 liblapack3 (3.8.0.0, the same core, needs Python >= 3.12)
     .venv/bin/python tools/reference/opensees_materials.py
 """
 import json, os

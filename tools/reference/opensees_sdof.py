@@ -8,7 +8,7 @@ interpolated (OpenSees Path -dt interpolates linearly).
 
 Install (a fresh virtual environment; tools/reference/check_installs.sh runs this line):
 
-    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.8.0.0   # needs libblas3 liblapack3
+    python3 -m venv .venv && .venv/bin/pip install numpy==2.4.6 openseespy==3.7.1.2   # OpenSees 3.7.1; needs libblas3 liblapack3 (3.8.0.0, the same core, needs Python >= 3.12)
 """
 import json, os
 import numpy as np

@@ -2,8 +2,8 @@
 its cases.csv, cell for cell (the claim of BENCHMARKS.md's large-study section; not run
 by CI, which tests the Parquet writer's schema in Rust).
 
-    cargo build -p rockfrag-cli   # Parquet is a default feature
-    target/release/rockfrag study --config SMALL.ron --out DIR --format parquet --cases-only
+    cargo test --workspace --no-run   # the one build (issue 43); Parquet is a default feature
+    target/debug/rockfrag study --config SMALL.ron --out DIR --format parquet --cases-only
     python3 -m venv .venv && .venv/bin/pip install pandas==3.1.2 pyarrow==26.0.1
     .venv/bin/python tools/reference/parquet_pandas_check.py DIR
 

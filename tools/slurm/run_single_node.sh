@@ -8,7 +8,7 @@
 # Usage: tools/slurm/run_single_node.sh [PATH/TO/rockfrag]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-exe=$(realpath "${1:-target/release/rockfrag}")
+exe=$(realpath "${1:-target/debug/rockfrag}")
 work=$(mktemp -d /tmp/rockfrag-slurm-XXXXXX)
 cleanup() {
     scancel --user="$(id -un)" >/dev/null 2>&1 || true

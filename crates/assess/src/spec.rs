@@ -253,6 +253,16 @@ impl FibreIntegration {
         }
     }
 
+    /// The integration in words, for a report.
+    pub fn describe(&self) -> String {
+        match self {
+            FibreIntegration::HingeRadau => {
+                "plastic-hinge integration at the base (HingeRadau, l_p of Priestley et al. 1996, Eq. 5.31)".into()
+            }
+            FibreIntegration::Lobatto(n) => format!("{n} Gauss-Lobatto sections over the height"),
+        }
+    }
+
     /// `hinge-radau` or `lobatto-N`.
     pub fn label(&self) -> String {
         match self {

@@ -234,6 +234,7 @@ fn setup(
         rocking_tail_s: cfg.rocking_tail_s,
         hysteresis: format!("{:?}", cfg.hysteresis),
         asbuilt: cfg.asbuilt.as_str().to_string(),
+        fibre_integration: cfg.fibre_integration.describe(),
         compare_asbuilt: cfg.compare_asbuilt,
         fixed_base_tail_s: cfg.fixed_base_tail_s,
         p_enter: cfg.p_enter,

@@ -51,6 +51,8 @@ pub struct Setup {
     pub hysteresis: String,
     /// The as-built model (`fibre` or `sdof`).
     pub asbuilt: String,
+    /// The fibre column's integration along its height, in words.
+    pub fibre_integration: String,
     /// The other as-built model runs too.
     pub compare_asbuilt: bool,
     /// Free-vibration tail of the as-built analyses, s.
