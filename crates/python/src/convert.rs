@@ -82,10 +82,6 @@ pub(crate) fn value_err(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
-pub(crate) fn positive(x: f64, what: &str) -> PyResult<f64> {
-    if x.is_finite() && x > 0.0 { Ok(x) } else { Err(value_err(format!("{what} must be positive, got {x}"))) }
-}
-
 // ---------------------------------------------------------------------------------
 // Arrays, JSON and tables
 // ---------------------------------------------------------------------------------

@@ -7,13 +7,8 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyWarning};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rockfrag_dynamics::{
-    ColumnModel, ColumnOptions, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, RockingBridge,
-    RockingOptions,
-};
-use rockfrag_motions::STANDARD_GRAVITY_M_S2;
-use rockfrag_study::StudyError;
-use rockfrag_study::outputs;
+use rockfrag_dynamics::GroundMotion;
+use rockfrag_study::commands::simulate::{SimulateRequest, Simulated};
 use std::path::PathBuf;
 
 // ---------------------------------------------------------------------------------
@@ -63,35 +58,29 @@ pub(crate) fn simulate_rocking<'py>(
         let motion = motion_of(acc_g, dt, scale)?;
         let omega_n = required(omega_n, "omega_n", "rad/s")?;
         let zeta = required(zeta, "zeta", "damping ratio")?;
-        let rule: ImpactRule = impact_rule.parse().map_err(|e| value_err(format!("impact_rule: {e}")))?;
-        let column: ColumnModel = column.parse().map_err(|e| value_err(format!("column: {e}")))?;
-        let bridge = match (he, b, alpha, size_r) {
-            (Some(he), Some(b), None, None) => RockingBridge::from_he_b(omega_n, zeta, he, b),
-            (None, None, Some(al), Some(r)) => RockingBridge::from_alpha_r(omega_n, zeta, al, r),
-            _ => return Err(PyTypeError::new_err("give the bridge as he and b (m), or as alpha (rad) and size_r (m)")),
+        if !matches!((he, b, alpha, size_r), (Some(_), Some(_), None, None) | (None, None, Some(_), Some(_))) {
+            return Err(PyTypeError::new_err("give the bridge as he and b (m), or as alpha (rad) and size_r (m)"));
         }
-        .map_err(py_err)?;
-        let bridge = match (footing_mass_ratio, footing_inertia_ratio, footing_height) {
-            (0.0, None, None) => bridge,
-            (_, _, None) => return Err(value_err("a footing needs its height: give footing_height (m)")),
-            (m, Some(i), Some(h)) => bridge.with_footing(Footing::new(m, i, h).map_err(py_err)?).map_err(py_err)?,
-            (m, None, Some(h)) => {
-                bridge.with_footing(Footing::block(m, bridge.b_m, h).map_err(py_err)?).map_err(py_err)?
-            }
+        let req = SimulateRequest {
+            impact_rule: impact_rule.parse().map_err(|e| value_err(format!("impact_rule: {e}")))?,
+            column: Some(column.to_string()),
+            tail: tail_s,
+            he,
+            b,
+            alpha,
+            size_r,
+            footing_mass_ratio,
+            footing_inertia_ratio,
+            footing_height,
+            ..SimulateRequest::new(Some(omega_n), zeta)
         };
-        let opts = RockingOptions { impact_rule: rule, column, tail_s, record_history: history, ..Default::default() };
-        let r = py.detach(|| rockfrag_dynamics::simulate_rocking(&bridge, &motion, &opts)).map_err(py_err)?;
-        if r.coarse_sampling {
-            let msg = format!(
-                "the record's dt = {} s is coarser than T_n / 10 = {:.4} s; the column's response between samples is only as good as the linear interpolation of the record",
-                motion.dt_s(),
-                bridge.tn_s() / 10.0
-            );
+        let sim = py.detach(|| req.analyse(&motion, history)).map_err(py_err)?;
+        if let Some(msg) = sim.coarse_warning(&motion) {
             PyErr::warn(py, &py.get_type::<PyWarning>(), &std::ffi::CString::new(msg)?, 1)?;
         }
-        let out = json_to_py(py, &outputs::rocking_json(&r, rule))?;
-        if history {
-            let h = &r.history;
+        let out = json_to_py(py, &sim.json())?;
+        if let (true, Simulated::Rocking { response, .. }) = (history, &sim) {
+            let h = &response.history;
             let d = PyDict::new(py);
             d.set_item("t_s", array(py, h.iter().map(|p| p.t_s).collect()))?;
             d.set_item("u_m", array(py, h.iter().map(|p| p.u_m).collect()))?;
@@ -139,51 +128,30 @@ pub(crate) fn simulate_fixed_base<'py>(
     guard(|| {
         let motion = motion_of(acc_g, dt, scale)?;
         let zeta = required(zeta, "zeta", "damping ratio")?;
-        // As the binary: at most 10 s of free vibration after the motion.
-        let tail = tail_s.min(10.0);
-        match column {
-            "sdof" => {
-                let hysteresis: Hysteresis = hysteresis.parse().map_err(|e| value_err(format!("hysteresis: {e}")))?;
-                let col = FixedBaseColumn::new(
-                    required(omega_n, "omega_n", "rad/s")?,
-                    zeta,
-                    required(he, "he", "column height, m")?,
-                    required(uy, "uy", "yield displacement, m")?,
-                    required(post_yield, "post_yield", "post-yield stiffness ratio")?,
-                    hysteresis,
-                )
-                .map_err(py_err)?;
-                let r = py.detach(|| rockfrag_dynamics::simulate_fixed_base(&col, &motion, tail)).map_err(py_err)?;
-                json_to_py(py, &outputs::fixed_base_json(&r))
-            }
-            "fibre" => {
-                if omega_n.is_some() {
-                    return Err(value_err(
-                        "omega_n does not apply to column='fibre': w_n follows from the section after gravity",
-                    ));
-                }
-                let path = section.ok_or_else(|| PyTypeError::new_err("column='fibre' needs section (a RON file)"))?;
-                let sec = outputs::read_section(&path).map_err(py_err)?;
-                let h = positive(required(height_m, "height_m", "m")?, "height_m")?;
-                let m = positive(required(mass_kg, "mass_kg", "kg")?, "mass_kg")?;
-                let p = match axial_load_kn {
-                    Some(p) if p.is_finite() && p >= 0.0 => p * 1e3,
-                    Some(p) => return Err(value_err(format!("axial_load_kn must be >= 0 (compression), got {p}"))),
-                    None => m * STANDARD_GRAVITY_M_S2,
-                };
-                let fs = sec.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(py_err)?;
-                let opts = ColumnOptions { p_delta, ..Default::default() };
-                let r = py
-                    .detach(|| rockfrag_dynamics::simulate_fibre_column(&fs, h, m, p, zeta, &motion, tail, opts))
-                    .map_err(|e| {
-                        py_err(StudyError::Context {
-                            context: format!("fibre column of {}", path.display()),
-                            source: Box::new(e),
-                        })
-                    })?;
-                json_to_py(py, &outputs::fibre_json(&r, p, p_delta))
-            }
-            other => Err(value_err(format!("unknown as-built column {other:?} (sdof or fibre)"))),
-        }
+        // The binary's analysis (at most 10 s of free vibration after the motion); the
+        // missing values are named here with their units, as TypeErrors.
+        let req = match column {
+            "sdof" => SimulateRequest {
+                he: Some(required(he, "he", "column height, m")?),
+                uy: Some(required(uy, "uy", "yield displacement, m")?),
+                post_yield: Some(required(post_yield, "post_yield", "post-yield stiffness ratio")?),
+                hysteresis: hysteresis.parse().map_err(|e| value_err(format!("hysteresis: {e}")))?,
+                ..SimulateRequest::new(Some(required(omega_n, "omega_n", "rad/s")?), zeta)
+            },
+            "fibre" => SimulateRequest {
+                section: Some(
+                    section.ok_or_else(|| PyTypeError::new_err("column='fibre' needs section (a RON file)"))?,
+                ),
+                height_m: Some(required(height_m, "height_m", "m")?),
+                mass_kg: Some(required(mass_kg, "mass_kg", "kg")?),
+                axial_load_kn,
+                no_p_delta: !p_delta,
+                ..SimulateRequest::new(omega_n, zeta)
+            },
+            other => return Err(value_err(format!("unknown as-built column {other:?} (sdof or fibre)"))),
+        };
+        let req = SimulateRequest { column: Some(column.to_string()), fixed_base: true, tail: tail_s, ..req };
+        let sim = py.detach(|| req.analyse(&motion, false)).map_err(py_err)?;
+        json_to_py(py, &sim.json())
     })
 }

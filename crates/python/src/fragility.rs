@@ -3,6 +3,7 @@
 
 use crate::convert::*;
 use pyo3::prelude::*;
+use rockfrag_study::commands::case::{CaseRequest, FragilityRequest, Values};
 use rockfrag_study::outputs;
 use std::path::PathBuf;
 
@@ -81,36 +82,35 @@ pub(crate) fn fragility<'py>(
     independent_levels: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        let set = outputs::load_models(models).map_err(py_err)?;
-        if set.is_paper_as_printed() {
-            let msg =
-                std::ffi::CString::new(outputs::PAPER_AS_PRINTED_WARNING).map_err(|e| value_err(e.to_string()))?;
+        // The binary's request (`rockfrag fragility`), its defaults the Fig. 21 bridge's.
+        let d = rockfrag_fragility::SampleCase::default();
+        let case = CaseRequest {
+            models: Some(models.to_string()),
+            pgv: Values(pgv_arg(pgv)?),
+            alpha,
+            fr: fr.unwrap_or(d.fr_rad_s),
+            omega_n: omega_n.unwrap_or(d.omega_n_rad_s),
+            zeta: zeta.unwrap_or(d.zeta),
+            omega_p: omega_p.unwrap_or(d.omega_p_rad_s),
+            omega_v,
+            cav2: cav2.unwrap_or(d.cav2_m_s),
+            method: method.to_string(),
+            samples,
+            seed,
+            independent_levels,
+        };
+        let req = FragilityRequest {
+            case,
+            bootstrap_cases: None,
+            bootstrap: 0,
+            bootstrap_seed: 0,
+            bootstrap_reselect: false,
+        };
+        let curves = py.detach(|| req.run()).map_err(py_err)?;
+        for w in &curves.printed.stderr {
+            let msg = std::ffi::CString::new(w.as_str()).map_err(|e| value_err(e.to_string()))?;
             PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &msg, 1)?;
         }
-        let d = rockfrag_fragility::SampleCase::default();
-        let fr = fr.unwrap_or(d.fr_rad_s);
-        let case = rockfrag_fragility::SampleCase {
-            alpha_rad: alpha.unwrap_or(d.alpha_rad),
-            fr_rad_s: fr,
-            omega_n_rad_s: omega_n.unwrap_or(d.omega_n_rad_s),
-            zeta: zeta.unwrap_or(d.zeta),
-            omega_p_rad_s: omega_p.unwrap_or(d.omega_p_rad_s),
-            omega_v_rad_s: omega_v.unwrap_or(5.0 * fr),
-            cav2_m_s: cav2.unwrap_or(d.cav2_m_s),
-        };
-        let method = match method {
-            "closed-form" => rockfrag_fragility::Method::ClosedForm,
-            "monte-carlo" if samples == 0 => return Err(value_err("samples must be at least 1")),
-            "monte-carlo" => rockfrag_fragility::Method::MonteCarlo { samples, seed, common: !independent_levels },
-            other => return Err(value_err(format!("method {other:?}: use closed-form or monte-carlo"))),
-        };
-        let pgvs = pgv_arg(pgv)?;
-        let caps = rockfrag_fragility::Capacities::default();
-        let csv = py
-            .detach(|| -> rockfrag_study::Result<String> {
-                outputs::curves_csv(&rockfrag_fragility::fragility_curves(&set, &caps, &case, &pgvs, method)?)
-            })
-            .map_err(py_err)?;
-        frame_of_csv(py, &csv)
+        frame_of_csv(py, &curves.printed.stdout)
     })
 }

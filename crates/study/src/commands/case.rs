@@ -42,26 +42,27 @@ pub struct CaseRequest {
     /// PGV levels FROM:TO:N (m/s, log-spaced).
     #[cfg_attr(feature = "clap", arg(long, default_value = "0.02:2.0:50", value_parser = parse_pgv))]
     pub pgv: Values,
-    /// Slenderness alpha, rad (default pi/15).
+    /// Slenderness alpha, rad (default pi/15; the defaults are the Fig. 21 bridge's,
+    /// `SampleCase::default()`).
     #[cfg_attr(feature = "clap", arg(long))]
     pub alpha: Option<f64>,
     /// Frequency parameter f_r, rad/s.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.1))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = SampleCase::default().fr_rad_s))]
     pub fr: f64,
     /// Column frequency omega_n, rad/s.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = 10.0))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = SampleCase::default().omega_n_rad_s))]
     pub omega_n: f64,
     /// Damping ratio zeta_n.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.045))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = SampleCase::default().zeta))]
     pub zeta: f64,
     /// omega_p, rad/s.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = 20.0))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = SampleCase::default().omega_p_rad_s))]
     pub omega_p: f64,
     /// omega_v, rad/s (default 5 f_r).
     #[cfg_attr(feature = "clap", arg(long))]
     pub omega_v: Option<f64>,
     /// CAV_2, m/s.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = 3.0))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = SampleCase::default().cav2_m_s))]
     pub cav2: f64,
     /// How P(D > C) is computed: closed-form (Phi((mu_D - ln C_m) / sqrt(s_D^2 +
     /// beta_C^2)), exact for lognormal demand and capacity) or monte-carlo (the paper's
@@ -91,7 +92,7 @@ impl CaseRequest {
     /// The bridge's predictors.
     pub fn case(&self) -> SampleCase {
         SampleCase {
-            alpha_rad: self.alpha.unwrap_or(std::f64::consts::PI / 15.0),
+            alpha_rad: self.alpha.unwrap_or(SampleCase::default().alpha_rad),
             fr_rad_s: self.fr,
             omega_n_rad_s: self.omega_n,
             zeta: self.zeta,
@@ -101,15 +102,16 @@ impl CaseRequest {
         }
     }
 
-    /// The method of P(D > C).
+    /// The method of P(D > C) (`closed-form` or `monte-carlo`).
     pub fn method(&self) -> Result<Method> {
-        if self.method == "closed-form" {
-            return Ok(Method::ClosedForm);
+        match self.method.as_str() {
+            "closed-form" => Ok(Method::ClosedForm),
+            "monte-carlo" if self.samples == 0 => bail!("--samples must be at least 1"),
+            "monte-carlo" => {
+                Ok(Method::MonteCarlo { samples: self.samples, seed: self.seed, common: !self.independent_levels })
+            }
+            other => bail!("--method {other:?}: use closed-form or monte-carlo"),
         }
-        if self.samples == 0 {
-            bail!("--samples must be at least 1");
-        }
-        Ok(Method::MonteCarlo { samples: self.samples, seed: self.seed, common: !self.independent_levels })
     }
 }
 

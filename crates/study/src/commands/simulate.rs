@@ -4,8 +4,9 @@
 use super::Printed;
 use crate::{Context, Result, bail, io, outputs};
 use rockfrag_dynamics::{
-    ColumnModel, ColumnOptions, FixedBaseColumn, Footing, GroundMotion, Hysteresis, ImpactRule, PulseShape,
-    RockingBridge, RockingOptions, STANDARD_GRAVITY_M_S2, simulate_fibre_column, simulate_fixed_base, simulate_rocking,
+    ColumnModel, ColumnOptions, FibreColumnResponse, FixedBaseColumn, FixedBaseResponse, Footing, GroundMotion,
+    Hysteresis, ImpactRule, PulseShape, RockingBridge, RockingOptions, RockingResponse, STANDARD_GRAVITY_M_S2,
+    simulate_fibre_column, simulate_fixed_base, simulate_rocking,
 };
 use rockfrag_sampling::FIBRE_LAYERS;
 use std::path::PathBuf;
@@ -111,21 +112,120 @@ pub fn parse_pulse(s: &str) -> std::result::Result<PulseShape, String> {
     }
 }
 
+/// One analysis's response, with what its JSON needs.
+#[derive(Debug, Clone)]
+pub enum Simulated {
+    /// The rocking bridge (Eqs. (1)-(4)).
+    Rocking {
+        /// The bridge analysed (its T_n names a coarse record step).
+        bridge: RockingBridge,
+        /// The response.
+        response: RockingResponse,
+        /// The impact rule.
+        rule: ImpactRule,
+    },
+    /// The as-built SDOF column.
+    Sdof(FixedBaseResponse),
+    /// The fibre beam-column.
+    Fibre {
+        /// The response.
+        response: FibreColumnResponse,
+        /// The axial load, N (compression).
+        axial_load_n: f64,
+        /// With P-Delta.
+        p_delta: bool,
+    },
+}
+
+impl Simulated {
+    /// The JSON of `rockfrag simulate` (and of Python's `simulate_*`).
+    pub fn json(&self) -> serde_json::Value {
+        match self {
+            Simulated::Rocking { response, rule, .. } => outputs::rocking_json(response, *rule),
+            Simulated::Sdof(r) => outputs::fixed_base_json(r),
+            Simulated::Fibre { response, axial_load_n, p_delta } => {
+                outputs::fibre_json(response, *axial_load_n, *p_delta)
+            }
+        }
+    }
+
+    /// The warning of a record step coarser than T_n / 10 (rocking analyses).
+    pub fn coarse_warning(&self, motion: &GroundMotion) -> Option<String> {
+        match self {
+            Simulated::Rocking { bridge, response, .. } if response.coarse_sampling => Some(format!(
+                "the record's dt = {} s is coarser than T_n / 10 = {:.4} s; the column's response between samples is only as good as the linear interpolation of the record",
+                motion.dt_s(),
+                bridge.tn_s() / 10.0
+            )),
+            _ => None,
+        }
+    }
+}
+
 impl SimulateRequest {
+    /// A request with the flags' defaults and no bridge, record or column yet (Python's
+    /// `simulate_*` fill in theirs): what `rockfrag simulate --omega-n W --zeta Z` means.
+    pub fn new(omega_n: Option<f64>, zeta: f64) -> SimulateRequest {
+        SimulateRequest {
+            omega_n,
+            zeta,
+            he: None,
+            b: None,
+            alpha: None,
+            size_r: None,
+            record: None,
+            scale: 1.0,
+            pulse: None,
+            ap: None,
+            wp: None,
+            impact_rule: ImpactRule::default(),
+            column: None,
+            section: None,
+            height_m: None,
+            mass_kg: None,
+            axial_load_kn: None,
+            no_p_delta: false,
+            footing_mass_ratio: 0.0,
+            footing_inertia_ratio: None,
+            footing_height: None,
+            history: None,
+            tail: 30.0,
+            fixed_base: false,
+            uy: None,
+            post_yield: None,
+            hysteresis: Hysteresis::default(),
+        }
+    }
+
     /// Runs the analysis: its JSON (and the history file if asked), with a warning
     /// where the record's step is coarse for the column.
     pub fn run(&self) -> Result<Printed> {
         let motion = self.motion()?;
+        let sim = self.analyse(&motion, self.history.is_some())?;
+        if let (Some(path), Simulated::Rocking { response, .. }) = (&self.history, &sim) {
+            io::write_atomic(path, outputs::history_csv(&response.history)?)?;
+        }
+        let mut out = Printed::json(&sim.json())?;
+        if let Some(w) = sim.coarse_warning(&motion) {
+            out.warn(w);
+        }
+        Ok(out)
+    }
+
+    /// The analysis of `motion` (the request's record and pulse options are not read):
+    /// what `run` and Python's `simulate_rocking` and `simulate_fixed_base` compute.
+    /// `record_history`: keep the rocking bridge's time history in the response.
+    pub fn analyse(&self, motion: &GroundMotion, record_history: bool) -> Result<Simulated> {
         let column = self.column.as_deref();
         if self.fixed_base && column == Some("fibre") {
-            return self.fibre(&motion);
+            return self.fibre(motion);
         }
         if !self.fixed_base && matches!(column, Some("fibre") | Some("sdof")) {
             bail!("--column {} is an as-built column: add --fixed-base", column.unwrap_or_default());
         }
         let omega_n = self.omega_n.context("--omega-n is required (rad/s)")?;
         if self.fixed_base {
-            return self.sdof(&motion, omega_n);
+            return self.sdof(motion, omega_n);
         }
         let bridge = match (self.he, self.b, self.alpha, self.size_r) {
             (Some(he), Some(b), None, None) => RockingBridge::from_he_b(omega_n, self.zeta, he, b)?,
@@ -147,22 +247,11 @@ impl SimulateRequest {
                 }
             },
             tail_s: self.tail,
-            record_history: self.history.is_some(),
+            record_history,
             ..Default::default()
         };
-        let r = simulate_rocking(&bridge, &motion, &opts)?;
-        if let Some(path) = &self.history {
-            io::write_atomic(path, outputs::history_csv(&r.history)?)?;
-        }
-        let mut out = Printed::json(&outputs::rocking_json(&r, self.impact_rule))?;
-        if r.coarse_sampling {
-            out.warn(format!(
-                "the record's dt = {} s is coarser than T_n / 10 = {:.4} s; the column's response between samples is only as good as the linear interpolation of the record",
-                motion.dt_s(),
-                bridge.tn_s() / 10.0
-            ));
-        }
-        Ok(out)
+        let response = simulate_rocking(&bridge, motion, &opts)?;
+        Ok(Simulated::Rocking { bridge, response, rule: self.impact_rule })
     }
 
     /// The record (scaled) or the pulse.
@@ -180,7 +269,7 @@ impl SimulateRequest {
     }
 
     /// The as-built SDOF column (`--fixed-base`).
-    fn sdof(&self, motion: &GroundMotion, omega_n: f64) -> Result<Printed> {
+    fn sdof(&self, motion: &GroundMotion, omega_n: f64) -> Result<Simulated> {
         if let Some(c) = self.column.as_deref()
             && c != "sdof"
         {
@@ -200,12 +289,12 @@ impl SimulateRequest {
             self.post_yield.context("--post-yield is required")?,
             self.hysteresis,
         )?;
-        let r = simulate_fixed_base(&col, motion, self.tail.min(10.0))?;
-        Printed::json(&outputs::fixed_base_json(&r))
+        Ok(Simulated::Sdof(simulate_fixed_base(&col, motion, self.tail.min(10.0))?))
     }
 
-    /// The fibre beam-column with P-Delta (`--fixed-base --column fibre`).
-    fn fibre(&self, motion: &GroundMotion) -> Result<Printed> {
+    /// The fibre beam-column with P-Delta (`--fixed-base --column fibre`); the values
+    /// are checked here too, for callers without the flags' parsers.
+    fn fibre(&self, motion: &GroundMotion) -> Result<Simulated> {
         if self.omega_n.is_some() {
             bail!("--omega-n does not apply to --column fibre: w_n follows from the section after gravity");
         }
@@ -213,11 +302,20 @@ impl SimulateRequest {
         let sec = outputs::read_section(path)?;
         let h = self.height_m.context("--column fibre needs --height-m H")?;
         let m = self.mass_kg.context("--column fibre needs --mass-kg M")?;
-        let p = self.axial_load_kn.map_or(m * STANDARD_GRAVITY_M_S2, |p| p * 1e3);
+        for (flag, v) in [("--height-m", h), ("--mass-kg", m)] {
+            if !(v.is_finite() && v > 0.0) {
+                bail!("{flag} must be positive, got {v}");
+            }
+        }
+        let p = match self.axial_load_kn {
+            Some(p) if !(p.is_finite() && p >= 0.0) => bail!("--axial-load-kn must be >= 0 (compression), got {p}"),
+            Some(p) => p * 1e3,
+            None => m * STANDARD_GRAVITY_M_S2,
+        };
         let fs = sec.fibre_section(FIBRE_LAYERS)?;
         let opts = ColumnOptions { p_delta: !self.no_p_delta, ..Default::default() };
-        let r = simulate_fibre_column(&fs, h, m, p, self.zeta, motion, self.tail.min(10.0), opts)
-            .context(format!("fibre column of {}", path.display()))?;
-        Printed::json(&outputs::fibre_json(&r, p, !self.no_p_delta))
+        let response = simulate_fibre_column(&fs, h, m, p, self.zeta, motion, self.tail.min(10.0), opts)
+            .with_context(|| format!("fibre column of {}", path.display()))?;
+        Ok(Simulated::Fibre { response, axial_load_n: p, p_delta: !self.no_p_delta })
     }
 }
