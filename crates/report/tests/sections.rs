@@ -29,7 +29,7 @@ fn analysis() -> &'static (StudyConfig, Analysis) {
         let inp = run::prepare(&cfg).unwrap();
         let csv = dir.join("cases.csv");
         let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
-        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), failures).unwrap();
+        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), None, failures).unwrap();
         std::fs::remove_dir_all(&dir).ok();
         (cfg, a)
     })

@@ -182,6 +182,38 @@ impl Bridge {
     }
 }
 
+impl Bridge {
+    /// The same bridge with its footing resized to the slenderness `alpha_rad` at the
+    /// same effective height (as `rockfrag assess` sweeps alpha): b = H_e tan(alpha), the
+    /// footing ratio 2b / b_c, R = H_e / cos(alpha), f_r = sqrt(g / R), and the footing
+    /// block's mass and rotary inertia (`properties`' rule: the block's concrete under the
+    /// assumptions `a` plus the lower half of the column, kept as the population computed
+    /// it). The column, the deck and every stiffness,
+    /// strength and period stay as they are (also a rocking column given the fibre
+    /// column's stiffness).
+    pub fn with_alpha(&self, alpha_rad: f64, a: &Assumptions) -> Result<Bridge> {
+        if !(alpha_rad.is_finite() && alpha_rad > 0.0 && alpha_rad < std::f64::consts::FRAC_PI_4) {
+            return Err(crate::error::invalid("alpha_rad", format!("{alpha_rad} is outside (0, pi/4)")));
+        }
+        let mut out = self.clone();
+        let (s, p) = (&mut out.sample, &mut out.props);
+        let he = p.he_m;
+        let b = he * alpha_rad.tan();
+        let hf = p.footing_height_m;
+        let block = |b: f64| a.concrete_unit_weight_kn_m3 * 1e3 / G * 4.0 * b * b * hf;
+        // The lower half of the column, as the population computed it.
+        let mass = p.footing_mass_kg - block(p.b_m) + block(b);
+        s.footing_ratio = 2.0 * b / s.col_width_m;
+        p.b_m = b;
+        p.alpha_rad = alpha_rad;
+        p.r_m = he.hypot(b);
+        p.fr_rad_s = (G / p.r_m).sqrt();
+        p.footing_mass_kg = mass;
+        p.footing_inertia_kg_m2 = mass * (4.0 * b * b + hf * hf) / 12.0;
+        Ok(out)
+    }
+}
+
 /// The sampled population with the LHS correlation report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Population {
@@ -459,5 +491,41 @@ mod tests {
         assert_relative_eq!(cantilever_stiffness_n_m(6.0, 6.0, 1e9), 3e9 / 216.0, max_relative = 1e-12);
         // Moment-load limit check: the rigid segment only softens the support point.
         assert!(cantilever_stiffness_n_m(6.0, 7.0, 1e9) < 3e9 / 343.0 * 1.2);
+    }
+
+    /// `with_alpha` at a bridge's own alpha gives its own footing, ratio, R and f_r (the
+    /// population's rule, to round-off); at twice the footing width b doubles and the
+    /// block's share of the footing mass four-folds, the column untouched.
+    #[test]
+    fn with_alpha_resizes_the_footing_and_nothing_else() {
+        let cfg = PopulationConfig::study_default();
+        let pop = sample_population(&PopulationConfig { n: 8, ..cfg.clone() }).unwrap();
+        for b in &pop.bridges {
+            let same = b.with_alpha(b.props.alpha_rad, &cfg.assumptions).unwrap();
+            for (x, y) in [
+                (same.props.b_m, b.props.b_m),
+                (same.props.r_m, b.props.r_m),
+                (same.props.fr_rad_s, b.props.fr_rad_s),
+                (same.props.footing_mass_kg, b.props.footing_mass_kg),
+                (same.props.footing_inertia_kg_m2, b.props.footing_inertia_kg_m2),
+                (same.sample.footing_ratio, b.sample.footing_ratio),
+            ] {
+                assert_relative_eq!(x, y, max_relative = 1e-9);
+            }
+            let wide = b.with_alpha((2.0 * b.props.alpha_rad.tan()).atan(), &cfg.assumptions).unwrap();
+            assert_relative_eq!(wide.props.b_m, 2.0 * b.props.b_m, max_relative = 1e-12);
+            let a = &cfg.assumptions;
+            let block = |bb: f64| a.concrete_unit_weight_kn_m3 * 1e3 / G * 4.0 * bb * bb * b.props.footing_height_m;
+            assert_relative_eq!(
+                wide.props.footing_mass_kg - block(wide.props.b_m),
+                b.props.footing_mass_kg - block(b.props.b_m),
+                max_relative = 1e-9
+            );
+            assert_eq!(
+                (wide.props.k_n_m, wide.props.omega_n_rad_s, wide.props.he_m),
+                (b.props.k_n_m, b.props.omega_n_rad_s, b.props.he_m)
+            );
+        }
+        assert!(pop.bridges[0].with_alpha(0.9, &cfg.assumptions).unwrap_err().to_string().contains("0.9"));
     }
 }

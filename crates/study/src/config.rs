@@ -182,6 +182,11 @@ pub struct StudyConfig {
     /// Every model set checked against direct simulation on held-out bridges
     /// (`crate::validation`; None: not run, `rockfrag study --validate` sets the default).
     pub validation: Option<Validation>,
+    /// Training cases where the decision is made (`crate::run::decision`; None: the
+    /// cloud alone, as the paper): multiple-stripe cases of some of the population's
+    /// bridges at each alpha of a sweep, which the study's own model sets (stepwise,
+    /// held-out selection) learn from beside the cloud; the paper's forms keep the cloud.
+    pub decision_cases: Option<DecisionCases>,
 }
 
 impl StudyConfig {
@@ -319,6 +324,9 @@ impl StudyConfig {
         if let Some(v) = &self.validation {
             v.check()?;
         }
+        if let Some(d) = &self.decision_cases {
+            d.parse(self.n_bridges)?;
+        }
         if !(self.decision_tolerance.is_finite() && (0.0..1.0).contains(&self.decision_tolerance)) {
             bail!("decision_tolerance must lie in [0, 1), got {}", self.decision_tolerance);
         }
@@ -418,6 +426,47 @@ impl Validation {
         }
         parse_alphas(&self.alphas).map_err(|e| crate::StudyError::Invalid(format!("validation: {e}")))?;
         Ok(())
+    }
+}
+
+/// Training cases where decisions are made (issue 39, item 4): `bridges` of the
+/// population's bridges (evenly spaced ids), each copied at every alpha of `alphas` with
+/// its footing resized (`Bridge::with_alpha`), under `records` records of the study's
+/// motion set per PGV stripe of `stripes`, each drawn at random (one seeded stream per
+/// bridge) among the records whose scale factor to the level lies within the stripes'
+/// caps [0.2, 5]. One motion is one as-built analysis and one rocking analysis per
+/// alpha (the main impact rule).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DecisionCases {
+    /// Bridges of the population copied (at most the population's).
+    pub bridges: usize,
+    /// Records per bridge and stripe.
+    pub records: usize,
+    /// Stripes `pgv:FROM:TO:N`.
+    pub stripes: String,
+    /// The sweep `FROM:TO:N`, as `rockfrag assess --alphas`.
+    pub alphas: String,
+    /// Seed of the record draws.
+    pub seed: u64,
+}
+
+impl DecisionCases {
+    /// The stripes and the alphas, parsed and checked against a population of
+    /// `n_bridges`.
+    pub fn parse(&self, n_bridges: usize) -> Result<(Stripes, Vec<f64>)> {
+        let bad = |e: rockfrag_assess::AssessError| crate::StudyError::Invalid(format!("decision_cases: {e}"));
+        if self.bridges == 0 || self.bridges > n_bridges {
+            bail!("decision_cases: bridges {}: must lie in 1..={n_bridges} (the population's bridges)", self.bridges);
+        }
+        if self.records == 0 {
+            bail!("decision_cases: records 0: at least one record per bridge and stripe");
+        }
+        let st = Stripes::parse(&self.stripes).map_err(bad)?;
+        if st.im != StripeIm::Pgv {
+            bail!("decision_cases: stripes {:?}: the model sets are PGV models; use pgv:FROM:TO:N", self.stripes);
+        }
+        Ok((st, parse_alphas(&self.alphas).map_err(bad)?))
     }
 }
 

@@ -11,6 +11,8 @@
 //!    simulated), design and record IMs; [`Study::write_motions`]: `motions.csv`;
 //! 3-4. [`Study::run_cases`] (`cases.csv`) or [`Study::run_shard`] (`shards/K-of-N.csv`
 //!    and its metadata), joined by [`Study::merge`];
+//! 4b. [`Study::run_decision_cases`]: `decision_cases.csv`, the training cases across
+//!    alpha where the decision is made;
 //! 5-6. [`Study::analyse`]: learning, bootstrap and every analysis into an [`Analysis`]
 //!    (pure: no file read or written);
 //! 7. [`Study::publish`]: `models*.ron`, `fragility.csv`, `decision.csv`,
@@ -27,6 +29,7 @@
 //! let inputs = study.inputs(Some(out))?; // population, motions, design
 //! study.write_motions(out, &inputs)?;
 //! let failed = study.run_cases(&inputs, out, Default::default(), &NoProgress)?;
+//! study.run_decision_cases(&inputs, out, &NoProgress)?; // decision_cases.csv
 //! let (analysis, _times) = study.analyse(&inputs, out, failed)?; // no file written
 //! println!("{:?}", analysis.results.summary.design_answer);
 //! # Ok::<(), rockfrag_study::StudyError>(())
@@ -195,10 +198,31 @@ impl Study {
         run::merge(dir, format)
     }
 
-    /// Stages 5-6 on `out/cases.csv`: learning, bootstrap and every analysis.
+    /// Stage 4b: the training cases where the decision is made
+    /// (`cfg.decision_cases`, [`run::decision`]) into `out/decision_cases.csv`; returns
+    /// their rows (0, and nothing written, without them).
+    pub fn run_decision_cases(&self, inp: &Inputs, out: &Path, progress: &dyn Progress) -> Result<usize> {
+        run::decision::run_decision_cases(&self.cfg, inp, out, progress)
+    }
+
+    /// Stages 5-6 on `out/cases.csv` (and `out/decision_cases.csv` when the
+    /// configuration has decision cases): learning, bootstrap and every analysis.
     pub fn analyse(&self, inp: &Inputs, out: &Path, failures: usize) -> Result<(Analysis, StageTimes)> {
         let table = Table::read_for_analysis(&out.join("cases.csv"))?;
-        analysis::analyse(&self.cfg, inp, table, failures)
+        let decision = match &self.cfg.decision_cases {
+            None => None,
+            Some(_) => {
+                let p = out.join(run::decision::DECISION_CASES_FILE);
+                if !p.exists() {
+                    return Err(StudyError::Invalid(format!(
+                        "{}: the configuration has decision_cases but this file is missing (run Study::run_decision_cases first)",
+                        p.display()
+                    )));
+                }
+                Some(Table::read_for_analysis(&p)?)
+            }
+        };
+        analysis::analyse(&self.cfg, inp, table, decision, failures)
     }
 
     /// Stage 6b: the Fig. 21 bridge by direct multiple-stripe simulation on the study's
@@ -331,6 +355,10 @@ impl Study {
         t_all: Instant,
         progress: &dyn Progress,
     ) -> Result<Option<crate::analysis::answer::StudyAnswer>> {
+        let t = Instant::now();
+        if self.run_decision_cases(inp, out, progress)? > 0 {
+            times.push(("training cases across alpha (decision cases)", t.elapsed().as_secs_f64()));
+        }
         progress.start(&format!("learning, {} bootstrap replicates and the analyses", self.cfg.bootstrap), 0);
         let analysed = self.analyse(inp, out, failures);
         progress.finish();

@@ -36,7 +36,7 @@ fn study() -> &'static (StudyConfig, String, Analysis) {
         let csv = dir.join("cases.csv");
         let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
         let text = std::fs::read_to_string(&csv).unwrap();
-        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), failures).unwrap();
+        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), None, failures).unwrap();
         std::fs::remove_dir_all(&dir).ok();
         (cfg, text, a)
     })

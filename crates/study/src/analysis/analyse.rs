@@ -62,18 +62,20 @@ pub fn analyse(
     cfg: &StudyConfig,
     inp: &Inputs,
     table: Table,
+    decision: Option<Table>,
     failures: usize,
 ) -> Result<(Analysis, Vec<(&'static str, f64)>)> {
     let mut times = Vec::new();
     let t = std::time::Instant::now();
-    let learned = learning::learn(cfg, &table, Rule::Main)?;
+    let learned = learning::learn(cfg, &table, decision.as_ref(), Rule::Main)?;
     let mut others = Vec::new();
     for r in cfg.other_rules() {
-        others.push((r, learning::learn(cfg, &table, Rule::Other(r))?));
+        // The decision cases are analysed under the main rule only.
+        others.push((r, learning::learn(cfg, &table, None, Rule::Other(r))?));
     }
     times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
     let t = std::time::Instant::now();
-    let boot = learning::bootstrap(cfg, &table, Rule::Main, &learned)?;
+    let boot = learning::bootstrap(cfg, &table, decision.as_ref(), Rule::Main, &learned)?;
     times.push(("bootstrap (every model refitted on each resample)", t.elapsed().as_secs_f64()));
     let t = std::time::Instant::now();
     let caps = Capacities::default();

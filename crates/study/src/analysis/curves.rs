@@ -212,8 +212,8 @@ pub fn bootstrap_cases_curves(
 ) -> Result<String> {
     use super::learning::{Rule, bootstrap, learn};
     rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
-    let learned = learn(cfg, table, Rule::Main)?;
-    let boot = bootstrap(cfg, table, Rule::Main, &learned)?;
+    let learned = learn(cfg, table, None, Rule::Main)?;
+    let boot = bootstrap(cfg, table, None, Rule::Main, &learned)?;
     let caps = Capacities::default();
     let curves = Curves::new(pgvs.to_vec(), Method::ClosedForm, &caps, &boot.paper_form);
     Ok(banded_curves_csv(&curves.at(&learned.paper_form, case)?, &curves.replicates(case)?))

@@ -98,7 +98,14 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
             }),
         ));
     }
-    row.rocking = Some(RockingCells {
+    row.rocking = Some(rocking_cells(&r));
+    row.asbuilt = Some(main);
+    Ok(row)
+}
+
+/// The main rule's cells of a rocking response.
+pub(crate) fn rocking_cells(r: &rockfrag_dynamics::RockingResponse) -> RockingCells {
+    RockingCells {
         class: r.class,
         drift_ratio: r.drift_ratio,
         u_max_m: r.u_max_m,
@@ -113,9 +120,7 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
         landings_corner: r.landings_corner,
         truncated_sequences: r.truncated_sequences,
         coarse_sampling: r.coarse_sampling,
-    });
-    row.asbuilt = Some(main);
-    Ok(row)
+    }
 }
 
 /// The as-built column of case `c` under `motion`: the SDOF column of the bridge's
@@ -123,7 +128,7 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
 /// deck mass sits; the deck segment from H to H_e taken as column adds 0.1 % to the
 /// flexibility of a rigid segment, see `cantilever_stiffness_n_m`), with P-Delta, the
 /// deck weight as axial load and the bridge's damping ratio.
-fn asbuilt(
+pub(crate) fn asbuilt(
     cfg: &StudyConfig,
     inp: &Inputs,
     c: &Case,

@@ -16,6 +16,8 @@ use std::path::Path;
 pub struct Inputs {
     /// Bridges by id.
     pub bridges: Vec<Bridge>,
+    /// The population's assumptions (cover, bars, footing block, concrete weight).
+    pub assumptions: rockfrag_sampling::Assumptions,
     /// Cases by id.
     pub cases: Vec<Case>,
     /// Records by suite index.
@@ -157,6 +159,7 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         Vec::new()
     };
     Ok(Inputs {
+        assumptions: pcfg.assumptions.clone(),
         motion_store,
         motion_set_s,
         columns,

@@ -3,6 +3,7 @@
 //! set stored once in the study directory.
 
 mod case;
+pub mod decision;
 mod inputs;
 pub mod merge;
 pub mod motion_store;

@@ -174,9 +174,6 @@ const CASE: [Col<CaseRow>; 4] = [
     col("scale_factor", Float, |r| num(r.scale_factor)),
 ];
 
-/// An analysed case's main-rule and as-built responses.
-type Analysed = (RockingCells, AsBuiltCells);
-
 /// Kinds of the population columns (`Bridge::CSV_COLUMNS` without `bridge_id`).
 fn bridge_kind(name: &str) -> ColumnKind {
     match name {
@@ -186,26 +183,31 @@ fn bridge_kind(name: &str) -> ColumnKind {
     }
 }
 
-/// The main rule's and the as-built columns.
-const RESPONSE: [Col<Analysed>; 18] = [
-    col("class", Class, |(r, _)| r.class.as_str().to_string()),
-    col("drift_ratio", Float, |(r, _)| num(r.drift_ratio)),
-    col("u_max_m", Float, |(r, _)| num(r.u_max_m)),
-    col("theta_ratio", Float, |(r, _)| num(r.theta_ratio)),
-    col("theta_max_rad", Float, |(r, _)| num(r.theta_max_rad)),
-    col("impacts", Int, |(r, _)| r.impacts.to_string()),
-    col("impacts_1pct", Int, |(r, _)| r.impacts_1pct.to_string()),
-    col("uplift_time_s", Float, |(r, _)| opt(r.uplift_time_s)),
-    col("overturn_time_s", Float, |(r, _)| opt(r.overturn_time_s)),
-    col("energy_gain_impacts", Int, |(r, _)| r.energy_gain_impacts.to_string()),
-    col("landings_flat", Int, |(r, _)| r.landings_flat.to_string()),
-    col("landings_corner", Int, |(r, _)| r.landings_corner.to_string()),
-    col("truncated_sequences", Int, |(r, _)| r.truncated_sequences.to_string()),
-    col("coarse_sampling", Int, |(r, _)| u8::from(r.coarse_sampling).to_string()),
-    col("asbuilt_drift_ratio", Float, |(_, a)| num(a.drift_ratio)),
-    col("asbuilt_ductility", Float, |(_, a)| num(a.ductility)),
-    col("asbuilt_residual_m", Float, |(_, a)| num(a.residual_m)),
-    col("asbuilt_collapsed", Int, |(_, a)| u8::from(a.collapsed).to_string()),
+/// The main rule's columns.
+const ROCKING: [Col<RockingCells>; 14] = [
+    col("class", Class, |r| r.class.as_str().to_string()),
+    col("drift_ratio", Float, |r| num(r.drift_ratio)),
+    col("u_max_m", Float, |r| num(r.u_max_m)),
+    col("theta_ratio", Float, |r| num(r.theta_ratio)),
+    col("theta_max_rad", Float, |r| num(r.theta_max_rad)),
+    col("impacts", Int, |r| r.impacts.to_string()),
+    col("impacts_1pct", Int, |r| r.impacts_1pct.to_string()),
+    col("uplift_time_s", Float, |r| opt(r.uplift_time_s)),
+    col("overturn_time_s", Float, |r| opt(r.overturn_time_s)),
+    col("energy_gain_impacts", Int, |r| r.energy_gain_impacts.to_string()),
+    col("landings_flat", Int, |r| r.landings_flat.to_string()),
+    col("landings_corner", Int, |r| r.landings_corner.to_string()),
+    col("truncated_sequences", Int, |r| r.truncated_sequences.to_string()),
+    col("coarse_sampling", Int, |r| u8::from(r.coarse_sampling).to_string()),
+];
+
+/// The as-built column's columns (beside the main rule's: a decision case at the
+/// sweep's later alphas has a rocking response and no as-built one).
+const ASBUILT: [Col<AsBuiltCells>; 4] = [
+    col("asbuilt_drift_ratio", Float, |a| num(a.drift_ratio)),
+    col("asbuilt_ductility", Float, |a| num(a.ductility)),
+    col("asbuilt_residual_m", Float, |a| num(a.residual_m)),
+    col("asbuilt_collapsed", Int, |a| u8::from(a.collapsed).to_string()),
 ];
 
 /// The other as-built model's columns, `asbuilt_<model>_` prefixed.
@@ -257,7 +259,8 @@ impl CaseRow {
         let mut h = named(&CASE.iter().map(|c| (c.name, c.kind)).collect::<Vec<_>>());
         h.extend(Bridge::CSV_COLUMNS[1..].iter().map(|n| (n.to_string(), bridge_kind(n))));
         h.extend(IntensityMeasures::COLUMNS.iter().map(|n| (n.to_string(), im_kind(n))));
-        h.extend(RESPONSE.iter().map(|c| (c.name.to_string(), c.kind)));
+        h.extend(ROCKING.iter().map(|c| (c.name.to_string(), c.kind)));
+        h.extend(ASBUILT.iter().map(|c| (c.name.to_string(), c.kind)));
         for r in cfg.other_rules() {
             h.extend(OTHER_RULE.iter().map(|c| (format!("{}_{}", c.name, r.as_str()), c.kind)));
         }
@@ -281,7 +284,8 @@ impl CaseRow {
     /// configuration): every rule's suffix, both as-built models' prefix and the stripe
     /// columns included; an unknown column is read as a number.
     pub fn kind_of(name: &str) -> ColumnKind {
-        let fixed = CASE.iter().map(|c| (c.name, c.kind)).chain(RESPONSE.iter().map(|c| (c.name, c.kind)));
+        let fixed = CASE.iter().map(|c| (c.name, c.kind)).chain(ROCKING.iter().map(|c| (c.name, c.kind)));
+        let fixed = fixed.chain(ASBUILT.iter().map(|c| (c.name, c.kind)));
         let fixed = fixed.chain(STRIPE.iter().map(|c| (c.name, c.kind))).chain([(STATUS.name, STATUS.kind)]);
         if let Some((_, k)) = fixed.into_iter().find(|(n, _)| *n == name) {
             return k;
@@ -325,11 +329,8 @@ impl CaseRow {
             row.extend(v.iter().enumerate().map(|(i, x)| if i == 0 { ims.npts.to_string() } else { num(*x) }));
         }
         row.resize(width, String::new());
-        let analysed = match (&self.rocking, &self.asbuilt) {
-            (Some(r), Some(a)) => Some((r.clone(), a.clone())),
-            _ => None,
-        };
-        cells_of(&RESPONSE, analysed.as_ref(), &mut row);
+        cells_of(&ROCKING, self.rocking.as_ref(), &mut row);
+        cells_of(&ASBUILT, self.asbuilt.as_ref(), &mut row);
         for rule in cfg.other_rules() {
             let cells = self.other_rules.iter().find(|(r, _)| *r == rule).and_then(|(_, c)| c.as_ref());
             cells_of(&OTHER_RULE, cells, &mut row);

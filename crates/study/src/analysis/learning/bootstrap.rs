@@ -9,6 +9,9 @@ use crate::{Context, Result, bail};
 use rockfrag_fragility::{ModelSet, Predictor};
 use rockfrag_learn::{Criterion, Family, Weights, fit_logistic, fit_ols, stepwise};
 
+/// The stream of the decision cases' resamples (beside the cloud's).
+const DECISION_STREAM: u64 = 0xDEC1_5104;
+
 /// The bootstrap of a study's models: B replicate model sets of the paper forms and of
 /// the stepwise models.
 #[derive(Debug)]
@@ -31,24 +34,38 @@ pub struct Bootstrap {
 /// resample with too few cases of a class for a refit (rare: the models are fitted only
 /// on twice that many) is left out and counted with the replicates whose Firth fit does
 /// not converge (counted, never fatal: issue 39).
-pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned) -> Result<Bootstrap> {
+pub fn bootstrap(
+    cfg: &StudyConfig,
+    table: &Table,
+    decision: Option<&Table>,
+    rule: Rule,
+    learned: &Learned,
+) -> Result<Bootstrap> {
     use rayon::prelude::*;
     rockfrag_learn::bootstrap::check_replicates(cfg.bootstrap)?;
-    let r = rows(table, rule)?;
-    let n = r.len();
+    let r = rows(table, decision, rule)?;
+    let (n, n_decision) = (r.n_cloud, r.len() - r.n_cloud);
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
     let out: Vec<Option<(ModelSet, ModelSet, usize)>> = (0..cfg.bootstrap as u64)
         .into_par_iter()
         .map(|rep| -> Result<Option<(ModelSet, ModelSet, usize)>> {
-            let pool = rockfrag_learn::bootstrap::resample(n, rep, cfg.bootstrap_seed);
+            // The cloud resampled as without decision cases (the paper forms' replicates
+            // are the cloud's alone), the decision cases on a stream of their own.
+            let mut pool = rockfrag_learn::bootstrap::resample(n, rep, cfg.bootstrap_seed);
+            if n_decision > 0 {
+                let seed = rockfrag_learn::seed::stream_seed(cfg.bootstrap_seed, DECISION_STREAM);
+                pool.extend(rockfrag_learn::bootstrap::resample(n_decision, rep, seed).into_iter().map(|i| n + i));
+            }
             let sp = specs(&r, &pool);
             let mut firth = 0usize;
             let mut sets = Vec::new();
-            for reps in [&learned.paper_form_reports, &learned.stepwise_reports] {
+            for (k, reps) in [&learned.paper_form_reports, &learned.stepwise_reports].into_iter().enumerate() {
                 let mut fits: Vec<Coefs> = Vec::new();
                 for m in reps {
                     let s = sp.iter().find(|s| s.key == m.key).expect("six specs");
-                    if s.idx.len() < bootstrap_min_rows(s.logistic) {
+                    // The paper forms learn from the cloud alone.
+                    let idx = if k == 0 { &s.cloud } else { &s.idx };
+                    if idx.len() < bootstrap_min_rows(s.logistic) {
                         // A resample with too few cases of the class for a refit: left out
                         // and counted with the non-converged ones (at most 10 %).
                         return Ok(None);
@@ -60,9 +77,9 @@ pub fn bootstrap(cfg: &StudyConfig, table: &Table, rule: Rule, learned: &Learned
                         .map(|p| Predictor::from_name(p).with_context(|| format!("unknown predictor {p}")))
                         .collect::<Result<_>>()?;
                     let (d, keep, _, _) = if reselect {
-                        dataset(&r, &s.idx, &*s.y, &pool_of(s.key), false)?
+                        dataset(&r, idx, &*s.y, &pool_of(s.key), false)?
                     } else {
-                        dataset(&r, &s.idx, &*s.y, &fixed, true)?
+                        dataset(&r, idx, &*s.y, &fixed, true)?
                     };
                     let w = m.minority_weight.map(Weights::Minority).unwrap_or(Weights::Unit);
                     let preds = if reselect {

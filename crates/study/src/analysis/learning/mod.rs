@@ -8,17 +8,18 @@ use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
 use rockfrag_learn::{
-    Criterion, Dataset, Family, Fit, SelectionStep, WeightPoint, Weights, cv_logistic, cv_ols, fit_logistic, fit_ols,
-    stepwise, weight_sensitivity,
+    Criterion, Dataset, Family, Fit, SelectionStep, WeightPoint, Weights, stepwise, weight_sensitivity,
 };
 
 mod bootstrap;
 mod calibration;
+mod fits;
 mod report;
 mod scenarios;
 pub use bootstrap::{Bootstrap, bootstrap};
 pub use calibration::Calibration;
 use calibration::{BRIDGE_COLUMN, bridge_folds, calibration};
+use fits::{logit_report, ols_report};
 pub use report::ModelReport;
 use scenarios::scenario_at;
 pub use scenarios::table_scenarios;
@@ -123,8 +124,10 @@ pub struct Learned {
     /// Models that could not be fitted (key, reason); the model sets use the paper's
     /// equation for them.
     pub not_fitted: Vec<(String, String)>,
-    /// Class counts (full contact, rocking, overturned).
+    /// Class counts of the cloud (full contact, rocking, overturned).
     pub classes: (usize, usize, usize),
+    /// Class counts of the decision cases (None without them).
+    pub decision_classes: Option<(usize, usize, usize)>,
     /// Rows whose analyses failed.
     pub failed: usize,
     /// Exploratory stepwise selections over the full IM pool (key, selected).
@@ -157,21 +160,26 @@ impl Rule {
     }
 }
 
-/// The analysed cases of one rule: their classes and responses, and the table's IM and
+/// The analysed cases of one rule: their classes and responses, and the tables' IM and
 /// bridge columns, from which each case's [`Scenario`] is built when a predictor needs
-/// it (nothing is copied per case: a 10^6-case table is learned in place).
+/// it (nothing is copied per case: a 10^6-case table is learned in place). The cloud's
+/// cases come first (`n_cloud`), the decision cases after them
+/// (`crate::run::decision`).
 struct Rows<'t> {
-    /// Table row of each analysed case.
-    at: Vec<usize>,
+    /// (table, row) of each analysed case.
+    at: Vec<(usize, usize)>,
     class: Vec<ResponseClass>,
     drift: Vec<f64>,
     theta: Vec<f64>,
     asbuilt: Vec<f64>,
+    /// Failed or unanalysed rows of the cloud.
     failed: usize,
-    /// The 20 scenario columns, in the order of [`Rows::scen`].
-    cols: [&'t [f64]; 20],
-    /// The table's `bridge_id` column (the groups of the grouped folds).
+    /// The 20 scenario columns of each table, in the order of [`Rows::scen`].
+    cols: Vec<[&'t [f64]; 20]>,
+    /// The bridge of each analysed case (the groups of the grouped folds).
     bridge: Vec<f64>,
+    /// Analysed cases of the cloud (the first ones).
+    n_cloud: usize,
 }
 
 impl Rows<'_> {
@@ -182,39 +190,66 @@ impl Rows<'_> {
 
     /// The scenario of analysed case `k` (accelerations from g to m/s^2).
     fn scen(&self, k: usize) -> Scenario {
-        scenario_at(&self.cols, self.at[k])
+        let (t, i) = self.at[k];
+        scenario_at(&self.cols[t], i)
+    }
+
+    /// Whether analysed case `k` is one of the cloud's.
+    fn in_cloud(&self, k: usize) -> bool {
+        k < self.n_cloud
     }
 }
 
-fn rows(t: &Table, rule: Rule) -> Result<Rows<'_>> {
-    rows_with(t, rule, "asbuilt_drift_ratio")
+/// The analysed cases of the cloud `t` and, where given, of the decision cases.
+fn rows<'a>(t: &'a Table, decision: Option<&'a Table>, rule: Rule) -> Result<Rows<'a>> {
+    let tables: Vec<&Table> = std::iter::once(t).chain(decision).collect();
+    rows_with(&tables, rule, "asbuilt_drift_ratio")
 }
 
-/// [`rows`] with the as-built drift read from the column `asbuilt`.
-fn rows_with<'a>(t: &'a Table, rule: Rule, asbuilt: &str) -> Result<Rows<'a>> {
+/// [`rows`] of `tables` (the cloud first) with the as-built drift read from the column
+/// `asbuilt`.
+fn rows_with<'a>(tables: &[&'a Table], rule: Rule, asbuilt: &str) -> Result<Rows<'a>> {
     let sfx = rule.suffix();
-    let status = t.status()?;
-    let class = t.class(&format!("class{sfx}"))?;
-    let drift = t.f(&format!("drift_ratio{sfx}"))?;
-    let theta = t.f(&format!("theta_ratio{sfx}"))?;
-    let asb = t.f(asbuilt)?;
-    let mut cols: [&[f64]; 20] = [&[]; 20];
-    for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
-        *c = t.floats(name)?;
-    }
-    let bridge = t.f("bridge_id")?.into_owned();
-    let mut out =
-        Rows { at: vec![], class: vec![], drift: vec![], theta: vec![], asbuilt: vec![], failed: 0, cols, bridge };
-    for i in 0..t.n {
-        let (CaseStatus::Ok, Some(c)) = (status[i], class[i]) else {
-            out.failed += 1;
-            continue;
-        };
-        out.at.push(i);
-        out.class.push(c);
-        out.drift.push(drift[i]);
-        out.theta.push(theta[i]);
-        out.asbuilt.push(asb[i]);
+    let mut out = Rows {
+        at: vec![],
+        class: vec![],
+        drift: vec![],
+        theta: vec![],
+        asbuilt: vec![],
+        failed: 0,
+        cols: vec![],
+        bridge: vec![],
+        n_cloud: 0,
+    };
+    for (ti, t) in tables.iter().enumerate() {
+        let status = t.status()?;
+        let class = t.class(&format!("class{sfx}"))?;
+        let drift = t.f(&format!("drift_ratio{sfx}"))?;
+        let theta = t.f(&format!("theta_ratio{sfx}"))?;
+        let asb = t.f(asbuilt)?;
+        let bridge = t.f("bridge_id")?;
+        let mut cols: [&[f64]; 20] = [&[]; 20];
+        for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
+            *c = t.floats(name)?;
+        }
+        out.cols.push(cols);
+        for i in 0..t.n {
+            let (CaseStatus::Ok, Some(c)) = (status[i], class[i]) else {
+                if ti == 0 {
+                    out.failed += 1;
+                }
+                continue;
+            };
+            out.at.push((ti, i));
+            out.class.push(c);
+            out.drift.push(drift[i]);
+            out.theta.push(theta[i]);
+            out.asbuilt.push(asb[i]);
+            out.bridge.push(bridge[i]);
+        }
+        if ti == 0 {
+            out.n_cloud = out.at.len();
+        }
     }
     Ok(out)
 }
@@ -263,7 +298,7 @@ fn dataset(
     drop(vals);
     // The bridge of each row, for folds grouped by bridge (not a predictor).
     names.push(BRIDGE_COLUMN.to_string());
-    cols.push(ok.iter().map(|&k| r.bridge[r.at[idx[k]]]).collect());
+    cols.push(ok.iter().map(|&k| r.bridge[idx[k]]).collect());
     let keep = keep.into_iter().map(|j| pool[j]).collect();
     Ok((Dataset::new(names, cols)?, keep, dropped, excluded))
 }
@@ -305,7 +340,10 @@ pub const HELD_OUT_MAX_ROWS: usize = 20_000;
 
 struct Spec<'a> {
     key: &'a str,
+    /// The model's cases: the cloud's and the decision cases'.
     idx: Vec<usize>,
+    /// The cloud's cases alone (the paper's forms).
+    cloud: Vec<usize>,
     y: Box<dyn Fn(usize) -> f64 + 'a>,
     logistic: bool,
     paper: Vec<Predictor>,
@@ -319,12 +357,13 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
     use ResponseClass::{FullContact, Overturned, Rocking};
     let of = |c: ResponseClass| -> Vec<usize> { pool.iter().cloned().filter(|&i| r.class[i] == c).collect() };
     let up: Vec<usize> = pool.iter().cloned().filter(|&i| r.class[i] != FullContact).collect();
-    vec![
+    let mut out = vec![
         Spec {
             key: "p_uplift",
             idx: pool.to_vec(),
             y: Box::new(|i| if r.class[i] == FullContact { 0.0 } else { 1.0 }),
             logistic: true,
+            cloud: vec![],
             paper: vec![LnPgvOverGTanA],
         },
         Spec {
@@ -332,6 +371,7 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: up,
             y: Box::new(|i| if r.class[i] == Overturned { 1.0 } else { 0.0 }),
             logistic: true,
+            cloud: vec![],
             paper: vec![LnFrPgvOverGTanA],
         },
         Spec {
@@ -339,6 +379,7 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(FullContact),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
+            cloud: vec![],
             paper: vec![LnPgvOverWnHe],
         },
         Spec {
@@ -346,6 +387,7 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(Rocking),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
+            cloud: vec![],
             paper: vec![LnGTanAOverWn2He, LnPgvOverFrHe],
         },
         Spec {
@@ -353,6 +395,7 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(Rocking),
             y: Box::new(|i| r.theta[i].ln()),
             logistic: false,
+            cloud: vec![],
             paper: vec![LnOmegaVTerm, LnTanA, LnFrCav2OverG, LnFrPgvOverG],
         },
         Spec {
@@ -360,9 +403,18 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: pool.to_vec(),
             y: Box::new(|i| r.asbuilt[i].ln()),
             logistic: false,
+            cloud: vec![],
             paper: vec![LnPgvOverWnHe, LnOmegaPTerm, LnGOverWn2He, LnZeta],
         },
-    ]
+    ];
+    for s in &mut out {
+        // A decision case's as-built response is on its sweep's first alpha only.
+        if s.key == "drift_asbuilt" {
+            s.idx.retain(|&i| r.in_cloud(i) || r.asbuilt[i].is_finite());
+        }
+        s.cloud = s.idx.iter().copied().filter(|&i| r.in_cloud(i)).collect();
+    }
+    out
 }
 
 /// One fitted model: key, predictors, coefficients, residual variance (OLS).
@@ -398,7 +450,7 @@ fn model_set_from(fits: &[Coefs], name: &str, notes: String, fallback: &ModelSet
 /// Eq. (15) refitted on the as-built drift of the column `asbuilt` (the other as-built
 /// model's `asbuilt_<model>_drift_ratio`): (paper form, stepwise) reports.
 pub fn asbuilt_refit(cfg: &StudyConfig, table: &Table, asbuilt: &str) -> Result<(ModelReport, ModelReport)> {
-    let r = rows_with(table, Rule::Main, asbuilt)?;
+    let r = rows_with(&[table], Rule::Main, asbuilt)?;
     let all: Vec<usize> = (0..r.len()).collect();
     let specs = specs(&r, &all);
     let s = specs.iter().find(|s| s.key == "drift_asbuilt").context("the as-built model")?;
@@ -421,165 +473,6 @@ pub(super) fn bootstrap_min_rows(logistic: bool) -> usize {
     if logistic { 20 } else { 10 }
 }
 
-fn ols_report(
-    cfg: &StudyConfig,
-    key: &str,
-    how: &str,
-    d: &Dataset,
-    preds: &[String],
-    dropped: usize,
-    excluded: Vec<String>,
-) -> Result<ModelReport> {
-    let f = fit_ols(d, "y", preds)?;
-    let cv = cv_ols(d, "y", preds, cfg.folds, cfg.cv_seed)?;
-    let y = d.column("y")?;
-    Ok(ModelReport {
-        key: key.into(),
-        how: how.into(),
-        n: f.n,
-        dropped_rows: dropped,
-        excluded,
-        predictors: f.predictors.clone(),
-        coefficients: f.coefficients.clone(),
-        std_errors: f.std_errors.clone(),
-        p_values: f.p_values.clone(),
-        r2: Some(f.r2),
-        residual_variance: Some(f.residual_variance),
-        accuracy_recall: None,
-        cv_r2: Some(cv.r2),
-        cv_accuracy_recall: None,
-        minority_weight: None,
-        oof: cv.predictions.iter().zip(y).map(|(p, a)| (*p, *a)).collect(),
-    })
-}
-
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the one logistic report builder, shared by the stepwise and paper-form fits"
-)]
-fn logit_report(
-    cfg: &StudyConfig,
-    key: &str,
-    how: &str,
-    d: &Dataset,
-    preds: &[String],
-    w: Weights,
-    dropped: usize,
-    excluded: Vec<String>,
-) -> Result<ModelReport> {
-    let f = match fit_logistic(d, "y", preds, w) {
-        Ok(f) => f,
-        // Separated data (the linear-programming test): Firth's penalised fit, said so.
-        Err(rockfrag_learn::LearnError::Separation { kind, predictors, .. }) => {
-            return firth_report(cfg, key, how, d, preds, w, dropped, excluded, kind, &predictors);
-        }
-        Err(e) => return Err(e.into()),
-    };
-    let cv = cv_logistic(d, "y", preds, w, cfg.folds, cfg.cv_seed)?;
-    let fit = Classifier {
-        n: f.n,
-        predictors: &f.predictors,
-        coefficients: &f.coefficients,
-        std_errors: &f.std_errors,
-        p_values: &f.p_values,
-        accuracy_recall: (f.accuracy, f.recall),
-        cv_accuracy_recall: (cv.accuracy, cv.recall),
-    };
-    Ok(classifier_report(key, how.into(), dropped, excluded, fit, w))
-}
-
-/// A fitted classifier's numbers, for its report.
-struct Classifier<'a> {
-    n: usize,
-    predictors: &'a [String],
-    coefficients: &'a [f64],
-    std_errors: &'a [f64],
-    p_values: &'a [f64],
-    accuracy_recall: (f64, f64),
-    cv_accuracy_recall: (f64, f64),
-}
-
-fn classifier_report(
-    key: &str,
-    how: String,
-    dropped: usize,
-    excluded: Vec<String>,
-    f: Classifier,
-    w: Weights,
-) -> ModelReport {
-    ModelReport {
-        key: key.into(),
-        how,
-        n: f.n,
-        dropped_rows: dropped,
-        excluded,
-        predictors: f.predictors.to_vec(),
-        coefficients: f.coefficients.to_vec(),
-        std_errors: f.std_errors.to_vec(),
-        p_values: f.p_values.to_vec(),
-        r2: None,
-        residual_variance: None,
-        accuracy_recall: Some(f.accuracy_recall),
-        cv_r2: None,
-        cv_accuracy_recall: Some(f.cv_accuracy_recall),
-        minority_weight: match w {
-            Weights::Minority(x) => Some(x),
-            Weights::Unit => None,
-        },
-        oof: vec![],
-    }
-}
-
-/// A logistic model fitted by Firth's penalised likelihood because the data are
-/// separated; cross-validated with Firth fits on the training folds.
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the Firth report builder takes what logit_report takes, and the separation"
-)]
-fn firth_report(
-    cfg: &StudyConfig,
-    key: &str,
-    how: &str,
-    d: &Dataset,
-    preds: &[String],
-    w: Weights,
-    dropped: usize,
-    excluded: Vec<String>,
-    kind: &str,
-    separating: &[String],
-) -> Result<ModelReport> {
-    let f = rockfrag_learn::fit_firth(d, "y", preds, w)?;
-    let y = d.column("y")?;
-    let cols: Vec<&[f64]> = preds.iter().map(|p| d.column(p)).collect::<std::result::Result<_, _>>()?;
-    let prob = |coef: &[f64], i: usize| {
-        rockfrag_learn::sigmoid(coef[0] + cols.iter().enumerate().map(|(j, c)| coef[j + 1] * c[i]).sum::<f64>())
-    };
-    let all: Vec<f64> = (0..d.rows()).map(|i| prob(&f.coefficients, i)).collect();
-    let (accuracy, recall) = rockfrag_learn::accuracy_recall(y, &all);
-    let folds = rockfrag_learn::kfold(d.rows(), cfg.folds, cfg.cv_seed)?;
-    let (mut yy, mut pp) = (Vec::new(), Vec::new());
-    for test in &folds {
-        let train: Vec<usize> = (0..d.rows()).filter(|i| !test.contains(i)).collect();
-        let ft = rockfrag_learn::fit_firth(&d.subset(&train), "y", preds, w)?;
-        for &i in test {
-            yy.push(y[i]);
-            pp.push(prob(&ft.coefficients, i));
-        }
-    }
-    let (cva, cvr) = rockfrag_learn::accuracy_recall(&yy, &pp);
-    let how = format!("{how}; Firth's penalised likelihood ({kind} separation by {})", separating.join(", "));
-    let fit = Classifier {
-        n: f.n,
-        predictors: &f.predictors,
-        coefficients: &f.coefficients,
-        std_errors: &f.std_errors,
-        p_values: &f.p_values,
-        accuracy_recall: (accuracy, recall),
-        cv_accuracy_recall: (cva, cvr),
-    };
-    Ok(classifier_report(key, how, dropped, excluded, fit, w))
-}
-
 /// Fits one model: its paper form (with the weight sensitivity of P(O|U)), the stepwise
 /// selection over the fragility pool and the exploratory selection over every IM.
 ///
@@ -593,17 +486,17 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // Twice the bootstrap's minimum, so that a resample of the class falls short of
     // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
     let min_rows = 2 * bootstrap_min_rows(s.logistic);
-    if s.idx.len() < min_rows {
+    if s.cloud.len() < min_rows {
         bail!(
             "only {} cases in the class (at least {min_rows} needed: twice the {} a bootstrap refit needs)",
-            s.idx.len(),
+            s.cloud.len(),
             bootstrap_min_rows(s.logistic)
         );
     }
     // Paper form. Each dataset is dropped before the next is built (a 10^6-case
     // table holds one model's columns at a time).
     let (pf, wts, weighted, calib) = {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &s.paper, true)?;
+        let (d, keep, dropped, excluded) = dataset(r, &s.cloud, &*s.y, &s.paper, true)?;
         let preds = names(&keep);
         let mut wts = None;
         let mut weighted = None;
@@ -684,17 +577,23 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     })
 }
 
-/// Runs stage 5 on `cases.csv` for the given impact rule's responses.
-pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
-    let r = rows(table, rule)?;
+/// Runs stage 5 on `cases.csv` for the given impact rule's responses, with the
+/// decision cases (`decision_cases.csv`, `crate::run::decision`) where given: the
+/// study's own model sets learn from both, the paper's forms from the cloud alone.
+pub fn learn(cfg: &StudyConfig, table: &Table, decision: Option<&Table>, rule: Rule) -> Result<Learned> {
+    let r = rows(table, decision, rule)?;
     let n = r.len();
-    if n < 20 {
-        bail!("only {n} successful cases: too few to learn from");
+    if r.n_cloud < 20 {
+        bail!("only {} successful cases: too few to learn from", r.n_cloud);
     }
     let all: Vec<usize> = (0..n).collect();
     let specs = specs(&r, &all);
-    let count = |c: ResponseClass| r.class.iter().filter(|x| **x == c).count();
-    let classes = (count(ResponseClass::FullContact), count(ResponseClass::Rocking), count(ResponseClass::Overturned));
+    let count = |part: &[ResponseClass]| {
+        let c = |k: ResponseClass| part.iter().filter(|x| **x == k).count();
+        (c(ResponseClass::FullContact), c(ResponseClass::Rocking), c(ResponseClass::Overturned))
+    };
+    let classes = count(&r.class[..r.n_cloud]);
+    let decision_classes = decision.map(|_| count(&r.class[r.n_cloud..]));
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
     let mut sw_reports = Vec::new();
     let mut pf_reports = Vec::new();
@@ -760,6 +659,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, rule: Rule) -> Result<Learned> {
         ),
     )?;
     Ok(Learned {
+        decision_classes,
         held_out: held_out_set,
         held_out_paths: held_out.into_iter().map(|(m, p)| (m.key, p)).collect(),
         held_out_reports,
