@@ -214,6 +214,36 @@ impl AssessBridge {
         self.spec.he_m * alpha_rad.tan()
     }
 
+    /// The footing per unit deck mass as alpha resizes it (the surrogates' footing
+    /// predictors; `rockfrag_fragility::SampleFooting`): the block's, a given footing's,
+    /// or none (zero mass and inertia) when massless.
+    pub fn sample_footing(&self, massless: bool) -> rockfrag_fragility::SampleFooting {
+        let m = self.spec.deck_mass_kg;
+        let none = rockfrag_fragility::SampleFooting {
+            block_per_m2: 0.0,
+            fixed_mass_ratio: 0.0,
+            height_m: 1.0,
+            inertia_ratio_m2: Some(0.0),
+        };
+        match self.spec.footing {
+            _ if massless => none,
+            FootingSpec::Massless => none,
+            FootingSpec::Block { height_m, unit_weight_kn_m3 } => rockfrag_fragility::SampleFooting::block(
+                unit_weight_kn_m3,
+                height_m,
+                self.spec.column.gross_area_m2(),
+                self.spec.column_height_m,
+                m,
+            ),
+            FootingSpec::Given { mass_kg, inertia_kg_m2, height_m } => rockfrag_fragility::SampleFooting {
+                block_per_m2: 0.0,
+                fixed_mass_ratio: mass_kg / m,
+                height_m,
+                inertia_ratio_m2: Some(inertia_kg_m2 / m),
+            },
+        }
+    }
+
     /// The rocking bridge at `alpha_rad` (module docs) with `massless` overriding the
     /// footing.
     pub fn rocking(&self, alpha_rad: f64, massless: bool) -> Result<RockingBridge> {
@@ -254,6 +284,31 @@ pub fn fibre_initial_stiffness_n_m(
 mod tests {
     use super::*;
     use crate::bridge_file::parse_bridge;
+
+    /// The footing the surrogates read is the one the dynamics rocks: at every alpha of
+    /// the Fig. 21 bridge the sample footing's m_f / m and I_f / m equal the rocking
+    /// bridge's, and the fragility crate's default sample case carries the same block.
+    #[test]
+    fn the_surrogates_footing_is_the_rocking_bridges() {
+        let b = BridgeSpec::fig21().unwrap().prepare().unwrap();
+        assert_eq!(b.sample_footing(false), rockfrag_fragility::SampleFooting::fig21());
+        for k in [20.0, 15.0, 10.0, 8.0] {
+            let a = std::f64::consts::PI / k;
+            let f = b.rocking(a, false).unwrap().footing.unwrap();
+            let r = b.spec.he_m / a.cos();
+            let (mass, inertia) = b.sample_footing(false).ratios(b.b_m(a), r);
+            approx::assert_relative_eq!(mass, f.mass_ratio, max_relative = 1e-12);
+            approx::assert_relative_eq!(inertia * r * r, f.inertia_ratio_m2, max_relative = 1e-12);
+        }
+        let d = rockfrag_fragility::SampleCase::default();
+        let (m, _) = d.footing_ratios().unwrap();
+        approx::assert_relative_eq!(
+            m,
+            b.rocking(d.alpha_rad, false).unwrap().footing.unwrap().mass_ratio,
+            max_relative = 1e-9
+        );
+        assert_eq!(b.sample_footing(true).ratios(1.0, 8.0), (0.0, 0.0));
+    }
 
     /// The Fig. 21 bridge has the paper's w_n, f_r at pi/15 and zeta.
     #[test]

@@ -91,8 +91,10 @@ fn values(p: &CurvePoint) -> [f64; 8] {
     [p.p_uplift, p.p_overturn, p.p_column, p.p_impact, a[0], a[1], a[2], a[3]]
 }
 
-/// The scenario of a scaled record at alpha for `bridge`.
-fn scenario(ims: &IntensityMeasures, bridge: &AssessBridge, alpha: f64) -> Scenario {
+/// The scenario of a scaled record at alpha for `bridge` (its footing, or none with
+/// `massless`).
+fn scenario(ims: &IntensityMeasures, bridge: &AssessBridge, alpha: f64, massless: bool) -> Scenario {
+    let footing = bridge.sample_footing(massless).ratios(bridge.b_m(alpha), bridge.spec.he_m / alpha.cos());
     Scenario {
         pgv_m_s: Some(ims.pgv_m_s),
         pga_m_s2: Some(ims.pga_g * G),
@@ -114,11 +116,13 @@ fn scenario(ims: &IntensityMeasures, bridge: &AssessBridge, alpha: f64) -> Scena
         omega_n_rad_s: Some(bridge.omega_n_rad_s),
         zeta: Some(bridge.spec.zeta),
         he_m: Some(bridge.spec.he_m),
+        footing_mass_ratio: Some(footing.0),
+        footing_inertia_ratio: Some(footing.1),
     }
 }
 
 /// The Fig. 21 route's bridge at alpha.
-fn fixed_case(bridge: &AssessBridge, alpha: f64) -> SampleCase {
+fn fixed_case(bridge: &AssessBridge, alpha: f64, massless: bool) -> SampleCase {
     let fr = bridge.fr_rad_s(alpha);
     SampleCase {
         alpha_rad: alpha,
@@ -126,6 +130,7 @@ fn fixed_case(bridge: &AssessBridge, alpha: f64) -> SampleCase {
         omega_n_rad_s: bridge.omega_n_rad_s,
         zeta: bridge.spec.zeta,
         omega_v_rad_s: 5.0 * fr,
+        footing: Some(bridge.sample_footing(massless)),
         ..SampleCase::default()
     }
 }
@@ -156,7 +161,7 @@ pub fn compare(
         let mut undefined = 0usize;
         for t in done.iter().filter(|t| t.level == r.level && t.result.is_some()) {
             let case = crate::ims::case_ims(&ims[t.record], &records[t.record], t.scale, a);
-            let p = match scenario_point(models, caps, &scenario(&case, bridge, a)) {
+            let p = match scenario_point(models, caps, &scenario(&case, bridge, a, opts.massless_footing)) {
                 Ok(p) => p,
                 // A predictor the record leaves undefined (ln CAV_2 of a record that never
                 // exceeds g tan(alpha)): the models say nothing there; counted.
@@ -173,7 +178,13 @@ pub fn compare(
         }
         let own = sum.map(|s| s / f64::max(n, 1.0));
         let fixed = if pgv {
-            let p = fragility_curves(models, caps, &fixed_case(bridge, a), &[r.im], Method::ClosedForm)?;
+            let p = fragility_curves(
+                models,
+                caps,
+                &fixed_case(bridge, a, opts.massless_footing),
+                &[r.im],
+                Method::ClosedForm,
+            )?;
             Some(values(&p[0]))
         } else {
             None
@@ -213,11 +224,17 @@ pub fn compare(
     largest.sort_by(|a, b| b.difference.abs().total_cmp(&a.difference.abs()));
     let decision = if pgv {
         let f = |c: &SampleCase, xs: &[f64]| {
-            fragility_curves(models, caps, &fixed_case(bridge, c.alpha_rad), xs, Method::ClosedForm)
+            fragility_curves(
+                models,
+                caps,
+                &fixed_case(bridge, c.alpha_rad, opts.massless_footing),
+                xs,
+                Method::ClosedForm,
+            )
         };
         Some(rockfrag_fragility::decision::decide(
             &f,
-            &fixed_case(bridge, opts.alphas[0]),
+            &fixed_case(bridge, opts.alphas[0], opts.massless_footing),
             &opts.alphas,
             &opts.criteria_ims(),
             &opts.hazard,

@@ -26,11 +26,70 @@ pub struct SampleCase {
     pub omega_v_rad_s: f64,
     /// CAV_2, m/s.
     pub cav2_m_s: f64,
+    /// The footing per unit deck mass, as alpha resizes it (None: not described; a
+    /// model with a footing predictor then names the missing quantity).
+    #[serde(default)]
+    pub footing: Option<SampleFooting>,
+}
+
+/// The footing of a [`SampleCase`] per unit deck mass m, as a function of the footing
+/// half-width b = R sin(alpha): m_f / m = `block_per_m2` b^2 + `fixed_mass_ratio` (a
+/// square block 2b x 2b x h_f of unit weight gamma has gamma 4 h_f / (g m) per m^2 of b^2,
+/// the lower half of the column is fixed), and I_f / m = `inertia_ratio_m2` when given,
+/// else the block's (m_f / m) ((2b)^2 + h_f^2) / 12.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SampleFooting {
+    /// The block's mass over m per m^2 of b^2, 1/m^2.
+    pub block_per_m2: f64,
+    /// The mass that does not grow with b (the lower half of the column) over m.
+    pub fixed_mass_ratio: f64,
+    /// Footing height h_f, m.
+    pub height_m: f64,
+    /// A given rotary inertia about the centroid over m, m^2 (None: the block's).
+    #[serde(default)]
+    pub inertia_ratio_m2: Option<f64>,
+}
+
+impl SampleFooting {
+    /// The concrete block of unit weight `unit_weight_kn_m3` and height `height_m` with
+    /// the lower half of a column of area `column_area_m2` and clear height
+    /// `column_height_m`, under a deck of `deck_mass_kg` (the population's footing).
+    pub fn block(
+        unit_weight_kn_m3: f64,
+        height_m: f64,
+        column_area_m2: f64,
+        column_height_m: f64,
+        deck_mass_kg: f64,
+    ) -> SampleFooting {
+        let rho = unit_weight_kn_m3 * 1e3 / G;
+        SampleFooting {
+            block_per_m2: rho * 4.0 * height_m / deck_mass_kg,
+            fixed_mass_ratio: rho * 0.5 * column_area_m2 * column_height_m / deck_mass_kg,
+            height_m,
+            inertia_ratio_m2: None,
+        }
+    }
+
+    /// The Fig. 21 bridge's block (`rockfrag assess --bridge fig21`): 1 m of concrete at
+    /// 23.6 kN/m^3 with half of its 1.5 m circular column of clear height 7.0276 m,
+    /// under its 480.27 t deck.
+    pub fn fig21() -> SampleFooting {
+        SampleFooting::block(23.6, 1.0, std::f64::consts::PI * 1.5 * 1.5 / 4.0, 7.027562949368738, 480266.67034339247)
+    }
+
+    /// (m_f / m, I_f / (m R^2)) at half-width `b_m` and size `r_m`.
+    pub fn ratios(&self, b_m: f64, r_m: f64) -> (f64, f64) {
+        let mass = self.block_per_m2 * b_m * b_m + self.fixed_mass_ratio;
+        let inertia = self.inertia_ratio_m2.unwrap_or(mass * (4.0 * b_m * b_m + self.height_m * self.height_m) / 12.0);
+        (mass, inertia / (r_m * r_m))
+    }
 }
 
 impl Default for SampleCase {
     /// Fig. 21: f_r 1.1 rad/s, w_n 10 rad/s, zeta 4.5 %, w_p 20 rad/s, w_v = 5 f_r,
-    /// CAV_2 = 3 m/s, alpha = pi/15.
+    /// CAV_2 = 3 m/s, alpha = pi/15, and the Fig. 21 bridge's footing block
+    /// ([`SampleFooting::fig21`]).
     fn default() -> Self {
         SampleCase {
             alpha_rad: std::f64::consts::PI / 15.0,
@@ -40,6 +99,7 @@ impl Default for SampleCase {
             omega_p_rad_s: 20.0,
             omega_v_rad_s: 5.5,
             cav2_m_s: 3.0,
+            footing: Some(SampleFooting::fig21()),
         }
     }
 }
@@ -66,7 +126,23 @@ impl SampleCase {
         pos(self.zeta, "zeta")?;
         pos(self.omega_p_rad_s, "omega_p_rad_s")?;
         pos(self.omega_v_rad_s, "omega_v_rad_s")?;
-        pos(self.cav2_m_s, "cav2_m_s")
+        pos(self.cav2_m_s, "cav2_m_s")?;
+        if let Some(f) = &self.footing {
+            let nonneg = |v: f64, what: &'static str| {
+                if v.is_finite() && v >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(FragilityError::Invalid { what, value: v, reason: "must be finite and not negative" })
+                }
+            };
+            nonneg(f.block_per_m2, "footing.block_per_m2")?;
+            nonneg(f.fixed_mass_ratio, "footing.fixed_mass_ratio")?;
+            pos(f.height_m, "footing.height_m")?;
+            if let Some(i) = f.inertia_ratio_m2 {
+                nonneg(i, "footing.inertia_ratio_m2")?;
+            }
+        }
+        Ok(())
     }
 
     /// Effective height H_e = (g / f_r^2) cos(alpha), m.
@@ -86,8 +162,16 @@ impl SampleCase {
             omega_n_rad_s: Some(self.omega_n_rad_s),
             zeta: Some(self.zeta),
             he_m: Some(self.he_m()),
+            footing_mass_ratio: self.footing_ratios().map(|r| r.0),
+            footing_inertia_ratio: self.footing_ratios().map(|r| r.1),
             ..Scenario::default()
         }
+    }
+
+    /// (m_f / m, I_f / (m R^2)) of the footing at this alpha (b = R sin(alpha)).
+    pub fn footing_ratios(&self) -> Option<(f64, f64)> {
+        let r = G / (self.fr_rad_s * self.fr_rad_s);
+        self.footing.map(|f| f.ratios(r * self.alpha_rad.sin(), r))
     }
 }
 

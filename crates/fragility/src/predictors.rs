@@ -49,6 +49,13 @@ pub struct Scenario {
     pub zeta: Option<f64>,
     /// Effective height H_e, m.
     pub he_m: Option<f64>,
+    /// Footing mass over the deck mass m_f / m (with the lower half of the column; 0:
+    /// the paper's massless footing).
+    #[serde(default)]
+    pub footing_mass_ratio: Option<f64>,
+    /// The footing's rotary inertia about its centroid over m R^2.
+    #[serde(default)]
+    pub footing_inertia_ratio: Option<f64>,
 }
 
 macro_rules! predictors {
@@ -156,6 +163,12 @@ impl Q<'_> {
     fn he(&self) -> std::result::Result<f64, &'static str> {
         Self::get(self.0.he_m, "he_m")
     }
+    fn mf(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.footing_mass_ratio, "footing_mass_ratio")
+    }
+    fn inertia(&self) -> std::result::Result<f64, &'static str> {
+        Self::get(self.0.footing_inertia_ratio, "footing_inertia_ratio")
+    }
 }
 
 predictors! {
@@ -192,6 +205,8 @@ predictors! {
     LnWnOverFr => "ln_wn_over_fr", "ln(w_n / f_r)", |q| (q.wn()? / q.fr()?).ln();
     LnOmegaPOverFr => "ln_omega_p_over_fr", "ln(w_p / f_r) (issue 39: the pulse against the rocking frequency)", |q| (q.wp()? / q.fr()?).ln();
     LnRestitution => "ln_restitution", "ln(1 - 1.5 sin^2 a): the rigid block's restitution of angular velocity at an impact (Housner 1963), the energy an impact takes growing with alpha", |q| (1.0 - 1.5 * q.tan_a()?.atan().sin().powi(2)).ln();
+    LnOnePlusFootingMass => "ln_one_plus_mf_over_m", "ln(1 + m_f / m): the footing's weight adds to the restoring moment about the corner, (m + m_f) g b against m g b, so that a low footing lifts off at about g tan(a) (1 + m_f / m) (issue 39)", |q| (1.0 + q.mf()?).ln();
+    LnFootingInertia => "ln_if_over_m_r2", "ln(I_f / (m R^2)): the footing's rotary inertia about its centroid against the deck's about the pivot, which slows the rocking and takes energy at impacts (issue 39)", |q| q.inertia()?.ln();
 }
 
 /// Evaluates `p` for `sc`, mapping a missing quantity to [`FragilityError::MissingQuantity`]
@@ -227,5 +242,22 @@ mod tests {
         let w = Predictor::LnOmegaPOverFr.value(&sc).unwrap();
         assert!((w - 2f64.ln()).abs() < 1e-14);
         assert_eq!(Predictor::from_name("ln_restitution"), Some(Predictor::LnRestitution));
+    }
+
+    /// The footing predictors by hand: m_f / m = 0.0873 gives ln 1.0873 = 0.083698;
+    /// I_f / (m R^2) = 0.00125 gives ln = -6.684612; a massless footing's inertia term
+    /// is undefined (ln 0), never a silent number.
+    #[test]
+    fn footing_predictors_by_hand() {
+        let sc =
+            Scenario { footing_mass_ratio: Some(0.0873), footing_inertia_ratio: Some(0.00125), ..Scenario::default() };
+        let m = Predictor::LnOnePlusFootingMass.value(&sc).unwrap();
+        assert!((m - 0.083698).abs() < 1e-6, "{m}");
+        let i = Predictor::LnFootingInertia.value(&sc).unwrap();
+        assert!((i + 6.684612).abs() < 1e-6, "{i}");
+        assert_eq!(Predictor::LnFootingInertia.value(&Scenario::default()), Err("footing_inertia_ratio"));
+        let massless = Scenario { footing_mass_ratio: Some(0.0), footing_inertia_ratio: Some(0.0), ..sc };
+        assert_eq!(Predictor::LnOnePlusFootingMass.value(&massless), Ok(0.0));
+        assert!(evaluate(Predictor::LnFootingInertia, &massless, "t").is_err());
     }
 }

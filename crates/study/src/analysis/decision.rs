@@ -407,6 +407,8 @@ pub fn decision_results(
                 omega_n_rad_s: b.props.omega_n_rad_s,
                 zeta: b.sample.zeta,
                 omega_v_rad_s: 5.0 * fr,
+                // The main set is the paper's forms, which read no footing.
+                footing: None,
                 ..base
             };
             let curve = fragility_curves(main, caps, &c, &pts, Method::ClosedForm)?;

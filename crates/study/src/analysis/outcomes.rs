@@ -148,6 +148,8 @@ pub fn outcome_fragility(
                 omega_p_rad_s: wp[i],
                 omega_v_rad_s: wv[i],
                 cav2_m_s: if cav2[i] > 0.0 { cav2[i] } else { 1e-6 },
+                // The paper's forms read no footing.
+                footing: None,
             };
             fragility_curves(&learned.paper_form, caps, &sc, &[pgv[i]], Method::ClosedForm).map(|v| v[0])
         })

@@ -99,6 +99,9 @@ impl CaseRequest {
             omega_p_rad_s: self.omega_p,
             omega_v_rad_s: self.omega_v.unwrap_or(5.0 * self.fr),
             cav2_m_s: self.cav2,
+            // The Fig. 21 bridge's footing block per unit deck mass (read only by a model
+            // with a footing predictor).
+            footing: SampleCase::default().footing,
         }
     }
 

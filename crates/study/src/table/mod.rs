@@ -8,4 +8,6 @@ mod typed;
 
 pub use parquet::Format;
 pub use row::{AltAsBuiltCells, AsBuiltCells, CaseRow, ColumnKind, OtherRuleCells, RockingCells, RowStatus};
-pub use typed::{ANALYSIS_COLUMNS, ASBUILT_COLUMNS, CaseStatus, SCENARIO_COLUMNS, Table, analysis_column};
+pub use typed::{
+    ANALYSIS_COLUMNS, ASBUILT_COLUMNS, CaseStatus, SCENARIO_COLUMNS, SCENARIO_WIDTH, Table, analysis_column,
+};

@@ -273,7 +273,7 @@ pub fn analysis_column(name: &str) -> bool {
 
 /// The scenario columns of the cases table (the IMs and bridge parameters the
 /// predictors read).
-pub const SCENARIO_COLUMNS: [&str; 20] = [
+pub const SCENARIO_COLUMNS: [&str; SCENARIO_WIDTH] = [
     "pgv_m_s",
     "pga_g",
     "pgd_m",
@@ -294,4 +294,11 @@ pub const SCENARIO_COLUMNS: [&str; 20] = [
     "omega_n_rad_s",
     "zeta",
     "he_m",
+    "footing_mass_kg",
+    "footing_inertia_kg_m2",
+    "mass_kg",
+    "r_m",
 ];
+
+/// Number of [`SCENARIO_COLUMNS`].
+pub const SCENARIO_WIDTH: usize = 24;

@@ -77,7 +77,7 @@ pub fn bootstrap(
                         .map(|p| Predictor::from_name(p).with_context(|| format!("unknown predictor {p}")))
                         .collect::<Result<_>>()?;
                     let (d, keep, _, _) = if reselect {
-                        dataset(&r, idx, &*s.y, &pool_of(s.key), false)?
+                        dataset(&r, idx, &*s.y, &pool_of(cfg, s.key), false)?
                     } else {
                         dataset(&r, idx, &*s.y, &fixed, true)?
                     };

@@ -3,7 +3,7 @@
 //! the weight sensitivity of P(O|U), and the case-resampling bootstrap.
 
 use crate::config::StudyConfig;
-use crate::table::{CaseStatus, SCENARIO_COLUMNS, Table};
+use crate::table::{CaseStatus, SCENARIO_COLUMNS, SCENARIO_WIDTH, Table};
 use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
@@ -48,17 +48,38 @@ pub const FRAGILITY_POOL: &[Predictor] = &[
     Predictor::LnWnOverFr,
     Predictor::LnOmegaPOverFr,
     Predictor::LnRestitution,
+    Predictor::LnOnePlusFootingMass,
+    Predictor::LnFootingInertia,
 ];
 
-/// The candidates of the rocking models only (issue 39): the pulse against the rocking
-/// frequency and the impact restitution describe the rocking footing, of which the
-/// as-built column knows nothing; its drift model is not offered them.
-pub const ROCKING_ONLY: &[Predictor] = &[Predictor::LnOmegaPOverFr, Predictor::LnRestitution];
+/// The footing's predictors (issue 39): offered only where the rocking analyses rock a
+/// footing (`FootingModel::Sampled`); a study of the paper's massless footing has none,
+/// whatever the population's footing columns say.
+pub const FOOTING: &[Predictor] = &[Predictor::LnOnePlusFootingMass, Predictor::LnFootingInertia];
 
-/// The stepwise candidate pool of the model `key`: [`FRAGILITY_POOL`], without
-/// [`ROCKING_ONLY`] for the as-built drift.
-pub fn pool_of(key: &str) -> Vec<Predictor> {
-    FRAGILITY_POOL.iter().copied().filter(|p| key != "drift_asbuilt" || !ROCKING_ONLY.contains(p)).collect()
+/// The candidates of the as-built column's drift model: the predictors of
+/// [`FRAGILITY_POOL`] that read neither alpha nor f_r, which are the
+/// rocking footing's geometry (R = sqrt(H_e^2 + b^2)) and of which the fixed-base column
+/// knows nothing. Offered them, a fit on the cloud takes f_r as a proxy of the bridge's
+/// size, and the as-built probability of a bridge then changes with its footing.
+pub const ASBUILT_POOL: &[Predictor] = &[
+    Predictor::LnPgvOverWnHe,
+    Predictor::LnOmegaPTerm,
+    Predictor::LnGOverWn2He,
+    Predictor::LnZeta,
+    Predictor::LnOmegaPOverWn,
+    Predictor::LnOmegaVOverWn,
+];
+
+/// The stepwise candidate pool of the model `key`: [`ASBUILT_POOL`] for the as-built
+/// drift, else [`FRAGILITY_POOL`] without [`FOOTING`] in a study of the massless
+/// footing.
+pub fn pool_of(cfg: &StudyConfig, key: &str) -> Vec<Predictor> {
+    if key == "drift_asbuilt" {
+        return ASBUILT_POOL.to_vec();
+    }
+    let massless = cfg.footing == crate::config::FootingModel::Massless;
+    FRAGILITY_POOL.iter().copied().filter(|p| !(massless && FOOTING.contains(p))).collect()
 }
 
 /// The paper form with P(O|U) fitted as the paper fits it, with the minority weight of
@@ -174,8 +195,8 @@ struct Rows<'t> {
     asbuilt: Vec<f64>,
     /// Failed or unanalysed rows of the cloud.
     failed: usize,
-    /// The 20 scenario columns of each table, in the order of [`Rows::scen`].
-    cols: Vec<[&'t [f64]; 20]>,
+    /// The scenario columns of each table, in the order of [`Rows::scen`].
+    cols: Vec<[&'t [f64]; SCENARIO_WIDTH]>,
     /// The bridge of each analysed case (the groups of the grouped folds).
     bridge: Vec<f64>,
     /// Analysed cases of the cloud (the first ones).
@@ -228,7 +249,7 @@ fn rows_with<'a>(tables: &[&'a Table], rule: Rule, asbuilt: &str) -> Result<Rows
         let theta = t.f(&format!("theta_ratio{sfx}"))?;
         let asb = t.f(asbuilt)?;
         let bridge = t.f("bridge_id")?;
-        let mut cols: [&[f64]; 20] = [&[]; 20];
+        let mut cols: [&[f64]; SCENARIO_WIDTH] = [&[]; SCENARIO_WIDTH];
         for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
             *c = t.floats(name)?;
         }
@@ -275,7 +296,10 @@ fn dataset(
     let mut vals: Vec<Vec<f64>> = Vec::new();
     for (j, p) in pool.iter().enumerate() {
         let v: Vec<f64> = idx.iter().map(|&i| p.value(&r.scen(i)).unwrap_or(f64::NAN)).collect();
-        if !drop_rows && v.iter().any(|x| !x.is_finite()) {
+        // A candidate that does not vary (a footing predictor of a massless footing) says
+        // nothing and would make the design rank-deficient: excluded too.
+        let constant = v.first().is_some_and(|f| v.iter().all(|x| x == f));
+        if !drop_rows && (constant || v.iter().any(|x| !x.is_finite())) {
             excluded.push(p.name().to_string());
             vals.push(Vec::new());
         } else {
@@ -529,7 +553,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
     // Stepwise over the fragility pool.
     let sw = {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(s.key), false)?;
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         let cands = names(&keep);
         let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
         if s.logistic {
@@ -541,7 +565,7 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // Selected by held-out error (issue 39): the class models only, where the decision
     // reads probabilities; folds grouped by bridge.
     let held_out = if s.logistic {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(s.key), false)?;
+        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
         // still grouped by bridge; the selected model is then fitted on every case.
         let stride = d.rows().div_ceil(HELD_OUT_MAX_ROWS).max(1);

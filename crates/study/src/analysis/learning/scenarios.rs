@@ -2,13 +2,14 @@
 //! cases table's scenario columns, without copying a column.
 
 use crate::Result;
-use crate::table::{SCENARIO_COLUMNS, Table};
+use crate::table::{SCENARIO_COLUMNS, SCENARIO_WIDTH, Table};
 use rockfrag_fragility::Scenario;
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 
-/// The scenario of table row `i` from the 20 [`SCENARIO_COLUMNS`] (accelerations from g
-/// to m/s^2).
-pub(super) fn scenario_at(cols: &[&[f64]; 20], i: usize) -> Scenario {
+/// The scenario of table row `i` from the [`SCENARIO_COLUMNS`] (accelerations from g
+/// to m/s^2; the footing's mass and inertia over the deck's, the inertia about the
+/// pivot m R^2).
+pub(super) fn scenario_at(cols: &[&[f64]; SCENARIO_WIDTH], i: usize) -> Scenario {
     let c = |j: usize| Some(cols[j][i]);
     Scenario {
         pgv_m_s: c(0),
@@ -31,13 +32,15 @@ pub(super) fn scenario_at(cols: &[&[f64]; 20], i: usize) -> Scenario {
         omega_n_rad_s: c(17),
         zeta: c(18),
         he_m: c(19),
+        footing_mass_ratio: Some(cols[20][i] / cols[22][i]),
+        footing_inertia_ratio: Some(cols[21][i] / (cols[22][i] * cols[23][i] * cols[23][i])),
     }
 }
 
 /// Every row's scenario: the IMs and bridge parameters the models read (the held-out
 /// validation evaluates the models at its cases with it).
 pub fn table_scenarios(t: &Table) -> Result<Vec<Scenario>> {
-    let mut cols: [&[f64]; 20] = [&[]; 20];
+    let mut cols: [&[f64]; SCENARIO_WIDTH] = [&[]; SCENARIO_WIDTH];
     for (c, name) in cols.iter_mut().zip(SCENARIO_COLUMNS) {
         *c = t.floats(name)?;
     }
