@@ -175,6 +175,7 @@ fn study_runs_on_a_selected_design() {
     let mut c = rockfrag_study::StudyConfig::default_study();
     c.n_bridges = 10;
     c.direct = None;
+    c.decision_cases = None;
     c.scale_groups = vec![
         rockfrag_sampling::ScaleGroup { count: 14, low: 0.8, high: 1.2 },
         rockfrag_sampling::ScaleGroup { count: 6, low: 1.25, high: 2.5 },

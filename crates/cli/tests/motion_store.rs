@@ -24,6 +24,7 @@ fn config(seed: u64) -> StudyConfig {
     let mut c = StudyConfig::default_study();
     c.n_bridges = 12;
     c.direct = None;
+    c.decision_cases = None;
     c.scale_groups = vec![ScaleGroup { count: 18, low: 0.8, high: 1.2 }, ScaleGroup { count: 6, low: 1.25, high: 2.5 }];
     c.compare_impact_rules = false;
     c.motions = MotionSource::PaperLike { near_fault: 40, far_field: 40, embedded: true, seed };

@@ -172,6 +172,7 @@ fn a_study_of_another_configuration_replaces_the_plan_and_nothing_of_it_is_left(
     let cfg = |dir: &Path, n: usize| -> PathBuf {
         let mut c = rockfrag_study::StudyConfig::default_study();
         c.n_bridges = n;
+        c.decision_cases = None;
         let lower = (2 * n * 57).div_ceil(80);
         c.scale_groups = vec![
             rockfrag_sampling::ScaleGroup { count: lower, low: 0.5, high: 1.2 },

@@ -17,6 +17,7 @@ fn config(dir: &Path, bridges: usize, motions: usize) -> PathBuf {
     let mut c = rockfrag_study::StudyConfig::default_study();
     c.n_bridges = bridges;
     c.direct = None;
+    c.decision_cases = None;
     c.scale_groups = vec![
         ScaleGroup { count: motions, low: 0.8, high: 1.2 },
         ScaleGroup { count: 2 * bridges - motions, low: 1.25, high: 2.5 },

@@ -14,6 +14,14 @@ fn small_config(dir: &Path) -> PathBuf {
     let mut c = StudyConfig::default_study();
     c.n_bridges = 40;
     c.direct = None;
+    // A few training cases across alpha, so that resume and determinism cover them.
+    c.decision_cases = Some(rockfrag_study::config::DecisionCases {
+        bridges: 6,
+        records: 1,
+        stripes: "pgv:0.2:1.5:3".into(),
+        alphas: "pi/20:pi/8:3".into(),
+        seed: 5,
+    });
     c.scale_groups =
         vec![ScaleGroup { count: 57, low: 0.5, high: 1.2 }, ScaleGroup { count: 23, low: 1.25, high: 2.5 }];
     c.mc_samples = 20000;

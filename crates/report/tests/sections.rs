@@ -24,12 +24,22 @@ fn analysis() -> &'static (StudyConfig, Analysis) {
         cfg.mc_samples = 20_000;
         cfg.pgv_levels = 12;
         cfg.rocking_tail_s = 8.0;
+        cfg.decision_cases = Some(rockfrag_study::config::DecisionCases {
+            bridges: 8,
+            records: 1,
+            stripes: "pgv:0.3:2.0:3".into(),
+            alphas: "pi/20:pi/8:3".into(),
+            seed: 3,
+        });
         let dir = std::env::temp_dir().join(format!("rockfrag-report-sections-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let inp = run::prepare(&cfg).unwrap();
         let csv = dir.join("cases.csv");
         let failures = run::run_cases(&cfg, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
-        let (a, _) = analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), None, failures).unwrap();
+        run::decision::run_decision_cases(&cfg, &inp, &dir, &NoProgress).unwrap();
+        let decision = Table::read_for_analysis(&dir.join(run::decision::DECISION_CASES_FILE)).unwrap();
+        let (a, _) =
+            analysis::analyse(&cfg, &inp, Table::read_for_analysis(&csv).unwrap(), Some(decision), failures).unwrap();
         std::fs::remove_dir_all(&dir).ok();
         (cfg, a)
     })
@@ -374,4 +384,23 @@ fn the_direct_section_renders_the_direct_check() {
     assert!(md.contains(&format!("- **Direct answer:** {direct}")), "{md}");
     assert!(md.contains(if s.surrogate_stands { "answer stands" } else { "answer does not stand" }), "{md}");
     assert!(md.contains("![margins](fig25_direct_margins.svg)"), "{md}");
+}
+
+/// The decision cases' section gives the design as configured and the counts of the
+/// table (8 bridges x 3 stripes x 1 record = 24 motions, x 3 alphas = 72 rocking
+/// analyses, whose classes add up), and says which model sets learn from them.
+#[test]
+fn the_decision_cases_section_counts_the_design() {
+    let d = results().decision_cases.as_ref().expect("the small study has decision cases");
+    assert_eq!((d.bridges, d.alpha_count), (8, 3));
+    assert!(d.motions <= 24 && d.motions > 0, "{}", d.motions);
+    assert_eq!(d.cases, 3 * d.motions);
+    assert_eq!(d.classes.full_contact + d.classes.rocking + d.classes.overturned, d.cases);
+    let md = std::fs::read_to_string(drawn().join("report.md")).unwrap();
+    assert!(md.contains("## Training cases where the decision is made"), "no section");
+    assert!(md.contains(&format!(
+        "That is {} motions, each one as-built analysis, and {} rocking analyses",
+        d.motions, d.cases
+    )));
+    assert!(md.contains("the paper's forms, the class counts and the paper's cross-validation keep the cloud alone"));
 }

@@ -439,7 +439,8 @@ impl Validation {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DecisionCases {
-    /// Bridges of the population copied (at most the population's).
+    /// Bridges of the population copied (a population of fewer bridges copies all of
+    /// them).
     pub bridges: usize,
     /// Records per bridge and stripe.
     pub records: usize,
@@ -452,12 +453,12 @@ pub struct DecisionCases {
 }
 
 impl DecisionCases {
-    /// The stripes and the alphas, parsed and checked against a population of
-    /// `n_bridges`.
-    pub fn parse(&self, n_bridges: usize) -> Result<(Stripes, Vec<f64>)> {
+    /// The bridges copied from a population of `n_bridges` (`bridges`, or all of them),
+    /// the stripes and the alphas, parsed and checked.
+    pub fn parse(&self, n_bridges: usize) -> Result<(usize, Stripes, Vec<f64>)> {
         let bad = |e: rockfrag_assess::AssessError| crate::StudyError::Invalid(format!("decision_cases: {e}"));
-        if self.bridges == 0 || self.bridges > n_bridges {
-            bail!("decision_cases: bridges {}: must lie in 1..={n_bridges} (the population's bridges)", self.bridges);
+        if self.bridges == 0 || n_bridges == 0 {
+            bail!("decision_cases: bridges {}: at least one bridge to copy", self.bridges);
         }
         if self.records == 0 {
             bail!("decision_cases: records 0: at least one record per bridge and stripe");
@@ -466,7 +467,7 @@ impl DecisionCases {
         if st.im != StripeIm::Pgv {
             bail!("decision_cases: stripes {:?}: the model sets are PGV models; use pgv:FROM:TO:N", self.stripes);
         }
-        Ok((st, parse_alphas(&self.alphas).map_err(bad)?))
+        Ok((self.bridges.min(n_bridges), st, parse_alphas(&self.alphas).map_err(bad)?))
     }
 }
 

@@ -42,6 +42,49 @@ fn study() -> &'static (StudyConfig, String, Analysis) {
     })
 }
 
+/// With the training cases where the decision is made, the paper's forms (the point
+/// fits and every bootstrap replicate) are those of the cloud alone, to the bit, and the
+/// class counts are the cloud's; the stepwise models learn from both: the uplift model
+/// counts every analysed case of the two tables, and the as-built drift only the first
+/// alpha's row of each decision motion.
+#[test]
+fn the_decision_cases_train_the_studys_own_sets_and_leave_the_papers_forms() {
+    let (cfg, _, a) = study();
+    let mut c = cfg.clone();
+    c.decision_cases = Some(rockfrag_study::config::DecisionCases {
+        bridges: 10,
+        records: 1,
+        stripes: "pgv:0.3:2.0:3".into(),
+        alphas: "pi/20:pi/8:3".into(),
+        seed: 9,
+    });
+    let dir = std::env::temp_dir().join(format!("rockfrag-study-decision-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let inp = run::prepare(&c).unwrap();
+    let csv = dir.join("cases.csv");
+    let failures = run::run_cases(&c, &inp, &csv, Shard::ALL, RunOptions::default(), &NoProgress).unwrap();
+    let rows = run::decision::run_decision_cases(&c, &inp, &dir, &NoProgress).unwrap();
+    let d = Table::read_for_analysis(&dir.join(run::decision::DECISION_CASES_FILE)).unwrap();
+    assert_eq!(d.n, rows);
+    let motions = d.f("asbuilt_drift_ratio").unwrap().iter().filter(|x| x.is_finite()).count();
+    assert_eq!(rows, 3 * motions, "one row per alpha, the as-built response on the first");
+    let (b, _) = analysis::analyse(&c, &inp, Table::read_for_analysis(&csv).unwrap(), Some(d), failures).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(b.learned.paper_form, a.learned.paper_form);
+    assert_eq!(b.boot.paper_form, a.boot.paper_form);
+    assert_eq!(b.learned.classes, a.learned.classes);
+    let n = |l: &rockfrag_study::analysis::learning::Learned, k: &str| {
+        l.stepwise_reports.iter().find(|m| m.key == k).map(|m| m.n + m.dropped_rows).unwrap()
+    };
+    let cloud = a.learned.classes.0 + a.learned.classes.1 + a.learned.classes.2;
+    assert_eq!(n(&a.learned, "p_uplift"), cloud);
+    assert_eq!(n(&b.learned, "p_uplift"), cloud + rows);
+    assert_eq!(n(&b.learned, "drift_asbuilt"), cloud + motions);
+    let dc = b.results.decision_cases.as_ref().unwrap();
+    assert_eq!((dc.bridges, dc.motions, dc.cases), (10, motions, rows));
+    assert_eq!(b.results.summary.decision_cases, Some(dc.classes));
+}
+
 /// Class counts of a column, counted from the CSV text with the csv crate.
 fn count_from_text(text: &str, column: &str) -> [usize; 3] {
     let mut r = csv::Reader::from_reader(text.as_bytes());

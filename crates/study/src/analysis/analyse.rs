@@ -65,17 +65,11 @@ pub fn analyse(
     decision: Option<Table>,
     failures: usize,
 ) -> Result<(Analysis, Vec<(&'static str, f64)>)> {
-    let mut times = Vec::new();
-    let t = std::time::Instant::now();
-    let learned = learning::learn(cfg, &table, decision.as_ref(), Rule::Main)?;
-    let mut others = Vec::new();
-    for r in cfg.other_rules() {
-        // The decision cases are analysed under the main rule only.
-        others.push((r, learning::learn(cfg, &table, None, Rule::Other(r))?));
-    }
+    let (mut times, t, decision_table) = (Vec::new(), std::time::Instant::now(), decision);
+    let (learned, others) = learn_rules(cfg, &table, decision_table.as_ref())?;
     times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
     let t = std::time::Instant::now();
-    let boot = learning::bootstrap(cfg, &table, decision.as_ref(), Rule::Main, &learned)?;
+    let boot = learning::bootstrap(cfg, &table, decision_table.as_ref(), Rule::Main, &learned)?;
     times.push(("bootstrap (every model refitted on each resample)", t.elapsed().as_secs_f64()));
     let t = std::time::Instant::now();
     let caps = Capacities::default();
@@ -170,7 +164,9 @@ pub fn analyse(
     times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
     let impact_rules = impact_rules(cfg, &table, &learned, &others, &designs)?;
     let column_match = super::column_match::column_match(&table, cfg.rocking_column.as_str())?;
+    let decision_cases = decision_cases(cfg, &table, decision_table.as_ref())?;
     let mut summary = summary(cfg, &learned, &designs, &impact_rules, &decision);
+    summary.decision_cases = decision_cases.as_ref().map(|d| d.classes);
     summary.full_contact_drift_ratio = column_match.as_ref().map(|c| [c.p10, c.p50, c.p90]);
     let results = StudyResults {
         version: env!("CARGO_PKG_VERSION").to_string(),
@@ -181,6 +177,8 @@ pub fn analyse(
         equations: equations(&learned),
         stepwise: learned.stepwise_reports.clone(),
         stepwise_pool: learning::FRAGILITY_POOL.len(),
+        asbuilt_pool: learning::ASBUILT_POOL.len(),
+        decision_cases,
         full_pool: learned
             .full_pool
             .iter()
@@ -207,6 +205,30 @@ pub fn analyse(
         decision,
     };
     Ok((Analysis { table, learned, others, boot, pgvs, fragility_csv, results, direct: None }, times))
+}
+
+/// Stage 5 under the main rule (with the decision cases) and every other rule (the
+/// decision cases are analysed under the main rule only).
+fn learn_rules(
+    cfg: &StudyConfig,
+    table: &Table,
+    decision: Option<&Table>,
+) -> Result<(Learned, Vec<(ImpactRule, Learned)>)> {
+    let main = learning::learn(cfg, table, decision, Rule::Main)?;
+    let others = cfg
+        .other_rules()
+        .into_iter()
+        .map(|r| Ok((r, learning::learn(cfg, table, None, Rule::Other(r))?)))
+        .collect::<Result<_>>()?;
+    Ok((main, others))
+}
+
+/// The counts of the decision cases (None without them).
+fn decision_cases(cfg: &StudyConfig, table: &Table, d: Option<&Table>) -> Result<Option<DecisionCasesResults>> {
+    Ok(match (&cfg.decision_cases, d) {
+        (Some(dc), Some(d)) => Some(DecisionCasesResults::new(table, d, dc, dc.parse(cfg.n_bridges)?.2.len())?),
+        _ => None,
+    })
 }
 
 fn setup(
@@ -687,6 +709,7 @@ fn summary(
         design_answer_direct: None,
         full_contact_drift_ratio: None,
         validation: None,
+        decision_cases: None,
         answer: None,
     }
 }

@@ -136,7 +136,7 @@ pub fn outcome_fragility(
     let zs = self::covariates(&base);
     let psdm = fragility_curves(&learned.paper_form, caps, &base, pgvs, Method::ClosedForm)?;
     let psdm_reps = curves.replicates(&base)?;
-    // PSDM probabilities of every case at its own parameters and PGV.
+    // PSDM probabilities of every case at its own parameters and PGV (no footing).
     let case_pts: Vec<CurvePoint> = ok
         .iter()
         .map(|&i| {
@@ -148,7 +148,6 @@ pub fn outcome_fragility(
                 omega_p_rad_s: wp[i],
                 omega_v_rad_s: wv[i],
                 cav2_m_s: if cav2[i] > 0.0 { cav2[i] } else { 1e-6 },
-                // The paper's forms read no footing.
                 footing: None,
             };
             fragility_curves(&learned.paper_form, caps, &sc, &[pgv[i]], Method::ClosedForm).map(|v| v[0])

@@ -254,6 +254,76 @@ pub struct ImpactRules {
     pub all_none: bool,
 }
 
+/// The training cases where the decision is made (`crate::run::decision`), and what
+/// they add where the cloud is thin.
+#[derive(Debug, Clone, Serialize)]
+pub struct DecisionCasesResults {
+    /// Population bridges copied (distinct in the table).
+    pub bridges: usize,
+    /// Records per bridge and stripe.
+    pub records: usize,
+    /// The stripes, as configured.
+    pub stripes: String,
+    /// The alpha sweep, as configured.
+    pub alphas: String,
+    /// Alphas of the sweep.
+    pub alpha_count: usize,
+    /// Motions (each one as-built analysis).
+    pub motions: usize,
+    /// Analysed cases (rocking analyses).
+    pub cases: usize,
+    /// Their classes under the main rule.
+    pub classes: ClassCounts,
+    /// Overturned cases with alpha above pi/14.
+    pub overturned_above_pi_14: CloudAndDecision,
+    /// Uplifted cases with alpha above 0.3 rad and f_r PGV / (g tan alpha) in [0.4, 0.8],
+    /// where P(O|U) turns.
+    pub uplifted_in_the_turn: CloudAndDecision,
+}
+
+/// A count in the cloud and in the decision cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct CloudAndDecision {
+    /// In the cloud.
+    pub cloud: usize,
+    /// In the decision cases.
+    pub decision: usize,
+}
+
+impl DecisionCasesResults {
+    /// The counts of the decision table `d` beside the cloud `cloud` (`design`:
+    /// bridges, records, stripes, alphas as configured; `alphas`: the sweep's length).
+    pub fn new(cloud: &Table, d: &Table, design: &crate::config::DecisionCases, alphas: usize) -> crate::Result<Self> {
+        use rockfrag_dynamics::ResponseClass::{FullContact, Overturned};
+        let counts = |t: &Table| -> crate::Result<[usize; 2]> {
+            let (a, c, pgv, fr) =
+                (t.floats("alpha_rad")?, t.class("class")?, t.floats("pgv_m_s")?, t.floats("fr_rad_s")?);
+            let mut out = [0usize; 2];
+            for i in 0..t.n {
+                out[0] += usize::from(c[i] == Some(Overturned) && a[i] > std::f64::consts::PI / 14.0);
+                let x = fr[i] * pgv[i] / (rockfrag_motions::STANDARD_GRAVITY_M_S2 * a[i].tan());
+                let up = c[i].is_some_and(|k| k != FullContact);
+                out[1] += usize::from(up && a[i] > 0.3 && (0.4..=0.8).contains(&x));
+            }
+            Ok(out)
+        };
+        let (cl, de) = (counts(cloud)?, counts(d)?);
+        let classes = ClassCounts::of(d.class("class")?);
+        Ok(DecisionCasesResults {
+            bridges: d.f("bridge_id")?.iter().map(|x| *x as u64).collect::<std::collections::BTreeSet<_>>().len(),
+            records: design.records,
+            stripes: design.stripes.clone(),
+            alphas: design.alphas.clone(),
+            alpha_count: alphas,
+            motions: d.f("asbuilt_drift_ratio")?.iter().filter(|x| x.is_finite()).count(),
+            cases: classes.full_contact + classes.rocking + classes.overturned,
+            classes,
+            overturned_above_pi_14: CloudAndDecision { cloud: cl[0], decision: de[0] },
+            uplifted_in_the_turn: CloudAndDecision { cloud: cl[1], decision: de[1] },
+        })
+    }
+}
+
 /// Every number of the report and of `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyResults {
@@ -273,6 +343,10 @@ pub struct StudyResults {
     pub stepwise: Vec<ModelReport>,
     /// Size of the stepwise candidate pool.
     pub stepwise_pool: usize,
+    /// Size of the as-built drift's candidate pool (`learning::ASBUILT_POOL`).
+    pub asbuilt_pool: usize,
+    /// The training cases where the decision is made (None without them).
+    pub decision_cases: Option<DecisionCasesResults>,
     /// Exploratory selections over every IM.
     pub full_pool: Vec<PoolSelection>,
     /// Models not fitted.

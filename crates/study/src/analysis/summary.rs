@@ -190,6 +190,9 @@ pub struct Summary {
     /// The held-out validation (null when the configuration runs none).
     #[serde(default)]
     pub validation: Option<ValidationSummary>,
+    /// Classes of the training cases where the decision is made (null without them).
+    #[serde(default)]
+    pub decision_cases: Option<ClassCounts>,
 }
 
 /// The held-out validation in `summary.json`.
@@ -264,6 +267,7 @@ mod tests {
             }),
             full_contact_drift_ratio: Some([0.7, 0.94, 1.06]),
             validation: None,
+            decision_cases: None,
             answer: None,
         };
         let text = serde_json::to_string_pretty(&s).unwrap();

@@ -56,17 +56,17 @@ pub struct DecisionMotion {
 }
 
 /// The design's motions, bridge by bridge, stripe by stripe: `bridges` population ids
-/// evenly spaced (k n / bridges), and for each bridge and stripe `records` distinct
+/// evenly spaced (k n / bridges; every bridge of a smaller population), and for each bridge and stripe `records` distinct
 /// records drawn uniformly (one seeded stream per bridge) among those whose scale factor
 /// lies within the stripes' caps (fewer where fewer qualify; none at a level no record
 /// reaches, said by the report's counts).
 pub fn design(cfg: &StudyConfig, inp: &Inputs) -> Result<Vec<DecisionMotion>> {
     let Some(dc) = &cfg.decision_cases else { return Ok(Vec::new()) };
-    let (st, _) = dc.parse(inp.bridges.len())?;
     let n = inp.bridges.len();
+    let (copies, st, _) = dc.parse(n)?;
     let mut out = Vec::new();
-    for k in 0..dc.bridges {
-        let bridge_id = k * n / dc.bridges;
+    for k in 0..copies {
+        let bridge_id = k * n / copies;
         let mut rng = rand::rngs::StdRng::seed_from_u64(rockfrag_learn::seed::stream_seed(dc.seed, bridge_id as u64));
         for (stripe, &level) in st.levels.iter().enumerate() {
             let mut eligible: Vec<usize> = (0..inp.records.len())
@@ -159,7 +159,7 @@ fn motion_rows(
 /// `decision_cases`.
 pub fn run_decision_cases(cfg: &StudyConfig, inp: &Inputs, out: &Path, progress: &dyn Progress) -> Result<usize> {
     let Some(dc) = &cfg.decision_cases else { return Ok(0) };
-    let (_, alphas) = dc.parse(inp.bridges.len())?;
+    let (_, _, alphas) = dc.parse(inp.bridges.len())?;
     let motions = design(cfg, inp)?;
     progress.start("training cases across alpha (decision cases)", motions.len() as u64);
     let rows: Vec<Vec<CaseRow>> = motions

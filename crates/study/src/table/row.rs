@@ -526,6 +526,8 @@ mod tests {
         let text = CaseRow::header(&c).join(",") + "\n" + &row(RowStatus::Ok).cells(&c).join(",") + "\n";
         let t = Table::from_reader_with(text.as_bytes(), "t", &crate::table::analysis_column).unwrap();
         assert!(t.f("alpha_rad").is_ok() && t.f("impacts_rigid").is_ok() && t.class("class_udot").is_ok());
-        assert!(t.f("footing_mass_kg").is_err() && t.f("npts").is_err());
+        assert!(t.f("fc_mpa").is_err() && t.f("footing_height_m").is_err() && t.f("npts").is_err());
+        // The footing's mass and inertia are read: the footing predictors need them.
+        assert!(t.f("footing_mass_kg").is_ok() && t.f("footing_inertia_kg_m2").is_ok());
     }
 }

@@ -551,20 +551,26 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         (pf, wts, weighted, calib)
     };
     let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
-    // Stepwise over the fragility pool.
-    let sw = {
+    // Stepwise over the fragility pool; a selection that cannot be made (a class with
+    // one outcome only, a separation at its start) leaves the study's paper form in
+    // the stepwise set, said so, and never costs the paper form.
+    let stepwise_fit = || -> Result<ModelReport> {
         let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         let cands = names(&keep);
         let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
         if s.logistic {
-            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, Weights::Unit, dropped, excluded)?
+            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, Weights::Unit, dropped, excluded)
         } else {
-            ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)?
+            ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)
         }
     };
+    let sw = stepwise_fit().unwrap_or_else(|e| ModelReport {
+        how: format!("paper form (the stepwise selection failed: {})", e.chain()),
+        ..pf.clone()
+    });
     // Selected by held-out error (issue 39): the class models only, where the decision
     // reads probabilities; folds grouped by bridge.
-    let held_out = if s.logistic {
+    let held_out_fit = || -> Result<(ModelReport, Vec<SelectionStep>)> {
         let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
         // still grouped by bridge; the selected model is then fitted on every case.
@@ -577,10 +583,10 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         drop(thinned);
         let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
         let rep = logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?;
-        Some((rep, path))
-    } else {
-        None
+        Ok((rep, path))
     };
+    // Where it cannot be made, the held-out set keeps the stepwise model.
+    let held_out = if s.logistic { held_out_fit().ok() } else { None };
     // Exploratory: the full IM pool.
     let (d, keep, _, _) = dataset(r, &s.idx, &*s.y, Predictor::ALL, false)?;
     let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
