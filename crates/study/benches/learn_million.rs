@@ -85,7 +85,7 @@ fn main() {
     let rules = std::env::var("ROCKFRAG_BENCH_RULES").unwrap_or_default();
     if rules != "others" {
         let t = Instant::now();
-        let l = learn(&cfg, &table, Rule::Main).unwrap();
+        let l = learn(&cfg, &table, None, Rule::Main).unwrap();
         println!(
             "learned the main rule ({} / {} / {} cases) in {:.1} s; peak RSS {:.0} MiB",
             l.classes.0,
@@ -100,7 +100,7 @@ fn main() {
     }
     let t = Instant::now();
     for r in cfg.other_rules() {
-        learn(&cfg, &table, Rule::Other(r)).unwrap();
+        learn(&cfg, &table, None, Rule::Other(r)).unwrap();
     }
     println!("learned the other rules in {:.1} s; peak RSS {:.0} MiB", t.elapsed().as_secs_f64(), peak_rss_mib());
 }
