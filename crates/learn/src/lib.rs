@@ -43,7 +43,10 @@ pub use firth::{FirthFit, fit_firth, fit_firth_estimate};
 pub use fragility_fit::{FragilityFit, Link, fit_fragility};
 pub use linear::{OlsFit, fit_ols};
 pub use logistic::{LogisticFit, Weights, accuracy_recall, fit_logistic, fit_logistic_from, sigmoid};
-pub use select::{SelectionStep, cv_forward_select, cv_log_loss, oof_linear_predictors};
+pub use select::{
+    HeldOutLoss, SelectionStep, cv_forward_select, cv_forward_select_with, cv_gaussian_loss, cv_log_loss,
+    oof_linear_predictors,
+};
 pub use separation::{Separation, detect_separation, detect_separation_columns};
 pub use stepwise::{Criterion, Family, Fit, Step, Stepwise, fit, stepwise};
 pub use stripe_fit::{StripeFragility, fit_stripe_fragility};

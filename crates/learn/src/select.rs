@@ -1,17 +1,22 @@
-//! Forward selection of a logistic model by held-out error: each step adds the candidate
-//! whose model has the least pooled out-of-fold log loss on the given folds (folds
+//! Forward selection of a logistic or a linear (Gaussian) model by held-out error: each
+//! step adds the candidate whose model has the least pooled out-of-fold loss, the
+//! negative log-likelihood per case of the held-out rows, on the given folds (folds
 //! grouped by bridge in the study, so that the error is the error on bridges the fit
 //! never saw), and the selection stops when no candidate lowers it by at least one nat
 //! over the whole data set (1 / n per case: half the AIC's penalty of a term, so a term
 //! must pay for itself in prediction, not in fit).
 //!
-//! Each fold's fit is the unweighted maximum-likelihood fit, or Firth's estimate where
-//! the fold's data are separated or the iteration does not converge, so that every
-//! candidate is scored on every fold.
+//! Each fold's logistic fit is the unweighted maximum-likelihood fit, or Firth's
+//! estimate where the fold's data are separated or the iteration does not converge, so
+//! that every candidate is scored on every fold. Each fold's linear fit is ordinary
+//! least squares, its error variance the fold's s^2, and a held-out row costs
+//! ln(2 pi s^2) / 2 + (y - yhat)^2 / (2 s^2) nats (the lognormal demand models of
+//! Eqs. (12)-(15) are scored on the same scale as the class models).
 
 use crate::data::Dataset;
 use crate::error::{LearnError, Result};
 use crate::firth::fit_firth_estimate;
+use crate::linear::fit_ols;
 use crate::logistic::{Weights, fit_logistic, sigmoid};
 
 /// One step of [`cv_forward_select`]: the predictors after it and their loss.
@@ -98,6 +103,46 @@ pub fn cv_log_loss(data: &Dataset, response: &str, predictors: &[String], folds:
     Ok(loss / eta.len() as f64)
 }
 
+/// Pooled out-of-fold Gaussian negative log-likelihood of the linear model of
+/// `predictors` on `folds`, nats per case (module docs).
+pub fn cv_gaussian_loss(data: &Dataset, response: &str, predictors: &[String], folds: &[Vec<usize>]) -> Result<f64> {
+    let n = data.rows();
+    let y = data.column(response)?;
+    let cols: Vec<&[f64]> = predictors.iter().map(|p| data.column(p)).collect::<Result<_>>()?;
+    let mut tested = vec![false; n];
+    let mut loss = 0.0;
+    for test in folds {
+        for &i in test {
+            if tested[i] {
+                return Err(LearnError::Invalid { what: "folds", reason: format!("row {i} is tested twice") });
+            }
+            tested[i] = true;
+        }
+        let is_test: std::collections::HashSet<usize> = test.iter().copied().collect();
+        let train: Vec<usize> = (0..n).filter(|i| !is_test.contains(i)).collect();
+        let f = fit_ols(&data.subset(&train), response, predictors)?;
+        let s2 = f.residual_variance.max(f64::MIN_POSITIVE);
+        for &i in test {
+            let yhat =
+                f.coefficients[0] + cols.iter().enumerate().map(|(j, c)| f.coefficients[j + 1] * c[i]).sum::<f64>();
+            loss += 0.5 * (2.0 * std::f64::consts::PI * s2).ln() + (y[i] - yhat).powi(2) / (2.0 * s2);
+        }
+    }
+    if let Some(i) = tested.iter().position(|t| !t) {
+        return Err(LearnError::Invalid { what: "folds", reason: format!("row {i} is in no fold") });
+    }
+    Ok(loss / n as f64)
+}
+
+/// The model family a selection scores.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeldOutLoss {
+    /// Logistic, [`cv_log_loss`].
+    Logistic,
+    /// Linear with a Gaussian error, [`cv_gaussian_loss`].
+    Gaussian,
+}
+
 /// Forward selection over `candidates` by [`cv_log_loss`] on `folds`, at most
 /// `max_terms` predictors: the path from the intercept alone, each step the best
 /// addition, until none lowers the loss by at least 1 / n nats per case. The last
@@ -109,12 +154,29 @@ pub fn cv_forward_select(
     folds: &[Vec<usize>],
     max_terms: usize,
 ) -> Result<Vec<SelectionStep>> {
+    cv_forward_select_with(data, response, candidates, folds, max_terms, HeldOutLoss::Logistic)
+}
+
+/// [`cv_forward_select`] of a model of the family `loss` (the step's `log_loss` is then
+/// that family's held-out negative log-likelihood per case).
+pub fn cv_forward_select_with(
+    data: &Dataset,
+    response: &str,
+    candidates: &[String],
+    folds: &[Vec<usize>],
+    max_terms: usize,
+    loss: HeldOutLoss,
+) -> Result<Vec<SelectionStep>> {
+    let score = |preds: &[String]| match loss {
+        HeldOutLoss::Logistic => cv_log_loss(data, response, preds, folds),
+        HeldOutLoss::Gaussian => cv_gaussian_loss(data, response, preds, folds),
+    };
     let n = data.rows();
     if n == 0 {
         return Err(LearnError::Invalid { what: "selection", reason: "no rows".into() });
     }
     let min_gain = 1.0 / n as f64;
-    let mut path = vec![SelectionStep { predictors: vec![], log_loss: cv_log_loss(data, response, &[], folds)? }];
+    let mut path = vec![SelectionStep { predictors: vec![], log_loss: score(&[])? }];
     let mut left: Vec<String> = candidates.to_vec();
     while path.len() <= max_terms && !left.is_empty() {
         let current = path.last().expect("the path starts with the intercept");
@@ -124,7 +186,7 @@ pub fn cv_forward_select(
             trial.push(c.clone());
             // A candidate whose fit fails on some fold (collinear with the model) is
             // not a candidate at this step.
-            let Ok(l) = cv_log_loss(data, response, &trial, folds) else { continue };
+            let Ok(l) = score(&trial) else { continue };
             if l.is_finite() && best.is_none_or(|(_, b)| l < b) {
                 best = Some((k, l));
             }
@@ -163,6 +225,34 @@ mod tests {
         let eta = oof_linear_predictors(&d, "y", &[], Weights::Minority(2.0), &folds).unwrap();
         assert!((eta[0] - 2f64.ln()).abs() < 1e-14 && (eta[7] - (2.0f64 / 3.0).ln()).abs() < 1e-14, "{eta:?}");
         assert!(oof_linear_predictors(&d, "y", &[], Weights::Unit, &folds[..1]).is_err(), "rows in no fold");
+    }
+
+    /// The Gaussian held-out loss by hand: 2 folds, y = (0, 2 | 1, 3), intercept only.
+    /// Fold 1 trains on (1, 3): mean 2, s^2 = 2; its test rows cost ln(4 pi) / 2 + 4 / 4
+    /// and ln(4 pi) / 2 + 0. Fold 2 trains on (0, 2): mean 1, s^2 = 2; (1 - 1)^2 and
+    /// (3 - 1)^2 = 4 give the same. Mean: ln(4 pi) / 2 + 1 / 2.
+    #[test]
+    fn the_gaussian_intercept_loss_by_hand() {
+        let d = Dataset::new(vec!["y".into()], vec![vec![0.0, 2.0, 1.0, 3.0]]).unwrap();
+        let l = cv_gaussian_loss(&d, "y", &[], &[vec![0, 1], vec![2, 3]]).unwrap();
+        let by_hand = 0.5 * (4.0 * std::f64::consts::PI).ln() + 0.5;
+        assert!((l - by_hand).abs() < 1e-14, "{l} vs {by_hand}");
+        assert!(cv_gaussian_loss(&d, "y", &[], &[vec![0, 1]]).is_err(), "rows in no fold");
+    }
+
+    /// A linear model: the informative predictor enters, the noise one does not.
+    #[test]
+    fn the_gaussian_selection_takes_the_signal() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(8);
+        let n = 400;
+        let x: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let z: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let y: Vec<f64> = x.iter().map(|&x| 1.0 + 0.8 * x + rng.random_range(-0.5..0.5)).collect();
+        let d = Dataset::new(vec!["y".into(), "x".into(), "z".into()], vec![y, x, z]).unwrap();
+        let folds = crate::kfold(n, 5, 3).unwrap();
+        let path =
+            cv_forward_select_with(&d, "y", &["z".into(), "x".into()], &folds, 4, HeldOutLoss::Gaussian).unwrap();
+        assert_eq!(path.last().unwrap().predictors, vec!["x".to_string()]);
     }
 
     /// The informative predictor enters and the noise one does not.

@@ -425,7 +425,7 @@ fn weighting(l: &Learned, caps: &Capacities) -> Result<Weighting> {
     })
 }
 
-/// The label of the stepwise set with its class models selected by held-out error.
+/// The label of the model set selected by held-out error.
 pub const HELD_OUT_LABEL: &str = "study, held-out selection";
 
 /// The model sets of the paper's class-balancing weight of P(O|U) and its prior

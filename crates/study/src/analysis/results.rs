@@ -395,12 +395,11 @@ pub struct Weighting {
     pub calibration: Vec<super::learning::Calibration>,
     /// P_O of the Fig. 21 bridge by the unweighted, weighted and prior-corrected P(O|U).
     pub p_overturn: Vec<WeightingPoint>,
-    /// The class models selected by held-out log loss (the set `study, held-out
-    /// selection`).
+    /// The models selected by held-out error (the set `study, held-out selection`).
     pub held_out: Vec<HeldOutSelection>,
 }
 
-/// One class model selected by held-out error on folds grouped by bridge.
+/// One model selected by held-out error on folds grouped by bridge.
 #[derive(Debug, Clone, Serialize)]
 pub struct HeldOutSelection {
     /// Model key.
@@ -409,7 +408,8 @@ pub struct HeldOutSelection {
     pub predictors: Vec<String>,
     /// Its coefficients, intercept first.
     pub coefficients: Vec<f64>,
-    /// The path: predictors and pooled out-of-fold log loss (nats per case) per step.
+    /// The path: predictors and pooled out-of-fold negative log-likelihood (nats per
+    /// case) per step.
     pub steps: Vec<rockfrag_learn::SelectionStep>,
 }
 

@@ -8,7 +8,7 @@ use crate::{Context, Result, bail};
 use rockfrag_dynamics::ResponseClass;
 use rockfrag_fragility::{ClassModel, DemandModel, LinearPredictor, ModelSet, Predictor, Scenario};
 use rockfrag_learn::{
-    Criterion, Dataset, Family, Fit, SelectionStep, WeightPoint, Weights, stepwise, weight_sensitivity,
+    Criterion, Dataset, Family, Fit, HeldOutLoss, SelectionStep, WeightPoint, Weights, stepwise, weight_sensitivity,
 };
 
 mod bootstrap;
@@ -153,10 +153,11 @@ pub struct Learned {
     pub failed: usize,
     /// Exploratory stepwise selections over the full IM pool (key, selected).
     pub full_pool: Vec<(String, Vec<String>, Option<f64>)>,
-    /// The stepwise set with its class models (P(U), P(O|U)) selected by held-out log
-    /// loss on folds grouped by bridge (`rockfrag_learn::cv_forward_select`).
+    /// Every model selected by its held-out negative log-likelihood on folds grouped by
+    /// bridge (`rockfrag_learn::cv_forward_select_with`); a model whose selection cannot
+    /// be made keeps its stepwise fit.
     pub held_out: ModelSet,
-    /// Reports of those class models.
+    /// Reports of those models.
     pub held_out_reports: Vec<ModelReport>,
     /// Their selection paths (key, steps).
     pub held_out_paths: Vec<(String, Vec<SelectionStep>)>,
@@ -356,7 +357,7 @@ struct Fitted {
     held_out: Option<(ModelReport, Vec<SelectionStep>)>,
 }
 
-/// The most predictors the held-out selection of a class model takes.
+/// The most predictors the held-out selection of a model takes.
 pub const HELD_OUT_MAX_TERMS: usize = 5;
 /// The most cases the held-out selection scores candidates on (a larger table: every
 /// k-th case), so that a 10^6-case study selects in seconds, not hours.
@@ -568,8 +569,8 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         how: format!("paper form (the stepwise selection failed: {})", e.chain()),
         ..pf.clone()
     });
-    // Selected by held-out error (issue 39): the class models only, where the decision
-    // reads probabilities; folds grouped by bridge.
+    // Selected by held-out error (issue 39): every model, by its held-out negative
+    // log-likelihood on folds grouped by bridge.
     let held_out_fit = || -> Result<(ModelReport, Vec<SelectionStep>)> {
         let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
@@ -578,15 +579,20 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         let thinned = (stride > 1).then(|| d.subset(&(0..d.rows()).step_by(stride).collect::<Vec<_>>()));
         let sub = thinned.as_ref().unwrap_or(&d);
         let folds = bridge_folds(cfg, sub)?;
-        let path = rockfrag_learn::cv_forward_select(sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS)
+        let loss = if s.logistic { HeldOutLoss::Logistic } else { HeldOutLoss::Gaussian };
+        let path = rockfrag_learn::cv_forward_select_with(sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS, loss)
             .with_context(|| format!("held-out selection of {}", s.key))?;
         drop(thinned);
         let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
-        let rep = logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?;
+        let rep = if s.logistic {
+            logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?
+        } else {
+            ols_report(cfg, s.key, "held-out selection", &d, &sel, dropped, excluded)?
+        };
         Ok((rep, path))
     };
     // Where it cannot be made, the held-out set keeps the stepwise model.
-    let held_out = if s.logistic { held_out_fit().ok() } else { None };
+    let held_out = held_out_fit().ok();
     // Exploratory: the full IM pool.
     let (d, keep, _, _) = dataset(r, &s.idx, &*s.y, Predictor::ALL, false)?;
     let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
@@ -677,7 +683,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, decision: Option<&Table>, rule: R
         Some(m) => Some(PaperWeighting::new(&paper_form, m)?),
         None => None,
     };
-    // The stepwise set with its class models replaced by the held-out selections.
+    // The stepwise set with every model replaced by its held-out selection.
     let held_out_reports: Vec<ModelReport> = held_out.iter().map(|h| h.0.clone()).collect();
     let held_out_set: Vec<ModelReport> =
         sw_reports.iter().map(|m| held_out_reports.iter().find(|h| h.key == m.key).unwrap_or(m).clone()).collect();
@@ -685,7 +691,7 @@ pub fn learn(cfg: &StudyConfig, table: &Table, decision: Option<&Table>, rule: R
         &held_out_set,
         "study_held_out",
         &format!(
-            "Stepwise models fitted by rockfrag study ({rule_name} impact rule), P(U) and P(O|U) selected by held-out log loss on folds grouped by bridge."
+            "Models fitted by rockfrag study ({rule_name} impact rule), each selected by its held-out negative log-likelihood on folds grouped by bridge."
         ),
     )?;
     Ok(Learned {
