@@ -195,7 +195,7 @@ predictors! {
     LnFrCavOverG => "ln_fr_cav_over_g", "ln(f_r CAV / g)", |q| (q.fr()? * q.cav()? / G).ln();
     LnCadOverHe => "ln_cad_over_he", "ln(CAD / H_e)", |q| (q.cad()? / q.he()?).ln();
     LnAriasFrOverG => "ln_arias_fr_over_g", "ln(I_A f_r / g) (dimensionless)", |q| (q.arias()? * q.fr()? / G).ln();
-    LnIvOverPgv2 => "ln_iv_wn_over_pgv2", "ln(I_V w_n / PGV^2)", |q| (q.iv()? * q.wn()? / q.pgv()?.powi(2)).ln();
+    LnIvWnOverPgv2 => "ln_iv_wn_over_pgv2", "ln(I_V w_n / PGV^2)", |q| (q.iv()? * q.wn()? / q.pgv()?.powi(2)).ln();
     LnOmegaPOverWn => "ln_omega_p_over_wn", "ln(w_p / w_n)", |q| (q.wp()? / q.wn()?).ln();
     LnOmegaVOverFr => "ln_omega_v_over_fr", "ln(w_v / f_r)", |q| (q.wv()? / q.fr()?).ln();
     LnOmegaVOverWn => "ln_omega_v_over_wn", "ln(w_v / w_n)", |q| (q.wv()? / q.wn()?).ln();
@@ -205,8 +205,8 @@ predictors! {
     LnWnOverFr => "ln_wn_over_fr", "ln(w_n / f_r)", |q| (q.wn()? / q.fr()?).ln();
     LnOmegaPOverFr => "ln_omega_p_over_fr", "ln(w_p / f_r) (issue 39: the pulse against the rocking frequency)", |q| (q.wp()? / q.fr()?).ln();
     LnRestitution => "ln_restitution", "ln(1 - 1.5 sin^2 a): the rigid block's restitution of angular velocity at an impact (Housner 1963), the energy an impact takes growing with alpha", |q| (1.0 - 1.5 * q.tan_a()?.atan().sin().powi(2)).ln();
-    LnOnePlusFootingMass => "ln_one_plus_mf_over_m", "ln(1 + m_f / m): the footing's weight adds to the restoring moment about the corner, (m + m_f) g b against m g b, so that a low footing lifts off at about g tan(a) (1 + m_f / m) (issue 39)", |q| (1.0 + q.mf()?).ln();
-    LnFootingInertia => "ln_if_over_m_r2", "ln(I_f / (m R^2)): the footing's rotary inertia about its centroid against the deck's about the pivot, which slows the rocking and takes energy at impacts (issue 39)", |q| q.inertia()?.ln();
+    LnOnePlusMfOverM => "ln_one_plus_mf_over_m", "ln(1 + m_f / m): the footing's weight adds to the restoring moment about the corner, (m + m_f) g b against m g b, so that a low footing lifts off at about g tan(a) (1 + m_f / m) (issue 39)", |q| (1.0 + q.mf()?).ln();
+    LnIfOverMR2 => "ln_if_over_m_r2", "ln(I_f / (m R^2)): the footing's rotary inertia about its centroid against the deck's about the pivot, which slows the rocking and takes energy at impacts (issue 39)", |q| q.inertia()?.ln();
 }
 
 /// Evaluates `p` for `sc`, mapping a missing quantity to [`FragilityError::MissingQuantity`]
@@ -251,13 +251,23 @@ mod tests {
     fn footing_predictors_by_hand() {
         let sc =
             Scenario { footing_mass_ratio: Some(0.0873), footing_inertia_ratio: Some(0.00125), ..Scenario::default() };
-        let m = Predictor::LnOnePlusFootingMass.value(&sc).unwrap();
+        let m = Predictor::LnOnePlusMfOverM.value(&sc).unwrap();
         assert!((m - 0.083698).abs() < 1e-6, "{m}");
-        let i = Predictor::LnFootingInertia.value(&sc).unwrap();
+        let i = Predictor::LnIfOverMR2.value(&sc).unwrap();
         assert!((i + 6.684612).abs() < 1e-6, "{i}");
-        assert_eq!(Predictor::LnFootingInertia.value(&Scenario::default()), Err("footing_inertia_ratio"));
+        assert_eq!(Predictor::LnIfOverMR2.value(&Scenario::default()), Err("footing_inertia_ratio"));
         let massless = Scenario { footing_mass_ratio: Some(0.0), footing_inertia_ratio: Some(0.0), ..sc };
-        assert_eq!(Predictor::LnOnePlusFootingMass.value(&massless), Ok(0.0));
-        assert!(evaluate(Predictor::LnFootingInertia, &massless, "t").is_err());
+        assert_eq!(Predictor::LnOnePlusMfOverM.value(&massless), Ok(0.0));
+        assert!(evaluate(Predictor::LnIfOverMR2, &massless, "t").is_err());
+    }
+
+    /// A model file names each predictor as the tables and the reports do: the serde
+    /// name of every variant is its column name.
+    #[test]
+    fn model_files_and_tables_use_one_name() {
+        for p in Predictor::ALL {
+            assert_eq!(ron::to_string(p).unwrap(), p.name(), "{p:?}");
+            assert_eq!(Predictor::from_name(p.name()), Some(*p));
+        }
     }
 }

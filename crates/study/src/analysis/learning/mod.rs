@@ -48,14 +48,14 @@ pub const FRAGILITY_POOL: &[Predictor] = &[
     Predictor::LnWnOverFr,
     Predictor::LnOmegaPOverFr,
     Predictor::LnRestitution,
-    Predictor::LnOnePlusFootingMass,
-    Predictor::LnFootingInertia,
+    Predictor::LnOnePlusMfOverM,
+    Predictor::LnIfOverMR2,
 ];
 
 /// The footing's predictors (issue 39): offered only where the rocking analyses rock a
 /// footing (`FootingModel::Sampled`); a study of the paper's massless footing has none,
 /// whatever the population's footing columns say.
-pub const FOOTING: &[Predictor] = &[Predictor::LnOnePlusFootingMass, Predictor::LnFootingInertia];
+pub const FOOTING: &[Predictor] = &[Predictor::LnOnePlusMfOverM, Predictor::LnIfOverMR2];
 
 /// The candidates of the as-built column's drift model: the predictors of
 /// [`FRAGILITY_POOL`] that read neither alpha nor f_r, which are the
