@@ -68,6 +68,22 @@ fn the_decision_cases_train_the_studys_own_sets_and_leave_the_papers_forms() {
     assert_eq!(d.n, rows);
     let motions = d.f("asbuilt_drift_ratio").unwrap().iter().filter(|x| x.is_finite()).count();
     assert_eq!(rows, 3 * motions, "one row per alpha, the as-built response on the first");
+    // Every motion is a record scaled within the caps to a stripe's PGV, a bridge's
+    // records at a stripe distinct, and each motion's three rows the sweep's alphas.
+    let levels = rockfrag_study::config::Stripes::parse("pgv:0.3:2.0:3").unwrap().levels;
+    let alphas = rockfrag_study::config::parse_alphas("pi/20:pi/8:3").unwrap();
+    let (pgv, sf, al) = (d.f("pgv_m_s").unwrap(), d.f("scale_factor").unwrap(), d.f("alpha_rad").unwrap());
+    let (bridge, record) = (d.f("bridge_id").unwrap(), d.text("record").unwrap());
+    let mut seen = std::collections::BTreeSet::new();
+    for i in 0..d.n {
+        assert!((0.2..=5.0).contains(&sf[i]), "row {i}: scale factor {}", sf[i]);
+        assert!(levels.iter().any(|l| (pgv[i] / l - 1.0).abs() < 1e-9), "row {i}: PGV {}", pgv[i]);
+        assert!((al[i] - alphas[i % 3]).abs() < 1e-12, "row {i}: alpha {}", al[i]);
+        if i % 3 == 0 {
+            let level = levels.iter().position(|l| (pgv[i] / l - 1.0).abs() < 1e-9).unwrap();
+            assert!(seen.insert((bridge[i] as u64, level, record[i].to_string())), "row {i} repeats a record");
+        }
+    }
     let (b, _) = analysis::analyse(&c, &inp, Table::read_for_analysis(&csv).unwrap(), Some(d), failures).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(b.learned.paper_form, a.learned.paper_form);
