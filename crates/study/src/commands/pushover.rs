@@ -4,7 +4,6 @@
 use super::Printed;
 use crate::{Context, Result, outputs};
 use rockfrag_dynamics::{ColumnOptions, pushover};
-use rockfrag_sampling::FIBRE_LAYERS;
 use std::path::PathBuf;
 
 /// The options of one pushover (the flags of `rockfrag pushover`).
@@ -38,7 +37,7 @@ pub struct PushoverRequest {
     #[cfg_attr(feature = "clap", arg(long))]
     pub hinge_length_m: Option<String>,
     /// Fibre strips across the section.
-    #[cfg_attr(feature = "clap", arg(long, default_value_t = FIBRE_LAYERS))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = rockfrag_sampling::FIBRE_LAYERS))]
     pub layers: usize,
     /// Print the fibres of the section (height, area, material and its parameters) as
     /// JSON and stop: the layout to rebuild the same section in OpenSees.
