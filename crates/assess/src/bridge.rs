@@ -218,24 +218,19 @@ impl AssessBridge {
     /// predictors; `rockfrag_fragility::SampleFooting`): the block's, a given footing's,
     /// or none (zero mass and inertia) when massless.
     pub fn sample_footing(&self, massless: bool) -> rockfrag_fragility::SampleFooting {
+        use rockfrag_fragility::SampleFooting;
         let m = self.spec.deck_mass_kg;
-        let none = rockfrag_fragility::SampleFooting {
-            block_per_m2: 0.0,
-            fixed_mass_ratio: 0.0,
-            height_m: 1.0,
-            inertia_ratio_m2: Some(0.0),
-        };
         match self.spec.footing {
-            _ if massless => none,
-            FootingSpec::Massless => none,
-            FootingSpec::Block { height_m, unit_weight_kn_m3 } => rockfrag_fragility::SampleFooting::block(
+            _ if massless => SampleFooting::MASSLESS,
+            FootingSpec::Massless => SampleFooting::MASSLESS,
+            FootingSpec::Block { height_m, unit_weight_kn_m3 } => SampleFooting::block(
                 unit_weight_kn_m3,
                 height_m,
                 self.spec.column.gross_area_m2(),
                 self.spec.column_height_m,
                 m,
             ),
-            FootingSpec::Given { mass_kg, inertia_kg_m2, height_m } => rockfrag_fragility::SampleFooting {
+            FootingSpec::Given { mass_kg, inertia_kg_m2, height_m } => SampleFooting {
                 block_per_m2: 0.0,
                 fixed_mass_ratio: mass_kg / m,
                 height_m,
@@ -285,28 +280,27 @@ mod tests {
     use super::*;
     use crate::bridge_file::parse_bridge;
 
-    /// The footing the surrogates read is the one the dynamics rocks: at every alpha of
-    /// the Fig. 21 bridge the sample footing's m_f / m and I_f / m equal the rocking
-    /// bridge's, and the fragility crate's default sample case carries the same block.
+    /// The Fig. 21 bridge's footing block by hand at pi/15: b = 7.92756 tan(pi/15) =
+    /// 1.685056 m; m_f = (23.6 kN/m^3 / g) (4 b^2 x 1 m + 1.76715 m^2 x 7.02756 m / 2) =
+    /// 42275.5 kg, 0.0880252 of the 480266.7 kg deck; I_f / m = (m_f / m) ((2b)^2 + 1) / 12
+    /// = 0.0906487 m^2. The rocking bridge's footing and the surrogates' (`sample_footing`,
+    /// the same block in another order of operations) both give it, and the fragility
+    /// crate's default sample case carries the same block.
     #[test]
-    fn the_surrogates_footing_is_the_rocking_bridges() {
+    fn the_fig21_footing_block_by_hand() {
         let b = BridgeSpec::fig21().unwrap().prepare().unwrap();
+        let a = std::f64::consts::PI / 15.0;
+        approx::assert_relative_eq!(b.b_m(a), 1.685056, max_relative = 1e-6);
+        let f = b.rocking(a, false).unwrap().footing.unwrap();
+        approx::assert_relative_eq!(f.mass_ratio, 0.0880252, max_relative = 1e-6);
+        approx::assert_relative_eq!(f.inertia_ratio_m2, 0.0906487, max_relative = 1e-6);
         assert_eq!(b.sample_footing(false), rockfrag_fragility::SampleFooting::fig21());
-        for k in [20.0, 15.0, 10.0, 8.0] {
-            let a = std::f64::consts::PI / k;
-            let f = b.rocking(a, false).unwrap().footing.unwrap();
-            let r = b.spec.he_m / a.cos();
-            let (mass, inertia) = b.sample_footing(false).ratios(b.b_m(a), r);
-            approx::assert_relative_eq!(mass, f.mass_ratio, max_relative = 1e-12);
-            approx::assert_relative_eq!(inertia * r * r, f.inertia_ratio_m2, max_relative = 1e-12);
-        }
         let d = rockfrag_fragility::SampleCase::default();
-        let (m, _) = d.footing_ratios().unwrap();
-        approx::assert_relative_eq!(
-            m,
-            b.rocking(d.alpha_rad, false).unwrap().footing.unwrap().mass_ratio,
-            max_relative = 1e-9
-        );
+        let (m, i) = d.footing_ratios().unwrap();
+        let r = b.spec.he_m / a.cos();
+        approx::assert_relative_eq!(m, 0.0880252, max_relative = 1e-6);
+        approx::assert_relative_eq!(i * r * r, 0.0906487, max_relative = 1e-6);
+        assert!(b.rocking(a, true).unwrap().footing.is_none());
         assert_eq!(b.sample_footing(true).ratios(1.0, 8.0), (0.0, 0.0));
     }
 

@@ -71,6 +71,10 @@ impl SampleFooting {
         }
     }
 
+    /// No footing (the paper's massless one): no mass, no inertia.
+    pub const MASSLESS: SampleFooting =
+        SampleFooting { block_per_m2: 0.0, fixed_mass_ratio: 0.0, height_m: 1.0, inertia_ratio_m2: Some(0.0) };
+
     /// The Fig. 21 bridge's block (`rockfrag assess --bridge fig21`): 1 m of concrete at
     /// 23.6 kN/m^3 with half of its 1.5 m circular column of clear height 7.0276 m,
     /// under its 480.27 t deck.
@@ -152,6 +156,7 @@ impl SampleCase {
 
     /// The scenario at `pgv_m_s`.
     pub fn scenario(&self, pgv_m_s: f64) -> Scenario {
+        let footing = self.footing_ratios();
         Scenario {
             pgv_m_s: Some(pgv_m_s),
             omega_p_rad_s: Some(self.omega_p_rad_s),
@@ -162,8 +167,8 @@ impl SampleCase {
             omega_n_rad_s: Some(self.omega_n_rad_s),
             zeta: Some(self.zeta),
             he_m: Some(self.he_m()),
-            footing_mass_ratio: self.footing_ratios().map(|r| r.0),
-            footing_inertia_ratio: self.footing_ratios().map(|r| r.1),
+            footing_mass_ratio: footing.map(|r| r.0),
+            footing_inertia_ratio: footing.map(|r| r.1),
             ..Scenario::default()
         }
     }

@@ -62,10 +62,10 @@ pub fn analyse(
     cfg: &StudyConfig,
     inp: &Inputs,
     table: Table,
-    decision: Option<Table>,
+    decision_table: Option<Table>,
     failures: usize,
 ) -> Result<(Analysis, Vec<(&'static str, f64)>)> {
-    let (mut times, t, decision_table) = (Vec::new(), std::time::Instant::now(), decision);
+    let (mut times, t) = (Vec::new(), std::time::Instant::now());
     let (learned, others) = learn_rules(cfg, &table, decision_table.as_ref())?;
     times.push(("learning (stepwise, CV, weight sensitivity)", t.elapsed().as_secs_f64()));
     let t = std::time::Instant::now();
@@ -226,7 +226,7 @@ fn learn_rules(
 /// The counts of the decision cases (None without them).
 fn decision_cases(cfg: &StudyConfig, table: &Table, d: Option<&Table>) -> Result<Option<DecisionCasesResults>> {
     Ok(match (&cfg.decision_cases, d) {
-        (Some(dc), Some(d)) => Some(DecisionCasesResults::new(table, d, dc, dc.parse(cfg.n_bridges)?.2.len())?),
+        (Some(dc), Some(d)) => Some(DecisionCasesResults::new(table, d, dc)?),
         _ => None,
     })
 }

@@ -291,9 +291,9 @@ pub struct CloudAndDecision {
 }
 
 impl DecisionCasesResults {
-    /// The counts of the decision table `d` beside the cloud `cloud` (`design`:
-    /// bridges, records, stripes, alphas as configured; `alphas`: the sweep's length).
-    pub fn new(cloud: &Table, d: &Table, design: &crate::config::DecisionCases, alphas: usize) -> crate::Result<Self> {
+    /// The counts of the decision table `d` beside the cloud `cloud` (`design`: the
+    /// records, stripes and alphas as configured).
+    pub fn new(cloud: &Table, d: &Table, design: &crate::config::DecisionCases) -> crate::Result<Self> {
         use rockfrag_dynamics::ResponseClass::{FullContact, Overturned};
         let counts = |t: &Table| -> crate::Result<[usize; 2]> {
             let (a, c, pgv, fr) =
@@ -314,7 +314,9 @@ impl DecisionCasesResults {
             records: design.records,
             stripes: design.stripes.clone(),
             alphas: design.alphas.clone(),
-            alpha_count: alphas,
+            alpha_count: crate::config::parse_alphas(&design.alphas)
+                .map_err(|e| crate::StudyError::Invalid(format!("decision_cases: {e}")))?
+                .len(),
             motions: d.f("asbuilt_drift_ratio")?.iter().filter(|x| x.is_finite()).count(),
             cases: classes.full_contact + classes.rocking + classes.overturned,
             classes,

@@ -70,19 +70,11 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
     let scaled = rec.scaled(c.scale_factor)?;
     let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
     let bridge = rocking_bridge(cfg, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
-    let opts = RockingOptions {
-        impact_rule: cfg.impact_rule,
-        tail_s: cfg.rocking_tail_s,
-        omega_h: cfg.rocking_omega_h,
-        ..Default::default()
-    };
+    let opts = rocking_options(cfg);
     let r =
         simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("case {}: rocking analysis", c.case_id))?;
     let main = asbuilt(cfg, inp, c, &motion, cfg.asbuilt)?;
-    if cfg.compare_asbuilt {
-        let alt = asbuilt(cfg, inp, c, &motion, cfg.asbuilt.other())?;
-        row.asbuilt_alt = Some(AltAsBuiltCells { drift_ratio: alt.drift_ratio, collapsed: alt.collapsed });
-    }
+    row.asbuilt_alt = asbuilt_alt(cfg, inp, c, &motion)?;
     for rule in cfg.other_rules() {
         let a = simulate_rocking(&bridge, &motion, &RockingOptions { impact_rule: rule, ..opts })
             .with_context(|| format!("case {}: rocking analysis (impact rule {})", c.case_id, rule.as_str()))?;
@@ -101,6 +93,30 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
     row.rocking = Some(rocking_cells(&r));
     row.asbuilt = Some(main);
     Ok(row)
+}
+
+/// The rocking analyses' options of the study's main impact rule.
+pub(crate) fn rocking_options(cfg: &StudyConfig) -> RockingOptions {
+    RockingOptions {
+        impact_rule: cfg.impact_rule,
+        tail_s: cfg.rocking_tail_s,
+        omega_h: cfg.rocking_omega_h,
+        ..Default::default()
+    }
+}
+
+/// The other as-built model's cells of case `c` (None unless `compare_asbuilt`).
+pub(crate) fn asbuilt_alt(
+    cfg: &StudyConfig,
+    inp: &Inputs,
+    c: &Case,
+    motion: &GroundMotion,
+) -> Result<Option<AltAsBuiltCells>> {
+    if !cfg.compare_asbuilt {
+        return Ok(None);
+    }
+    let a = asbuilt(cfg, inp, c, motion, cfg.asbuilt.other())?;
+    Ok(Some(AltAsBuiltCells { drift_ratio: a.drift_ratio, collapsed: a.collapsed }))
 }
 
 /// The main rule's cells of a rocking response.

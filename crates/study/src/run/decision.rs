@@ -24,15 +24,15 @@
 //! the sweep's first alpha; the rows of the other alphas leave it empty and the as-built
 //! model does not count them twice.
 
-use super::case::{asbuilt, case_ims, header, rocking_bridge, rocking_cells};
+use super::case::{asbuilt, asbuilt_alt, case_ims, header, rocking_bridge, rocking_cells, rocking_options};
 use super::inputs::Inputs;
 use crate::config::StudyConfig;
 use crate::progress::Progress;
-use crate::table::{AltAsBuiltCells, CaseRow, RowStatus};
+use crate::table::{CaseRow, RowStatus};
 use crate::{Context, Result};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
-use rockfrag_dynamics::{GroundMotion, RockingOptions, simulate_rocking};
+use rockfrag_dynamics::{GroundMotion, simulate_rocking};
 use rockfrag_sampling::Case;
 use std::path::Path;
 
@@ -56,9 +56,9 @@ pub struct DecisionMotion {
 }
 
 /// The design's motions, bridge by bridge, stripe by stripe: `bridges` population ids
-/// evenly spaced (k n / bridges; every bridge of a smaller population), and for each bridge and stripe `records` distinct
-/// records drawn uniformly (one seeded stream per bridge) among those whose scale factor
-/// lies within the stripes' caps (fewer where fewer qualify; none at a level no record
+/// evenly spaced (k n / bridges; every bridge of a smaller population), and for each
+/// bridge and stripe `records` distinct records drawn uniformly (one seeded stream per
+/// bridge) among those whose scale factor lies within the stripes' caps (fewer where fewer qualify; none at a level no record
 /// reaches, said by the report's counts).
 pub fn design(cfg: &StudyConfig, inp: &Inputs) -> Result<Vec<DecisionMotion>> {
     let Some(dc) = &cfg.decision_cases else { return Ok(Vec::new()) };
@@ -118,18 +118,8 @@ fn motion_rows(
         scale_factor: m.scale_factor,
     };
     let main = asbuilt(cfg, inp, &case, &motion, cfg.asbuilt).with_context(what)?;
-    let alt = if cfg.compare_asbuilt {
-        let a = asbuilt(cfg, inp, &case, &motion, cfg.asbuilt.other()).with_context(what)?;
-        Some(AltAsBuiltCells { drift_ratio: a.drift_ratio, collapsed: a.collapsed })
-    } else {
-        None
-    };
-    let opts = RockingOptions {
-        impact_rule: cfg.impact_rule,
-        tail_s: cfg.rocking_tail_s,
-        omega_h: cfg.rocking_omega_h,
-        ..Default::default()
-    };
+    let alt = asbuilt_alt(cfg, inp, &case, &motion).with_context(what)?;
+    let opts = rocking_options(cfg);
     let mut rows = Vec::with_capacity(alphas.len());
     for (k, &alpha) in alphas.iter().enumerate() {
         let copy = b.with_alpha(alpha, &inp.assumptions).with_context(what)?;

@@ -64,7 +64,13 @@ pub fn bootstrap(
                 for m in reps {
                     let s = sp.iter().find(|s| s.key == m.key).expect("six specs");
                     // The paper forms learn from the cloud alone.
-                    let idx = if k == 0 { &s.cloud } else { &s.idx };
+                    let cloud;
+                    let idx: &[usize] = if k == 0 {
+                        cloud = s.cloud(&r);
+                        &cloud
+                    } else {
+                        &s.idx
+                    };
                     if idx.len() < bootstrap_min_rows(s.logistic) {
                         // A resample with too few cases of the class for a refit: left out
                         // and counted with the non-converged ones (at most 10 %).

@@ -147,8 +147,6 @@ pub struct Learned {
     pub not_fitted: Vec<(String, String)>,
     /// Class counts of the cloud (full contact, rocking, overturned).
     pub classes: (usize, usize, usize),
-    /// Class counts of the decision cases (None without them).
-    pub decision_classes: Option<(usize, usize, usize)>,
     /// Rows whose analyses failed.
     pub failed: usize,
     /// Exploratory stepwise selections over the full IM pool (key, selected).
@@ -367,8 +365,6 @@ struct Spec<'a> {
     key: &'a str,
     /// The model's cases: the cloud's and the decision cases'.
     idx: Vec<usize>,
-    /// The cloud's cases alone (the paper's forms).
-    cloud: Vec<usize>,
     y: Box<dyn Fn(usize) -> f64 + 'a>,
     logistic: bool,
     paper: Vec<Predictor>,
@@ -388,7 +384,6 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: pool.to_vec(),
             y: Box::new(|i| if r.class[i] == FullContact { 0.0 } else { 1.0 }),
             logistic: true,
-            cloud: vec![],
             paper: vec![LnPgvOverGTanA],
         },
         Spec {
@@ -396,7 +391,6 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: up,
             y: Box::new(|i| if r.class[i] == Overturned { 1.0 } else { 0.0 }),
             logistic: true,
-            cloud: vec![],
             paper: vec![LnFrPgvOverGTanA],
         },
         Spec {
@@ -404,7 +398,6 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(FullContact),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
-            cloud: vec![],
             paper: vec![LnPgvOverWnHe],
         },
         Spec {
@@ -412,7 +405,6 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(Rocking),
             y: Box::new(|i| r.drift[i].ln()),
             logistic: false,
-            cloud: vec![],
             paper: vec![LnGTanAOverWn2He, LnPgvOverFrHe],
         },
         Spec {
@@ -420,7 +412,6 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: of(Rocking),
             y: Box::new(|i| r.theta[i].ln()),
             logistic: false,
-            cloud: vec![],
             paper: vec![LnOmegaVTerm, LnTanA, LnFrCav2OverG, LnFrPgvOverG],
         },
         Spec {
@@ -428,18 +419,21 @@ fn specs<'a>(r: &'a Rows, pool: &[usize]) -> Vec<Spec<'a>> {
             idx: pool.to_vec(),
             y: Box::new(|i| r.asbuilt[i].ln()),
             logistic: false,
-            cloud: vec![],
             paper: vec![LnPgvOverWnHe, LnOmegaPTerm, LnGOverWn2He, LnZeta],
         },
     ];
-    for s in &mut out {
-        // A decision case's as-built response is on its sweep's first alpha only.
-        if s.key == "drift_asbuilt" {
-            s.idx.retain(|&i| r.in_cloud(i) || r.asbuilt[i].is_finite());
-        }
-        s.cloud = s.idx.iter().copied().filter(|&i| r.in_cloud(i)).collect();
+    // A decision case's as-built response is on its sweep's first alpha only.
+    if let Some(s) = out.iter_mut().find(|s| s.key == "drift_asbuilt") {
+        s.idx.retain(|&i| r.in_cloud(i) || r.asbuilt[i].is_finite());
     }
     out
+}
+
+impl Spec<'_> {
+    /// The model's cases of the cloud alone (the paper's forms learn from these).
+    fn cloud(&self, r: &Rows) -> Vec<usize> {
+        self.idx.iter().copied().filter(|&i| r.in_cloud(i)).collect()
+    }
 }
 
 /// One fitted model: key, predictors, coefficients, residual variance (OLS).
@@ -511,17 +505,18 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // Twice the bootstrap's minimum, so that a resample of the class falls short of
     // a refit only rarely (P(Poisson(20) < 10) = 0.5 %).
     let min_rows = 2 * bootstrap_min_rows(s.logistic);
-    if s.cloud.len() < min_rows {
+    let cloud = s.cloud(r);
+    if cloud.len() < min_rows {
         bail!(
             "only {} cases in the class (at least {min_rows} needed: twice the {} a bootstrap refit needs)",
-            s.cloud.len(),
+            cloud.len(),
             bootstrap_min_rows(s.logistic)
         );
     }
     // Paper form. Each dataset is dropped before the next is built (a 10^6-case
     // table holds one model's columns at a time).
     let (pf, wts, weighted, calib) = {
-        let (d, keep, dropped, excluded) = dataset(r, &s.cloud, &*s.y, &s.paper, true)?;
+        let (d, keep, dropped, excluded) = dataset(r, &cloud, &*s.y, &s.paper, true)?;
         let preds = names(&keep);
         let mut wts = None;
         let mut weighted = None;
@@ -552,17 +547,18 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         (pf, wts, weighted, calib)
     };
     let fam = if s.logistic { Family::Binomial(Weights::Unit) } else { Family::Gaussian };
-    // Stepwise over the fragility pool; a selection that cannot be made (a class with
-    // one outcome only, a separation at its start) leaves the study's paper form in
-    // the stepwise set, said so, and never costs the paper form.
+    // The candidates' dataset, built once for the stepwise and the held-out selections.
+    let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
+    let cands = names(&keep);
+    // Stepwise over the pool; a selection that cannot be made (a class with one outcome
+    // only, a separation at its start) leaves the study's paper form in the stepwise
+    // set, said so, and never costs the paper form.
     let stepwise_fit = || -> Result<ModelReport> {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
-        let cands = names(&keep);
         let sel = stepwise(&d, "y", &cands, fam, crit).with_context(|| format!("stepwise selection of {}", s.key))?;
         if s.logistic {
-            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, Weights::Unit, dropped, excluded)
+            logit_report(cfg, s.key, "stepwise", &d, &sel.selected, Weights::Unit, dropped, excluded.clone())
         } else {
-            ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded)
+            ols_report(cfg, s.key, "stepwise", &d, &sel.selected, dropped, excluded.clone())
         }
     };
     let sw = stepwise_fit().unwrap_or_else(|e| ModelReport {
@@ -572,7 +568,6 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
     // Selected by held-out error (issue 39): every model, by its held-out negative
     // log-likelihood on folds grouped by bridge.
     let held_out_fit = || -> Result<(ModelReport, Vec<SelectionStep>)> {
-        let (d, keep, dropped, excluded) = dataset(r, &s.idx, &*s.y, &pool_of(cfg, s.key), false)?;
         // A large table selects on every k-th case (at most HELD_OUT_MAX_ROWS), its folds
         // still grouped by bridge; the selected model is then fitted on every case.
         let stride = d.rows().div_ceil(HELD_OUT_MAX_ROWS).max(1);
@@ -580,19 +575,20 @@ fn fit_spec(cfg: &StudyConfig, r: &Rows, s: &Spec, crit: Criterion) -> Result<Fi
         let sub = thinned.as_ref().unwrap_or(&d);
         let folds = bridge_folds(cfg, sub)?;
         let loss = if s.logistic { HeldOutLoss::Logistic } else { HeldOutLoss::Gaussian };
-        let path = rockfrag_learn::cv_forward_select_with(sub, "y", &names(&keep), &folds, HELD_OUT_MAX_TERMS, loss)
+        let path = rockfrag_learn::cv_forward_select_with(sub, "y", &cands, &folds, HELD_OUT_MAX_TERMS, loss)
             .with_context(|| format!("held-out selection of {}", s.key))?;
         drop(thinned);
         let sel = path.last().map(|p| p.predictors.clone()).unwrap_or_default();
         let rep = if s.logistic {
-            logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded)?
+            logit_report(cfg, s.key, "held-out selection", &d, &sel, Weights::Unit, dropped, excluded.clone())?
         } else {
-            ols_report(cfg, s.key, "held-out selection", &d, &sel, dropped, excluded)?
+            ols_report(cfg, s.key, "held-out selection", &d, &sel, dropped, excluded.clone())?
         };
         Ok((rep, path))
     };
     // Where it cannot be made, the held-out set keeps the stepwise model.
     let held_out = held_out_fit().ok();
+    drop(d);
     // Exploratory: the full IM pool.
     let (d, keep, _, _) = dataset(r, &s.idx, &*s.y, Predictor::ALL, false)?;
     let full = stepwise(&d, "y", &names(&keep), fam, crit).ok().map(|full| {
@@ -624,12 +620,9 @@ pub fn learn(cfg: &StudyConfig, table: &Table, decision: Option<&Table>, rule: R
     }
     let all: Vec<usize> = (0..n).collect();
     let specs = specs(&r, &all);
-    let count = |part: &[ResponseClass]| {
-        let c = |k: ResponseClass| part.iter().filter(|x| **x == k).count();
-        (c(ResponseClass::FullContact), c(ResponseClass::Rocking), c(ResponseClass::Overturned))
-    };
-    let classes = count(&r.class[..r.n_cloud]);
-    let decision_classes = decision.map(|_| count(&r.class[r.n_cloud..]));
+    let cloud = &r.class[..r.n_cloud];
+    let count = |k: ResponseClass| cloud.iter().filter(|x| **x == k).count();
+    let classes = (count(ResponseClass::FullContact), count(ResponseClass::Rocking), count(ResponseClass::Overturned));
     let crit = Criterion::PValue { enter: cfg.p_enter, remove: cfg.p_remove };
     let mut sw_reports = Vec::new();
     let mut pf_reports = Vec::new();
@@ -695,7 +688,6 @@ pub fn learn(cfg: &StudyConfig, table: &Table, decision: Option<&Table>, rule: R
         ),
     )?;
     Ok(Learned {
-        decision_classes,
         held_out: held_out_set,
         held_out_paths: held_out.into_iter().map(|(m, p)| (m.key, p)).collect(),
         held_out_reports,
