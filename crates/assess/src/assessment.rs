@@ -172,7 +172,7 @@ pub fn assess_sets(
 ) -> Result<(Assessment, Vec<SurrogateComparison>)> {
     let (names, tasks) = check_stripes(&bridge, records, ims, opts)?;
     let fs = bridge.spec.column.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
-    let sdof = run::asbuilt_model(&bridge, &fs, opts)?;
+    let sdof = run::asbuilt_model(&bridge, opts)?;
     let asb_model = match &sdof {
         Some(c) => run::AsBuilt::Sdof(*c),
         None => run::AsBuilt::Fibre(&fs),

@@ -1,9 +1,13 @@
 //! The one bridge of an assessment: its column section, heights, deck mass, damping and
 //! footing, as a RON file, the paper's Fig. 21 bridge, or a bridge of a population.
 //!
-//! **One column, two systems.** The rocking bridge's elastic column has the as-built
-//! fibre column's small-amplitude lateral stiffness (the tangent after gravity,
-//! [`fibre_initial_stiffness_n_m`]), so w_n = sqrt(k / m) is a property of the
+//! **One column, two systems.** The rocking bridge's column is the as-built column
+//! ([`RockingColumn`]): by default (`Hysteretic`, issue 44) the SDOF column calibrated to
+//! the fibre column's pushover, nonlinear at every amplitude, with w_n from its secant
+//! stiffness at 0.6 of the peak strength; or (`FibreInitial`) linear at the fibre
+//! column's small-amplitude lateral stiffness (the tangent after gravity,
+//! [`fibre_initial_stiffness_n_m`]); or (`Caltrans`) linear at the section's cracked
+//! stiffness ([`caltrans_stiffness_n_m`]). Either way w_n = sqrt(k / m) is a property of the
 //! section, the height and the deck mass, never an input.
 //!
 //! **Slenderness.** An assessment sweeps alpha at fixed H_e: the footing half-width is
@@ -14,13 +18,17 @@
 //! column: H_e = (g / 1.1^2) cos(pi/15) = 7.928 m; a circular 1.5 m column of 35 MPa
 //! concrete and Grade 60 steel (rho_long 1.5 %, the population's cover, bars and hoops);
 //! clear height H_e - 0.9 m (half a 1.8 m box girder); and the deck mass m that makes
-//! the fibre column's small-amplitude stiffness under the deck's own weight m g give
-//! w_n = 10 rad/s, solved by fixed point on m = k(m g) / 10^2 (the axial load changes k
-//! through the section and P-Delta). The footing is the population's concrete block
+//! the rocking column's stiffness under the deck's own weight m g give w_n = 10 rad/s,
+//! solved by fixed point on m = k(m g) / 10^2 (the axial load changes k through the
+//! section and P-Delta): the secant stiffness of the calibrated SDOF column by default
+//! (the paper's w_n is a cracked stiffness's), the small-amplitude tangent for
+//! `FibreInitial`, the Caltrans I_eff for `Caltrans` ([`BridgeSpec::fig21_for`]). The
+//! footing is the population's concrete block
 //! (2b x 2b x 1 m with the lower half of the column, 23.6 kN/m^3).
 
+use crate::spec::{FibreIntegration, RockingColumn};
 use crate::{Context, Result, bail};
-use rockfrag_dynamics::{Footing, RockingBridge};
+use rockfrag_dynamics::{FixedBaseColumn, Footing, RockingBridge};
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 use rockfrag_sampling::{ColumnSection, ConcreteModel, PopulationConfig, Shape};
 
@@ -70,17 +78,22 @@ pub struct BridgeSpec {
     pub footing: FootingSpec,
 }
 
-/// A bridge ready to analyse: the spec with the column's stiffness.
+/// A bridge ready to analyse: the spec with the rocking column's stiffness and law.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct AssessBridge {
     /// The description.
     pub spec: BridgeSpec,
-    /// The fibre column's lateral stiffness after gravity, N/m.
+    /// The rocking column's (initial) lateral stiffness, N/m: the calibrated SDOF
+    /// column's secant stiffness, or the fibre column's tangent after gravity.
     pub k_n_m: f64,
     /// w_n = sqrt(k / m), rad/s.
     pub omega_n_rad_s: f64,
     /// Axial load m g, N.
     pub axial_load_n: f64,
+    /// Which column the rocking bridge has.
+    pub rocking_column: RockingColumn,
+    /// The hysteretic column of the rocking bridge (`Hysteretic`; None: linear).
+    pub column_law: Option<FixedBaseColumn>,
 }
 
 impl BridgeSpec {
@@ -118,8 +131,14 @@ impl BridgeSpec {
         Ok(())
     }
 
-    /// The paper's Fig. 21 bridge (module docs).
+    /// The paper's Fig. 21 bridge (module docs) for the default rocking column.
     pub fn fig21() -> Result<BridgeSpec> {
+        BridgeSpec::fig21_for(RockingColumn::default(), FibreIntegration::default())
+    }
+
+    /// The Fig. 21 bridge whose rocking column `column` (integrated as `integration`)
+    /// has w_n = 10 rad/s under the deck's weight (module docs).
+    pub fn fig21_for(column_choice: RockingColumn, integration: FibreIntegration) -> Result<BridgeSpec> {
         let a = PopulationConfig::study_default().assumptions;
         let he = G / (1.1f64 * 1.1) * (std::f64::consts::PI / 15.0).cos();
         let column = ColumnSection {
@@ -139,13 +158,23 @@ impl BridgeSpec {
             eps_su: a.eps_su,
             concrete: ConcreteModel::Mander,
         };
+        // The rocking column's stiffness under the axial load p, N/m.
+        let zeta = 0.045;
+        let stiffness = |m: f64| -> Result<f64> {
+            match column_choice {
+                RockingColumn::FibreInitial => fibre_initial_stiffness_n_m(&column, he, m * G),
+                RockingColumn::Hysteretic => {
+                    Ok(calibrated_column(&column, he, m, zeta, integration)?.omega_n_rad_s.powi(2) * m)
+                }
+                RockingColumn::Caltrans => caltrans_stiffness_n_m(&column, he - 0.9, he, m * G),
+            }
+        };
         // m = k(m g) / w_n^2 by fixed point (module docs); converges in a few steps
         // since k depends weakly on the axial load.
         let target = 10.0f64;
         let mut m = fibre_initial_stiffness_n_m(&column, he, 0.0)? / (target * target);
         for _ in 0..50 {
-            let k = fibre_initial_stiffness_n_m(&column, he, m * G)?;
-            let next = k / (target * target);
+            let next = stiffness(m)? / (target * target);
             let done = ((next - m) / m).abs() < 1e-13;
             m = next;
             if done {
@@ -158,7 +187,7 @@ impl BridgeSpec {
             column_height_m: he - 0.9,
             he_m: he,
             deck_mass_kg: m,
-            zeta: 0.045,
+            zeta,
             footing: FootingSpec::Block {
                 height_m: a.footing_height_m,
                 unit_weight_kn_m3: a.concrete_unit_weight_kn_m3,
@@ -193,14 +222,69 @@ impl BridgeSpec {
         }
     }
 
-    /// The column's stiffness after gravity and w_n: the bridge ready to analyse.
+    /// The bridge ready to analyse with the default rocking column (the hysteretic
+    /// SDOF column, plastic-hinge integration): [`BridgeSpec::prepare_with`].
     pub fn prepare(self) -> Result<AssessBridge> {
+        self.prepare_with(RockingColumn::default(), FibreIntegration::default())
+    }
+
+    /// The rocking column's stiffness and law under the deck's weight, and w_n: the
+    /// bridge ready to analyse. `integration` is the fibre column's, whose pushover the
+    /// hysteretic column is calibrated to.
+    pub fn prepare_with(self, rocking_column: RockingColumn, integration: FibreIntegration) -> Result<AssessBridge> {
         self.validate()?;
         let axial = self.deck_mass_kg * G;
-        let k = fibre_initial_stiffness_n_m(&self.column, self.he_m, axial)
-            .with_context(|| format!("bridge {:?}: the fibre column under the deck weight {axial:.4e} N", self.name))?;
-        Ok(AssessBridge { omega_n_rad_s: (k / self.deck_mass_kg).sqrt(), k_n_m: k, axial_load_n: axial, spec: self })
+        let (k, column_law) = match rocking_column {
+            RockingColumn::FibreInitial => {
+                let k = fibre_initial_stiffness_n_m(&self.column, self.he_m, axial).with_context(|| {
+                    format!("bridge {:?}: the fibre column under the deck weight {axial:.4e} N", self.name)
+                })?;
+                (k, None)
+            }
+            RockingColumn::Hysteretic => {
+                let c = calibrated_column(&self.column, self.he_m, self.deck_mass_kg, self.zeta, integration)
+                    .with_context(|| format!("bridge {:?}: the SDOF column calibrated to its pushover", self.name))?;
+                (c.omega_n_rad_s.powi(2) * self.deck_mass_kg, Some(c))
+            }
+            RockingColumn::Caltrans => {
+                let k = caltrans_stiffness_n_m(&self.column, self.column_height_m, self.he_m, axial)
+                    .with_context(|| format!("bridge {:?}: the section's idealised yield", self.name))?;
+                (k, None)
+            }
+        };
+        Ok(AssessBridge {
+            omega_n_rad_s: (k / self.deck_mass_kg).sqrt(),
+            k_n_m: k,
+            axial_load_n: axial,
+            rocking_column,
+            column_law,
+            spec: self,
+        })
     }
+}
+
+/// The linear column of cracked stiffness I_eff = M_n / (E_c phi_y) of the section's
+/// idealised moment-curvature curve under `axial_load_n` (Caltrans SDC 2.0, section
+/// 5.6.1; the population's `Caltrans` column, `rockfrag_sampling::properties`): the
+/// lateral stiffness at H_e of the cantilever of clear height `h_m`, N/m.
+pub fn caltrans_stiffness_n_m(section: &ColumnSection, h_m: f64, he_m: f64, axial_load_n: f64) -> Result<f64> {
+    let mc = section.moment_curvature(axial_load_n)?;
+    Ok(rockfrag_sampling::cantilever_stiffness_n_m(h_m, he_m, mc.nominal_moment_nm / mc.yield_curvature_1_m))
+}
+
+/// The SDOF column calibrated to the fibre pushover of `section` (height `he_m`, the deck
+/// weight of `mass_kg` as axial load, damping `zeta`), with the modified-Clough rule,
+/// strength loss and P-Delta (`rockfrag_dynamics::calibrate_sdof_with`).
+pub fn calibrated_column(
+    section: &ColumnSection,
+    he_m: f64,
+    mass_kg: f64,
+    zeta: f64,
+    integration: FibreIntegration,
+) -> Result<FixedBaseColumn> {
+    let fs = section.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
+    let o = integration.options(section, he_m);
+    Ok(rockfrag_dynamics::calibrate_sdof_with(&fs, he_m, mass_kg, mass_kg * G, zeta, o)?.0)
 }
 
 impl AssessBridge {
@@ -244,6 +328,10 @@ impl AssessBridge {
     pub fn rocking(&self, alpha_rad: f64, massless: bool) -> Result<RockingBridge> {
         let (he, b) = (self.spec.he_m, self.b_m(alpha_rad));
         let bridge = RockingBridge::from_he_b(self.omega_n_rad_s, self.spec.zeta, he, b)?;
+        let bridge = match self.column_law {
+            Some(c) => bridge.with_column(c)?,
+            None => bridge,
+        };
         let m = self.spec.deck_mass_kg;
         let footing = match self.spec.footing {
             _ if massless => return Ok(bridge),
@@ -282,8 +370,8 @@ mod tests {
 
     /// The Fig. 21 bridge's footing block by hand at pi/15: b = 7.92756 tan(pi/15) =
     /// 1.685056 m; m_f = (23.6 kN/m^3 / g) (4 b^2 x 1 m + 1.76715 m^2 x 7.02756 m / 2) =
-    /// 42275.5 kg, 0.0880252 of the 480266.7 kg deck; I_f / m = (m_f / m) ((2b)^2 + 1) / 12
-    /// = 0.0906487 m^2. The rocking bridge's footing and the surrogates' (`sample_footing`,
+    /// 42275.5 kg, 0.2639662 of the 160155.2 kg deck; I_f / m = (m_f / m) ((2b)^2 + 1) / 12
+    /// = 0.2718334 m^2. The rocking bridge's footing and the surrogates' (`sample_footing`,
     /// the same block in another order of operations) both give it, and the fragility
     /// crate's default sample case carries the same block.
     #[test]
@@ -292,16 +380,37 @@ mod tests {
         let a = std::f64::consts::PI / 15.0;
         approx::assert_relative_eq!(b.b_m(a), 1.685056, max_relative = 1e-6);
         let f = b.rocking(a, false).unwrap().footing.unwrap();
-        approx::assert_relative_eq!(f.mass_ratio, 0.0880252, max_relative = 1e-6);
-        approx::assert_relative_eq!(f.inertia_ratio_m2, 0.0906487, max_relative = 1e-6);
+        approx::assert_relative_eq!(f.mass_ratio, 0.2639662, max_relative = 1e-6);
+        approx::assert_relative_eq!(f.inertia_ratio_m2, 0.2718334, max_relative = 1e-6);
         assert_eq!(b.sample_footing(false), rockfrag_fragility::SampleFooting::fig21());
         let d = rockfrag_fragility::SampleCase::default();
         let (m, i) = d.footing_ratios().unwrap();
         let r = b.spec.he_m / a.cos();
-        approx::assert_relative_eq!(m, 0.0880252, max_relative = 1e-6);
-        approx::assert_relative_eq!(i * r * r, 0.0906487, max_relative = 1e-6);
+        approx::assert_relative_eq!(m, 0.2639662, max_relative = 1e-6);
+        approx::assert_relative_eq!(i * r * r, 0.2718334, max_relative = 1e-6);
         assert!(b.rocking(a, true).unwrap().footing.is_none());
         assert_eq!(b.sample_footing(true).ratios(1.0, 8.0), (0.0, 0.0));
+    }
+
+    /// The three rocking columns of a population bridge: `caltrans` is the population's
+    /// own cracked stiffness (the same I_eff = M_n / (E_c phi_y) and cantilever), the
+    /// hysteretic column's w_n its calibrated SDOF column's, and the fibre tangent the
+    /// stiffest (uncracked).
+    #[test]
+    fn the_three_rocking_columns_of_a_population_bridge() {
+        let mut pop = PopulationConfig::study_default();
+        pop.n = 20;
+        let sampled = rockfrag_sampling::sample_population(&pop).unwrap().bridges[7].clone();
+        let spec = BridgeSpec::from_population(&pop, 7).unwrap();
+        let cal = spec.clone().prepare_with(RockingColumn::Caltrans, FibreIntegration::default()).unwrap();
+        approx::assert_relative_eq!(cal.k_n_m, sampled.props.k_n_m, max_relative = 1e-12);
+        approx::assert_relative_eq!(cal.omega_n_rad_s, sampled.props.omega_n_rad_s, max_relative = 1e-12);
+        assert!(cal.column_law.is_none());
+        let hys = spec.clone().prepare().unwrap();
+        let law = hys.column_law.unwrap();
+        assert_eq!((hys.rocking_column, law.omega_n_rad_s), (RockingColumn::Hysteretic, hys.omega_n_rad_s));
+        let fib = spec.prepare_with(RockingColumn::FibreInitial, FibreIntegration::default()).unwrap();
+        assert!(fib.k_n_m > hys.k_n_m && fib.k_n_m > cal.k_n_m, "{} {} {}", fib.k_n_m, hys.k_n_m, cal.k_n_m);
     }
 
     /// The Fig. 21 bridge has the paper's w_n, f_r at pi/15 and zeta.
@@ -320,9 +429,9 @@ mod tests {
     fn bad_bridges_are_named() {
         let mut pop = PopulationConfig::study_default();
         pop.n = 320;
-        let e = parse_bridge("fig12", &pop).unwrap_err().to_string();
+        let e = parse_bridge("fig12", &pop, RockingColumn::Hysteretic, FibreIntegration::default()).unwrap_err().to_string();
         assert!(e.contains("did you mean `fig21`"), "{e}");
-        let e = parse_bridge("population:100000", &pop).unwrap_err().to_string();
+        let e = parse_bridge("population:100000", &pop, RockingColumn::Hysteretic, FibreIntegration::default()).unwrap_err().to_string();
         assert!(e.contains("bridges 0 to 319"), "{e}");
         let mut s = BridgeSpec::fig21().unwrap();
         s.zeta = 1.5;

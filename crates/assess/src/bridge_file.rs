@@ -123,10 +123,17 @@ pub fn read_bridge_file(path: &Path) -> Result<BridgeSpec> {
     bridge_from_ron(&text, &name, path.parent().unwrap_or(Path::new(".")))
 }
 
-/// `--bridge`: `fig21`, `population:ID` (bridge ID of `population`) or a RON file.
-pub fn parse_bridge(flag: &str, population: &PopulationConfig) -> Result<BridgeSpec> {
+/// `--bridge`: `fig21`, `population:ID` (bridge ID of `population`) or a RON file. The
+/// Fig. 21 bridge's deck mass gives w_n = 10 rad/s with the rocking column `column`
+/// (integrated as `integration`; [`BridgeSpec::fig21_for`]).
+pub fn parse_bridge(
+    flag: &str,
+    population: &PopulationConfig,
+    column: crate::spec::RockingColumn,
+    integration: crate::spec::FibreIntegration,
+) -> Result<BridgeSpec> {
     if flag == "fig21" {
-        return BridgeSpec::fig21();
+        return BridgeSpec::fig21_for(column, integration);
     }
     if let Some(id) = flag.strip_prefix("population:") {
         let id: usize = id.parse().map_err(|_| {

@@ -189,22 +189,23 @@ pub fn run_tasks(
 /// pushover with the degrading rule, as the study's SDOF option).
 pub fn asbuilt_model(
     bridge: &AssessBridge,
-    fs: &rockfrag_dynamics::section::FibreSection,
     opts: &AssessOptions,
 ) -> Result<Option<FixedBaseColumn>> {
     Ok(match opts.asbuilt {
         AsBuiltModel::Fibre => None,
-        AsBuiltModel::Sdof => Some(
-            rockfrag_dynamics::calibrate_sdof_with(
-                fs,
-                bridge.spec.he_m,
-                bridge.spec.deck_mass_kg,
-                bridge.axial_load_n,
-                bridge.spec.zeta,
-                opts.integration.options(&bridge.spec.column, bridge.spec.he_m),
-            )
-            .context("the SDOF column calibrated to the fibre pushover")?
-            .0,
-        ),
+        // The rocking bridge's hysteretic column is this very column.
+        AsBuiltModel::Sdof => match bridge.column_law {
+            Some(c) => Some(c),
+            None => Some(
+                crate::bridge::calibrated_column(
+                    &bridge.spec.column,
+                    bridge.spec.he_m,
+                    bridge.spec.deck_mass_kg,
+                    bridge.spec.zeta,
+                    opts.integration,
+                )
+                .context("the SDOF column calibrated to the fibre pushover")?,
+            ),
+        },
     })
 }

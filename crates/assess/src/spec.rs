@@ -219,6 +219,52 @@ pub fn check_alphas(a: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// The rocking bridge's column (issues 30 and 44, "one column, two systems").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum RockingColumn {
+    /// The as-built SDOF column calibrated to the fibre column's pushover
+    /// (`rockfrag_dynamics::calibrate_sdof_with`: the secant stiffness at 0.6 of the peak
+    /// strength, the modified-Clough hysteresis, the strength loss and P-Delta) as the
+    /// rocking bridge's column at every amplitude, in full contact and while rocking
+    /// (`RockingBridge::with_column`), so that the two systems differ only by the
+    /// footing. Its w_n is the secant stiffness', T_n the effective period at yield. The
+    /// default (ARCHITECTURE.md, "One column at every amplitude").
+    #[default]
+    Hysteretic,
+    /// Linear at the as-built fibre column's own small-amplitude stiffness: the lateral
+    /// tangent of `rockfrag_dynamics::FibreColumn` after gravity (issue 30; a sensitivity
+    /// row since issue 44).
+    FibreInitial,
+    /// Linear at the population's cracked stiffness, Caltrans SDC I_eff = M_n / (E_c
+    /// phi_y) of the section's idealised moment-curvature curve under the deck weight
+    /// (the paper's idealisation; `caltrans_stiffness_n_m`; a sensitivity row).
+    Caltrans,
+}
+
+impl RockingColumn {
+    /// Every choice, the default first.
+    pub const ALL: [RockingColumn; 3] = [RockingColumn::Hysteretic, RockingColumn::FibreInitial, RockingColumn::Caltrans];
+
+    /// `hysteretic`, `fibre-initial` or `caltrans`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            RockingColumn::Hysteretic => "hysteretic",
+            RockingColumn::FibreInitial => "fibre-initial",
+            RockingColumn::Caltrans => "caltrans",
+        }
+    }
+}
+
+impl std::str::FromStr for RockingColumn {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        RockingColumn::ALL
+            .into_iter()
+            .find(|c| c.as_str() == s)
+            .ok_or_else(|| format!("unknown rocking column {s:?} (hysteretic, fibre-initial or caltrans)"))
+    }
+}
+
 /// How the fibre as-built column integrates its sections along the height (issue 30,
 /// "an as-built softening branch that does not depend on the mesh").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

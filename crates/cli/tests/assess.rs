@@ -168,7 +168,7 @@ fn bad_input_is_named_before_any_analysis_and_nothing_is_written() {
             .output()
             .map(|o| String::from_utf8(o.stdout).unwrap())
             .unwrap()
-            .replacen("deck_mass_kg: 480266.67034339247", "deck_mass_kg: 600.0", 1),
+            .replacen("deck_mass_kg: 160155.1640744616", "deck_mass_kg: 600.0", 1),
     )
     .unwrap();
     for (k, (args, msg)) in [

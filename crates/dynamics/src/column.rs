@@ -551,8 +551,13 @@ fn newmark_step(
 /// branch (ASCE 41-17, section 7.4.3.2.5); u_y = F_p / k_e (at most u_p), no hardening
 /// from u_y to u_p; past the peak a straight line to the smallest force after it
 /// (u_r, F_r), then flat (the strength loss of the fibre column). The column is the
-/// degrading (modified Clough) rule on that backbone with w_n = sqrt(k_e / m), the
-/// damping ratio `zeta`, and P-Delta P / (m h) (P the axial load). Also returns the
+/// degrading (modified Clough) rule on that backbone with w_n = sqrt(k_e / m), P-Delta
+/// P / (m h) (P the axial load), and the fibre column's own damping coefficient: the
+/// fibre column's damping is proportional to its initial stiffness, c = 2 zeta m w_0
+/// with w_0 from its lateral tangent after gravity k_0 ([`simulate_fibre_column`]), so
+/// the SDOF column's damping ratio at w_n is zeta sqrt(k_0 / k_e) (issue 44: with
+/// `zeta` at w_n the SDOF column had a third less damping than the column it stands
+/// for, which alone made its full-contact drift 12 % larger). Also returns the
 /// pushover the calibration used.
 pub fn calibrate_sdof(
     section: &FibreSection,
@@ -596,7 +601,16 @@ pub fn calibrate_sdof_with(
     let ke = target / u06;
     let uy = (fp / ke).min(up);
     let omega = (ke / mass_kg).sqrt();
-    let col = crate::FixedBaseColumn::new(omega, zeta, height_m, uy, 0.0, crate::Hysteresis::Degrading)?;
+    let k0 = FibreColumn::new(section, height_m, axial_load_n, options)?.lateral_stiffness_n_m();
+    let zeta_e = zeta * (k0 / ke).sqrt();
+    if !(zeta_e.is_finite() && zeta_e < 1.0) {
+        return Err(invalid(
+            "zeta",
+            zeta,
+            "the fibre column's damping is overcritical at the SDOF column's effective stiffness",
+        ));
+    }
+    let col = crate::FixedBaseColumn::new(omega, zeta_e, height_m, uy, 0.0, crate::Hysteresis::Degrading)?;
     let after = &pts[ip..];
     let (ir, &(ur, fr)) = after.iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).expect("the peak itself");
     let col = if ir > 0 && fr < 0.99 * fp && ur > up.max(uy) {

@@ -165,7 +165,7 @@ pub struct FixedBaseResponse {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct HystState {
     u: f64,
-    q: f64,
+    pub(crate) q: f64,
     /// Largest and smallest displacement reached on the backbone (degrading rule).
     umax: f64,
     umin: f64,
@@ -174,6 +174,12 @@ pub(crate) struct HystState {
     uzn: f64,
 }
 
+impl HystState {
+    /// A placeholder for columns without hysteresis (never read).
+    pub(crate) const UNUSED: HystState = HystState { u: 0.0, q: 0.0, umax: 0.0, umin: 0.0, uzp: 0.0, uzn: 0.0 };
+}
+
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Hyst {
     k0: f64,
     qy: f64,
@@ -299,6 +305,113 @@ impl Hyst {
     }
 }
 
+/// The Newmark substeps of a record interval `dt_s` for a column of circular frequency
+/// `omega_n_rad_s`: h <= T_n / 100 (module docs).
+pub(crate) fn sdof_substeps(omega_n_rad_s: f64, dt_s: f64) -> usize {
+    let tn = 2.0 * std::f64::consts::PI / omega_n_rad_s;
+    ((dt_s / (tn / 100.0)).ceil() as usize).max(1)
+}
+
+/// The state of the SDOF column between Newmark steps: drift u (m), velocity v (m/s),
+/// relative acceleration a (m/s^2) and the committed hysteresis.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NewmarkState {
+    pub(crate) u: f64,
+    pub(crate) v: f64,
+    pub(crate) a: f64,
+    pub(crate) st: HystState,
+}
+
+/// The SDOF column's equation of motion: its hysteresis, the P-Delta geometric stiffness
+/// per unit mass and the damping coefficient 2 zeta w_n (1/s, initial stiffness
+/// proportional). Shared by [`simulate_fixed_base`] and the rocking bridge's hysteretic
+/// column (`crate::rocking`), so that the two integrate full contact alike.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sdof {
+    pub(crate) hy: Hyst,
+    pub(crate) kpd: f64,
+    pub(crate) c: f64,
+}
+
+impl Sdof {
+    pub(crate) fn new(col: &FixedBaseColumn) -> Sdof {
+        Sdof { hy: Hyst::new(col), kpd: col.p_delta_1_s2, c: 2.0 * col.zeta * col.omega_n_rad_s }
+    }
+
+    /// The lateral force per unit mass at drift `u` from the committed state `st`: the
+    /// hysteresis minus P-Delta, q(u) - (P / (m h)) u, m/s^2.
+    #[inline(always)]
+    pub(crate) fn force(&self, st: &HystState, u: f64) -> f64 {
+        self.hy.trial(st, u).0 - self.kpd * u
+    }
+
+    /// The force of a state whose hysteresis is committed at its own drift.
+    #[inline(always)]
+    pub(crate) fn force_at(&self, s: &NewmarkState) -> f64 {
+        s.st.q - self.kpd * s.u
+    }
+
+    /// One step of Newmark's average-acceleration method (module docs) of length `h` to
+    /// the ground acceleration `ag` at its end, the hysteresis committed at the new drift;
+    /// None when Newton and bisection do not converge.
+    pub(crate) fn step(&self, s: &NewmarkState, h: f64, ag: f64) -> Option<NewmarkState> {
+        let (hy, kpd, c) = (&self.hy, self.kpd, self.c);
+        let (u, v, a, st) = (s.u, s.v, s.a, s.st);
+        let (a1, a2) = (4.0 / (h * h), 2.0 / h);
+        // Residual R(x) = a(x) + c v(x) + q(x) + ag, monotone increasing in x.
+        let resid = |x: f64| {
+            let an = a1 * (x - u) - 4.0 / h * v - a;
+            let vn = a2 * (x - u) - v;
+            let (q, kt, ns) = hy.trial(&st, x);
+            (an + c * vn + q - kpd * x + ag, a1 + c * a2 + kt - kpd, ns)
+        };
+        let scale = hy.qy.max(ag.abs()).max(1e-12);
+        let mut x = u + h * v;
+        let mut ok = false;
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        // Newton first; once the root is bracketed and Newton has had 8 tries (it can
+        // cycle between the branches of a piecewise-linear rule), bisection. The
+        // residual is monotone in x, so the bracket always closes on the solution.
+        let mut accepted: Option<HystState> = None;
+        for it in 0..200 {
+            let (r, kt, ns) = resid(x);
+            if r.abs() <= 1e-11 * scale {
+                ok = true;
+                accepted = Some(ns);
+                break;
+            }
+            if r > 0.0 {
+                hi = hi.min(x);
+            } else {
+                lo = lo.max(x);
+            }
+            let bracketed = lo.is_finite() && hi.is_finite();
+            if bracketed && hi - lo <= 1e-14 * (1.0 + x.abs()) {
+                x = 0.5 * (lo + hi);
+                ok = true;
+                break;
+            }
+            let newton = x - r / kt;
+            if (newton - x).abs() <= 1e-15 * (1.0 + x.abs()) {
+                // Stagnation at round-off: the residual is as small as it gets.
+                ok = true;
+                break;
+            }
+            x = if bracketed && (it >= 8 || !(newton > lo && newton < hi)) { 0.5 * (lo + hi) } else { newton };
+        }
+        if !ok {
+            return None;
+        }
+        let an = a1 * (x - u) - 4.0 / h * v - a;
+        let vn = a2 * (x - u) - v;
+        let st = match accepted {
+            Some(ns) => ns,
+            None => hy.trial(&st, x).2,
+        };
+        Some(NewmarkState { u: x, v: vn, a: an, st })
+    }
+}
+
 /// Drift ratio at which the SDOF column has collapsed (as the fibre column's default).
 pub const COLLAPSE_DRIFT: f64 = 0.15;
 
@@ -308,91 +421,36 @@ pub fn simulate_fixed_base(col: &FixedBaseColumn, motion: &GroundMotion, tail_s:
     if !(tail_s.is_finite() && tail_s >= 0.0) {
         return Err(invalid("tail_s", tail_s, "must be non-negative"));
     }
-    let hy = Hyst::new(col);
-    let kpd = col.p_delta_1_s2;
-    let w = col.omega_n_rad_s;
-    let c = 2.0 * col.zeta * w;
+    let sd = Sdof::new(col);
     let mut collapsed = false;
     let dt = motion.dt_s();
     let acc = motion.accel_m_s2();
-    let tn = 2.0 * std::f64::consts::PI / w;
-    let nsub = ((dt / (tn / 100.0)).ceil() as usize).max(1);
+    let nsub = sdof_substeps(col.omega_n_rad_s, dt);
     let h = dt / nsub as f64;
     let n_motion = acc.len() - 1;
     let n_tail = (tail_s / dt).ceil() as usize;
-    let (a1, a2) = (4.0 / (h * h), 2.0 / h);
-    let mut st = hy.initial();
-    let (mut u, mut v) = (0.0f64, 0.0f64);
-    let mut a = -acc[0];
+    let mut s = NewmarkState { u: 0.0, v: 0.0, a: -acc[0], st: sd.hy.initial() };
     let mut umax = 0.0f64;
     'steps: for k in 0..n_motion + n_tail {
         let (g0, g1) = (if k <= n_motion { acc[k] } else { 0.0 }, if k < n_motion { acc[k + 1] } else { 0.0 });
         for j in 0..nsub {
             let ag = g0 + (g1 - g0) * (j + 1) as f64 / nsub as f64;
-            // Residual R(x) = a(x) + c v(x) + q(x) + ag, monotone increasing in x.
-            let resid = |x: f64| {
-                let an = a1 * (x - u) - 4.0 / h * v - a;
-                let vn = a2 * (x - u) - v;
-                let (q, kt, ns) = hy.trial(&st, x);
-                (an + c * vn + q - kpd * x + ag, a1 + c * a2 + kt - kpd, ns)
-            };
-            let scale = hy.qy.max(ag.abs()).max(1e-12);
-            let mut x = u + h * v;
-            let mut ok = false;
-            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-            // Newton first; once the root is bracketed and Newton has had 8 tries (it can
-            // cycle between the branches of a piecewise-linear rule), bisection. The
-            // residual is monotone in x, so the bracket always closes on the solution.
-            let mut accepted: Option<HystState> = None;
-            for it in 0..200 {
-                let (r, kt, ns) = resid(x);
-                if r.abs() <= 1e-11 * scale {
-                    ok = true;
-                    accepted = Some(ns);
-                    break;
-                }
-                if r > 0.0 {
-                    hi = hi.min(x);
-                } else {
-                    lo = lo.max(x);
-                }
-                let bracketed = lo.is_finite() && hi.is_finite();
-                if bracketed && hi - lo <= 1e-14 * (1.0 + x.abs()) {
-                    x = 0.5 * (lo + hi);
-                    ok = true;
-                    break;
-                }
-                let newton = x - r / kt;
-                if (newton - x).abs() <= 1e-15 * (1.0 + x.abs()) {
-                    // Stagnation at round-off: the residual is as small as it gets.
-                    ok = true;
-                    break;
-                }
-                x = if bracketed && (it >= 8 || !(newton > lo && newton < hi)) { 0.5 * (lo + hi) } else { newton };
-            }
-            if !ok {
-                return Err(DynamicsError::NoConvergence { time_s: k as f64 * dt + (j + 1) as f64 * h });
-            }
-            let an = a1 * (x - u) - 4.0 / h * v - a;
-            let vn = a2 * (x - u) - v;
-            st = match accepted {
-                Some(ns) => ns,
-                None => hy.trial(&st, x).2,
-            };
+            let n = sd
+                .step(&s, h, ag)
+                .ok_or(DynamicsError::NoConvergence { time_s: k as f64 * dt + (j + 1) as f64 * h })?;
             // Peak between steps from the cubic Hermite of (u, v).
-            umax = umax.max(x.abs());
-            if v * vn < 0.0 {
-                umax = umax.max(rockfrag_motions::hermite_interior_peak(u, v, x, vn, h));
+            umax = umax.max(n.u.abs());
+            if s.v * n.v < 0.0 {
+                umax = umax.max(rockfrag_motions::hermite_interior_peak(s.u, s.v, n.u, n.v, h));
             }
-            u = x;
-            v = vn;
-            a = an;
+            s = n;
             if umax > COLLAPSE_DRIFT * col.he_m {
                 collapsed = true;
                 break 'steps;
             }
         }
     }
+    let (u, st, hy) = (s.u, s.st, &sd.hy);
     let residual = u - st.q / hy.k0;
     Ok(FixedBaseResponse {
         u_max_m: umax,

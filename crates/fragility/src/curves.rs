@@ -77,9 +77,10 @@ impl SampleFooting {
 
     /// The Fig. 21 bridge's block (`rockfrag assess --bridge fig21`): 1 m of concrete at
     /// 23.6 kN/m^3 with half of its 1.5 m circular column of clear height 7.0276 m,
-    /// under its 480.27 t deck.
+    /// under its 160.16 t deck (the deck that gives w_n = 10 rad/s with the hysteretic
+    /// column's secant stiffness).
     pub fn fig21() -> SampleFooting {
-        SampleFooting::block(23.6, 1.0, std::f64::consts::PI * 1.5 * 1.5 / 4.0, 7.027562949368738, 480266.67034339247)
+        SampleFooting::block(23.6, 1.0, std::f64::consts::PI * 1.5 * 1.5 / 4.0, 7.027562949368738, 160155.1640744616)
     }
 
     /// (m_f / m, I_f / (m R^2)) at half-width `b_m` and size `r_m`.

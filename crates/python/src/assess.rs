@@ -13,7 +13,7 @@ use std::path::PathBuf;
 #[pyo3(signature = (
     out_dir, bridge = "fig21", motions = "fema-p695", records = None, stripes = "pgv:0.1:2.0:10",
     alphas = "pi/30:pi/8:8", impact_rule = "contact", asbuilt = "fibre", integration = "hinge",
-    models = None, hazard = "example", bootstrap = 500, seed = 1, export = Vec::new(),
+    rocking_column = "hysteretic", models = None, hazard = "example", bootstrap = 500, seed = 1, export = Vec::new(),
     scale_min = 0.2, scale_max = 5.0, population = None, massless_footing = false,
     tolerance = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE, overwrite = false, strict = false
 ))]
@@ -32,6 +32,7 @@ pub(crate) fn assess<'py>(
     impact_rule: &str,
     asbuilt: &str,
     integration: &str,
+    rocking_column: &str,
     models: Option<String>,
     hazard: &str,
     bootstrap: usize,
@@ -58,6 +59,7 @@ pub(crate) fn assess<'py>(
             impact_rule: impact_rule.into(),
             asbuilt: asbuilt.into(),
             integration: integration.into(),
+            rocking_column: rocking_column.into(),
             models,
             hazard: hazard.into(),
             bootstrap,

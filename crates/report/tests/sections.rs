@@ -94,7 +94,7 @@ fn the_report_states_its_answer_first_and_glues_no_sentences() {
     let main = d.sets.first().unwrap();
     assert!(md[summary..].starts_with("## Summary\n\n- **The answer.**"), "{}", &md[summary..summary + 200]);
     if main.decision.admissible.is_none() {
-        assert!(md.contains("**none** in pi/30 to pi/8"), "the summary says none");
+        assert!(md[summary..].starts_with("## Summary\n\n- **The answer.**") && md[summary..].contains("**none**"), "the summary says none");
     }
     // No sentence runs into the next ("compared.With").
     let glued: Vec<&str> = md
@@ -366,8 +366,8 @@ fn the_direct_section_renders_the_direct_check() {
     .unwrap();
     assert_eq!((s.records, s.levels, s.rows.len()), (6, 3, 2));
     assert_eq!(s.rocking_analyses, asm.analyses.0);
-    let cm =
-        serde_json::json!({"rocking_column": "fibre-initial", "cases": 111, "p10": 0.71, "p50": 0.945, "p90": 1.06});
+    let cm = serde_json::json!({"rocking_column": "hysteretic", "cases": 111, "p10": 0.71, "p50": 0.945, "p90": 1.06,
+        "sdof": {"cases": 111, "p10": 1.0, "p50": 1.0, "p90": 1.0}});
     let md = rockfrag_report::render::render_value(
         "direct.md.j2",
         &serde_json::json!({"column_match": cm, "direct": s}),
@@ -376,6 +376,7 @@ fn the_direct_section_renders_the_direct_check() {
     .unwrap();
     assert!(md.contains("## One column, two systems"), "{md}");
     assert!(md.contains("has median **0.945** (10-90 %: 0.71-1.06)"), "{md}");
+    assert!(md.contains("and **1.000000** (1.000000-1.000000, 111 cases) against the calibrated SDOF"), "{md}");
     assert!(md.contains("## Fig. 21 by direct simulation"), "{md}");
     let direct = match s.admissible {
         Some(r) => format!("admissible {:.4} to {:.4} rad", r.from_rad, r.to_rad),

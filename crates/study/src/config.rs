@@ -1,6 +1,8 @@
 //! The study configuration (one embedded RON file with every seed).
 use crate::{Context, Result, bail};
-pub use rockfrag_assess::spec::{AsBuiltModel, FibreIntegration, StripeIm, Stripes, check_alphas, parse_alphas};
+pub use rockfrag_assess::spec::{
+    AsBuiltModel, FibreIntegration, RockingColumn, StripeIm, Stripes, check_alphas, parse_alphas,
+};
 use rockfrag_dynamics::{Hysteresis, ImpactRule};
 use rockfrag_sampling::ScaleGroup;
 use std::path::Path;
@@ -16,32 +18,6 @@ pub enum FragilityMethod {
     ClosedForm,
     /// The paper's Monte Carlo (section 4.3).
     MonteCarlo,
-}
-
-/// The elastic column of the rocking bridge (issue 30, "one column, two systems"): which
-/// lateral stiffness, and so which w_n, the rocking model's column takes.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum RockingColumn {
-    /// The as-built fibre column's own small-amplitude stiffness: the lateral tangent
-    /// of `rockfrag_dynamics::FibreColumn` after gravity (the stiffness the fibre
-    /// column's dynamic analysis starts from and its damping is proportional to), so that
-    /// in full contact the rocking bridge's column is the as-built column where both
-    /// stay elastic. The default (ARCHITECTURE.md, "One column, two systems").
-    #[default]
-    FibreInitial,
-    /// The population's cracked stiffness, Caltrans SDC I_eff = M_n / (E_c phi_y) (the
-    /// paper's idealisation, the study's model before issue 30).
-    Caltrans,
-}
-
-impl RockingColumn {
-    /// `fibre-initial` or `caltrans`.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            RockingColumn::FibreInitial => "fibre-initial",
-            RockingColumn::Caltrans => "caltrans",
-        }
-    }
 }
 
 /// The Fig. 21 bridge assessed by direct multiple-stripe simulation on the study's own
@@ -121,9 +97,11 @@ pub struct StudyConfig {
     /// footing, a concrete block 2b x 2b x h_f with the lower half of the column lumped
     /// in, from the population) or `Massless` (the paper's model).
     pub footing: FootingModel,
-    /// The rocking bridge's elastic column: `FibreInitial` (the default: the as-built
-    /// fibre column's small-amplitude stiffness, one column for both systems) or
-    /// `Caltrans` (the cracked I_eff of the population).
+    /// The rocking bridge's column: `Hysteretic` (the default: the as-built SDOF column
+    /// calibrated to the fibre pushover, nonlinear at every amplitude, issue 44),
+    /// `FibreInitial` (linear at the fibre column's small-amplitude stiffness) or
+    /// `Caltrans` (linear at the population's cracked I_eff); the last two are the
+    /// report's sensitivity rows.
     pub rocking_column: RockingColumn,
     /// Free-vibration tail of the rocking analyses, s.
     pub rocking_tail_s: f64,
@@ -187,6 +165,11 @@ pub struct StudyConfig {
     /// bridges at each alpha of a sweep, which the study's own model sets (stepwise,
     /// held-out selection) learn from beside the cloud; the paper's forms keep the cloud.
     pub decision_cases: Option<DecisionCases>,
+    /// The report's sensitivity rows of the rocking column (`crate::sensitivity`): the
+    /// cloud, learning and direct check again with each of these columns (the study's
+    /// own is its row already); empty (the default when absent): none.
+    #[serde(default)]
+    pub column_sensitivity: Vec<RockingColumn>,
 }
 
 impl StudyConfig {

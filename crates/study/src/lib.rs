@@ -39,6 +39,7 @@ mod progress;
 pub mod run;
 pub mod screen;
 pub mod selection;
+pub mod sensitivity;
 pub mod table;
 pub mod validation;
 

@@ -300,6 +300,20 @@ impl Study {
         Ok(())
     }
 
+    /// Stage 6d: the rocking column's sensitivity rows (`cfg.column_sensitivity`,
+    /// [`crate::sensitivity`]; nothing when it is empty), the study's own row first:
+    /// into `summary.json`'s `rocking_columns`, the rows' cases in
+    /// `out/rocking_columns/`.
+    pub fn column_sensitivity(&self, inp: &Inputs, out: &Path, a: &mut Analysis, progress: &dyn Progress) -> Result<()> {
+        if self.cfg.column_sensitivity.is_empty() {
+            return Ok(());
+        }
+        let mut rows = vec![crate::sensitivity::row_of(&self.cfg, inp, a, a.results.direct.as_ref(), true)];
+        rows.extend(crate::sensitivity::column_rows(&self.cfg, out, progress)?);
+        a.results.summary.rocking_columns = rows;
+        Ok(())
+    }
+
     /// Stage 7: the model files, `fragility.csv`, `decision.csv`, the figures and
     /// `report.md` (by `renderer`), `summary.json` and `timings.json` (`times`: the
     /// earlier stages' wall times, written there only, so that the report and the
@@ -371,6 +385,11 @@ impl Study {
         self.validate(inp, out, &mut a, progress)?;
         if self.cfg.validation.is_some() {
             times.push(("the surrogates against direct simulation on held-out bridges", t.elapsed().as_secs_f64()));
+        }
+        let t = Instant::now();
+        self.column_sensitivity(inp, out, &mut a, progress)?;
+        if !a.results.summary.rocking_columns.is_empty() {
+            times.push(("the rocking column's sensitivity rows", t.elapsed().as_secs_f64()));
         }
         Study::answer(&mut a);
         self.publish(&a, out, renderer, times, t_all, progress)?;

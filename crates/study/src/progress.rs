@@ -28,7 +28,7 @@ impl Progress for NoProgress {
 
 /// A progress that names its stages with a prefix (a sub-study's stages inside a
 /// stage of its own, e.g. the validation's held-out cloud).
-pub struct Prefixed<'a>(pub &'static str, pub &'a dyn Progress);
+pub struct Prefixed<'a>(pub &'a str, pub &'a dyn Progress);
 
 impl Progress for Prefixed<'_> {
     fn start(&self, stage: &str, total: u64) {

@@ -135,6 +135,12 @@ pub fn summary_screen(s: &Summary, t: &Value, out: &Path, motions: &str) -> Stri
             "rocking / as-built column drift in full contact: median {p50:.3} (10-90 %: {p10:.2}-{p90:.2})"
         );
     }
+    if let Some([p10, p50, p90]) = s.full_contact_drift_ratio_sdof {
+        let _ = writeln!(
+            o,
+            "rocking / as-built SDOF column drift in full contact: median {p50:.6} (10-90 %: {p10:.6}-{p90:.6})"
+        );
+    }
     for a in &s.asbuilt {
         let _ = writeln!(o, "as-built {}: cases past DS1-DS4 {:?}, collapsed {}", a.model, a.past_ds, a.collapsed);
     }

@@ -151,7 +151,9 @@ pub fn validate(
     );
     for id in 0..v.bridges {
         let spec = BridgeSpec::from_bridge(&vin.bridges[id], &assumptions, id);
-        let bridge = spec.prepare().with_context(|| format!("validation: held-out bridge {id}"))?;
+        let bridge = spec
+            .prepare_with(cfg.rocking_column, cfg.fibre_integration)
+            .with_context(|| format!("validation: held-out bridge {id}"))?;
         let (omega_n_rad_s, he_m, zeta) = (bridge.omega_n_rad_s, bridge.spec.he_m, bridge.spec.zeta);
         let (a, comps) = assess_sets(bridge, &label, &records, &ims, &opts, &model_refs, &|| progress.inc(1))
             .with_context(|| format!("validation: held-out bridge {id} by direct simulation"))?;

@@ -2,6 +2,7 @@
 //! physics is in the parent module's docs).
 
 use crate::error::{Result, invalid};
+use crate::fixed_base::FixedBaseColumn;
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 
 /// How the 2-DOF jump at impact is closed (module docs, "The impact").
@@ -135,6 +136,13 @@ pub struct RockingBridge {
     /// The footing as a rigid body; `None` is the paper's massless footing.
     #[serde(default)]
     pub footing: Option<Footing>,
+    /// The column's lateral force law (module docs, "The hysteretic column"): `None` is
+    /// the paper's linear column w_n^2 u; a [`FixedBaseColumn`] makes the column the
+    /// as-built SDOF column (its hysteresis, strength loss and P-Delta) at every
+    /// amplitude, in full contact and while rocking. Set with
+    /// [`RockingBridge::with_column`].
+    #[serde(default)]
+    pub column_law: Option<FixedBaseColumn>,
 }
 
 impl RockingBridge {
@@ -152,7 +160,7 @@ impl RockingBridge {
         if !(b_m.is_finite() && b_m > 0.0) {
             return Err(invalid("b_m", b_m, "must be positive"));
         }
-        Ok(RockingBridge { omega_n_rad_s, zeta_n, he_m, b_m, footing: None })
+        Ok(RockingBridge { omega_n_rad_s, zeta_n, he_m, b_m, footing: None, column_law: None })
     }
 
     /// From the slenderness alpha (rad, in (0, pi/2)) and size R = sqrt(H_e^2 + b^2) (m).
@@ -178,6 +186,27 @@ impl RockingBridge {
             ));
         }
         Ok(RockingBridge { footing: Some(f), ..self })
+    }
+
+    /// With the hysteretic column `col` (module docs, "The hysteretic column"): the
+    /// column's initial stiffness and damping become the bridge's w_n and zeta_n, so that
+    /// in full contact the rocking bridge is exactly `col` on a fixed base. `col`'s
+    /// height must be the bridge's H_e (the drift and the P-Delta lever arm are one).
+    pub fn with_column(self, col: FixedBaseColumn) -> Result<RockingBridge> {
+        let c = FixedBaseColumn::new(col.omega_n_rad_s, col.zeta, col.he_m, col.uy_m, col.post_yield_ratio, col.hysteresis)?;
+        let c = c.with_p_delta(col.p_delta_1_s2)?;
+        let c = match col.softening {
+            Some(s) => c.with_softening(s)?,
+            None => c,
+        };
+        if (c.he_m - self.he_m).abs() > 1e-9 * self.he_m {
+            return Err(invalid(
+                "column he_m",
+                c.he_m,
+                "the hysteretic column's height must be the bridge's effective height H_e",
+            ));
+        }
+        Ok(RockingBridge { omega_n_rad_s: c.omega_n_rad_s, zeta_n: c.zeta, column_law: Some(c), ..self })
     }
 
     /// Slenderness alpha = atan(b / H_e), rad.
@@ -357,6 +386,11 @@ pub struct RockingResponse {
     /// interpolation between samples misses content the column responds to. A warning,
     /// not an error.
     pub coarse_sampling: bool,
+    /// The hysteretic column passed the collapse drift (`crate::COLLAPSE_DRIFT`, 15 %;
+    /// possible with strength loss and P-Delta): the analysis stopped there, and the
+    /// peak drift is at least the collapse drift.
+    #[serde(default)]
+    pub column_collapsed: bool,
     /// Time history (empty unless requested).
     pub history: Vec<HistoryPoint>,
 }

@@ -6,6 +6,7 @@ use super::events::{EVENT_LIMIT, hermite, illinois, zeno_accumulates};
 use super::impact::{Landing, impact};
 use super::model::{FootingTerms, Model, State};
 use crate::error::{DynamicsError, Result, invalid};
+use crate::fixed_base::{COLLAPSE_DRIFT, HystState, NewmarkState, Sdof, sdof_substeps};
 use crate::ground::GroundMotion;
 use rockfrag_motions::{NjCoefficients, STANDARD_GRAVITY_M_S2 as G, hermite_interior_peak};
 
@@ -144,6 +145,12 @@ struct Run<'a> {
     c_rock: f64,
     /// g b (1 + mu), the restoring side of the bound [`Run::may_lift`].
     restoring: f64,
+    /// Newmark substeps of a whole record interval in full contact (the hysteretic
+    /// column: the as-built SDOF's, h <= T_n / 100) and their length, s.
+    nsub_nm: usize,
+    h_nm: f64,
+    /// The collapse drift of the hysteretic column, m.
+    u_collapse: f64,
 }
 
 impl<'a> Run<'a> {
@@ -154,7 +161,8 @@ impl<'a> Run<'a> {
         let zeta = bridge.zeta_n;
         let zeta_r = zeta * alpha.sin();
         let rigid = opts.column == ColumnModel::Rigid;
-        let model = Model { he, b, w2: w * w, c_rock: 2.0 * zeta_r * w, ft: FootingTerms::of(bridge), rigid };
+        let col = if rigid { None } else { bridge.column_law.as_ref().map(Sdof::new) };
+        let model = Model { he, b, w2: w * w, col, c_rock: 2.0 * zeta_r * w, ft: FootingTerms::of(bridge), rigid };
         let fr = bridge.fr_rad_s();
         let dt = motion.dt_s();
         let n_motion = motion.accel_m_s2().len() - 1;
@@ -181,25 +189,37 @@ impl<'a> Run<'a> {
             c_full: 2.0 * zeta * w,
             c_rock: 2.0 * zeta_r * w,
             restoring,
+            nsub_nm: sdof_substeps(w, dt),
+            h_nm: dt / sdof_substeps(w, dt) as f64,
+            u_collapse: COLLAPSE_DRIFT * he,
             model,
         }
     }
 
-    /// Eq. (3) toward pivot `s`: lift needs it positive for both damping values.
+    /// Eq. (3) toward pivot `s` with the column force `f` per unit mass: lift needs it
+    /// positive for both damping values.
     #[inline(always)]
-    fn lift(&self, u: f64, ud: f64, s: f64, ag: f64) -> f64 {
-        self.model.lift(u, ud, s, ag, self.c_full).min(self.model.lift(u, ud, s, ag, self.c_rock))
+    fn lift(&self, f: f64, u: f64, ud: f64, s: f64, ag: f64) -> f64 {
+        self.model.lift(f, u, ud, s, ag, self.c_full).min(self.model.lift(f, u, ud, s, ag, self.c_rock))
+    }
+
+    /// An immediate uplift at a re-contact needs Eq. (3) above round-off: 1e-12 g b
+    /// (1 + mu). An uplift located by Illinois has Eq. (3) at zero to round-off; where
+    /// the root is a tangency the flight lasts no time and lands at zero speed, and a
+    /// re-lift on a round-off-positive Eq. (3) would repeat that without end.
+    #[inline(always)]
+    fn lift_tol(&self) -> f64 {
+        1e-12 * self.restoring
     }
 
     /// A bound of Eq. (3) over both pivots and damping values: [`Run::lift`] > 0 for
-    /// some s needs H_e (w^2 |u| + c |u'|) + g |u| + (H_e [rigid] + mu h_f / 2) |a| >
+    /// some s needs H_e (|f| + c |u'|) + g |u| + (H_e [rigid] + mu h_f / 2) |a| >
     /// g b (1 + mu), so most contact steps skip the four evaluations.
     #[inline(always)]
-    fn may_lift(&self, u: f64, ud: f64, ag: f64) -> bool {
+    fn may_lift(&self, f: f64, u: f64, ud: f64, ag: f64) -> bool {
         let m = &self.model;
         let c_max = self.c_full.max(self.c_rock);
-        let column =
-            if self.rigid { m.he * ag.abs() } else { m.he * (m.w2 * u.abs() + c_max * ud.abs()) + G * u.abs() };
+        let column = if self.rigid { m.he * ag.abs() } else { m.he * (f.abs() + c_max * ud.abs()) + G * u.abs() };
         column + m.ft.mu * m.ft.hf2 * ag.abs() > self.restoring
     }
 }
@@ -223,6 +243,11 @@ struct Sim {
     flight_start: f64,
     flights: [f64; 4],
     n_flights: usize,
+    /// The hysteretic column's committed state (unused by the linear column).
+    col: HystState,
+    /// The Newmark relative acceleration of full contact, carried from step to step
+    /// (None: from equilibrium at the next contact step).
+    acc: Option<f64>,
 }
 
 impl Sim {
@@ -245,6 +270,7 @@ impl Sim {
             landings_flat: 0,
             landings_corner: 0,
             coarse_sampling: run.dt > run.bridge.tn_s() / 10.0,
+            column_collapsed: false,
             history: Vec::new(),
         };
         let (u0, ud0) = if run.rigid { (0.0, 0.0) } else { (init.u_m, init.u_dot_m_s) };
@@ -268,6 +294,12 @@ impl Sim {
             flight_start: 0.0,
             flights: [0.0; 4],
             n_flights: 0,
+            // The initial drift reached by loading from rest.
+            col: match &run.model.col {
+                Some(c) => run.model.commit(&c.hy.initial(), u0),
+                None => HystState::UNUSED,
+            },
+            acc: None,
         };
         sim.push(run);
         sim
@@ -293,13 +325,27 @@ impl Sim {
         self.pivot = 0.0;
         self.y[2] = 0.0;
         self.contact_since = self.t;
+        self.acc = None;
+    }
+
+    /// The column has passed the collapse drift: the analysis ends.
+    fn collapse(&mut self, run: &Run) -> Flow {
+        self.res.column_collapsed = true;
+        self.res.u_max_m = self.res.u_max_m.max(run.u_collapse);
+        self.push(run);
+        self.res.end_time_s = self.t;
+        Flow::End
     }
 
     /// Full contact, Eq. (4): the exact step to the end of the interval (the rigid
     /// column does not move), or to the uplift of Eq. (3) found inside it.
     fn contact_step(&mut self, run: &Run, iv: &Interval, events: &mut usize) -> Flow {
+        if let Some(col) = &run.model.col {
+            return self.contact_step_hysteretic(run, col, iv, events);
+        }
         let (t, dt) = (self.t, run.dt);
         let (u0, v0) = (self.y[1], self.y[3]);
+        let w2 = run.model.w2;
         let tau = iv.t1 - t;
         let full = (tau - dt).abs() <= 1e-12 * dt;
         let ag_t = iv.ag(t);
@@ -317,22 +363,22 @@ impl Sim {
         if self.just_recontacted {
             self.just_recontacted = false;
             for s in [1.0, -1.0] {
-                if run.lift(u0, v0, s, ag_t) > 0.0 {
+                if run.lift(w2 * u0, u0, v0, s, ag_t) > run.lift_tol() {
                     lifted = Some((0.0, s, u0, v0));
                 }
             }
         }
         let (u1, v1) = step(tau);
         let ag1 = iv.ag(t + tau);
-        if lifted.is_none() && run.may_lift(u1, v1, ag1) {
+        if lifted.is_none() && run.may_lift(w2 * u1, u1, v1, ag1) {
             for s in [1.0, -1.0] {
-                let g1 = run.lift(u1, v1, s, ag1);
+                let g1 = run.lift(w2 * u1, u1, v1, s, ag1);
                 if g1 > 0.0 {
-                    let g0 = run.lift(u0, v0, s, ag_t);
+                    let g0 = run.lift(w2 * u0, u0, v0, s, ag_t);
                     let tl = illinois(
                         |x| {
                             let (uu, vv) = step(x);
-                            run.lift(uu, vv, s, iv.ag(t + x))
+                            run.lift(w2 * uu, uu, vv, s, iv.ag(t + x))
                         },
                         0.0,
                         tau,
@@ -357,19 +403,117 @@ impl Sim {
         self.y[1] = ue;
         self.y[3] = ve;
         self.t += tend;
-        if let Some((_, s, _, _)) = lifted {
-            *events += 1;
-            self.pivot = s;
-            self.y[0] = 0.0;
-            self.y[2] = 0.0;
-            self.flight_start = self.t;
-            self.n_flights = 0;
-            if self.res.uplift_time_s.is_none() {
-                self.res.uplift_time_s = Some(self.t);
-                self.res.class = ResponseClass::Rocking;
+        match lifted {
+            Some((_, s, _, _)) => {
+                *events += 1;
+                self.lift_off(run, s);
+                Flow::Continue
             }
-            self.push(run);
-        } else if self.t >= run.t_motion_end - 1e-9 * dt
+            None => self.settled(run),
+        }
+    }
+
+    /// Full contact with the hysteretic column: the as-built SDOF's Newmark steps
+    /// (`crate::fixed_base`, the same substeps of a whole interval and the same Newton),
+    /// the uplift of Eq. (3) with the column's force checked at the end of each substep
+    /// and located inside it by Illinois on the Newmark step of the trial length.
+    fn contact_step_hysteretic(&mut self, run: &Run, col: &Sdof, iv: &Interval, events: &mut usize) -> Flow {
+        let (t, dt) = (self.t, run.dt);
+        let tau = iv.t1 - t;
+        let full = (tau - dt).abs() <= 1e-12 * dt;
+        let n = if full { run.nsub_nm } else { ((tau / run.h_nm) * (1.0 - 1e-12)).ceil().max(1.0) as usize };
+        let h = if full { run.h_nm } else { tau / n as f64 };
+        let ag_t = iv.ag(t);
+        let (u0, v0) = (self.y[1], self.y[3]);
+        let a0 = self.acc.unwrap_or_else(|| -ag_t - run.c_full * v0 - col.force(&self.col, u0));
+        let mut cur = NewmarkState { u: u0, v: v0, a: a0, st: self.col };
+        let mut lifted: Option<f64> = None;
+        if self.just_recontacted {
+            self.just_recontacted = false;
+            let f0 = col.force_at(&cur);
+            lifted = [1.0, -1.0].into_iter().find(|&s| run.lift(f0, u0, v0, s, ag_t) > run.lift_tol());
+        }
+        let mut elapsed = 0.0;
+        let mut j = 0;
+        while lifted.is_none() && j < n {
+            let ag_j = if full { iv.a0 + (iv.a1 - iv.a0) * (j + 1) as f64 / n as f64 } else { iv.ag(t + (j + 1) as f64 * h) };
+            let Some(mut next) = col.step(&cur, h, ag_j) else {
+                // The as-built SDOF stops here too (no convergence): the column has failed.
+                self.y[1] = cur.u;
+                self.y[3] = cur.v;
+                return self.collapse(run);
+            };
+            let mut hj = h;
+            let f1 = col.force_at(&next);
+            if run.may_lift(f1, next.u, next.v, ag_j) {
+                let t_j = t + elapsed;
+                for s in [1.0, -1.0] {
+                    let g1 = run.lift(f1, next.u, next.v, s, ag_j);
+                    if g1 > 0.0 {
+                        let g0 = run.lift(col.force_at(&cur), cur.u, cur.v, s, iv.ag(t_j));
+                        let at = |x: f64| col.step(&cur, x, iv.ag(t_j + x));
+                        let g = |x: f64| at(x).map_or(-1.0, |m| run.lift(col.force_at(&m), m.u, m.v, s, iv.ag(t_j + x)));
+                        let x = if g0 > 0.0 { 0.0 } else { illinois(g, 0.0, h, g0, g1, 1e-13 * dt) };
+                        if x > 0.0
+                            && let Some(m) = at(x)
+                        {
+                            next = m;
+                        } else {
+                            next = cur;
+                        }
+                        hj = x;
+                        lifted = Some(s);
+                    }
+                }
+            }
+            let res = &mut self.res;
+            res.u_max_m = res.u_max_m.max(next.u.abs());
+            if hj > 0.0 && cur.v * next.v < 0.0 {
+                res.u_max_m = res.u_max_m.max(hermite_interior_peak(cur.u, cur.v, next.u, next.v, hj));
+            }
+            cur = next;
+            elapsed += hj;
+            j += 1;
+            if cur.u.abs() > run.u_collapse {
+                self.y[1] = cur.u;
+                self.y[3] = cur.v;
+                self.t = t + elapsed;
+                return self.collapse(run);
+            }
+        }
+        self.y[1] = cur.u;
+        self.y[3] = cur.v;
+        self.col = cur.st;
+        self.acc = Some(cur.a);
+        self.t = if lifted.is_none() { iv.t1 } else { t + elapsed };
+        match lifted {
+            Some(s) => {
+                *events += 1;
+                self.lift_off(run, s);
+                Flow::Continue
+            }
+            None => self.settled(run),
+        }
+    }
+
+    /// Lift-off toward pivot `s` at the current time.
+    fn lift_off(&mut self, run: &Run, s: f64) {
+        self.pivot = s;
+        self.y[0] = 0.0;
+        self.y[2] = 0.0;
+        self.flight_start = self.t;
+        self.n_flights = 0;
+        if self.res.uplift_time_s.is_none() {
+            self.res.uplift_time_s = Some(self.t);
+            self.res.class = ResponseClass::Rocking;
+        }
+        self.push(run);
+    }
+
+    /// The end of a contact step without uplift: the analysis ends once in full
+    /// contact `settle` after the motion.
+    fn settled(&mut self, run: &Run) -> Flow {
+        if self.t >= run.t_motion_end - 1e-9 * run.dt
             && self.t - self.contact_since.max(run.t_motion_end) >= run.settle - 1e-12
         {
             self.push(run);
@@ -388,13 +532,13 @@ impl Sim {
         let ag0 = iv.ag(t);
         let d0 = match self.cached.take() {
             Some(d) => d,
-            None => model.deriv(&y, s, ag0),
+            None => model.deriv(&y, s, ag0, &self.col),
         };
         let (mut y1, mut d1);
         loop {
             let ag1 = iv.ag(t + h);
-            y1 = model.rk4(&y, s, h, ag0, ag1, &d0);
-            d1 = model.deriv(&y1, s, ag1);
+            y1 = model.rk4(&y, s, h, ag0, ag1, &d0, &self.col);
+            d1 = model.deriv(&y1, s, ag1, &self.col);
             // A lift-off from rest (s theta'' > 0) whose flight is shorter than the step:
             // shorten the step until theta has left 0, so that the flight is resolved
             // instead of being taken for a graze at zero time.
@@ -408,7 +552,7 @@ impl Sim {
         let (ye, he_step) = match event {
             Some((x, _)) if x * h < h => {
                 let hx = x * h;
-                if hx > 0.0 { (model.rk4(&y, s, hx, ag0, iv.ag(t + hx), &d0), hx) } else { (y, 0.0) }
+                if hx > 0.0 { (model.rk4(&y, s, hx, ag0, iv.ag(t + hx), &d0, &self.col), hx) } else { (y, 0.0) }
             }
             _ => (y1, h),
         };
@@ -418,6 +562,10 @@ impl Sim {
         }
         self.y = ye;
         self.t += he_step;
+        self.col = model.commit(&self.col, ye[1]);
+        if model.col.is_some() && ye[1].abs() > run.u_collapse {
+            return self.collapse(run);
+        }
         match event {
             Some((_, Event::Overturn)) => {
                 self.res.class = ResponseClass::Overturned;

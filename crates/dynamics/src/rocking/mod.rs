@@ -39,7 +39,8 @@
 //! theta'' = (f1 - H_e f2) / r^2 and u'' = f2 - H_e theta''.
 //!
 //! # Phases and events
-//! * Full contact, Eq. (4): the exact Nigam-Jennings step of the linear SDOF.
+//! * Full contact, Eq. (4): the exact Nigam-Jennings step of the linear SDOF (the
+//!   hysteretic column: the as-built SDOF's Newmark step, "The hysteretic column").
 //! * Uplift, Eq. (3) with H_e as lever arm: F_s(zeta) > 0 with
 //!   F_s(zeta) = s H_e (w_n^2 u + 2 zeta w_n u') - g (b - s u). At theta = 0, theta'' of
 //!   the rocking equations is F_s(zeta_n sin(alpha)) / r^2 (the ground acceleration
@@ -155,6 +156,46 @@
 //! allows; they are kept for the sensitivity study. `udot` can gain energy at an impact,
 //! and its long chattering sequences are chaotic: they are not reproducible to 1 % under a
 //! change of the record's sampling, unlike `contact` and `rigid`.
+//!
+//! # The hysteretic column
+//! [`RockingBridge::with_column`] replaces the linear spring w_n^2 u of Eqs. (1)-(4) by the
+//! lateral force per unit mass of a [`crate::FixedBaseColumn`]: f(u, history) = q(u) -
+//! (P / (m H_e)) u, its hysteresis (bilinear or modified Clough, with strength loss)
+//! minus the P-Delta geometric stiffness of the deck weight on the drift (the column's
+//! base moment is m q H_e = V H_e + P u, so the shear it gives the deck is m f). The
+//! force enters three places, and nothing else changes:
+//!
+//! * Eq. (2) and the rocking phase: w_n^2 u becomes f. The hysteresis is committed only
+//!   at accepted steps: each RK4 stage, the dense output's redone step to an event and
+//!   the Illinois evaluations take a trial force from the committed state, and the state
+//!   is committed at the step's end drift (OpenSees' trial/commit discipline).
+//! * Eq. (3), the uplift: F_s = s H_e (f + c u') - g (b - s u) (with the footing terms).
+//!   With P-Delta, s H_e f + g s u = s m q H_e / m: the footing lifts when the column's
+//!   base moment exceeds the weight's restoring moment g b, so a column weaker than that
+//!   yields in full contact and never rocks.
+//! * Eq. (4), full contact: the as-built SDOF's own step (`crate::fixed_base`: Newmark's
+//!   average acceleration with safeguarded Newton, substeps h <= T_n / 100 of the same
+//!   length), so that in full contact the rocking bridge is the as-built SDOF exactly; the
+//!   uplift is checked at every substep's end and located by Illinois on the Newmark
+//!   step of the trial length. The column passing the collapse drift
+//!   ([`crate::COLLAPSE_DRIFT`]) ends the analysis (`column_collapsed`), as it ends the
+//!   fixed-base one.
+//!
+//! **Damping.** Viscous damping proportional to the initial stiffness, as the as-built
+//! SDOF: 2 zeta_n w_n u' in full contact and 2 zeta_n sin(alpha) w_n u' while rocking
+//! (section 2.1, item 4), w_n the column's initial circular frequency.
+//!
+//! **Why the impact maps need no stiffness.** Over an impact of duration eps, integrate
+//! the equations of motion M(q) q'' = Q(q, q') + W^T lambda across it: M (v+ - v-) =
+//! int Q dt + W^T P. The column force enters Q as the bounded -f(u, history) on u (|f|
+//! <= max(q_peak, q_y) + P |u| / (m H_e), whatever the history), so its impulse is at most
+//! eps sup|f| -> 0; so are the impulses of gravity, the ground motion and the damping
+//! (all bounded, the velocities finite). The displacements are continuous (u+ - u- =
+//! int u' dt = O(eps)), so the drift, and with it the hysteresis' history, does not
+//! change: the column enters and leaves the impact in the same state. What remains is M
+//! (v+ - v-) = W^T P with the contact conditions: the maps below, with no stiffness in
+//! them, linear or hysteretic alike. (The rigid column is the exception the other way: an
+//! infinite stiffness carries an impulse, so [`ColumnModel::Rigid`] has its own map.)
 //!
 //! # Chatter
 //! A sequence of corner landings whose flights shrink geometrically (flight times

@@ -2,6 +2,7 @@
 //! and the kinetic energy, shared by the integrator and the impact maps.
 
 use super::bridge::RockingBridge;
+use crate::fixed_base::{HystState, Sdof};
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 
 /// Footing terms per unit deck mass: mu = m_f / m, j0 = footing inertia about the centre
@@ -57,16 +58,39 @@ pub(super) struct Model {
     pub(super) he: f64,
     pub(super) b: f64,
     pub(super) w2: f64,
+    /// The hysteretic column (None: the linear column w_n^2 u).
+    pub(super) col: Option<Sdof>,
     pub(super) c_rock: f64,
     pub(super) ft: FootingTerms,
     pub(super) rigid: bool,
 }
 
 impl Model {
-    /// Derivative of the rocking state for pivot `s` under ground acceleration `ag`:
-    /// Eqs. (1)-(2) with the footing terms of the module docs.
+    /// The column's lateral force per unit mass at drift `u`, m/s^2: w_n^2 u, or the
+    /// hysteretic column's trial force from the committed state `st` (module docs, "The
+    /// hysteretic column").
     #[inline(always)]
-    pub(super) fn deriv(&self, y: &State, s: f64, ag: f64) -> State {
+    pub(super) fn force(&self, st: &HystState, u: f64) -> f64 {
+        match &self.col {
+            None => self.w2 * u,
+            Some(c) => c.force(st, u),
+        }
+    }
+
+    /// The hysteresis committed at drift `u` from `st` (unchanged for the linear column).
+    #[inline]
+    pub(super) fn commit(&self, st: &HystState, u: f64) -> HystState {
+        match &self.col {
+            None => *st,
+            Some(c) => c.hy.trial(st, u).2,
+        }
+    }
+
+    /// Derivative of the rocking state for pivot `s` under ground acceleration `ag`:
+    /// Eqs. (1)-(2) with the footing terms of the module docs, the column force a trial
+    /// from the committed hysteresis `st`.
+    #[inline(always)]
+    pub(super) fn deriv(&self, y: &State, s: f64, ag: f64, st: &HystState) -> State {
         let [th, u, thd, ud] = *y;
         let r = u - s * self.b;
         let (sn, cs) = sin_cos_small(th);
@@ -80,19 +104,20 @@ impl Model {
             // u = u' = 0: one rigid body rocking about the corner.
             return [thd, 0.0, f1 / (self.he * self.he + r * r + ft.jc), 0.0];
         }
-        let f2 = thd * thd * r + G * sn - self.w2 * u - self.c_rock * ud - ag * cs;
+        let f2 = thd * thd * r + G * sn - self.force(st, u) - self.c_rock * ud - ag * cs;
         let thdd = (f1 - self.he * f2) / (r * r + ft.jc);
         let udd = f2 - self.he * thdd;
         [thd, ud, thdd, udd]
     }
 
     #[inline(always)]
-    pub(super) fn rk4(&self, y: &State, s: f64, h: f64, ag0: f64, ag1: f64, k1: &State) -> State {
+    #[allow(clippy::too_many_arguments, reason = "the step, its ground motion and the committed column")]
+    pub(super) fn rk4(&self, y: &State, s: f64, h: f64, ag0: f64, ag1: f64, k1: &State, st: &HystState) -> State {
         let agm = 0.5 * (ag0 + ag1);
         let add = |a: &State, k: &State, f: f64| [a[0] + f * k[0], a[1] + f * k[1], a[2] + f * k[2], a[3] + f * k[3]];
-        let k2 = self.deriv(&add(y, k1, 0.5 * h), s, agm);
-        let k3 = self.deriv(&add(y, &k2, 0.5 * h), s, agm);
-        let k4 = self.deriv(&add(y, &k3, h), s, ag1);
+        let k2 = self.deriv(&add(y, k1, 0.5 * h), s, agm, st);
+        let k3 = self.deriv(&add(y, &k2, 0.5 * h), s, agm, st);
+        let k4 = self.deriv(&add(y, &k3, h), s, ag1, st);
         let mut out = *y;
         for i in 0..4 {
             out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -114,17 +139,18 @@ impl Model {
         kinetic(self.he, self.b, self.ft.jc, u, ud, thd, s)
     }
 
-    /// s theta'' (r^2 + j_c) at theta = theta' = 0 toward pivot s, with the column
-    /// damping coefficient `c` (1/s): Eq. (3) with the footing's weight and inertia.
-    /// Uplift toward s when positive.
+    /// s theta'' (r^2 + j_c) at theta = theta' = 0 toward pivot s, with the column force
+    /// `f` per unit mass (w_n^2 u, or the hysteretic column's) and the damping coefficient
+    /// `c` (1/s): Eq. (3) with the footing's weight and inertia. Uplift toward s when
+    /// positive.
     #[inline]
-    pub(super) fn lift(&self, u: f64, ud: f64, s: f64, ag: f64, c: f64) -> f64 {
+    pub(super) fn lift(&self, f: f64, u: f64, ud: f64, s: f64, ag: f64, c: f64) -> f64 {
         let ft = &self.ft;
         let footing = ft.mu * (G * self.b + s * ag * ft.hf2);
         if self.rigid {
             -s * ag * self.he - G * self.b - footing
         } else {
-            s * self.he * (self.w2 * u + c * ud) - G * (self.b - s * u) - footing
+            s * self.he * (f + c * ud) - G * (self.b - s * u) - footing
         }
     }
 }

@@ -163,11 +163,13 @@ pub fn analyse(
     };
     times.push(("fragility curves, bands, figures and design", t.elapsed().as_secs_f64()));
     let impact_rules = impact_rules(cfg, &table, &learned, &others, &designs)?;
-    let column_match = super::column_match::column_match(&table, cfg.rocking_column.as_str())?;
+    let column_match = super::column_match::for_study(cfg, &table)?;
     let decision_cases = decision_cases(cfg, &table, decision_table.as_ref())?;
     let mut summary = summary(cfg, &learned, &designs, &impact_rules, &decision);
     summary.decision_cases = decision_cases.as_ref().map(|d| d.classes);
     summary.full_contact_drift_ratio = column_match.as_ref().map(|c| [c.p10, c.p50, c.p90]);
+    summary.full_contact_drift_ratio_sdof =
+        column_match.as_ref().and_then(|c| c.sdof.as_ref()).map(|c| [c.p10, c.p50, c.p90]);
     let results = StudyResults {
         version: env!("CARGO_PKG_VERSION").to_string(),
         setup: setup(cfg, inp, &others, mc_check, failures),
@@ -708,6 +710,8 @@ fn summary(
             .collect(),
         design_answer_direct: None,
         full_contact_drift_ratio: None,
+        full_contact_drift_ratio_sdof: None,
+        rocking_columns: Vec::new(),
         validation: None,
         decision_cases: None,
         answer: None,

@@ -187,6 +187,14 @@ pub struct Summary {
     /// Rocking / as-built column drift over the full-contact cases: 10, 50, 90 %.
     #[serde(default)]
     pub full_contact_drift_ratio: Option<[f64; 3]>,
+    /// The same against the calibrated SDOF as-built column (1 to solver tolerance with
+    /// the hysteretic rocking column), where the study runs it.
+    #[serde(default)]
+    pub full_contact_drift_ratio_sdof: Option<[f64; 3]>,
+    /// The rocking column's sensitivity rows, the study's own first (`crate::sensitivity`;
+    /// empty without `column_sensitivity`).
+    #[serde(default)]
+    pub rocking_columns: Vec<ColumnRow>,
     /// The held-out validation (null when the configuration runs none).
     #[serde(default)]
     pub validation: Option<ValidationSummary>,
@@ -266,6 +274,8 @@ mod tests {
                 risk_optimal_alpha: None,
             }),
             full_contact_drift_ratio: Some([0.7, 0.94, 1.06]),
+            full_contact_drift_ratio_sdof: Some([1.0, 1.0, 1.0]),
+            rocking_columns: Vec::new(),
             validation: None,
             decision_cases: None,
             answer: None,
@@ -277,4 +287,56 @@ mod tests {
         assert_eq!(back, s);
         assert!(text.find("\"paper\"").unwrap() < text.find("\"other\"").unwrap());
     }
+}
+
+/// Three quantiles of a distribution (named for the report's templates).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// The lower quantile (5 % or 10 %, as the field says).
+    pub low: f64,
+    /// The median.
+    pub median: f64,
+    /// The upper quantile (95 % or 90 %).
+    pub high: f64,
+}
+
+impl Spread {
+    /// From [low, median, high].
+    pub fn of(q: [f64; 3]) -> Spread {
+        Spread { low: q[0], median: q[1], high: q[2] }
+    }
+}
+
+/// An alpha range, rad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AlphaRange {
+    /// From, rad.
+    pub from_rad: f64,
+    /// To, rad.
+    pub to_rad: f64,
+}
+
+/// One rocking column's sensitivity row (issue 44, `crate::sensitivity`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ColumnRow {
+    /// The rocking column (`hysteretic`, `fibre-initial` or `caltrans`).
+    pub rocking_column: String,
+    /// Whether this row is the study's own choice.
+    pub main: bool,
+    /// Response classes of the cloud under the main impact rule.
+    pub classes: ClassCounts,
+    /// The population's T_n = 2 pi / w_n of the rocking column: 5, 50 and 95 %, s (the
+    /// effective period at yield for `hysteretic`).
+    pub tn_s: Spread,
+    /// Rocking / as-built (the study's model) drift over the full-contact cases: 10, 50,
+    /// 90 %.
+    pub full_contact_drift_ratio: Option<Spread>,
+    /// The same against the calibrated SDOF as-built column, where it is run.
+    pub full_contact_drift_ratio_sdof: Option<Spread>,
+    /// Admissible alpha range of the Fig. 21 bridge by direct simulation.
+    pub direct_admissible: Option<AlphaRange>,
+    /// Admissible alpha range of the paper-form surrogates at the Fig. 21 bridge.
+    pub surrogate_admissible: Option<AlphaRange>,
+    /// The Fig. 21 bridge's deck mass under this column (w_n = 10 rad/s), t.
+    pub fig21_deck_mass_t: Option<f64>,
 }

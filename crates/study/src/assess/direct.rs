@@ -124,7 +124,8 @@ pub fn direct_check(
     let opts = study_options(cfg, d)?;
     let n = (d.records > 0).then_some(d.records);
     let (records, ims) = pick_records(inp.records.clone(), inp.base_ims.clone(), n);
-    let bridge = BridgeSpec::fig21()?.prepare()?;
+    let bridge = BridgeSpec::fig21_for(cfg.rocking_column, cfg.fibre_integration)?
+        .prepare_with(cfg.rocking_column, cfg.fibre_integration)?;
     let label = cfg.motion_source().label();
     progress.start(
         "the Fig. 21 bridge by direct simulation (records x levels)",

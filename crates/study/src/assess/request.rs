@@ -6,7 +6,7 @@ use super::bridge::AssessBridge;
 use super::bridge_file::parse_bridge;
 use super::options::{self, AssessOptions, Export};
 use super::pick_records;
-use crate::config::{AsBuiltModel, FibreIntegration, Stripes};
+use crate::config::{AsBuiltModel, FibreIntegration, RockingColumn, Stripes};
 use crate::motion_set::{self, MotionSource};
 use crate::{Context, Result, bail};
 use rockfrag_fragility::ModelSet;
@@ -58,6 +58,12 @@ pub struct AssessRequest {
     /// mesh-objective) or lobatto:N (Gauss-Lobatto with N points, OpenSees' default).
     #[cfg_attr(feature = "clap", arg(long, default_value = "hinge"))]
     pub integration: String,
+    /// The rocking bridge's column: hysteretic (the as-built SDOF column calibrated to
+    /// the fibre pushover, nonlinear at every amplitude), fibre-initial (linear at the
+    /// fibre column's small-amplitude stiffness) or caltrans (linear at the section's
+    /// cracked I_eff, Caltrans SDC).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "hysteretic"))]
+    pub rocking_column: String,
     /// The study's models beside the direct curves (a models.ron or a built-in name).
     #[cfg_attr(feature = "clap", arg(long))]
     pub models: Option<String>,
@@ -99,6 +105,7 @@ impl Default for AssessRequest {
             impact_rule: "contact".into(),
             asbuilt: "fibre".into(),
             integration: "hinge".into(),
+            rocking_column: "hysteretic".into(),
             models: None,
             hazard: "example".into(),
             bootstrap: 500,
@@ -143,7 +150,12 @@ pub fn parse_integration(s: &str) -> Result<FibreIntegration> {
     }
 }
 
-/// `fibre` or `sdof`.
+/// `--rocking-column`: `hysteretic`, `fibre-initial` or `caltrans`.
+pub fn parse_rocking_column(s: &str) -> Result<RockingColumn> {
+    s.parse::<RockingColumn>().map_err(|e| crate::StudyError::Invalid(format!("--rocking-column: {e}")))
+}
+
+/// `--asbuilt`: `fibre` or `sdof`.
 pub fn parse_asbuilt(s: &str) -> Result<AsBuiltModel> {
     match s {
         "fibre" => Ok(AsBuiltModel::Fibre),
@@ -196,7 +208,10 @@ impl AssessRequest {
             c.seed = s.population_seed;
             c
         });
-        let bridge = parse_bridge(&self.bridge, &population)?.prepare()?;
+        // The rocking column is the bridge's (`AssessBridge::rocking_column`).
+        let column = parse_rocking_column(&self.rocking_column)?;
+        let bridge = parse_bridge(&self.bridge, &population, column, options.integration)?
+            .prepare_with(column, options.integration)?;
         let warnings = rockfrag_assess::bridge_file::check_plausible(&bridge, self.strict)?;
         let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
         let set = motion_set::build(&source, n_distinct, n_motions)?;

@@ -117,8 +117,9 @@ pub fn parse_pulse(s: &str) -> std::result::Result<PulseShape, String> {
 pub enum Simulated {
     /// The rocking bridge (Eqs. (1)-(4)).
     Rocking {
-        /// The bridge analysed (its T_n names a coarse record step).
-        bridge: RockingBridge,
+        /// The bridge analysed (its T_n names a coarse record step; boxed: with its
+        /// column law it is the largest variant).
+        bridge: Box<RockingBridge>,
         /// The response.
         response: RockingResponse,
         /// The impact rule.
@@ -251,7 +252,7 @@ impl SimulateRequest {
             ..Default::default()
         };
         let response = simulate_rocking(&bridge, motion, &opts)?;
-        Ok(Simulated::Rocking { bridge, response, rule: self.impact_rule })
+        Ok(Simulated::Rocking { bridge: Box::new(bridge), response, rule: self.impact_rule })
     }
 
     /// The record (scaled) or the pulse.

@@ -17,10 +17,19 @@ pub fn header(cfg: &StudyConfig) -> Vec<String> {
 pub use rockfrag_assess::ims::case_ims;
 
 /// The rocking bridge of a sampled bridge: the paper's massless footing, or the
-/// bridge's own footing per unit deck mass (`FootingModel::Sampled`).
-pub fn rocking_bridge(cfg: &StudyConfig, b: &rockfrag_sampling::Bridge) -> Result<RockingBridge> {
+/// bridge's own footing per unit deck mass (`FootingModel::Sampled`); with the
+/// bridge's calibrated SDOF column `inp.sdof[b]` when the rocking column is
+/// `Hysteretic` (issue 44), linear at `props.omega_n_rad_s` otherwise.
+pub fn rocking_bridge(cfg: &StudyConfig, inp: &Inputs, b: &rockfrag_sampling::Bridge) -> Result<RockingBridge> {
     let p = &b.props;
-    let bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)?;
+    let mut bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)?;
+    if cfg.rocking_column == crate::config::RockingColumn::Hysteretic {
+        let id = b.sample.bridge_id;
+        let col = inp.sdof.get(id).and_then(|c| c.as_ref().ok()).with_context(|| {
+            format!("bridge {id}: no calibrated SDOF column for the hysteretic rocking column")
+        })?;
+        bridge = bridge.with_column(*col)?;
+    }
     Ok(match cfg.footing {
         FootingModel::Massless => bridge,
         FootingModel::Sampled => bridge.with_footing(Footing::new(
@@ -69,7 +78,7 @@ pub(crate) fn run_case(cfg: &StudyConfig, inp: &Inputs, c: &Case) -> Result<Case
     }
     let scaled = rec.scaled(c.scale_factor)?;
     let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
-    let bridge = rocking_bridge(cfg, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
+    let bridge = rocking_bridge(cfg, inp, b).with_context(|| format!("case {}: bridge {}", c.case_id, c.bridge_id))?;
     let opts = rocking_options(cfg);
     let r =
         simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("case {}: rocking analysis", c.case_id))?;

@@ -123,7 +123,7 @@ fn motion_rows(
     let mut rows = Vec::with_capacity(alphas.len());
     for (k, &alpha) in alphas.iter().enumerate() {
         let copy = b.with_alpha(alpha, &inp.assumptions).with_context(what)?;
-        let bridge = rocking_bridge(cfg, &copy).with_context(what)?;
+        let bridge = rocking_bridge(cfg, inp, &copy).with_context(what)?;
         let r = simulate_rocking(&bridge, &motion, &opts).with_context(|| format!("{}, alpha {alpha}", what()))?;
         rows.push(CaseRow {
             case_id: first_id + k,

@@ -103,8 +103,24 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
     let columns: Vec<rockfrag_sampling::ColumnSection> =
         pop.bridges.iter().map(|b| rockfrag_sampling::column_section(&b.sample, &pcfg.assumptions)).collect();
     let mut bridges = pop.bridges;
-    if cfg.rocking_column == RockingColumn::FibreInitial {
-        bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?;
+    let sdof = calibrate_columns(cfg, &bridges, &columns);
+    match cfg.rocking_column {
+        RockingColumn::FibreInitial => {
+            bridges.par_iter_mut().zip(&columns).try_for_each(|(b, s)| match_rocking_column(b, s))?
+        }
+        RockingColumn::Hysteretic => {
+            for (b, col) in bridges.iter_mut().zip(&sdof) {
+                match col {
+                    Ok(col) => hysteretic_rocking_column(b, col),
+                    Err(e) => bail!(
+                        "bridge {}: the calibrated SDOF column of the rocking bridge (rocking_column: \
+                         Hysteretic): {e}",
+                        b.sample.bridge_id
+                    ),
+                }
+            }
+        }
+        RockingColumn::Caltrans => {}
     }
     let (n_distinct, n_motions) = cfg.motion_counts();
     let t_motions = std::time::Instant::now();
@@ -138,26 +154,6 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         None => (design.cases, Vec::new()),
         Some(st) => stripe_cases(st, &bridges, &records, &base_ims, &design.cases)?,
     };
-    let sdof = if cfg.asbuilt == AsBuiltModel::Sdof || cfg.compare_asbuilt {
-        bridges
-            .par_iter()
-            .zip(&columns)
-            .map(|(b, s)| {
-                let fs = s.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(|e| e.to_string())?;
-                let p = &b.props;
-                let o = cfg.fibre_integration.options(s, p.he_m);
-                let (col, _) =
-                    rockfrag_dynamics::calibrate_sdof_with(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta, o)
-                        .map_err(|e| e.to_string())?;
-                Ok(match cfg.hysteresis {
-                    rockfrag_dynamics::Hysteresis::Degrading => col,
-                    h => FixedBaseColumn { hysteresis: h, softening: None, ..col },
-                })
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
     Ok(Inputs {
         assumptions: pcfg.assumptions.clone(),
         motion_store,
@@ -176,6 +172,50 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
         motion_notes: set.notes,
         explicit_motions: set.explicit.is_some(),
     })
+}
+
+/// The SDOF column of every bridge calibrated to its fibre pushover with P-Delta
+/// (`rockfrag_dynamics::calibrate_sdof_with`, the study's fibre integration and
+/// hysteresis), or why it could not be; empty when neither the as-built column nor the
+/// rocking column is the SDOF column.
+fn calibrate_columns(
+    cfg: &StudyConfig,
+    bridges: &[Bridge],
+    columns: &[rockfrag_sampling::ColumnSection],
+) -> Vec<std::result::Result<FixedBaseColumn, String>> {
+    let needed =
+        cfg.asbuilt == AsBuiltModel::Sdof || cfg.compare_asbuilt || cfg.rocking_column == RockingColumn::Hysteretic;
+    if !needed {
+        return Vec::new();
+    }
+    bridges
+        .par_iter()
+        .zip(columns)
+        .map(|(b, s)| {
+            let fs = s.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(|e| e.to_string())?;
+            let p = &b.props;
+            let o = cfg.fibre_integration.options(s, p.he_m);
+            let (col, _) =
+                rockfrag_dynamics::calibrate_sdof_with(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta, o)
+                    .map_err(|e| e.to_string())?;
+            Ok(match cfg.hysteresis {
+                rockfrag_dynamics::Hysteresis::Degrading => col,
+                h => FixedBaseColumn { hysteresis: h, softening: None, ..col },
+            })
+        })
+        .collect()
+}
+
+/// Gives the rocking bridge of `b` the calibrated SDOF column `col`
+/// ([`RockingColumn::Hysteretic`], issue 44): `k_n_m` = w_n^2 m, `omega_n_rad_s` and
+/// `tn_s` from its effective stiffness at yield (the secant at 0.6 of the peak
+/// strength), so T_n is the effective period at yield. The Caltrans `uy_m` and the
+/// cracked `ieff_over_ig` are kept (the ductility columns' yield).
+pub fn hysteretic_rocking_column(b: &mut Bridge, col: &FixedBaseColumn) {
+    let p = &mut b.props;
+    p.omega_n_rad_s = col.omega_n_rad_s;
+    p.k_n_m = col.omega_n_rad_s.powi(2) * p.mass_kg;
+    p.tn_s = 2.0 * std::f64::consts::PI / col.omega_n_rad_s;
 }
 
 /// Gives the rocking bridge of `b` the as-built fibre column's small-amplitude lateral
