@@ -80,6 +80,34 @@ fn main() {
         21,
     );
     println!("fixed base degrading, 40 s at 0.005 s: median {ms:.3} ms");
+    // Issue 44: the rocking bridge with the hysteretic column (the study's kind: modified
+    // Clough, strength loss, P-Delta; u_y 3 cm), against the same bridge's linear column.
+    let hys = FixedBaseColumn::new(10.0, 0.045, 7.93, 0.03, 0.0, Hysteresis::Degrading)
+        .and_then(|c| c.with_softening(Softening { u_peak_m: 0.06, u_residual_m: 0.4, residual_ratio: 0.3 }))
+        .and_then(|c| c.with_p_delta(STANDARD_GRAVITY_M_S2 / 7.93))
+        .expect("column");
+    let lin = RockingBridge::from_he_b(10.0, 0.045, 7.93, 7.93 * (std::f64::consts::PI / 15.0).tan())
+        .and_then(|b| b.with_footing(Footing::block(0.26, 1.685, 1.0)?))
+        .expect("bridge");
+    let nl = lin.clone().with_column(hys).expect("bridge");
+    for pga in [0.1, 0.3, 0.6] {
+        let m = motion(pga);
+        for (what, b) in [("linear", &lin), ("hysteretic", &nl)] {
+            let r = simulate_rocking(b, &m, &opts).expect("run");
+            let ms = median_ms(
+                || {
+                    std::hint::black_box(simulate_rocking(b, &m, &opts).expect("run"));
+                },
+                21,
+            );
+            println!(
+                "rocking contact with the footing block, {what} column, PGA {pga} g ({}, {} impacts, drift {:.4}): median {ms:.3} ms",
+                r.class.as_str(),
+                r.impacts,
+                r.drift_ratio
+            );
+        }
+    }
     // Batch of 640 cases on all threads.
     let motions: Vec<GroundMotion> = (0..640).map(|i| motion(0.05 + 0.6 * (i % 32) as f64 / 32.0)).collect();
     let batch = |threads: usize| {

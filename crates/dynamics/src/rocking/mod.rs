@@ -183,7 +183,8 @@
 //!
 //! **Damping.** Viscous damping proportional to the initial stiffness, as the as-built
 //! SDOF: 2 zeta_n w_n u' in full contact and 2 zeta_n sin(alpha) w_n u' while rocking
-//! (section 2.1, item 4), w_n the column's initial circular frequency.
+//! (section 2.1, item 4), w_n and zeta_n the column's (the calibrated column carries the
+//! fibre column's damping coefficient, `calibrate_sdof_with`), never the tangent's.
 //!
 //! **Why the impact maps need no stiffness.** Over an impact of duration eps, integrate
 //! the equations of motion M(q) q'' = Q(q, q') + W^T lambda across it: M (v+ - v-) =
@@ -209,7 +210,11 @@
 //! such end is counted (`truncated_sequences`). The criterion involves neither the
 //! record's sampling interval nor an event count; a hard limit of 10 000 events in one
 //! record interval remains only as an error for non-physical input. A flight shorter
-//! than the integration step is located inside the step (no zero-length flights).
+//! than the integration step is located inside the step (no zero-length flights), and
+//! an uplift at once after a re-contact needs Eq. (3) above round-off (1e-12 g b (1 +
+//! mu)): where a located uplift is a tangency of Eq. (3), the flight lasts no time and
+//! lands at zero speed, and a re-lift on a round-off-positive Eq. (3) would repeat it
+//! without end (found with the hysteretic column under `udot`).
 //! Because the massless footing lands flat, `contact` has no such sequences: each
 //! uplift starts from rest and lasts as long as the column shear keeps Eq. (3) satisfied.
 
