@@ -37,8 +37,9 @@ fn full_contact_is_the_asbuilt_sdof_to_solver_tolerance() {
     // drift is the fixed-base analysis' to the Newton tolerance (measured: bit for bit),
     // elastic, well into yielding and through collapse.
     let he = 8.0;
-    let col = clough_column(he);
-    for amp in [1.0, 1.8, 4.5] {
+    let cracked = clough_column(he).with_cracking(Cracking { omega_0_rad_s: 14.0, u_crack_m: 0.003 }).unwrap();
+    for (amp, col) in [1.0, 1.8, 4.5, 0.5, 1.8].into_iter().zip([clough_column(he); 3].into_iter().chain([cracked; 2]))
+    {
         let m = wave(amp);
         let asb = simulate_fixed_base(&col, &m, 5.0).unwrap();
         let bridge = RockingBridge::from_he_b(1.0, 0.05, he, 40.0).unwrap().with_column(col).unwrap();
@@ -52,6 +53,7 @@ fn full_contact_is_the_asbuilt_sdof_to_solver_tolerance() {
         // The strongest motion brings the column down in both.
         assert_eq!(asb.collapsed, amp > 4.0);
     }
+    let col = clough_column(he);
     // The bridge takes the column's w_n and damping.
     let bridge = RockingBridge::from_he_b(1.0, 0.02, he, 1.0).unwrap().with_column(col).unwrap();
     assert_eq!((bridge.omega_n_rad_s, bridge.zeta_n), (9.0, 0.05));
@@ -113,7 +115,8 @@ fn a_stiff_hysteretic_column_is_housners_block() {
     let bridge = lin.with_column(col).unwrap();
     let theta0 = 0.5 * alpha;
     let quiet = GroundMotion::new(0.01, vec![0.0; 301]).unwrap();
-    let opts = RockingOptions { tail_s: 0.0, record_history: true, impact_rule: ImpactRule::Rigid, ..Default::default() };
+    let opts =
+        RockingOptions { tail_s: 0.0, record_history: true, impact_rule: ImpactRule::Rigid, ..Default::default() };
     let r = simulate_rocking_from(&bridge, &quiet, &opts, &InitialState { theta_rad: theta0, ..Default::default() })
         .unwrap();
     let w = r.history.windows(2).find(|w| w[1].pivot == -w[0].pivot && w[0].pivot != 0).expect("an impact");
@@ -188,10 +191,11 @@ fn a_yielding_column_rocks_as_in_opensees() {
     let p = &refs["bridge"];
     let f = |k: &str| p[k].as_f64().unwrap();
     let he = f("he_m");
-    let col = FixedBaseColumn::new(f("omega_n_rad_s"), f("zeta"), he, f("uy_m"), f("post_yield_ratio"), Hysteresis::Bilinear)
-        .unwrap()
-        .with_p_delta(G / he)
-        .unwrap();
+    let col =
+        FixedBaseColumn::new(f("omega_n_rad_s"), f("zeta"), he, f("uy_m"), f("post_yield_ratio"), Hysteresis::Bilinear)
+            .unwrap()
+            .with_p_delta(G / he)
+            .unwrap();
     let bridge = RockingBridge::from_he_b(1.0, 0.01, he, f("b_m"))
         .unwrap()
         .with_footing(Footing::new(f("mass_ratio"), f("inertia_ratio_m2"), f("footing_height_m")).unwrap())

@@ -429,9 +429,13 @@ mod tests {
     fn bad_bridges_are_named() {
         let mut pop = PopulationConfig::study_default();
         pop.n = 320;
-        let e = parse_bridge("fig12", &pop, RockingColumn::Hysteretic, FibreIntegration::default()).unwrap_err().to_string();
+        let e = parse_bridge("fig12", &pop, RockingColumn::Hysteretic, FibreIntegration::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("did you mean `fig21`"), "{e}");
-        let e = parse_bridge("population:100000", &pop, RockingColumn::Hysteretic, FibreIntegration::default()).unwrap_err().to_string();
+        let e = parse_bridge("population:100000", &pop, RockingColumn::Hysteretic, FibreIntegration::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("bridges 0 to 319"), "{e}");
         let mut s = BridgeSpec::fig21().unwrap();
         s.zeta = 1.5;

@@ -187,10 +187,7 @@ pub fn run_tasks(
 
 /// The as-built model of `model` for `bridge` (the SDOF column calibrated to the fibre
 /// pushover with the degrading rule, as the study's SDOF option).
-pub fn asbuilt_model(
-    bridge: &AssessBridge,
-    opts: &AssessOptions,
-) -> Result<Option<FixedBaseColumn>> {
+pub fn asbuilt_model(bridge: &AssessBridge, opts: &AssessOptions) -> Result<Option<FixedBaseColumn>> {
     Ok(match opts.asbuilt {
         AsBuiltModel::Fibre => None,
         // The rocking bridge's hysteretic column is this very column.

@@ -243,7 +243,8 @@ pub enum RockingColumn {
 
 impl RockingColumn {
     /// Every choice, the default first.
-    pub const ALL: [RockingColumn; 3] = [RockingColumn::Hysteretic, RockingColumn::FibreInitial, RockingColumn::Caltrans];
+    pub const ALL: [RockingColumn; 3] =
+        [RockingColumn::Hysteretic, RockingColumn::FibreInitial, RockingColumn::Caltrans];
 
     /// `hysteretic`, `fibre-initial` or `caltrans`.
     pub fn as_str(&self) -> &'static str {

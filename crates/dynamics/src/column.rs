@@ -557,7 +557,11 @@ fn newmark_step(
 /// with w_0 from its lateral tangent after gravity k_0 ([`simulate_fibre_column`]), so
 /// the SDOF column's damping ratio at w_n is zeta sqrt(k_0 / k_e) (issue 44: with
 /// `zeta` at w_n the SDOF column had a third less damping than the column it stands
-/// for, which alone made its full-contact drift 12 % larger). Also returns the
+/// for, which alone made its full-contact drift 12 % larger), and below the yield point
+/// an uncracked branch (`uncracked_branch`, [`crate::Cracking`]: the fibre column's
+/// initial stiffness to the cracking drift, then a line through the pushover at 0.3
+/// F_p to the yield point), so that at small amplitude the SDOF column is as stiff as
+/// the fibre column; w_n stays the effective stiffness at yield. Also returns the
 /// pushover the calibration used.
 pub fn calibrate_sdof(
     section: &FibreSection,
@@ -567,6 +571,34 @@ pub fn calibrate_sdof(
     zeta: f64,
 ) -> Result<(crate::FixedBaseColumn, Vec<PushoverPoint>)> {
     calibrate_sdof_with(section, height_m, mass_kg, axial_load_n, zeta, ColumnOptions::default())
+}
+
+/// The uncracked branch of the calibrated backbone (issue 44): w_0^2 from the fibre
+/// column's lateral tangent after gravity without P-Delta (the backbone's own, P-Delta
+/// is added to the whole), and the cracking drift where that line meets the line
+/// through the pushover's point at 0.3 F_p and the yield point (u_y, F_p), from a
+/// pushover to the 0.6 F_p point `u06` in 30 steps. None where the fibre column is not
+/// stiffer there than the trilinear needs (no uncracked branch: the bilinear backbone).
+fn uncracked_branch(
+    section: &FibreSection,
+    height_m: f64,
+    mass_kg: f64,
+    axial_load_n: f64,
+    options: ColumnOptions,
+    (u06, fp, uy): (f64, f64, f64),
+) -> Option<crate::Cracking> {
+    let no_pd = ColumnOptions { p_delta: false, ..options };
+    let kc = FibreColumn::new(section, height_m, axial_load_n, no_pd).ok()?.lateral_stiffness_n_m();
+    let po = pushover(section, height_m, axial_load_n, u06 / height_m, 30, no_pd).ok()?;
+    let target = 0.3 * fp;
+    let k = po.iter().position(|p| p.base_shear_n >= target)?.max(1);
+    let (a, b) = (&po[k - 1], &po[k]);
+    let (u0, f0, u1, f1) = (a.drift_ratio * height_m, a.base_shear_n, b.drift_ratio * height_m, b.base_shear_n);
+    let u03 = if f1 > f0 { u0 + (target - f0) * (u1 - u0) / (f1 - f0) } else { u1 };
+    let k1 = (fp - target) / (uy - u03);
+    let uc = (target - k1 * u03) / (kc - k1);
+    let ok = k1 > 0.0 && kc > k1 && uc > 0.0 && uc < u03 && kc * uc < fp && kc * uy > fp;
+    ok.then(|| crate::Cracking { omega_0_rad_s: (kc / mass_kg).sqrt(), u_crack_m: uc })
 }
 
 /// [`calibrate_sdof`] on the pushover of the fibre column with `options` (its
@@ -611,6 +643,10 @@ pub fn calibrate_sdof_with(
         ));
     }
     let col = crate::FixedBaseColumn::new(omega, zeta_e, height_m, uy, 0.0, crate::Hysteresis::Degrading)?;
+    let col = match uncracked_branch(section, height_m, mass_kg, axial_load_n, options, (u06, fp, uy)) {
+        Some(c) => col.with_cracking(c)?,
+        None => col,
+    };
     let after = &pts[ip..];
     let (ir, &(ur, fr)) = after.iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).expect("the peak itself");
     let col = if ir > 0 && fr < 0.99 * fp && ur > up.max(uy) {

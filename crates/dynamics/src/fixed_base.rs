@@ -23,9 +23,10 @@ pub enum Hysteresis {
     #[default]
     Bilinear,
     /// Stiffness-degrading rule for reinforced-concrete columns: the modified Clough model
-    /// (Clough and Johnston 1966; Mahin and Bertero 1976). Bilinear backbone; unloading
-    /// with the initial stiffness; reloading aims at the peak point of the backbone
-    /// reached so far in the loading direction.
+    /// (Clough and Johnston 1966; Mahin and Bertero 1976). Bilinear backbone (trilinear
+    /// with an uncracked branch, [`Cracking`], origin-oriented before the first yield);
+    /// unloading with the effective stiffness w_n^2; reloading aims at the peak point of
+    /// the backbone reached so far in the loading direction.
     Degrading,
 }
 
@@ -63,6 +64,25 @@ pub struct FixedBaseColumn {
     /// bilinear backbone of `uy_m` and `post_yield_ratio` throughout).
     #[serde(default)]
     pub softening: Option<Softening>,
+    /// The uncracked branch of the backbone (the degrading rule only; None: the
+    /// backbone starts at w_n^2 from the origin).
+    #[serde(default)]
+    pub cracking: Option<Cracking>,
+}
+
+/// The uncracked branch of a backbone calibrated to a pushover (issue 44): stiffness
+/// w_0^2 (above w_n^2) from the origin to the cracking drift `u_crack_m`, then a straight
+/// line to the yield point (u_y, w_n^2 u_y). Until the column first yields it is
+/// origin-oriented on that trilinear backbone (elastic at w_0^2 below the cracking drift,
+/// then along the secant to the largest drift reached: cracks open and close, the steel
+/// is elastic, nothing is dissipated but by the viscous damping); from the first yield
+/// on, the modified-Clough rule with the effective stiffness w_n^2 (unloading).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cracking {
+    /// Uncracked circular frequency w_0, rad/s (> w_n).
+    pub omega_0_rad_s: f64,
+    /// Cracking drift u_c, m (0 < u_c, and w_0^2 u_c below w_n^2 u_y).
+    pub u_crack_m: f64,
 }
 
 /// The descending branch of a backbone calibrated to a pushover: hardening
@@ -86,6 +106,22 @@ impl FixedBaseColumn {
             return Err(invalid("p_delta_1_s2", p_over_mh_1_s2, "must lie in [0, w_n^2): the column buckles"));
         }
         self.p_delta_1_s2 = p_over_mh_1_s2;
+        Ok(self)
+    }
+
+    /// The column with the uncracked branch `c` (degrading rule only; [`Cracking`]).
+    pub fn with_cracking(mut self, c: Cracking) -> Result<FixedBaseColumn> {
+        if self.hysteresis != Hysteresis::Degrading {
+            return Err(invalid("cracking", c.u_crack_m, "an uncracked branch needs the degrading rule"));
+        }
+        if !(c.omega_0_rad_s.is_finite() && c.omega_0_rad_s > self.omega_n_rad_s) {
+            return Err(invalid("omega_0_rad_s", c.omega_0_rad_s, "the uncracked column is stiffer than w_n"));
+        }
+        let qy = self.omega_n_rad_s.powi(2) * self.uy_m;
+        if !(c.u_crack_m.is_finite() && c.u_crack_m > 0.0 && c.omega_0_rad_s.powi(2) * c.u_crack_m < qy) {
+            return Err(invalid("u_crack_m", c.u_crack_m, "the cracking force must lie below the yield force"));
+        }
+        self.cracking = Some(c);
         Ok(self)
     }
 
@@ -139,6 +175,7 @@ impl FixedBaseColumn {
             hysteresis,
             p_delta_1_s2: 0.0,
             softening: None,
+            cracking: None,
         })
     }
 }
@@ -172,11 +209,14 @@ pub(crate) struct HystState {
     /// Zero-force points where the last reloading toward + and - started.
     uzp: f64,
     uzn: f64,
+    /// Largest |u| reached before the column first yields (the uncracked branch only).
+    upk: f64,
 }
 
 impl HystState {
     /// A placeholder for columns without hysteresis (never read).
-    pub(crate) const UNUSED: HystState = HystState { u: 0.0, q: 0.0, umax: 0.0, umin: 0.0, uzp: 0.0, uzn: 0.0 };
+    pub(crate) const UNUSED: HystState =
+        HystState { u: 0.0, q: 0.0, umax: 0.0, umin: 0.0, uzp: 0.0, uzn: 0.0, upk: 0.0 };
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -188,6 +228,9 @@ pub(crate) struct Hyst {
     rule: Hysteresis,
     /// (u_peak, q_peak, u_res, q_res, descending slope) of the softening branch.
     soft: Option<(f64, f64, f64, f64, f64)>,
+    /// (w_0^2, u_c, slope from the cracking point to the yield point) of the uncracked
+    /// branch.
+    crack: Option<(f64, f64, f64)>,
 }
 
 impl Hyst {
@@ -199,7 +242,11 @@ impl Hyst {
             let qr = s.residual_ratio * qp;
             (s.u_peak_m, qp, s.u_residual_m, qr, (qr - qp) / (s.u_residual_m - s.u_peak_m))
         });
-        Hyst { k0, qy, uy: col.uy_m, bk, rule: col.hysteresis, soft }
+        let crack = col.cracking.filter(|_| col.hysteresis == Hysteresis::Degrading).map(|c| {
+            let kc = c.omega_0_rad_s * c.omega_0_rad_s;
+            (kc, c.u_crack_m, (qy - kc * c.u_crack_m) / (col.uy_m - c.u_crack_m))
+        });
+        Hyst { k0, qy, uy: col.uy_m, bk, rule: col.hysteresis, soft, crack }
     }
 
     /// Tangent of the backbone at `u`.
@@ -214,12 +261,21 @@ impl Hyst {
                 }
             }
             _ if a > self.uy => self.bk,
-            _ => self.k0,
+            _ => match self.crack {
+                Some((kc, uc, k1)) => {
+                    if a > uc {
+                        k1
+                    } else {
+                        kc
+                    }
+                }
+                None => self.k0,
+            },
         }
     }
 
     pub(crate) fn initial(&self) -> HystState {
-        HystState { u: 0.0, q: 0.0, umax: self.uy, umin: -self.uy, uzp: 0.0, uzn: 0.0 }
+        HystState { u: 0.0, q: 0.0, umax: self.uy, umin: -self.uy, uzp: 0.0, uzn: 0.0, upk: 0.0 }
     }
 
     fn backbone(&self, u: f64) -> f64 {
@@ -229,7 +285,14 @@ impl Hyst {
         {
             return u.signum() * if a < ur { qp + ks * (a - up) } else { qr };
         }
-        if a <= self.uy { self.k0 * u } else { u.signum() * (self.qy + self.bk * (a - self.uy)) }
+        if a > self.uy {
+            return u.signum() * (self.qy + self.bk * (a - self.uy));
+        }
+        match self.crack {
+            Some((kc, uc, k1)) if a > uc => u.signum() * (kc * uc + k1 * (a - uc)),
+            Some((kc, _, _)) => kc * u,
+            None => self.k0 * u,
+        }
     }
 
     /// Trial force and tangent at displacement `u` from the committed state `c`.
@@ -255,6 +318,29 @@ impl Hyst {
                 (q, k, n)
             }
             Hysteresis::Degrading => {
+                // Before the first yield, with an uncracked branch: origin-oriented on the
+                // trilinear backbone (the secant to the largest drift reached, w_0^2 until
+                // the cracking drift), from the first yield on the modified-Clough rule.
+                if let Some((_, uc, _)) = self.crack
+                    && c.umax <= self.uy
+                    && c.umin >= -self.uy
+                {
+                    let a = u.abs();
+                    let pk = c.upk.max(uc);
+                    if a <= pk {
+                        let ks = self.backbone(pk) / pk;
+                        n.q = ks * u;
+                        return (n.q, ks, n);
+                    }
+                    n.upk = a.min(self.uy);
+                    n.q = self.backbone(u);
+                    if u > self.uy {
+                        n.umax = u;
+                    } else if u < -self.uy {
+                        n.umin = u;
+                    }
+                    return (n.q, self.backbone_tangent(u), n);
+                }
                 let qa = c.q + self.k0 * du;
                 if du >= 0.0 {
                     let uzp = if c.q < 0.0 { c.u - c.q / self.k0 } else { c.uzp };
@@ -486,6 +572,49 @@ mod tests {
         let c = FixedBaseColumn::new(w, z, h, 10.0, 0.0, Hysteresis::Bilinear).unwrap();
         assert!(ra.u_max_m > simulate_fixed_base(&c, &m, 5.0).unwrap().u_max_m);
         assert!(a.with_p_delta(w * w).is_err(), "a geometric stiffness beyond w_n^2 buckles");
+    }
+
+    /// The uncracked branch by hand: w_n = 10 (k_e = 100), u_y = 0.01 (q_y = 1), w_0 = 20
+    /// (k_c = 400) to u_c = 0.001 (q_c = 0.4), then the line to (0.01, 1) of slope
+    /// 0.6 / 0.009. Before the first yield the column is origin-oriented (back through
+    /// zero on the secant to its largest drift, no residual); past the yield the
+    /// modified-Clough rule unloads at k_e. The checks refuse what is not a trilinear.
+    #[test]
+    fn uncracked_branch_by_hand() {
+        let c = FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.0, Hysteresis::Degrading)
+            .unwrap()
+            .with_cracking(Cracking { omega_0_rad_s: 20.0, u_crack_m: 0.001 })
+            .unwrap();
+        let hy = Hyst::new(&c);
+        let k1 = 0.6 / 0.009;
+        for (u, q) in [(0.0005, 0.2), (0.001, 0.4), (0.004, 0.4 + k1 * 0.003), (-0.01, -1.0), (0.02, 1.0)] {
+            assert_relative_eq!(hy.backbone(u), q, max_relative = 1e-12);
+        }
+        let mut st = hy.initial();
+        let mut go = |u: f64| {
+            let (q, k, n) = hy.trial(&st, u);
+            st = n;
+            (q, k)
+        };
+        assert_relative_eq!(go(0.0008).0, 0.32, max_relative = 1e-12);
+        let (q, k) = go(0.004);
+        assert_relative_eq!(q, 0.4 + k1 * 0.003, max_relative = 1e-12);
+        assert_relative_eq!(k, k1, max_relative = 1e-12);
+        // Unloading and reversing before the yield: the secant to the peak (0.004, q).
+        let ks = q / 0.004;
+        assert_relative_eq!(go(0.002).0, ks * 0.002, max_relative = 1e-12);
+        assert_relative_eq!(go(0.0).0, 0.0, epsilon = 1e-15);
+        assert_relative_eq!(go(-0.003).0, -ks * 0.003, max_relative = 1e-12);
+        // Past the yield, then unloading at k_e = 100 from the backbone's plateau.
+        assert_relative_eq!(go(0.015).0, 1.0, max_relative = 1e-12);
+        let (q, k) = go(0.012);
+        assert_relative_eq!(q, 1.0 - 100.0 * 0.003, max_relative = 1e-12);
+        assert_relative_eq!(k, 100.0, max_relative = 1e-12);
+        // What is refused.
+        let bad = |w0: f64, uc: f64| c.with_cracking(Cracking { omega_0_rad_s: w0, u_crack_m: uc }).is_err();
+        assert!(bad(9.0, 0.001) && bad(20.0, 0.0025) && bad(20.0, -0.001), "w_0 <= w_n or q_c >= q_y or u_c <= 0");
+        let bil = FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.0, Hysteresis::Bilinear).unwrap();
+        assert!(bil.with_cracking(Cracking { omega_0_rad_s: 20.0, u_crack_m: 0.001 }).is_err());
     }
 
     /// The calibrated backbone with strength loss: a slow monotonic push follows it

@@ -35,7 +35,9 @@ pub use column::{
 };
 pub use element::ForceBeamColumn;
 pub use error::{DynamicsError, Result};
-pub use fixed_base::{COLLAPSE_DRIFT, FixedBaseColumn, FixedBaseResponse, Hysteresis, Softening, simulate_fixed_base};
+pub use fixed_base::{
+    COLLAPSE_DRIFT, Cracking, FixedBaseColumn, FixedBaseResponse, Hysteresis, Softening, simulate_fixed_base,
+};
 pub use ground::{GroundMotion, PulseShape};
 pub use rockfrag_motions::STANDARD_GRAVITY_M_S2;
 pub use rocking::{

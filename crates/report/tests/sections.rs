@@ -94,7 +94,10 @@ fn the_report_states_its_answer_first_and_glues_no_sentences() {
     let main = d.sets.first().unwrap();
     assert!(md[summary..].starts_with("## Summary\n\n- **The answer.**"), "{}", &md[summary..summary + 200]);
     if main.decision.admissible.is_none() {
-        assert!(md[summary..].starts_with("## Summary\n\n- **The answer.**") && md[summary..].contains("**none**"), "the summary says none");
+        assert!(
+            md[summary..].starts_with("## Summary\n\n- **The answer.**") && md[summary..].contains("**none**"),
+            "the summary says none"
+        );
     }
     // No sentence runs into the next ("compared.With").
     let glued: Vec<&str> = md

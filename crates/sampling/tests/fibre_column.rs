@@ -280,15 +280,15 @@ fn calibrated_sdof_against_opensees_on_the_validation_records() {
         }
     }
     // ARCHITECTURE.md's figures (issue 44: the SDOF column with the fibre column's own
-    // damping coefficient): a median ratio of 1.00, 0.78-1.03 below 2.5 % drift, up to
-    // 1.26 (the two near-fault pulses at 3-4 %); 1.08 and up to 2.0 with the damping
-    // ratio at the SDOF's own w_n before.
+    // damping coefficient and its uncracked branch): a median ratio of 1.00, 0.87-1.09
+    // below 2.5 % drift, up to 1.42 (the two near-fault pulses at 3-4 %); 1.08, 0.8-1.4
+    // and up to 2.0 with the bilinear backbone and the damping ratio at w_n before.
     let below_3: Vec<f64> = ratios.iter().zip(&drifts).filter(|(_, d)| **d < 0.025).map(|(r, _)| *r).collect();
     ratios.sort_by(f64::total_cmp);
     let med = ratios[ratios.len() / 2];
     assert!((0.97..=1.03).contains(&med), "median SDOF / OpenSees {med}: {ratios:?}");
-    assert!(below_3.len() >= 7 && below_3.iter().all(|r| (0.75..=1.1).contains(r)), "{below_3:?}");
-    assert!(ratios.iter().all(|r| (0.75..=1.3).contains(r)), "{ratios:?}");
+    assert!(below_3.len() >= 7 && below_3.iter().all(|r| (0.85..=1.1).contains(r)), "{below_3:?}");
+    assert!(ratios.iter().all(|r| (0.85..=1.5).contains(r)), "{ratios:?}");
 }
 
 /// Every bridge of the 1000-bridge default population (issue 18, section 4) has a fibre

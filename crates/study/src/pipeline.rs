@@ -304,7 +304,13 @@ impl Study {
     /// [`crate::sensitivity`]; nothing when it is empty), the study's own row first:
     /// into `summary.json`'s `rocking_columns`, the rows' cases in
     /// `out/rocking_columns/`.
-    pub fn column_sensitivity(&self, inp: &Inputs, out: &Path, a: &mut Analysis, progress: &dyn Progress) -> Result<()> {
+    pub fn column_sensitivity(
+        &self,
+        inp: &Inputs,
+        out: &Path,
+        a: &mut Analysis,
+        progress: &dyn Progress,
+    ) -> Result<()> {
         if self.cfg.column_sensitivity.is_empty() {
             return Ok(());
         }

@@ -436,7 +436,8 @@ impl Sim {
         let mut elapsed = 0.0;
         let mut j = 0;
         while lifted.is_none() && j < n {
-            let ag_j = if full { iv.a0 + (iv.a1 - iv.a0) * (j + 1) as f64 / n as f64 } else { iv.ag(t + (j + 1) as f64 * h) };
+            let ag_j =
+                if full { iv.a0 + (iv.a1 - iv.a0) * (j + 1) as f64 / n as f64 } else { iv.ag(t + (j + 1) as f64 * h) };
             let Some(mut next) = col.step(&cur, h, ag_j) else {
                 // The as-built SDOF stops here too (no convergence): the column has failed.
                 self.y[1] = cur.u;
@@ -452,7 +453,8 @@ impl Sim {
                     if g1 > 0.0 {
                         let g0 = run.lift(col.force_at(&cur), cur.u, cur.v, s, iv.ag(t_j));
                         let at = |x: f64| col.step(&cur, x, iv.ag(t_j + x));
-                        let g = |x: f64| at(x).map_or(-1.0, |m| run.lift(col.force_at(&m), m.u, m.v, s, iv.ag(t_j + x)));
+                        let g =
+                            |x: f64| at(x).map_or(-1.0, |m| run.lift(col.force_at(&m), m.u, m.v, s, iv.ag(t_j + x)));
                         let x = if g0 > 0.0 { 0.0 } else { illinois(g, 0.0, h, g0, g1, 1e-13 * dt) };
                         if x > 0.0
                             && let Some(m) = at(x)

@@ -25,9 +25,11 @@ pub fn rocking_bridge(cfg: &StudyConfig, inp: &Inputs, b: &rockfrag_sampling::Br
     let mut bridge = RockingBridge::from_he_b(p.omega_n_rad_s, b.sample.zeta, p.he_m, p.b_m)?;
     if cfg.rocking_column == crate::config::RockingColumn::Hysteretic {
         let id = b.sample.bridge_id;
-        let col = inp.sdof.get(id).and_then(|c| c.as_ref().ok()).with_context(|| {
-            format!("bridge {id}: no calibrated SDOF column for the hysteretic rocking column")
-        })?;
+        let col = inp
+            .sdof
+            .get(id)
+            .and_then(|c| c.as_ref().ok())
+            .with_context(|| format!("bridge {id}: no calibrated SDOF column for the hysteretic rocking column"))?;
         bridge = bridge.with_column(*col)?;
     }
     Ok(match cfg.footing {

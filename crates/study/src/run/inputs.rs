@@ -200,7 +200,7 @@ fn calibrate_columns(
                     .map_err(|e| e.to_string())?;
             Ok(match cfg.hysteresis {
                 rockfrag_dynamics::Hysteresis::Degrading => col,
-                h => FixedBaseColumn { hysteresis: h, softening: None, ..col },
+                h => FixedBaseColumn { hysteresis: h, softening: None, cracking: None, ..col },
             })
         })
         .collect()
