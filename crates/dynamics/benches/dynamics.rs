@@ -89,7 +89,7 @@ fn main() {
     let lin = RockingBridge::from_he_b(10.0, 0.045, 7.93, 7.93 * (std::f64::consts::PI / 15.0).tan())
         .and_then(|b| b.with_footing(Footing::block(0.26, 1.685, 1.0)?))
         .expect("bridge");
-    let nl = lin.clone().with_column(hys).expect("bridge");
+    let nl = lin.with_column(hys).expect("bridge");
     for pga in [0.1, 0.3, 0.6] {
         let m = motion(pga);
         for (what, b) in [("linear", &lin), ("hysteretic", &nl)] {
