@@ -45,6 +45,8 @@ def config_text():
             'direct: Some(DirectCheck(records: 100, stripes: "pgv:0.1:2.0:10", alphas: "pi/30:pi/8:8", bootstrap: 200, seed: 21))',
             "direct: None",
         ),
+        # The rocking column's sensitivity rows are no part of sharding either.
+        ("column_sensitivity: [FibreInitial, Caltrans]", "column_sensitivity: []"),
     ]:
         assert a in text, a
         text = text.replace(a, b)

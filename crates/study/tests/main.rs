@@ -4,3 +4,4 @@
 mod analysis;
 mod assess;
 mod assess_exports;
+mod hysteretic_column;

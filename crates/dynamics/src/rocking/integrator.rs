@@ -248,6 +248,9 @@ struct Sim {
     /// The Newmark relative acceleration of full contact, carried from step to step
     /// (None: from equilibrium at the next contact step).
     acc: Option<f64>,
+    /// A flight of no duration has just landed at zero speed (an uplift located at a
+    /// tangency of Eq. (3)): the next contact substep may lift only at its end.
+    hold: bool,
 }
 
 impl Sim {
@@ -300,6 +303,7 @@ impl Sim {
                 None => HystState::UNUSED,
             },
             acc: None,
+            hold: false,
         };
         sim.push(run);
         sim
@@ -428,7 +432,8 @@ impl Sim {
         let a0 = self.acc.unwrap_or_else(|| -ag_t - run.c_full * v0 - col.force(&self.col, u0));
         let mut cur = NewmarkState { u: u0, v: v0, a: a0, st: self.col };
         let mut lifted: Option<f64> = None;
-        if self.just_recontacted {
+        let hold = std::mem::take(&mut self.hold);
+        if self.just_recontacted && !hold {
             self.just_recontacted = false;
             let f0 = col.force_at(&cur);
             lifted = [1.0, -1.0].into_iter().find(|&s| run.lift(f0, u0, v0, s, ag_t) > run.lift_tol());
@@ -455,7 +460,13 @@ impl Sim {
                         let at = |x: f64| col.step(&cur, x, iv.ag(t_j + x));
                         let g =
                             |x: f64| at(x).map_or(-1.0, |m| run.lift(col.force_at(&m), m.u, m.v, s, iv.ag(t_j + x)));
-                        let x = if g0 > 0.0 { 0.0 } else { illinois(g, 0.0, h, g0, g1, 1e-13 * dt) };
+                        let x = if hold && j == 0 {
+                            h
+                        } else if g0 > 0.0 {
+                            0.0
+                        } else {
+                            illinois(g, 0.0, h, g0, g1, 1e-13 * dt)
+                        };
                         if x > 0.0
                             && let Some(m) = at(x)
                         {
@@ -611,7 +622,9 @@ impl Sim {
         self.push(run);
         let speed = self.y[2].abs();
         if speed < run.recontact {
-            // Graze: back in full contact, the column keeps its motion.
+            // Graze: back in full contact, the column keeps its motion (after a flight of
+            // no duration, the next uplift waits for the end of a contact substep).
+            self.hold = self.t == self.flight_start && run.model.col.is_some();
             self.enter_contact();
             self.just_recontacted = true;
         } else {

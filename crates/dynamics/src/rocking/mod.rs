@@ -214,7 +214,10 @@
 //! an uplift at once after a re-contact needs Eq. (3) above round-off (1e-12 g b (1 +
 //! mu)): where a located uplift is a tangency of Eq. (3), the flight lasts no time and
 //! lands at zero speed, and a re-lift on a round-off-positive Eq. (3) would repeat it
-//! without end (found with the hysteretic column under `udot`).
+//! without end (found with the hysteretic column under `udot`); with the hysteretic
+//! column the contact substep after such a flight lifts only at its end, where Eq. (3)
+//! is positive by more than round-off (a tangency found under `contact`, where the
+//! column's unloading made the rocking equations turn back at once).
 //! Because the massless footing lands flat, `contact` has no such sequences: each
 //! uplift starts from rest and lasts as long as the column shear keeps Eq. (3) satisfied.
 
