@@ -141,6 +141,7 @@ impl BridgeSpec {
     pub fn fig21_for(column_choice: RockingColumn, integration: FibreIntegration) -> Result<BridgeSpec> {
         let a = PopulationConfig::study_default().assumptions;
         let he = G / (1.1f64 * 1.1) * (std::f64::consts::PI / 15.0).cos();
+        let h = he - 0.9;
         let column = ColumnSection {
             shape: Shape::Circular,
             width_m: 1.5,
@@ -166,7 +167,7 @@ impl BridgeSpec {
                 RockingColumn::Hysteretic => {
                     Ok(calibrated_column(&column, he, m, zeta, integration)?.omega_n_rad_s.powi(2) * m)
                 }
-                RockingColumn::Caltrans => caltrans_stiffness_n_m(&column, he - 0.9, he, m * G),
+                RockingColumn::Caltrans => caltrans_stiffness_n_m(&column, h, he, m * G),
             }
         };
         // m = k(m g) / w_n^2 by fixed point (module docs); converges in a few steps
@@ -184,7 +185,7 @@ impl BridgeSpec {
         Ok(BridgeSpec {
             name: "fig21".into(),
             column,
-            column_height_m: he - 0.9,
+            column_height_m: h,
             he_m: he,
             deck_mass_kg: m,
             zeta,

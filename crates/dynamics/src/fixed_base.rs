@@ -109,6 +109,28 @@ impl FixedBaseColumn {
         Ok(self)
     }
 
+    /// The column checked as its constructors check it (a column read from a file or
+    /// built field by field): `new`, then P-Delta, softening and the uncracked branch.
+    pub fn validated(&self) -> Result<FixedBaseColumn> {
+        let c = FixedBaseColumn::new(
+            self.omega_n_rad_s,
+            self.zeta,
+            self.he_m,
+            self.uy_m,
+            self.post_yield_ratio,
+            self.hysteresis,
+        )?
+        .with_p_delta(self.p_delta_1_s2)?;
+        let c = match self.softening {
+            Some(s) => c.with_softening(s)?,
+            None => c,
+        };
+        match self.cracking {
+            Some(k) => c.with_cracking(k),
+            None => Ok(c),
+        }
+    }
+
     /// The column with the uncracked branch `c` (degrading rule only; [`Cracking`]).
     pub fn with_cracking(mut self, c: Cracking) -> Result<FixedBaseColumn> {
         if self.hysteresis != Hysteresis::Degrading {
@@ -262,13 +284,8 @@ impl Hyst {
             }
             _ if a > self.uy => self.bk,
             _ => match self.crack {
-                Some((kc, uc, k1)) => {
-                    if a > uc {
-                        k1
-                    } else {
-                        kc
-                    }
-                }
+                Some((_, uc, k1)) if a > uc => k1,
+                Some((kc, _, _)) => kc,
                 None => self.k0,
             },
         }
@@ -613,6 +630,9 @@ mod tests {
         // What is refused.
         let bad = |w0: f64, uc: f64| c.with_cracking(Cracking { omega_0_rad_s: w0, u_crack_m: uc }).is_err();
         assert!(bad(9.0, 0.001) && bad(20.0, 0.0025) && bad(20.0, -0.001), "w_0 <= w_n or q_c >= q_y or u_c <= 0");
+        assert_eq!(c.validated().unwrap(), c);
+        let built = FixedBaseColumn { cracking: Some(Cracking { omega_0_rad_s: 20.0, u_crack_m: 0.0025 }), ..c };
+        assert!(built.validated().is_err(), "a column built field by field is checked as its constructors check it");
         let bil = FixedBaseColumn::new(10.0, 0.05, 8.0, 0.01, 0.0, Hysteresis::Bilinear).unwrap();
         assert!(bil.with_cracking(Cracking { omega_0_rad_s: 20.0, u_crack_m: 0.001 }).is_err());
     }

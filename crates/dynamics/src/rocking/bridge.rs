@@ -193,23 +193,7 @@ impl RockingBridge {
     /// in full contact the rocking bridge is exactly `col` on a fixed base. `col`'s
     /// height must be the bridge's H_e (the drift and the P-Delta lever arm are one).
     pub fn with_column(self, col: FixedBaseColumn) -> Result<RockingBridge> {
-        let c = FixedBaseColumn::new(
-            col.omega_n_rad_s,
-            col.zeta,
-            col.he_m,
-            col.uy_m,
-            col.post_yield_ratio,
-            col.hysteresis,
-        )?;
-        let c = c.with_p_delta(col.p_delta_1_s2)?;
-        let c = match col.softening {
-            Some(s) => c.with_softening(s)?,
-            None => c,
-        };
-        let c = match col.cracking {
-            Some(k) => c.with_cracking(k)?,
-            None => c,
-        };
+        let c = col.validated()?;
         if (c.he_m - self.he_m).abs() > 1e-9 * self.he_m {
             return Err(invalid(
                 "column he_m",

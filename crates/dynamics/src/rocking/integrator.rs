@@ -169,6 +169,7 @@ impl<'a> Run<'a> {
         let w_c = if rigid { fr } else { (w / alpha.sin()).max(fr) };
         let nsub = ((dt * w_c / opts.omega_h).ceil() as usize).max(1);
         let restoring = G * b * (1.0 + model.ft.mu);
+        let nsub_nm = sdof_substeps(w, dt);
         Run {
             bridge,
             opts,
@@ -189,8 +190,8 @@ impl<'a> Run<'a> {
             c_full: 2.0 * zeta * w,
             c_rock: 2.0 * zeta_r * w,
             restoring,
-            nsub_nm: sdof_substeps(w, dt),
-            h_nm: dt / sdof_substeps(w, dt) as f64,
+            nsub_nm,
+            h_nm: dt / nsub_nm as f64,
             u_collapse: COLLAPSE_DRIFT * he,
             model,
         }

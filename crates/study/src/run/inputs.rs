@@ -175,8 +175,8 @@ pub fn prepare_in(cfg: &StudyConfig, dir: Option<&Path>) -> Result<Inputs> {
 }
 
 /// The SDOF column of every bridge calibrated to its fibre pushover with P-Delta
-/// (`rockfrag_dynamics::calibrate_sdof_with`, the study's fibre integration and
-/// hysteresis), or why it could not be; empty when neither the as-built column nor the
+/// (`rockfrag_assess::bridge::calibrated_column`: the deck weight as axial load, the
+/// study's fibre integration; then the study's hysteresis), or why it could not be; empty when neither the as-built column nor the
 /// rocking column is the SDOF column.
 fn calibrate_columns(
     cfg: &StudyConfig,
@@ -192,11 +192,9 @@ fn calibrate_columns(
         .par_iter()
         .zip(columns)
         .map(|(b, s)| {
-            let fs = s.fibre_section(rockfrag_sampling::FIBRE_LAYERS).map_err(|e| e.to_string())?;
             let p = &b.props;
-            let o = cfg.fibre_integration.options(s, p.he_m);
-            let (col, _) =
-                rockfrag_dynamics::calibrate_sdof_with(&fs, p.he_m, p.mass_kg, p.axial_load_n, b.sample.zeta, o)
+            let col =
+                rockfrag_assess::bridge::calibrated_column(s, p.he_m, p.mass_kg, b.sample.zeta, cfg.fibre_integration)
                     .map_err(|e| e.to_string())?;
             Ok(match cfg.hysteresis {
                 rockfrag_dynamics::Hysteresis::Degrading => col,
