@@ -170,16 +170,73 @@ pub fn assess_sets(
     models: &[&ModelSet],
     tick: &(dyn Fn() + Sync),
 ) -> Result<(Assessment, Vec<SurrogateComparison>)> {
-    let (names, tasks) = check_stripes(&bridge, records, ims, opts)?;
+    let (_, tasks) = check_stripes(&bridge, records, ims, opts)?;
+    let (a, s, _) = assess_tasks(bridge, motions, records, ims, tasks, opts, models, tick)?;
+    Ok((a, s))
+}
+
+/// [`assess_sets`] on a task list made elsewhere (records chosen for each stripe, each
+/// with its own factor, as `rockfrag assess --site` does): the tasks are analysed and
+/// assembled into stripes as the scaled set's are; the analysed tasks come back too.
+#[allow(clippy::too_many_arguments, reason = "assess_sets's arguments and the tasks")]
+pub fn assess_tasks(
+    bridge: AssessBridge,
+    motions: &str,
+    records: &[Record],
+    ims: &[IntensityMeasures],
+    tasks: Vec<run::Task>,
+    opts: &AssessOptions,
+    models: &[&ModelSet],
+    tick: &(dyn Fn() + Sync),
+) -> Result<(Assessment, Vec<SurrogateComparison>, Vec<run::Task>)> {
+    opts.validate()?;
+    if let Some(t) = tasks.iter().find(|t| t.record >= records.len() || t.level >= opts.stripes.levels.len()) {
+        bail!(
+            "task of record {} at level {}: outside the {} records and {} levels",
+            t.record,
+            t.level,
+            records.len(),
+            opts.stripes.levels.len()
+        );
+    }
+    let t0 = std::time::Instant::now();
+    let done = analyse(&bridge, records, tasks, opts, tick)?;
+    let analyses_s = t0.elapsed().as_secs_f64();
+    let (a, s) = assemble(bridge, motions, records, ims, &done, opts, models, analyses_s)?;
+    Ok((a, s, done))
+}
+
+/// The tasks analysed as built (the model of `opts.asbuilt`) and rocking (every alpha
+/// and rule of `opts`, the footing of `opts.massless_footing`), in task order.
+pub fn analyse(
+    bridge: &AssessBridge,
+    records: &[Record],
+    tasks: Vec<run::Task>,
+    opts: &AssessOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<run::Task>> {
     let fs = bridge.spec.column.fibre_section(rockfrag_sampling::FIBRE_LAYERS)?;
-    let sdof = run::asbuilt_model(&bridge, opts)?;
+    let sdof = run::asbuilt_model(bridge, opts)?;
     let asb_model = match &sdof {
         Some(c) => run::AsBuilt::Sdof(*c),
         None => run::AsBuilt::Fibre(&fs),
     };
-    let t0 = std::time::Instant::now();
-    let done = run::run_tasks(&bridge, &asb_model, opts, records, tasks, &opts.rules, opts.massless_footing, tick)?;
-    let analyses_s = t0.elapsed().as_secs_f64();
+    run::run_tasks(bridge, &asb_model, opts, records, tasks, &opts.rules, opts.massless_footing, tick)
+}
+
+/// The stripes, curves, decisions, bootstrap and surrogates of analysed tasks.
+#[allow(clippy::too_many_arguments, reason = "the bridge, its records and the analysed tasks of one assessment")]
+pub fn assemble(
+    bridge: AssessBridge,
+    motions: &str,
+    records: &[Record],
+    ims: &[IntensityMeasures],
+    done: &[run::Task],
+    opts: &AssessOptions,
+    models: &[&ModelSet],
+    analyses_s: f64,
+) -> Result<(Assessment, Vec<SurrogateComparison>)> {
+    let names: Vec<String> = records.iter().map(|r| r.name.clone()).collect();
     let caps = Capacities::default();
     let (nr, nl, na) = (records.len(), opts.stripes.levels.len(), opts.alphas.len());
     let mut asb: Values<5> = vec![vec![None; nl]; nr];
@@ -188,7 +245,7 @@ pub fn assess_sets(
     let mut collapsed = vec![0usize; nl];
     let mut out_of_range = vec![0usize; nl];
     let mut counts = (0, 0);
-    for t in &done {
+    for t in done {
         let Some(res) = &t.result else {
             out_of_range[t.level] += 1;
             continue;
@@ -261,7 +318,7 @@ pub fn assess_sets(
     let bootstrap = (!reps.is_empty()).then(|| decision_bootstrap(&opts.alphas, &reps));
     let surrogates: Vec<SurrogateComparison> = models
         .iter()
-        .map(|m| surrogate::compare(m, &caps, &bridge, records, ims, &done, opts, &rows, &decisions[0]))
+        .map(|m| surrogate::compare(m, &caps, &bridge, records, ims, done, opts, &rows, &decisions[0]))
         .collect::<Result<_>>()?;
     let surrogate = surrogates.first().cloned();
     let a = Assessment {

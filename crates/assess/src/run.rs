@@ -163,21 +163,7 @@ pub fn run_tasks(
                     AsBuiltOutcome { drift_ratio: d, collapsed: r.collapsed }
                 }
             };
-            let mut rocking = Vec::with_capacity(rules.len());
-            for &rule in rules {
-                let ro = RockingOptions { impact_rule: rule, tail_s: opts.rocking_tail_s, ..Default::default() };
-                let mut per_alpha = Vec::with_capacity(rockers.len());
-                for (a, rb) in opts.alphas.iter().zip(&rockers) {
-                    let r = rockfrag_dynamics::simulate_rocking(rb, &motion, &ro)
-                        .with_context(|| format!("{}: rocking at alpha {a:.5} ({})", ctx(), rule.as_str()))?;
-                    per_alpha.push(RockingOutcome {
-                        class: r.class,
-                        drift_ratio: r.drift_ratio,
-                        theta_ratio: r.theta_ratio,
-                    });
-                }
-                rocking.push(per_alpha);
-            }
+            let rocking = rocking_outcomes(&rockers, rules, opts, &motion, &ctx)?;
             t.result = Some(TaskResult { asbuilt: asb, rocking });
             tick();
             Ok(t)
@@ -205,4 +191,51 @@ pub fn asbuilt_model(bridge: &AssessBridge, opts: &AssessOptions) -> Result<Opti
             ),
         },
     })
+}
+
+/// The rocking bridge at every alpha and rule under one motion, [rule][alpha].
+fn rocking_outcomes(
+    rockers: &[rockfrag_dynamics::RockingBridge],
+    rules: &[ImpactRule],
+    opts: &AssessOptions,
+    motion: &GroundMotion,
+    ctx: &dyn Fn() -> String,
+) -> Result<Vec<Vec<RockingOutcome>>> {
+    let mut rocking = Vec::with_capacity(rules.len());
+    for &rule in rules {
+        let ro = RockingOptions { impact_rule: rule, tail_s: opts.rocking_tail_s, ..Default::default() };
+        let mut per_alpha = Vec::with_capacity(rockers.len());
+        for (a, rb) in opts.alphas.iter().zip(rockers) {
+            let r = rockfrag_dynamics::simulate_rocking(rb, motion, &ro)
+                .with_context(|| format!("{}: rocking at alpha {a:.5} ({})", ctx(), rule.as_str()))?;
+            per_alpha.push(RockingOutcome { class: r.class, drift_ratio: r.drift_ratio, theta_ratio: r.theta_ratio });
+        }
+        rocking.push(per_alpha);
+    }
+    Ok(rocking)
+}
+
+/// The analysed tasks `done` again with the rocking bridge only, its footing massless
+/// (`massless`) or the bridge's own; the as-built results are kept (they do not depend
+/// on the footing). The footing comparison of `rockfrag assess --site`.
+pub fn rerun_rocking(
+    bridge: &AssessBridge,
+    opts: &AssessOptions,
+    records: &[Record],
+    done: &[Task],
+    massless: bool,
+) -> Result<Vec<Task>> {
+    let rockers: Vec<_> = opts.alphas.iter().map(|&a| bridge.rocking(a, massless)).collect::<Result<_>>()?;
+    done.par_iter()
+        .map(|t| -> Result<Task> {
+            let mut t = t.clone();
+            let Some(res) = t.result.as_mut() else { return Ok(t) };
+            let rec = &records[t.record];
+            let ctx = || format!("record {} at level {} (scale {:.4})", rec.name, t.level, t.scale);
+            let scaled = rec.scaled(t.scale)?;
+            let motion = GroundMotion::new(scaled.dt_s(), scaled.accel_m_s2().to_vec())?;
+            res.rocking = rocking_outcomes(&rockers, &opts.rules, opts, &motion, &ctx)?;
+            Ok(t)
+        })
+        .collect()
 }

@@ -41,7 +41,10 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
     for w in &p.warnings {
         eprintln!("rockfrag: warning: {w}");
     }
-    let tasks = (p.records.len() * p.options.stripes.levels.len()) as u64;
+    let tasks = match &p.site {
+        Some((_, s)) => s.tasks.len() as u64,
+        None => (p.records.len() * p.options.stripes.levels.len()) as u64,
+    };
     let pb = if a.quiet {
         ProgressBar::hidden()
     } else {
@@ -53,7 +56,7 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
     let tick = || pb.inc(1);
     let run = req.run_into(p, &a.out, a.overwrite, &tick, &rockfrag_report::assess::write)?;
     pb.finish_and_clear();
-    let (res, files) = (run.assessment, run.files);
+    let (res, files) = (&run.assessment, &run.files);
     if let Some(note) = run.claim.note(&a.out).filter(|_| !a.quiet) {
         eprintln!("rockfrag: {note}");
     }
@@ -70,6 +73,30 @@ pub fn assess_cmd(a: AssessArgs) -> Result<ExitCode> {
         );
         let d = &res.decisions[0];
         eprintln!("rockfrag: admissible alpha: {}", rockfrag_report::assess::range_text(&d.admissible));
+        if let Some((s, cmp)) = &run.site {
+            let o = &s.other_footing;
+            eprintln!(
+                "rockfrag: at the site (R_rup {:.1} km): {} with the {} footing; {} on the same records with the {} footing",
+                s.hazard.distances.rrup_km,
+                rockfrag_site::output::range_text(&d.admissible),
+                if o.footing == "massless" { "block" } else { "massless" },
+                rockfrag_site::output::range_text(&o.decision.admissible),
+                o.footing
+            );
+            for c in cmp {
+                eprintln!(
+                    "rockfrag: {} scaled to every stripe (factors {}-{}): {}",
+                    c.motions,
+                    c.scale_caps.0,
+                    c.scale_caps.1,
+                    rockfrag_site::output::range_text(&c.decision.admissible)
+                );
+            }
+            eprintln!(
+                "rockfrag: pool and selection {:.1} s, analyses {:.1} s, other footing {:.1} s, scaling bias {:.1} s",
+                s.times_s[0], s.times_s[1], s.times_s[2], s.times_s[3]
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

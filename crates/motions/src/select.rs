@@ -474,19 +474,69 @@ pub fn select_to_spectrum(
     opts.validate(ln_sa.len())?;
     target.validate()?;
     let np = target.periods_s.len();
+    check_candidates(ln_sa, np)?;
+    let cov: Vec<Vec<f64>> = (0..np)
+        .map(|i| (0..np).map(|j| target.correlation(i, j) * target.sd_ln_sa[i] * target.sd_ln_sa[j]).collect())
+        .collect();
+    let (lmin, lmax) = (opts.scale_min.ln(), opts.scale_max.ln());
+    // A conditional spectrum scales each record to Sa(T*) (Baker 2011; Jayaram, Lin and
+    // Baker 2011); any other target to the least-squares fit over all periods.
+    let k_star = target.conditioning_index();
+    let fit_scale = |c: usize, goal: &[f64]| -> f64 {
+        let m = match k_star {
+            Some(k) => goal[k] - ln_sa[c][k],
+            None => (0..np).map(|k| goal[k] - ln_sa[c][k]).sum::<f64>() / np as f64,
+        };
+        m.clamp(lmin, lmax)
+    };
+    greedy_spectrum(ln_sa, target, &cov, &fit_scale, opts)
+}
+
+/// Selects `opts.n` motions to `target` when each candidate's scale factor is fixed
+/// beforehand (`ln_scale[c]`, e.g. the factor that brings its PGV to a stripe's level)
+/// and the covariance of ln Sa given the conditioning IM is `cov` (periods x periods):
+/// the Jayaram, Lin and Baker (2011) greedy of [`select_to_spectrum`] with the scale
+/// taken as given. The caller keeps only candidates whose factor is inside its caps.
+pub fn select_to_spectrum_at_scales(
+    ln_sa: &[Vec<f64>],
+    ln_scale: &[f64],
+    target: &SpectrumTarget,
+    cov: &[Vec<f64>],
+    opts: &SelectOptions,
+) -> Result<SpectrumSelection> {
+    opts.validate(ln_sa.len())?;
+    target.validate()?;
+    let np = target.periods_s.len();
+    check_candidates(ln_sa, np)?;
+    if ln_scale.len() != ln_sa.len() || ln_scale.iter().any(|v| !v.is_finite()) {
+        return Err(sel(format!("{} scale factors for {} candidates, or one not finite", ln_scale.len(), ln_sa.len())));
+    }
+    if cov.len() != np || cov.iter().any(|r| r.len() != np || r.iter().any(|v| !v.is_finite())) {
+        return Err(sel(format!("the covariance of ln Sa must be {np} x {np} and finite")));
+    }
+    greedy_spectrum(ln_sa, target, cov, &|c, _| ln_scale[c], opts)
+}
+
+fn check_candidates(ln_sa: &[Vec<f64>], np: usize) -> Result<()> {
     if let Some((c, _)) = ln_sa.iter().enumerate().find(|(_, r)| r.len() != np || r.iter().any(|v| !v.is_finite())) {
         return Err(sel(format!("candidate {c} has no finite spectrum at every target period")));
     }
+    Ok(())
+}
+
+/// The greedy of Jayaram, Lin and Baker (2011): 20 sets simulated from the target's
+/// mean and `cov`, each simulated spectrum matched by the closest candidate, then one
+/// motion at a time replaced while the mean and standard deviation error falls.
+fn greedy_spectrum(
+    ln_sa: &[Vec<f64>],
+    target: &SpectrumTarget,
+    cov: &[Vec<f64>],
+    fit_scale: &dyn Fn(usize, &[f64]) -> f64,
+    opts: &SelectOptions,
+) -> Result<SpectrumSelection> {
+    let np = target.periods_s.len();
     let n = opts.n;
-    let (lmin, lmax) = (opts.scale_min.ln(), opts.scale_max.ln());
-    // Cholesky of the covariance of ln Sa.
-    let mut cov = vec![vec![0.0; np]; np];
-    for i in 0..np {
-        for j in 0..np {
-            cov[i][j] = target.correlation(i, j) * target.sd_ln_sa[i] * target.sd_ln_sa[j];
-        }
-    }
-    let l = cholesky_dyn(&cov);
+    let l = cholesky_dyn(cov);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(opts.seed);
     // Of 20 simulated sets, the one whose mean and sd are closest to the target.
     let mut best_set: Option<(f64, Vec<Vec<f64>>)> = None;
@@ -503,16 +553,6 @@ pub fn select_to_spectrum(
         }
     }
     let sims = best_set.expect("20 sets").1;
-    // A conditional spectrum scales each record to Sa(T*) (Baker 2011; Jayaram, Lin and
-    // Baker 2011); any other target to the least-squares fit over all periods.
-    let k_star = target.conditioning_index();
-    let fit_scale = |c: usize, goal: &[f64]| -> f64 {
-        let m = match k_star {
-            Some(k) => goal[k] - ln_sa[c][k],
-            None => (0..np).map(|k| goal[k] - ln_sa[c][k]).sum::<f64>() / np as f64,
-        };
-        m.clamp(lmin, lmax)
-    };
     let mut uses = vec![0usize; ln_sa.len()];
     let mut chosen: Vec<(usize, f64)> = Vec::with_capacity(n);
     for s in &sims {

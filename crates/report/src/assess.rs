@@ -311,5 +311,14 @@ pub fn write(a: &Assessment, dir: &Path) -> Result<Vec<String>> {
     let html = crate::html::report_html(&md, dir).map_err(rockfrag_study::StudyError::from)?;
     write_atomic(&dir.join("report.html"), html)?;
     files.extend(["report.md".to_string(), "report.html".to_string()]);
+    // A site's assessment (`rockfrag assess --site`) wrote its answer first as
+    // `site.md`: its web page, with the site's figures inlined.
+    let site = dir.join("site.md");
+    if site.exists() {
+        let md = std::fs::read_to_string(&site).map_err(rockfrag_study::StudyError::from)?;
+        let html = crate::html::report_html(&md, dir).map_err(rockfrag_study::StudyError::from)?;
+        write_atomic(&dir.join("site.html"), html)?;
+        files.push("site.html".into());
+    }
     Ok(files)
 }

@@ -37,6 +37,9 @@ pub enum StudyError {
     /// A direct assessment (`rockfrag-assess`).
     #[error(transparent)]
     Assess(#[from] rockfrag_assess::AssessError),
+    /// A site's stripes (`rockfrag-site`).
+    #[error(transparent)]
+    Site(#[from] rockfrag_site::SiteError),
     /// Reading or writing a file.
     #[error(transparent)]
     Io(#[from] std::io::Error),

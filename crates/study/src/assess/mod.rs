@@ -8,3 +8,4 @@ pub use rockfrag_assess::*;
 
 pub mod direct;
 pub mod request;
+pub mod site;

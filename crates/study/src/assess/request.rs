@@ -89,6 +89,9 @@ pub struct AssessRequest {
     /// Make the bridge's plausibility warnings (axial load ratio, T_n) errors.
     #[cfg_attr(feature = "clap", arg(long))]
     pub strict: bool,
+    /// A site's own stripes (`--site`, `--rupture`, ...; [`super::site::SiteFlags`]).
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub site: super::site::SiteFlags,
 }
 
 impl Default for AssessRequest {
@@ -114,6 +117,7 @@ impl Default for AssessRequest {
             export: Vec::new(),
             tolerance: rockfrag_fragility::DEFAULT_DECISION_TOLERANCE,
             strict: false,
+            site: super::site::SiteFlags::default(),
         }
     }
 }
@@ -137,6 +141,10 @@ pub struct Prepared {
     pub exports: Vec<Export>,
     /// The bridge's plausibility warnings (`bridge_file::plausibility`).
     pub warnings: Vec<String>,
+    /// A site's inputs and stripes (`--site`).
+    pub site: Option<(rockfrag_site::SiteInputs, rockfrag_site::run::PreparedSite)>,
+    /// The scaled sets a site's answer is compared with.
+    pub compare: Vec<(String, MotionSource)>,
 }
 
 /// `hinge` or `lobatto:N`.
@@ -213,6 +221,12 @@ impl AssessRequest {
         let bridge = parse_bridge(&self.bridge, &population, column, options.integration)?
             .prepare_with(column, options.integration)?;
         let warnings = rockfrag_assess::bridge_file::check_plausible(&bridge, self.strict)?;
+        if self.site.site.is_some() {
+            return self.prepare_site(bridge, options, source, models, exports, warnings);
+        }
+        if self.site.rupture.is_some() || self.site.ruptures.is_some() {
+            bail!("--rupture and --ruptures belong to a site's stripes: give --site LON,LAT[,VS30] too");
+        }
         let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
         let set = motion_set::build(&source, n_distinct, n_motions)?;
         if let Some(n) = self.records.filter(|&n| n > set.records.len()) {
@@ -226,7 +240,53 @@ impl AssessRequest {
         let (records, ims) = pick_records(set.records, set.ims, self.records);
         // Every stripe reachable within the scale caps, before any file is written.
         rockfrag_assess::assessment::check_stripes(&bridge, &records, &ims, &options)?;
-        Ok(Prepared { bridge, options, records, ims, motions: source.label(), models, exports, warnings })
+        Ok(Prepared {
+            bridge,
+            options,
+            records,
+            ims,
+            motions: source.label(),
+            models,
+            exports,
+            warnings,
+            site: None,
+            compare: Vec::new(),
+        })
+    }
+
+    /// [`AssessRequest::prepare`] of a site (`--site`): the stripes made and checked.
+    #[allow(clippy::too_many_arguments, reason = "the parts prepare resolved")]
+    fn prepare_site(
+        &self,
+        bridge: AssessBridge,
+        mut options: AssessOptions,
+        source: MotionSource,
+        models: Option<ModelSet>,
+        exports: Vec<Export>,
+        warnings: Vec<String>,
+    ) -> Result<Prepared> {
+        if self.records.is_some() {
+            bail!("--records with --site: a site's stripes choose their own records (--per-stripe N)");
+        }
+        let compare = self.site.compare_sets()?;
+        let (inputs, prepared) = self.site.prepare(&bridge, &mut options, &source, self.seed)?;
+        let motions = format!(
+            "records selected for the site {} on {}",
+            self.site.site.as_deref().unwrap_or(""),
+            inputs.rupture.source
+        );
+        Ok(Prepared {
+            bridge,
+            options,
+            records: prepared.records.clone(),
+            ims: prepared.ims.clone(),
+            motions,
+            models,
+            exports,
+            warnings,
+            site: Some((inputs, prepared)),
+            compare,
+        })
     }
 }
 
@@ -239,6 +299,8 @@ pub struct AssessRun {
     pub files: Vec<String>,
     /// What claiming the directory removed or kept ([`rockfrag_outdir::claim`]).
     pub claim: rockfrag_outdir::Claim,
+    /// The site's assessment (`--site`) and its comparisons.
+    pub site: Option<(rockfrag_site::SiteAssessment, Vec<super::site::Comparison>)>,
 }
 
 impl AssessRequest {
@@ -257,10 +319,25 @@ impl AssessRequest {
         report: &dyn Fn(&super::Assessment, &std::path::Path) -> Result<Vec<String>>,
     ) -> Result<AssessRun> {
         let claim = rockfrag_outdir::claim(out, "assess", &serde_json::to_value(self)?, overwrite)?;
-        let a = super::assess(p.bridge, &p.motions, &p.records, &p.ims, &p.options, p.models.as_ref(), tick)?;
+        let (a, site) = match p.site {
+            None => {
+                (super::assess(p.bridge, &p.motions, &p.records, &p.ims, &p.options, p.models.as_ref(), tick)?, None)
+            }
+            Some((_, prepared)) => {
+                let models: Vec<&ModelSet> = p.models.iter().collect();
+                let caps = (self.scale_min, self.scale_max);
+                let cmp = super::site::compare(&p.bridge, &p.options, &p.compare, caps)?;
+                let s = rockfrag_site::assess_site(p.bridge, prepared, &p.options, &models, tick)?;
+                (s.assessment.clone(), Some((s, cmp)))
+            }
+        };
         let mut files = super::output::write(&a, out, &p.exports)?;
+        // A site's files first: the report renders its `site.md` to `site.html`.
+        if let Some((s, cmp)) = &site {
+            files.extend(rockfrag_site::output::write(s, cmp, out)?);
+        }
         files.extend(report(&a, out)?);
         rockfrag_outdir::complete(out)?;
-        Ok(AssessRun { assessment: a, files, claim })
+        Ok(AssessRun { assessment: a, files, claim, site })
     }
 }
