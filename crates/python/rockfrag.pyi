@@ -273,6 +273,7 @@ def assess(
     impact_rule: str = "contact",
     asbuilt: str = "fibre",
     integration: str = "hinge",
+    rocking_column: str = "hysteretic",
     models: Optional[str] = None,
     hazard: str = "example",
     bootstrap: int = 500,
@@ -283,9 +284,22 @@ def assess(
     population: Optional[str] = None,
     massless_footing: bool = False,
     tolerance: float = 0.01,
+    overwrite: bool = False,
+    strict: bool = False,
+    site: Optional[str] = None,
+    rupture: Optional[str] = None,
+    ruptures: Optional[str] = None,
+    gmm: str = "bssa14",
+    per_stripe: int = 40,
+    site_scale_min: float = 0.5,
+    site_scale_max: float = 2.0,
+    site_compare: str = "fema-p695,paper-like",
 ) -> dict[str, Any]:
     """`rockfrag assess` into `out_dir` (the binary's files and report); returns
-    decision.json as a dict. Bad input raises ValueError before any analysis."""
+    decision.json as a dict. With `site` ("LON,LAT[,VS30]") and `rupture` (an NRML
+    rupture file), the stripes are selected for the site (`rockfrag assess --site`;
+    `site.json` and `site.md` beside the others). Bad input raises ValueError before
+    any analysis."""
     ...
 
 def portfolio_scenario(

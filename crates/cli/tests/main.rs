@@ -2,6 +2,7 @@
 //! library stack instead of one per file; each file is a module).
 
 mod assess;
+mod assess_site;
 mod column;
 mod gmm;
 mod motion_sets;

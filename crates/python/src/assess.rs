@@ -8,14 +8,18 @@ use std::path::PathBuf;
 /// `rockfrag assess` (direct multiple-stripe analysis of one bridge as built and rocking
 /// across alpha) into `out_dir`, with the binary's files and report; returns
 /// `decision.json` as a dict. Every argument is the flag of the same name (`overwrite`:
-/// replace another run's results in `out_dir`, refused otherwise).
+/// replace another run's results in `out_dir`, refused otherwise); `site` with
+/// `rupture` gives a site's own stripes (`rockfrag assess --site`, its files and
+/// `site.json` beside the others).
 #[pyfunction]
 #[pyo3(signature = (
     out_dir, bridge = "fig21", motions = "fema-p695", records = None, stripes = "pgv:0.1:2.0:10",
     alphas = "pi/30:pi/8:8", impact_rule = "contact", asbuilt = "fibre", integration = "hinge",
     rocking_column = "hysteretic", models = None, hazard = "example", bootstrap = 500, seed = 1, export = Vec::new(),
     scale_min = 0.2, scale_max = 5.0, population = None, massless_footing = false,
-    tolerance = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE, overwrite = false, strict = false
+    tolerance = rockfrag_fragility::DEFAULT_DECISION_TOLERANCE, overwrite = false, strict = false,
+    site = None, rupture = None, ruptures = None, gmm = "bssa14", per_stripe = 40, site_scale_min = 0.5,
+    site_scale_max = 2.0, site_compare = "fema-p695,paper-like"
 ))]
 #[allow(
     clippy::too_many_arguments,
@@ -45,6 +49,14 @@ pub(crate) fn assess<'py>(
     tolerance: f64,
     overwrite: bool,
     strict: bool,
+    site: Option<String>,
+    rupture: Option<String>,
+    ruptures: Option<String>,
+    gmm: &str,
+    per_stripe: usize,
+    site_scale_min: f64,
+    site_scale_max: f64,
+    site_compare: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
         let req = rockfrag_study::assess::request::AssessRequest {
@@ -68,6 +80,16 @@ pub(crate) fn assess<'py>(
             export,
             tolerance,
             strict,
+            site: rockfrag_study::assess::site::SiteFlags {
+                site,
+                rupture,
+                ruptures,
+                gmm: gmm.into(),
+                per_stripe,
+                site_scale_min,
+                site_scale_max,
+                site_compare: site_compare.into(),
+            },
         };
         let out = out_dir.clone();
         py.detach(move || -> Result<(), StudyError> {

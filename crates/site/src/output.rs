@@ -129,7 +129,6 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
     let a = &s.assessment;
     let d = &a.decisions[0];
     let ai = crate::run::bias_alpha(&a.alphas);
-    let own = if a.rules.is_empty() { "" } else { "" };
     let footing = if s.other_footing.footing == "massless" {
         "the bridge's concrete block footing"
     } else {
@@ -139,7 +138,7 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
     let _ = writeln!(m, "# The answer at the site {:.4}, {:.4}\n", h.site.lon_deg, h.site.lat_deg);
     let _ = writeln!(
         m,
-        "**On records selected for this site, the bridge admits footing slenderness {}**{own} with {footing} (cost-optimal {}, risk-optimal {}). The site is {:.1} km from the rupture {} (M {:.1}, R_JB {:.1} km, V_s30 {:.0} m/s); {} gives it a median PGV of {:.3} m/s (ln sigma {:.2}) and Shahi and Baker (2014) a pulse probability of {:.2}. Each of the {} stripes holds {} records selected to the conditional spectrum given its PGV, scaled by factors within [{}, {}].\n",
+        "**On records selected for this site, the bridge admits footing slenderness {}** with {footing} (cost-optimal {}, risk-optimal {}). The site is {:.1} km from the rupture {} (M {:.1}, R_JB {:.1} km, V_s30 {:.0} m/s); {} gives it a median PGV of {:.3} m/s (ln sigma {:.2}) and Shahi and Baker (2014) a pulse probability of {:.2}. Each of the {} stripes holds {} records selected to the conditional spectrum given its PGV, scaled by factors within [{}, {}].\n",
         range_text(&d.admissible),
         alpha_text(d.cost_optimal_alpha),
         alpha_text(d.risk_optimal_alpha),

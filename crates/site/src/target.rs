@@ -156,7 +156,7 @@ pub fn target_periods(tn_s: f64) -> Result<Vec<f64>> {
         invalid!("the bridge's period T_n = {tn_s} s: need a positive period");
     }
     let lo = (0.2 * tn_s).clamp(0.01, 2.0);
-    let hi = (3.0 * tn_s).max(3.0).min(10.0);
+    let hi = (3.0 * tn_s).clamp(3.0, 10.0);
     Ok(rockfrag_motions::log_periods(lo, hi, 12))
 }
 
@@ -164,7 +164,7 @@ pub fn target_periods(tn_s: f64) -> Result<Vec<f64>> {
 pub fn pulse_given_pgv(spread: &ScenarioSpread, pgv_m_s: f64) -> f64 {
     let p0 = spread.pulse_probability.clamp(0.0, 1.0);
     let s2 = spread.pooled_sd_ln_pgv.powi(2);
-    if p0 == 0.0 || p0 == 1.0 || !(s2 > 0.0) {
+    if p0 == 0.0 || p0 == 1.0 || s2.is_nan() || s2 <= 0.0 {
         return p0;
     }
     let (mp, mn) = (spread.ln_pgv_pulse.mean, spread.ln_pgv_no_pulse.mean);

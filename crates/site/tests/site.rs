@@ -44,8 +44,8 @@ fn conditional_spectrum_given_pgv_against_pygmm() {
             assert!((g.spectrum.mean_ln_sa_g[k] - m[k]).abs() < 1e-3, "PGV {x}, T {}: mean", periods[k]);
             assert!((g.spectrum.sd_ln_sa[k] - s[k]).abs() < 1e-3, "PGV {x}, T {}: sd", periods[k]);
             let c = floats(&st["cond_cov"][k]);
-            for j in 0..periods.len() {
-                assert!((g.cov[k][j] - c[j]).abs() < 1e-3, "PGV {x}: cov[{k}][{j}] {} against {}", g.cov[k][j], c[j]);
+            for (j, cj) in c.iter().enumerate() {
+                assert!((g.cov[k][j] - cj).abs() < 1e-3, "PGV {x}: cov[{k}][{j}] {} against {cj}", g.cov[k][j]);
             }
         }
     }

@@ -180,6 +180,12 @@ impl AssessRequest {
         stripes.scale_min = self.scale_min;
         stripes.scale_max = self.scale_max;
         stripes.validate()?;
+        if self.site.site.is_some() && stripes.im != crate::config::StripeIm::Pgv {
+            bail!(
+                "--site: the site's stripes are levels of PGV (the conditioning IM); give --stripes pgv:FROM:TO:N, not {}",
+                self.stripes
+            );
+        }
         let exports: Vec<Export> =
             self.export.iter().map(|s| s.parse()).collect::<std::result::Result<_, rockfrag_assess::AssessError>>()?;
         let options = AssessOptions {
