@@ -9,6 +9,10 @@
 //!   `xtask/expected_summary.json` (paper-like) or `xtask/expected_summary_fema_p695.json`
 //!   exactly (the study is byte-deterministic) and names every difference; `--bless`
 //!   copies this run's summary over that file, a deliberate act whose diff is read.
+//! * `cargo xtask sites [--out DIR]`: the Fig. 21 bridge at the two Bay Area sites of
+//!   the README (`sites`).
+mod sites;
+
 use anyhow::{Context, Result, bail};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -36,11 +40,12 @@ fn main() -> ExitCode {
     let r = match args.first().map(String::as_str) {
         None | Some("help") | Some("--help") => {
             println!(
-                "cargo xtask <task>\n\ntasks:\n  reproduce [--motions paper-like|fema-p695|DIR] [--check] [--bless] [--out DIR]\n                 run the paper's study (default: the paper-like motion set) and summarise it\n  help           this text"
+                "cargo xtask <task>\n\ntasks:\n  reproduce [--motions paper-like|fema-p695|DIR] [--check] [--bless] [--out DIR]\n                 run the paper's study (default: the paper-like motion set) and summarise it\n  sites [--out DIR]\n                 the Fig. 21 bridge at the README's two Bay Area sites (assess --site)\n  help           this text"
             );
             Ok(ExitCode::SUCCESS)
         }
         Some("reproduce") => reproduce(&args[1..]),
+        Some("sites") => sites::sites(&args[1..], &root()),
         Some(other) => {
             eprintln!("xtask: unknown task {other:?}; see `cargo xtask help`");
             Ok(ExitCode::FAILURE)

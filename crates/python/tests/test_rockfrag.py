@@ -374,6 +374,23 @@ def test_assess_equals_rockfrag_assess(cli, tmp_path):
 EXAMPLES = pathlib.Path(REPO) / "examples" / "portfolio"
 
 
+def test_assess_site_equals_rockfrag_assess_site(cli, tmp_path):
+    args = dict(site="-122.1859,37.7165", rupture=str(EXAMPLES / "hayward_m7.xml"), stripes="pgv:0.3:1.0:2",
+                per_stripe=6, alphas="pi/12:pi/8:2", asbuilt="sdof", bootstrap=10, site_compare="none")
+    d = rockfrag.assess(tmp_path / "py", **args)
+    cli("assess", "--site=" + args["site"], "--rupture", args["rupture"], "--stripes", args["stripes"],
+        "--per-stripe", "6", "--alphas", args["alphas"], "--asbuilt", "sdof", "--bootstrap", "10",
+        "--site-compare", "none", "--quiet", "--out", tmp_path / "cli")
+    for name in ("stripes.csv", "targets.csv", "decision.json", "site.md"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    site = json.loads((tmp_path / "py" / "site.json").read_text())["site"]
+    assert len(site["selections"]) == 2 and all(len(s["picks"]) == 6 for s in site["selections"])
+    assert set(d["design_answer"]) == {"admissible", "paper_reading", "risk_optimal_alpha"}
+    with pytest.raises(ValueError, match="--rupture FILE"):
+        rockfrag.assess(tmp_path / "bad", site="-122.2,37.7")
+    assert not (tmp_path / "bad").exists()
+
+
 def test_portfolio_scenario_equals_rockfrag_portfolio(cli, tmp_path):
     args = dict(inventory=EXAMPLES / "bayarea_inventory.csv", rupture=EXAMPLES / "hayward_m7.xml",
                 fragility=[EXAMPLES / "fig21_fragility.xml"], retrofit=EXAMPLES / "retrofit_pre1971.csv",

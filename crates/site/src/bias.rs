@@ -9,12 +9,15 @@
 //!   stripe batches, nearer the fault for the higher levels), round(n p) pulse-like with
 //!   p the stripe's pulse probability given PGV, the closest in PGV first, analysed as
 //!   they are.
-//! - The ratio of the mean P_O (rocking, at each alpha) and of the mean as-built DS4
+//! - The ratio of the mean P_O (rocking, at the sweep's alpha closest to pi/12 and at
+//!   the one where the two groups together overturn closest to half the time, where a
+//!   ratio is best resolved) and of the mean as-built DS4
 //!   probability, scaled over unscaled, with a 5-95 % percentile interval from 1000
 //!   bootstrap replicates resampling each group independently (one seeded stream per
 //!   replicate). No ratio where the unscaled mean is below 0.02 ([`MIN_MEAN`]).
-//! - The three stripes: the lowest, the middle and the highest of those with at least
-//!   10 unscaled motions.
+//! - The three stripes: the highest of those with at least 10 unscaled motions and the
+//!   qualifying stripes two and four below it (where the factors are largest and
+//!   overturning and collapse happen at all).
 
 use crate::pool::{Origin, PoolMotion};
 use rand::RngExt;
@@ -76,10 +79,10 @@ pub fn bias_groups(pool: &[PoolMotion], levels_m_s: &[f64], p0: f64, p_level: &[
             });
         }
     }
-    match ok.len() {
-        0..=3 => ok,
-        k => vec![ok[0].clone(), ok[k / 2].clone(), ok[k - 1].clone()],
-    }
+    // The highest qualifying stripe and the ones two and four below it: where the
+    // factors are largest and the events happen.
+    let k = ok.len();
+    [k.checked_sub(5), k.checked_sub(3), k.checked_sub(1)].into_iter().flatten().map(|i| ok[i].clone()).collect()
 }
 
 /// A ratio of means with its bootstrap interval.
@@ -139,8 +142,13 @@ pub struct BiasRow {
     pub counts: [usize; 2],
     /// Smallest and largest factor of the scaled group.
     pub scale_range: [f64; 2],
-    /// P_O, scaled over unscaled.
+    /// P_O, scaled over unscaled, at `alpha_rad`.
     pub p_o: Ratio,
+    /// The sweep's alpha at which the two groups together overturn closest to half the
+    /// time (the most informative one at this stripe), rad.
+    pub alpha_mid_rad: f64,
+    /// P_O, scaled over unscaled, at `alpha_mid_rad`.
+    pub p_o_mid: Ratio,
     /// As-built DS4, scaled over unscaled.
     pub asbuilt_ds4: Ratio,
 }

@@ -223,7 +223,7 @@ pub fn bias_svg(s: &SiteAssessment) -> String {
     }
     let _ = write!(
         o,
-        r##"<circle cx="80" cy="285" r="4.5" fill="#d62728"/><text x="90" y="289">P_O at alpha {:.3} rad</text><circle cx="260" cy="285" r="4.5" fill="#1f77b4"/><text x="270" y="289">as-built DS4</text><text x="400" y="289" fill="#555">bars: 5-95 % bootstrap</text>"##,
+        r##"<circle cx="80" cy="285" r="4.5" fill="#d62728"/><text x="90" y="289">P_O at {:.3} rad</text><circle cx="200" cy="285" r="4.5" fill="#ff7f0e"/><text x="210" y="289">P_O where near 0.5</text><circle cx="320" cy="285" r="4.5" fill="#1f77b4"/><text x="330" y="289">as-built DS4</text><text x="440" y="289" fill="#555">bars: 5-95 % bootstrap</text>"##,
         s.bias.first().map(|b| b.alpha_rad).unwrap_or(0.0)
     );
     o.push_str("</svg>\n");

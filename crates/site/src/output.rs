@@ -91,7 +91,7 @@ pub fn write(s: &SiteAssessment, cmp: &[Comparison], dir: &Path) -> Result<Vec<S
         "stripe,pgv_m_s,alpha_rad,n_scaled,n_unscaled,scale_min,scale_max,quantity,scaled_mean,unscaled_mean,ratio,ratio_p05,ratio_p95\n",
     );
     for r in &s.bias {
-        for (q, v) in [("p_o", &r.p_o), ("asbuilt_ds4", &r.asbuilt_ds4)] {
+        for (q, v) in [("p_o", &r.p_o), ("p_o_mid", &r.p_o_mid), ("asbuilt_ds4", &r.asbuilt_ds4)] {
             let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
             let _ = writeln!(
                 b,
@@ -135,7 +135,7 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         "the massless footing"
     };
     let mut m = String::new();
-    let _ = writeln!(m, "# The answer at the site {:.4}, {:.4}\n", h.site.lon_deg, h.site.lat_deg);
+    let _ = writeln!(m, "# The answer at the site {:.4}, {:.4}\n\n## Summary\n", h.site.lon_deg, h.site.lat_deg);
     let _ = writeln!(
         m,
         "**On records selected for this site, the bridge admits footing slenderness {}** with {footing} (cost-optimal {}, risk-optimal {}). The site is {:.1} km from the rupture {} (M {:.1}, R_JB {:.1} km, V_s30 {:.0} m/s); {} gives it a median PGV of {:.3} m/s (ln sigma {:.2}) and Shahi and Baker (2014) a pulse probability of {:.2}. Each of the {} stripes holds {} records selected to the conditional spectrum given its PGV, scaled by factors within [{}, {}].\n",
@@ -156,6 +156,22 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         a.scale_caps.0,
         a.scale_caps.1
     );
+    if let Some(b) = s.bootstrap_any_admissible {
+        let best = s
+            .bootstrap_admissible_share
+            .iter()
+            .zip(&a.alphas)
+            .max_by(|x, y| x.0.total_cmp(y.0))
+            .map(|(sh, al)| format!("; the most often admissible alpha is pi/{:.1}, in {:.0} %", PI / al, 100.0 * sh))
+            .unwrap_or_default();
+        let _ = writeln!(
+            m,
+            "Resampling the records (the stripes' {} records, {} bootstrap replicates), an admissible alpha exists in {:.0} % of the replicates{best}.\n",
+            a.records.len(),
+            a.bootstrap.as_ref().map(|x| x.replicates).unwrap_or(0),
+            100.0 * b
+        );
+    }
     let hz = if s.hazard_curve.is_some() {
         "the site's PGV hazard from the rated ruptures"
     } else {
@@ -253,27 +269,29 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
             m,
             "At each stripe below, the site scenario's own simulated motions scaled to the level (scaled) against simulated motions of the same model and rupture whose PGV is within 10 % of it, unscaled. A ratio above 1 means scaling overstates the probability. Intervals: 5-95 % of 1000 bootstrap replicates.\n"
         );
-        m.push_str("| PGV (m/s) | scaled / unscaled motions | scale factors | P_O scaled | P_O unscaled | ratio (5-95 %) | DS4 scaled | DS4 unscaled | ratio (5-95 %) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+        let _ = writeln!(
+            m,
+            "| PGV (m/s) | scaled / unscaled motions | scale factors | P_O at pi/{:.1}: scaled, unscaled, ratio (5-95 %) | P_O where it is near 0.5: alpha, scaled, unscaled, ratio (5-95 %) | as-built DS4: scaled, unscaled, ratio (5-95 %) |\n| --- | --- | --- | --- | --- | --- |",
+            PI / s.bias[0].alpha_rad
+        );
         let rt = |r: &crate::bias::Ratio| match (r.ratio, r.band) {
             (Some(v), Some((a, b))) => format!("{v:.2} ({a:.2}-{b:.2})"),
             (Some(v), None) => format!("{v:.2}"),
             _ => "-".into(),
         };
         for r in &s.bias {
+            let q = |r: &crate::bias::Ratio| format!("{:.3}, {:.3}, {}", r.scaled, r.unscaled, rt(r));
             let _ = writeln!(
                 m,
-                "| {:.3} | {} / {} | {:.2}-{:.2} | {:.3} | {:.3} | {} | {:.3} | {:.3} | {} |",
+                "| {:.3} | {} / {} | {:.2}-{:.2} | {} | {} | {} |",
                 r.level_m_s,
                 r.counts[0],
                 r.counts[1],
                 r.scale_range[0],
                 r.scale_range[1],
-                r.p_o.scaled,
-                r.p_o.unscaled,
-                rt(&r.p_o),
-                r.asbuilt_ds4.scaled,
-                r.asbuilt_ds4.unscaled,
-                rt(&r.asbuilt_ds4)
+                q(&r.p_o),
+                format!("pi/{:.1}: {}", PI / r.alpha_mid_rad, q(&r.p_o_mid)),
+                q(&r.asbuilt_ds4)
             );
         }
         m.push_str("\n![Scaling bias](site_bias.svg)\n");

@@ -195,6 +195,10 @@ pub struct SiteAssessment {
     /// The selected ln Sa (scaled) per stripe and record, for the figure.
     #[serde(skip)]
     pub selected_ln_sa: Vec<Vec<Vec<f64>>>,
+    /// Share of the bootstrap replicates of the records with an admissible alpha.
+    pub bootstrap_any_admissible: Option<f64>,
+    /// Per alpha, the share of replicates in which it is admissible.
+    pub bootstrap_admissible_share: Vec<f64>,
     /// Wall times: pool and selection, analyses, the other footing, the bias, s.
     pub times_s: [f64; 4],
 }
@@ -255,6 +259,8 @@ pub fn assess_site(
         pool_counts: counts,
         batches: p.stripes.batches.clone(),
         hazard_curve: p.hazard_curve.clone(),
+        bootstrap_any_admissible: a.bootstrap.as_ref().map(|b| b.any_admissible_share),
+        bootstrap_admissible_share: a.bootstrap.as_ref().map(|b| b.admissible_share.clone()).unwrap_or_default(),
         assessment: a,
         other_footing,
         bias,
@@ -305,15 +311,23 @@ fn bias_rows(bridge: &AssessBridge, p: &PreparedSite, opts: &AssessOptions) -> R
     o.stripes.scale_max = f64::INFINITY;
     o.rules.truncate(1);
     let done = analyse(bridge, &records, tasks, &o, &|| ())?;
-    let caps = Capacities::default();
+    let caps = &Capacities::default();
     let ai = bias_alpha(&opts.alphas);
     let mut rows = Vec::new();
     for (g, grp) in p.bias.iter().enumerate() {
         let vals = |k: usize, f: &dyn Fn(&rockfrag_assess::run::TaskResult) -> f64| -> Vec<f64> {
             done.iter().filter(|t| t.level == 2 * g + k).filter_map(|t| t.result.as_ref().map(f)).collect()
         };
-        let po = |r: &rockfrag_assess::run::TaskResult| rocking_values(&r.rocking[0][ai], &caps)[1];
-        let ds4 = |r: &rockfrag_assess::run::TaskResult| asbuilt_values(&r.asbuilt, &caps)[3];
+        let po = |r: &rockfrag_assess::run::TaskResult| rocking_values(&r.rocking[0][ai], caps)[1];
+        let po_at = |a: usize| move |r: &rockfrag_assess::run::TaskResult| rocking_values(&r.rocking[0][a], caps)[1];
+        let pooled = |a: usize| {
+            let v: Vec<f64> = [vals(0, &po_at(a)), vals(1, &po_at(a))].concat();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
+        let mid = (0..opts.alphas.len())
+            .min_by(|&a, &b| (pooled(a) - 0.5).abs().total_cmp(&(pooled(b) - 0.5).abs()))
+            .unwrap_or(0);
+        let ds4 = |r: &rockfrag_assess::run::TaskResult| asbuilt_values(&r.asbuilt, caps)[3];
         let seed = rockfrag_motions::synth::motion_seed(opts.seed, 1000 + g as u64);
         let f: Vec<f64> = grp.scaled.iter().map(|x| x.1).collect();
         rows.push(BiasRow {
@@ -323,6 +337,8 @@ fn bias_rows(bridge: &AssessBridge, p: &PreparedSite, opts: &AssessOptions) -> R
             counts: [grp.scaled.len(), grp.unscaled.len()],
             scale_range: [f.iter().copied().fold(f64::INFINITY, f64::min), f.iter().copied().fold(0.0, f64::max)],
             p_o: bias::ratio(&vals(0, &po), &vals(1, &po), 1000, seed),
+            alpha_mid_rad: opts.alphas[mid],
+            p_o_mid: bias::ratio(&vals(0, &po_at(mid)), &vals(1, &po_at(mid)), 1000, seed ^ 2),
             asbuilt_ds4: bias::ratio(&vals(0, &ds4), &vals(1, &ds4), 1000, seed ^ 1),
         });
     }
