@@ -1,8 +1,8 @@
-//! `cargo xtask sites [--out DIR]`: the Fig. 21 bridge at the two Bay Area sites of
+//! `cargo xtask sites [--out DIR] [--table]`: the Fig. 21 bridge at the two Bay Area sites of
 //! `examples/portfolio/sites.csv` on the Hayward rupture (`rockfrag assess --site`, with
 //! the rated ruptures' hazard and the comparison with the scaled FEMA P695 and
 //! paper-like sets), each into `DIR/NAME`, and `DIR/sites.md`: the two answers side by
-//! side, as the README shows them.
+//! side, as the README shows them (`--table`: the table of the runs already there).
 use anyhow::{Context, Result, bail};
 use serde_json::Value;
 use std::f64::consts::PI;
@@ -10,16 +10,11 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 
+/// An admissible range of `decision.json` (`{from_rad, to_rad}` or null) as text.
 fn range(v: &Value) -> String {
-    match v.as_array() {
-        Some(a) if a.len() == 2 => {
-            let (lo, hi) = (a[0].as_f64().unwrap_or(f64::NAN), a[1].as_f64().unwrap_or(f64::NAN));
-            if (lo - hi).abs() < 1e-12 {
-                format!("pi/{:.1}", PI / lo)
-            } else {
-                format!("pi/{:.1} to pi/{:.1}", PI / lo, PI / hi)
-            }
-        }
+    match (v["from_rad"].as_f64(), v["to_rad"].as_f64()) {
+        (Some(lo), Some(hi)) if (lo - hi).abs() < 1e-12 => format!("pi/{:.1}", PI / lo),
+        (Some(lo), Some(hi)) => format!("pi/{:.1} to pi/{:.1}", PI / lo, PI / hi),
         _ => "none".into(),
     }
 }
@@ -30,8 +25,12 @@ pub fn sites(args: &[String], root: &std::path::Path) -> Result<ExitCode> {
         Some(i) => PathBuf::from(args.get(i + 1).context("--out needs a directory")?),
         None => root.join("target/sites"),
     };
+    // `--table`: the table of the runs already in DIR, without running them again.
+    let table_only = args.iter().any(|a| a == "--table");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    if !Command::new(&cargo).current_dir(root).args(["test", "--workspace", "--no-run"]).status()?.success() {
+    if !table_only
+        && !Command::new(&cargo).current_dir(root).args(["test", "--workspace", "--no-run"]).status()?.success()
+    {
         bail!("the build failed");
     }
     let bin = root.join("target/debug/rockfrag");
@@ -48,6 +47,11 @@ pub fn sites(args: &[String], root: &std::path::Path) -> Result<ExitCode> {
         let [name, bridge, lon, lat, vs30] = &r[..] else { bail!("sites.csv: a row needs 5 columns: {r:?}") };
         let dir = out.join(name);
         println!("xtask: {name} ({bridge})");
+        if table_only {
+            let j: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("site.json"))?)?;
+            cols.push((format!("{name} ({bridge})"), j));
+            continue;
+        }
         let st = Command::new(&bin)
             .current_dir(root)
             .arg("assess")

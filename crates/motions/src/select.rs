@@ -471,10 +471,7 @@ pub fn select_to_spectrum(
     target: &SpectrumTarget,
     opts: &SelectOptions,
 ) -> Result<SpectrumSelection> {
-    opts.validate(ln_sa.len())?;
-    target.validate()?;
-    let np = target.periods_s.len();
-    check_candidates(ln_sa, np)?;
+    let np = check_inputs(ln_sa, target, opts)?;
     let cov: Vec<Vec<f64>> = (0..np)
         .map(|i| (0..np).map(|j| target.correlation(i, j) * target.sd_ln_sa[i] * target.sd_ln_sa[j]).collect())
         .collect();
@@ -504,10 +501,7 @@ pub fn select_to_spectrum_at_scales(
     cov: &[Vec<f64>],
     opts: &SelectOptions,
 ) -> Result<SpectrumSelection> {
-    opts.validate(ln_sa.len())?;
-    target.validate()?;
-    let np = target.periods_s.len();
-    check_candidates(ln_sa, np)?;
+    let np = check_inputs(ln_sa, target, opts)?;
     if ln_scale.len() != ln_sa.len() || ln_scale.iter().any(|v| !v.is_finite()) {
         return Err(sel(format!("{} scale factors for {} candidates, or one not finite", ln_scale.len(), ln_sa.len())));
     }
@@ -517,11 +511,15 @@ pub fn select_to_spectrum_at_scales(
     greedy_spectrum(ln_sa, target, cov, &|c, _| ln_scale[c], opts)
 }
 
-fn check_candidates(ln_sa: &[Vec<f64>], np: usize) -> Result<()> {
+/// The options, the target and every candidate's spectrum checked; the number of periods.
+fn check_inputs(ln_sa: &[Vec<f64>], target: &SpectrumTarget, opts: &SelectOptions) -> Result<usize> {
+    opts.validate(ln_sa.len())?;
+    target.validate()?;
+    let np = target.periods_s.len();
     if let Some((c, _)) = ln_sa.iter().enumerate().find(|(_, r)| r.len() != np || r.iter().any(|v| !v.is_finite())) {
         return Err(sel(format!("candidate {c} has no finite spectrum at every target period")));
     }
-    Ok(())
+    Ok(np)
 }
 
 /// The greedy of Jayaram, Lin and Baker (2011): 20 sets simulated from the target's

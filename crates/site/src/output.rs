@@ -311,18 +311,11 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
 
 /// Where each criterion binds along the sweep, as text.
 pub fn binding_text(d: &rockfrag_fragility::decision::DesignDecision) -> String {
-    let over = d
-        .rows
-        .iter()
-        .filter(|r| r.binding == "overturning" || r.binding == "both")
-        .map(|r| r.alpha_rad)
-        .fold(None, |m: Option<f64>, a| Some(m.map_or(a, |m| m.max(a))));
-    let col = d
-        .rows
-        .iter()
-        .filter(|r| r.binding == "column damage" || r.binding == "both")
-        .map(|r| r.alpha_rad)
-        .fold(None, |m: Option<f64>, a| Some(m.map_or(a, |m| m.min(a))));
+    let alphas = |name: &str| -> Vec<f64> {
+        d.rows.iter().filter(|r| r.binding == name || r.binding == "both").map(|r| r.alpha_rad).collect()
+    };
+    let over = alphas("overturning").into_iter().reduce(f64::max);
+    let col = alphas("column damage").into_iter().reduce(f64::min);
     let o = over
         .map(|a| format!("overturning binds up to pi/{:.1}", PI / a))
         .unwrap_or_else(|| "overturning never binds".into());
