@@ -223,9 +223,27 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
             top_overturned(&c.overturned, ai)
         );
     }
-    m.push_str("\n## The site's stripes\n\n");
+    stripes_md(&mut m, s);
+    bias_md(&mut m, s);
+    m.push_str("\n## The footing\n\n");
+    let (own, other) =
+        if s.other_footing.footing == "massless" { ("block", "massless") } else { ("massless", "block") };
     let _ = writeln!(
         m,
+        "On the same records: with the {own} footing {}; with the {other} footing {}.\n",
+        binding_text(d),
+        binding_text(&s.other_footing.decision)
+    );
+    m.push_str(FOOTING_NOTE);
+    m
+}
+
+/// `site.md`'s section on the stripes.
+fn stripes_md(m: &mut String, s: &SiteAssessment) {
+    let a = &s.assessment;
+    m.push_str("\n## The site's stripes\n\n");
+    let _ = writeln!(
+        *m,
         "The pool: {} recorded motions, {} simulated for the site scenario (R_rup {:.1} km) and {} simulated in the stripes' batches (Dabaghi and Der Kiureghian 2018, the site's V_s30, magnitude and directivity geometry). The target periods are {:.2}-{:.2} s (T_n = {:.2} s). The KS columns give the smallest p-value over the periods of the selected ln Sa against the conditional normal, and the p-values of CAV_2 and omega_v against their distributions given PGV (from the site scenario's simulated motions; reported, not enforced).\n",
         s.pool_counts[0],
         s.pool_counts[1],
@@ -241,7 +259,7 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         let pmin = mm.ks_p_value.iter().copied().fold(1.0, f64::min);
         let kp = |x: Option<(f64, f64)>| x.map(|v| format!("{:.2}", v.1)).unwrap_or_else(|| "-".into());
         let _ = writeln!(
-            m,
+            *m,
             "| {} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2}-{:.2} (median {:.2}) | {} / {} / {} | {:.2} | {} | {} | {} |",
             sel.level,
             t.level_m_s,
@@ -261,16 +279,20 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         );
     }
     m.push_str("\n![The selected records against each stripe's conditional spectrum](site_spectra.svg)\n\n");
+}
+
+/// `site.md`'s section on the scaling bias.
+fn bias_md(m: &mut String, s: &SiteAssessment) {
     m.push_str("## How much scaling moves the answer\n\n");
     if s.bias.is_empty() {
         m.push_str("No stripe has 10 simulated motions within 10 % of its PGV, so the scaling bias is not measured at this site.\n");
     } else {
         let _ = writeln!(
-            m,
+            *m,
             "At each stripe below, the site scenario's own simulated motions scaled to the level (scaled) against simulated motions of the same model and rupture whose PGV is within 10 % of it, unscaled. A ratio above 1 means scaling overstates the probability. Intervals: 5-95 % of 1000 bootstrap replicates.\n"
         );
         let _ = writeln!(
-            m,
+            *m,
             "| PGV (m/s) | scaled / unscaled motions | scale factors | P_O at pi/{:.1}: scaled, unscaled, ratio (5-95 %) | P_O where it is near 0.5: alpha, scaled, unscaled, ratio (5-95 %) | as-built DS4: scaled, unscaled, ratio (5-95 %) |\n| --- | --- | --- | --- | --- | --- |",
             PI / s.bias[0].alpha_rad
         );
@@ -282,31 +304,21 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         for r in &s.bias {
             let q = |r: &crate::bias::Ratio| format!("{:.3}, {:.3}, {}", r.scaled, r.unscaled, rt(r));
             let _ = writeln!(
-                m,
-                "| {:.3} | {} / {} | {:.2}-{:.2} | {} | {} | {} |",
+                *m,
+                "| {:.3} | {} / {} | {:.2}-{:.2} | {} | pi/{:.1}: {} | {} |",
                 r.level_m_s,
                 r.counts[0],
                 r.counts[1],
                 r.scale_range[0],
                 r.scale_range[1],
                 q(&r.p_o),
-                format!("pi/{:.1}: {}", PI / r.alpha_mid_rad, q(&r.p_o_mid)),
+                PI / r.alpha_mid_rad,
+                q(&r.p_o_mid),
                 q(&r.asbuilt_ds4)
             );
         }
         m.push_str("\n![Scaling bias](site_bias.svg)\n");
     }
-    m.push_str("\n## The footing\n\n");
-    let (own, other) =
-        if s.other_footing.footing == "massless" { ("block", "massless") } else { ("massless", "block") };
-    let _ = writeln!(
-        m,
-        "On the same records: with the {own} footing {}; with the {other} footing {}.\n",
-        binding_text(d),
-        binding_text(&s.other_footing.decision)
-    );
-    m.push_str(FOOTING_NOTE);
-    m
 }
 
 /// Where each criterion binds along the sweep, as text.
