@@ -152,7 +152,7 @@ fn line(x: &dyn Fn(f64) -> f64, y: &dyn Fn(f64) -> f64, periods: &[f64], v: &[f6
 
 /// The scaling-bias figure (module docs).
 pub fn bias_svg(s: &SiteAssessment) -> String {
-    let (tw, th) = (620.0, 300.0);
+    let (tw, th) = (620.0, 322.0);
     let mut o = String::new();
     let _ = write!(
         o,
@@ -191,10 +191,19 @@ pub fn bias_svg(s: &SiteAssessment) -> String {
             b.scale_range[0],
             b.scale_range[1]
         );
-        for (j, (name, r, col)) in
-            [("P_O", &b.p_o, "#d62728"), ("as-built DS4", &b.asbuilt_ds4, "#1f77b4")].into_iter().enumerate()
-        {
-            let px = cx + (j as f64 - 0.5) * 40.0;
+        let _ = write!(
+            o,
+            r##"<text x="{cx}" y="{}" text-anchor="middle" fill="#ff7f0e">orange at pi/{:.1}</text>"##,
+            y1 + 30.0,
+            std::f64::consts::PI / b.alpha_mid_rad
+        );
+        let series = [
+            ("P_O", &b.p_o, "#d62728"),
+            ("P_O where near 0.5", &b.p_o_mid, "#ff7f0e"),
+            ("as-built DS4", &b.asbuilt_ds4, "#1f77b4"),
+        ];
+        for (j, (name, r, col)) in series.into_iter().enumerate() {
+            let px = cx + (j as f64 - 1.0) * 36.0;
             match r.ratio {
                 Some(v) => {
                     if let Some((a, c)) = r.band {
@@ -223,7 +232,7 @@ pub fn bias_svg(s: &SiteAssessment) -> String {
     }
     let _ = write!(
         o,
-        r##"<circle cx="80" cy="285" r="4.5" fill="#d62728"/><text x="90" y="289">P_O at {:.3} rad</text><circle cx="200" cy="285" r="4.5" fill="#ff7f0e"/><text x="210" y="289">P_O where near 0.5</text><circle cx="320" cy="285" r="4.5" fill="#1f77b4"/><text x="330" y="289">as-built DS4</text><text x="440" y="289" fill="#555">bars: 5-95 % bootstrap</text>"##,
+        r##"<circle cx="80" cy="307" r="4.5" fill="#d62728"/><text x="90" y="311">P_O at {:.3} rad</text><circle cx="200" cy="307" r="4.5" fill="#ff7f0e"/><text x="210" y="311">P_O where near 0.5</text><circle cx="320" cy="307" r="4.5" fill="#1f77b4"/><text x="330" y="311">as-built DS4</text><text x="440" y="311" fill="#555">bars: 5-95 % bootstrap</text>"##,
         s.bias.first().map(|b| b.alpha_rad).unwrap_or(0.0)
     );
     o.push_str("</svg>\n");

@@ -143,7 +143,7 @@ pub fn markdown(s: &SiteAssessment, cmp: &[Comparison]) -> String {
         alpha_text(d.cost_optimal_alpha),
         alpha_text(d.risk_optimal_alpha),
         h.distances.rrup_km,
-        h.rupture,
+        std::path::Path::new(&h.rupture).file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default(),
         h.magnitude,
         h.distances.rjb_km,
         h.site.vs30_m_s,
