@@ -253,14 +253,14 @@ fn stripes_md(m: &mut String, s: &SiteAssessment) {
         s.periods_s[s.periods_s.len() - 1],
         2.0 * PI / a.bridge.omega_n_rad_s
     );
-    m.push_str("| stripe | PGV (m/s) | epsilon | pulse, target | pulse, selected | scale factors | recorded / site / batch | smallest KS p (ln Sa) | KS p CAV_2 | KS p omega_v | binding |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    m.push_str("| stripe | PGV (m/s) | epsilon | pulse, target | pulse, selected | scale factors | recorded / site / batch | pulse period, selected median (s) | smallest KS p (ln Sa) | KS p CAV_2 | KS p omega_v | binding |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (t, sel) in s.targets.iter().zip(&s.selections) {
         let mm = &sel.matched;
         let pmin = mm.ks_p_value.iter().copied().fold(1.0, f64::min);
         let kp = |x: Option<(f64, f64)>| x.map(|v| format!("{:.2}", v.1)).unwrap_or_else(|| "-".into());
         let _ = writeln!(
             *m,
-            "| {} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2}-{:.2} (median {:.2}) | {} / {} / {} | {:.2} | {} | {} | {} |",
+            "| {} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2}-{:.2} (median {:.2}) | {} / {} / {} | {} | {:.2} | {} | {} | {} |",
             sel.level,
             t.level_m_s,
             t.epsilon,
@@ -272,12 +272,19 @@ fn stripes_md(m: &mut String, s: &SiteAssessment) {
             mm.by_origin[0],
             mm.by_origin[1],
             mm.by_origin[2],
+            mm.pulse_period_median_s.map(|v| format!("{v:.2}")).unwrap_or_else(|| "-".into()),
             pmin,
             kp(mm.cav2_ks),
             kp(mm.omega_v_ks),
             if sel.binding.is_empty() { "-".to_string() } else { sel.binding.join("; ") }
         );
     }
+    let tp = s.targets.first().map(|t| t.pulse_period.mean.exp()).unwrap_or(0.0);
+    let _ = writeln!(
+        *m,
+        "\nThe pulse periods of the simulated pulse-like records (the recorded ones have none in their metadata) against Shahi and Baker's (2011) median {tp:.2} s at M {:.1} (ln sigma 0.61).",
+        s.hazard.magnitude
+    );
     m.push_str("\n![The selected records against each stripe's conditional spectrum](site_spectra.svg)\n\n");
 }
 
