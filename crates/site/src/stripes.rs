@@ -188,6 +188,23 @@ pub fn make_stripes(
     o: &StripeOptions,
 ) -> Result<SiteStripes> {
     o.validate()?;
+    // A level beyond anything the rupture can give within the caps is refused before any
+    // simulation: the median PGV at the nearest distance times exp(3.5 sigma).
+    let near = h.pgv_at(pool::NEAREST_KM)?;
+    let most = near.median * (3.5 * near.ln_std).exp();
+    for (l, &x) in levels_m_s.iter().enumerate() {
+        if x / o.scale_max > most {
+            let k = recorded.iter().filter(|r| (o.scale_min..=o.scale_max).contains(&(x / r.ims.pgv_m_s))).count();
+            invalid!(
+                "stripe {l} (PGV {x:.3} m/s) cannot be filled: records scaled by at most {} need a PGV of {:.3} m/s, above the {:.3} m/s the rupture gives at {} km at 3.5 sigma ({}); {k} recorded motions are within the caps, so the closest achievable count is {k}. Widen the caps or move the level",
+                o.scale_max,
+                x / o.scale_max,
+                most,
+                pool::NEAREST_KM,
+                h.gmm.to_uppercase()
+            );
+        }
+    }
     let periods = target::target_periods(tn_s)?;
     let r_sim = pool::site_scenario_km(h);
     let plan = pool::plan_batch(h, r_sim, o.pool.site_motions, o.pool.site_motions / 2, 0, Origin::Site)?;
