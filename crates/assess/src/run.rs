@@ -215,17 +215,17 @@ fn rocking_outcomes(
     Ok(rocking)
 }
 
-/// The analysed tasks `done` again with the rocking bridge only, its footing massless
-/// (`massless`) or the bridge's own; the as-built results are kept (they do not depend
-/// on the footing). The footing comparison of `rockfrag assess --site`.
+/// The analysed tasks `done` again with the rocking bridge only, with the footing of
+/// `opts.massless_footing` (massless or the bridge's own); the as-built results are kept
+/// (they do not depend on the footing). The footing comparison of `rockfrag assess --site`.
 pub fn rerun_rocking(
     bridge: &AssessBridge,
     opts: &AssessOptions,
     records: &[Record],
     done: &[Task],
-    massless: bool,
 ) -> Result<Vec<Task>> {
-    let rockers: Vec<_> = opts.alphas.iter().map(|&a| bridge.rocking(a, massless)).collect::<Result<_>>()?;
+    let rockers: Vec<_> =
+        opts.alphas.iter().map(|&a| bridge.rocking(a, opts.massless_footing)).collect::<Result<_>>()?;
     done.par_iter()
         .map(|t| -> Result<Task> {
             let mut t = t.clone();

@@ -87,6 +87,12 @@ fn a_site_assessment_and_its_files() {
         let (level, pgv, f): (f64, f64, f64) = (c[1].parse().unwrap(), c[5].parse().unwrap(), c[6].parse().unwrap());
         assert!((0.5..=2.0).contains(&f), "{r}");
         assert!((pgv * f / level - 1.0).abs() < 1e-9, "{r}");
+        // FEMA P695's classification: near-field records 1-14 pulse-like, 15-28 not,
+        // far-field never.
+        if c[3] == "recorded" {
+            let nf: Option<u32> = c[2].strip_prefix("NF").and_then(|x| x[..2].parse().ok());
+            assert_eq!(c[4] == "true", nf.is_some_and(|k| k <= 14), "{r}");
+        }
     }
     let html = std::fs::read_to_string(out.join("site.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("The answer at the site"));

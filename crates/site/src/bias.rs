@@ -20,9 +20,6 @@
 //!   overturning and collapse happen at all).
 
 use crate::pool::{Origin, PoolMotion};
-use rand::RngExt;
-use rand::SeedableRng;
-use rand::rngs::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 /// Unscaled motions a bias stripe needs at least.
@@ -106,15 +103,13 @@ pub fn ratio(a: &[f64], b: &[f64], reps: usize, seed: u64) -> Ratio {
     let (ma, mb) = (mean(a), mean(b));
     let r = (mb >= MIN_MEAN).then(|| ma / mb);
     let mut rs = Vec::with_capacity(reps);
-    for k in 0..reps {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(rockfrag_motions::synth::motion_seed(seed, k as u64));
-        let mut draw = |v: &[f64]| -> f64 {
-            if v.is_empty() {
-                return 0.0;
-            }
-            (0..v.len()).map(|_| v[rng.random_range(0..v.len())]).sum::<f64>() / v.len() as f64
-        };
-        let (x, y) = (draw(a), draw(b));
+    let draw = |v: &[f64], k: u64, seed: u64| -> f64 {
+        let idx = rockfrag_learn::bootstrap::resample(v.len(), k, seed);
+        idx.iter().map(|&i| v[i]).sum::<f64>() / v.len().max(1) as f64
+    };
+    for k in 0..reps as u64 {
+        // One stream per replicate and group (`learn::bootstrap::resample`).
+        let (x, y) = (draw(a, k, seed), draw(b, k, seed ^ 0x5bd1_e995));
         if y >= MIN_MEAN {
             rs.push(x / y);
         }

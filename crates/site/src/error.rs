@@ -25,15 +25,6 @@ pub enum SiteError {
     /// A hazard curve.
     #[error(transparent)]
     Fragility(#[from] rockfrag_fragility::FragilityError),
-    /// Writing an output.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: std::path::PathBuf,
-        /// The operating-system error.
-        #[source]
-        source: std::io::Error,
-    },
 }
 
 /// The crate's result.

@@ -198,19 +198,16 @@ pub fn hazard_curve(
     gmm: Gmm,
 ) -> Result<rockfrag_fragility::HazardCurve> {
     use statrs::distribution::{ContinuousCDF, Normal};
-    let preds: Vec<(f64, Prediction)> = list
+    let preds: Vec<(f64, SiteHazard)> = list
         .iter()
         .zip(ruptures)
-        .map(|(r, rup)| -> Result<(f64, Prediction)> {
-            let h = SiteHazard::new(rup, site, gmm)?;
-            Ok((r.annual_rate, h.model.predict(&h.scenario, Im::Pgv).map_err(motions(r.name.clone()))?))
-        })
+        .map(|(r, rup)| Ok((r.annual_rate, SiteHazard::new(rup, site, gmm)?)))
         .collect::<Result<_>>()?;
     let n = Normal::standard();
     let (mut im, mut rate) = (Vec::new(), Vec::new());
     for i in 0..60 {
         let x = 0.01 * (5.0f64 / 0.01).powf(i as f64 / 59.0);
-        let lam: f64 = preds.iter().map(|(r, p)| r * n.sf((x / p.median).ln() / p.ln_std)).sum();
+        let lam: f64 = preds.iter().map(|(r, h)| r * n.sf((x / h.pgv_median_m_s).ln() / h.pgv_ln_std)).sum();
         if lam < 1e-10 || rate.last().is_some_and(|l| lam >= *l) {
             break;
         }

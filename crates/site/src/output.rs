@@ -11,8 +11,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 fn put(dir: &Path, name: &str, text: &str) -> Result<String> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).map_err(|source| SiteError::Io { path: p.clone(), source })?;
+    rockfrag_assess::io::write_atomic(&dir.join(name), text)?;
     Ok(name.to_string())
 }
 
@@ -51,16 +50,16 @@ pub fn write(s: &SiteAssessment, cmp: &[Comparison], dir: &Path) -> Result<Vec<S
     let mut c = String::from("stripe,pgv_m_s,record,origin,pulse_like,unscaled_pgv_m_s,scale_factor\n");
     for sel in &s.selections {
         for &(i, f) in &sel.picks {
+            let e = &s.pool[i];
             let _ = writeln!(
                 c,
-                "{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{f}",
                 sel.level,
                 sel.level_m_s,
-                s.pool_names[i],
-                origin(s.pool_origin[i]),
-                s.pool_pulse[i],
-                s.pool_pgv[i],
-                f
+                e.name,
+                origin(e.origin),
+                e.pulse_like,
+                e.pgv_m_s
             );
         }
     }

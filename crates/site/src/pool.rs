@@ -45,6 +45,17 @@ pub enum Origin {
     Stripe(usize),
 }
 
+impl Origin {
+    /// Index of the origin in `[recorded, site, batch]` counts.
+    pub fn slot(self) -> usize {
+        match self {
+            Origin::Recorded => 0,
+            Origin::Site => 1,
+            Origin::Stripe(_) => 2,
+        }
+    }
+}
+
 /// A recorded motion offered to the pool.
 #[derive(Debug, Clone)]
 pub struct Recorded {

@@ -52,8 +52,6 @@ pub struct PreparedSite {
     pub records: Vec<Record>,
     /// Their unscaled IMs.
     pub ims: Vec<IntensityMeasures>,
-    /// Pool index of each record.
-    pub pool_index: Vec<usize>,
     /// One task per (stripe, record), with its factor.
     pub tasks: Vec<Task>,
     /// The site's PGV hazard curve (with `--ruptures`).
@@ -85,20 +83,8 @@ pub fn prepare_site(bridge: &AssessBridge, opts: &mut AssessOptions, inp: &SiteI
     }
     let tn = 2.0 * std::f64::consts::PI / bridge.omega_n_rad_s;
     let stripes = make_stripes(&hazard, tn, &opts.stripes.levels, &inp.recorded, &inp.stripes)?;
-    let mut pool_index: Vec<usize> = Vec::new();
-    let mut tasks = Vec::new();
-    for s in &stripes.selections {
-        for &(i, f) in &s.picks {
-            let r = match pool_index.iter().position(|&p| p == i) {
-                Some(r) => r,
-                None => {
-                    pool_index.push(i);
-                    pool_index.len() - 1
-                }
-            };
-            tasks.push(Task { record: r, level: s.level, scale: f, result: None });
-        }
-    }
+    let picks = stripes.selections.iter().flat_map(|s| s.picks.iter().map(move |&(i, f)| (i, s.level, f)));
+    let (pool_index, mut tasks) = tasks_of(picks);
     tasks.sort_by_key(|t| (t.record, t.level));
     let records = pool_index.iter().map(|&i| stripes.pool[i].record.clone()).collect();
     let ims = pool_index.iter().map(|&i| stripes.pool[i].ims.clone()).collect();
@@ -110,17 +96,7 @@ pub fn prepare_site(bridge: &AssessBridge, opts: &mut AssessOptions, inp: &SiteI
         &p_level,
         inp.stripes.n,
     );
-    Ok(PreparedSite {
-        hazard,
-        stripes,
-        records,
-        ims,
-        pool_index,
-        tasks,
-        hazard_curve,
-        bias,
-        prepare_s: t0.elapsed().as_secs_f64(),
-    })
+    Ok(PreparedSite { hazard, stripes, records, ims, tasks, hazard_curve, bias, prepare_s: t0.elapsed().as_secs_f64() })
 }
 
 /// The answer with the other footing.
@@ -152,6 +128,19 @@ pub struct Comparison {
     pub out_of_range: Vec<usize>,
 }
 
+/// A pool motion as the outputs name it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoolEntry {
+    /// Record name.
+    pub name: String,
+    /// Pulse-like.
+    pub pulse_like: bool,
+    /// Where it comes from.
+    pub origin: Origin,
+    /// Unscaled PGV, m/s.
+    pub pgv_m_s: f64,
+}
+
 /// A site's whole assessment.
 #[derive(Debug, Clone, Serialize)]
 pub struct SiteAssessment {
@@ -180,18 +169,9 @@ pub struct SiteAssessment {
     pub other_footing: FootingAnswer,
     /// The scaling bias.
     pub bias: Vec<BiasRow>,
-    /// The pool's records' names by pool index (for `stripes.csv`).
+    /// The pool without its records, by pool index (for `stripes.csv`).
     #[serde(skip)]
-    pub pool_names: Vec<String>,
-    /// Pulse-like flags by pool index.
-    #[serde(skip)]
-    pub pool_pulse: Vec<bool>,
-    /// Origins by pool index.
-    #[serde(skip)]
-    pub pool_origin: Vec<Origin>,
-    /// PGV by pool index, m/s.
-    #[serde(skip)]
-    pub pool_pgv: Vec<f64>,
+    pub pool: Vec<PoolEntry>,
     /// The selected ln Sa (scaled) per stripe and record, for the figure.
     #[serde(skip)]
     pub selected_ln_sa: Vec<Vec<Vec<f64>>>,
@@ -224,7 +204,7 @@ pub fn assess_site(
     let t1 = std::time::Instant::now();
     let mut o2 = opts.clone();
     o2.massless_footing = !opts.massless_footing;
-    let done2 = rerun_rocking(&bridge, &o2, &p.records, &done, o2.massless_footing)?;
+    let done2 = rerun_rocking(&bridge, &o2, &p.records, &done)?;
     let (a2, _) = assemble(bridge.clone(), &label, &p.records, &p.ims, &done2, &o2, &[], 0.0)?;
     let other_footing = FootingAnswer {
         footing: if o2.massless_footing { "massless" } else { "block" }.into(),
@@ -238,11 +218,7 @@ pub fn assess_site(
     let pool = &p.stripes.pool;
     let mut counts = [0usize; 3];
     for m in pool {
-        counts[match m.origin {
-            Origin::Recorded => 0,
-            Origin::Site => 1,
-            Origin::Stripe(_) => 2,
-        }] += 1;
+        counts[m.origin.slot()] += 1;
     }
     let selected_ln_sa = p
         .stripes
@@ -264,10 +240,15 @@ pub fn assess_site(
         assessment: a,
         other_footing,
         bias,
-        pool_names: pool.iter().map(|m| m.record.name.clone()).collect(),
-        pool_pulse: pool.iter().map(|m| m.pulse_like).collect(),
-        pool_origin: pool.iter().map(|m| m.origin).collect(),
-        pool_pgv: pool.iter().map(|m| m.ims.pgv_m_s).collect(),
+        pool: pool
+            .iter()
+            .map(|m| PoolEntry {
+                name: m.record.name.clone(),
+                pulse_like: m.pulse_like,
+                origin: m.origin,
+                pgv_m_s: m.ims.pgv_m_s,
+            })
+            .collect(),
         selected_ln_sa,
         times_s: [p.prepare_s, (t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64(), (t3 - t2).as_secs_f64()],
         hazard: p.hazard,
@@ -285,26 +266,37 @@ pub fn overturned(a: &Assessment) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The records (pool indices, each once, in order of first use) and one task per
+/// (pool index, level, factor) of `picks`, its record indexing the first list.
+fn tasks_of(picks: impl Iterator<Item = (usize, usize, f64)>) -> (Vec<usize>, Vec<Task>) {
+    let mut seen = std::collections::HashMap::new();
+    let mut idx = Vec::new();
+    let tasks = picks
+        .map(|(i, level, scale)| {
+            let record = *seen.entry(i).or_insert_with(|| {
+                idx.push(i);
+                idx.len() - 1
+            });
+            Task { record, level, scale, result: None }
+        })
+        .collect();
+    (idx, tasks)
+}
+
 /// The scaling-bias groups analysed and compared (`bias` module docs).
 fn bias_rows(bridge: &AssessBridge, p: &PreparedSite, opts: &AssessOptions) -> Result<Vec<BiasRow>> {
     if p.bias.is_empty() {
         return Ok(Vec::new());
     }
     let pool = &p.stripes.pool;
-    let mut idx: Vec<usize> = Vec::new();
-    let mut tasks = Vec::new();
     // Task `level` here is the group: 2 g for the scaled, 2 g + 1 for the unscaled.
-    for (g, grp) in p.bias.iter().enumerate() {
-        for (k, list) in [&grp.scaled, &grp.unscaled].into_iter().enumerate() {
-            for &(i, f) in list {
-                let r = idx.iter().position(|&x| x == i).unwrap_or_else(|| {
-                    idx.push(i);
-                    idx.len() - 1
-                });
-                tasks.push(Task { record: r, level: 2 * g + k, scale: f, result: None });
-            }
-        }
-    }
+    let picks = p.bias.iter().enumerate().flat_map(|(g, grp)| {
+        [&grp.scaled, &grp.unscaled]
+            .into_iter()
+            .enumerate()
+            .flat_map(move |(k, list)| list.iter().map(move |&(i, f)| (i, 2 * g + k, f)))
+    });
+    let (idx, tasks) = tasks_of(picks);
     let records: Vec<Record> = idx.iter().map(|&i| pool[i].record.clone()).collect();
     let mut o = opts.clone();
     o.stripes.scale_min = 0.0;

@@ -375,11 +375,7 @@ pub fn match_of(pool: &[PoolMotion], t: &StripeTarget, picks: &[(usize, f64)]) -
     sc.sort_by(f64::total_cmp);
     let mut by = [0usize; 3];
     for &(i, _) in picks {
-        by[match pool[i].origin {
-            Origin::Recorded => 0,
-            Origin::Site => 1,
-            Origin::Stripe(_) => 2,
-        }] += 1;
+        by[pool[i].origin.slot()] += 1;
     }
     let thr = ImOptions::default().threshold_g * STANDARD_GRAVITY_M_S2;
     let cav: Vec<f64> = picks

@@ -67,22 +67,35 @@ fn pulse_probability_against_shahi_baker_2014() {
     }
 }
 
-/// The directivity geometry of a site on the Hayward rupture by hand: the site 5 km
-/// off the trace, beside its midpoint, and the epicentre (-122.12, 37.72) near the
-/// midpoint, so s is a few km and theta near 90 degrees; a site beyond the rupture's
-/// end along strike has s limited to the rupture's half-length.
+/// The directivity geometry by hand: a vertical strike-slip rupture 30 km long running
+/// due north from its epicentre (37 N, 122 W; strike 0). A site 5 km east and 10 km north
+/// of the epicentre has s = 10 km and theta = atan(5 / 10) = 26.565 degrees; one 50 km
+/// north has s limited to the rupture's 30 km and theta = atan(5 / 50) = 5.711 degrees.
+/// (The site is placed in the same local flat frame about the epicentre that the module
+/// uses, 111.195 km a degree, so the values are exact to round-off.) And a site 5.3 km
+/// off the Hayward rupture is at R_rup 5.3 km.
 #[test]
 fn directivity_geometry_by_hand() {
-    let rup = hayward();
-    let near = SiteHazard::new(&rup, Site::parse("-122.1859,37.7165").unwrap(), Gmm::Bssa14).unwrap();
-    assert!((near.distances.rrup_km - 5.3).abs() < 0.2, "{:?}", near.distances);
-    assert!(near.directivity.s_or_d_km < 6.0 && near.directivity.theta_or_phi_deg > 45.0, "{:?}", near.directivity);
-    // 30 km beyond the north-west end along strike (N35.7W).
-    let end = Site::parse("-122.58,38.21").unwrap();
-    let far = SiteHazard::new(&rup, end, Gmm::Bssa14).unwrap();
-    let half = 36.0;
-    assert!((far.directivity.s_or_d_km - half).abs() < 4.0, "{:?}", far.directivity);
-    assert!(far.directivity.theta_or_phi_deg < 10.0, "{:?}", far.directivity);
+    let (lon0, lat0, l_km) = (-122.0f64, 37.0f64, 30.0);
+    let dlat = |km: f64| km / 111.195;
+    let dlon = |km: f64| km / (111.195 * lat0.to_radians().cos());
+    let xml = format!(
+        r#"<nrml xmlns="http://openquake.org/xmlns/nrml/0.5"><singlePlaneRupture><magnitude>7.0</magnitude><rake>180.0</rake>
+<hypocenter lat="{lat0}" lon="{lon0}" depth="5.0"/><planarSurface strike="0.0" dip="90.0">
+<topLeft lon="{lon0}" lat="{lat0}" depth="0.0"/><topRight lon="{lon0}" lat="{top}" depth="0.0"/>
+<bottomLeft lon="{lon0}" lat="{lat0}" depth="12.0"/><bottomRight lon="{lon0}" lat="{top}" depth="12.0"/>
+</planarSurface></singlePlaneRupture></nrml>"#,
+        top = lat0 + dlat(l_km)
+    );
+    let rup = Rupture::parse(&xml, "north.xml").unwrap();
+    for (north, s_km, theta) in [(10.0, 10.0, 26.56505117707799), (50.0, 30.0, 5.710593137499643)] {
+        let site = Site { lon_deg: lon0 + dlon(5.0), lat_deg: lat0 + dlat(north), vs30_m_s: 360.0 };
+        let h = SiteHazard::new(&rup, site, Gmm::Bssa14).unwrap();
+        assert!((h.directivity.s_or_d_km - s_km).abs() < 1e-9, "{north} km north: {:?}", h.directivity);
+        assert!((h.directivity.theta_or_phi_deg - theta).abs() < 1e-9, "{north} km north: {:?}", h.directivity);
+    }
+    let near = SiteHazard::new(&hayward(), Site::parse("-122.1859,37.7165").unwrap(), Gmm::Bssa14).unwrap();
+    assert!((near.distances.rrup_km - 5.3).abs() < 0.1, "{:?}", near.distances);
 }
 
 fn fema() -> Vec<Recorded> {

@@ -64,19 +64,6 @@ impl Default for SiteFlags {
     }
 }
 
-/// The FEMA P695 set as the recorded part of a site's pool, its near-field pulse
-/// records (FEMA P695 Table A-4C, records 1-14) marked pulse-like.
-pub fn fema_recorded() -> Result<Vec<Recorded>> {
-    let suite = rockfrag_motions::embedded_suite()?;
-    suite
-        .into_iter()
-        .map(|s| -> Result<Recorded> {
-            let ims = rockfrag_motions::IntensityMeasures::compute(&s.record, &rockfrag_motions::ImOptions::default())?;
-            Ok(Recorded { pulse_like: s.set == "near-field-pulse", record: s.record, ims })
-        })
-        .collect()
-}
-
 impl SiteFlags {
     /// The comparison sets named by `--site-compare`.
     pub fn compare_sets(&self) -> Result<Vec<(String, MotionSource)>> {
@@ -119,15 +106,19 @@ impl SiteFlags {
             }
             None => None,
         };
+        // The recorded part of the pool: the FEMA P695 set (its near-field pulse records,
+        // FEMA P695 Table A-4C records 1-14, marked pulse-like by their set) or a folder.
         let recorded = match motions {
-            MotionSource::FemaP695 => fema_recorded()?,
-            MotionSource::Dir(_) => {
+            MotionSource::FemaP695 | MotionSource::Dir(_) => {
                 let (n_distinct, n_motions) = crate::StudyConfig::default_study().motion_counts();
                 let set = motion_set::build(motions, n_distinct, n_motions)?;
+                let pulse = set.rows.iter().map(|r| r.get(1).is_some_and(|k| k == "recorded, near-field-pulse"));
+                let pulse: Vec<bool> = pulse.collect();
                 set.records
                     .into_iter()
                     .zip(set.ims)
-                    .map(|(record, ims)| Recorded { record, ims, pulse_like: false })
+                    .zip(pulse)
+                    .map(|((record, ims), pulse_like)| Recorded { record, ims, pulse_like })
                     .collect()
             }
             _ => bail!(
