@@ -11,6 +11,7 @@ mod gmm_cmd;
 mod learn_cmd;
 mod motions_cmd;
 mod output;
+mod network_cmd;
 mod portfolio_cmd;
 mod progress;
 mod sampling_cmd;

@@ -22,6 +22,12 @@ enum PortfolioCommand {
     Risk(RiskArgs),
     /// Join the shards of `portfolio scenario --shard K/N` and write the outputs.
     Merge(MergeArgs),
+    /// Every bridge its own fragility and footing from the study's surrogates (M samples a bridge), HAZUS classes for the rest.
+    Fragility(crate::network_cmd::FragilityArgs),
+    /// Which bridges to retrofit for each budget, on the same correlated fields for every choice.
+    Optimise(crate::network_cmd::OptimiseArgs),
+    /// Direct simulation of chosen bridges on a cluster (--plan), and the merge of their curves (--merge).
+    Assess(crate::network_cmd::NetworkAssessArgs),
 }
 
 /// The inputs and options shared by scenario and risk runs.
@@ -174,6 +180,9 @@ pub fn portfolio(a: PortfolioArgs) -> Result<ExitCode> {
     match a.command {
         PortfolioCommand::Scenario(s) => scenario(s),
         PortfolioCommand::Risk(r) => risk(r),
+        PortfolioCommand::Fragility(f) => crate::network_cmd::fragility(f),
+        PortfolioCommand::Optimise(o) => crate::network_cmd::optimise(o),
+        PortfolioCommand::Assess(a) => crate::network_cmd::assess(a),
         PortfolioCommand::Merge(m) => {
             let (n, files) = request::merge(&m.dir)?;
             writeln!(std::io::stdout(), "merged {n} shards into {}: {}", m.dir.display(), files.join(", "))?;

@@ -292,6 +292,6 @@ fn bad_input_is_refused_before_any_work_and_nothing_is_written() {
         d.join("y").to_str().unwrap(),
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("asbuilt") && err.contains("do not increase"), "{err}");
+    assert!(err.contains("asbuilt") && err.contains("medians of the limit states decrease"), "{err}");
     assert!(!d.join("x").exists() && !d.join("y").exists());
 }

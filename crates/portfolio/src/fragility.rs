@@ -152,9 +152,10 @@ impl FragilityFunction {
                     s.beta
                 ));
             }
-            if k > 0 && s.median <= self.states[k - 1].median {
+            // Equal medians are a state of zero probability (HAZUS's HWB11 has DS1 = DS2).
+            if k > 0 && s.median < self.states[k - 1].median {
                 return Err(invalid!(
-                    "{}: fragility function {}: the medians of the limit states do not increase (state {} has {} {}, state {} has {})",
+                    "{}: fragility function {}: the medians of the limit states decrease (state {} has {} {}, state {} has {})",
                     self.source,
                     self.id,
                     k,
@@ -558,7 +559,7 @@ mod tests {
         let bad = NRML.replace(r#"mean="80""#, r#"mean="30""#);
         let mut s = FragilitySet::default();
         let e = s.add_nrml(&bad, "f.xml").unwrap_err().to_string();
-        assert!(e.contains("do not increase") && e.contains("f.xml:6"), "{e}");
+        assert!(e.contains("medians of the limit states decrease") && e.contains("f.xml:6"), "{e}");
         let bad = NRML.replace(r#"stddev="30""#, r#"stddev="x""#);
         let e = FragilitySet::default().add_nrml(&bad, "f.xml").unwrap_err().to_string();
         assert!(e.starts_with("f.xml:9:") && e.contains("stddev"), "{e}");

@@ -257,7 +257,7 @@ pub fn cantilever_stiffness_n_m(h_m: f64, he_m: f64, ei_nm2: f64) -> f64 {
     ei_nm2 / flex
 }
 
-fn pick<T: Copy>(u: f64, items: &[(T, f64)]) -> T {
+pub(crate) fn pick<T: Copy>(u: f64, items: &[(T, f64)]) -> T {
     let mut acc = 0.0;
     for &(t, s) in items {
         acc += s;
@@ -391,50 +391,69 @@ pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
     // Latin-hypercube strata (every coordinate moved inside the same 1/n interval, from a
     // stream of its own), so every stratum still holds one sample and the ranks, and
     // with them the Iman-Conover correlations, are unchanged; past 50 redraws the column
-    // shape and width are drawn afresh (below). Up to 200 redraws; `redrawn` counts them.
+    // shape and width are drawn afresh (`redraw_within_strata`). `redrawn` counts them.
     let results: Vec<(Bridge, usize)> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let mut s = sample(i, &|d| u[d][i]);
-            let mut last = match properties(&s, cfg) {
-                Ok(props) => return Ok((Bridge { sample: s, props }, 0)),
-                Err(e @ SamplingError::Section { .. }) => e,
-                Err(e) => return Err(e),
-            };
-            let mut r = rand::rngs::StdRng::seed_from_u64(cfg.seed ^ (0x5EED_0000_0000 + i as u64));
-            for attempt in 1..=200 {
-                // After 50 redraws inside the strata, the column's shape and width (the
-                // discrete choices, dimensions 10 and 11) are drawn over their whole
-                // range: a deck too heavy for any column of its stratum gets a column
-                // that can carry it, as a designer would have given it.
-                let free = |d: usize| attempt > 50 && (d == 10 || d == 11);
-                let v: Vec<f64> = (0..LHS_DIMENSIONS)
-                    .map(|d| {
-                        let x: f64 = rand::RngExt::random(&mut r);
-                        if free(d) {
-                            x
-                        } else {
-                            let k = (u[d][i] * n as f64).floor().min(n as f64 - 1.0);
-                            (k + x) / n as f64
-                        }
-                    })
-                    .collect();
-                s = sample(i, &|d| v[d]);
-                match properties(&s, cfg) {
-                    Ok(props) => return Ok((Bridge { sample: s, props }, attempt)),
-                    Err(e @ SamplingError::Section { .. }) => last = e,
-                    Err(e) => return Err(e),
-                }
-            }
-            Err(SamplingError::Invalid {
+            redraw_within_strata(&u, i, cfg.seed, &|v| {
+                let s = sample(i, v);
+                properties(&s, cfg).map(|props| Bridge { sample: s, props })
+            })
+            .map_err(|e| SamplingError::Invalid {
                 what: "population".to_string(),
-                reason: format!("bridge {i} stays infeasible after 200 redraws within its strata: {last}"),
+                reason: format!("bridge {i} {e}"),
             })
         })
         .collect::<Result<Vec<_>>>()?;
     let redrawn = results.iter().filter(|(_, a)| *a > 0).map(|(b, a)| (b.sample.bridge_id, *a)).collect();
     let bridges = results.into_iter().map(|(b, _)| b).collect();
     Ok(Population { bridges, max_rank_correlation_before: before, max_rank_correlation_after: after, redrawn })
+}
+
+/// Point `i` of the Latin hypercube `u` (dimensions x points) through `make`, or, when
+/// its column cannot carry its own axial load (the section analysis finds no
+/// equilibrium: `SamplingError::Section`), redrawn within its own strata (every
+/// coordinate moved inside the same 1/n interval, from a stream of its own seeded by
+/// `seed` and `i`), so every stratum still holds one sample and the ranks, and with
+/// them the Iman-Conover correlations, are unchanged; past 50 redraws the column shape
+/// and width (the discrete choices, dimensions 10 and 11) are drawn over their whole
+/// range: a deck too heavy for any column of its stratum gets a column that can carry
+/// it, as a designer would have given it. Up to 200 redraws; returns the result and the
+/// redraws it took. Other errors pass through; 200 failed redraws are an error whose
+/// text starts "stays infeasible".
+pub(crate) fn redraw_within_strata<T>(
+    u: &[Vec<f64>],
+    i: usize,
+    seed: u64,
+    make: &dyn Fn(&dyn Fn(usize) -> f64) -> Result<T>,
+) -> std::result::Result<(T, usize), String> {
+    let n = u.first().map(Vec::len).unwrap_or(1);
+    let mut last = match make(&|d| u[d][i]) {
+        Ok(t) => return Ok((t, 0)),
+        Err(e @ SamplingError::Section { .. }) => e,
+        Err(e) => return Err(e.to_string()),
+    };
+    let mut r = rand::rngs::StdRng::seed_from_u64(seed ^ (0x5EED_0000_0000 + i as u64));
+    for attempt in 1..=200 {
+        let free = |d: usize| attempt > 50 && (d == 10 || d == 11);
+        let v: Vec<f64> = (0..LHS_DIMENSIONS)
+            .map(|d| {
+                let x: f64 = rand::RngExt::random(&mut r);
+                if free(d) {
+                    x
+                } else {
+                    let k = (u[d][i] * n as f64).floor().min(n as f64 - 1.0);
+                    (k + x) / n as f64
+                }
+            })
+            .collect();
+        match make(&|d| v[d]) {
+            Ok(t) => return Ok((t, attempt)),
+            Err(e @ SamplingError::Section { .. }) => last = e,
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    Err(format!("stays infeasible after 200 redraws within its strata: {last}"))
 }
 
 /// (5 %, 50 %, 95 %) quantiles of `x` (linear interpolation between order statistics).

@@ -23,6 +23,7 @@ mod config;
 mod design;
 mod dist;
 mod error;
+mod given;
 mod lhs;
 mod section;
 
@@ -34,5 +35,6 @@ pub use config::{Assumptions, ColumnSpec, DEFAULT_POPULATION_RON, Decorrelation,
 pub use design::{Case, Design, DesignConfig, Motion, ScaleGroup, build_design, build_design_from_list};
 pub use dist::Dist;
 pub use error::{Result, SamplingError};
+pub use given::{Given, GivenColumn, GivenSample, sample_given};
 pub use lhs::{iman_conover, latin_hypercube, max_abs_rank_correlation};
 pub use section::{ColumnSection, ConcreteModel, FIBRE_LAYERS, MomentCurvature, Shape};

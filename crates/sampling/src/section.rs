@@ -485,7 +485,26 @@ impl ColumnSection {
 
     /// Moment-curvature analysis under axial load `axial_n` (compression positive, N).
     pub fn moment_curvature(&self, axial_n: f64) -> Result<MomentCurvature> {
+        self.analyse(axial_n, false)
+    }
+
+    /// The cracked flexural rigidity M_n / phi_y of the idealised curve (Caltrans SDC
+    /// 2.0, section 5.6.1; the population's `Caltrans` stiffness) under `axial_n`, N m^2,
+    /// from the same march stopped once the nominal point is bracketed and located with
+    /// 30 bisections instead of 40 (about 3 times faster; the curvatures agree to 1e-9
+    /// relative, `M_n` is the curve's peak when that comes first, as in
+    /// [`ColumnSection::moment_curvature`]). For many samples of a bridge
+    /// (`rockfrag portfolio fragility`), where the ultimate point is not needed.
+    pub fn cracked_rigidity_nm2(&self, axial_n: f64) -> Result<f64> {
+        let mc = self.analyse(axial_n, true)?;
+        Ok(mc.nominal_moment_nm / mc.yield_curvature_1_m)
+    }
+
+    /// The march of [`ColumnSection::moment_curvature`]; `to_nominal` stops it at the
+    /// nominal point (the ultimate fields are then the nominal point's).
+    fn analyse(&self, axial_n: f64, to_nominal: bool) -> Result<MomentCurvature> {
         self.validate()?;
+        let bisections = if to_nominal { 30 } else { 40 };
         let fib = self.fibers(120);
         let ec = 4700.0 * (self.fc_pa / 1e6).sqrt() * 1e6;
         let (fcc, ecc, ecu) = self.confinement();
@@ -565,7 +584,7 @@ impl ColumnSection {
         let fail = |what: &str| invalid("section", format!("no axial equilibrium {what} (axial load {axial_n} N)"));
         // Find phi where g(phi) crosses 0 by bisection on [a, b].
         let locate = |g: &dyn Fn(f64, f64, f64) -> f64, mut a: f64, mut b: f64| -> Result<(f64, f64)> {
-            for _ in 0..40 {
+            for _ in 0..bisections {
                 let mid = 0.5 * (a + b);
                 let (e0, _) = solve(mid).ok_or_else(|| fail("while locating a limit state"))?;
                 let (ct, cc, st) = strains(e0, mid);
@@ -597,16 +616,28 @@ impl ColumnSection {
                 ult_b = Some((prev, phi));
                 break;
             }
+            if to_nominal && fy_b.is_some() && nom_b.is_some() {
+                break;
+            }
             prev = phi;
             phi += dphi;
         }
         let (a, b) = fy_b.ok_or_else(|| fail("before first yield"))?;
         let (phi_fy, m_fy) = locate(&first_yield, a, b)?;
-        let (a, b) = ult_b.ok_or_else(|| fail("before the ultimate strain"))?;
-        let (phi_u, m_u) = locate(&ultimate, a, b)?;
-        let (phi_n, m_n) = match nom_b {
-            Some((a, b)) => locate(&nominal, a, b)?,
-            None => (phi_u, m_u),
+        let (phi_u, m_u, phi_n, m_n) = match (to_nominal, nom_b) {
+            (true, Some((a, b))) => {
+                let (phi_n, m_n) = locate(&nominal, a, b)?;
+                (phi_n, m_n, phi_n, m_n)
+            }
+            _ => {
+                let (a, b) = ult_b.ok_or_else(|| fail("before the ultimate strain"))?;
+                let (phi_u, m_u) = locate(&ultimate, a, b)?;
+                let (phi_n, m_n) = match nom_b {
+                    Some((a, b)) => locate(&nominal, a, b)?,
+                    None => (phi_u, m_u),
+                };
+                (phi_u, m_u, phi_n, m_n)
+            }
         };
         let _ = phi_n;
         let (peak_phi, peak_m) = curve.iter().cloned().fold((0.0, 0.0), |a, p| if p.1 > a.1 { p } else { a });

@@ -1,0 +1,283 @@
+//! `rockfrag portfolio assess --design DIR --bridges chosen.csv --plan hyperqueue|slurm`:
+//! direct simulation where it matters (issue 40 part 3). One task per bridge runs
+//! `rockfrag assess` of that bridge (its median sample by w_n among the M samples of
+//! `portfolio fragility`, written as a bridge file `bridges/ID.ron`: one direct
+//! assessment per bridge rather than M, which would cost M times as much; the other
+//! samples' spread stays the surrogates'), with the assessment options given after
+//! `--` (records, stripes, alphas ...) and `--export nrml`. Then `rockfrag portfolio
+//! assess --merge PLAN` puts each bridge's directly simulated functions into a copy of
+//! the design's `fragility.xml` in place of the surrogate ones (`{id}_asbuilt`, and
+//! `{id}_rocking_aXpXXXX` at the alphas of both), and `merged.csv` says how far each
+//! median moved. The optimiser can then be rerun on the merged file.
+
+use crate::design::rocking_taxonomy;
+use crate::error::{Result, invalid, parse_err, read_text, write_text};
+use crate::known::read_known;
+use rockfrag_portfolio::{FragilitySet, Inventory, InventoryDefaults};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The plan file that the merge reads.
+pub const PLAN_FILE: &str = "assess_plan.json";
+
+fn sh(s: &str) -> String {
+    format!("'{}'", s.replace('\'', r"'\''"))
+}
+
+/// The bridge ids of a `chosen.csv` (at its largest budget) or of any CSV with an `id`
+/// column (every row).
+pub fn read_bridges(path: &Path) -> Result<Vec<String>> {
+    let src = path.display().to_string();
+    let text = read_text(path)?;
+    let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
+    let h = rdr.headers().map_err(|e| parse_err(&src, 1, e.to_string()))?.clone();
+    let id = h.iter().position(|c| c == "id").ok_or_else(|| parse_err(&src, 1, "needs an id column"))?;
+    let budget = h.iter().position(|c| c == "budget");
+    let mut rows = Vec::new();
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| parse_err(&src, k + 2, e.to_string()))?;
+        let b = budget.and_then(|b| rec.get(b)).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+        rows.push((b, rec.get(id).unwrap_or("").to_string()));
+    }
+    let top = rows.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
+    let mut seen = BTreeSet::new();
+    let ids: Vec<String> = rows.into_iter().filter(|r| r.0 == top).map(|r| r.1).filter(|i| seen.insert(i.clone())).collect();
+    if ids.is_empty() {
+        return Err(invalid!("{src}: no bridges"));
+    }
+    Ok(ids)
+}
+
+/// Writes the bridge files, the plan file and the scripts into `out`; returns how to
+/// submit. `design` is the `portfolio fragility` directory, `assess_args` the options
+/// each `rockfrag assess` gets.
+pub fn write_plan(design: &Path, ids: &[String], engine: &str, assess_args: &[String], out: &Path, exe: &Path) -> Result<String> {
+    if engine != "hyperqueue" && engine != "slurm" {
+        return Err(invalid!("--plan {engine:?}: the engines are hyperqueue and slurm"));
+    }
+    let summary: serde_json::Value = serde_json::from_str(&read_text(&design.join("summary.json"))?)
+        .map_err(|e| invalid!("{}: {e}", design.join("summary.json").display()))?;
+    let m = summary["samples_per_bridge"].as_u64().ok_or_else(|| invalid!("{}: no samples_per_bridge", design.display()))? as usize;
+    let seed = summary["seed"].as_u64().ok_or_else(|| invalid!("{}: no seed", design.display()))?;
+    let inv = Inventory::read(&design.join("inventory.csv"), &InventoryDefaults::default())?;
+    let known = read_known(&inv)?;
+    let pop = rockfrag_sampling::PopulationConfig::study_default();
+    let bridges = out.join("bridges");
+    std::fs::create_dir_all(&bridges).map_err(|source| crate::NetworkError::Io { path: bridges.clone(), source })?;
+    let dir = std::fs::canonicalize(out).map_err(|source| crate::NetworkError::Io { path: out.to_path_buf(), source })?;
+    for id in ids {
+        let i = inv.bridges.iter().position(|b| &b.id == id).ok_or_else(|| invalid!("bridge {id:?} is not in {}", inv.source))?;
+        let samples = rockfrag_sampling::sample_given(&pop, &known[i].given, m, rockfrag_learn::seed::stream_seed(seed, i as u64))?;
+        let mut by_wn: Vec<(f64, usize)> = samples.iter().enumerate().map(|(k, s)| ((s.k_cracked_n_m / s.mass_kg).sqrt(), k)).collect();
+        by_wn.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let s = &samples[by_wn[by_wn.len() / 2].1];
+        let spec = rockfrag_assess::bridge::BridgeSpec {
+            name: id.clone(),
+            column: rockfrag_sampling::column_section(&s.sample, &pop.assumptions),
+            column_height_m: s.sample.h_m,
+            he_m: s.he_m,
+            deck_mass_kg: s.mass_kg,
+            zeta: s.sample.zeta,
+            footing: rockfrag_assess::bridge::FootingSpec::Block {
+                height_m: pop.assumptions.footing_height_m,
+                unit_weight_kn_m3: pop.assumptions.concrete_unit_weight_kn_m3,
+            },
+        };
+        let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default()).map_err(|e| invalid!("{e}"))?;
+        write_text(&bridges.join(format!("{id}.ron")), &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"))?;
+    }
+    let d = dir.display().to_string();
+    let design_abs = std::fs::canonicalize(design).map_err(|source| crate::NetworkError::Io { path: design.to_path_buf(), source })?;
+    let plan = serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args});
+    write_text(&dir.join(PLAN_FILE), &(serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"))?;
+    let task = |id_var: &str| {
+        let args: Vec<String> = assess_args.iter().map(|a| sh(a)).collect();
+        format!(
+            "{} assess --quiet --overwrite --bridge {}/bridges/{id_var}.ron --export nrml --out {}/runs/{id_var} {}",
+            sh(&exe.display().to_string()),
+            sh(&d),
+            sh(&d),
+            args.join(" ")
+        )
+    };
+    let ids_file = dir.join("bridges.txt");
+    write_text(&ids_file, &(ids.join("\n") + "\n"))?;
+    let merge = format!("{} portfolio assess --merge {}", sh(&exe.display().to_string()), sh(&d));
+    let p = dir.join("plan");
+    std::fs::create_dir_all(&p).map_err(|source| crate::NetworkError::Io { path: p.clone(), source })?;
+    let n = ids.len();
+    let line = |var: &str| format!("id=$(sed -n \"$(({var} + 1))p\" {})\n{}", sh(&ids_file.display().to_string()), task("$id"));
+    if engine == "hyperqueue" {
+        let text = format!(
+            "#!/usr/bin/env bash\n# rockfrag portfolio assess: {n} bridge tasks on HyperQueue, then the merge.\nset -euo pipefail\n\
+hq submit --wait --array 0-{} -- bash -c {}\n{merge}\n",
+            n - 1,
+            sh(&line("$HQ_TASK_ID"))
+        );
+        write_text(&p.join("hq_submit.sh"), &text)?;
+        let args: Vec<String> = assess_args.iter().map(|a| format!("{a:?}")).collect();
+        let py = format!(
+            r#"#!/usr/bin/env python3
+"""rockfrag portfolio assess on HyperQueue: {n} bridge tasks, then the merge.
+
+Written by `rockfrag portfolio assess --plan hyperqueue`. Without --server-dir it starts
+a local HyperQueue cluster (the `hyperqueue` package from PyPI) with --workers workers.
+"""
+import argparse
+import subprocess
+import sys
+
+from hyperqueue import Client, Job
+from hyperqueue.cluster import LocalCluster, WorkerConfig
+
+EXE = {exe:?}
+OUT = {d:?}
+IDS = {ids:?}
+ARGS = [{args}]
+
+
+def run(client):
+    job = Job()
+    for i in IDS:
+        job.program(
+            [EXE, "assess", "--quiet", "--overwrite", "--bridge", f"{{OUT}}/bridges/{{i}}.ron", "--export", "nrml",
+             "--out", f"{{OUT}}/runs/{{i}}"] + ARGS,
+            stdout=f"{{OUT}}/plan/hq-{{i}}.out",
+            stderr=f"{{OUT}}/plan/hq-{{i}}.err",
+        )
+    submitted = client.submit(job)
+    client.wait_for_jobs([submitted], raise_on_error=False)
+    failed = client.get_failed_tasks(submitted)
+    if failed:
+        sys.exit(f"bridge tasks {{sorted(failed)}} failed (see {{OUT}}/plan)")
+    subprocess.run([EXE, "portfolio", "assess", "--merge", OUT], check=True)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--server-dir", help="the server directory of a running HyperQueue server")
+    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster")
+    a = p.parse_args()
+    if a.server_dir:
+        run(Client(a.server_dir))
+        return
+    with LocalCluster() as cluster:
+        for _ in range(a.workers):
+            cluster.start_worker(WorkerConfig(cores=1))
+        run(cluster.client())
+
+
+if __name__ == "__main__":
+    main()
+"#,
+            exe = exe.display().to_string(),
+            ids = ids,
+            args = args.join(", "),
+        );
+        write_text(&p.join("hq_submit.py"), &py)?;
+        Ok(format!(
+            "submit with: python3 {q}/hq_submit.py (a local cluster, or --server-dir DIR) or bash {q}/hq_submit.sh (a running server)",
+            q = p.display()
+        ))
+    } else {
+        let tasks = format!(
+            "#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-assess\n#SBATCH --array=0-{}\n#SBATCH --output={d}/plan/bridge-%a.log\nset -euo pipefail\n{}\n",
+            n - 1,
+            line("$SLURM_ARRAY_TASK_ID")
+        );
+        let merge_sb = format!("#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-assess-merge\n#SBATCH --output={d}/plan/merge.log\nset -euo pipefail\n{merge}\n");
+        let submit = format!(
+            "#!/usr/bin/env bash\nset -euo pipefail\njid=$(sbatch --parsable {q}/bridges.sbatch)\nsbatch --dependency=afterok:$jid {q}/merge.sbatch\n",
+            q = sh(&p.display().to_string())
+        );
+        write_text(&p.join("bridges.sbatch"), &tasks)?;
+        write_text(&p.join("merge.sbatch"), &merge_sb)?;
+        write_text(&p.join("submit.sh"), &submit)?;
+        Ok(format!("submit with: bash {}/submit.sh", p.display()))
+    }
+}
+
+/// One function replaced by the merge.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Replaced {
+    /// Bridge id.
+    pub id: String,
+    /// The taxonomy.
+    pub taxonomy: String,
+    /// Per state: (surrogate median, direct median), m/s.
+    pub medians: Vec<(f64, f64)>,
+}
+
+/// Merges the directly simulated functions of the plan in `dir` into
+/// `dir/fragility.xml` (module docs); returns what was replaced.
+pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
+    let plan: serde_json::Value = serde_json::from_str(&read_text(&dir.join(PLAN_FILE))?)
+        .map_err(|e| invalid!("{}: {e}", dir.join(PLAN_FILE).display()))?;
+    let design = PathBuf::from(plan["design"].as_str().unwrap_or(""));
+    let ids: Vec<String> =
+        plan["bridges"].as_array().map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect()).unwrap_or_default();
+    let text = read_text(&design.join("fragility.xml"))?;
+    let mut base = FragilitySet::default();
+    base.add_nrml(&text, &design.join("fragility.xml").display().to_string())?;
+    let mut replaced = Vec::new();
+    let mut new_fn: BTreeMap<String, rockfrag_portfolio::FragilityFunction> = BTreeMap::new();
+    for id in &ids {
+        let f = dir.join("runs").join(id).join("fragility.xml");
+        let mut direct = FragilitySet::default();
+        direct.add_file(&f).map_err(|e| invalid!("bridge {id}: its assessment {} is missing or unreadable ({e}); did its task run?", f.display()))?;
+        for (tax, func) in &direct.functions {
+            let name = if tax == "asbuilt" {
+                format!("{id}_asbuilt")
+            } else if let Some(a) = tax.strip_prefix("rocking_a") {
+                let alpha: f64 = a.replace('p', ".").parse().map_err(|_| invalid!("{}: function {tax}", f.display()))?;
+                rocking_taxonomy(id, alpha)
+            } else {
+                continue;
+            };
+            let Some(old) = base.functions.get(&name) else { continue };
+            replaced.push(Replaced {
+                id: id.clone(),
+                taxonomy: name.clone(),
+                medians: old.states.iter().zip(&func.states).map(|(o, n)| (o.median, n.median)).collect(),
+            });
+            new_fn.insert(name.clone(), rockfrag_portfolio::FragilityFunction { id: name, ..func.clone() });
+        }
+    }
+    // Rewrite the design's NRML with the replaced functions' parameters.
+    let mut out = String::new();
+    let mut skip = false;
+    for line in text.lines() {
+        if let Some(id) = line.trim().strip_prefix("<fragilityFunction id=\"").and_then(|r| r.split('"').next())
+            && let Some(f) = new_fn.get(id)
+        {
+            skip = true;
+            let _ = writeln!(out, "    <fragilityFunction id=\"{id}\" format=\"continuous\" shape=\"logncdf\">");
+            let _ = writeln!(out, "      <imls imt=\"PGV\" minIML=\"0.001\" maxIML=\"1000.0\"/>");
+            for (k, s) in f.states.iter().enumerate() {
+                let mean = s.median * 100.0 * (s.beta * s.beta / 2.0).exp();
+                let sd = mean * ((s.beta * s.beta).exp() - 1.0).sqrt();
+                let _ = writeln!(out, "      <params ls=\"ds{}\" mean=\"{mean:?}\" stddev=\"{sd:?}\"/>", k + 1);
+            }
+            out += "    </fragilityFunction>\n";
+            continue;
+        }
+        if skip {
+            if line.trim() == "</fragilityFunction>" {
+                skip = false;
+            }
+            continue;
+        }
+        out += line;
+        out.push('\n');
+    }
+    write_text(&dir.join("fragility.xml"), &out)?;
+    let mut csv = String::from("id,taxonomy,ds,surrogate_median_m_s,direct_median_m_s,ratio\n");
+    for r in &replaced {
+        for (k, (a, b)) in r.medians.iter().enumerate() {
+            let _ = writeln!(csv, "{},{},ds{},{a:?},{b:?},{:?}", r.id, r.taxonomy, k + 1, b / a);
+        }
+    }
+    write_text(&dir.join("merged.csv"), &csv)?;
+    Ok(replaced)
+}
