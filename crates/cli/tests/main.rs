@@ -7,6 +7,7 @@ mod column;
 mod gmm;
 mod motion_sets;
 mod motion_store;
+mod network;
 mod new_user;
 mod outdir;
 mod portfolio;

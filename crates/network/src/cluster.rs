@@ -42,7 +42,8 @@ pub fn read_bridges(path: &Path) -> Result<Vec<String>> {
     }
     let top = rows.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
     let mut seen = BTreeSet::new();
-    let ids: Vec<String> = rows.into_iter().filter(|r| r.0 == top).map(|r| r.1).filter(|i| seen.insert(i.clone())).collect();
+    let ids: Vec<String> =
+        rows.into_iter().filter(|r| r.0 == top).map(|r| r.1).filter(|i| seen.insert(i.clone())).collect();
     if ids.is_empty() {
         return Err(invalid!("{src}: no bridges"));
     }
@@ -52,24 +53,44 @@ pub fn read_bridges(path: &Path) -> Result<Vec<String>> {
 /// Writes the bridge files, the plan file and the scripts into `out`; returns how to
 /// submit. `design` is the `portfolio fragility` directory, `assess_args` the options
 /// each `rockfrag assess` gets.
-pub fn write_plan(design: &Path, ids: &[String], engine: &str, assess_args: &[String], out: &Path, exe: &Path) -> Result<String> {
+pub fn write_plan(
+    design: &Path,
+    ids: &[String],
+    engine: &str,
+    assess_args: &[String],
+    out: &Path,
+    exe: &Path,
+) -> Result<String> {
     if engine != "hyperqueue" && engine != "slurm" {
         return Err(invalid!("--plan {engine:?}: the engines are hyperqueue and slurm"));
     }
     let summary: serde_json::Value = serde_json::from_str(&read_text(&design.join("summary.json"))?)
         .map_err(|e| invalid!("{}: {e}", design.join("summary.json").display()))?;
-    let m = summary["samples_per_bridge"].as_u64().ok_or_else(|| invalid!("{}: no samples_per_bridge", design.display()))? as usize;
+    let m = summary["samples_per_bridge"]
+        .as_u64()
+        .ok_or_else(|| invalid!("{}: no samples_per_bridge", design.display()))? as usize;
     let seed = summary["seed"].as_u64().ok_or_else(|| invalid!("{}: no seed", design.display()))?;
     let inv = Inventory::read(&design.join("inventory.csv"), &InventoryDefaults::default())?;
     let known = read_known(&inv)?;
     let pop = rockfrag_sampling::PopulationConfig::study_default();
     let bridges = out.join("bridges");
     std::fs::create_dir_all(&bridges).map_err(|source| crate::NetworkError::Io { path: bridges.clone(), source })?;
-    let dir = std::fs::canonicalize(out).map_err(|source| crate::NetworkError::Io { path: out.to_path_buf(), source })?;
+    let dir =
+        std::fs::canonicalize(out).map_err(|source| crate::NetworkError::Io { path: out.to_path_buf(), source })?;
     for id in ids {
-        let i = inv.bridges.iter().position(|b| &b.id == id).ok_or_else(|| invalid!("bridge {id:?} is not in {}", inv.source))?;
-        let samples = rockfrag_sampling::sample_given(&pop, &known[i].given, m, rockfrag_learn::seed::stream_seed(seed, i as u64))?;
-        let mut by_wn: Vec<(f64, usize)> = samples.iter().enumerate().map(|(k, s)| ((s.k_cracked_n_m / s.mass_kg).sqrt(), k)).collect();
+        let i = inv
+            .bridges
+            .iter()
+            .position(|b| &b.id == id)
+            .ok_or_else(|| invalid!("bridge {id:?} is not in {}", inv.source))?;
+        let samples = rockfrag_sampling::sample_given(
+            &pop,
+            &known[i].given,
+            m,
+            rockfrag_learn::seed::stream_seed(seed, i as u64),
+        )?;
+        let mut by_wn: Vec<(f64, usize)> =
+            samples.iter().enumerate().map(|(k, s)| ((s.k_cracked_n_m / s.mass_kg).sqrt(), k)).collect();
         by_wn.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let s = &samples[by_wn[by_wn.len() / 2].1];
         let spec = rockfrag_assess::bridge::BridgeSpec {
@@ -85,10 +106,14 @@ pub fn write_plan(design: &Path, ids: &[String], engine: &str, assess_args: &[St
             },
         };
         let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default()).map_err(|e| invalid!("{e}"))?;
-        write_text(&bridges.join(format!("{id}.ron")), &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"))?;
+        write_text(
+            &bridges.join(format!("{id}.ron")),
+            &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"),
+        )?;
     }
     let d = dir.display().to_string();
-    let design_abs = std::fs::canonicalize(design).map_err(|source| crate::NetworkError::Io { path: design.to_path_buf(), source })?;
+    let design_abs = std::fs::canonicalize(design)
+        .map_err(|source| crate::NetworkError::Io { path: design.to_path_buf(), source })?;
     let plan = serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args});
     write_text(&dir.join(PLAN_FILE), &(serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"))?;
     let task = |id_var: &str| {
@@ -107,7 +132,9 @@ pub fn write_plan(design: &Path, ids: &[String], engine: &str, assess_args: &[St
     let p = dir.join("plan");
     std::fs::create_dir_all(&p).map_err(|source| crate::NetworkError::Io { path: p.clone(), source })?;
     let n = ids.len();
-    let line = |var: &str| format!("id=$(sed -n \"$(({var} + 1))p\" {})\n{}", sh(&ids_file.display().to_string()), task("$id"));
+    let line = |var: &str| {
+        format!("id=$(sed -n \"$(({var} + 1))p\" {})\n{}", sh(&ids_file.display().to_string()), task("$id"))
+    };
     if engine == "hyperqueue" {
         let text = format!(
             "#!/usr/bin/env bash\n# rockfrag portfolio assess: {n} bridge tasks on HyperQueue, then the merge.\nset -euo pipefail\n\
@@ -186,7 +213,9 @@ if __name__ == "__main__":
             n - 1,
             line("$SLURM_ARRAY_TASK_ID")
         );
-        let merge_sb = format!("#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-assess-merge\n#SBATCH --output={d}/plan/merge.log\nset -euo pipefail\n{merge}\n");
+        let merge_sb = format!(
+            "#!/usr/bin/env bash\n#SBATCH --job-name=rockfrag-assess-merge\n#SBATCH --output={d}/plan/merge.log\nset -euo pipefail\n{merge}\n"
+        );
         let submit = format!(
             "#!/usr/bin/env bash\nset -euo pipefail\njid=$(sbatch --parsable {q}/bridges.sbatch)\nsbatch --dependency=afterok:$jid {q}/merge.sbatch\n",
             q = sh(&p.display().to_string())
@@ -215,8 +244,10 @@ pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
     let plan: serde_json::Value = serde_json::from_str(&read_text(&dir.join(PLAN_FILE))?)
         .map_err(|e| invalid!("{}: {e}", dir.join(PLAN_FILE).display()))?;
     let design = PathBuf::from(plan["design"].as_str().unwrap_or(""));
-    let ids: Vec<String> =
-        plan["bridges"].as_array().map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect()).unwrap_or_default();
+    let ids: Vec<String> = plan["bridges"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect())
+        .unwrap_or_default();
     let text = read_text(&design.join("fragility.xml"))?;
     let mut base = FragilitySet::default();
     base.add_nrml(&text, &design.join("fragility.xml").display().to_string())?;
@@ -225,12 +256,15 @@ pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
     for id in &ids {
         let f = dir.join("runs").join(id).join("fragility.xml");
         let mut direct = FragilitySet::default();
-        direct.add_file(&f).map_err(|e| invalid!("bridge {id}: its assessment {} is missing or unreadable ({e}); did its task run?", f.display()))?;
+        direct.add_file(&f).map_err(|e| {
+            invalid!("bridge {id}: its assessment {} is missing or unreadable ({e}); did its task run?", f.display())
+        })?;
         for (tax, func) in &direct.functions {
             let name = if tax == "asbuilt" {
                 format!("{id}_asbuilt")
             } else if let Some(a) = tax.strip_prefix("rocking_a") {
-                let alpha: f64 = a.replace('p', ".").parse().map_err(|_| invalid!("{}: function {tax}", f.display()))?;
+                let alpha: f64 =
+                    a.replace('p', ".").parse().map_err(|_| invalid!("{}: function {tax}", f.display()))?;
                 rocking_taxonomy(id, alpha)
             } else {
                 continue;

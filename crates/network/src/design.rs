@@ -141,7 +141,8 @@ pub fn design_network(
             }
             let hazard = match ruptures {
                 Some((list, rups)) => {
-                    let site = rockfrag_site::hazard::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
+                    let site =
+                        rockfrag_site::hazard::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
                     rockfrag_site::hazard::hazard_curve(list, rups, site, options.gmm)
                         .map_err(|e| invalid!("bridge {} (line {}): its hazard curve: {e}", b.id, b.line))?
                 }
@@ -150,7 +151,8 @@ pub fn design_network(
             one_bridge(&b.id, k, i, &hazard, &caps, &levels, &options)
         })
         .collect::<Result<_>>()?;
-    let used: std::collections::BTreeSet<&str> = bridges.iter().filter(|b| !b.in_class).map(|b| b.taxonomy.as_str()).collect();
+    let used: std::collections::BTreeSet<&str> =
+        bridges.iter().filter(|b| !b.in_class).map(|b| b.taxonomy.as_str()).collect();
     let hazus = hazus.iter().filter(|h| used.contains(h.class.as_str())).cloned().collect();
     Ok(NetworkDesign { inventory, bridges, hazus, known, options })
 }
@@ -175,18 +177,22 @@ fn one_bridge(
                 ColumnRoute::Scaled => surrogate::HYSTERETIC_OVER_CRACKED * (s.k_cracked_n_m / s.mass_kg).sqrt(),
                 ColumnRoute::Calibrated => {
                     let section = rockfrag_sampling::column_section(&s.sample, a);
-                    rockfrag_assess::bridge::calibrated_column(&section, s.he_m, s.mass_kg, s.sample.zeta, Default::default())
-                        .map_err(|e| invalid!("bridge {id}: the calibrated column of sample {}: {e}", s.sample.bridge_id))?
-                        .omega_n_rad_s
+                    rockfrag_assess::bridge::calibrated_column(
+                        &section,
+                        s.he_m,
+                        s.mass_kg,
+                        s.sample.zeta,
+                        Default::default(),
+                    )
+                    .map_err(|e| invalid!("bridge {id}: the calibrated column of sample {}: {e}", s.sample.bridge_id))?
+                    .omega_n_rad_s
                 }
             };
             Ok(surrogate::sample_case(s, wn, a))
         })
         .collect::<Result<_>>()?;
-    let curves: Vec<_> = cases
-        .iter()
-        .map(|c| surrogate::sample_curves(&o.models, caps, c, &o.alphas, levels))
-        .collect::<Result<_>>()?;
+    let curves: Vec<_> =
+        cases.iter().map(|c| surrogate::sample_curves(&o.models, caps, c, &o.alphas, levels)).collect::<Result<_>>()?;
     let band = surrogate::band(&curves);
     let mut fit_error: f64 = 0.0;
     let mut fits: Vec<Vec<(f64, f64)>> = band
@@ -219,7 +225,9 @@ fn one_bridge(
     let footing_volume_m3 = o
         .alphas
         .iter()
-        .map(|al| samples.iter().map(|s| (2.0 * s.he_m * al.tan()).powi(2) * a.footing_height_m).sum::<f64>() / n * bents)
+        .map(|al| {
+            samples.iter().map(|s| (2.0 * s.he_m * al.tan()).powi(2) * a.footing_height_m).sum::<f64>() / n * bents
+        })
         .collect();
     let asbuilt = fits.remove(0);
     Ok(BridgeDesign {

@@ -48,7 +48,9 @@ pub const DESCRIPTION: &str = "rockfrag portfolio fragility: every in-class brid
 
 /// `fragility.xml` text.
 pub fn nrml(d: &NetworkDesign) -> String {
-    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nrml xmlns=\"http://openquake.org/xmlns/nrml/0.5\">\n");
+    let mut s = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nrml xmlns=\"http://openquake.org/xmlns/nrml/0.5\">\n",
+    );
     s += "  <fragilityModel id=\"rockfrag_network\" assetCategory=\"buildings\" lossCategory=\"structural\">\n";
     let _ = writeln!(s, "    <description>{DESCRIPTION}</description>");
     s += "    <limitStates>ds1 ds2 ds3 ds4</limitStates>\n";
@@ -57,7 +59,8 @@ pub fn nrml(d: &NetworkDesign) -> String {
         .iter()
         .map(|h| (h.class.clone(), h.function.imt, h.function.states.iter().map(|l| (l.median, l.beta)).collect()))
         .collect();
-    let mut all: Vec<(String, Imt, &[(f64, f64)])> = functions(d).into_iter().map(|f| (f.id, f.imt, f.states)).collect();
+    let mut all: Vec<(String, Imt, &[(f64, f64)])> =
+        functions(d).into_iter().map(|f| (f.id, f.imt, f.states)).collect();
     all.extend(hazus.iter().map(|(id, imt, st)| (id.clone(), *imt, st.as_slice())));
     for (id, imt, states) in all {
         let k = if imt == Imt::Pgv { 100.0 } else { 1.0 };
@@ -77,8 +80,9 @@ pub fn nrml(d: &NetworkDesign) -> String {
 
 /// `fragility_pelicun.csv` text.
 pub fn pelicun(d: &NetworkDesign) -> String {
-    let mut h: Vec<String> =
-        ["ID", "Incomplete", "Demand-Type", "Demand-Unit", "Demand-Offset", "Demand-Directional"].map(String::from).to_vec();
+    let mut h: Vec<String> = ["ID", "Incomplete", "Demand-Type", "Demand-Unit", "Demand-Offset", "Demand-Directional"]
+        .map(String::from)
+        .to_vec();
     for k in 1..=4 {
         for c in ["Family", "Theta_0", "Theta_1", "DamageStateWeights"] {
             h.push(format!("LS{k}-{c}"));
@@ -115,7 +119,9 @@ fn cell(s: &str) -> String {
 /// `inventory.csv`: the inventory with the taxonomy column filled.
 pub fn inventory(d: &NetworkDesign) -> String {
     let inv = &d.inventory;
-    let mut s = String::from("# taxonomy: filled by rockfrag portfolio fragility ({id}_asbuilt in the class, the HAZUS class otherwise)\n");
+    let mut s = String::from(
+        "# taxonomy: filled by rockfrag portfolio fragility ({id}_asbuilt in the class, the HAZUS class otherwise)\n",
+    );
     for a in &inv.assumed {
         let _ = writeln!(s, "# assumption: {}", a.trim_start_matches("assumption: "));
     }
@@ -123,8 +129,14 @@ pub fn inventory(d: &NetworkDesign) -> String {
     head.extend(inv.extra_columns.iter().map(String::as_str));
     s += &(head.join(",") + "\n");
     for ((b, r), x) in inv.bridges.iter().zip(&d.bridges).zip(&inv.extra_values) {
-        let mut cells =
-            vec![cell(&b.id), num(b.lon_deg), num(b.lat_deg), num(b.vs30_m_s), cell(&r.taxonomy), opt(b.replacement_cost)];
+        let mut cells = vec![
+            cell(&b.id),
+            num(b.lon_deg),
+            num(b.lat_deg),
+            num(b.vs30_m_s),
+            cell(&r.taxonomy),
+            opt(b.replacement_cost),
+        ];
         cells.extend(x.iter().map(|v| cell(v)));
         s += &(cells.join(",") + "\n");
     }
@@ -137,10 +149,28 @@ fn alphas_cell(x: &[f64]) -> String {
 
 /// `designs.csv` columns.
 pub const DESIGN_COLUMNS: [&str; 22] = [
-    "id", "in_class", "reason", "taxonomy", "admissible_low", "admissible_high", "cost_optimal_alpha", "admissible_alphas",
-    "asbuilt_ds1_median", "asbuilt_ds2_median", "asbuilt_ds3_median", "asbuilt_ds4_median", "asbuilt_beta_ds3",
-    "retrofit_ds1_median", "retrofit_ds2_median", "retrofit_ds3_median", "retrofit_ds4_median", "retrofit_beta_ds3",
-    "deck_area_m2", "footing_volumes_m3", "omega_n_rad_s", "fit_error",
+    "id",
+    "in_class",
+    "reason",
+    "taxonomy",
+    "admissible_low",
+    "admissible_high",
+    "cost_optimal_alpha",
+    "admissible_alphas",
+    "asbuilt_ds1_median",
+    "asbuilt_ds2_median",
+    "asbuilt_ds3_median",
+    "asbuilt_ds4_median",
+    "asbuilt_beta_ds3",
+    "retrofit_ds1_median",
+    "retrofit_ds2_median",
+    "retrofit_ds3_median",
+    "retrofit_ds4_median",
+    "retrofit_beta_ds3",
+    "deck_area_m2",
+    "footing_volumes_m3",
+    "omega_n_rad_s",
+    "fit_error",
 ];
 
 /// `designs.csv`: one row per bridge (medians in m/s of PGV, or g of SA(1.0) for a

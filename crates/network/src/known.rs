@@ -79,7 +79,11 @@ pub struct ClassRule {
 impl ClassRule {
     /// The study's class: pre-1971, two or three spans, L1 within `pop`'s 0.5-99.5 %.
     pub fn study(pop: &PopulationConfig) -> ClassRule {
-        ClassRule { before_year: 1971, spans: vec![2, 3], l1_range_m: (pop.l1_m.quantile(0.005), pop.l1_m.quantile(0.995)) }
+        ClassRule {
+            before_year: 1971,
+            spans: vec![2, 3],
+            l1_range_m: (pop.l1_m.quantile(0.005), pop.l1_m.quantile(0.995)),
+        }
     }
 
     /// None when `k` is in the class, else why not.
@@ -125,7 +129,11 @@ pub fn read_known(inv: &Inventory) -> Result<Vec<KnownBridge>> {
                 cell(idx[k])
                     .map(|s| {
                         s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                            parse_err(&inv.source, b.line, format!("bridge {}: column {} = {s:?} is not a number", b.id, name(k)))
+                            parse_err(
+                                &inv.source,
+                                b.line,
+                                format!("bridge {}: column {} = {s:?} is not a number", b.id, name(k)),
+                            )
                         })
                     })
                     .transpose()
@@ -133,14 +141,22 @@ pub fn read_known(inv: &Inventory) -> Result<Vec<KnownBridge>> {
             let int = |k: Option<usize>, what: &str| -> Result<Option<i64>> {
                 cell(k)
                     .map(|s| {
-                        s.parse::<f64>().ok().filter(|v| v.fract() == 0.0 && v.is_finite()).map(|v| v as i64).ok_or_else(
-                            || parse_err(&inv.source, b.line, format!("bridge {}: column {what} = {s:?} is not a whole number", b.id)),
-                        )
+                        s.parse::<f64>()
+                            .ok()
+                            .filter(|v| v.fract() == 0.0 && v.is_finite())
+                            .map(|v| v as i64)
+                            .ok_or_else(|| {
+                                parse_err(
+                                    &inv.source,
+                                    b.line,
+                                    format!("bridge {}: column {what} = {s:?} is not a whole number", b.id),
+                                )
+                            })
                     })
                     .transpose()
             };
-            let year = int(idx[0], &COLUMNS[0].0.to_string())?.map(|y| y as i32);
-            let spans = int(idx[1], "spans")?.map(|s| s.max(0) as u32);
+            let year = int(idx[0], &name(0))?.map(|y| y as i32);
+            let spans = int(idx[1], &name(1))?.map(|s| s.max(0) as u32);
             let length = num(2)?;
             let column = match cell(idx[5]) {
                 None => None,
@@ -172,7 +188,13 @@ pub fn read_known(inv: &Inventory) -> Result<Vec<KnownBridge>> {
                 column,
             };
             given.validate().map_err(|e| parse_err(&inv.source, b.line, format!("bridge {}: {e}", b.id)))?;
-            Ok(KnownBridge { year, spans, deck_length_m: length, columns_per_bent: int(per_bent, "columns_per_bent")?.map(|c| c as u32), given })
+            Ok(KnownBridge {
+                year,
+                spans,
+                deck_length_m: length,
+                columns_per_bent: int(per_bent, "columns_per_bent")?.map(|c| c as u32),
+                given,
+            })
         })
         .collect()
 }
@@ -208,8 +230,20 @@ pub fn parse_hazus(text: &str, src: &str) -> Result<Vec<HazusClass>> {
     let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(body.as_bytes());
     let h = rdr.headers().map_err(|e| parse_err(src, skipped + 1, e.to_string()))?.clone();
     const NEED: [&str; 14] = [
-        "class", "description", "year_from", "year_to", "spans_min", "spans_max", "length_min_m", "length_max_m", "imt",
-        "ds1", "ds2", "ds3", "ds4", "beta",
+        "class",
+        "description",
+        "year_from",
+        "year_to",
+        "spans_min",
+        "spans_max",
+        "length_min_m",
+        "length_max_m",
+        "imt",
+        "ds1",
+        "ds2",
+        "ds3",
+        "ds4",
+        "beta",
     ];
     let pos: Vec<usize> = NEED
         .iter()
@@ -221,9 +255,11 @@ pub fn parse_hazus(text: &str, src: &str) -> Result<Vec<HazusClass>> {
         let rec = rec.map_err(|e| parse_err(src, line, e.to_string()))?;
         let get = |i: usize| rec.get(pos[i]).unwrap_or("");
         let num = |i: usize| -> Result<f64> {
-            get(i).parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                parse_err(src, line, format!("{} = {:?} is not a number", NEED[i], get(i)))
-            })
+            get(i)
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| parse_err(src, line, format!("{} = {:?} is not a number", NEED[i], get(i))))
         };
         let imt = match get(8) {
             "PGA" => Imt::Pga,
@@ -269,6 +305,8 @@ pub fn hazus_class<'a>(table: &'a [HazusClass], k: &KnownBridge, id: &str) -> Re
     let (y, s, l) = (k.year.unwrap_or(0), k.spans.unwrap_or(1), k.deck_length_m.unwrap_or(0.0));
     table
         .iter()
-        .find(|c| y >= c.years.0 && y < c.years.1 && s >= c.spans.0 && s <= c.spans.1 && l >= c.length_m.0 && l < c.length_m.1)
+        .find(|c| {
+            y >= c.years.0 && y < c.years.1 && s >= c.spans.0 && s <= c.spans.1 && l >= c.length_m.0 && l < c.length_m.1
+        })
         .ok_or_else(|| invalid!("bridge {id}: no row of the HAZUS table matches year {y}, {s} spans, length {l} m"))
 }

@@ -14,6 +14,12 @@ pub type Dot = (f64, f64, Option<usize>);
 
 /// The SVG of `dots` with `title` and the category names `legend` (in order).
 pub fn scatter(title: &str, dots: &[Dot], legend: &[String], background: &str) -> String {
+    let at: Vec<(usize, String)> = legend.iter().cloned().enumerate().collect();
+    scatter_with(title, dots, &at, background)
+}
+
+/// [`scatter`] with each legend entry's category index given.
+pub fn scatter_with(title: &str, dots: &[Dot], legend: &[(usize, String)], background: &str) -> String {
     let (w, h, pad, right) = (760.0, 620.0, 40.0, 230.0);
     let lon = |d: &Dot| d.0;
     let lat = |d: &Dot| d.1;
@@ -28,7 +34,7 @@ pub fn scatter(title: &str, dots: &[Dot], legend: &[String], background: &str) -
         "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {w} {h}\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n<text x=\"{pad}\" y=\"24\" font-size=\"15\">{}</text>\n",
         esc(title)
     );
-    let mut counts = vec![0usize; legend.len()];
+    let mut counts = vec![0usize; COLOURS.len()];
     let mut grey = 0;
     // Background first, then each category on top.
     for d in dots.iter().filter(|d| d.2.is_none()) {
@@ -37,9 +43,7 @@ pub fn scatter(title: &str, dots: &[Dot], legend: &[String], background: &str) -
     }
     for d in dots.iter().filter(|d| d.2.is_some()) {
         let c = d.2.unwrap_or(0);
-        if c < counts.len() {
-            counts[c] += 1;
-        }
+        counts[c % COLOURS.len()] += 1;
         let _ = writeln!(
             s,
             "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.2\" fill=\"{}\" stroke=\"white\" stroke-width=\"0.5\"/>",
@@ -49,16 +53,16 @@ pub fn scatter(title: &str, dots: &[Dot], legend: &[String], background: &str) -
         );
     }
     let lx = w - right + 10.0;
-    for (i, name) in legend.iter().enumerate() {
-        let y = 60.0 + 20.0 * i as f64;
+    for (row, (c, name)) in legend.iter().enumerate() {
+        let y = 60.0 + 20.0 * row as f64;
         let _ = writeln!(
             s,
             "<circle cx=\"{lx}\" cy=\"{y}\" r=\"5\" fill=\"{}\"/><text x=\"{}\" y=\"{}\">{} ({})</text>",
-            COLOURS[i % COLOURS.len()],
+            COLOURS[c % COLOURS.len()],
             lx + 12.0,
             y + 4.0,
             esc(name),
-            counts[i]
+            counts[c % COLOURS.len()]
         );
     }
     let y = 60.0 + 20.0 * legend.len() as f64;
@@ -89,25 +93,35 @@ pub fn esc(s: &str) -> String {
 /// `design_map.svg`: each in-class bridge by its cost-optimal alpha (or "no admissible
 /// alpha"), the others grey.
 pub fn design_map(d: &NetworkDesign) -> String {
-    let alphas = &d.options.alphas;
+    // The alphas that occur, in order; then "no admissible alpha" in a colour of its own.
+    let mut used: Vec<f64> = d.bridges.iter().filter_map(|b| b.cost_optimal_alpha).collect();
+    used.sort_by(f64::total_cmp);
+    used.dedup();
     let mut legend: Vec<String> =
-        alphas.iter().map(|a| format!("alpha {a:.4} rad (pi/{:.1})", std::f64::consts::PI / a)).collect();
+        used.iter().map(|a| format!("alpha {a:.4} rad (pi/{:.1})", std::f64::consts::PI / a)).collect();
     legend.push("in class, no admissible alpha".into());
+    let none = COLOURS.len() - 1;
     let dots: Vec<Dot> = d
         .inventory
         .bridges
         .iter()
         .zip(&d.bridges)
         .map(|(b, r)| {
-            let c = if !r.in_class {
-                None
-            } else {
-                Some(r.cost_optimal_alpha.and_then(|a| alphas.iter().position(|x| *x == a)).unwrap_or(alphas.len()))
-            };
+            let c = r
+                .in_class
+                .then(|| r.cost_optimal_alpha.and_then(|a| used.iter().position(|x| *x == a)).unwrap_or(none));
             (b.lon_deg, b.lat_deg, c)
         })
         .collect();
-    scatter("Cost-optimal rocking footing of each in-class bridge (surrogates)", &dots, &legend, "not in the class (HAZUS class)")
+    // The "none" category is drawn in the last colour (black) with its legend entry.
+    let mut legend_at: Vec<(usize, String)> = legend[..used.len()].iter().cloned().enumerate().collect();
+    legend_at.push((none, legend[used.len()].clone()));
+    scatter_with(
+        "Cost-optimal rocking footing of each in-class bridge (surrogates)",
+        &dots,
+        &legend_at,
+        "not in the class (HAZUS class)",
+    )
 }
 
 /// `chosen_map.svg`: the bridges a choice retrofits, by alpha, at `budget`.

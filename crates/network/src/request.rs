@@ -222,7 +222,11 @@ impl OptimiseRequest {
             "The fragility functions are those of the fragility files: the study's surrogates unless `rockfrag portfolio assess --merge` replaced them by direct simulation.".into(),
             format!("{} fields per rupture, the same for every choice; {:.1} s.", a.fields, seconds),
         ];
-        let html = output::report_html(&a, &[("Budget against risk", svg.clone()), ("The optimum's bridges at the middle budget", map.clone())], &notes);
+        let html = output::report_html(
+            &a,
+            &[("Budget against risk", svg.clone()), ("The optimum's bridges at the middle budget", map.clone())],
+            &notes,
+        );
         let summary = serde_json::json!({"answer": a.budgets.iter().map(|b| output::headline(&a, b)).collect::<Vec<_>>(), "result": a, "seconds": seconds, "notes": notes});
         let files = output::write_files(
             out,

@@ -139,7 +139,11 @@ pub struct Band {
 /// The band of the samples' curves (each `[system][level]`).
 pub fn band(curves: &[Vec<Vec<States>>]) -> Band {
     let (ns, nl) = (curves[0].len(), curves[0][0].len());
-    let mut b = Band { mean: vec![vec![[0.0; 4]; nl]; ns], p05: vec![vec![[0.0; 4]; nl]; ns], p95: vec![vec![[0.0; 4]; nl]; ns] };
+    let mut b = Band {
+        mean: vec![vec![[0.0; 4]; nl]; ns],
+        p05: vec![vec![[0.0; 4]; nl]; ns],
+        p95: vec![vec![[0.0; 4]; nl]; ns],
+    };
     for s in 0..ns {
         for l in 0..nl {
             for d in 0..4 {
@@ -228,7 +232,13 @@ pub fn decide(
     let mean_curve = |c: &SampleCase, pgvs: &[f64]| -> rockfrag_fragility::Result<Vec<CurvePoint>> {
         let mut acc: Option<Vec<CurvePoint>> = None;
         for s in cases {
-            let pts = rockfrag_fragility::fragility_curves(models, caps, &at_alpha(s, c.alpha_rad), pgvs, Method::ClosedForm)?;
+            let pts = rockfrag_fragility::fragility_curves(
+                models,
+                caps,
+                &at_alpha(s, c.alpha_rad),
+                pgvs,
+                Method::ClosedForm,
+            )?;
             acc = Some(match acc {
                 None => pts,
                 Some(mut a) => {

@@ -19,7 +19,8 @@ fn instance(n: usize, e: usize, seed: u64) -> Evaluation {
         let k = 1 + (i % 2);
         let mut opts = vec![Option_::as_built("a")];
         let mut er = vec![vec![]];
-        let p0: Vec<f64> = (0..e).map(|j| (0.3 * common[j] + 0.7 * r.random::<f64>()).powf(1.0 + (i % 3) as f64)).collect();
+        let p0: Vec<f64> =
+            (0..e).map(|j| (0.3 * common[j] + 0.7 * r.random::<f64>()).powf(1.0 + (i % 3) as f64)).collect();
         for (j, b) in base.iter_mut().enumerate() {
             *b += p0[j];
         }
@@ -44,7 +45,16 @@ fn instance(n: usize, e: usize, seed: u64) -> Evaluation {
         ds3.push(d_row);
         reduction.push(er);
     }
-    Evaluation { eal, ds3, reduction, base, weight: vec![1.0 / e as f64; e], hazard_score: vec![0.0; n], fields: e, options }
+    Evaluation {
+        eal,
+        ds3,
+        reduction,
+        base,
+        weight: vec![1.0 / e as f64; e],
+        hazard_score: vec![0.0; n],
+        fields: e,
+        options,
+    }
 }
 
 #[test]
@@ -59,7 +69,10 @@ fn knapsack_is_the_exhaustive_optimum_of_the_additive_objectives() {
                 assert!(m.spent <= *b + 1e-9, "seed {seed}: spent {} over budget {b}", m.spent);
                 let (_, best) = solve::exhaustive(&ev, obj, *b);
                 let v = solve::value(&m, obj);
-                assert!((v - best).abs() <= 1e-9 * best.abs().max(1.0), "seed {seed} budget {b}: DP {v} vs exhaustive {best}");
+                assert!(
+                    (v - best).abs() <= 1e-9 * best.abs().max(1.0),
+                    "seed {seed} budget {b}: DP {v} vs exhaustive {best}"
+                );
             }
         }
     }
@@ -86,7 +99,9 @@ fn lazy_greedy_gap_on_small_instances() {
     gaps.sort_by(f64::total_cmp);
     let med = gaps[gaps.len() / 2];
     let max = gaps[gaps.len() - 1];
-    eprintln!("lazy greedy gap (share of the optimal reduction of the 90 % quantile): median {med:.4}, largest {max:.4}");
+    eprintln!(
+        "lazy greedy gap (share of the optimal reduction of the 90 % quantile): median {med:.4}, largest {max:.4}"
+    );
     assert!(med <= 0.05 && max <= 0.25, "median gap {med}, largest {max}");
 }
 
@@ -177,8 +192,9 @@ fn hysteretic_over_cracked_ratio_on_population_bridges() {
         .iter()
         .map(|x| {
             let sec = rockfrag_sampling::column_section(&x.sample, &pop.assumptions);
-            let c = rockfrag_assess::bridge::calibrated_column(&sec, x.he_m, x.mass_kg, x.sample.zeta, Default::default())
-                .unwrap();
+            let c =
+                rockfrag_assess::bridge::calibrated_column(&sec, x.he_m, x.mass_kg, x.sample.zeta, Default::default())
+                    .unwrap();
             c.omega_n_rad_s / (x.k_cracked_n_m / x.mass_kg).sqrt()
         })
         .collect();
@@ -234,4 +250,3 @@ fn rocking_states_follow_their_definitions() {
     let (a, b) = (surrogate::at_alpha(&case, 0.1), surrogate::at_alpha(&case, 0.35));
     assert!((a.he_m() - b.he_m()).abs() < 1e-12 && (a.he_m() - s.he_m).abs() < 1e-12);
 }
-

@@ -399,10 +399,7 @@ pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
                 let s = sample(i, v);
                 properties(&s, cfg).map(|props| Bridge { sample: s, props })
             })
-            .map_err(|e| SamplingError::Invalid {
-                what: "population".to_string(),
-                reason: format!("bridge {i} {e}"),
-            })
+            .map_err(|e| SamplingError::Invalid { what: "population".to_string(), reason: format!("bridge {i} {e}") })
         })
         .collect::<Result<Vec<_>>>()?;
     let redrawn = results.iter().filter(|(_, a)| *a > 0).map(|(b, a)| (b.sample.bridge_id, *a)).collect();

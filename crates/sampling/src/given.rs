@@ -132,7 +132,8 @@ fn sample_at(cfg: &PopulationConfig, given: &Given, index: usize, u: &dyn Fn(usi
 fn analyse(s: BridgeSample, cfg: &PopulationConfig) -> Result<GivenSample> {
     let a = &cfg.assumptions;
     let he = s.h_m + s.deck_depth_m / 2.0;
-    let mass = deck_weight_n_m(s.deck_width_m, s.deck_depth_m, a) * tributary_length_m(s.spans, s.l1_m, s.l2_over_l1) / G;
+    let mass =
+        deck_weight_n_m(s.deck_width_m, s.deck_depth_m, a) * tributary_length_m(s.spans, s.l1_m, s.l2_over_l1) / G;
     let section = column_section(&s, a);
     let ei = section
         .cracked_rigidity_nm2(mass * G)

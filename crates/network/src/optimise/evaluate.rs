@@ -64,7 +64,10 @@ pub fn evaluate(
         return Err(invalid!("--ruptures: the rated ruptures' total rate is 0"));
     }
     if fragility.limit_states.len() < 3 {
-        return Err(invalid!("the fragility model has {} limit states; ds3 needs three or more", fragility.limit_states.len()));
+        return Err(invalid!(
+            "the fragility model has {} limit states; ds3 needs three or more",
+            fragility.limit_states.len()
+        ));
     }
     let n = inventory.bridges.len();
     let costs: Vec<f64> = inventory.bridges.iter().map(|b| b.replacement_cost.unwrap_or(0.0)).collect();
@@ -78,7 +81,12 @@ pub fn evaluate(
             .iter()
             .map(|o| {
                 let f = fragility.functions.get(&o.taxonomy).ok_or_else(|| {
-                    invalid!("bridge {} (line {}): taxonomy {:?} has no function in the fragility files", b.id, b.line, o.taxonomy)
+                    invalid!(
+                        "bridge {} (line {}): taxonomy {:?} has no function in the fragility files",
+                        b.id,
+                        b.line,
+                        o.taxonomy
+                    )
                 })?;
                 Ok((f.compiled(), f.imt))
             })
@@ -109,7 +117,10 @@ pub fn evaluate(
             ev.hazard_score[i] += rated.annual_rate * p[2];
         }
         // Per block: per bridge and option the sums, and the per-field numbers.
-        let blocks: Vec<Block> = (0..sc.blocks()).into_par_iter().map(|b| block(&sc, &funcs, &imts, &ratios, &costs, b)).collect::<Result<_>>()?;
+        let blocks: Vec<Block> = (0..sc.blocks())
+            .into_par_iter()
+            .map(|b| block(&sc, &funcs, &imts, &ratios, &costs, b))
+            .collect::<Result<_>>()?;
         let e = base.fields as f64;
         for blk in blocks {
             for i in 0..n {
@@ -157,7 +168,9 @@ fn block(
     for (i, row) in funcs.iter().enumerate() {
         let ms: Vec<usize> = row
             .iter()
-            .map(|(_, imt)| imts.iter().position(|m| m.same(imt)).ok_or_else(|| invalid!("IMT {} is not simulated", imt.name())))
+            .map(|(_, imt)| {
+                imts.iter().position(|m| m.same(imt)).ok_or_else(|| invalid!("IMT {} is not simulated", imt.name()))
+            })
             .collect::<Result<_>>()?;
         for e in 0..len {
             let mut p3_0 = 0.0;

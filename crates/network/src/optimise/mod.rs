@@ -107,7 +107,9 @@ pub enum CostModel {
 impl std::str::FromStr for CostModel {
     type Err = crate::NetworkError;
     fn from_str(s: &str) -> Result<CostModel> {
-        let bad = || invalid!("--cost-model {s:?}: expected column, deck:COST_PER_M2 or footing:COST_PER_M3 (a positive number)");
+        let bad = || {
+            invalid!("--cost-model {s:?}: expected column, deck:COST_PER_M2 or footing:COST_PER_M3 (a positive number)")
+        };
         let rate = |v: &str| v.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(bad);
         match s.split_once(':') {
             None if s == "column" => Ok(CostModel::Column),
@@ -124,7 +126,9 @@ impl CostModel {
         match self {
             CostModel::Column => "the inventory's retrofit_cost column".into(),
             CostModel::Deck { per_m2 } => format!("{per_m2} per m^2 of deck (deck length x width)"),
-            CostModel::Footing { per_m3 } => format!("{per_m3} per m^3 of rocking-footing concrete (every bent's block at the alpha)"),
+            CostModel::Footing { per_m3 } => {
+                format!("{per_m3} per m^3 of rocking-footing concrete (every bent's block at the alpha)")
+            }
         }
     }
 }
@@ -152,9 +156,17 @@ pub fn read_designs(path: &Path) -> Result<Vec<DesignRow>> {
     let text = read_text(path)?;
     let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
     let h = rdr.headers().map_err(|e| parse_err(&src, 1, e.to_string()))?.clone();
-    let col = |n: &str| h.iter().position(|c| c == n).ok_or_else(|| parse_err(&src, 1, format!("designs.csv needs the column {n}")));
-    let (ii, ic, ia, io, id, iv) =
-        (col("id")?, col("in_class")?, col("admissible_alphas")?, col("cost_optimal_alpha")?, col("deck_area_m2")?, col("footing_volumes_m3")?);
+    let col = |n: &str| {
+        h.iter().position(|c| c == n).ok_or_else(|| parse_err(&src, 1, format!("designs.csv needs the column {n}")))
+    };
+    let (ii, ic, ia, io, id, iv) = (
+        col("id")?,
+        col("in_class")?,
+        col("admissible_alphas")?,
+        col("cost_optimal_alpha")?,
+        col("deck_area_m2")?,
+        col("footing_volumes_m3")?,
+    );
     let mut out = Vec::new();
     for (k, rec) in rdr.records().enumerate() {
         let line = k + 2;
@@ -166,7 +178,12 @@ pub fn read_designs(path: &Path) -> Result<Vec<DesignRow>> {
             let s = rec.get(i).unwrap_or("");
             s.split(';')
                 .filter(|x| !x.is_empty())
-                .map(|x| x.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| parse_err(&src, line, format!("{what} {x:?} is not a positive number"))))
+                .map(|x| {
+                    x.parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite() && *v > 0.0)
+                        .ok_or_else(|| parse_err(&src, line, format!("{what} {x:?} is not a positive number")))
+                })
                 .collect()
         };
         let one = |i: usize, what: &str| -> Result<Option<f64>> { Ok(list(i, what)?.first().copied()) };
@@ -179,7 +196,16 @@ pub fn read_designs(path: &Path) -> Result<Vec<DesignRow>> {
             line,
         };
         if row.footing_volumes_m3.len() != row.alphas.len() {
-            return Err(parse_err(&src, line, format!("bridge {}: {} footing volumes for {} admissible alphas", row.id, row.footing_volumes_m3.len(), row.alphas.len())));
+            return Err(parse_err(
+                &src,
+                line,
+                format!(
+                    "bridge {}: {} footing volumes for {} admissible alphas",
+                    row.id,
+                    row.footing_volumes_m3.len(),
+                    row.alphas.len()
+                ),
+            ));
         }
         out.push(row);
     }
@@ -200,7 +226,11 @@ pub fn options_of(
     let mut out: Vec<Vec<Option_>> = inv.bridges.iter().map(|b| vec![Option_::as_built(&b.taxonomy)]).collect();
     for r in rows {
         let Some(&i) = index.get(r.id.as_str()) else {
-            return Err(parse_err(designs_src, r.line, format!("bridge {:?} is not in the inventory {}", r.id, inv.source)));
+            return Err(parse_err(
+                designs_src,
+                r.line,
+                format!("bridge {:?} is not in the inventory {}", r.id, inv.source),
+            ));
         };
         let b = &inv.bridges[i];
         for (k, &alpha) in r.alphas.iter().enumerate() {
@@ -208,16 +238,31 @@ pub fn options_of(
                 CostModel::Column => {
                     let cell = cost_col.and_then(|c| inv.extra_values[i].get(c)).map(String::as_str).unwrap_or("");
                     cell.parse::<f64>().map_err(|_| {
-                        parse_err(&inv.source, b.line, format!("bridge {}: retrofit_cost {cell:?} is not a number (--cost-model column)", b.id))
+                        parse_err(
+                            &inv.source,
+                            b.line,
+                            format!("bridge {}: retrofit_cost {cell:?} is not a number (--cost-model column)", b.id),
+                        )
                     })?
                 }
                 CostModel::Deck { per_m2 } => {
-                    per_m2 * r.deck_area_m2.ok_or_else(|| parse_err(designs_src, r.line, format!("bridge {}: no deck_area_m2 for --cost-model deck", r.id)))?
+                    per_m2
+                        * r.deck_area_m2.ok_or_else(|| {
+                            parse_err(
+                                designs_src,
+                                r.line,
+                                format!("bridge {}: no deck_area_m2 for --cost-model deck", r.id),
+                            )
+                        })?
                 }
                 CostModel::Footing { per_m3 } => per_m3 * r.footing_volumes_m3[k],
             };
             if !(cost.is_finite() && cost > 0.0) {
-                return Err(invalid!("bridge {} (line {}): retrofit cost {cost} at alpha {alpha} is not positive", b.id, b.line));
+                return Err(invalid!(
+                    "bridge {} (line {}): retrofit cost {cost} at alpha {alpha} is not positive",
+                    b.id,
+                    b.line
+                ));
             }
             out[i].push(Option_ {
                 alpha_rad: Some(alpha),

@@ -46,8 +46,7 @@ pub struct OptimiseAnswer {
     pub knapsack_unit: f64,
 }
 
-fn pick<'a>(m: &'a Metrics, objective: Objective) -> f64 {
-    let _: &'a Metrics = m;
+fn pick(m: &Metrics, objective: Objective) -> f64 {
     super::solve::value(m, objective)
 }
 
@@ -107,9 +106,12 @@ pub fn frontier_svg(a: &OptimiseAnswer) -> String {
     let (w, h, l, r, t, bm) = (760.0, 460.0, 80.0, 200.0, 40.0, 50.0);
     let xs: Vec<f64> = a.budgets.iter().map(|b| b.budget).collect();
     let y0 = pick(&a.as_built, a.objective);
-    let ys: Vec<f64> = a.budgets.iter().flat_map(|b| b.methods.iter().map(|m| pick(m, a.objective))).chain([y0]).collect();
+    let ys: Vec<f64> =
+        a.budgets.iter().flat_map(|b| b.methods.iter().map(|m| pick(m, a.objective))).chain([y0]).collect();
     let (xmin, xmax) = (0.0, xs.iter().cloned().fold(0.0, f64::max));
-    let (ymin, ymax) = (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.95, y0 * 1.02);
+    let lo = ys.iter().cloned().fold(f64::INFINITY, f64::min);
+    let pad = ((y0 - lo) * 0.08).max(1e-9 * y0.abs().max(1e-300));
+    let (ymin, ymax) = (lo - pad, y0 + pad);
     let px = |x: f64| l + (x - xmin) / (xmax - xmin).max(1e-300) * (w - l - r);
     let py = |y: f64| h - bm - (y - ymin) / (ymax - ymin).max(1e-300) * (h - t - bm);
     let label = match a.objective {
@@ -125,7 +127,8 @@ pub fn frontier_svg(a: &OptimiseAnswer) -> String {
     for k in 0..=4 {
         let x = xmin + (xmax - xmin) * k as f64 / 4.0;
         let y = ymin + (ymax - ymin) * k as f64 / 4.0;
-        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>", px(x), h - bm + 16.0, short(x));
+        let _ =
+            writeln!(s, "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>", px(x), h - bm + 16.0, short(x));
         let _ = writeln!(s, "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>", l - 6.0, py(y) + 4.0, short(y));
     }
     let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">budget</text>", (l + w - r) / 2.0, h - 12.0);
@@ -144,8 +147,13 @@ pub fn frontier_svg(a: &OptimiseAnswer) -> String {
             .map(|(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
             .collect();
         let width = if k == 0 { 3.0 } else { 1.6 };
-        let _ = writeln!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{width}\"/>", pts.join(" "), colours[k]);
-        let y = t + 30.0 + 20.0 * k as f64;
+        let _ = writeln!(
+            s,
+            "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{width}\"/>",
+            pts.join(" "),
+            colours[k]
+        );
+        let y = h - bm - 100.0 + 20.0 * k as f64;
         let _ = writeln!(
             s,
             "<line x1=\"{0}\" y1=\"{y}\" x2=\"{1}\" y2=\"{y}\" stroke=\"{2}\" stroke-width=\"{width}\"/><text x=\"{3}\" y=\"{4}\">{name}</text>",
@@ -164,9 +172,11 @@ pub fn short(x: f64) -> String {
     if x == 0.0 {
         "0".into()
     } else if x.abs() >= 1e5 || x.abs() < 1e-3 {
-        format!("{x:.2e}")
+        format!("{x:.3e}")
+    } else if x.abs() >= 100.0 {
+        format!("{x:.0}")
     } else {
-        format!("{:.4}", x).trim_end_matches('0').trim_end_matches('.').to_string()
+        format!("{x:.4}").trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }
 
@@ -174,14 +184,16 @@ pub fn short(x: f64) -> String {
 pub fn headline(a: &OptimiseAnswer, b: &BudgetAnswer) -> String {
     let m = &b.methods[0];
     let best = (1..METHODS.len()).min_by(|&x, &y| b.methods[x].eal.total_cmp(&b.methods[y].eal)).unwrap_or(1);
+    let red = |m: &Metrics| a.as_built.eal - m.eal;
     format!(
-        "With {}, retrofit these {} bridges (cost {}): the expected annual loss falls from {} to {}, against {} for the best ranking ({}); the mean number of bridges at ds3 or worse per earthquake from {:.2} to {:.2}, its 90 % quantile from {:.2} to {:.2}.",
+        "With {}, retrofit these {} bridges (cost {}): the expected annual loss falls by {} a year (from {} to {}), against {} for the best ranking ({}); the mean number of bridges at ds3 or worse per earthquake from {:.2} to {:.2}, its 90 % quantile from {:.2} to {:.2}.",
         short(b.budget),
         m.bridges,
         short(m.spent),
+        short(red(m)),
         short(a.as_built.eal),
         short(m.eal),
-        short(b.methods[best].eal),
+        short(red(&b.methods[best])),
         METHODS[best],
         a.as_built.ds3_mean,
         m.ds3_mean,
@@ -192,7 +204,9 @@ pub fn headline(a: &OptimiseAnswer, b: &BudgetAnswer) -> String {
 
 /// `report.html`: the answer first, then the frontier, the table and the map.
 pub fn report_html(a: &OptimiseAnswer, figures: &[(&str, String)], notes: &[String]) -> String {
-    let mut s = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rockfrag portfolio optimise</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.45}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}.answer{font-size:1.15em;background:#eef6ff;padding:0.6em 1em;border-left:4px solid #0072B2}</style></head><body>\n");
+    let mut s = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rockfrag portfolio optimise</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.45}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}.answer{font-size:1.15em;background:#eef6ff;padding:0.6em 1em;border-left:4px solid #0072B2}</style></head><body>\n",
+    );
     let _ = writeln!(s, "<h1>Which bridges to retrofit</h1>");
     for b in &a.budgets {
         let _ = writeln!(s, "<p class=\"answer\">{}</p>", esc(&headline(a, b)));

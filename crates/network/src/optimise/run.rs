@@ -51,7 +51,9 @@ pub fn optimise(inp: &OptimiseInputs) -> Result<(OptimiseAnswer, Evaluation)> {
     let annuity = (1.0 - (-inp.interest_rate * inp.asset_life_years).exp()) / inp.interest_rate;
     let year = |i: usize| {
         let col = inp.inventory.extra_columns.iter().position(|c| c == "yearBuilt" || c == "year_built");
-        col.and_then(|c| inp.inventory.extra_values[i].get(c)).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::INFINITY)
+        col.and_then(|c| inp.inventory.extra_values[i].get(c))
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::INFINITY)
     };
     let by_year = solve::ranking(&ev, &|i, _| -year(i));
     let by_bcr = solve::ranking(&ev, &|i, o| (ev.eal[i][0] - ev.eal[i][o]) * annuity / ev.options[i][o].cost);
@@ -69,8 +71,12 @@ pub fn optimise(inp: &OptimiseInputs) -> Result<(OptimiseAnswer, Evaluation)> {
                 }
                 None => (opt, None),
             };
-            let choices: Vec<Choice> =
-                vec![best, solve::fill(&ev, &by_year, b), solve::fill(&ev, &by_bcr, b), solve::fill(&ev, &by_hazard, b)];
+            let choices: Vec<Choice> = vec![
+                best,
+                solve::fill(&ev, &by_year, b),
+                solve::fill(&ev, &by_bcr, b),
+                solve::fill(&ev, &by_hazard, b),
+            ];
             BudgetAnswer {
                 budget: b,
                 methods: choices.iter().map(|c| solve::metrics(&ev, c)).collect(),

@@ -258,7 +258,9 @@ pub fn exhaustive(ev: &Evaluation, objective: Objective, budget: f64) -> (Choice
 pub fn ranking(ev: &Evaluation, score: &dyn Fn(usize, usize) -> f64) -> Vec<(usize, usize)> {
     let mut r: Vec<(usize, usize, f64)> = (0..ev.options.len())
         .filter_map(|i| {
-            let o = (1..ev.options[i].len()).find(|&o| ev.options[i][o].cost_optimal).or((ev.options[i].len() > 1).then_some(1))?;
+            let o = (1..ev.options[i].len())
+                .find(|&o| ev.options[i][o].cost_optimal)
+                .or((ev.options[i].len() > 1).then_some(1))?;
             Some((i, o, score(i, o)))
         })
         .collect();
