@@ -12,6 +12,10 @@
 5. Issue 31: `rockfrag portfolio scenario --plan hyperqueue --shards 3` on the Bay Area
    example (512 fields, with the retrofit), run by its hq_submit.py on a LocalCluster;
    the merged outputs must equal one process's byte for byte.
+6. Issue 40: `rockfrag portfolio assess --plan hyperqueue` of 3 bridges of the Bay Area
+   example (reduced records and stripes) on a LocalCluster, merged into the design's
+   fragility file and designs; one task rerun by hand gives the same bytes, and the
+   optimiser reruns on the merged files against the surrogate run's choice.
 
 The cluster, its server directory and every file are removed on every exit path.
 Usage: test_hq.py PATH/TO/rockfrag
@@ -112,6 +116,7 @@ def main():
         n = sum(1 for _ in open(os.path.join(hq, "cases.csv"))) - 1
         print(f"hyperqueue: 4 shards, {n} cases, shard 1 killed (pid {pid}) with {rows} cases on disk, resumed; merge byte-identical")
         portfolio(root)
+        network(root)
     finally:
         shutil.rmtree(root, ignore_errors=True)
 
@@ -136,6 +141,54 @@ def portfolio(root):
         b = open(os.path.join(hq, name), "rb").read()
         assert a == b, f"portfolio {name} of the HyperQueue run differs from one process's"
     print("hyperqueue: portfolio, 3 shards of 512 fields merged; byte-identical to one process")
+
+
+def network(root):
+    ex = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "portfolio")
+    lines = open(os.path.join(ex, "bayarea_inventory.csv")).read().splitlines()
+    keep = [l for l in lines if l.startswith("#")] + [l for l in lines if not l.startswith("#")][:201]
+    inv = os.path.join(root, "inv200.csv")
+    open(inv, "w").write("\n".join(keep) + "\n")
+    rup = os.path.join(ex, "ruptures.csv")
+    design = os.path.join(root, "net")
+    subprocess.run([EXE, "portfolio", "fragility", "--inventory", inv, "--ruptures", rup, "--samples", "4", "--out", design],
+                   check=True, stdout=subprocess.DEVNULL)
+    rows = [l.split(",") for l in open(os.path.join(design, "designs.csv")).read().splitlines()[1:]]
+    ids = [r[0] for r in rows if r[1] == "true" and r[6]][:3]
+    ids += [r[0] for r in rows if r[1] == "true" and r[0] not in ids][: 3 - len(ids)]
+    assert len(ids) == 3, ids
+    chosen = os.path.join(root, "chosen.csv")
+    open(chosen, "w").write("id\n" + "\n".join(ids) + "\n")
+    plan = os.path.join(root, "net-hq")
+    args = ["--records", "6", "--stripes", "pgv:0.3:1.2:2", "--bootstrap", "0"]
+    subprocess.run([EXE, "portfolio", "assess", "--design", design, "--bridges", chosen, "--plan", "hyperqueue",
+                    "--out", plan, "--"] + args, check=True)
+    r = subprocess.run([sys.executable, os.path.join(plan, "plan", "hq_submit.py"), "--workers", "2"],
+                       env=dict(os.environ, TMPDIR=root), capture_output=True, text=True, timeout=600)
+    sys.stderr.write(r.stderr[-2000:])
+    assert r.returncode == 0, f"the network assess plan failed ({r.returncode})"
+    merged = open(os.path.join(plan, "merged.csv")).read().splitlines()[1:]
+    assert {m.split(",")[0] for m in merged} == set(ids), merged[:3]
+    designs = open(os.path.join(plan, "designs.csv")).read()
+    assert designs.count("direct simulation (rockfrag portfolio assess)") == 3
+    # One task again by hand: the same bytes.
+    again = os.path.join(root, "again")
+    subprocess.run([EXE, "assess", "--quiet", "--bridge", os.path.join(plan, "bridges", ids[0] + ".ron"), "--hazard",
+                    os.path.join(plan, "bridges", ids[0] + "_hazard.csv"), "--export", "nrml", "--out", again] + args,
+                   check=True, capture_output=True)
+    a = open(os.path.join(again, "fragility.xml"), "rb").read()
+    b = open(os.path.join(plan, "runs", ids[0], "fragility.xml"), "rb").read()
+    assert a == b, "the HyperQueue task's assessment differs from the same assessment run by hand"
+    common = ["portfolio", "optimise", "--inventory", os.path.join(design, "inventory.csv"), "--ruptures", rup,
+              "--budget", "2e6,5e6", "--fields", "256"]
+    s1 = os.path.join(root, "opt-s")
+    subprocess.run([EXE] + common + ["--fragility", os.path.join(design, "fragility.xml"), "--designs",
+                   os.path.join(design, "designs.csv"), "--out", s1], check=True, stdout=subprocess.DEVNULL)
+    out = subprocess.run([EXE] + common + ["--fragility", os.path.join(plan, "fragility.xml"), "--designs",
+                         os.path.join(plan, "designs.csv"), "--out", os.path.join(root, "opt-d"), "--compare", s1],
+                         check=True, capture_output=True, text=True).stdout
+    assert "against the earlier choice" in out, out
+    print(f"hyperqueue: portfolio assess of {len(ids)} bridges merged ({len(merged)} state medians); rerun by hand byte-identical; optimiser rerun")
 
 
 if __name__ == "__main__":

@@ -91,6 +91,9 @@ pub struct OptimiseArgs {
     /// Asset life of OpenQuake's benefit-cost ratio, years.
     #[arg(long, default_value_t = 50.0)]
     asset_life: f64,
+    /// An earlier optimise directory whose choice this one is compared with (how much the choice moved).
+    #[arg(long)]
+    compare: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "rockfrag-optimise")]
     out: PathBuf,
@@ -170,11 +173,20 @@ pub fn optimise(a: OptimiseArgs) -> Result<ExitCode> {
         gmm: a.gmm,
         interest_rate: a.interest_rate,
         asset_life_years: a.asset_life,
+        compare: a.compare,
     };
     let (ans, files) = req.run_into(&a.out, a.overwrite)?;
     let mut out = std::io::stdout();
     for b in &ans.budgets {
         writeln!(out, "{}", rockfrag_network::optimise::output::headline(&ans, b))?;
+    }
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.out.join("summary.json"))?)?;
+    for m in summary["choice_moved"].as_array().into_iter().flatten() {
+        writeln!(
+            out,
+            "against the earlier choice, with {}: {} bridges stay, {} added, {} dropped",
+            m["budget"], m["kept"], m["added"], m["removed"]
+        )?;
     }
     writeln!(out, "wrote {} in {}", files.join(", "), a.out.display())?;
     Ok(ExitCode::SUCCESS)

@@ -73,6 +73,17 @@ pub fn write_plan(
     let inv = Inventory::read(&design.join("inventory.csv"), &InventoryDefaults::default())?;
     let known = read_known(&inv)?;
     let pop = rockfrag_sampling::PopulationConfig::study_default();
+    let ruptures = match summary["hazard"]["ruptures"].as_str() {
+        Some(p) => {
+            let list = rockfrag_portfolio::risk::read_ruptures(Path::new(p))?;
+            let r = rockfrag_portfolio::risk::read_rupture_files(&list)?;
+            Some((list, r))
+        }
+        None => None,
+    };
+    let gmm: rockfrag_motions::gmm::Gmm =
+        serde_json::from_value(summary["hazard"]["gmm"].clone()).unwrap_or(rockfrag_motions::gmm::Gmm::Bssa14);
+    let mut geometry = serde_json::Map::new();
     let bridges = out.join("bridges");
     std::fs::create_dir_all(&bridges).map_err(|source| crate::NetworkError::Io { path: bridges.clone(), source })?;
     let dir =
@@ -105,22 +116,42 @@ pub fn write_plan(
                 unit_weight_kn_m3: pop.assumptions.concrete_unit_weight_kn_m3,
             },
         };
-        let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default()).map_err(|e| invalid!("{e}"))?;
+        let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default().struct_names(true)).map_err(|e| invalid!("{e}"))?;
         write_text(
             &bridges.join(format!("{id}.ron")),
             &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"),
         )?;
+        // The bridge's own hazard, as `portfolio fragility` read its decision.
+        let b = &inv.bridges[i];
+        let hz = match &ruptures {
+            Some((list, r)) => {
+                let site = rockfrag_site::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
+                rockfrag_site::hazard::hazard_curve(list, r, site, gmm)?
+            }
+            None => rockfrag_fragility::HazardCurve::example(),
+        };
+        let mut csv = String::from("im,annual_rate\n");
+        for (x, l) in hz.im.iter().zip(&hz.annual_rate) {
+            let _ = writeln!(csv, "{x:?},{l:?}");
+        }
+        write_text(&bridges.join(format!("{id}_hazard.csv")), &csv)?;
+        let bents = known[i].spans.unwrap_or(2).max(2) - 1;
+        geometry.insert(
+            id.clone(),
+            serde_json::json!({"he_m": s.he_m, "footing_height_m": pop.assumptions.footing_height_m, "bents": bents}),
+        );
     }
     let d = dir.display().to_string();
     let design_abs = std::fs::canonicalize(design)
         .map_err(|source| crate::NetworkError::Io { path: design.to_path_buf(), source })?;
-    let plan = serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args});
+    let plan = serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args, "geometry": geometry});
     write_text(&dir.join(PLAN_FILE), &(serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"))?;
     let task = |id_var: &str| {
         let args: Vec<String> = assess_args.iter().map(|a| sh(a)).collect();
         format!(
-            "{} assess --quiet --overwrite --bridge {}/bridges/{id_var}.ron --export nrml --out {}/runs/{id_var} {}",
+            "{} assess --quiet --overwrite --bridge {}/bridges/{id_var}.ron --hazard {}/bridges/{id_var}_hazard.csv --export nrml --out {}/runs/{id_var} {}",
             sh(&exe.display().to_string()),
+            sh(&d),
             sh(&d),
             sh(&d),
             args.join(" ")
@@ -168,7 +199,8 @@ def run(client):
     job = Job()
     for i in IDS:
         job.program(
-            [EXE, "assess", "--quiet", "--overwrite", "--bridge", f"{{OUT}}/bridges/{{i}}.ron", "--export", "nrml",
+            [EXE, "assess", "--quiet", "--overwrite", "--bridge", f"{{OUT}}/bridges/{{i}}.ron",
+             "--hazard", f"{{OUT}}/bridges/{{i}}_hazard.csv", "--export", "nrml",
              "--out", f"{{OUT}}/runs/{{i}}"] + ARGS,
             stdout=f"{{OUT}}/plan/hq-{{i}}.out",
             stderr=f"{{OUT}}/plan/hq-{{i}}.err",
@@ -313,5 +345,48 @@ pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
         }
     }
     write_text(&dir.join("merged.csv"), &csv)?;
+    merge_designs(dir, &design, &ids, &plan["geometry"])?;
     Ok(replaced)
+}
+
+/// Writes `dir/designs.csv`: the design's, with each simulated bridge's admissible
+/// alphas, cost-optimal alpha and footing volumes from its direct decision
+/// (`runs/ID/decision.json`, on the bridge's own hazard).
+fn merge_designs(dir: &Path, design: &Path, ids: &[String], geometry: &serde_json::Value) -> Result<()> {
+    use crate::export::{DESIGN_COLUMNS, num};
+    let src = design.join("designs.csv");
+    let text = read_text(&src)?;
+    let col = |n: &str| DESIGN_COLUMNS.iter().position(|c| *c == n).unwrap_or(0);
+    let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let mut out = DESIGN_COLUMNS.join(",") + "\n";
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| parse_err(&src.display().to_string(), k + 2, e.to_string()))?;
+        let mut cells: Vec<String> = rec.iter().map(String::from).collect();
+        let id = cells[0].clone();
+        if ids.contains(&id) {
+            let f = dir.join("runs").join(&id).join("decision.json");
+            let d: serde_json::Value =
+                serde_json::from_str(&read_text(&f)?).map_err(|e| invalid!("{}: {e}", f.display()))?;
+            let adm: Vec<f64> = d["binding"]
+                .as_array()
+                .map(|a| a.iter().filter(|r| r["binding"] == "neither").filter_map(|r| r["alpha_rad"].as_f64()).collect())
+                .unwrap_or_default();
+            let g = &geometry[&id];
+            let (he, hf, bents) =
+                (g["he_m"].as_f64().unwrap_or(0.0), g["footing_height_m"].as_f64().unwrap_or(1.0), g["bents"].as_f64().unwrap_or(1.0));
+            let vols: Vec<String> = adm.iter().map(|a| num((2.0 * he * a.tan()).powi(2) * hf * bents)).collect();
+            cells[col("admissible_low")] = adm.first().map(|x| num(*x)).unwrap_or_default();
+            cells[col("admissible_high")] = adm.last().map(|x| num(*x)).unwrap_or_default();
+            cells[col("cost_optimal_alpha")] = d["cost_optimal_alpha"].as_f64().map(num).unwrap_or_default();
+            cells[col("admissible_alphas")] = adm.iter().map(|x| num(*x)).collect::<Vec<_>>().join(";");
+            cells[col("footing_volumes_m3")] = vols.join(";");
+            cells[col("reason")] = "direct simulation (rockfrag portfolio assess)".into();
+        }
+        let quoted: Vec<String> = cells
+            .iter()
+            .map(|c| if c.contains([',', '"']) { format!("\"{}\"", c.replace('"', "\"\"")) } else { c.clone() })
+            .collect();
+        out += &(quoted.join(",") + "\n");
+    }
+    write_text(&dir.join("designs.csv"), &out)
 }

@@ -36,6 +36,9 @@ pub struct DesignOptions {
     pub gmm: Gmm,
     /// The population whose distributions fill what is unknown.
     pub population: PopulationConfig,
+    /// The rated ruptures file of the hazard curves (for the record; None: the study's
+    /// example curve).
+    pub ruptures_file: Option<std::path::PathBuf>,
 }
 
 /// One lognormal state: median (m/s for PGV, g for SA) and beta.

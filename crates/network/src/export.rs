@@ -270,6 +270,7 @@ pub fn summary(d: &NetworkDesign, seconds: f64, files: &[String]) -> serde_json:
         "hysteretic_over_cracked": crate::surrogate::HYSTERETIC_OVER_CRACKED,
         "secondary_ims": {"omega_p_rad_s": 20.0, "omega_v": "5 f_r", "cav2_m_s": 3.0},
         "decision": {"tolerance": o.tolerance, "levels_m_s": crate::surrogate::decision_levels()},
+        "hazard": {"ruptures": o.ruptures_file, "gmm": o.gmm},
         "largest_fit_error": inc.iter().map(|b| b.fit_error).fold(0.0, f64::max),
         "seconds": seconds,
         "files": files,

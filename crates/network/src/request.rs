@@ -92,6 +92,7 @@ impl FragilityRequest {
             tolerance: self.tolerance,
             gmm,
             population,
+            ruptures_file: self.ruptures.as_ref().map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone())),
         };
         design_network(inv, &hazus, rup.as_ref().map(|(l, r)| (l.as_slice(), r.as_slice())), options)
     }
@@ -143,6 +144,32 @@ pub struct OptimiseRequest {
     pub interest_rate: f64,
     /// OpenQuake BCR asset life, years.
     pub asset_life_years: f64,
+    /// An earlier run's directory whose choice this one is compared with (e.g. before
+    /// `portfolio assess --merge` replaced surrogate curves by direct ones).
+    pub compare: Option<PathBuf>,
+}
+
+/// How the choice moved from an earlier run's `chosen.csv`, per budget of this run
+/// that the earlier one also has: (budget, kept, added, removed).
+pub fn choice_moved(earlier: &Path, a: &OptimiseAnswer, ids: &[String]) -> Result<Vec<(f64, usize, usize, usize)>> {
+    let f = earlier.join("chosen.csv");
+    let text = crate::error::read_text(&f)?;
+    let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let mut before: std::collections::BTreeMap<u64, std::collections::BTreeSet<String>> = Default::default();
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| crate::error::parse_err(&f.display().to_string(), k + 2, e.to_string()))?;
+        let b: f64 = rec.get(0).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+        before.entry(b.to_bits()).or_default().insert(rec.get(1).unwrap_or("").to_string());
+    }
+    Ok(a.budgets
+        .iter()
+        .filter_map(|b| {
+            let old = before.get(&b.budget.to_bits())?;
+            let new: std::collections::BTreeSet<String> =
+                b.choices[0].iter().enumerate().filter(|(_, o)| **o > 0).map(|(i, _)| ids[i].clone()).collect();
+            Some((b.budget, old.intersection(&new).count(), new.difference(old).count(), old.difference(&new).count()))
+        })
+        .collect())
 }
 
 impl OptimiseRequest {
@@ -195,6 +222,7 @@ impl OptimiseRequest {
             "inventory": self.inventory, "fragility": self.fragility, "designs": self.designs, "ruptures": self.ruptures,
             "budgets": self.budgets, "objective": self.objective, "cost_model": self.cost_model, "fields": self.fields,
             "seed": self.seed, "gmm": self.gmm, "interest_rate": self.interest_rate, "asset_life_years": self.asset_life_years,
+            "compare": self.compare,
         })
     }
 
@@ -209,7 +237,7 @@ impl OptimiseRequest {
         let mid = &a.budgets[a.budgets.len() / 2];
         let map = crate::map::chosen_map(&inp.inventory, &ev, &mid.choices[0], mid.budget);
         let svg = output::frontier_svg(&a);
-        let notes = vec![
+        let mut notes = vec![
             format!("Retrofit cost: {}.", a.cost_model),
             format!(
                 "The optimum of {} is exact (a multiple-choice knapsack by dynamic programming) for costs rounded up to {} (a slot of the largest budget over {} slots).",
@@ -222,12 +250,32 @@ impl OptimiseRequest {
             "The fragility functions are those of the fragility files: the study's surrogates unless `rockfrag portfolio assess --merge` replaced them by direct simulation.".into(),
             format!("{} fields per rupture, the same for every choice; {:.1} s.", a.fields, seconds),
         ];
+        let moved = match &self.compare {
+            Some(dir) => choice_moved(dir, &a, &ids)?,
+            None => Vec::new(),
+        };
+        for (b, kept, added, removed) in &moved {
+            notes.insert(
+                0,
+                format!(
+                    "Against the choice of {}: with {}, {kept} bridges stay, {added} are added and {removed} dropped.",
+                    self.compare.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+                    output::short(*b)
+                ),
+            );
+        }
         let html = output::report_html(
             &a,
             &[("Budget against risk", svg.clone()), ("The optimum's bridges at the middle budget", map.clone())],
             &notes,
         );
-        let summary = serde_json::json!({"answer": a.budgets.iter().map(|b| output::headline(&a, b)).collect::<Vec<_>>(), "result": a, "seconds": seconds, "notes": notes});
+        let summary = serde_json::json!({
+            "answer": a.budgets.iter().map(|b| output::headline(&a, b)).collect::<Vec<_>>(),
+            "result": a,
+            "choice_moved": moved.iter().map(|m| serde_json::json!({"budget": m.0, "kept": m.1, "added": m.2, "removed": m.3})).collect::<Vec<_>>(),
+            "seconds": seconds,
+            "notes": notes,
+        });
         let files = output::write_files(
             out,
             &[
