@@ -11,6 +11,10 @@
 //!   copies this run's summary over that file, a deliberate act whose diff is read.
 //! * `cargo xtask sites [--out DIR]`: the Fig. 21 bridge at the two Bay Area sites of
 //!   the README (`sites`).
+//! * `cargo xtask network [--out DIR] [--table]`: the Bay Area network's per-bridge
+//!   designs, the retrofit frontier and the 5-bridge check against direct simulation
+//!   (`network`).
+mod network;
 mod sites;
 
 use anyhow::{Context, Result, bail};
@@ -40,12 +44,13 @@ fn main() -> ExitCode {
     let r = match args.first().map(String::as_str) {
         None | Some("help") | Some("--help") => {
             println!(
-                "cargo xtask <task>\n\ntasks:\n  reproduce [--motions paper-like|fema-p695|DIR] [--check] [--bless] [--out DIR]\n                 run the paper's study (default: the paper-like motion set) and summarise it\n  sites [--out DIR]\n                 the Fig. 21 bridge at the README's two Bay Area sites (assess --site)\n  help           this text"
+                "cargo xtask <task>\n\ntasks:\n  reproduce [--motions paper-like|fema-p695|DIR] [--check] [--bless] [--out DIR]\n                 run the paper's study (default: the paper-like motion set) and summarise it\n  sites [--out DIR]\n                 the Fig. 21 bridge at the README's two Bay Area sites (assess --site)\n  network [--out DIR] [--table]\n                 the Bay Area network: per-bridge designs, the retrofit frontier, 5 bridges against assess\n  help           this text"
             );
             Ok(ExitCode::SUCCESS)
         }
         Some("reproduce") => reproduce(&args[1..]),
         Some("sites") => sites::sites(&args[1..], &root()),
+        Some("network") => network::network(&args[1..], &root()),
         Some(other) => {
             eprintln!("xtask: unknown task {other:?}; see `cargo xtask help`");
             Ok(ExitCode::FAILURE)

@@ -8,7 +8,9 @@
 //! assess --merge PLAN` puts each bridge's directly simulated functions into a copy of
 //! the design's `fragility.xml` in place of the surrogate ones (`{id}_asbuilt`, and
 //! `{id}_rocking_aXpXXXX` at the alphas of both), and `merged.csv` says how far each
-//! median moved. The optimiser can then be rerun on the merged file.
+//! median moved. The optimiser can then be rerun on the merged file. `check.csv` gives
+//! each bridge's surrogate curves (before the merge) against its direct stripes, with
+//! the surrogate issue's tolerances ([`TOLERANCE_MEAN`], [`TOLERANCE_MAX`]).
 
 use crate::design::rocking_taxonomy;
 use crate::error::{Result, invalid, parse_err, read_text, write_text};
@@ -116,7 +118,8 @@ pub fn write_plan(
                 unit_weight_kn_m3: pop.assumptions.concrete_unit_weight_kn_m3,
             },
         };
-        let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default().struct_names(true)).map_err(|e| invalid!("{e}"))?;
+        let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default().struct_names(true))
+            .map_err(|e| invalid!("{e}"))?;
         write_text(
             &bridges.join(format!("{id}.ron")),
             &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"),
@@ -141,10 +144,24 @@ pub fn write_plan(
             serde_json::json!({"he_m": s.he_m, "footing_height_m": pop.assumptions.footing_height_m, "bents": bents}),
         );
     }
+    write_scripts(&dir, design, ids, engine, assess_args, exe, geometry)
+}
+
+/// The plan file and the scripts of [`write_plan`] in `dir` (canonical).
+fn write_scripts(
+    dir: &Path,
+    design: &Path,
+    ids: &[String],
+    engine: &str,
+    assess_args: &[String],
+    exe: &Path,
+    geometry: serde_json::Map<String, serde_json::Value>,
+) -> Result<String> {
     let d = dir.display().to_string();
     let design_abs = std::fs::canonicalize(design)
         .map_err(|source| crate::NetworkError::Io { path: design.to_path_buf(), source })?;
-    let plan = serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args, "geometry": geometry});
+    let plan =
+        serde_json::json!({"design": design_abs, "bridges": ids, "assess_args": assess_args, "geometry": geometry});
     write_text(&dir.join(PLAN_FILE), &(serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"))?;
     let task = |id_var: &str| {
         let args: Vec<String> = assess_args.iter().map(|a| sh(a)).collect();
@@ -346,14 +363,95 @@ pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
     }
     write_text(&dir.join("merged.csv"), &csv)?;
     merge_designs(dir, &design, &ids, &plan["geometry"])?;
+    let rows: Vec<Check> = ids.iter().map(|id| check(dir, id, &base)).collect::<Result<_>>()?;
+    write_text(&dir.join("check.csv"), &check_csv(&rows))?;
     Ok(replaced)
+}
+
+/// The surrogate issue's tolerances (issue 39): mean |surrogate - direct| <= 0.03 and
+/// largest <= 0.10 over the stripes.
+pub const TOLERANCE_MEAN: f64 = 0.03;
+/// See [`TOLERANCE_MEAN`].
+pub const TOLERANCE_MAX: f64 = 0.10;
+
+/// One bridge's surrogate curves (of `portfolio fragility`, before the merge) against
+/// its direct stripes (`runs/ID/assess.csv`): per group, (mean |diff|, largest |diff|,
+/// where: alpha or "as built", state, PGV, stripes compared).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Check {
+    /// Bridge id.
+    pub id: String,
+    /// As built, DS1-DS4.
+    pub asbuilt: (f64, f64, String, usize),
+    /// Rocking DS2-DS4 (column damage or overturning) at every alpha.
+    pub rocking: (f64, f64, String, usize),
+}
+
+fn check(dir: &Path, id: &str, base: &FragilitySet) -> Result<Check> {
+    let f = dir.join("runs").join(id).join("assess.csv");
+    let text = read_text(&f)?;
+    let src = f.display().to_string();
+    let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let h = rdr.headers().map_err(|e| parse_err(&src, 1, e.to_string()))?.clone();
+    let col = |n: &str| h.iter().position(|c| c == n).ok_or_else(|| parse_err(&src, 1, format!("no column {n}")));
+    let (ia, ii) = (col("alpha_rad")?, col("im")?);
+    let ab: Vec<usize> = (1..=4).map(|k| col(&format!("asbuilt_ds{k}"))).collect::<Result<_>>()?;
+    let rk: Vec<usize> = (2..=4).map(|k| col(&format!("p_c_ds{k}"))).collect::<Result<_>>()?;
+    let mut acc = [(0.0, 0.0, String::new(), 0usize), (0.0, 0.0, String::new(), 0usize)];
+    let mut first_alpha = None;
+    let mut p = vec![0.0; 4];
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| parse_err(&src, k + 2, e.to_string()))?;
+        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        let (alpha, im) = (num(ia), num(ii));
+        let mut add = |g: usize, sur: f64, dir: f64, at: String| {
+            if sur.is_finite() && dir.is_finite() {
+                let d = (sur - dir).abs();
+                acc[g].0 += d;
+                acc[g].3 += 1;
+                if d > acc[g].1 {
+                    acc[g].1 = d;
+                    acc[g].2 = at;
+                }
+            }
+        };
+        if first_alpha.is_none_or(|a| a == alpha) {
+            first_alpha = Some(alpha);
+            if let Some(fun) = base.functions.get(&format!("{id}_asbuilt")) {
+                fun.exceedance(im, &mut p);
+                for (s, &c) in ab.iter().enumerate() {
+                    add(0, p[s], num(c), format!("as built DS{} at PGV {im} m/s", s + 1));
+                }
+            }
+        }
+        if let Some(fun) = base.functions.get(&rocking_taxonomy(id, alpha)) {
+            fun.exceedance(im, &mut p);
+            for (s, &c) in rk.iter().enumerate() {
+                add(1, p[s + 1], num(c), format!("alpha {alpha:.4} DS{} at PGV {im} m/s", s + 2));
+            }
+        }
+    }
+    let fin = |a: &(f64, f64, String, usize)| (a.0 / a.3.max(1) as f64, a.1, a.2.clone(), a.3);
+    Ok(Check { id: id.to_string(), asbuilt: fin(&acc[0]), rocking: fin(&acc[1]) })
+}
+
+fn check_csv(rows: &[Check]) -> String {
+    let mut s = String::from("id,group,stripes,mean_abs_difference,largest_abs_difference,where,within_tolerance\n");
+    for r in rows {
+        for (g, a) in [("asbuilt_ds1_ds4", &r.asbuilt), ("rocking_ds2_ds4", &r.rocking)] {
+            let ok = a.0 <= TOLERANCE_MEAN && a.1 <= TOLERANCE_MAX;
+            let _ = writeln!(s, "{},{g},{},{:.4},{:.4},{},{ok}", r.id, a.3, a.0, a.1, a.2);
+        }
+    }
+    s
 }
 
 /// Writes `dir/designs.csv`: the design's, with each simulated bridge's admissible
 /// alphas, cost-optimal alpha and footing volumes from its direct decision
 /// (`runs/ID/decision.json`, on the bridge's own hazard).
 fn merge_designs(dir: &Path, design: &Path, ids: &[String], geometry: &serde_json::Value) -> Result<()> {
-    use crate::export::{DESIGN_COLUMNS, num};
+    use crate::export::DESIGN_COLUMNS;
+    use crate::text::num;
     let src = design.join("designs.csv");
     let text = read_text(&src)?;
     let col = |n: &str| DESIGN_COLUMNS.iter().position(|c| *c == n).unwrap_or(0);
@@ -369,11 +467,16 @@ fn merge_designs(dir: &Path, design: &Path, ids: &[String], geometry: &serde_jso
                 serde_json::from_str(&read_text(&f)?).map_err(|e| invalid!("{}: {e}", f.display()))?;
             let adm: Vec<f64> = d["binding"]
                 .as_array()
-                .map(|a| a.iter().filter(|r| r["binding"] == "neither").filter_map(|r| r["alpha_rad"].as_f64()).collect())
+                .map(|a| {
+                    a.iter().filter(|r| r["binding"] == "neither").filter_map(|r| r["alpha_rad"].as_f64()).collect()
+                })
                 .unwrap_or_default();
             let g = &geometry[&id];
-            let (he, hf, bents) =
-                (g["he_m"].as_f64().unwrap_or(0.0), g["footing_height_m"].as_f64().unwrap_or(1.0), g["bents"].as_f64().unwrap_or(1.0));
+            let (he, hf, bents) = (
+                g["he_m"].as_f64().unwrap_or(0.0),
+                g["footing_height_m"].as_f64().unwrap_or(1.0),
+                g["bents"].as_f64().unwrap_or(1.0),
+            );
             let vols: Vec<String> = adm.iter().map(|a| num((2.0 * he * a.tan()).powi(2) * hf * bents)).collect();
             cells[col("admissible_low")] = adm.first().map(|x| num(*x)).unwrap_or_default();
             cells[col("admissible_high")] = adm.last().map(|x| num(*x)).unwrap_or_default();
@@ -382,10 +485,7 @@ fn merge_designs(dir: &Path, design: &Path, ids: &[String], geometry: &serde_jso
             cells[col("footing_volumes_m3")] = vols.join(";");
             cells[col("reason")] = "direct simulation (rockfrag portfolio assess)".into();
         }
-        let quoted: Vec<String> = cells
-            .iter()
-            .map(|c| if c.contains([',', '"']) { format!("\"{}\"", c.replace('"', "\"\"")) } else { c.clone() })
-            .collect();
+        let quoted: Vec<String> = cells.iter().map(|c| crate::text::cell(c)).collect();
         out += &(quoted.join(",") + "\n");
     }
     write_text(&dir.join("designs.csv"), &out)

@@ -9,14 +9,11 @@
 use crate::design::{BridgeDesign, NetworkDesign, rocking_taxonomy};
 use crate::error::{Result, write_text};
 use crate::surrogate::curve_levels;
+use crate::text::cell;
+pub use crate::text::num;
 use rockfrag_portfolio::Imt;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// Shortest round-trip text of a number.
-pub fn num(x: f64) -> String {
-    format!("{x:?}")
-}
 
 fn opt(x: Option<f64>) -> String {
     x.map(num).unwrap_or_default()
@@ -109,11 +106,6 @@ pub fn pelicun(d: &NetworkDesign) -> String {
         row(&h.class, h.function.imt, &st);
     }
     s
-}
-
-/// A CSV cell, quoted when it needs to be.
-fn cell(s: &str) -> String {
-    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
 }
 
 /// `inventory.csv`: the inventory with the taxonomy column filled.

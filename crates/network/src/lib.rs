@@ -14,5 +14,6 @@ pub mod map;
 pub mod optimise;
 pub mod request;
 pub mod surrogate;
+pub mod text;
 
 pub use error::{NetworkError, Result};

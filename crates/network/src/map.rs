@@ -3,6 +3,7 @@
 //! its legend and count.
 
 use crate::design::NetworkDesign;
+use crate::text::esc;
 use std::fmt::Write as _;
 
 /// A colour-blind-safe sequence (Okabe-Ito) for categories, then grey for the rest.
@@ -85,11 +86,6 @@ pub fn scatter_with(title: &str, dots: &[Dot], legend: &[(usize, String)], backg
     s + "</svg>\n"
 }
 
-/// Escapes text for SVG.
-pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
-}
-
 /// `design_map.svg`: each in-class bridge by its cost-optimal alpha (or "no admissible
 /// alpha"), the others grey.
 pub fn design_map(d: &NetworkDesign) -> String {
@@ -145,6 +141,6 @@ pub fn chosen_map(
             (b.lon_deg, b.lat_deg, if o == 0 { None } else { c })
         })
         .collect();
-    let title = format!("The optimum's retrofits with a budget of {}", crate::optimise::output::short(budget));
+    let title = format!("The optimum's retrofits with a budget of {}", crate::text::short(budget));
     scatter(&title, &dots, &legend, "as built")
 }

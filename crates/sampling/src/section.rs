@@ -624,22 +624,16 @@ impl ColumnSection {
         }
         let (a, b) = fy_b.ok_or_else(|| fail("before first yield"))?;
         let (phi_fy, m_fy) = locate(&first_yield, a, b)?;
-        let (phi_u, m_u, phi_n, m_n) = match (to_nominal, nom_b) {
-            (true, Some((a, b))) => {
-                let (phi_n, m_n) = locate(&nominal, a, b)?;
-                (phi_n, m_n, phi_n, m_n)
-            }
-            _ => {
-                let (a, b) = ult_b.ok_or_else(|| fail("before the ultimate strain"))?;
-                let (phi_u, m_u) = locate(&ultimate, a, b)?;
-                let (phi_n, m_n) = match nom_b {
-                    Some((a, b)) => locate(&nominal, a, b)?,
-                    None => (phi_u, m_u),
-                };
-                (phi_u, m_u, phi_n, m_n)
-            }
+        // Stopped at the nominal point, the ultimate fields are the nominal point's.
+        let (ua, ub) = match (to_nominal, nom_b, ult_b) {
+            (true, Some(n), _) => n,
+            (_, _, u) => u.ok_or_else(|| fail("before the ultimate strain"))?,
         };
-        let _ = phi_n;
+        let (phi_u, m_u) = locate(if to_nominal && nom_b.is_some() { &nominal } else { &ultimate }, ua, ub)?;
+        let m_n = match nom_b {
+            Some((a, b)) if !to_nominal => locate(&nominal, a, b)?.1,
+            _ => m_u,
+        };
         let (peak_phi, peak_m) = curve.iter().cloned().fold((0.0, 0.0), |a, p| if p.1 > a.1 { p } else { a });
         let m_n = m_n.min(peak_m);
         Ok(MomentCurvature {

@@ -4,8 +4,8 @@
 use super::solve::{Choice, Metrics};
 use super::{Evaluation, Objective};
 use crate::error::{Result, write_text};
-use crate::export::num;
-use crate::map::esc;
+pub use crate::text::short;
+use crate::text::{esc, num};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -165,19 +165,6 @@ pub fn frontier_svg(a: &OptimiseAnswer) -> String {
         );
     }
     s + "</svg>\n"
-}
-
-/// A short number for axes and text: 1.2e9 as "1.2e9", 0.0123 as "0.0123".
-pub fn short(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else if x.abs() >= 1e5 || x.abs() < 1e-3 {
-        format!("{x:.3e}")
-    } else if x.abs() >= 100.0 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.4}").trim_end_matches('0').trim_end_matches('.').to_string()
-    }
 }
 
 /// The answer's first sentence at budget `b`.
