@@ -123,7 +123,21 @@ pub fn network(args: &[String], root: &Path) -> Result<ExitCode> {
             run(
                 &bin,
                 root,
-                &["assess", "--quiet", "--overwrite", "--bridge", &b, "--hazard", &h, "--export", "nrml", "--out", &o],
+                &[
+                    "assess",
+                    "--quiet",
+                    "--overwrite",
+                    "--bridge",
+                    &b,
+                    "--hazard",
+                    &h,
+                    "--models",
+                    "study",
+                    "--export",
+                    "nrml",
+                    "--out",
+                    &o,
+                ],
             )?;
             lines.push(format!("rockfrag assess {id}: {:.1} s", t0.elapsed().as_secs_f64()));
         }
@@ -167,6 +181,33 @@ fn table(design: &Path, opt: &Path, plan: &Path, opt2: &Path) -> Result<String> 
     md += "\n| bridge | group | stripes | mean abs difference | largest | where | within 0.03 / 0.10 |\n|---|---|---|---|---|---|---|\n";
     for r in csv(&plan.join("check.csv"))? {
         let _ = writeln!(md, "| {} | {} | {} | {} | {} | {} | {} |", r[0], r[1], r[2], r[3], r[4], r[5], r[6]);
+    }
+    md += "\n| bridge | w_n (rad/s) | design (surrogates, mean of 20 samples) | surrogates at the simulated sample | direct simulation | direct cost-optimal |\n|---|---|---|---|---|---|\n";
+    let rows = csv(&design.join("designs.csv"))?;
+    for r in csv(&plan.join("check.csv"))?.iter().step_by(2) {
+        let id = &r[0];
+        let d = rows.iter().find(|x| &x[0] == id).context("a checked bridge not in designs.csv")?;
+        let dec: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(plan.join("runs").join(id).join("decision.json"))?)?;
+        let range = |v: &serde_json::Value| match (v[0].as_f64(), v[1].as_f64()) {
+            (Some(a), Some(b)) => format!("pi/{:.1} to pi/{:.1}", std::f64::consts::PI / a, std::f64::consts::PI / b),
+            _ => "none".into(),
+        };
+        let design_range = match (d[4].parse::<f64>(), d[5].parse::<f64>()) {
+            (Ok(a), Ok(b)) => format!("pi/{:.1} to pi/{:.1}", std::f64::consts::PI / a, std::f64::consts::PI / b),
+            _ => "none".into(),
+        };
+        let _ = writeln!(
+            md,
+            "| {id} | {} | {design_range} | {} | {} | {} |",
+            d[20],
+            range(&dec["surrogate_design_answer"]["admissible"]),
+            range(&dec["design_answer"]["admissible"]),
+            dec["cost_optimal_alpha"]
+                .as_f64()
+                .map(|a| format!("pi/{:.1}", std::f64::consts::PI / a))
+                .unwrap_or("none".into())
+        );
     }
     let s2: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(opt2.join("summary.json"))?)?;
     for m in s2["choice_moved"].as_array().into_iter().flatten() {
