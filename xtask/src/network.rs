@@ -25,7 +25,7 @@ fn run(bin: &Path, root: &Path, args: &[&str]) -> Result<String> {
 
 fn csv(p: &Path) -> Result<Vec<Vec<String>>> {
     let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-    Ok(text.lines().skip(1).map(|l| split(l)).collect())
+    Ok(text.lines().skip(1).map(split).collect())
 }
 
 /// Splits a CSV line with quoted cells.

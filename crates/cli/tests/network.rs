@@ -77,7 +77,7 @@ fn optimise_args(dir: &Path, out: &Path, extra: &[&str]) -> Vec<String> {
 
 fn csv_rows(p: &Path) -> Vec<Vec<String>> {
     let text = std::fs::read_to_string(p).unwrap();
-    text.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| split(l)).collect()
+    text.lines().filter(|l| !l.starts_with('#')).skip(1).map(split).collect()
 }
 
 /// Splits a CSV line (quoted cells allowed).

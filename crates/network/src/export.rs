@@ -6,7 +6,7 @@
 //! taxonomy column filled), `designs.csv`, `curves.csv` (the sample-mean curves and the
 //! 5-95 % band of every in-class bridge), `design_map.svg` and `summary.json`.
 
-use crate::design::{BridgeDesign, NetworkDesign, rocking_taxonomy};
+use crate::design::{BridgeDesign, Lognormal, NetworkDesign, rocking_taxonomy};
 use crate::error::{Result, write_text};
 use crate::surrogate::curve_levels;
 use crate::text::cell;
@@ -51,13 +51,12 @@ pub fn nrml(d: &NetworkDesign) -> String {
     s += "  <fragilityModel id=\"rockfrag_network\" assetCategory=\"buildings\" lossCategory=\"structural\">\n";
     let _ = writeln!(s, "    <description>{DESCRIPTION}</description>");
     s += "    <limitStates>ds1 ds2 ds3 ds4</limitStates>\n";
-    let hazus: Vec<(String, Imt, Vec<(f64, f64)>)> = d
+    let hazus: Vec<(String, Imt, Vec<Lognormal>)> = d
         .hazus
         .iter()
         .map(|h| (h.class.clone(), h.function.imt, h.function.states.iter().map(|l| (l.median, l.beta)).collect()))
         .collect();
-    let mut all: Vec<(String, Imt, &[(f64, f64)])> =
-        functions(d).into_iter().map(|f| (f.id, f.imt, f.states)).collect();
+    let mut all: Vec<(String, Imt, &[Lognormal])> = functions(d).into_iter().map(|f| (f.id, f.imt, f.states)).collect();
     all.extend(hazus.iter().map(|(id, imt, st)| (id.clone(), *imt, st.as_slice())));
     for (id, imt, states) in all {
         let k = if imt == Imt::Pgv { 100.0 } else { 1.0 };
@@ -214,14 +213,14 @@ pub fn curves(d: &NetworkDesign) -> String {
         for (k, sys) in band.mean.iter().enumerate() {
             let name = if k == 0 { "asbuilt".to_string() } else { num(d.options.alphas[k - 1]) };
             for (l, x) in levels.iter().enumerate().step_by(2) {
-                for ds in 0..4 {
+                for (ds, mean) in sys[l].iter().enumerate() {
                     let _ = writeln!(
                         s,
                         "{},{name},ds{},{},{:.5},{:.5},{:.5}",
                         b.id,
                         ds + 1,
                         num(*x),
-                        sys[l][ds],
+                        mean,
                         band.p05[k][l][ds],
                         band.p95[k][l][ds]
                     );

@@ -273,7 +273,8 @@ pub fn parse_hazus(text: &str, src: &str) -> Result<Vec<HazusClass>> {
         };
         let beta = num(13)?;
         let medians = [num(9)?, num(10)?, num(11)?, num(12)?];
-        if !(beta > 0.0) || medians.iter().any(|m| *m <= 0.0) || medians.windows(2).any(|w| w[1] < w[0]) {
+        if beta.is_nan() || beta <= 0.0 || medians.iter().any(|m| *m <= 0.0) || medians.windows(2).any(|w| w[1] < w[0])
+        {
             return Err(parse_err(src, line, "medians must be positive and not decreasing, beta positive"));
         }
         let class = get(0).to_string();

@@ -141,7 +141,7 @@ fn a_lognormal_curve_is_fitted_back_exactly() {
     let levels = surrogate::curve_levels();
     let n = Normal::standard();
     for (m, b) in [(0.4, 0.5), (1.2, 0.3), (0.08, 0.8)] {
-        let p: Vec<f64> = levels.iter().map(|x| n.cdf((x / m as f64).ln() / b)).collect();
+        let p: Vec<f64> = levels.iter().map(|x| n.cdf((x / m).ln() / b)).collect();
         let (mf, bf, err) = surrogate::fit_lognormal(&levels, &p);
         assert!((mf / m - 1.0).abs() < 1e-6 && (bf / b - 1.0).abs() < 1e-6 && err < 1e-7, "{m} {b}: {mf} {bf} {err}");
     }
@@ -238,8 +238,8 @@ fn rocking_states_follow_their_definitions() {
         .unwrap();
         for (l, p) in pts.iter().enumerate() {
             assert_eq!(c[k + 1][l][0], p.p_column.max(p.p_impact));
-            for d in 0..4 {
-                assert!((c[0][l][d] - p.asbuilt[d]).abs() <= 1e-12 * p.asbuilt[d], "as built does not depend on alpha");
+            for (x, y) in c[0][l].iter().zip(&p.asbuilt) {
+                assert!((x - y).abs() <= 1e-12 * y, "as built does not depend on alpha");
             }
             // DS4 = column DS4 or overturning: at least P_O, at most P_C (DS1 capacity).
             assert!(c[k + 1][l][3] >= p.p_overturn - 1e-15 && c[k + 1][l][3] <= p.p_column + 1e-15);

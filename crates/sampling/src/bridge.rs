@@ -407,6 +407,10 @@ pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
     Ok(Population { bridges, max_rank_correlation_before: before, max_rank_correlation_after: after, redrawn })
 }
 
+/// What [`redraw_within_strata`] makes of a point's unit coordinates (one per LHS
+/// dimension).
+pub(crate) type MakeAt<'a, T> = dyn Fn(&dyn Fn(usize) -> f64) -> Result<T> + 'a;
+
 /// Point `i` of the Latin hypercube `u` (dimensions x points) through `make`, or, when
 /// its column cannot carry its own axial load (the section analysis finds no
 /// equilibrium: `SamplingError::Section`), redrawn within its own strata (every
@@ -422,7 +426,7 @@ pub(crate) fn redraw_within_strata<T>(
     u: &[Vec<f64>],
     i: usize,
     seed: u64,
-    make: &dyn Fn(&dyn Fn(usize) -> f64) -> Result<T>,
+    make: &MakeAt<'_, T>,
 ) -> std::result::Result<(T, usize), String> {
     let n = u.first().map(Vec::len).unwrap_or(1);
     let mut last = match make(&|d| u[d][i]) {

@@ -60,7 +60,7 @@ pub fn evaluate(
     base: ScenarioOptions,
 ) -> Result<Evaluation> {
     let total_rate: f64 = ruptures.iter().map(|r| r.0.annual_rate).sum();
-    if !(total_rate > 0.0) {
+    if total_rate.is_nan() || total_rate <= 0.0 {
         return Err(invalid!("--ruptures: the rated ruptures' total rate is 0"));
     }
     if fragility.limit_states.len() < 3 {
@@ -123,8 +123,8 @@ pub fn evaluate(
             .collect::<Result<_>>()?;
         let e = base.fields as f64;
         for blk in blocks {
-            for i in 0..n {
-                for o in 0..funcs[i].len() {
+            for (i, f) in funcs.iter().enumerate() {
+                for o in 0..f.len() {
                     ev.eal[i][o] += rated.annual_rate * blk.loss[i][o] / e;
                     ev.ds3[i][o] += w * blk.p3[i][o] / e;
                     if o > 0 {
