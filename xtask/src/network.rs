@@ -9,7 +9,7 @@
 //! the runs already there).
 use anyhow::{Context, Result, bail};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, ExitCode};
 
 /// The README's budgets.
@@ -44,17 +44,8 @@ fn split(l: &str) -> Vec<String> {
 
 /// Runs the task (module docs).
 pub fn network(args: &[String], root: &Path) -> Result<ExitCode> {
-    let out = match args.iter().position(|a| a == "--out") {
-        Some(i) => PathBuf::from(args.get(i + 1).context("--out needs a directory")?),
-        None => root.join("target/network"),
-    };
-    let table_only = args.iter().any(|a| a == "--table");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    if !table_only
-        && !Command::new(&cargo).current_dir(root).args(["test", "--workspace", "--no-run"]).status()?.success()
-    {
-        bail!("the build failed");
-    }
+    // `--table`: the table of the runs already in DIR, without running them again.
+    let (out, table_only) = crate::task_setup(args, root, "target/network")?;
     let bin = root.join("target/debug/rockfrag");
     let ex = root.join("examples/portfolio");
     let s = |p: &Path| p.to_string_lossy().into_owned();

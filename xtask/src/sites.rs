@@ -7,7 +7,6 @@ use anyhow::{Context, Result, bail};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 
 /// An admissible range of `decision.json` (`{from_rad, to_rad}` or null) as text.
@@ -21,18 +20,8 @@ fn range(v: &Value) -> String {
 
 /// Runs the task (module docs).
 pub fn sites(args: &[String], root: &std::path::Path) -> Result<ExitCode> {
-    let out = match args.iter().position(|a| a == "--out") {
-        Some(i) => PathBuf::from(args.get(i + 1).context("--out needs a directory")?),
-        None => root.join("target/sites"),
-    };
     // `--table`: the table of the runs already in DIR, without running them again.
-    let table_only = args.iter().any(|a| a == "--table");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    if !table_only
-        && !Command::new(&cargo).current_dir(root).args(["test", "--workspace", "--no-run"]).status()?.success()
-    {
-        bail!("the build failed");
-    }
+    let (out, table_only) = crate::task_setup(args, root, "target/sites")?;
     let bin = root.join("target/debug/rockfrag");
     let ex = root.join("examples/portfolio");
     let text = std::fs::read_to_string(ex.join("sites.csv")).context("reading examples/portfolio/sites.csv")?;

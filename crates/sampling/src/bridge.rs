@@ -362,30 +362,8 @@ pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
         crate::config::Decorrelation::None => before,
         crate::config::Decorrelation::ImanConover => iman_conover(&mut u),
     };
-    let shapes: Vec<(usize, f64)> = cfg.columns.iter().enumerate().map(|(i, c)| (i, c.share)).collect();
-    let sample = |i: usize, u: &dyn Fn(usize) -> f64| {
-        let spans = if u(9) < cfg.three_span_share { 3 } else { 2 };
-        let spec = &cfg.columns[pick(u(10), &shapes)];
-        let width = pick(u(11), &spec.widths);
-        let l1 = cfg.l1_m.quantile(u(4));
-        BridgeSample {
-            bridge_id: i,
-            fc_mpa: cfg.fc_mpa.quantile(u(0)),
-            fy_mpa: cfg.fy_mpa.quantile(u(1)),
-            rho_long: cfg.rho_long.quantile(u(2)),
-            zeta: cfg.zeta.quantile(u(3)),
-            spans,
-            l1_m: l1,
-            l2_over_l1: (spans == 3).then(|| cfg.l2_over_l1.quantile(u(5))),
-            deck_width_m: cfg.deck_width_m.quantile(u(6)),
-            deck_depth_m: cfg.deck_depth_ratio * l1,
-            h_m: cfg.h_m.quantile(u(7)),
-            shape: spec.shape,
-            col_width_m: width,
-            col_depth_m: if spec.shape == Shape::Circular { width } else { spec.depth_m },
-            footing_ratio: cfg.footing_ratio.quantile(u(8)),
-        }
-    };
+    let sample =
+        |i: usize, u: &dyn Fn(usize) -> f64| crate::given::sample_at(cfg, &crate::given::Given::default(), i, u);
     // A bridge whose column cannot carry its own axial load (the section analysis finds
     // no equilibrium) is not a bridge of the class: it is redrawn within its own
     // Latin-hypercube strata (every coordinate moved inside the same 1/n interval, from a

@@ -92,8 +92,10 @@ impl Given {
 }
 
 /// The sample of `cfg`'s distributions at the unit coordinates `u` with the known values
-/// of `given` (module docs).
-fn sample_at(cfg: &PopulationConfig, given: &Given, index: usize, u: &dyn Fn(usize) -> f64) -> BridgeSample {
+/// of `given` (module docs); with nothing given, the population's own sample (its
+/// dimensions: 0 f'c, 1 f_y, 2 rho_long, 3 zeta, 4 L1, 5 L2/L1, 6 B_d, 7 H, 8 the footing
+/// ratio, 9 spans, 10 shape, 11 width).
+pub(crate) fn sample_at(cfg: &PopulationConfig, given: &Given, index: usize, u: &dyn Fn(usize) -> f64) -> BridgeSample {
     let spans = given.spans.unwrap_or(if u(9) < cfg.three_span_share { 3 } else { 2 });
     let l2 = (spans == 3).then(|| cfg.l2_over_l1.quantile(u(5)));
     let l1 = match given.deck_length_m {
