@@ -14,6 +14,7 @@
 //! * `cargo xtask network [--out DIR] [--table]`: the Bay Area network's per-bridge
 //!   designs, the retrofit frontier and the 5-bridge check against direct simulation
 //!   (`network`).
+mod common;
 mod network;
 mod sites;
 
@@ -22,24 +23,6 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
-
-/// `--out DIR` of a task's `args` (else `default` under the root), whether `--table`
-/// asks for the table of the runs already there, and, unless it does, the one build
-/// (`cargo test --workspace --no-run`) whose binary the task runs.
-fn task_setup(args: &[String], root: &Path, default: &str) -> Result<(PathBuf, bool)> {
-    let out = match args.iter().position(|a| a == "--out") {
-        Some(i) => PathBuf::from(args.get(i + 1).context("--out needs a directory")?),
-        None => root.join(default),
-    };
-    let table_only = args.iter().any(|a| a == "--table");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    if !table_only
-        && !Command::new(&cargo).current_dir(root).args(["test", "--workspace", "--no-run"]).status()?.success()
-    {
-        bail!("the build failed");
-    }
-    Ok((out, table_only))
-}
 
 /// The workspace root (resolved: no `xtask/..` in the paths it prints).
 fn root() -> PathBuf {

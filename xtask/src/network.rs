@@ -45,7 +45,7 @@ fn split(l: &str) -> Vec<String> {
 /// Runs the task (module docs).
 pub fn network(args: &[String], root: &Path) -> Result<ExitCode> {
     // `--table`: the table of the runs already in DIR, without running them again.
-    let (out, table_only) = crate::task_setup(args, root, "target/network")?;
+    let (out, table_only) = crate::common::task_setup(args, root, "target/network")?;
     let bin = root.join("target/debug/rockfrag");
     let ex = root.join("examples/portfolio");
     let s = |p: &Path| p.to_string_lossy().into_owned();

@@ -21,7 +21,7 @@ fn range(v: &Value) -> String {
 /// Runs the task (module docs).
 pub fn sites(args: &[String], root: &std::path::Path) -> Result<ExitCode> {
     // `--table`: the table of the runs already in DIR, without running them again.
-    let (out, table_only) = crate::task_setup(args, root, "target/sites")?;
+    let (out, table_only) = crate::common::task_setup(args, root, "target/sites")?;
     let bin = root.join("target/debug/rockfrag");
     let ex = root.join("examples/portfolio");
     let text = std::fs::read_to_string(ex.join("sites.csv")).context("reading examples/portfolio/sites.csv")?;

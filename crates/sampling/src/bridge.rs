@@ -2,10 +2,7 @@
 
 use crate::config::{Assumptions, PopulationConfig};
 use crate::error::{Result, SamplingError};
-use crate::lhs::{iman_conover, latin_hypercube, max_abs_rank_correlation};
 use crate::section::{ColumnSection, ConcreteModel, MomentCurvature, Shape};
-use rand::SeedableRng;
-use rayon::prelude::*;
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
 
 /// The sampled inputs of one bridge (the columns `rockfrag sample` prints first).
@@ -257,17 +254,6 @@ pub fn cantilever_stiffness_n_m(h_m: f64, he_m: f64, ei_nm2: f64) -> f64 {
     ei_nm2 / flex
 }
 
-pub(crate) fn pick<T: Copy>(u: f64, items: &[(T, f64)]) -> T {
-    let mut acc = 0.0;
-    for &(t, s) in items {
-        acc += s;
-        if u < acc {
-            return t;
-        }
-    }
-    items[items.len() - 1].0
-}
-
 /// The column section of a sampled bridge (its shape, size, reinforcement and
 /// materials with the population's assumptions for cover, bars and hoops).
 pub fn column_section(s: &BridgeSample, a: &Assumptions) -> ColumnSection {
@@ -346,95 +332,6 @@ pub fn properties(s: &BridgeSample, cfg: &PopulationConfig) -> Result<BridgeProp
     })
 }
 
-/// Number of LHS dimensions: fc, fy, rho, zeta, L1, L2/L1, B_d, H, footing ratio, spans,
-/// shape, width.
-pub const LHS_DIMENSIONS: usize = 12;
-
-/// Samples the population of `cfg` (seeded by `cfg.seed`) and computes every bridge's
-/// properties (in parallel; the result does not depend on the thread count).
-pub fn sample_population(cfg: &PopulationConfig) -> Result<Population> {
-    cfg.validate()?;
-    let mut rng = rand::rngs::StdRng::seed_from_u64(cfg.seed);
-    let n = cfg.n;
-    let mut u = latin_hypercube(n, LHS_DIMENSIONS, &mut rng);
-    let before = max_abs_rank_correlation(&u);
-    let after = match cfg.decorrelation {
-        crate::config::Decorrelation::None => before,
-        crate::config::Decorrelation::ImanConover => iman_conover(&mut u),
-    };
-    let sample =
-        |i: usize, u: &dyn Fn(usize) -> f64| crate::given::sample_at(cfg, &crate::given::Given::default(), i, u);
-    // A bridge whose column cannot carry its own axial load (the section analysis finds
-    // no equilibrium) is not a bridge of the class: it is redrawn within its own
-    // Latin-hypercube strata (every coordinate moved inside the same 1/n interval, from a
-    // stream of its own), so every stratum still holds one sample and the ranks, and
-    // with them the Iman-Conover correlations, are unchanged; past 50 redraws the column
-    // shape and width are drawn afresh (`redraw_within_strata`). `redrawn` counts them.
-    let results: Vec<(Bridge, usize)> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            redraw_within_strata(&u, i, cfg.seed, &|v| {
-                let s = sample(i, v);
-                properties(&s, cfg).map(|props| Bridge { sample: s, props })
-            })
-            .map_err(|e| SamplingError::Invalid { what: "population".to_string(), reason: format!("bridge {i} {e}") })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let redrawn = results.iter().filter(|(_, a)| *a > 0).map(|(b, a)| (b.sample.bridge_id, *a)).collect();
-    let bridges = results.into_iter().map(|(b, _)| b).collect();
-    Ok(Population { bridges, max_rank_correlation_before: before, max_rank_correlation_after: after, redrawn })
-}
-
-/// What [`redraw_within_strata`] makes of a point's unit coordinates (one per LHS
-/// dimension).
-pub(crate) type MakeAt<'a, T> = dyn Fn(&dyn Fn(usize) -> f64) -> Result<T> + 'a;
-
-/// Point `i` of the Latin hypercube `u` (dimensions x points) through `make`, or, when
-/// its column cannot carry its own axial load (the section analysis finds no
-/// equilibrium: `SamplingError::Section`), redrawn within its own strata (every
-/// coordinate moved inside the same 1/n interval, from a stream of its own seeded by
-/// `seed` and `i`), so every stratum still holds one sample and the ranks, and with
-/// them the Iman-Conover correlations, are unchanged; past 50 redraws the column shape
-/// and width (the discrete choices, dimensions 10 and 11) are drawn over their whole
-/// range: a deck too heavy for any column of its stratum gets a column that can carry
-/// it, as a designer would have given it. Up to 200 redraws; returns the result and the
-/// redraws it took. Other errors pass through; 200 failed redraws are an error whose
-/// text starts "stays infeasible".
-pub(crate) fn redraw_within_strata<T>(
-    u: &[Vec<f64>],
-    i: usize,
-    seed: u64,
-    make: &MakeAt<'_, T>,
-) -> std::result::Result<(T, usize), String> {
-    let n = u.first().map(Vec::len).unwrap_or(1);
-    let mut last = match make(&|d| u[d][i]) {
-        Ok(t) => return Ok((t, 0)),
-        Err(e @ SamplingError::Section { .. }) => e,
-        Err(e) => return Err(e.to_string()),
-    };
-    let mut r = rand::rngs::StdRng::seed_from_u64(seed ^ (0x5EED_0000_0000 + i as u64));
-    for attempt in 1..=200 {
-        let free = |d: usize| attempt > 50 && (d == 10 || d == 11);
-        let v: Vec<f64> = (0..LHS_DIMENSIONS)
-            .map(|d| {
-                let x: f64 = rand::RngExt::random(&mut r);
-                if free(d) {
-                    x
-                } else {
-                    let k = (u[d][i] * n as f64).floor().min(n as f64 - 1.0);
-                    (k + x) / n as f64
-                }
-            })
-            .collect();
-        match make(&|d| v[d]) {
-            Ok(t) => return Ok((t, attempt)),
-            Err(e @ SamplingError::Section { .. }) => last = e,
-            Err(e) => return Err(e.to_string()),
-        }
-    }
-    Err(format!("stays infeasible after 200 redraws within its strata: {last}"))
-}
-
 /// (5 %, 50 %, 95 %) quantiles of `x` (linear interpolation between order statistics).
 pub fn quantiles_5_50_95(x: &[f64]) -> [f64; 3] {
     let mut v = x.to_vec();
@@ -450,6 +347,7 @@ pub fn quantiles_5_50_95(x: &[f64]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::population::sample_population;
     use approx::assert_relative_eq;
 
     /// The default population needs no redraw; a 1000-bridge one (default seed) has

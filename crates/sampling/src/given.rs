@@ -18,39 +18,13 @@
 //! stream of its own, up to 200 times (its column drawn afresh after 50 when the column
 //! is not given), as the population does.
 
-use crate::bridge::{BridgeSample, column_section, deck_weight_n_m, pick, redraw_within_strata, tributary_length_m};
+use crate::bridge::{BridgeSample, column_section, deck_weight_n_m, tributary_length_m};
 use crate::config::PopulationConfig;
+use crate::draw::{Given, redraw_within_strata, sample_at};
 use crate::error::{Result, SamplingError, invalid};
 use crate::lhs::latin_hypercube;
-use crate::section::Shape;
 use rand::SeedableRng;
 use rockfrag_motions::STANDARD_GRAVITY_M_S2 as G;
-
-/// A known column: shape, transverse width and longitudinal depth, m.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct GivenColumn {
-    /// Shape.
-    pub shape: Shape,
-    /// Transverse width b_c, m.
-    pub width_m: f64,
-    /// Longitudinal depth, m (the width for a circular column).
-    pub depth_m: f64,
-}
-
-/// What is known of a bridge; `None` is drawn from the population.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Given {
-    /// Number of spans, 2 or 3.
-    pub spans: Option<u8>,
-    /// Total deck length, m.
-    pub deck_length_m: Option<f64>,
-    /// Deck width B_d, m.
-    pub deck_width_m: Option<f64>,
-    /// Clear column height H, m.
-    pub h_m: Option<f64>,
-    /// The column.
-    pub column: Option<GivenColumn>,
-}
 
 /// One sample of a bridge: its inputs and what the surrogates and the cost models read.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -65,69 +39,6 @@ pub struct GivenSample {
     pub column_area_m2: f64,
     /// Lateral stiffness of the cracked column (Caltrans SDC 2.0 I_eff), N/m.
     pub k_cracked_n_m: f64,
-}
-
-impl Given {
-    /// Checks the known values (the field and value named).
-    pub fn validate(&self) -> Result<()> {
-        if let Some(s) = self.spans
-            && s != 2
-            && s != 3
-        {
-            return Err(invalid("spans", format!("{s}: the population has two- and three-span bridges")));
-        }
-        let pos = |v: Option<f64>, what: &str| match v {
-            Some(x) if !(x.is_finite() && x > 0.0) => Err(invalid(what, format!("{x} must be positive"))),
-            _ => Ok(()),
-        };
-        pos(self.deck_length_m, "deck_length_m")?;
-        pos(self.deck_width_m, "deck_width_m")?;
-        pos(self.h_m, "h_m")?;
-        if let Some(c) = self.column {
-            pos(Some(c.width_m), "column width_m")?;
-            pos(Some(c.depth_m), "column depth_m")?;
-        }
-        Ok(())
-    }
-}
-
-/// The sample of `cfg`'s distributions at the unit coordinates `u` with the known values
-/// of `given` (module docs); with nothing given, the population's own sample (its
-/// dimensions: 0 f'c, 1 f_y, 2 rho_long, 3 zeta, 4 L1, 5 L2/L1, 6 B_d, 7 H, 8 the footing
-/// ratio, 9 spans, 10 shape, 11 width).
-pub(crate) fn sample_at(cfg: &PopulationConfig, given: &Given, index: usize, u: &dyn Fn(usize) -> f64) -> BridgeSample {
-    let spans = given.spans.unwrap_or(if u(9) < cfg.three_span_share { 3 } else { 2 });
-    let l2 = (spans == 3).then(|| cfg.l2_over_l1.quantile(u(5)));
-    let l1 = match given.deck_length_m {
-        Some(l) => l / (1.0 + 2.0 * l2.unwrap_or(0.5)),
-        None => cfg.l1_m.quantile(u(4)),
-    };
-    let shapes: Vec<(usize, f64)> = cfg.columns.iter().enumerate().map(|(i, c)| (i, c.share)).collect();
-    let (shape, width, depth) = match given.column {
-        Some(c) => (c.shape, c.width_m, c.depth_m),
-        None => {
-            let spec = &cfg.columns[pick(u(10), &shapes)];
-            let w = pick(u(11), &spec.widths);
-            (spec.shape, w, if spec.shape == Shape::Circular { w } else { spec.depth_m })
-        }
-    };
-    BridgeSample {
-        bridge_id: index,
-        fc_mpa: cfg.fc_mpa.quantile(u(0)),
-        fy_mpa: cfg.fy_mpa.quantile(u(1)),
-        rho_long: cfg.rho_long.quantile(u(2)),
-        zeta: cfg.zeta.quantile(u(3)),
-        spans,
-        l1_m: l1,
-        l2_over_l1: l2,
-        deck_width_m: given.deck_width_m.unwrap_or_else(|| cfg.deck_width_m.quantile(u(6))),
-        deck_depth_m: cfg.deck_depth_ratio * l1,
-        h_m: given.h_m.unwrap_or_else(|| cfg.h_m.quantile(u(7))),
-        shape,
-        col_width_m: width,
-        col_depth_m: depth,
-        footing_ratio: cfg.footing_ratio.quantile(u(8)),
-    }
 }
 
 /// The properties the surrogates read (a section failure is `SamplingError::Section`).

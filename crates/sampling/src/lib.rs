@@ -22,19 +22,23 @@ mod bridge;
 mod config;
 mod design;
 mod dist;
+mod draw;
 mod error;
 mod given;
 mod lhs;
+mod population;
 mod section;
 
 pub use bridge::{
-    Bridge, BridgeProperties, BridgeSample, LHS_DIMENSIONS, Population, cantilever_stiffness_n_m, column_section,
-    deck_weight_n_m, properties, quantiles_5_50_95, sample_population, tributary_length_m,
+    Bridge, BridgeProperties, BridgeSample, Population, cantilever_stiffness_n_m, column_section, deck_weight_n_m,
+    properties, quantiles_5_50_95, tributary_length_m,
 };
 pub use config::{Assumptions, ColumnSpec, DEFAULT_POPULATION_RON, Decorrelation, PopulationConfig};
 pub use design::{Case, Design, DesignConfig, Motion, ScaleGroup, build_design, build_design_from_list};
 pub use dist::Dist;
+pub use draw::{Given, GivenColumn, LHS_DIMENSIONS};
 pub use error::{Result, SamplingError};
-pub use given::{Given, GivenColumn, GivenSample, sample_given};
+pub use given::{GivenSample, sample_given};
 pub use lhs::{iman_conover, latin_hypercube, max_abs_rank_correlation};
+pub use population::sample_population;
 pub use section::{ColumnSection, ConcreteModel, FIBRE_LAYERS, MomentCurvature, Shape};
