@@ -266,6 +266,7 @@ impl OptimiseRequest {
         }
         let html = output::report_html(
             &a,
+            (&ev, &ids),
             &[("Budget against risk", svg.clone()), ("The optimum's bridges at the middle budget", map.clone())],
             &notes,
         );

@@ -189,14 +189,38 @@ pub fn headline(a: &OptimiseAnswer, b: &BudgetAnswer) -> String {
     )
 }
 
-/// `report.html`: the answer first, then the frontier, the table and the map.
-pub fn report_html(a: &OptimiseAnswer, figures: &[(&str, String)], notes: &[String]) -> String {
+/// The optimum's bridges at budget `b`: "ID (alpha pi/N)", in inventory order.
+pub fn chosen_list(b: &BudgetAnswer, ev: &Evaluation, ids: &[String]) -> String {
+    let items: Vec<String> = b.choices[0]
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| **o > 0)
+        .map(|(i, &o)| {
+            let alpha = ev.options[i][o].alpha_rad.unwrap_or(f64::NAN);
+            format!("{} (pi/{:.1})", ids[i], std::f64::consts::PI / alpha)
+        })
+        .collect();
+    items.join(", ")
+}
+
+/// `report.html` (module docs); `ev` and `ids` name the chosen bridges.
+pub fn report_html(
+    a: &OptimiseAnswer,
+    (ev, ids): (&Evaluation, &[String]),
+    figures: &[(&str, String)],
+    notes: &[String],
+) -> String {
     let mut s = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rockfrag portfolio optimise</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.45}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}.answer{font-size:1.15em;background:#eef6ff;padding:0.6em 1em;border-left:4px solid #0072B2}</style></head><body>\n",
     );
     let _ = writeln!(s, "<h1>Which bridges to retrofit</h1>");
     for b in &a.budgets {
-        let _ = writeln!(s, "<p class=\"answer\">{}</p>", esc(&headline(a, b)));
+        let _ = writeln!(
+            s,
+            "<p class=\"answer\">{}<br><small>The bridges: {}.</small></p>",
+            esc(&headline(a, b)),
+            esc(&chosen_list(b, ev, ids))
+        );
     }
     let _ = writeln!(
         s,
