@@ -209,13 +209,27 @@ impl BridgeSpec {
     /// A sampled bridge (bridge `id` of a population drawn with the assumptions `a`):
     /// its section, heights, deck mass, damping and footing block.
     pub fn from_bridge(b: &rockfrag_sampling::Bridge, a: &rockfrag_sampling::Assumptions, id: usize) -> BridgeSpec {
+        BridgeSpec::from_sample(&format!("population bridge {id}"), &b.sample, b.props.he_m, b.props.mass_kg, a)
+    }
+
+    /// The bridge `name` of the sampled inputs `s` with effective height `he_m` and deck
+    /// mass `mass_kg` (a population bridge's, or a sample of a known bridge's,
+    /// `rockfrag portfolio assess`): its section, heights, deck mass, damping and
+    /// footing block.
+    pub fn from_sample(
+        name: &str,
+        s: &rockfrag_sampling::BridgeSample,
+        he_m: f64,
+        mass_kg: f64,
+        a: &rockfrag_sampling::Assumptions,
+    ) -> BridgeSpec {
         BridgeSpec {
-            name: format!("population bridge {id}"),
-            column: rockfrag_sampling::column_section(&b.sample, a),
-            column_height_m: b.sample.h_m,
-            he_m: b.props.he_m,
-            deck_mass_kg: b.props.mass_kg,
-            zeta: b.sample.zeta,
+            name: name.to_string(),
+            column: rockfrag_sampling::column_section(s, a),
+            column_height_m: s.h_m,
+            he_m,
+            deck_mass_kg: mass_kg,
+            zeta: s.zeta,
             footing: FootingSpec::Block {
                 height_m: a.footing_height_m,
                 unit_weight_kn_m3: a.concrete_unit_weight_kn_m3,

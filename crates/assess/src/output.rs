@@ -230,22 +230,17 @@ fn functions(a: &Assessment) -> (Vec<Function>, Vec<String>) {
         if bad.is_empty() {
             let mut states: Vec<(f64, f64)> = curves.iter().filter_map(|c| c.fit.map(|f| (f.median, f.beta))).collect();
             // Fitted one state at a time, a higher state's median can fall below a lower
-            // one's (curves with different betas cross): a fragility model needs
-            // increasing medians, so the lower state takes the higher one's median less
-            // 1e-6 (the conservative side: the lower state comes earlier).
-            for k in (0..states.len().saturating_sub(1)).rev() {
-                if states[k].0 >= states[k + 1].0 {
-                    notes.push(format!(
-                        "{id}: DS{}'s fitted median {} lay at or above DS{}'s {}; DS{} takes {} (1e-6 below)",
-                        k + 1,
-                        num(states[k].0),
-                        k + 2,
-                        num(states[k + 1].0),
-                        k + 1,
-                        num(states[k + 1].0 * (1.0 - 1e-6))
-                    ));
-                    states[k].0 = states[k + 1].0 * (1.0 - 1e-6);
-                }
+            // one's: `increasing_medians` moves the lower state just below it.
+            for (k, old, new) in rockfrag_fragility::increasing_medians(&mut states) {
+                notes.push(format!(
+                    "{id}: DS{}'s fitted median {} lay at or above DS{}'s {}; DS{} takes {} (1e-6 below)",
+                    k + 1,
+                    num(old),
+                    k + 2,
+                    num(states[k + 1].0),
+                    k + 1,
+                    num(new)
+                ));
             }
             out.push(Function { id, states });
         } else {

@@ -175,6 +175,24 @@ fn parse_angle(s: &str, whole: &str) -> Result<f64> {
     Ok(v)
 }
 
+/// A model set: a built-in one (`study`, the default study's paper-form refit;
+/// `study-stepwise`; `paper-as-printed`, alias `paper`; `paper-corrected`, alias
+/// `paper_corrected`) or a RON file (a study's `models.ron`); a name that is neither is
+/// refused with the built-in names. (`--models` of `assess`, `fragility`, `design`,
+/// `validate` and `portfolio fragility`.)
+pub fn load_models(spec: &str) -> Result<rockfrag_fragility::ModelSet> {
+    use rockfrag_fragility::ModelSet;
+    if ModelSet::BUILTIN.contains(&spec) || spec == "paper" || spec == "paper_corrected" {
+        return Ok(ModelSet::builtin(spec)?);
+    }
+    let path = std::path::Path::new(spec);
+    if !path.exists() {
+        return Ok(ModelSet::builtin(spec)?);
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(ModelSet::from_ron(&text, &path.display().to_string())?)
+}
+
 /// `--alphas FROM:TO:N` (evenly spaced, ends included; each end a number or `pi/N`,
 /// `K pi/N`) or a single angle.
 pub fn parse_alphas(s: &str) -> Result<Vec<f64>> {

@@ -175,17 +175,15 @@ pub fn optimise(a: OptimiseArgs) -> Result<ExitCode> {
         asset_life_years: a.asset_life,
         compare: a.compare,
     };
-    let (ans, files) = req.run_into(&a.out, a.overwrite)?;
+    let (ans, files, moved) = req.run_into(&a.out, a.overwrite)?;
     let mut out = std::io::stdout();
     for b in &ans.budgets {
         writeln!(out, "{}", rockfrag_network::optimise::output::headline(&ans, b))?;
     }
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.out.join("summary.json"))?)?;
-    for m in summary["choice_moved"].as_array().into_iter().flatten() {
+    for (budget, kept, added, removed) in moved {
         writeln!(
             out,
-            "against the earlier choice, with {}: {} bridges stay, {} added, {} dropped",
-            m["budget"], m["kept"], m["added"], m["removed"]
+            "against the earlier choice, with {budget:?}: {kept} bridges stay, {added} added, {removed} dropped"
         )?;
     }
     writeln!(out, "wrote {} in {}", files.join(", "), a.out.display())?;

@@ -488,3 +488,20 @@ pub const DESIGN_ALPHA_COUNT: usize = 46;
 pub fn alpha_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| if n == 1 { lo } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 }).collect()
 }
+
+/// Makes the medians of lognormal states (median, beta), fitted one state at a time,
+/// increase, as a fragility model needs: where a higher state's median is at or below
+/// a lower one's (curves with different betas cross), the lower state takes the higher
+/// one's median less 1e-6 (the conservative side: the lower state comes earlier), from
+/// the top down. Returns each change as (state index, old median, new median).
+pub fn increasing_medians(states: &mut [(f64, f64)]) -> Vec<(usize, f64, f64)> {
+    let mut changed = Vec::new();
+    for k in (0..states.len().saturating_sub(1)).rev() {
+        if states[k].0 >= states[k + 1].0 {
+            let new = states[k + 1].0 * (1.0 - 1e-6);
+            changed.push((k, states[k].0, new));
+            states[k].0 = new;
+        }
+    }
+    changed
+}

@@ -507,6 +507,17 @@ mod tests {
     }
 
     #[test]
+    fn increasing_medians_by_hand() {
+        // DS2 below DS1 and DS4 below DS3: DS3 first takes DS4's less 1e-6, then DS1
+        // takes DS2's (which did not move).
+        let mut s = [(0.5, 0.4), (0.4, 0.6), (0.9, 0.3), (0.8, 0.5)];
+        let c = crate::curves::increasing_medians(&mut s);
+        assert_eq!(c, vec![(2, 0.9, 0.8 * (1.0 - 1e-6)), (0, 0.5, 0.4 * (1.0 - 1e-6))]);
+        assert!(s.windows(2).all(|w| w[1].0 > w[0].0));
+        assert_eq!(s.map(|x| x.1), [0.4, 0.6, 0.3, 0.5], "betas untouched");
+    }
+
+    #[test]
     fn repair_costs_by_hand() {
         // As built: 0.03 (0.9 - 0.5) + 0.08 (0.5 - 0.2) + 0.25 (0.2 - 0.1) + 1.0 (0.1).
         let p = point(0.05, 0.3, 0.2, [0.9, 0.5, 0.2, 0.1]);

@@ -29,8 +29,8 @@ mod risk;
 pub use capacity::{Capacities, Capacity};
 pub use curves::{
     AdmissibleRange, CurvePoint, DESIGN_ALPHA_COUNT, DESIGN_ALPHA_RANGE_RAD, DesignPoint, Method, SampleCase,
-    SampleFooting, alpha_grid, common_normals, fragility_curves, fragility_curves_with, named_range, pgv_levels,
-    scenario_point, total_probability,
+    SampleFooting, alpha_grid, common_normals, fragility_curves, fragility_curves_with, increasing_medians,
+    named_range, pgv_levels, scenario_point, total_probability,
 };
 pub use decision::{
     DEFAULT_DECISION_TOLERANCE, DecisionRule, DesignAnswer, DesignDecision, HAZUS_REPAIR_COST_RATIOS, alpha_sweep,

@@ -76,11 +76,7 @@ pub fn write_plan(
     let known = read_known(&inv)?;
     let pop = rockfrag_sampling::PopulationConfig::study_default();
     let ruptures = match summary["hazard"]["ruptures"].as_str() {
-        Some(p) => {
-            let list = rockfrag_portfolio::risk::read_ruptures(Path::new(p))?;
-            let r = rockfrag_portfolio::risk::read_rupture_files(&list)?;
-            Some((list, r))
-        }
+        Some(p) => Some(crate::design::read_rated(Path::new(p))?),
         None => None,
     };
     let gmm: rockfrag_motions::gmm::Gmm =
@@ -96,28 +92,12 @@ pub fn write_plan(
             .iter()
             .position(|b| &b.id == id)
             .ok_or_else(|| invalid!("bridge {id:?} is not in {}", inv.source))?;
-        let samples = rockfrag_sampling::sample_given(
-            &pop,
-            &known[i].given,
-            m,
-            rockfrag_learn::seed::stream_seed(seed, i as u64),
-        )?;
+        let samples = crate::design::bridge_samples(&pop, &known[i], m, seed, i)?;
         let mut by_wn: Vec<(f64, usize)> =
             samples.iter().enumerate().map(|(k, s)| ((s.k_cracked_n_m / s.mass_kg).sqrt(), k)).collect();
         by_wn.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let s = &samples[by_wn[by_wn.len() / 2].1];
-        let spec = rockfrag_assess::bridge::BridgeSpec {
-            name: id.clone(),
-            column: rockfrag_sampling::column_section(&s.sample, &pop.assumptions),
-            column_height_m: s.sample.h_m,
-            he_m: s.he_m,
-            deck_mass_kg: s.mass_kg,
-            zeta: s.sample.zeta,
-            footing: rockfrag_assess::bridge::FootingSpec::Block {
-                height_m: pop.assumptions.footing_height_m,
-                unit_weight_kn_m3: pop.assumptions.concrete_unit_weight_kn_m3,
-            },
-        };
+        let spec = rockfrag_assess::bridge::BridgeSpec::from_sample(id, &s.sample, s.he_m, s.mass_kg, &pop.assumptions);
         let ron = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default().struct_names(true))
             .map_err(|e| invalid!("{e}"))?;
         write_text(
@@ -125,20 +105,14 @@ pub fn write_plan(
             &format!("// {id}: the median sample by w_n of {m} (rockfrag portfolio assess)\n{ron}\n"),
         )?;
         // The bridge's own hazard, as `portfolio fragility` read its decision.
-        let b = &inv.bridges[i];
-        let hz = match &ruptures {
-            Some((list, r)) => {
-                let site = rockfrag_site::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
-                rockfrag_site::hazard::hazard_curve(list, r, site, gmm)?
-            }
-            None => rockfrag_fragility::HazardCurve::example(),
-        };
+        let rated = ruptures.as_ref().map(|(l, r)| (l.as_slice(), r.as_slice()));
+        let hz = crate::design::bridge_hazard(&inv.bridges[i], rated, gmm)?;
         let mut csv = String::from("im,annual_rate\n");
         for (x, l) in hz.im.iter().zip(&hz.annual_rate) {
             let _ = writeln!(csv, "{x:?},{l:?}");
         }
         write_text(&bridges.join(format!("{id}_hazard.csv")), &csv)?;
-        let bents = known[i].spans.unwrap_or(2).max(2) - 1;
+        let bents = known[i].bents();
         geometry.insert(
             id.clone(),
             serde_json::json!({"he_m": s.he_m, "footing_height_m": pop.assumptions.footing_height_m, "bents": bents}),
@@ -335,14 +309,8 @@ pub fn merge(dir: &Path) -> Result<Vec<Replaced>> {
             && let Some(f) = new_fn.get(id)
         {
             skip = true;
-            let _ = writeln!(out, "    <fragilityFunction id=\"{id}\" format=\"continuous\" shape=\"logncdf\">");
-            let _ = writeln!(out, "      <imls imt=\"PGV\" minIML=\"0.001\" maxIML=\"1000.0\"/>");
-            for (k, s) in f.states.iter().enumerate() {
-                let mean = s.median * 100.0 * (s.beta * s.beta / 2.0).exp();
-                let sd = mean * ((s.beta * s.beta).exp() - 1.0).sqrt();
-                let _ = writeln!(out, "      <params ls=\"ds{}\" mean=\"{mean:?}\" stddev=\"{sd:?}\"/>", k + 1);
-            }
-            out += "    </fragilityFunction>\n";
+            let states: Vec<(f64, f64)> = f.states.iter().map(|l| (l.median, l.beta)).collect();
+            out += &crate::export::nrml_function(id, f.imt, &states);
             continue;
         }
         if skip {
@@ -475,9 +443,10 @@ fn merge_designs(dir: &Path, design: &Path, ids: &[String], geometry: &serde_jso
             let (he, hf, bents) = (
                 g["he_m"].as_f64().unwrap_or(0.0),
                 g["footing_height_m"].as_f64().unwrap_or(1.0),
-                g["bents"].as_f64().unwrap_or(1.0),
+                g["bents"].as_u64().unwrap_or(1) as u32,
             );
-            let vols: Vec<String> = adm.iter().map(|a| num((2.0 * he * a.tan()).powi(2) * hf * bents)).collect();
+            let vols: Vec<String> =
+                adm.iter().map(|&a| num(crate::design::footing_volume_m3(he, a, hf, bents))).collect();
             cells[col("admissible_low")] = adm.first().map(|x| num(*x)).unwrap_or_default();
             cells[col("admissible_high")] = adm.last().map(|x| num(*x)).unwrap_or_default();
             cells[col("cost_optimal_alpha")] = d["cost_optimal_alpha"].as_f64().map(num).unwrap_or_default();

@@ -59,8 +59,6 @@ pub struct BridgeDesign {
     pub admissible: Vec<f64>,
     /// The cost-optimal admissible alpha, rad.
     pub cost_optimal_alpha: Option<f64>,
-    /// What binds at each alpha of the sweep (`neither`, `overturning`, ...).
-    pub binding: Vec<String>,
     /// As-built DS1-DS4 lognormals (of the mean curve; HAZUS's for the others).
     pub asbuilt: Vec<Lognormal>,
     /// Rocking DS1-DS4 lognormals at each alpha.
@@ -93,8 +91,6 @@ pub struct NetworkDesign {
     pub bridges: Vec<BridgeDesign>,
     /// The HAZUS classes used.
     pub hazus: Vec<HazusClass>,
-    /// What the inventory says of each bridge.
-    pub known: Vec<KnownBridge>,
     /// The options.
     pub options: DesignOptions,
 }
@@ -132,7 +128,6 @@ pub fn design_network(
                     taxonomy: h.class.clone(),
                     admissible: vec![],
                     cost_optimal_alpha: None,
-                    binding: vec![],
                     asbuilt: h.function.states.iter().map(|s| (s.median, s.beta)).collect(),
                     rocking: vec![],
                     fit_error: 0.0,
@@ -142,22 +137,56 @@ pub fn design_network(
                     band: None,
                 });
             }
-            let hazard = match ruptures {
-                Some((list, rups)) => {
-                    let site =
-                        rockfrag_site::hazard::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
-                    rockfrag_site::hazard::hazard_curve(list, rups, site, options.gmm)
-                        .map_err(|e| invalid!("bridge {} (line {}): its hazard curve: {e}", b.id, b.line))?
-                }
-                None => HazardCurve::example(),
-            };
+            let hazard = bridge_hazard(b, ruptures, options.gmm)?;
             one_bridge(&b.id, k, i, &hazard, &caps, &levels, &options)
         })
         .collect::<Result<_>>()?;
     let used: std::collections::BTreeSet<&str> =
         bridges.iter().filter(|b| !b.in_class).map(|b| b.taxonomy.as_str()).collect();
     let hazus = hazus.iter().filter(|h| used.contains(h.class.as_str())).cloned().collect();
-    Ok(NetworkDesign { inventory, bridges, hazus, known, options })
+    Ok(NetworkDesign { inventory, bridges, hazus, options })
+}
+
+/// The PGV hazard curve at bridge `b` from the rated ruptures (None: the study's
+/// example curve), as its decision reads it.
+pub fn bridge_hazard(
+    b: &rockfrag_portfolio::Bridge,
+    ruptures: Option<(&[RatedRupture], &[Rupture])>,
+    gmm: Gmm,
+) -> Result<HazardCurve> {
+    Ok(match ruptures {
+        Some((list, rups)) => {
+            let site = rockfrag_site::Site { lon_deg: b.lon_deg, lat_deg: b.lat_deg, vs30_m_s: b.vs30_m_s };
+            rockfrag_site::hazard::hazard_curve(list, rups, site, gmm)
+                .map_err(|e| invalid!("bridge {} (line {}): its hazard curve: {e}", b.id, b.line))?
+        }
+        None => HazardCurve::example(),
+    })
+}
+
+/// The `m` samples of inventory row `index` (what `k` says held), on stream `index` of
+/// `seed`: the same for `portfolio fragility` and `portfolio assess`.
+pub fn bridge_samples(
+    pop: &PopulationConfig,
+    k: &KnownBridge,
+    m: usize,
+    seed: u64,
+    index: usize,
+) -> Result<Vec<rockfrag_sampling::GivenSample>> {
+    Ok(rockfrag_sampling::sample_given(pop, &k.given, m, rockfrag_learn::seed::stream_seed(seed, index as u64))?)
+}
+
+/// Concrete of a rocking footing block 2b x 2b x h_f with b = H_e tan(alpha), under
+/// each of `bents` bents, m^3.
+pub fn footing_volume_m3(he_m: f64, alpha_rad: f64, height_m: f64, bents: u32) -> f64 {
+    (2.0 * he_m * alpha_rad.tan()).powi(2) * height_m * bents as f64
+}
+
+/// The rated ruptures of `path` and their surfaces.
+pub fn read_rated(path: &std::path::Path) -> Result<(Vec<RatedRupture>, Vec<Rupture>)> {
+    let list = rockfrag_portfolio::risk::read_ruptures(path)?;
+    let r = rockfrag_portfolio::risk::read_rupture_files(&list)?;
+    Ok((list, r))
 }
 
 fn one_bridge(
@@ -169,8 +198,7 @@ fn one_bridge(
     levels: &[f64],
     o: &DesignOptions,
 ) -> Result<BridgeDesign> {
-    let seed = rockfrag_learn::seed::stream_seed(o.seed, index as u64);
-    let samples = rockfrag_sampling::sample_given(&o.population, &k.given, o.samples, seed)
+    let samples = bridge_samples(&o.population, k, o.samples, o.seed, index)
         .map_err(|e| invalid!("bridge {id}: its samples: {e}"))?;
     let a = &o.population.assumptions;
     let cases: Vec<_> = samples
@@ -213,23 +241,17 @@ fn one_bridge(
         })
         .collect();
     for f in &mut fits {
-        // A fragility model needs increasing medians: a lower state that crosses takes
-        // the higher one's median less 1e-6 (as `rockfrag assess` exports).
-        for d in (0..3).rev() {
-            if f[d].0 >= f[d + 1].0 {
-                f[d].0 = f[d + 1].0 * (1.0 - 1e-6);
-            }
-        }
+        // A fragility model needs increasing medians (as `rockfrag assess` exports).
+        rockfrag_fragility::increasing_medians(f);
     }
     let decision = surrogate::decide(&o.models, caps, &cases, &o.alphas, hazard, o.tolerance)?;
     let n = samples.len() as f64;
     let width = samples.iter().map(|s| s.sample.deck_width_m).sum::<f64>() / n;
-    let bents = (k.spans.unwrap_or(2).max(2) - 1) as f64;
     let footing_volume_m3 = o
         .alphas
         .iter()
-        .map(|al| {
-            samples.iter().map(|s| (2.0 * s.he_m * al.tan()).powi(2) * a.footing_height_m).sum::<f64>() / n * bents
+        .map(|&al| {
+            samples.iter().map(|s| footing_volume_m3(s.he_m, al, a.footing_height_m, k.bents())).sum::<f64>() / n
         })
         .collect();
     let asbuilt = fits.remove(0);
@@ -240,7 +262,6 @@ fn one_bridge(
         taxonomy: format!("{id}_asbuilt"),
         admissible: decision.rows.iter().filter(|r| r.binding == "neither").map(|r| r.alpha_rad).collect(),
         cost_optimal_alpha: decision.cost_optimal_alpha,
-        binding: decision.rows.iter().map(|r| r.binding.clone()).collect(),
         asbuilt,
         rocking: fits,
         fit_error,

@@ -59,19 +59,26 @@ pub fn nrml(d: &NetworkDesign) -> String {
     let mut all: Vec<(String, Imt, &[Lognormal])> = functions(d).into_iter().map(|f| (f.id, f.imt, f.states)).collect();
     all.extend(hazus.iter().map(|(id, imt, st)| (id.clone(), *imt, st.as_slice())));
     for (id, imt, states) in all {
-        let k = if imt == Imt::Pgv { 100.0 } else { 1.0 };
-        let _ = writeln!(s, "    <fragilityFunction id=\"{id}\" format=\"continuous\" shape=\"logncdf\">");
-        let (lo, hi) = if imt == Imt::Pgv { (0.001, 1000.0) } else { (1e-4, 10.0) };
-        let _ = writeln!(s, "      <imls imt=\"{}\" minIML=\"{}\" maxIML=\"{}\"/>", imt.name(), num(lo), num(hi));
-        for (i, (m, b)) in states.iter().enumerate() {
-            let mean = m * k * (b * b / 2.0).exp();
-            let sd = mean * ((b * b).exp() - 1.0).sqrt();
-            let _ = writeln!(s, "      <params ls=\"ds{}\" mean=\"{}\" stddev=\"{}\"/>", i + 1, num(mean), num(sd));
-        }
-        s += "    </fragilityFunction>\n";
+        s += &nrml_function(&id, imt, states);
     }
     s += "  </fragilityModel>\n</nrml>\n";
     s
+}
+
+/// One `<fragilityFunction>` of `fragility.xml`: the lognormal `states` (median in
+/// rockfrag's units, beta) as OpenQuake's `logncdf` reads them, the mean and standard
+/// deviation of the IML in OpenQuake's units (PGV in cm/s).
+pub fn nrml_function(id: &str, imt: Imt, states: &[Lognormal]) -> String {
+    let k = if imt == Imt::Pgv { 100.0 } else { 1.0 };
+    let (lo, hi) = if imt == Imt::Pgv { (0.001, 1000.0) } else { (1e-4, 10.0) };
+    let mut s = format!("    <fragilityFunction id=\"{id}\" format=\"continuous\" shape=\"logncdf\">\n");
+    let _ = writeln!(s, "      <imls imt=\"{}\" minIML=\"{}\" maxIML=\"{}\"/>", imt.name(), num(lo), num(hi));
+    for (i, (m, b)) in states.iter().enumerate() {
+        let mean = m * k * (b * b / 2.0).exp();
+        let sd = mean * ((b * b).exp() - 1.0).sqrt();
+        let _ = writeln!(s, "      <params ls=\"ds{}\" mean=\"{}\" stddev=\"{}\"/>", i + 1, num(mean), num(sd));
+    }
+    s + "    </fragilityFunction>\n"
 }
 
 /// `fragility_pelicun.csv` text.

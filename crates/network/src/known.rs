@@ -65,6 +65,14 @@ pub struct KnownBridge {
     pub given: Given,
 }
 
+impl KnownBridge {
+    /// Bents (intermediate supports, each a column and a footing): spans - 1, at least
+    /// one.
+    pub fn bents(&self) -> u32 {
+        self.spans.unwrap_or(2).max(2) - 1
+    }
+}
+
 /// The class the surrogates describe (module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ClassRule {

@@ -46,15 +46,6 @@ pub struct FragilityRequest {
     pub vs30_m_s: Option<f64>,
 }
 
-/// Reads a model set by built-in name or RON file.
-pub fn read_models(name: &str) -> Result<rockfrag_fragility::ModelSet> {
-    if rockfrag_fragility::ModelSet::BUILTIN.contains(&name) || name == "paper" || name == "paper_corrected" {
-        return Ok(rockfrag_fragility::ModelSet::builtin(name)?);
-    }
-    let p = Path::new(name);
-    Ok(rockfrag_fragility::ModelSet::from_ron(&crate::error::read_text(p)?, &p.display().to_string())?)
-}
-
 impl FragilityRequest {
     /// Reads and checks every input and runs the design (nothing written).
     pub fn run(&self) -> Result<NetworkDesign> {
@@ -75,18 +66,14 @@ impl FragilityRequest {
         let gmm: Gmm = self.gmm.parse().map_err(|e| invalid!("--gmm {}: {e}", self.gmm))?;
         let population = rockfrag_sampling::PopulationConfig::study_default();
         let rup = match &self.ruptures {
-            Some(p) => {
-                let list = rockfrag_portfolio::risk::read_ruptures(p)?;
-                let r = rockfrag_portfolio::risk::read_rupture_files(&list)?;
-                Some((list, r))
-            }
+            Some(p) => Some(crate::design::read_rated(p)?),
             None => None,
         };
         let options = DesignOptions {
             samples: self.samples,
             seed: self.seed,
             alphas: self.alphas.clone(),
-            models: read_models(&self.models)?,
+            models: rockfrag_assess::spec::load_models(&self.models)?,
             column,
             class: ClassRule { before_year: self.before_year, ..ClassRule::study(&population) },
             tolerance: self.tolerance,
@@ -149,9 +136,12 @@ pub struct OptimiseRequest {
     pub compare: Option<PathBuf>,
 }
 
+/// (budget, kept, added, removed): see [`choice_moved`].
+pub type Moved = (f64, usize, usize, usize);
+
 /// How the choice moved from an earlier run's `chosen.csv`, per budget of this run
 /// that the earlier one also has: (budget, kept, added, removed).
-pub fn choice_moved(earlier: &Path, a: &OptimiseAnswer, ids: &[String]) -> Result<Vec<(f64, usize, usize, usize)>> {
+pub fn choice_moved(earlier: &Path, a: &OptimiseAnswer, ids: &[String]) -> Result<Vec<Moved>> {
     let f = earlier.join("chosen.csv");
     let text = crate::error::read_text(&f)?;
     let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
@@ -226,8 +216,9 @@ impl OptimiseRequest {
         })
     }
 
-    /// Runs and writes into `out`; returns the answer and the files.
-    pub fn run_into(&self, out: &Path, overwrite: bool) -> Result<(OptimiseAnswer, Vec<String>)> {
+    /// Runs and writes into `out`; returns the answer, the files, and with `compare`
+    /// how the choice moved ([`choice_moved`]).
+    pub fn run_into(&self, out: &Path, overwrite: bool) -> Result<(OptimiseAnswer, Vec<String>, Vec<Moved>)> {
         let t0 = std::time::Instant::now();
         let inp = self.inputs()?;
         let (a, ev) = optimise(&inp)?;
@@ -289,6 +280,6 @@ impl OptimiseRequest {
             ],
         )?;
         rockfrag_outdir::complete(out)?;
-        Ok((a, files))
+        Ok((a, files, moved))
     }
 }

@@ -256,20 +256,9 @@ pub fn curves_csv(pts: &[CurvePoint]) -> Result<String> {
 /// stderr, Python issues it as a `UserWarning`).
 pub const PAPER_AS_PRINTED_WARNING: &str = "rockfrag: warning: the paper's Eqs. (10)-(15) as printed: Eq. (15)'s omega_p term has the sign that puts the Fig. 21 bridge's median as-built drift at about 10 % at PGV 0.25 m/s (0.4 % elastic); --models paper-corrected flips it, the default `study` is the default study's refit";
 
-/// A model set: a built-in one (`study`, the default study's paper-form refit;
-/// `study-stepwise`; `paper-as-printed`, alias `paper`; `paper-corrected`, alias
-/// `paper_corrected`) or a RON file (a study's `models.ron`); a name that is neither is
-/// refused with the built-in names.
+/// A model set by built-in name or RON file (`rockfrag_assess::spec::load_models`).
 pub fn load_models(spec: &str) -> Result<ModelSet> {
-    if ModelSet::BUILTIN.contains(&spec) || spec == "paper" || spec == "paper_corrected" {
-        return Ok(ModelSet::builtin(spec)?);
-    }
-    let path = Path::new(spec);
-    if !path.exists() {
-        return Ok(ModelSet::builtin(spec)?);
-    }
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    Ok(ModelSet::from_ron(&text, &path.display().to_string())?)
+    Ok(rockfrag_assess::spec::load_models(spec)?)
 }
 
 /// Parses `FROM:TO:N` (the `--pgv` and `--alphas` ranges of the CLI, `pgv=` in Python);
